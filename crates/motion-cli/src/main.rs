@@ -1,0 +1,2 @@
+//! motion-cli: placeholder.
+fn main() {}

@@ -1,0 +1,219 @@
+use super::basis::{MAX_DEGREE, find_span};
+use crate::error::KnotProblem;
+
+/// A clamped knot vector on `[0, 1]` that has checked itself: `n + p + 2` finite,
+/// non-decreasing values, `p + 1` zeros first and `p + 1` ones last, no interior
+/// value repeated more than `p` times.
+///
+/// ```
+/// use motion_core::bspline::KnotVector;
+/// let knots = KnotVector::clamped_uniform(2, 5).unwrap();
+/// assert_eq!(knots.as_slice(), &[0., 0., 0., 1. / 3., 2. / 3., 1., 1., 1.]);
+/// assert!(KnotVector::try_new(vec![0., 0., 0.5, 1., 1.], 1, 3).is_ok());
+/// assert!(KnotVector::try_new(vec![0., 0., 0.5, 0.4, 1., 1.], 1, 4).is_err());
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct KnotVector {
+    knots: Vec<f64>,
+    degree: usize,
+}
+
+impl KnotVector {
+    /// Clamped uniform knots for `control_points` control points of degree `degree`:
+    /// interior `u_(p+j) = j / (n - p + 1)`, `j = 1..n-p`.
+    ///
+    /// Needs `1 <= degree <= MAX_DEGREE` and `control_points > degree`.
+    pub fn clamped_uniform(degree: usize, control_points: usize) -> Result<Self, KnotProblem> {
+        check_shape(degree, control_points)?;
+        let n = control_points - 1;
+        let spans = (n - degree + 1) as f64;
+        let mut knots = vec![0.0; degree + 1];
+        knots.extend((1..=n - degree).map(|j| j as f64 / spans));
+        knots.extend(std::iter::repeat_n(1.0, degree + 1));
+        Ok(Self { knots, degree })
+    }
+
+    /// Checks a user-given knot vector for `control_points` control points of degree
+    /// `degree`.
+    pub fn try_new(
+        knots: Vec<f64>,
+        degree: usize,
+        control_points: usize,
+    ) -> Result<Self, KnotProblem> {
+        check_shape(degree, control_points)?;
+        let expected = control_points + degree + 1;
+        if knots.len() != expected {
+            return Err(KnotProblem::Count {
+                found: knots.len(),
+                expected,
+                control_points,
+                degree,
+            });
+        }
+        if let Some((index, &value)) = knots.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(KnotProblem::NotFinite { index, value });
+        }
+        if let Some(index) = (1..knots.len()).find(|&i| knots[i] < knots[i - 1]) {
+            return Err(KnotProblem::Decreasing {
+                index,
+                value: knots[index],
+                previous: knots[index - 1],
+            });
+        }
+        let count = degree + 1;
+        let clamp_fault = (0..count)
+            .find(|&i| knots[i] != 0.0)
+            .or_else(|| (expected - count..expected).find(|&i| knots[i] != 1.0));
+        if let Some(index) = clamp_fault {
+            return Err(KnotProblem::NotClamped {
+                count,
+                index,
+                found: knots[index],
+            });
+        }
+        // Runs of equal values: the ends may hold degree + 1, interior values degree.
+        let mut start = 0;
+        while start < expected {
+            let value = knots[start];
+            let end = start + knots[start..].partition_point(|&k| k == value);
+            let multiplicity = end - start;
+            let max = if value == 0.0 || value == 1.0 {
+                count
+            } else {
+                degree
+            };
+            if multiplicity > max {
+                return Err(KnotProblem::Multiplicity {
+                    value,
+                    multiplicity,
+                    max,
+                });
+            }
+            start = end;
+        }
+        Ok(Self { knots, degree })
+    }
+
+    /// The degree `p`.
+    pub fn degree(&self) -> usize {
+        self.degree
+    }
+
+    /// The number of control points, `n + 1`.
+    pub fn control_count(&self) -> usize {
+        self.knots.len() - self.degree - 1
+    }
+
+    /// The knots `u_0..u_(n+p+1)`.
+    pub fn as_slice(&self) -> &[f64] {
+        &self.knots
+    }
+
+    /// The knots, by value.
+    pub fn into_vec(self) -> Vec<f64> {
+        self.knots
+    }
+
+    /// The span of `u` (A2.1); `u = 1` is in the last non-empty span.
+    #[inline]
+    pub fn find_span(&self, u: f64) -> usize {
+        find_span(self.control_count() - 1, self.degree, u, &self.knots)
+    }
+
+    /// The support `(u_i, u_(i+p+1))` of basis function `i`.
+    pub fn support(&self, i: usize) -> (f64, f64) {
+        (self.knots[i], self.knots[i + self.degree + 1])
+    }
+}
+
+fn check_shape(degree: usize, control_points: usize) -> Result<(), KnotProblem> {
+    if degree == 0 || degree > MAX_DEGREE || control_points <= degree {
+        // The callers check degree and count with better messages; this guards the API.
+        return Err(KnotProblem::Count {
+            found: control_points + degree + 1,
+            expected: 2 * (degree.clamp(1, MAX_DEGREE) + 1),
+            control_points,
+            degree,
+        });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clamped_uniform_is_the_spec_formula() {
+        let k = KnotVector::clamped_uniform(3, 4).unwrap();
+        assert_eq!(k.as_slice(), &[0., 0., 0., 0., 1., 1., 1., 1.]);
+        let k = KnotVector::clamped_uniform(1, 5).unwrap();
+        assert_eq!(k.as_slice(), &[0., 0., 0.25, 0.5, 0.75, 1., 1.]);
+        assert_eq!(k.control_count(), 5);
+    }
+
+    #[test]
+    fn rejects_each_fault_with_its_problem() {
+        assert_eq!(
+            KnotVector::try_new(vec![0., 0., 1., 1.], 1, 3),
+            Err(KnotProblem::Count {
+                found: 4,
+                expected: 5,
+                control_points: 3,
+                degree: 1
+            })
+        );
+        assert!(matches!(
+            KnotVector::try_new(vec![0., 0., f64::NAN, 1., 1.], 1, 3),
+            Err(KnotProblem::NotFinite { index: 2, .. })
+        ));
+        assert_eq!(
+            KnotVector::try_new(vec![0., 0., 0.6, 0.5, 1., 1.], 1, 4),
+            Err(KnotProblem::Decreasing {
+                index: 3,
+                value: 0.5,
+                previous: 0.6
+            })
+        );
+        assert_eq!(
+            KnotVector::try_new(vec![0., 0.1, 0.5, 1., 1.], 1, 3),
+            Err(KnotProblem::NotClamped {
+                count: 2,
+                index: 1,
+                found: 0.1
+            })
+        );
+        assert_eq!(
+            KnotVector::try_new(vec![0., 0., 0.5, 1., 2.], 1, 3),
+            Err(KnotProblem::NotClamped {
+                count: 2,
+                index: 4,
+                found: 2.
+            })
+        );
+        assert_eq!(
+            KnotVector::try_new(vec![0., 0., 0.5, 0.5, 1., 1.], 1, 4),
+            Err(KnotProblem::Multiplicity {
+                value: 0.5,
+                multiplicity: 2,
+                max: 1
+            })
+        );
+        assert_eq!(
+            KnotVector::try_new(vec![0., 0., 0., 1., 1.], 1, 3),
+            Err(KnotProblem::Multiplicity {
+                value: 0.,
+                multiplicity: 3,
+                max: 2
+            })
+        );
+    }
+
+    #[test]
+    fn span_of_one_is_the_last_non_empty_span() {
+        let k = KnotVector::clamped_uniform(2, 5).unwrap();
+        assert_eq!(k.find_span(1.0), 4);
+        assert_eq!(k.find_span(0.0), 2);
+        assert_eq!(k.find_span(0.5), 3);
+    }
+}

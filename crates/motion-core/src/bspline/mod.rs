@@ -1,0 +1,12 @@
+//! B-splines in R^8: basis functions, knot vectors, curves and the global fits.
+
+mod banded;
+pub mod basis;
+mod curve;
+mod knots;
+mod solve;
+
+pub use curve::BSplineCurve;
+pub(crate) use curve::check_weights;
+pub use knots::KnotVector;
+pub use solve::{Ends, interpolate, least_squares};

@@ -1,0 +1,385 @@
+//! Global interpolation and least-squares approximation in R^8 (The NURBS Book,
+//! sections 9.2.1 and 9.4.1), on banded systems.
+
+use rayon::prelude::*;
+
+use super::KnotVector;
+use super::banded::{BandMatrix, SymmetricBand};
+use super::basis::{BasisValues, basis_functions};
+use crate::{MotionError, Point8};
+
+/// How the ends of an approximation are treated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum Ends {
+    /// `P_0 = X_0` and `P_n = X_m`: the curve starts and ends on the first and last data
+    /// point (NURBS Book A9.7).
+    #[default]
+    Pinned,
+    /// All control points minimise the squared error, the ends included.
+    Free,
+}
+
+/// Data points per parallel work item, at least.
+const CHUNK: usize = 1 << 14;
+
+/// Control points of the curve on `knots` that passes through `data(k)` at `params[k]`:
+/// solves `N P = X`, `N_(k,i) = N_(i,p)(params[k])`, in `O(n p^2)`.
+///
+/// `params` must be increasing in `[0, 1]`, one per control point.
+///
+/// ```
+/// use motion_core::{Point8, bspline::{KnotVector, interpolate}};
+/// let params = [0.0, 0.3, 0.7, 1.0];
+/// let data = |k: usize| Point8::repeat(params[k] * params[k]);
+/// let knots = KnotVector::try_new(vec![0., 0., 0., 0.5, 1., 1., 1.], 2, 4).unwrap();
+/// let points = interpolate(&params, data, &knots).unwrap();
+/// // a parabola is reproduced exactly by a quadratic spline
+/// let curve = motion_core::bspline::BSplineCurve::new(knots, points, None).unwrap();
+/// assert!((curve.point(0.5)[0] - 0.25).abs() < 1e-14);
+/// ```
+pub fn interpolate<F>(
+    params: &[f64],
+    data: F,
+    knots: &KnotVector,
+) -> Result<Vec<Point8>, MotionError>
+where
+    F: Fn(usize) -> Point8 + Sync,
+{
+    let count = knots.control_count();
+    if params.len() != count {
+        return Err(MotionError::TooFewPoses {
+            found: params.len(),
+            needed: count,
+            why: "to interpolate: one per control point",
+        });
+    }
+    check_params(params)?;
+    schoenberg_whitney(params, knots, 0..count)?;
+    let p = knots.degree();
+    let mut matrix = BandMatrix::zeros(count, p);
+    let mut n: BasisValues = Default::default();
+    for (k, &u) in params.iter().enumerate() {
+        let span = knots.find_span(u);
+        basis_functions(span, u, p, knots.as_slice(), &mut n);
+        for (i, &b) in n[..=p].iter().enumerate() {
+            matrix.set(k, span - p + i, b);
+        }
+    }
+    let mut points: Vec<Point8> = (0..count)
+        .into_par_iter()
+        .with_min_len(CHUNK)
+        .map(&data)
+        .collect();
+    matrix.solve_in_place(&mut points)?;
+    Ok(points)
+}
+
+/// Control points of the curve on `knots` that fits `data(k)` at `params[k]` in the
+/// least-squares sense, through the banded normal equations `(N^T N) P = N^T X`
+/// (NURBS Book eq. 9.63-9.67), in `O(m p^2 + n p^2)`; no dense matrix is formed.
+///
+/// With [`Ends::Pinned`] the first and last control points are the first and last
+/// data points and the rest minimise the error over the interior data. `params` must
+/// be non-decreasing in `[0, 1]`, starting at 0 and ending at 1 when pinned.
+///
+/// ```
+/// use motion_core::{Point8, bspline::{Ends, KnotVector, least_squares}};
+/// let params: Vec<f64> = (0..=50).map(|k| k as f64 / 50.0).collect();
+/// let data = |k: usize| Point8::repeat(1.0 + 2.0 * params[k]);
+/// let knots = KnotVector::clamped_uniform(3, 5).unwrap();
+/// let points = least_squares(&params, data, &knots, Ends::Free).unwrap();
+/// // a line is reproduced: its control points lie on it, at the Greville abscissae
+/// assert!((points[0][0] - 1.0).abs() < 1e-12 && (points[4][0] - 3.0).abs() < 1e-12);
+/// ```
+pub fn least_squares<F>(
+    params: &[f64],
+    data: F,
+    knots: &KnotVector,
+    ends: Ends,
+) -> Result<Vec<Point8>, MotionError>
+where
+    F: Fn(usize) -> Point8 + Sync,
+{
+    let count = knots.control_count();
+    let m = params.len();
+    if m < 2 {
+        return Err(MotionError::TooFewPoses {
+            found: m,
+            needed: 2,
+            why: "to approximate",
+        });
+    }
+    check_params(params)?;
+    let n = count - 1;
+    let free = match ends {
+        Ends::Pinned => 1..n,
+        Ends::Free => 0..count,
+    };
+    schoenberg_whitney(params, knots, free.clone())?;
+    let (mut gram, mut rhs) = normal_equations(params, &data, knots);
+    if ends == Ends::Pinned {
+        let (first, last) = (data(0), data(m - 1));
+        let p = knots.degree();
+        for i in free.clone() {
+            if i <= p {
+                rhs[i] -= first * gram.get(i, 0);
+            }
+            if n - i <= p {
+                rhs[i] -= last * gram.get(n, i);
+            }
+        }
+        gram = gram.sub(free.clone());
+        let mut interior = rhs[free.clone()].to_vec();
+        if !interior.is_empty() {
+            gram.solve_in_place(&mut interior, 1)?;
+        }
+        rhs[1..n].copy_from_slice(&interior);
+        rhs[0] = first;
+        rhs[n] = last;
+    } else {
+        gram.solve_in_place(&mut rhs, 0)?;
+    }
+    Ok(rhs)
+}
+
+/// `N^T N` and `N^T X`, accumulated over chunks of the data in parallel. Each chunk
+/// touches only the rows its parameters reach, so memory stays `O(n p)` per worker.
+fn normal_equations<F>(params: &[f64], data: &F, knots: &KnotVector) -> (SymmetricBand, Vec<Point8>)
+where
+    F: Fn(usize) -> Point8 + Sync,
+{
+    let count = knots.control_count();
+    let p = knots.degree();
+    let chunk = CHUNK.max(params.len().div_ceil(4 * rayon::current_num_threads()));
+    let parts: Vec<(usize, SymmetricBand, Vec<Point8>)> = params
+        .par_chunks(chunk)
+        .enumerate()
+        .map(|(c, us)| {
+            let start = c * chunk;
+            let first_row = knots.find_span(us[0]) - p;
+            let rows = knots.find_span(us[us.len() - 1]) + 1 - first_row;
+            let mut gram = SymmetricBand::zeros(rows, p);
+            let mut rhs = vec![Point8::zeros(); rows];
+            let mut n: BasisValues = Default::default();
+            for (k, &u) in us.iter().enumerate() {
+                let span = knots.find_span(u);
+                basis_functions(span, u, p, knots.as_slice(), &mut n);
+                let x = data(start + k);
+                let base = span - p - first_row;
+                for i in 0..=p {
+                    rhs[base + i] += x * n[i];
+                    for j in 0..=i {
+                        gram.add(base + i, base + j, n[i] * n[j]);
+                    }
+                }
+            }
+            (first_row, gram, rhs)
+        })
+        .collect();
+    let mut gram = SymmetricBand::zeros(count, p);
+    let mut rhs = vec![Point8::zeros(); count];
+    for (first_row, part, part_rhs) in parts {
+        let w = p + 1;
+        for (r, x) in part_rhs.iter().enumerate() {
+            rhs[first_row + r] += x;
+        }
+        for (g, v) in gram.band[first_row * w..(first_row + part.n) * w]
+            .iter_mut()
+            .zip(&part.band)
+        {
+            *g += v;
+        }
+    }
+    (gram, rhs)
+}
+
+/// Parameters must be finite, in `[0, 1]` and non-decreasing.
+fn check_params(params: &[f64]) -> Result<(), MotionError> {
+    let mut previous = 0.0;
+    for (index, &u) in params.iter().enumerate() {
+        if !(previous..=1.0).contains(&u) {
+            return Err(MotionError::InvalidParameters { index, value: u });
+        }
+        previous = u;
+    }
+    Ok(())
+}
+
+/// The Schoenberg-Whitney condition for the control points `points`: there must be
+/// increasing parameters `t_i`, one per control point, with `N_i(t_i) != 0`. Greedy:
+/// giving each control point the first usable parameter leaves the most for the rest.
+fn schoenberg_whitney(
+    params: &[f64],
+    knots: &KnotVector,
+    points: std::ops::Range<usize>,
+) -> Result<(), MotionError> {
+    let n = knots.control_count() - 1;
+    let mut k = 0;
+    let mut last = f64::NEG_INFINITY;
+    for i in points {
+        let (start, end) = knots.support(i);
+        loop {
+            let Some(&t) = params.get(k) else {
+                return Err(MotionError::SchoenbergWhitney {
+                    control_point: i,
+                    start,
+                    end,
+                });
+            };
+            // N_0(0) = 1 and N_n(1) = 1 on clamped knots; elsewhere the support is open.
+            let after_start = t > start || (i == 0 && t == 0.0);
+            let before_end = t < end || (i == n && t == 1.0);
+            if t <= last || !after_start {
+                k += 1;
+                continue;
+            }
+            if !before_end {
+                return Err(MotionError::SchoenbergWhitney {
+                    control_point: i,
+                    start,
+                    end,
+                });
+            }
+            last = t;
+            k += 1;
+            break;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spline_data(params: &[f64], knots: &KnotVector, points: &[Point8]) -> Vec<Point8> {
+        let curve = super::super::BSplineCurve::new(knots.clone(), points.to_vec(), None).unwrap();
+        params.iter().map(|&u| curve.point(u)).collect()
+    }
+
+    fn some_points(count: usize) -> Vec<Point8> {
+        (0..count)
+            .map(|i| Point8::from_fn(|r, _| ((i * 8 + r) as f64 * 0.61).sin()))
+            .collect()
+    }
+
+    #[test]
+    fn interpolation_reproduces_a_spline() {
+        let knots =
+            KnotVector::try_new(vec![0., 0., 0., 0., 0.3, 0.55, 1., 1., 1., 1.], 3, 6).unwrap();
+        let truth = some_points(6);
+        let params = [0.0, 0.1, 0.35, 0.5, 0.8, 1.0];
+        let data = spline_data(&params, &knots, &truth);
+        let got = interpolate(&params, |k| data[k], &knots).unwrap();
+        for (a, b) in got.iter().zip(&truth) {
+            assert!((a - b).amax() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn least_squares_reproduces_a_spline_both_ways() {
+        let knots = KnotVector::try_new(vec![0., 0., 0., 0.4, 0.7, 1., 1., 1.], 2, 5).unwrap();
+        let truth = some_points(5);
+        let params: Vec<f64> = (0..=40).map(|k| (k as f64 / 40.0).powf(1.3)).collect();
+        let data = spline_data(&params, &knots, &truth);
+        for ends in [Ends::Pinned, Ends::Free] {
+            let got = least_squares(&params, |k| data[k], &knots, ends).unwrap();
+            for (a, b) in got.iter().zip(&truth) {
+                assert!((a - b).amax() < 1e-12, "{ends:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn least_squares_matches_dense_normal_equations() {
+        let knots = KnotVector::clamped_uniform(3, 7).unwrap();
+        let params: Vec<f64> = (0..=30).map(|k| k as f64 / 30.0).collect();
+        let data: Vec<Point8> = params
+            .iter()
+            .map(|&u| Point8::from_fn(|r, _| (u * (r + 1) as f64 * 3.0).sin()))
+            .collect();
+        let got = least_squares(&params, |k| data[k], &knots, Ends::Free).unwrap();
+        // dense reference with nalgebra
+        let mut nmat = nalgebra::DMatrix::zeros(params.len(), 7);
+        for (k, &u) in params.iter().enumerate() {
+            let span = knots.find_span(u);
+            let mut b: BasisValues = Default::default();
+            basis_functions(span, u, 3, knots.as_slice(), &mut b);
+            for i in 0..=3 {
+                nmat[(k, span - 3 + i)] = b[i];
+            }
+        }
+        let ntn = nmat.transpose() * &nmat;
+        for c in 0..8 {
+            let x = nalgebra::DVector::from_fn(params.len(), |k, _| data[k][c]);
+            let sol = ntn
+                .clone()
+                .cholesky()
+                .unwrap()
+                .solve(&(nmat.transpose() * x));
+            for i in 0..7 {
+                assert!((sol[i] - got[i][c]).abs() < 1e-10);
+            }
+        }
+    }
+
+    #[test]
+    fn schoenberg_whitney_names_the_starved_control_point() {
+        // uniform knots for 6 control points, but all data in [0, 0.3]
+        let knots = KnotVector::clamped_uniform(2, 6).unwrap();
+        let params = [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 1.0];
+        let err = least_squares(&params, |_| Point8::zeros(), &knots, Ends::Free).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                MotionError::SchoenbergWhitney {
+                    control_point: 4,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn parameters_are_checked() {
+        let knots = KnotVector::clamped_uniform(1, 3).unwrap();
+        let err = interpolate(&[0.0, 0.6, 0.5], |_| Point8::zeros(), &knots).unwrap_err();
+        assert!(matches!(
+            err,
+            MotionError::InvalidParameters { index: 2, .. }
+        ));
+        let err = interpolate(&[0.0, f64::NAN, 1.0], |_| Point8::zeros(), &knots).unwrap_err();
+        assert!(matches!(
+            err,
+            MotionError::InvalidParameters { index: 1, .. }
+        ));
+    }
+
+    #[test]
+    fn parallel_accumulation_matches_serial_on_many_points() {
+        let m = 3 * CHUNK + 17;
+        let params: Vec<f64> = (0..m).map(|k| k as f64 / (m - 1) as f64).collect();
+        let data = |k: usize| Point8::from_fn(|r, _| (params[k] * (r + 2) as f64).cos());
+        let knots = KnotVector::clamped_uniform(3, 40).unwrap();
+        let (gram, rhs) = normal_equations(&params, &data, &knots);
+        let (mut g2, mut r2) = (SymmetricBand::zeros(40, 3), vec![Point8::zeros(); 40]);
+        let mut b: BasisValues = Default::default();
+        for (k, &u) in params.iter().enumerate() {
+            let span = knots.find_span(u);
+            basis_functions(span, u, 3, knots.as_slice(), &mut b);
+            for i in 0..=3 {
+                r2[span - 3 + i] += data(k) * b[i];
+                for j in 0..=i {
+                    g2.add(span - 3 + i, span - 3 + j, b[i] * b[j]);
+                }
+            }
+        }
+        for (a, b) in gram.band.iter().zip(&g2.band) {
+            assert!((a - b).abs() < 1e-9 * b.abs().max(1.0));
+        }
+        for (a, b) in rhs.iter().zip(&r2) {
+            assert!((a - b).amax() < 1e-9);
+        }
+    }
+}

@@ -1,0 +1,349 @@
+//! The three jobs of spec section 4: the poses as control points, interpolation and
+//! approximation; and the residuals of a fit.
+
+mod knots;
+mod params;
+mod residuals;
+
+use std::fmt;
+
+pub use knots::{KnotPlacement, place_knots};
+pub use params::{Parametrization, parameters};
+pub use residuals::{Residual, Residuals, Tolerance};
+
+use crate::bspline::basis::MAX_DEGREE;
+use crate::bspline::{self, BSplineCurve, Ends, KnotVector};
+use crate::space::{ImageSpace, Method, alignment_flips, auto_radius, check_radius};
+use crate::{Motion, MotionError, Point8, Pose};
+
+/// Which job made a motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Mode {
+    /// The poses are the control points.
+    #[serde(rename = "bspline")]
+    ControlPoints,
+    /// As many control points as poses: the motion passes through every pose.
+    Interpolation,
+    /// Fewer control points than poses: least squares.
+    Approximation,
+}
+
+impl Mode {
+    /// The name used in files: `bspline`, `interpolation` or `approximation`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::ControlPoints => "bspline",
+            Mode::Interpolation => "interpolation",
+            Mode::Approximation => "approximation",
+        }
+    }
+}
+
+impl fmt::Display for Mode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A designed motion and how it came about.
+#[derive(Debug, Clone)]
+pub struct Design {
+    /// The motion.
+    pub motion: Motion,
+    /// The job that made it.
+    pub mode: Mode,
+    /// The data parameters `ubar_k` of the poses (fits only).
+    pub params: Option<Vec<f64>>,
+    /// Indices of the poses whose quaternion sign hemisphere alignment flipped.
+    pub flipped: Vec<usize>,
+}
+
+impl Design {
+    /// Per-pose residuals of a fit at its data parameters (`None` for control-point
+    /// mode): translation error `|t(ubar_k) - t_k|` and rotation error in degrees.
+    pub fn residuals(&self, poses: &[Pose]) -> Option<Result<Residuals, MotionError>> {
+        self.params
+            .as_ref()
+            .map(|u| Residuals::compute(&self.motion, poses, u))
+    }
+}
+
+/// Options of the fit job (interpolation or approximation).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FitOptions {
+    /// Degree `p`, 1 to [`MAX_DEGREE`] and at most the number of poses minus one.
+    pub degree: usize,
+    /// Number of control points `n + 1`: the number of poses (interpolation, the
+    /// default) or fewer (approximation), at least `degree + 1`.
+    pub control_points: Option<usize>,
+    /// The image space.
+    pub method: Method,
+    /// Data parameters.
+    pub params: Parametrization,
+    /// Knot placement.
+    pub knots: KnotPlacement,
+    /// End treatment of an approximation.
+    pub ends: Ends,
+    /// Hemisphere alignment of the quaternions.
+    pub align: bool,
+    /// A hyperspherical radius replacing the automatic one.
+    pub radius: Option<f64>,
+}
+
+impl Default for FitOptions {
+    fn default() -> Self {
+        Self {
+            degree: 3,
+            control_points: None,
+            method: Method::DualQuat,
+            params: Parametrization::Chord,
+            knots: KnotPlacement::Average,
+            ends: Ends::Pinned,
+            align: true,
+            radius: None,
+        }
+    }
+}
+
+/// Options of the control-point job.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControlOptions {
+    /// Degree `p`, 1 to [`MAX_DEGREE`] and at most the number of poses minus one.
+    pub degree: usize,
+    /// The image space.
+    pub method: Method,
+    /// A knot vector replacing the clamped uniform one.
+    pub knots: Option<Vec<f64>>,
+    /// One weight per pose (default 1).
+    pub weights: Option<Vec<f64>>,
+    /// Hemisphere alignment of the quaternions.
+    pub align: bool,
+    /// A hyperspherical radius replacing the automatic one.
+    pub radius: Option<f64>,
+}
+
+impl Default for ControlOptions {
+    fn default() -> Self {
+        Self {
+            degree: 3,
+            method: Method::DualQuat,
+            knots: None,
+            weights: None,
+            align: true,
+            radius: None,
+        }
+    }
+}
+
+/// The highest degree `count` poses allow: `count - 1`, at most [`MAX_DEGREE`].
+pub fn max_degree(count: usize) -> usize {
+    count.saturating_sub(1).min(MAX_DEGREE)
+}
+
+/// Checks the pose count and the degree, with messages that say what to change.
+fn check_degree(count: usize, degree: usize, why: &'static str) -> Result<(), MotionError> {
+    if count < 2 {
+        return Err(MotionError::TooFewPoses {
+            found: count,
+            needed: 2,
+            why,
+        });
+    }
+    let max = max_degree(count);
+    if degree == 0 || degree > max {
+        let why = if max < MAX_DEGREE {
+            " (one less than the number of poses)"
+        } else {
+            " (the library's limit)"
+        };
+        return Err(MotionError::DegreeOutOfRange { degree, max, why });
+    }
+    Ok(())
+}
+
+/// The radius in effect: the user's (checked) or the automatic one.
+fn radius(poses: &[Pose], given: Option<f64>) -> Result<f64, MotionError> {
+    given.map_or_else(|| Ok(auto_radius(poses)), check_radius)
+}
+
+/// The aligned image of every pose, as a function of its index.
+fn image<'a>(
+    space: &'a dyn ImageSpace,
+    poses: &'a [Pose],
+    flips: &'a [bool],
+) -> impl Fn(usize) -> Point8 + Sync + 'a {
+    move |k| {
+        let x = space.to_image(&poses[k]);
+        if flips[k] { -x } else { x }
+    }
+}
+
+fn flips(poses: &[Pose], align: bool) -> Vec<bool> {
+    if align {
+        alignment_flips(poses)
+    } else {
+        vec![false; poses.len()]
+    }
+}
+
+fn flipped(flips: &[bool]) -> Vec<usize> {
+    flips
+        .iter()
+        .enumerate()
+        .filter(|(_, f)| **f)
+        .map(|(i, _)| i)
+        .collect()
+}
+
+/// Interpolates (`control_points` = number of poses) or approximates (fewer) the
+/// poses with a B-spline motion (spec section 4).
+///
+/// ```
+/// use motion_core::{Pose, design::{fit, FitOptions}};
+/// let poses: Vec<Pose> = (0..6)
+///     .map(|k| {
+///         let a = 0.3 * k as f64;
+///         Pose::try_from_xyzw([0., 0., (a / 2.).sin(), (a / 2.).cos()], [a.cos(), a.sin(), 0.1 * a]).unwrap()
+///     })
+///     .collect();
+/// let design = fit(&poses, None, &FitOptions::default()).unwrap();
+/// let residuals = design.residuals(&poses).unwrap().unwrap();
+/// assert!(residuals.max_translation() < 1e-12); // interpolation hits every pose
+///
+/// let options = FitOptions { control_points: Some(4), ..FitOptions::default() };
+/// let approx = fit(&poses, None, &options).unwrap();
+/// assert_eq!(approx.motion.curve().control_points().len(), 4);
+/// ```
+pub fn fit(
+    poses: &[Pose],
+    timestamps: Option<&[f64]>,
+    options: &FitOptions,
+) -> Result<Design, MotionError> {
+    let count = poses.len();
+    check_degree(count, options.degree, "to fit a motion")?;
+    let p = options.degree;
+    let ctrl = options.control_points.unwrap_or(count);
+    if ctrl <= p || ctrl > count {
+        return Err(MotionError::ControlCountOutOfRange {
+            ctrl,
+            degree: p,
+            poses: count,
+            min: p + 1,
+            max: count,
+        });
+    }
+    let radius = radius(poses, options.radius)?;
+    let params = parameters(poses, options.params, radius, timestamps)?;
+    let interpolating = ctrl == count;
+    if interpolating && let Some(k) = (1..count).find(|&k| params[k] <= params[k - 1]) {
+        return Err(MotionError::CoincidentPoses {
+            first: k - 1,
+            second: k,
+            params: options.params,
+        });
+    }
+    let knots = place_knots(&params, p, ctrl, &options.knots)?;
+    let space = options.method.space(radius)?;
+    let flips = flips(poses, options.align);
+    let data = image(space.as_ref(), poses, &flips);
+    let points = if interpolating {
+        bspline::interpolate(&params, data, &knots)?
+    } else {
+        bspline::least_squares(&params, data, &knots, options.ends)?
+    };
+    let curve = BSplineCurve::new(knots, points, None)?;
+    Ok(Design {
+        motion: Motion::new(curve, space.as_ref(), radius),
+        mode: if interpolating {
+            Mode::Interpolation
+        } else {
+            Mode::Approximation
+        },
+        params: Some(params),
+        flipped: flipped(&flips),
+    })
+}
+
+/// The B-spline motion with the (aligned) poses as control points (spec section 4).
+///
+/// ```
+/// use motion_core::{Pose, design::{control_motion, ControlOptions}};
+/// let poses: Vec<Pose> = (0..4)
+///     .map(|k| Pose::try_from_xyzw([0., 0., 0., 1.], [k as f64, (k * k) as f64, 0.]).unwrap())
+///     .collect();
+/// let options = ControlOptions { degree: 2, weights: Some(vec![1., 4., 1., 1.]), ..Default::default() };
+/// let design = control_motion(&poses, &options).unwrap();
+/// assert!(design.motion.pose_at(0.0).unwrap().approx_eq(&poses[0], 1e-12));
+/// ```
+pub fn control_motion(poses: &[Pose], options: &ControlOptions) -> Result<Design, MotionError> {
+    check_degree(poses.len(), options.degree, "for a B-spline motion")?;
+    let radius = radius(poses, options.radius)?;
+    let space = options.method.space(radius)?;
+    let knots = match &options.knots {
+        Some(k) => KnotVector::try_new(k.clone(), options.degree, poses.len())?,
+        None => KnotVector::clamped_uniform(options.degree, poses.len())?,
+    };
+    if let Some(w) = &options.weights {
+        bspline::check_weights(w, poses.len())?;
+    }
+    let flips = flips(poses, options.align);
+    let data = image(space.as_ref(), poses, &flips);
+    let points = (0..poses.len()).map(data).collect();
+    let curve = BSplineCurve::new(knots, points, options.weights.clone())?;
+    Ok(Design {
+        motion: Motion::new(curve, space.as_ref(), radius),
+        mode: Mode::ControlPoints,
+        params: None,
+        flipped: flipped(&flips),
+    })
+}
+
+/// The fit with the fewest control points whose residuals stay within `tolerance`,
+/// found by bisection between `degree + 1` and the number of poses (interpolation);
+/// with its residuals. Residuals are not strictly monotonic in the count, so this is
+/// the smallest count bisection finds, not a proven minimum. Counts whose fit fails
+/// (a singular system) count as not within.
+pub fn fit_within(
+    poses: &[Pose],
+    timestamps: Option<&[f64]>,
+    options: &FitOptions,
+    tolerance: Tolerance,
+) -> Result<(Design, Residuals), MotionError> {
+    check_degree(poses.len(), options.degree, "to fit a motion")?;
+    let attempt = |ctrl: usize| -> Result<(Design, Residuals), MotionError> {
+        let design = fit(
+            poses,
+            timestamps,
+            &FitOptions {
+                control_points: Some(ctrl),
+                ..options.clone()
+            },
+        )?;
+        let residuals = Residuals::compute(
+            &design.motion,
+            poses,
+            design.params.as_deref().unwrap_or_default(),
+        )?;
+        Ok((design, residuals))
+    };
+    let (mut lo, mut hi) = (options.degree + 1, poses.len());
+    let mut best = attempt(hi)?;
+    if best.1.within(tolerance) {
+        // bisect: `hi` is within, counts below `lo` are not known to be
+        while lo < hi {
+            let mid = lo + (hi - lo) / 2;
+            match attempt(mid) {
+                Ok(found) if found.1.within(tolerance) => {
+                    hi = mid;
+                    best = found;
+                }
+                _ => lo = mid + 1,
+            }
+        }
+    }
+    Ok(best)
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,225 @@
+use std::fmt;
+use std::str::FromStr;
+
+use rayon::prelude::*;
+
+use crate::{MotionError, Pose};
+
+/// How data parameters `ubar_k` are chosen (spec section 4).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum Parametrization {
+    /// Equally spaced: `d_k = 1`.
+    Uniform,
+    /// Chord length in SE(3): `d_k = sqrt(|t_k - t_(k-1)|^2 + (R theta_k)^2)`.
+    #[default]
+    Chord,
+    /// The square root of the chord length.
+    Centripetal,
+    /// From the input's timestamps: `ubar_k = (tau_k - tau_0) / (tau_m - tau_0)`.
+    Time,
+}
+
+impl Parametrization {
+    /// All of them, in display order.
+    pub const ALL: [Parametrization; 4] =
+        [Self::Uniform, Self::Chord, Self::Centripetal, Self::Time];
+
+    /// The name used on command lines and in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Uniform => "uniform",
+            Self::Chord => "chord",
+            Self::Centripetal => "centripetal",
+            Self::Time => "time",
+        }
+    }
+}
+
+impl fmt::Display for Parametrization {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Parametrization {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| {
+                format!("unknown parameters `{s}`: choose uniform, chord, centripetal or time")
+            })
+    }
+}
+
+/// The data parameters `ubar_0 = 0 <= .. <= ubar_m = 1` of the poses (spec section 4).
+///
+/// `radius` weighs rotation against translation in chord lengths; `timestamps` are
+/// needed for [`Parametrization::Time`].
+///
+/// ```
+/// use motion_core::{Pose, design::{Parametrization, parameters}};
+/// let at = |x: f64| Pose::try_from_xyzw([0., 0., 0., 1.], [x, 0., 0.]).unwrap();
+/// let poses = [at(0.0), at(1.0), at(4.0)];
+/// let u = parameters(&poses, Parametrization::Chord, 1.0, None).unwrap();
+/// assert_eq!(u, vec![0.0, 0.25, 1.0]);
+/// ```
+pub fn parameters(
+    poses: &[Pose],
+    kind: Parametrization,
+    radius: f64,
+    timestamps: Option<&[f64]>,
+) -> Result<Vec<f64>, MotionError> {
+    let m = poses.len().saturating_sub(1);
+    if m == 0 {
+        return Err(MotionError::TooFewPoses {
+            found: poses.len(),
+            needed: 2,
+            why: "for parameters",
+        });
+    }
+    if kind == Parametrization::Time {
+        return time_parameters(poses.len(), timestamps);
+    }
+    if kind == Parametrization::Uniform {
+        return Ok((0..=m)
+            .map(|k| if k == m { 1.0 } else { k as f64 / m as f64 })
+            .collect());
+    }
+    let steps: Vec<f64> = poses
+        .par_windows(2)
+        .with_min_len(1 << 14)
+        .map(|w| {
+            let chord = ((w[1].translation() - w[0].translation()).norm_squared()
+                + (radius * w[0].angle_to(&w[1])).powi(2))
+            .sqrt();
+            if kind == Parametrization::Centripetal {
+                chord.sqrt()
+            } else {
+                chord
+            }
+        })
+        .collect();
+    let total: f64 = steps.iter().sum();
+    if !(total > 0.0) {
+        return Err(MotionError::NoMotion { params: kind });
+    }
+    Ok(cumulative(&steps, total))
+}
+
+/// `0, d_1/sum, (d_1+d_2)/sum, .., 1`.
+fn cumulative(steps: &[f64], total: f64) -> Vec<f64> {
+    let mut out = Vec::with_capacity(steps.len() + 1);
+    out.push(0.0);
+    let mut sum = 0.0;
+    for d in &steps[..steps.len() - 1] {
+        sum += d;
+        out.push((sum / total).min(1.0));
+    }
+    out.push(1.0);
+    out
+}
+
+fn time_parameters(count: usize, timestamps: Option<&[f64]>) -> Result<Vec<f64>, MotionError> {
+    let tau = timestamps.ok_or(MotionError::MissingTimestamps)?;
+    if tau.len() != count {
+        return Err(MotionError::TimestampCount {
+            found: tau.len(),
+            poses: count,
+        });
+    }
+    if let Some(index) = tau.iter().position(|t| !t.is_finite()) {
+        return Err(MotionError::InvalidPose {
+            index,
+            problem: crate::error::PoseProblem::NonFinite { part: "timestamp" },
+        });
+    }
+    if let Some(k) = (1..count).find(|&k| !(tau[k] > tau[k - 1])) {
+        return Err(MotionError::TimestampsNotIncreasing {
+            index: k,
+            previous: tau[k - 1],
+            time: tau[k],
+        });
+    }
+    let (t0, span) = (tau[0], tau[count - 1] - tau[0]);
+    let mut u: Vec<f64> = tau.iter().map(|t| ((t - t0) / span).min(1.0)).collect();
+    u[count - 1] = 1.0;
+    Ok(u)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nurbs_book_example_9_1_chord_parameters() {
+        let pts = [(0., 0.), (3., 4.), (-1., 4.), (-4., 0.), (-4., -3.)];
+        let poses: Vec<Pose> = pts
+            .iter()
+            .map(|&(x, y)| Pose::try_from_xyzw([0., 0., 0., 1.], [x, y, 0.]).unwrap())
+            .collect();
+        let u = parameters(&poses, Parametrization::Chord, 1.0, None).unwrap();
+        let expected = [0.0, 5.0 / 17.0, 9.0 / 17.0, 14.0 / 17.0, 1.0];
+        for (a, b) in u.iter().zip(expected) {
+            assert!((a - b).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn chord_weighs_rotation_by_radius() {
+        let half = 0.25f64; // rotation by 0.5 rad
+        let a = Pose::identity();
+        let b = Pose::try_from_xyzw([0., 0., half.sin(), half.cos()], [0., 0., 0.]).unwrap();
+        let c = Pose::try_from_xyzw([0., 0., half.sin(), half.cos()], [3., 0., 0.]).unwrap();
+        // d_1 = R * 0.5 = 1 with R = 2, d_2 = 3
+        let u = parameters(&[a, b, c], Parametrization::Chord, 2.0, None).unwrap();
+        assert!((u[1] - 0.25).abs() < 1e-15);
+        let u = parameters(&[a, b, c], Parametrization::Centripetal, 2.0, None).unwrap();
+        assert!((u[1] - 1.0 / (1.0 + 3f64.sqrt())).abs() < 1e-15);
+    }
+
+    #[test]
+    fn time_parameters_need_increasing_timestamps() {
+        let poses = [Pose::identity(); 3];
+        let u = parameters(
+            &poses,
+            Parametrization::Time,
+            1.0,
+            Some(&[10.0, 11.0, 14.0]),
+        )
+        .unwrap();
+        assert_eq!(u, vec![0.0, 0.25, 1.0]);
+        let err = parameters(
+            &poses,
+            Parametrization::Time,
+            1.0,
+            Some(&[10.0, 10.0, 14.0]),
+        )
+        .unwrap_err();
+        assert!(matches!(
+            err,
+            MotionError::TimestampsNotIncreasing { index: 1, .. }
+        ));
+        let err = parameters(&poses, Parametrization::Time, 1.0, None).unwrap_err();
+        assert!(matches!(err, MotionError::MissingTimestamps));
+    }
+
+    #[test]
+    fn all_equal_poses_have_no_chord_length() {
+        let poses = [Pose::identity(); 4];
+        assert!(matches!(
+            parameters(&poses, Parametrization::Chord, 1.0, None),
+            Err(MotionError::NoMotion {
+                params: Parametrization::Chord
+            })
+        ));
+        assert_eq!(
+            parameters(&poses, Parametrization::Uniform, 1.0, None).unwrap(),
+            vec![0.0, 1. / 3., 2. / 3., 1.0]
+        );
+    }
+}

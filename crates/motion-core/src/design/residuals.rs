@@ -1,0 +1,95 @@
+use rayon::prelude::*;
+
+use crate::{Motion, MotionError, Pose};
+
+/// The error of a fit at one data pose.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct Residual {
+    /// `|t(ubar_k) - t_k|`, in the input's length unit.
+    pub translation: f64,
+    /// The angle between `R(ubar_k)` and the pose's rotation, in degrees.
+    pub rotation_deg: f64,
+}
+
+/// Limits on residuals: a length and, optionally, an angle in degrees.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Tolerance {
+    /// Largest translation error allowed.
+    pub translation: f64,
+    /// Largest rotation error allowed, in degrees (unlimited when `None`).
+    pub rotation_deg: Option<f64>,
+}
+
+/// Per-pose residuals of a fit, with their maxima and RMS.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Residuals {
+    /// One per data pose.
+    pub per_pose: Vec<Residual>,
+}
+
+impl Residuals {
+    /// The residuals of `motion` at `params` against `poses`.
+    pub fn compute(motion: &Motion, poses: &[Pose], params: &[f64]) -> Result<Self, MotionError> {
+        let per_pose = poses
+            .par_iter()
+            .zip(params)
+            .with_min_len(4096)
+            .map(|(pose, &u)| {
+                let fitted = motion.pose_at(u)?;
+                Ok(Residual {
+                    translation: (fitted.translation() - pose.translation()).norm(),
+                    rotation_deg: fitted.angle_to(pose).to_degrees(),
+                })
+            })
+            .collect::<Result<Vec<_>, MotionError>>()?;
+        Ok(Self { per_pose })
+    }
+
+    /// Largest translation error.
+    pub fn max_translation(&self) -> f64 {
+        self.per_pose
+            .iter()
+            .map(|r| r.translation)
+            .fold(0.0, f64::max)
+    }
+
+    /// Largest rotation error in degrees.
+    pub fn max_rotation_deg(&self) -> f64 {
+        self.per_pose
+            .iter()
+            .map(|r| r.rotation_deg)
+            .fold(0.0, f64::max)
+    }
+
+    /// Root mean square translation error.
+    pub fn rms_translation(&self) -> f64 {
+        rms(
+            self.per_pose.iter().map(|r| r.translation),
+            self.per_pose.len(),
+        )
+    }
+
+    /// Root mean square rotation error in degrees.
+    pub fn rms_rotation_deg(&self) -> f64 {
+        rms(
+            self.per_pose.iter().map(|r| r.rotation_deg),
+            self.per_pose.len(),
+        )
+    }
+
+    /// Whether every residual stays within `tolerance`.
+    pub fn within(&self, tolerance: Tolerance) -> bool {
+        self.max_translation() <= tolerance.translation
+            && tolerance
+                .rotation_deg
+                .is_none_or(|deg| self.max_rotation_deg() <= deg)
+    }
+}
+
+fn rms(values: impl Iterator<Item = f64>, count: usize) -> f64 {
+    if count == 0 {
+        0.0
+    } else {
+        (values.map(|v| v * v).sum::<f64>() / count as f64).sqrt()
+    }
+}

@@ -1,0 +1,444 @@
+//! The one error type of the library.
+//!
+//! Every message says what is wrong and what to change. Indices of poses,
+//! control points, knots and weights are 0-based, as in the spec
+//! (`X_0..X_m`, `P_0..P_n`, `w0,w1,..`); file positions are 1-based lines and
+//! columns.
+
+use std::fmt;
+
+use crate::design::Parametrization;
+
+/// Everything that can go wrong in motion-core.
+///
+/// No input, however bad, panics the library: it returns one of these.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum MotionError {
+    /// A file could not be read as poses.
+    #[error("line {line}, column {column}: {problem}")]
+    Parse {
+        /// 1-based line of the offending text.
+        line: usize,
+        /// 1-based column (in characters) where the offending text starts.
+        column: usize,
+        /// What is wrong there.
+        problem: ParseProblem,
+    },
+    /// The input holds no poses at all.
+    #[error("the input holds no poses: {expected}")]
+    Empty {
+        /// What a valid file of the expected format looks like.
+        expected: &'static str,
+    },
+    /// The input is not text.
+    #[error("the input is not text (byte {offset} is {byte:#04x}): expected a text file of poses")]
+    Binary {
+        /// 0-based byte offset of the first byte that cannot be text.
+        offset: usize,
+        /// That byte.
+        byte: u8,
+    },
+    /// A pose given through the API is unusable.
+    #[error("pose {index}: {problem}")]
+    InvalidPose {
+        /// 0-based index of the pose.
+        index: usize,
+        /// What is wrong with it.
+        problem: PoseProblem,
+    },
+    /// Fewer poses than the job needs.
+    #[error("{found} pose{s} given, but at least {needed} are needed {why}", s = if *found == 1 { "" } else { "s" })]
+    TooFewPoses {
+        /// How many poses were given.
+        found: usize,
+        /// How many are needed.
+        needed: usize,
+        /// For what.
+        why: &'static str,
+    },
+    /// The degree is not one the data allows.
+    #[error("degree {degree} is out of range: choose a degree from 1 to {max}{why}")]
+    DegreeOutOfRange {
+        /// The degree asked for.
+        degree: usize,
+        /// The highest degree allowed here.
+        max: usize,
+        /// Why the maximum is what it is.
+        why: &'static str,
+    },
+    /// The number of control points is not one the degree and data allow.
+    #[error(
+        "{ctrl} control points are out of range: with degree {degree} and {poses} poses choose {min} to {max} \
+         ({max} interpolates, fewer approximate)"
+    )]
+    ControlCountOutOfRange {
+        /// The count asked for.
+        ctrl: usize,
+        /// The degree in use.
+        degree: usize,
+        /// The number of poses.
+        poses: usize,
+        /// The smallest count allowed (`degree + 1`).
+        min: usize,
+        /// The largest count allowed (the number of poses).
+        max: usize,
+    },
+    /// Two consecutive poses are equal, which makes chord-like parameters repeat.
+    #[error(
+        "poses {first} and {second} coincide, so {params} parameters repeat and interpolation is singular: \
+         remove the duplicate pose, use fewer control points, or use uniform parameters"
+    )]
+    CoincidentPoses {
+        /// 0-based index of the first of the two poses.
+        first: usize,
+        /// 0-based index of the second.
+        second: usize,
+        /// The parametrization that failed.
+        params: Parametrization,
+    },
+    /// All poses are equal, so chord-like parameters have no length to share out.
+    #[error("all poses coincide, so {params} parameters are undefined: use uniform parameters")]
+    NoMotion {
+        /// The parametrization that failed.
+        params: Parametrization,
+    },
+    /// Time parameters were asked for, but the input has no timestamps.
+    #[error(
+        "time parameters need timestamps, and this input has none: use a TUM file or other parameters"
+    )]
+    MissingTimestamps,
+    /// The number of timestamps differs from the number of poses.
+    #[error("{found} timestamps for {poses} poses: give one timestamp per pose")]
+    TimestampCount {
+        /// Number of timestamps.
+        found: usize,
+        /// Number of poses.
+        poses: usize,
+    },
+    /// Timestamps must strictly increase.
+    #[error(
+        "timestamps must strictly increase for time parameters: pose {index} has {time} after {previous}; \
+         sort the poses, drop the duplicate, or use other parameters"
+    )]
+    TimestampsNotIncreasing {
+        /// 0-based index of the pose whose timestamp is not larger than the previous one.
+        index: usize,
+        /// The previous pose's timestamp.
+        previous: f64,
+        /// This pose's timestamp.
+        time: f64,
+    },
+    /// A knot vector is unusable.
+    #[error("bad knot vector: {0}")]
+    Knots(#[from] KnotProblem),
+    /// Weights are unusable.
+    #[error("bad weights: {0}")]
+    Weights(#[from] WeightProblem),
+    /// The hyperspherical radius must be positive and finite.
+    #[error("the hyperspherical radius must be a positive finite number, found {value}")]
+    InvalidRadius {
+        /// The radius given.
+        value: f64,
+    },
+    /// Sampling needs at least one step.
+    #[error(
+        "resolution {value} is out of range: choose at least 1 (frames are written at u = 0, 1/r, .., 1)"
+    )]
+    InvalidResolution {
+        /// The resolution given.
+        value: usize,
+    },
+    /// A curve parameter outside `[0, 1]` (or NaN).
+    #[error("parameter u = {u} is outside the curve's range: choose u from 0 to 1")]
+    ParameterOutOfRange {
+        /// The parameter given.
+        u: f64,
+    },
+    /// Data parameters must be finite, non-decreasing and within `[0, 1]`.
+    #[error(
+        "data parameter {index} is {value}: parameters must be finite, non-decreasing and within [0, 1]"
+    )]
+    InvalidParameters {
+        /// 0-based index of the offending parameter.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// The Schoenberg-Whitney condition fails: some control point has no data to pin it.
+    #[error(
+        "control point {control_point} has no data parameter inside its knot span ({start}, {end}) \
+         (Schoenberg-Whitney condition): use fewer control points, average knots, or other parameters"
+    )]
+    SchoenbergWhitney {
+        /// 0-based index of the control point that has no data.
+        control_point: usize,
+        /// Start of its support.
+        start: f64,
+        /// End of its support.
+        end: f64,
+    },
+    /// The linear system of a fit is (numerically) singular.
+    #[error(
+        "the fit's linear system is singular at control point {control_point}: \
+         use fewer control points or other parameters or knots"
+    )]
+    Singular {
+        /// 0-based index of the control point where elimination broke down.
+        control_point: usize,
+    },
+    /// The rotation part of the curve vanishes, so no rotation is defined there.
+    #[error(
+        "the curve's rotation part vanishes at u = {u}: no rotation is defined there; \
+         keep hemisphere alignment on or change the control points"
+    )]
+    VanishingRealPart {
+        /// The curve parameter where it vanishes.
+        u: f64,
+    },
+    /// Reading or writing failed.
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+}
+
+/// What is wrong with a pose's numbers.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum PoseProblem {
+    /// The rotation quaternion is (nearly) zero.
+    ZeroQuaternion {
+        /// Its norm.
+        norm: f64,
+    },
+    /// A number is NaN or infinite.
+    NonFinite {
+        /// Which part: "rotation", "translation" or "timestamp".
+        part: &'static str,
+    },
+}
+
+impl fmt::Display for PoseProblem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::ZeroQuaternion { norm } => write!(
+                f,
+                "the rotation quaternion has norm {norm:e}, below 1e-9: give a non-zero quaternion x y z w"
+            ),
+            Self::NonFinite { part } => write!(
+                f,
+                "the {part} holds a NaN or infinite number: give finite numbers"
+            ),
+        }
+    }
+}
+
+/// What is wrong with a line of an input file.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum ParseProblem {
+    /// Text where a number was expected.
+    NotANumber {
+        /// The text found.
+        found: String,
+    },
+    /// A NaN or infinity literal.
+    NotFinite {
+        /// The text found.
+        found: String,
+    },
+    /// A number beyond the range of f64.
+    TooLarge {
+        /// The text found.
+        found: String,
+    },
+    /// A line with the wrong number of values for its format.
+    WrongWidth {
+        /// Values found on the line.
+        found: usize,
+        /// Values the format needs.
+        expected: usize,
+        /// The format.
+        format: crate::io::InputFormat,
+    },
+    /// The first line's width matches no format.
+    UnknownWidth {
+        /// Values found on the line.
+        found: usize,
+    },
+    /// A line too long to be a line of poses.
+    LineTooLong {
+        /// The longest line accepted, in bytes.
+        limit: usize,
+    },
+    /// The seed format needs as many translation rows as rotation rows.
+    OddRowCount {
+        /// Rows found.
+        rows: usize,
+    },
+    /// The fourth value of a seed translation row must be 0.
+    TranslationW {
+        /// The value found.
+        found: f64,
+    },
+    /// A rotation quaternion of (nearly) zero norm.
+    ZeroQuaternion {
+        /// Its norm.
+        norm: f64,
+    },
+    /// A KITTI rotation block that is not a rotation.
+    NotARotation {
+        /// Largest entry of `R^T R - I`.
+        deviation: f64,
+        /// Its determinant.
+        determinant: f64,
+    },
+    /// Malformed JSON, or JSON of the wrong shape.
+    Json {
+        /// serde_json's description.
+        message: String,
+    },
+}
+
+impl fmt::Display for ParseProblem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NotANumber { found } => write!(f, "expected a number, found `{found}`"),
+            Self::NotFinite { found } => {
+                write!(f, "`{found}` is not a finite number: give a finite number")
+            }
+            Self::TooLarge { found } => write!(f, "`{found}` is too large for a 64-bit float"),
+            Self::WrongWidth {
+                found,
+                expected,
+                format,
+            } => write!(
+                f,
+                "found {found} value{s} on this line, expected {expected} like the lines before it ({format} format)",
+                s = if *found == 1 { "" } else { "s" }
+            ),
+            Self::UnknownWidth { found } => write!(
+                f,
+                "found {found} value{s} on the first line, expected 4 (seed: `x y z w` rows), \
+                 8 (TUM: `timestamp tx ty tz qx qy qz qw`) or 12 (KITTI: a row-major 3x4 matrix)",
+                s = if *found == 1 { "" } else { "s" }
+            ),
+            Self::LineTooLong { limit } => write!(
+                f,
+                "this line is longer than {limit} bytes: expected short lines of numbers (is this a pose file?)"
+            ),
+            Self::OddRowCount { rows } => write!(
+                f,
+                "the seed format needs N rotation rows then N translation rows, but the file has {rows} rows (an odd number)"
+            ),
+            Self::TranslationW { found } => write!(
+                f,
+                "the fourth value of a translation row (`x y z 0`) must be 0, found {found}"
+            ),
+            Self::ZeroQuaternion { norm } => write!(
+                f,
+                "the rotation quaternion has norm {norm:e}, below 1e-9: give a non-zero quaternion"
+            ),
+            Self::NotARotation {
+                deviation,
+                determinant,
+            } => write!(
+                f,
+                "the 3x3 block is not a rotation (|R^T R - I| = {deviation:.2e}, det = {determinant:.6}): \
+                 give an orthonormal rotation with determinant 1 (tolerance 1e-5)"
+            ),
+            Self::Json { message } => write!(f, "{message}"),
+        }
+    }
+}
+
+/// What is wrong with a knot vector.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum KnotProblem {
+    /// Wrong number of knots.
+    #[error(
+        "{found} knots given, but {control_points} control points of degree {degree} need {expected} \
+         (control points + degree + 1)"
+    )]
+    Count {
+        /// Knots given.
+        found: usize,
+        /// Knots needed.
+        expected: usize,
+        /// Number of control points.
+        control_points: usize,
+        /// The degree.
+        degree: usize,
+    },
+    /// A knot is NaN or infinite.
+    #[error("knot {index} is {value}: give finite numbers")]
+    NotFinite {
+        /// 0-based index.
+        index: usize,
+        /// The value.
+        value: f64,
+    },
+    /// Knots decrease somewhere.
+    #[error("knot {index} ({value}) is smaller than knot {} ({previous}): knots must not decrease", index - 1)]
+    Decreasing {
+        /// 0-based index of the smaller knot.
+        index: usize,
+        /// Its value.
+        value: f64,
+        /// The knot before it.
+        previous: f64,
+    },
+    /// The vector is not clamped to `[0, 1]`.
+    #[error(
+        "the vector is not clamped: it must start with {count} zeros and end with {count} ones \
+         (degree + 1 each), found {found} at knot {index}"
+    )]
+    NotClamped {
+        /// degree + 1.
+        count: usize,
+        /// 0-based index of the first offending knot.
+        index: usize,
+        /// Its value.
+        found: f64,
+    },
+    /// A knot value repeats more often than the degree allows.
+    #[error(
+        "knot value {value} appears {multiplicity} times, at most {max} allowed \
+         (degree + 1 at the ends, the degree inside)"
+    )]
+    Multiplicity {
+        /// The knot value.
+        value: f64,
+        /// How often it appears.
+        multiplicity: usize,
+        /// How often it may appear.
+        max: usize,
+    },
+}
+
+/// What is wrong with a list of weights.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum WeightProblem {
+    /// Not one weight per control point.
+    #[error(
+        "{found} weights given for {expected} control points: give one weight per control point"
+    )]
+    Count {
+        /// Weights given.
+        found: usize,
+        /// Control points.
+        expected: usize,
+    },
+    /// A weight that is zero, negative or not finite.
+    #[error("weight w{index} is {value}: weights must be positive finite numbers")]
+    NotPositive {
+        /// 0-based index.
+        index: usize,
+        /// The value.
+        value: f64,
+    },
+}
+
+/// Shorthand for results of this crate.
+pub type Result<T, E = MotionError> = std::result::Result<T, E>;

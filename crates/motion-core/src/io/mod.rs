@@ -1,0 +1,187 @@
+//! File formats: pose files in ([`read_poses`], [`parse_poses`]), motions out
+//! ([`write_motion`]), and poses out again ([`write_poses`]).
+//!
+//! Inputs, detected from the first line unless forced:
+//! - `seed`: `N` rotation rows `x y z w`, then `N` translation rows `x y z 0`;
+//! - `tum`: `timestamp tx ty tz qx qy qz qw` per line;
+//! - `kitti`: 12 numbers per line, a row-major 3x4 matrix `[R | t]`;
+//! - `json`: `{"poses": [{"rotation": [x,y,z,w], "translation": [x,y,z]}, ...]}`, each
+//!   pose with an optional `"time"`.
+//!
+//! Text formats separate numbers by whitespace or commas and allow `#` comments and
+//! blank lines.
+
+mod json;
+mod parse;
+mod write;
+
+use std::fmt;
+use std::str::FromStr;
+
+pub use parse::{parse_poses, read_poses};
+pub use write::{Export, OutputFormat, write_motion, write_poses};
+
+use crate::Pose;
+
+/// The pose file formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum InputFormat {
+    /// Rotation rows `x y z w`, then translation rows `x y z 0` (the original program's).
+    Seed,
+    /// `timestamp tx ty tz qx qy qz qw` (the TUM RGB-D benchmark's).
+    Tum,
+    /// A row-major 3x4 matrix per line (the KITTI odometry benchmark's).
+    Kitti,
+    /// `{"poses": [{"rotation": [x,y,z,w], "translation": [x,y,z]}, ...]}`.
+    Json,
+}
+
+impl InputFormat {
+    /// All formats.
+    pub const ALL: [InputFormat; 4] = [Self::Seed, Self::Tum, Self::Kitti, Self::Json];
+
+    /// The name used on command lines.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Seed => "seed",
+            Self::Tum => "tum",
+            Self::Kitti => "kitti",
+            Self::Json => "json",
+        }
+    }
+
+    /// Values per line of a text format.
+    pub fn width(self) -> Option<usize> {
+        match self {
+            Self::Seed => Some(4),
+            Self::Tum => Some(8),
+            Self::Kitti => Some(12),
+            Self::Json => None,
+        }
+    }
+
+    /// What a valid file looks like, for messages.
+    pub(crate) fn example(self) -> &'static str {
+        match self {
+            Self::Seed => "expected N rotation rows `x y z w` then N translation rows `x y z 0`",
+            Self::Tum => "expected lines `timestamp tx ty tz qx qy qz qw`",
+            Self::Kitti => "expected lines of 12 numbers, a row-major 3x4 matrix",
+            Self::Json => {
+                r#"expected {"poses": [{"rotation": [x,y,z,w], "translation": [x,y,z]}, ...]}"#
+            }
+        }
+    }
+}
+
+impl fmt::Display for InputFormat {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for InputFormat {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|f| f.name() == s)
+            .ok_or_else(|| format!("unknown input format `{s}`: choose seed, tum, kitti or json"))
+    }
+}
+
+/// Quaternions whose norm differs from 1 by more than this are reported as renormalised.
+pub const RENORMALISE_TOLERANCE: f64 = 1e-6;
+
+/// A summary of the input quaternions that were not unit and were normalised.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Renormalised {
+    /// How many.
+    pub count: usize,
+    /// The pose whose norm was furthest from 1.
+    pub worst_pose: usize,
+    /// Its norm.
+    pub worst_norm: f64,
+}
+
+impl Renormalised {
+    fn note(summary: &mut Option<Self>, pose: usize, norm: f64) {
+        if (norm - 1.0).abs() <= RENORMALISE_TOLERANCE {
+            return;
+        }
+        match summary {
+            None => {
+                *summary = Some(Self {
+                    count: 1,
+                    worst_pose: pose,
+                    worst_norm: norm,
+                })
+            }
+            Some(s) => {
+                s.count += 1;
+                if (norm - 1.0).abs() > (s.worst_norm - 1.0).abs() {
+                    s.worst_pose = pose;
+                    s.worst_norm = norm;
+                }
+            }
+        }
+    }
+
+    fn merge(summary: &mut Option<Self>, other: Option<Self>, offset: usize) {
+        let Some(o) = other else { return };
+        match summary {
+            None => {
+                *summary = Some(Self {
+                    worst_pose: o.worst_pose + offset,
+                    ..o
+                })
+            }
+            Some(s) => {
+                s.count += o.count;
+                if (o.worst_norm - 1.0).abs() > (s.worst_norm - 1.0).abs() {
+                    s.worst_pose = o.worst_pose + offset;
+                    s.worst_norm = o.worst_norm;
+                }
+            }
+        }
+    }
+}
+
+/// Poses read from a file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// The poses, quaternions normalised, signs as given.
+    pub poses: Vec<Pose>,
+    /// One timestamp per pose, when the format carries them.
+    pub timestamps: Option<Vec<f64>>,
+    /// The format read.
+    pub format: InputFormat,
+    /// The 1-based line where each pose starts (for seed files, its rotation row).
+    lines: Vec<u32>,
+    /// The quaternions that were not unit.
+    pub renormalised: Option<Renormalised>,
+}
+
+impl Trajectory {
+    /// Poses without a file behind them.
+    pub fn from_poses(poses: Vec<Pose>, timestamps: Option<Vec<f64>>) -> Self {
+        Self {
+            lines: Vec::new(),
+            poses,
+            timestamps,
+            format: InputFormat::Json,
+            renormalised: None,
+        }
+    }
+
+    /// The 1-based line where pose `index` starts, when it came from a file.
+    pub fn line_of(&self, index: usize) -> Option<usize> {
+        self.lines.get(index).map(|&l| l as usize)
+    }
+
+    /// The timestamps of the first and last pose.
+    pub fn time_span(&self) -> Option<(f64, f64)> {
+        let t = self.timestamps.as_ref()?;
+        Some((*t.first()?, *t.last()?))
+    }
+}

@@ -1,0 +1,552 @@
+//! Writers: sampled motions as CSV, JSON or TUM, and poses in every input format.
+//!
+//! Frames are sampled and formatted in chunks on all cores and written in order, so
+//! memory holds a few chunks, never the whole output.
+
+use std::fmt;
+use std::io::Write;
+use std::ops::Range;
+use std::path::Path;
+use std::str::FromStr;
+
+use rayon::prelude::*;
+
+use super::InputFormat;
+use crate::design::{Design, Residuals};
+use crate::{Frame, MotionError, Pose, check_resolution};
+
+/// Frames per chunk.
+const CHUNK: usize = 2048;
+
+/// The output formats of a sampled motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum OutputFormat {
+    /// A header `u,m00,m01,..,m33`, then one row-major matrix per frame.
+    #[default]
+    Csv,
+    /// One object: the curve (knots, control points, weights), frames, residuals.
+    Json,
+    /// `timestamp tx ty tz qx qy qz qw` per frame.
+    Tum,
+}
+
+impl OutputFormat {
+    /// All formats.
+    pub const ALL: [OutputFormat; 3] = [Self::Csv, Self::Json, Self::Tum];
+
+    /// The name used on command lines.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Csv => "csv",
+            Self::Json => "json",
+            Self::Tum => "tum",
+        }
+    }
+
+    /// The format a file name's extension asks for: `.csv`, `.json`, or `.tum`/`.txt`.
+    pub fn from_path(path: &Path) -> Option<Self> {
+        match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
+            "csv" => Some(Self::Csv),
+            "json" => Some(Self::Json),
+            "tum" | "txt" => Some(Self::Tum),
+            _ => None,
+        }
+    }
+}
+
+impl fmt::Display for OutputFormat {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for OutputFormat {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|f| f.name() == s)
+            .ok_or_else(|| format!("unknown output format `{s}`: choose csv, json or tum"))
+    }
+}
+
+/// What to write of a designed motion.
+#[derive(Debug, Clone, Copy)]
+pub struct Export<'a> {
+    /// The motion and how it was made.
+    pub design: &'a Design,
+    /// Frames are written at `u = z / resolution`, `z = 0..=resolution`.
+    pub resolution: usize,
+    /// Append the linear and angular velocity to each frame.
+    pub velocities: bool,
+    /// `(tau_0, tau_m)` when the parameters came from timestamps: TUM timestamps become
+    /// `tau_0 + u (tau_m - tau_0)` and velocities are per second.
+    pub time_span: Option<(f64, f64)>,
+    /// The fit's residuals, for JSON.
+    pub residuals: Option<&'a Residuals>,
+}
+
+impl Export<'_> {
+    fn timestamp(&self, u: f64) -> f64 {
+        match self.time_span {
+            Some((t0, t1)) => t0 + u * (t1 - t0),
+            None => u,
+        }
+    }
+
+    /// Velocities are per unit `u`; per second when `u` came from time.
+    fn velocity_scale(&self) -> f64 {
+        match self.time_span {
+            Some((t0, t1)) if t1 > t0 => 1.0 / (t1 - t0),
+            _ => 1.0,
+        }
+    }
+}
+
+/// Writes the sampled motion in `format`.
+///
+/// ```
+/// use motion_core::{Pose, design::{control_motion, ControlOptions}, io::{write_motion, Export, OutputFormat}};
+/// let poses = [Pose::identity(), Pose::try_from_xyzw([0., 0., 0., 1.], [1., 0., 0.]).unwrap()];
+/// let design = control_motion(&poses, &ControlOptions { degree: 1, ..Default::default() }).unwrap();
+/// let export = Export { design: &design, resolution: 2, velocities: false, time_span: None, residuals: None };
+/// let mut out = Vec::new();
+/// write_motion(OutputFormat::Csv, &export, &mut out).unwrap();
+/// let text = String::from_utf8(out).unwrap();
+/// assert_eq!(text.lines().nth(2).unwrap(), "0.5,1.0,0.0,0.0,0.5,0.0,1.0,0.0,0.0,0.0,0.0,1.0,0.0,0.0,0.0,0.0,1.0");
+/// ```
+pub fn write_motion<W: Write>(
+    format: OutputFormat,
+    export: &Export,
+    out: &mut W,
+) -> Result<(), MotionError> {
+    check_resolution(export.resolution)?;
+    match format {
+        OutputFormat::Csv => write_csv(export, out),
+        OutputFormat::Tum => write_tum(export, out),
+        OutputFormat::Json => write_json(export, out),
+    }
+}
+
+fn write_csv<W: Write>(export: &Export, out: &mut W) -> Result<(), MotionError> {
+    let mut header = String::from("u");
+    for r in 0..4 {
+        for c in 0..4 {
+            header.push_str(&format!(",m{r}{c}"));
+        }
+    }
+    if export.velocities {
+        header.push_str(",vx,vy,vz,wx,wy,wz");
+    }
+    header.push('\n');
+    out.write_all(header.as_bytes())?;
+    let scale = export.velocity_scale();
+    write_frames(export, out, |f, buf, num| {
+        num.put(buf, f.u);
+        let m = f.pose.to_matrix();
+        for r in 0..4 {
+            for c in 0..4 {
+                buf.push(b',');
+                num.put(buf, m[(r, c)]);
+            }
+        }
+        if let Some(v) = f.velocity {
+            for x in v.linear.iter().chain(v.angular.iter()) {
+                buf.push(b',');
+                num.put(buf, x * scale);
+            }
+        }
+        buf.push(b'\n');
+    })
+}
+
+fn write_tum<W: Write>(export: &Export, out: &mut W) -> Result<(), MotionError> {
+    out.write_all(b"# timestamp tx ty tz qx qy qz qw\n")?;
+    write_frames(export, out, |f, buf, num| {
+        num.put(buf, export.timestamp(f.u));
+        for x in f
+            .pose
+            .translation()
+            .iter()
+            .chain(f.pose.rotation().coords.iter())
+        {
+            buf.push(b' ');
+            num.put(buf, *x);
+        }
+        buf.push(b'\n');
+    })
+}
+
+fn write_json<W: Write>(export: &Export, out: &mut W) -> Result<(), MotionError> {
+    let design = export.design;
+    let motion = &design.motion;
+    let curve = motion.curve();
+    let mut head = Vec::new();
+    let num = &mut Num::default();
+    head.extend_from_slice(
+        format!(
+            "{{\"mode\":\"{}\",\"method\":\"{}\",\"degree\":{},\"radius\":",
+            design.mode,
+            motion.method(),
+            motion.degree()
+        )
+        .as_bytes(),
+    );
+    num.put(&mut head, motion.radius());
+    head.extend_from_slice(b",\"knots\":");
+    num.array(&mut head, curve.knots().as_slice());
+    if let Some(params) = &design.params {
+        head.extend_from_slice(b",\"params\":");
+        num.array(&mut head, params);
+    }
+    if let Some((t0, t1)) = export.time_span {
+        head.extend_from_slice(b",\"time_span\":");
+        num.array(&mut head, &[t0, t1]);
+    }
+    head.extend_from_slice(b",\"control_points\":[");
+    for (i, p) in curve.control_points().iter().enumerate() {
+        if i > 0 {
+            head.push(b',');
+        }
+        num.array(&mut head, p.as_slice());
+    }
+    head.extend_from_slice(b"],\"weights\":");
+    num.array(&mut head, curve.weights());
+    head.extend_from_slice(b",\"frames\":[");
+    out.write_all(&head)?;
+    let scale = export.velocity_scale();
+    write_frames(export, out, |f, buf, num| {
+        if f.u != 0.0 {
+            buf.push(b',');
+        }
+        buf.extend_from_slice(b"{\"u\":");
+        num.put(buf, f.u);
+        buf.extend_from_slice(b",\"matrix\":[");
+        let m = f.pose.to_matrix();
+        for r in 0..4 {
+            if r > 0 {
+                buf.push(b',');
+            }
+            num.array(buf, &[m[(r, 0)], m[(r, 1)], m[(r, 2)], m[(r, 3)]]);
+        }
+        buf.push(b']');
+        if let Some(v) = f.velocity {
+            buf.extend_from_slice(b",\"velocity\":{\"linear\":");
+            num.array(buf, (v.linear * scale).as_slice());
+            buf.extend_from_slice(b",\"angular\":");
+            num.array(buf, (v.angular * scale).as_slice());
+            buf.push(b'}');
+        }
+        buf.push(b'}');
+    })?;
+    let mut tail = Vec::from(&b"]"[..]);
+    if let Some(r) = export.residuals {
+        tail.extend_from_slice(b",\"residuals\":{\"max_translation\":");
+        num.put(&mut tail, r.max_translation());
+        tail.extend_from_slice(b",\"rms_translation\":");
+        num.put(&mut tail, r.rms_translation());
+        tail.extend_from_slice(b",\"max_rotation_deg\":");
+        num.put(&mut tail, r.max_rotation_deg());
+        tail.extend_from_slice(b",\"rms_rotation_deg\":");
+        num.put(&mut tail, r.rms_rotation_deg());
+        tail.extend_from_slice(b",\"per_pose\":[");
+        for (i, p) in r.per_pose.iter().enumerate() {
+            if i > 0 {
+                tail.push(b',');
+            }
+            tail.extend_from_slice(b"{\"translation\":");
+            num.put(&mut tail, p.translation);
+            tail.extend_from_slice(b",\"rotation_deg\":");
+            num.put(&mut tail, p.rotation_deg);
+            tail.push(b'}');
+        }
+        tail.extend_from_slice(b"]}");
+    }
+    tail.extend_from_slice(b"}\n");
+    out.write_all(&tail)?;
+    Ok(())
+}
+
+/// Samples and formats frames chunk by chunk on all cores, writing them in order.
+fn write_frames<W, F>(export: &Export, out: &mut W, row: F) -> Result<(), MotionError>
+where
+    W: Write,
+    F: Fn(&Frame, &mut Vec<u8>, &mut Num) + Sync,
+{
+    let count = export.resolution + 1;
+    let batch = CHUNK * 4 * rayon::current_num_threads();
+    let motion = &export.design.motion;
+    for start in (0..count).step_by(batch) {
+        let ranges: Vec<Range<usize>> = (start..(start + batch).min(count))
+            .step_by(CHUNK)
+            .map(|s| s..(s + CHUNK).min(count))
+            .collect();
+        let chunks: Vec<Result<Vec<u8>, MotionError>> = ranges
+            .into_par_iter()
+            .map(|range| {
+                let mut frames = Vec::with_capacity(range.len());
+                motion.sample_range(export.resolution, range, export.velocities, &mut frames)?;
+                let mut buf = Vec::with_capacity(frames.len() * 400);
+                let mut num = Num::default();
+                for f in &frames {
+                    row(f, &mut buf, &mut num);
+                }
+                Ok(buf)
+            })
+            .collect();
+        for chunk in chunks {
+            out.write_all(&chunk?)?;
+        }
+    }
+    out.flush()?;
+    Ok(())
+}
+
+/// Shortest round-trip formatting of floats.
+#[derive(Default)]
+struct Num(ryu::Buffer);
+
+impl Num {
+    #[inline]
+    fn put(&mut self, buf: &mut Vec<u8>, v: f64) {
+        // -0.0 and 0.0 are the same number to every reader of these files
+        let v = if v == 0.0 { 0.0 } else { v };
+        buf.extend_from_slice(self.0.format(v).as_bytes());
+    }
+
+    fn array(&mut self, buf: &mut Vec<u8>, values: &[f64]) {
+        buf.push(b'[');
+        for (i, v) in values.iter().enumerate() {
+            if i > 0 {
+                buf.push(b',');
+            }
+            self.put(buf, *v);
+        }
+        buf.push(b']');
+    }
+}
+
+/// Writes poses in one of the input formats, so that they read back as they are.
+/// TUM files take `timestamps`, or the pose index when there are none; JSON carries
+/// them when given.
+///
+/// ```
+/// use motion_core::{Pose, io::{parse_poses, write_poses, InputFormat}};
+/// let poses = vec![Pose::identity(), Pose::try_from_xyzw([0., 1., 0., 1.], [1., 2., 3.]).unwrap()];
+/// let mut out = Vec::new();
+/// write_poses(&poses, None, InputFormat::Seed, &mut out).unwrap();
+/// let back = parse_poses(&out, None).unwrap().poses;
+/// assert!(back.iter().zip(&poses).all(|(a, b)| a.approx_eq(b, 1e-15)));
+/// ```
+pub fn write_poses<W: Write>(
+    poses: &[Pose],
+    timestamps: Option<&[f64]>,
+    format: InputFormat,
+    out: &mut W,
+) -> Result<(), MotionError> {
+    let mut buf = Vec::with_capacity(poses.len() * 120);
+    let num = &mut Num::default();
+    let row = |buf: &mut Vec<u8>, num: &mut Num, values: &[f64], sep: u8| {
+        for (i, v) in values.iter().enumerate() {
+            if i > 0 {
+                buf.push(sep);
+            }
+            num.put(buf, *v);
+        }
+        buf.push(b'\n');
+    };
+    let time = |k: usize| timestamps.and_then(|t| t.get(k).copied());
+    match format {
+        InputFormat::Seed => {
+            for p in poses {
+                row(&mut buf, num, &p.rotation_xyzw(), b' ');
+            }
+            for p in poses {
+                let t = p.translation();
+                row(&mut buf, num, &[t.x, t.y, t.z, 0.0], b' ');
+            }
+        }
+        InputFormat::Tum => {
+            buf.extend_from_slice(b"# timestamp tx ty tz qx qy qz qw\n");
+            for (k, p) in poses.iter().enumerate() {
+                let (t, q) = (p.translation(), p.rotation_xyzw());
+                row(
+                    &mut buf,
+                    num,
+                    &[
+                        time(k).unwrap_or(k as f64),
+                        t.x,
+                        t.y,
+                        t.z,
+                        q[0],
+                        q[1],
+                        q[2],
+                        q[3],
+                    ],
+                    b' ',
+                );
+            }
+        }
+        InputFormat::Kitti => {
+            for p in poses {
+                let m = p.to_matrix();
+                let v: Vec<f64> = (0..3)
+                    .flat_map(|r| (0..4).map(move |c| m[(r, c)]))
+                    .collect();
+                row(&mut buf, num, &v, b' ');
+            }
+        }
+        InputFormat::Json => {
+            buf.extend_from_slice(b"{\"poses\": [\n");
+            for (k, p) in poses.iter().enumerate() {
+                let t = p.translation();
+                buf.extend_from_slice(b"  {\"rotation\": ");
+                num.array(&mut buf, &p.rotation_xyzw());
+                buf.extend_from_slice(b", \"translation\": ");
+                num.array(&mut buf, &[t.x, t.y, t.z]);
+                if let Some(t) = time(k) {
+                    buf.extend_from_slice(b", \"time\": ");
+                    num.put(&mut buf, t);
+                }
+                buf.extend_from_slice(if k + 1 < poses.len() { b"},\n" } else { b"}\n" });
+            }
+            buf.extend_from_slice(b"]}\n");
+        }
+    }
+    out.write_all(&buf)?;
+    out.flush()?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::{FitOptions, fit};
+    use crate::io::parse_poses;
+
+    fn poses() -> Vec<Pose> {
+        (0..5)
+            .map(|k| {
+                let a = 0.4 * k as f64;
+                Pose::try_from_xyzw(
+                    [0.1 * a, 0., (a / 2.).sin(), (a / 2.).cos()],
+                    [a.cos(), a.sin(), 0.2 * a],
+                )
+                .unwrap()
+            })
+            .collect()
+    }
+
+    fn export_to(format: OutputFormat, velocities: bool, resolution: usize) -> String {
+        let poses = poses();
+        let design = fit(&poses, None, &FitOptions::default()).unwrap();
+        let residuals = design.residuals(&poses).unwrap().unwrap();
+        let export = Export {
+            design: &design,
+            resolution,
+            velocities,
+            time_span: None,
+            residuals: Some(&residuals),
+        };
+        let mut out = Vec::new();
+        write_motion(format, &export, &mut out).unwrap();
+        String::from_utf8(out).unwrap()
+    }
+
+    #[test]
+    fn csv_round_trips_full_precision() {
+        let text = export_to(OutputFormat::Csv, true, 3 * CHUNK + 5);
+        let poses = poses();
+        let design = fit(&poses, None, &FitOptions::default()).unwrap();
+        let mut lines = text.lines();
+        assert!(lines.next().unwrap().ends_with("m33,vx,vy,vz,wx,wy,wz"));
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), 3 * CHUNK + 6);
+        for row in rows.iter().step_by(997) {
+            let m = design.motion.matrix_at(row[0]).unwrap();
+            for r in 0..4 {
+                for c in 0..4 {
+                    assert_eq!(
+                        row[1 + 4 * r + c].to_bits(),
+                        if m[(r, c)] == 0.0 {
+                            0f64.to_bits()
+                        } else {
+                            m[(r, c)].to_bits()
+                        }
+                    );
+                }
+            }
+            let v = design.motion.velocity_at(row[0]).unwrap();
+            assert_eq!(row[17], v.linear.x);
+            assert_eq!(row[22], v.angular.z);
+        }
+    }
+
+    #[test]
+    fn json_is_valid_and_complete() {
+        let text = export_to(OutputFormat::Json, true, 10);
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(v["mode"], "interpolation");
+        assert_eq!(v["method"], "dq");
+        assert_eq!(v["degree"], 3);
+        assert_eq!(v["control_points"].as_array().unwrap().len(), 5);
+        assert_eq!(v["control_points"][0].as_array().unwrap().len(), 8);
+        assert_eq!(v["knots"].as_array().unwrap().len(), 9);
+        assert_eq!(v["params"].as_array().unwrap().len(), 5);
+        assert_eq!(v["frames"].as_array().unwrap().len(), 11);
+        assert_eq!(v["frames"][10]["u"], 1.0);
+        assert_eq!(
+            v["frames"][3]["matrix"][3],
+            serde_json::json!([0.0, 0.0, 0.0, 1.0])
+        );
+        assert!(v["frames"][3]["velocity"]["angular"].is_array());
+        assert!(v["residuals"]["max_translation"].as_f64().unwrap() < 1e-12);
+        assert_eq!(v["residuals"]["per_pose"].as_array().unwrap().len(), 5);
+    }
+
+    #[test]
+    fn tum_output_reads_back_as_poses() {
+        let text = export_to(OutputFormat::Tum, false, 20);
+        let back = parse_poses(text.as_bytes(), None).unwrap();
+        assert_eq!(back.poses.len(), 21);
+        assert_eq!(back.timestamps.as_ref().unwrap()[20], 1.0);
+        assert!(back.poses[0].approx_eq(&poses()[0], 1e-15));
+    }
+
+    #[test]
+    fn poses_round_trip_through_every_format() {
+        let poses = poses();
+        let times: Vec<f64> = (0..poses.len()).map(|k| 10.0 + k as f64 * 0.25).collect();
+        for format in InputFormat::ALL {
+            let mut out = Vec::new();
+            write_poses(&poses, Some(&times), format, &mut out).unwrap();
+            let back = parse_poses(&out, None).unwrap();
+            assert_eq!(back.format, format);
+            for (a, b) in back.poses.iter().zip(&poses) {
+                assert!(a.approx_eq(b, 1e-12), "{format}");
+            }
+            if matches!(format, InputFormat::Tum | InputFormat::Json) {
+                assert_eq!(back.timestamps.as_deref(), Some(&times[..]));
+            }
+        }
+    }
+
+    #[test]
+    fn output_format_from_extension() {
+        assert_eq!(
+            OutputFormat::from_path(Path::new("a/b.JSON")),
+            Some(OutputFormat::Json)
+        );
+        assert_eq!(
+            OutputFormat::from_path(Path::new("b.csv")),
+            Some(OutputFormat::Csv)
+        );
+        assert_eq!(
+            OutputFormat::from_path(Path::new("b.tum")),
+            Some(OutputFormat::Tum)
+        );
+        assert_eq!(OutputFormat::from_path(Path::new("b")), None);
+    }
+}

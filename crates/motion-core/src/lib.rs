@@ -1,0 +1,37 @@
+//! Rational B-spline rigid-body motions.
+//!
+//! Poses (a rotation and a translation each) become points of R^8 in an image space:
+//! dual quaternions ([`space::DualQuatSpace`]) or their polar decomposition into
+//! double quaternions ([`space::PolarSpace`]). B-spline machinery runs there
+//! ([`bspline`]): the poses as control points, exact interpolation, or least-squares
+//! approximation with fewer control points ([`design`]). The curve maps back to
+//! SE(3) by one rational map ([`Motion`]), sampled to 4x4 matrices and written in the
+//! formats of [`io`].
+//!
+//! The math contract is the project's `MOTION.md`. Conventions: quaternions are
+//! stored `(x, y, z, w)`, scalar last; a pose maps a body point `p` to `q p q* + t`;
+//! matrices are written row-major, translation in the last column.
+//!
+//! ```
+//! use motion_core::{io, design::{fit, FitOptions}};
+//! let text = "0 0 0 1\n0 0 0.38 0.92\n0 0 0.71 0.71\n0 0 0 0\n1 0 0 0\n2 1 0 0\n";
+//! let poses = io::parse_poses(text.as_bytes(), None).unwrap();
+//! let options = FitOptions { degree: 2, ..FitOptions::default() };
+//! let design = fit(&poses.poses, None, &options).unwrap();
+//! let frames = design.motion.sample(100).unwrap();
+//! assert_eq!(frames.len(), 101);
+//! assert!((frames[100][(0, 3)] - 2.0).abs() < 1e-12); // ends on the last pose
+//! ```
+
+pub mod bspline;
+pub mod design;
+mod error;
+pub mod io;
+mod motion;
+mod pose;
+pub mod space;
+
+pub use error::{KnotProblem, MotionError, ParseProblem, PoseProblem, Result, WeightProblem};
+pub use motion::{Frame, Motion, Velocity, check_resolution};
+pub use pose::{MIN_QUATERNION_NORM, Pose};
+pub use space::{ImageSpace, Method, Point8};

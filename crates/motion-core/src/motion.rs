@@ -1,0 +1,431 @@
+//! A rational B-spline motion: a curve in an image space, mapped to SE(3).
+
+use std::ops::Range;
+
+use nalgebra::{DualQuaternion, Matrix4, Quaternion, UnitQuaternion, Vector3};
+use rayon::prelude::*;
+
+use crate::bspline::basis::{BasisValues, basis_derivatives, basis_functions};
+use crate::bspline::{BSplineCurve, KnotVector};
+use crate::space::{ImageSpace, Method, Point8, quat};
+use crate::{MotionError, Pose};
+
+/// `|A|` below this fraction of the largest control point's makes the rotation undefined.
+const VANISHING: f64 = 1e-9;
+
+/// Frames per parallel work item when sampling.
+const SAMPLE_CHUNK: usize = 4096;
+
+/// A rigid-body motion: a rational B-spline curve `C(u)` in an image space, and the
+/// rational map of spec section 5 to SE(3). With `C(u)` in dual-quaternion
+/// coordinates `(A, B)`, the pose at `u` has rotation `R(A/|A|)` and translation
+/// `t = 2 vec(B A*) / (A . A)`: every body point moves on a rational curve of degree
+/// `2p`.
+///
+/// The map is invariant to scaling `(A, B)`, so the motion evaluates the polynomial
+/// curve of weighted control points `w_i L(P_i)` (`L` the space's linear map to
+/// dual-quaternion coordinates): the rational denominator never changes the motion,
+/// while the weights do, through the numerator.
+///
+/// ```
+/// use motion_core::{Motion, Pose, Method};
+/// let a = Pose::identity();
+/// let b = Pose::try_from_xyzw([0., 0., 1., 1.], [2., 0., 0.]).unwrap();
+/// let motion = Motion::from_control_poses(&[a, b], 1, Method::DualQuat, 1.0, None, None).unwrap();
+/// let end = motion.pose_at(1.0).unwrap();
+/// assert!(end.approx_eq(&b, 1e-12));
+/// let frames = motion.sample(10).unwrap(); // 11 matrices at u = 0, 0.1, .., 1
+/// assert_eq!(frames.len(), 11);
+/// ```
+#[derive(Debug, Clone)]
+pub struct Motion {
+    method: Method,
+    radius: f64,
+    curve: BSplineCurve,
+    /// `w_i L(P_i)`: control points of the homogeneous curve in dual-quaternion coordinates.
+    homogeneous: Vec<Point8>,
+    /// `|A|` below which the rotation counts as undefined.
+    vanishing: f64,
+}
+
+/// The velocity of a moving body at one instant, in world coordinates, per unit of the
+/// curve parameter `u`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Velocity {
+    /// The velocity of the body's origin, `t'(u)`.
+    pub linear: Vector3<f64>,
+    /// The angular velocity `omega`, with `R'(u) = [omega]x R(u)`.
+    pub angular: Vector3<f64>,
+}
+
+/// One sampled frame of a motion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frame {
+    /// The curve parameter.
+    pub u: f64,
+    /// The pose of the body.
+    pub pose: Pose,
+    /// Its velocity, when asked for.
+    pub velocity: Option<Velocity>,
+}
+
+impl Motion {
+    /// The motion of `curve`, a curve in `space`. `radius` is recorded for output.
+    pub fn new(curve: BSplineCurve, space: &dyn ImageSpace, radius: f64) -> Self {
+        let homogeneous: Vec<Point8> = curve
+            .control_points()
+            .iter()
+            .zip(curve.weights())
+            .map(|(p, &w)| space.to_dual(p) * w)
+            .collect();
+        let scale = homogeneous
+            .iter()
+            .map(|h| h.fixed_rows::<4>(0).norm())
+            .fold(0.0, f64::max);
+        Self {
+            method: space.method(),
+            radius,
+            curve,
+            homogeneous,
+            vanishing: VANISHING * scale,
+        }
+    }
+
+    /// The B-spline motion with the poses as control points, on clamped uniform knots
+    /// (or `knots`, checked), with optional `weights`; no alignment (see
+    /// [`design::control_motion`](crate::design::control_motion) for the full job).
+    pub fn from_control_poses(
+        poses: &[Pose],
+        degree: usize,
+        method: Method,
+        radius: f64,
+        knots: Option<Vec<f64>>,
+        weights: Option<Vec<f64>>,
+    ) -> Result<Self, MotionError> {
+        let space = method.space(radius)?;
+        let knots = match knots {
+            Some(k) => KnotVector::try_new(k, degree, poses.len())?,
+            None => KnotVector::clamped_uniform(degree, poses.len())?,
+        };
+        let points = poses.iter().map(|p| space.to_image(p)).collect();
+        Ok(Self::new(
+            BSplineCurve::new(knots, points, weights)?,
+            space.as_ref(),
+            radius,
+        ))
+    }
+
+    /// The method of the image space.
+    pub fn method(&self) -> Method {
+        self.method
+    }
+
+    /// The hyperspherical radius in effect.
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    /// The curve in image space: knots, control points (image coordinates) and weights.
+    pub fn curve(&self) -> &BSplineCurve {
+        &self.curve
+    }
+
+    /// The degree of the curve.
+    pub fn degree(&self) -> usize {
+        self.curve.degree()
+    }
+
+    /// The curve point at `u` in dual-quaternion coordinates, scaled by the rational
+    /// denominator (the map to SE(3) ignores scale).
+    pub fn dual_at(&self, u: f64) -> Result<DualQuaternion<f64>, MotionError> {
+        check_u(u)?;
+        let span = self.curve.knots().find_span(u);
+        let h = self.point_in_span(span, u);
+        Ok(DualQuaternion::from_real_and_dual(quat(&h, 0), quat(&h, 1)))
+    }
+
+    /// The pose at `u` in `[0, 1]`.
+    pub fn pose_at(&self, u: f64) -> Result<Pose, MotionError> {
+        check_u(u)?;
+        let span = self.curve.knots().find_span(u);
+        self.pose_from(&self.point_in_span(span, u), u)
+    }
+
+    /// The 4x4 matrix `[[R, t], [0 0 0 1]]` at `u` in `[0, 1]`.
+    pub fn matrix_at(&self, u: f64) -> Result<Matrix4<f64>, MotionError> {
+        Ok(self.pose_at(u)?.to_matrix())
+    }
+
+    /// The velocity at `u`: the linear velocity of the body origin and the angular
+    /// velocity, per unit `u`, from the derivative basis functions (A2.3).
+    ///
+    /// ```
+    /// use motion_core::{Motion, Pose, Method};
+    /// let b = Pose::try_from_xyzw([0., 0., 0., 1.], [2., 0., 0.]).unwrap();
+    /// let motion = Motion::from_control_poses(&[Pose::identity(), b], 1, Method::DualQuat, 1.0, None, None).unwrap();
+    /// let v = motion.velocity_at(0.5).unwrap();
+    /// assert!((v.linear.x - 2.0).abs() < 1e-12 && v.angular.norm() < 1e-12);
+    /// ```
+    pub fn velocity_at(&self, u: f64) -> Result<Velocity, MotionError> {
+        check_u(u)?;
+        let span = self.curve.knots().find_span(u);
+        self.velocity_in_span(span, u)
+    }
+
+    /// The `resolution + 1` frames at `u = z / resolution`, `z = 0..=resolution`, as
+    /// matrices, computed in parallel.
+    pub fn sample(&self, resolution: usize) -> Result<Vec<Matrix4<f64>>, MotionError> {
+        check_resolution(resolution)?;
+        let count = resolution + 1;
+        (0..count.div_ceil(SAMPLE_CHUNK))
+            .into_par_iter()
+            .map(|c| {
+                let range = c * SAMPLE_CHUNK..((c + 1) * SAMPLE_CHUNK).min(count);
+                let mut frames = Vec::with_capacity(range.len());
+                self.sample_range(resolution, range, false, &mut frames)?;
+                Ok(frames
+                    .iter()
+                    .map(|f| f.pose.to_matrix())
+                    .collect::<Vec<_>>())
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map(|chunks| chunks.concat())
+    }
+
+    /// Frames `range` (indices `z`) of the sampling at `resolution`, appended to `out`,
+    /// with velocities if asked. Span search is incremental, nothing is allocated per
+    /// frame.
+    pub fn sample_range(
+        &self,
+        resolution: usize,
+        range: Range<usize>,
+        velocities: bool,
+        out: &mut Vec<Frame>,
+    ) -> Result<(), MotionError> {
+        check_resolution(resolution)?;
+        out.reserve(range.len());
+        let knots = self.curve.knots();
+        let last = knots.control_count() - 1;
+        let k = knots.as_slice();
+        let mut span = knots.find_span(parameter(range.start, resolution));
+        for z in range {
+            let u = parameter(z, resolution);
+            if !(0.0..=1.0).contains(&u) {
+                return Err(MotionError::ParameterOutOfRange { u });
+            }
+            while span < last && u >= k[span + 1] {
+                span += 1;
+            }
+            let pose = self.pose_from(&self.point_in_span(span, u), u)?;
+            let velocity = if velocities {
+                Some(self.velocity_in_span(span, u)?)
+            } else {
+                None
+            };
+            out.push(Frame { u, pose, velocity });
+        }
+        Ok(())
+    }
+
+    /// `sum N_i(u) H_i` over the span.
+    #[inline]
+    fn point_in_span(&self, span: usize, u: f64) -> Point8 {
+        let p = self.degree();
+        let mut n: BasisValues = Default::default();
+        basis_functions(span, u, p, self.curve.knots().as_slice(), &mut n);
+        let mut h = Point8::zeros();
+        for (b, c) in n[..=p].iter().zip(&self.homogeneous[span - p..=span]) {
+            h += c * *b;
+        }
+        h
+    }
+
+    /// The rational map: rotation `A/|A|`, translation `2 vec(B A*) / (A . A)`.
+    #[inline]
+    fn pose_from(&self, h: &Point8, u: f64) -> Result<Pose, MotionError> {
+        let (a, b) = (quat(h, 0), quat(h, 1));
+        let norm = a.norm();
+        if !(norm > self.vanishing) {
+            return Err(MotionError::VanishingRealPart { u });
+        }
+        let t = vec_mul_conj(&b, &a) * (2.0 / (norm * norm));
+        Ok(Pose::new(UnitQuaternion::new_unchecked(a / norm), t))
+    }
+
+    fn velocity_in_span(&self, span: usize, u: f64) -> Result<Velocity, MotionError> {
+        let p = self.degree();
+        let d = basis_derivatives(span, u, p, 1, self.curve.knots().as_slice());
+        let (mut h, mut h1) = (Point8::zeros(), Point8::zeros());
+        for i in 0..=p {
+            let c = &self.homogeneous[span - p + i];
+            h += c * d[0][i];
+            h1 += c * d[1][i];
+        }
+        let (a, b, a1, b1) = (quat(&h, 0), quat(&h, 1), quat(&h1, 0), quat(&h1, 1));
+        let n2 = a.norm_squared();
+        if !(n2.sqrt() > self.vanishing) {
+            return Err(MotionError::VanishingRealPart { u });
+        }
+        // omega = 2 vec(A' A*) / |A|^2; t = 2 vec(B A*) / |A|^2, differentiated.
+        let angular = vec_mul_conj(&a1, &a) * (2.0 / n2);
+        let t = vec_mul_conj(&b, &a) * (2.0 / n2);
+        let linear = (vec_mul_conj(&b1, &a) + vec_mul_conj(&b, &a1)) * (2.0 / n2)
+            - t * (2.0 * a.dot(&a1) / n2);
+        Ok(Velocity { linear, angular })
+    }
+}
+
+/// `vec(p q*)`, without forming the scalar part.
+#[inline]
+fn vec_mul_conj(p: &Quaternion<f64>, q: &Quaternion<f64>) -> Vector3<f64> {
+    let (pv, qv) = (p.imag(), q.imag());
+    pv * q.w - qv * p.w + qv.cross(&pv)
+}
+
+/// `u_z = z / r`, exactly 1 at the end.
+#[inline]
+fn parameter(z: usize, resolution: usize) -> f64 {
+    if z == resolution {
+        1.0
+    } else {
+        z as f64 / resolution as f64
+    }
+}
+
+fn check_u(u: f64) -> Result<(), MotionError> {
+    if (0.0..=1.0).contains(&u) {
+        Ok(())
+    } else {
+        Err(MotionError::ParameterOutOfRange { u })
+    }
+}
+
+/// Resolutions must be at least 1.
+pub fn check_resolution(resolution: usize) -> Result<(), MotionError> {
+    if resolution == 0 {
+        Err(MotionError::InvalidResolution { value: resolution })
+    } else {
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::space::DualQuatSpace;
+
+    fn pose(q: [f64; 4], t: [f64; 3]) -> Pose {
+        Pose::try_from_xyzw(q, t).unwrap()
+    }
+
+    fn motion(method: Method, weights: Option<Vec<f64>>) -> Motion {
+        let poses = [
+            pose([0., 0., 0., 1.], [0., 0., 0.]),
+            pose([0.2, 0.1, 0.3, 0.9], [1., 2., 0.5]),
+            pose([-0.1, 0.4, 0.2, 0.8], [3., 1., -1.]),
+            pose([0.3, -0.2, 0.5, 0.7], [4., -1., 2.]),
+        ];
+        Motion::from_control_poses(&poses, 3, method, 3.0, None, weights).unwrap()
+    }
+
+    #[test]
+    fn vec_mul_conj_is_the_vector_part_of_the_product() {
+        let p = Quaternion::new(0.3, -1.0, 2.0, 0.5);
+        let q = Quaternion::new(-0.7, 0.2, 0.1, 1.5);
+        let full = p * q.conjugate();
+        assert!((vec_mul_conj(&p, &q) - full.imag()).amax() < 1e-15);
+    }
+
+    #[test]
+    fn velocity_matches_finite_differences() {
+        for method in Method::ALL {
+            for weights in [None, Some(vec![1.0, 2.5, 0.4, 1.2])] {
+                let m = motion(method, weights);
+                for &u in &[0.1, 0.37, 0.5, 0.81] {
+                    let h = 1e-6;
+                    let (a, b) = (m.pose_at(u - h).unwrap(), m.pose_at(u + h).unwrap());
+                    let fd_linear = (b.translation() - a.translation()) / (2.0 * h);
+                    // R' R^T = [omega]x
+                    let (ra, rb) = (
+                        a.rotation().to_rotation_matrix(),
+                        b.rotation().to_rotation_matrix(),
+                    );
+                    let r = m.pose_at(u).unwrap().rotation().to_rotation_matrix();
+                    let skew = (rb.matrix() - ra.matrix()) / (2.0 * h) * r.matrix().transpose();
+                    let fd_angular = Vector3::new(skew[(2, 1)], skew[(0, 2)], skew[(1, 0)]);
+                    let v = m.velocity_at(u).unwrap();
+                    assert!((v.linear - fd_linear).amax() < 1e-6, "{method} u={u}");
+                    assert!((v.angular - fd_angular).amax() < 1e-6, "{method} u={u}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn sampled_rotations_are_orthonormal_and_ends_are_the_end_poses() {
+        let m = motion(Method::Polar, Some(vec![1.0, 3.0, 0.5, 1.0]));
+        let frames = m.sample(50).unwrap();
+        assert_eq!(frames.len(), 51);
+        for f in &frames {
+            let r = f.fixed_view::<3, 3>(0, 0);
+            assert!((r.transpose() * r - nalgebra::Matrix3::identity()).amax() < 1e-12);
+            assert!((r.determinant() - 1.0).abs() < 1e-12);
+        }
+        assert!(
+            (frames[50] - pose([0.3, -0.2, 0.5, 0.7], [4., -1., 2.]).to_matrix()).amax() < 1e-12
+        );
+    }
+
+    #[test]
+    fn sample_range_agrees_with_pointwise_evaluation() {
+        let m = motion(Method::DualQuat, None);
+        let mut frames = Vec::new();
+        m.sample_range(7, 2..7, true, &mut frames).unwrap();
+        for f in &frames {
+            assert!(f.pose.approx_eq(&m.pose_at(f.u).unwrap(), 1e-15));
+            assert_eq!(f.velocity.unwrap(), m.velocity_at(f.u).unwrap());
+        }
+        assert_eq!(frames.len(), 5);
+    }
+
+    #[test]
+    fn vanishing_real_part_is_an_error_naming_u() {
+        // q and -q as control points, no alignment: A(1/2) = 0.
+        let a = pose([0., 0., 0., 1.], [1., 0., 0.]);
+        let m = Motion::from_control_poses(
+            &[a, a.with_flipped_sign()],
+            1,
+            Method::DualQuat,
+            1.0,
+            None,
+            None,
+        )
+        .unwrap();
+        assert!(matches!(
+            m.pose_at(0.5),
+            Err(MotionError::VanishingRealPart { u: 0.5 })
+        ));
+        assert!(matches!(
+            m.sample(2),
+            Err(MotionError::VanishingRealPart { u: 0.5 })
+        ));
+        assert!(matches!(
+            m.pose_at(1.5),
+            Err(MotionError::ParameterOutOfRange { .. })
+        ));
+        assert!(matches!(
+            m.sample(0),
+            Err(MotionError::InvalidResolution { value: 0 })
+        ));
+    }
+
+    #[test]
+    fn translation_formula_recovers_poses() {
+        let p = pose([0.1, 0.7, -0.2, 0.4], [3., -2., 5.]);
+        let knots = KnotVector::clamped_uniform(1, 2).unwrap();
+        let x = DualQuatSpace.to_image(&p);
+        let curve = BSplineCurve::new(knots, vec![x * 3.0, x * 3.0], None).unwrap();
+        let m = Motion::new(curve, &DualQuatSpace, 1.0);
+        assert!(m.pose_at(0.3).unwrap().approx_eq(&p, 1e-14));
+    }
+}

@@ -1,0 +1,205 @@
+//! Image spaces: each method turns a pose into a point of R^8, runs the B-spline
+//! machinery there, and maps curve points back to dual-quaternion coordinates.
+//!
+//! A new representation is one new type implementing [`ImageSpace`].
+
+mod dual_quat;
+mod polar;
+
+use std::fmt;
+use std::str::FromStr;
+
+use nalgebra::{Quaternion, SVector, Vector3, Vector4};
+
+pub use dual_quat::DualQuatSpace;
+pub use polar::PolarSpace;
+
+use crate::{MotionError, Pose};
+
+/// A point of R^8: two quaternions, each stored `(x, y, z, w)`, scalar last.
+///
+/// In dual-quaternion coordinates the first four are the real part `A`, the last
+/// four the dual part `B`.
+pub type Point8 = SVector<f64, 8>;
+
+/// A representation of poses as points of R^8.
+///
+/// [`to_dual`](ImageSpace::to_dual) must be *linear*: then the B-spline curve maps
+/// to a B-spline curve in dual-quaternion coordinates, and the motion stays
+/// rational (spec section 5).
+pub trait ImageSpace: fmt::Debug + Send + Sync {
+    /// The method this space implements.
+    fn method(&self) -> Method;
+
+    /// The image of a pose.
+    fn to_image(&self, pose: &Pose) -> Point8;
+
+    /// The linear map from image coordinates to dual-quaternion coordinates `(A, B)`.
+    fn to_dual(&self, x: &Point8) -> Point8;
+}
+
+/// The two methods of the spec: B-splines on dual quaternions or on their polar
+/// decomposition (double quaternions).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
+pub enum Method {
+    /// Dual quaternions `(q, 1/2 t q)`.
+    #[default]
+    #[serde(rename = "dq")]
+    DualQuat,
+    /// Polar decomposition into the double quaternion `(D q, D* q)`.
+    #[serde(rename = "polar")]
+    Polar,
+}
+
+impl Method {
+    /// Both methods, in display order.
+    pub const ALL: [Method; 2] = [Method::DualQuat, Method::Polar];
+
+    /// The short name used on command lines and in files: `dq` or `polar`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::DualQuat => "dq",
+            Method::Polar => "polar",
+        }
+    }
+
+    /// The image space of this method, with the hyperspherical radius `radius`
+    /// (used by `polar` only).
+    pub fn space(self, radius: f64) -> Result<Box<dyn ImageSpace>, MotionError> {
+        Ok(match self {
+            Method::DualQuat => Box::new(DualQuatSpace),
+            Method::Polar => Box::new(PolarSpace::new(radius)?),
+        })
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Method {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "dq" => Ok(Method::DualQuat),
+            "polar" => Ok(Method::Polar),
+            _ => Err(format!("unknown method `{s}`: choose dq or polar")),
+        }
+    }
+}
+
+/// The automatic hyperspherical radius `R = 24 L / pi`, `L` the largest absolute
+/// translation component over all poses; `1` when every translation is zero.
+///
+/// ```
+/// use motion_core::{Pose, space::auto_radius};
+/// let poses = [Pose::identity(), Pose::try_from_xyzw([0., 0., 0., 1.], [0., -3., 1.]).unwrap()];
+/// assert!((auto_radius(&poses) - 72.0 / std::f64::consts::PI).abs() < 1e-12);
+/// ```
+pub fn auto_radius(poses: &[Pose]) -> f64 {
+    let l = poses
+        .iter()
+        .map(|p| p.translation().amax())
+        .fold(0.0, f64::max);
+    if l > 0.0 {
+        24.0 * l / std::f64::consts::PI
+    } else {
+        1.0
+    }
+}
+
+/// Checks a user-given radius: positive and finite.
+pub fn check_radius(radius: f64) -> Result<f64, MotionError> {
+    if radius.is_finite() && radius > 0.0 {
+        Ok(radius)
+    } else {
+        Err(MotionError::InvalidRadius { value: radius })
+    }
+}
+
+/// Hemisphere alignment (spec section 1): for `k = 1..m`, flip `q_k` when
+/// `q_k . q_(k-1) < 0`, comparing with the already aligned `q_(k-1)`.
+///
+/// Returns, per pose, whether its quaternion is flipped.
+///
+/// ```
+/// use motion_core::{Pose, space::alignment_flips};
+/// let a = Pose::identity();
+/// let b = a.with_flipped_sign();
+/// assert_eq!(alignment_flips(&[a, b, a]), vec![false, true, false]);
+/// ```
+pub fn alignment_flips(poses: &[Pose]) -> Vec<bool> {
+    let mut flips = Vec::with_capacity(poses.len());
+    let mut previous: Option<Vector4<f64>> = None;
+    for pose in poses {
+        let mut q = pose.rotation().coords;
+        let flip = previous.is_some_and(|p| q.dot(&p) < 0.0);
+        if flip {
+            q = -q;
+        }
+        flips.push(flip);
+        previous = Some(q);
+    }
+    flips
+}
+
+/// A quaternion from the first (`half = 0`) or second (`half = 1`) half of a point.
+#[inline]
+pub(crate) fn quat(x: &Point8, half: usize) -> Quaternion<f64> {
+    let o = 4 * half;
+    Quaternion::new(x[o + 3], x[o], x[o + 1], x[o + 2])
+}
+
+/// Joins two quaternions into a point.
+#[inline]
+pub(crate) fn join(a: &Quaternion<f64>, b: &Quaternion<f64>) -> Point8 {
+    let (a, b) = (&a.coords, &b.coords);
+    Point8::from([a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]])
+}
+
+/// The pure quaternion of a vector.
+#[inline]
+pub(crate) fn pure(v: &Vector3<f64>) -> Quaternion<f64> {
+    Quaternion::from_imag(*v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn method_names_round_trip() {
+        for m in Method::ALL {
+            assert_eq!(m.name().parse::<Method>(), Ok(m));
+        }
+        assert!(
+            "dual"
+                .parse::<Method>()
+                .unwrap_err()
+                .contains("dq or polar")
+        );
+    }
+
+    #[test]
+    fn radius_defaults_to_one_without_translation() {
+        assert_eq!(auto_radius(&[Pose::identity(), Pose::identity()]), 1.0);
+        assert!(check_radius(0.0).is_err());
+        assert!(check_radius(-1.0).is_err());
+        assert!(check_radius(f64::NAN).is_err());
+        assert_eq!(check_radius(2.5).unwrap(), 2.5);
+    }
+
+    #[test]
+    fn alignment_compares_with_the_aligned_predecessor() {
+        // b is 100 degrees from a; c = -b. After flipping nothing at b, c must flip.
+        let a = Pose::identity();
+        let half = 50f64.to_radians();
+        let b = Pose::try_from_xyzw([half.sin(), 0.0, 0.0, half.cos()], [0.0; 3]).unwrap();
+        let flips = alignment_flips(&[a, b.with_flipped_sign(), b]);
+        assert_eq!(flips, vec![false, true, false]);
+    }
+}

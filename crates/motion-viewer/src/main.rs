@@ -1,0 +1,2 @@
+//! motion-viewer: placeholder while the viewer is built.
+fn main() {}
