@@ -90,25 +90,37 @@ pub fn parameters(
             .map(|k| if k == m { 1.0 } else { k as f64 / m as f64 })
             .collect());
     }
-    let steps: Vec<f64> = poses
-        .par_windows(2)
-        .with_min_len(1 << 14)
-        .map(|w| {
-            let chord = ((w[1].translation() - w[0].translation()).norm_squared()
-                + (radius * w[0].angle_to(&w[1])).powi(2))
-            .sqrt();
-            if kind == Parametrization::Centripetal {
-                chord.sqrt()
-            } else {
-                chord
-            }
-        })
-        .collect();
+    let mut steps = chord_lengths(poses, radius);
+    if kind == Parametrization::Centripetal {
+        steps.iter_mut().for_each(|d| *d = d.sqrt());
+    }
     let total: f64 = steps.iter().sum();
     if !(total > 0.0) {
         return Err(MotionError::NoMotion { params: kind });
     }
     Ok(cumulative(&steps, total))
+}
+
+/// The chord lengths between consecutive poses,
+/// `d_k = sqrt(|t_k - t_(k-1)|^2 + (R theta_k)^2)`, `theta_k` the angle of the relative
+/// rotation (spec section 4).
+///
+/// ```
+/// use motion_core::{Pose, design::chord_lengths};
+/// let a = Pose::identity();
+/// let b = Pose::try_from_xyzw([0., 0., 0., 1.], [3., 4., 0.]).unwrap();
+/// assert_eq!(chord_lengths(&[a, b], 10.0), vec![5.0]);
+/// ```
+pub fn chord_lengths(poses: &[Pose], radius: f64) -> Vec<f64> {
+    poses
+        .par_windows(2)
+        .with_min_len(1 << 14)
+        .map(|w| {
+            ((w[1].translation() - w[0].translation()).norm_squared()
+                + (radius * w[0].angle_to(&w[1])).powi(2))
+            .sqrt()
+        })
+        .collect()
 }
 
 /// `0, d_1/sum, (d_1+d_2)/sum, .., 1`.

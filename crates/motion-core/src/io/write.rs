@@ -115,20 +115,22 @@ impl Export<'_> {
 /// let text = String::from_utf8(out).unwrap();
 /// assert_eq!(text.lines().nth(2).unwrap(), "0.5,1.0,0.0,0.0,0.5,0.0,1.0,0.0,0.0,0.0,0.0,1.0,0.0,0.0,0.0,0.0,1.0");
 /// ```
-pub fn write_motion<W: Write>(
+pub fn write_motion<W: Write + ?Sized>(
     format: OutputFormat,
     export: &Export,
     out: &mut W,
 ) -> Result<(), MotionError> {
     check_resolution(export.resolution)?;
     match format {
-        OutputFormat::Csv => write_csv(export, out),
-        OutputFormat::Tum => write_tum(export, out),
-        OutputFormat::Json => write_json(export, out),
+        OutputFormat::Csv => write_csv(export, out)?,
+        OutputFormat::Tum => write_tum(export, out)?,
+        OutputFormat::Json => write_json(export, out)?,
     }
+    out.flush()?;
+    Ok(())
 }
 
-fn write_csv<W: Write>(export: &Export, out: &mut W) -> Result<(), MotionError> {
+fn write_csv<W: Write + ?Sized>(export: &Export, out: &mut W) -> Result<(), MotionError> {
     let mut header = String::from("u");
     for r in 0..4 {
         for c in 0..4 {
@@ -160,7 +162,7 @@ fn write_csv<W: Write>(export: &Export, out: &mut W) -> Result<(), MotionError> 
     })
 }
 
-fn write_tum<W: Write>(export: &Export, out: &mut W) -> Result<(), MotionError> {
+fn write_tum<W: Write + ?Sized>(export: &Export, out: &mut W) -> Result<(), MotionError> {
     out.write_all(b"# timestamp tx ty tz qx qy qz qw\n")?;
     write_frames(export, out, |f, buf, num| {
         num.put(buf, export.timestamp(f.u));
@@ -177,7 +179,7 @@ fn write_tum<W: Write>(export: &Export, out: &mut W) -> Result<(), MotionError> 
     })
 }
 
-fn write_json<W: Write>(export: &Export, out: &mut W) -> Result<(), MotionError> {
+fn write_json<W: Write + ?Sized>(export: &Export, out: &mut W) -> Result<(), MotionError> {
     let design = export.design;
     let motion = &design.motion;
     let curve = motion.curve();
@@ -270,7 +272,7 @@ fn write_json<W: Write>(export: &Export, out: &mut W) -> Result<(), MotionError>
 /// Samples and formats frames chunk by chunk on all cores, writing them in order.
 fn write_frames<W, F>(export: &Export, out: &mut W, row: F) -> Result<(), MotionError>
 where
-    W: Write,
+    W: Write + ?Sized,
     F: Fn(&Frame, &mut Vec<u8>, &mut Num) + Sync,
 {
     let count = export.resolution + 1;
@@ -298,7 +300,6 @@ where
             out.write_all(&chunk?)?;
         }
     }
-    out.flush()?;
     Ok(())
 }
 
@@ -338,7 +339,7 @@ impl Num {
 /// let back = parse_poses(&out, None).unwrap().poses;
 /// assert!(back.iter().zip(&poses).all(|(a, b)| a.approx_eq(b, 1e-15)));
 /// ```
-pub fn write_poses<W: Write>(
+pub fn write_poses<W: Write + ?Sized>(
     poses: &[Pose],
     timestamps: Option<&[f64]>,
     format: InputFormat,

@@ -1,0 +1,258 @@
+//! The command line: every command, option and worked example.
+
+use std::path::PathBuf;
+
+use clap::builder::{PossibleValuesParser, TypedValueParser};
+use clap::{Args, Parser, Subcommand};
+use motion_core::Method;
+use motion_core::design::{KnotPlacement, Parametrization, Tolerance};
+use motion_core::io::{InputFormat, OutputFormat};
+
+const EXAMPLES: &str = "\
+Examples:
+  motion-cli fit --degree 3 --ctrl 4 poses.txt        interpolate four poses, CSV to standard output
+  motion-cli fit --ctrl 20 -o motion.json run.tum     approximate a trajectory with 20 control points
+  motion-cli bspline --weights 1,3,1,1 poses.txt      the poses as weighted control points
+  motion-cli info groundtruth.txt                     check a file before fitting";
+
+const FIT_EXAMPLES: &str = "\
+Examples:
+  # interpolate the four bundled poses with a cubic dual-quaternion motion
+  motion-cli fit --degree 3 --ctrl 4 assets/poses.txt
+
+  # approximate a SLAM trajectory with 200 control points, polar method, as TUM for evo
+  motion-cli fit --ctrl 200 --method polar --format tum -o smooth.tum groundtruth.txt
+
+  # the fewest control points within 1 cm and 0.5 degrees, with the residual table
+  motion-cli fit --tolerance 0.01,0.5 --report -o motion.json groundtruth.txt";
+
+const BSPLINE_EXAMPLES: &str = "\
+Examples:
+  # the poses as control points of a quadratic motion, 50 steps
+  motion-cli bspline --degree 2 --resolution 50 assets/poses.txt
+
+  # pull the motion towards the second pose, with explicit knots
+  motion-cli bspline --degree 2 --weights 1,4,1,1 --knots 0,0,0,0.3,1,1,1 assets/poses.txt";
+
+const INFO_EXAMPLES: &str = "\
+Examples:
+  motion-cli info assets/poses.txt
+  motion-cli info --input-format kitti 00.txt";
+
+/// Design rational B-spline rigid-body motions from poses; write them as 4x4 matrices.
+#[derive(Debug, Parser)]
+#[command(name = "motion-cli", version, after_help = EXAMPLES, max_term_width = 100)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Interpolate the poses (--ctrl = number of poses, the default) or approximate them
+    /// (fewer control points) with a rational B-spline motion.
+    #[command(after_help = FIT_EXAMPLES)]
+    Fit(FitArgs),
+    /// The rational B-spline motion with the poses as its control points.
+    #[command(after_help = BSPLINE_EXAMPLES)]
+    Bspline(BsplineArgs),
+    /// Show what a pose file holds: format, pose count, radius, chord lengths.
+    #[command(after_help = INFO_EXAMPLES)]
+    Info(InfoArgs),
+    /// Print a shell completion script.
+    #[command(
+        after_help = "Example:\n  motion-cli completions bash > /etc/bash_completion.d/motion-cli"
+    )]
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
+}
+
+/// Where the poses come from.
+#[derive(Debug, Args)]
+pub struct InputArgs {
+    /// Pose file: seed, TUM, KITTI or JSON (detected); - reads standard input.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// Read FILE in this format instead of detecting it [seed, tum, kitti, json].
+    #[arg(long, value_name = "FORMAT", value_parser = names(&["seed", "tum", "kitti", "json"]).try_map(|s| s.parse::<InputFormat>()))]
+    pub input_format: Option<InputFormat>,
+}
+
+/// Options every motion shares.
+#[derive(Debug, Args)]
+pub struct CurveArgs {
+    /// Degree of the B-spline [default: 3, or the highest the poses allow].
+    #[arg(long, value_name = "N")]
+    pub degree: Option<usize>,
+    /// Image space: dual quaternions or their polar decomposition.
+    #[arg(long, value_name = "METHOD", default_value = "dq", value_parser = names(&["dq", "polar"]).try_map(|s| s.parse::<Method>()))]
+    pub method: Method,
+    /// Keep the quaternions' signs as given (no hemisphere alignment).
+    #[arg(long)]
+    pub no_align: bool,
+    /// Hyperspherical radius R > 0 [default: 24 L / pi, L the largest translation component].
+    #[arg(long, value_name = "R", allow_negative_numbers = true)]
+    pub radius: Option<f64>,
+}
+
+/// What to write, and where.
+#[derive(Debug, Args)]
+pub struct OutputArgs {
+    /// Number of steps: frames are written at u = 0, 1/N, .., 1.
+    #[arg(long, value_name = "N", default_value_t = 100)]
+    pub resolution: usize,
+    /// Output format [default: from the -o file's extension, else csv].
+    #[arg(long, value_name = "FORMAT", value_parser = names(&["csv", "json", "tum"]).try_map(|s| s.parse::<OutputFormat>()))]
+    pub format: Option<OutputFormat>,
+    /// Write to FILE (atomically: a temporary beside it, then a rename) instead of standard output.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Append velocities vx,vy,vz (body origin) and wx,wy,wz (angular), per unit u
+    /// (per second with --params time).
+    #[arg(long)]
+    pub velocities: bool,
+}
+
+/// `motion-cli fit`.
+#[derive(Debug, Args)]
+pub struct FitArgs {
+    #[command(flatten)]
+    pub input: InputArgs,
+    #[command(flatten)]
+    pub curve: CurveArgs,
+    /// Number of control points: the number of poses interpolates, fewer approximate
+    /// [default: the number of poses].
+    #[arg(long, value_name = "N", conflicts_with = "tolerance")]
+    pub ctrl: Option<usize>,
+    /// Data parameters [default: chord, or time when the input has timestamps].
+    #[arg(long, value_name = "KIND", value_parser = names(&["uniform", "chord", "centripetal", "time"]).try_map(|s| s.parse::<Parametrization>()))]
+    pub params: Option<Parametrization>,
+    /// Knots: uniform, average, or the whole vector v0,v1,... (clamped, n + p + 2 values).
+    #[arg(
+        long,
+        value_name = "KNOTS",
+        default_value = "average",
+        allow_hyphen_values = true
+    )]
+    pub knots: KnotPlacement,
+    /// Let the ends of an approximation move too (default: pinned to the first and last pose).
+    #[arg(long)]
+    pub free_ends: bool,
+    /// Choose the fewest control points whose residuals stay within T length units and DEG
+    /// degrees, and report the count chosen.
+    #[arg(long, value_name = "T[,DEG]", value_parser = parse_tolerance, allow_hyphen_values = true)]
+    pub tolerance: Option<Tolerance>,
+    /// Print the residual table to standard error.
+    #[arg(long)]
+    pub report: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+/// `motion-cli bspline`.
+#[derive(Debug, Args)]
+pub struct BsplineArgs {
+    #[command(flatten)]
+    pub input: InputArgs,
+    #[command(flatten)]
+    pub curve: CurveArgs,
+    /// Knots: uniform (the default) or the whole vector v0,v1,... (clamped, poses + p + 1 values).
+    #[arg(long, value_name = "KNOTS", allow_hyphen_values = true)]
+    pub knots: Option<KnotPlacement>,
+    /// One weight per pose, w0,w1,... (positive; default all 1).
+    #[arg(long, value_name = "W0,W1,..", value_parser = parse_weights, allow_hyphen_values = true)]
+    pub weights: Option<Weights>,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+/// `motion-cli info`.
+#[derive(Debug, Args)]
+pub struct InfoArgs {
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// Hyperspherical radius for the chord lengths [default: the automatic one].
+    #[arg(long, value_name = "R", allow_negative_numbers = true)]
+    pub radius: Option<f64>,
+}
+
+/// A list of weights (a newtype: clap treats `Vec` as repeated values).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Weights(pub Vec<f64>);
+
+fn names(values: &'static [&'static str]) -> PossibleValuesParser {
+    PossibleValuesParser::new(values)
+}
+
+fn parse_weights(s: &str) -> Result<Weights, String> {
+    s.split(',')
+        .enumerate()
+        .map(|(i, v)| {
+            v.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("weight w{i} is `{}`: give numbers w0,w1,...", v.trim()))
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map(Weights)
+}
+
+fn parse_tolerance(s: &str) -> Result<Tolerance, String> {
+    let mut parts = s.split(',');
+    let number = |v: Option<&str>, what: &str| -> Result<Option<f64>, String> {
+        match v.map(str::trim) {
+            None => Ok(None),
+            Some(v) => match v.parse::<f64>() {
+                Ok(x) if x.is_finite() && x >= 0.0 => Ok(Some(x)),
+                _ => Err(format!(
+                    "{what} `{v}` must be a number >= 0; give T or T,DEG, e.g. 0.01,0.5"
+                )),
+            },
+        }
+    };
+    let translation = number(parts.next(), "length tolerance")?.unwrap_or(0.0);
+    let rotation_deg = number(parts.next(), "angle tolerance")?;
+    if parts.next().is_some() {
+        return Err("give at most two numbers: T or T,DEG".into());
+    }
+    Ok(Tolerance {
+        translation,
+        rotation_deg,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn command_line_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn tolerance_and_weights_parse() {
+        assert_eq!(
+            parse_tolerance("0.01,0.5"),
+            Ok(Tolerance {
+                translation: 0.01,
+                rotation_deg: Some(0.5)
+            })
+        );
+        assert_eq!(
+            parse_tolerance("2"),
+            Ok(Tolerance {
+                translation: 2.0,
+                rotation_deg: None
+            })
+        );
+        assert!(parse_tolerance("-1").is_err());
+        assert!(parse_tolerance("1,2,3").is_err());
+        assert_eq!(parse_weights("1, 2.5,3"), Ok(Weights(vec![1.0, 2.5, 3.0])));
+        assert!(parse_weights("1,x").unwrap_err().contains("w1 is `x`"));
+    }
+}

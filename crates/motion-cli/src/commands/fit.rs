@@ -1,0 +1,82 @@
+//! `motion-cli fit`: interpolation or approximation.
+
+use motion_core::bspline::Ends;
+use motion_core::design::{FitOptions, Parametrization, Residuals, fit, fit_within};
+
+use super::{degree, warn_flips, write};
+use crate::cli::FitArgs;
+use crate::input::{Input, note};
+use crate::report;
+
+pub fn run(args: &FitArgs) -> anyhow::Result<()> {
+    let input = Input::read(&args.input)?;
+    let t = &input.trajectory;
+    let params = args.params.unwrap_or(if t.timestamps.is_some() {
+        Parametrization::Time
+    } else {
+        Parametrization::Chord
+    });
+    let options = FitOptions {
+        degree: degree(&args.curve, &input),
+        control_points: args.ctrl,
+        method: args.curve.method,
+        params,
+        knots: args.knots.clone(),
+        ends: if args.free_ends {
+            Ends::Free
+        } else {
+            Ends::Pinned
+        },
+        align: !args.curve.no_align,
+        radius: args.curve.radius,
+    };
+    let timestamps = t.timestamps.as_deref();
+    let (design, residuals) = match args.tolerance {
+        Some(tolerance) => {
+            let (design, residuals) = fit_within(&t.poses, timestamps, &options, tolerance)
+                .map_err(|e| input.error(e))?;
+            let ctrl = design.motion.curve().control_points().len();
+            let within = residuals.within(tolerance);
+            note(&format!(
+                "{ctrl} control points{}: max residuals {:.6} and {:.4} degrees",
+                if within {
+                    " keep the residuals within the tolerance"
+                } else {
+                    " (interpolation) and still not within the tolerance"
+                },
+                residuals.max_translation(),
+                residuals.max_rotation_deg()
+            ));
+            (design, Some(residuals))
+        }
+        None => {
+            let design = fit(&t.poses, timestamps, &options).map_err(|e| input.error(e))?;
+            let needs_residuals = args.report
+                || args.output.format == Some(motion_core::io::OutputFormat::Json)
+                || args
+                    .output
+                    .output
+                    .as_deref()
+                    .and_then(motion_core::io::OutputFormat::from_path)
+                    == Some(motion_core::io::OutputFormat::Json);
+            let residuals: Option<Residuals> = match needs_residuals {
+                true => design
+                    .residuals(&t.poses)
+                    .transpose()
+                    .map_err(|e| input.error(e))?,
+                false => None,
+            };
+            (design, residuals)
+        }
+    };
+    warn_flips(&design, &input);
+    if args.report
+        && let Some(r) = &residuals
+    {
+        report::residuals(&design, r, &input);
+    }
+    let time_span = (params == Parametrization::Time)
+        .then(|| t.time_span())
+        .flatten();
+    write(&design, residuals.as_ref(), time_span, &input, &args.output)
+}

@@ -1,0 +1,129 @@
+//! `motion-cli info`: what a file holds, to check it before fitting.
+
+use std::fmt::Write as _;
+use std::io::Write;
+
+use motion_core::design::{chord_lengths, max_degree};
+use motion_core::space::{alignment_flips, auto_radius, check_radius};
+
+use crate::cli::InfoArgs;
+use crate::input::{Input, locate};
+
+/// Steps listed one by one up to this many poses.
+const LIST_STEPS: usize = 20;
+
+pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
+    let input = Input::read(&args.input)?;
+    let t = &input.trajectory;
+    let poses = &t.poses;
+    let count = poses.len();
+    let mut s = String::new();
+    let lines = match (t.line_of(0), t.line_of(count - 1)) {
+        (Some(a), Some(b)) => format!(" (lines {a} to {b})"),
+        _ => String::new(),
+    };
+    writeln!(s, "file          {}", input.name)?;
+    writeln!(s, "format        {}", t.format)?;
+    writeln!(s, "poses         {count}{lines}")?;
+    match &t.timestamps {
+        Some(tau) if count > 1 => {
+            let steps: Vec<f64> = tau.windows(2).map(|w| w[1] - w[0]).collect();
+            let (lo, hi) = min_max(&steps);
+            writeln!(
+                s,
+                "timestamps    {} to {} ({} s), steps {} s to {} s{}",
+                tau[0],
+                tau[count - 1],
+                tau[count - 1] - tau[0],
+                lo,
+                hi,
+                if lo > 0.0 {
+                    ""
+                } else {
+                    " (not increasing: --params time will fail)"
+                }
+            )?;
+        }
+        Some(tau) => writeln!(s, "timestamps    {}", tau[0])?,
+        None => writeln!(s, "timestamps    none")?,
+    }
+    let axis = |i: usize| min_max(&poses.iter().map(|p| p.translation()[i]).collect::<Vec<_>>());
+    let (x, y, z) = (axis(0), axis(1), axis(2));
+    writeln!(
+        s,
+        "translation   x {} to {}, y {} to {}, z {} to {}",
+        x.0, x.1, y.0, y.1, z.0, z.1
+    )?;
+    let automatic = auto_radius(poses);
+    let radius = match args.radius {
+        Some(r) => check_radius(r).map_err(|e| anyhow::anyhow!(locate(&e, &input.name, None)))?,
+        None => automatic,
+    };
+    let largest = poses
+        .iter()
+        .map(|p| p.translation().amax())
+        .fold(0.0, f64::max);
+    writeln!(
+        s,
+        "radius        {automatic} (automatic: 24 L / pi, L = {largest}){}",
+        match args.radius {
+            Some(r) => format!("; chord lengths below use R = {r}"),
+            None => String::new(),
+        }
+    )?;
+    if count > 1 {
+        let chords = chord_lengths(poses, radius);
+        let (lo, hi) = min_max(&chords);
+        let total: f64 = chords.iter().sum();
+        let repeated = chords.iter().filter(|d| **d == 0.0).count();
+        writeln!(
+            s,
+            "chord lengths total {total}, min {lo}, max {hi}, mean {}{}",
+            total / chords.len() as f64,
+            if repeated > 0 {
+                format!("; {repeated} repeated poses (chord interpolation will fail)")
+            } else {
+                String::new()
+            }
+        )?;
+        if count <= LIST_STEPS {
+            for (k, d) in chords.iter().enumerate() {
+                let (a, b) = (&poses[k], &poses[k + 1]);
+                writeln!(
+                    s,
+                    "  {k:>3} -> {:<3} translation {:<12.6} rotation {:<10.4} deg  chord {d:.6}",
+                    k + 1,
+                    (b.translation() - a.translation()).norm(),
+                    a.angle_to(b).to_degrees()
+                )?;
+            }
+        }
+    }
+    let flips = alignment_flips(poses).iter().filter(|f| **f).count();
+    writeln!(
+        s,
+        "alignment     {flips} quaternion sign{} would flip",
+        if flips == 1 { "" } else { "s" }
+    )?;
+    match t.renormalised {
+        Some(r) => writeln!(
+            s,
+            "unit norm     {} quaternions renormalised, furthest from 1: {}",
+            r.count, r.worst_norm
+        )?,
+        None => writeln!(s, "unit norm     all quaternions unit to 1e-6")?,
+    }
+    writeln!(s, "max degree    {}", max_degree(count))?;
+    let mut out = std::io::stdout().lock();
+    out.write_all(s.as_bytes())?;
+    out.flush()?;
+    Ok(())
+}
+
+fn min_max(values: &[f64]) -> (f64, f64) {
+    values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(*v), hi.max(*v))
+        })
+}

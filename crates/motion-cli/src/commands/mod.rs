@@ -1,0 +1,112 @@
+//! One module per command.
+
+mod bspline;
+mod fit;
+mod info;
+
+use std::io::Write;
+
+use motion_core::design::{Design, Residuals, max_degree};
+use motion_core::io::{Export, OutputFormat, write_motion};
+
+use crate::cli::{Cli, Command, CurveArgs, OutputArgs};
+use crate::input::{Input, note, warn};
+use crate::output::write_to;
+
+/// Runs the command.
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Fit(args) => fit::run(&args),
+        Command::Bspline(args) => bspline::run(&args),
+        Command::Info(args) => info::run(&args),
+        Command::Completions { shell } => {
+            let mut out = std::io::stdout().lock();
+            clap_complete::generate(
+                shell,
+                &mut <Cli as clap::CommandFactory>::command(),
+                "motion-cli",
+                &mut out,
+            );
+            out.flush()?;
+            Ok(())
+        }
+    }
+}
+
+/// The degree asked for, or 3, or, when the poses are too few for 3, the highest they
+/// allow (with a note).
+fn degree(curve: &CurveArgs, input: &Input) -> usize {
+    let count = input.trajectory.poses.len();
+    match curve.degree {
+        Some(d) => d,
+        None if count >= 2 && max_degree(count) < 3 => {
+            let d = max_degree(count);
+            note(&format!(
+                "{count} poses allow degree {d} at most; using degree {d} (choose with --degree)"
+            ));
+            d
+        }
+        None => 3,
+    }
+}
+
+/// Warns about quaternions whose sign alignment flipped.
+fn warn_flips(design: &Design, input: &Input) {
+    if design.flipped.is_empty() {
+        return;
+    }
+    let shown: Vec<String> = design
+        .flipped
+        .iter()
+        .take(5)
+        .map(|&k| match input.trajectory.line_of(k) {
+            Some(line) => format!("pose {k} (line {line})"),
+            None => format!("pose {k}"),
+        })
+        .collect();
+    let more = design.flipped.len().saturating_sub(shown.len());
+    warn(&format!(
+        "{}: hemisphere alignment flipped the sign of {} quaternion{}: {}{} (the same rotations; --no-align keeps signs)",
+        input.name,
+        design.flipped.len(),
+        if design.flipped.len() == 1 { "" } else { "s" },
+        shown.join(", "),
+        if more > 0 {
+            format!(" and {more} more")
+        } else {
+            String::new()
+        }
+    ));
+}
+
+/// Samples the design and writes it where the output options say.
+fn write(
+    design: &Design,
+    residuals: Option<&Residuals>,
+    time_span: Option<(f64, f64)>,
+    input: &Input,
+    out: &OutputArgs,
+) -> anyhow::Result<()> {
+    let format = out
+        .format
+        .or_else(|| out.output.as_deref().and_then(OutputFormat::from_path))
+        .unwrap_or(OutputFormat::Csv);
+    if out.velocities && format == OutputFormat::Tum {
+        anyhow::bail!("--velocities: TUM output has no velocity columns; use --format csv or json");
+    }
+    motion_core::check_resolution(out.resolution).map_err(|e| input.error(e))?;
+    let export = Export {
+        design,
+        resolution: out.resolution,
+        velocities: out.velocities,
+        time_span,
+        residuals,
+    };
+    write_to(out.output.as_deref(), input.path(), |w| {
+        write_motion(format, &export, w)
+    })
+    .map_err(|e| match e.downcast::<motion_core::MotionError>() {
+        Ok(core) => input.error(core),
+        Err(e) => e,
+    })
+}

@@ -1,0 +1,94 @@
+//! Writing results: atomically to regular files, directly to anything else.
+
+use std::fs::{self, OpenOptions};
+use std::io::{self, BufWriter, Write};
+use std::os::unix::fs::{MetadataExt, PermissionsExt};
+use std::path::Path;
+
+use anyhow::{Context, bail};
+use motion_core::MotionError;
+
+/// Writes through `write` to `path`, or to standard output when there is none.
+///
+/// A regular file (or a new one) is written to a temporary beside it and renamed over it
+/// only when everything succeeded, so an error never leaves a partial file and never
+/// destroys the old one; the input file is never overwritten. Anything else (`/dev/null`,
+/// a pipe, a terminal) is opened and written directly, never replaced.
+pub fn write_to(
+    path: Option<&Path>,
+    input: Option<&Path>,
+    write: impl FnOnce(&mut dyn Write) -> Result<(), MotionError>,
+) -> anyhow::Result<()> {
+    let Some(path) = path.filter(|p| p.as_os_str() != "-") else {
+        let mut out = BufWriter::with_capacity(1 << 20, io::stdout().lock());
+        return Ok(write(&mut out)?);
+    };
+    let name = path.display();
+    let existing = match fs::metadata(path) {
+        Ok(meta) => Some(meta),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => None,
+        Err(e) => return Err(e).with_context(|| format!("-o {name}: cannot write there")),
+    };
+    if let (Some(meta), Some(input)) = (&existing, input)
+        && let Ok(input_meta) = fs::metadata(input)
+        && meta.dev() == input_meta.dev()
+        && meta.ino() == input_meta.ino()
+    {
+        bail!("-o {name}: that is the input file; choose another output file");
+    }
+    match &existing {
+        Some(meta) if meta.is_dir() => bail!("-o {name}: is a directory; give a file name"),
+        Some(meta) if !meta.is_file() => {
+            let file = OpenOptions::new()
+                .write(true)
+                .open(path)
+                .with_context(|| format!("-o {name}: cannot open"))?;
+            let mut out = BufWriter::with_capacity(1 << 20, file);
+            return write(&mut out).with_context(|| format!("-o {name}"));
+        }
+        _ => {}
+    }
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let mode = existing
+        .as_ref()
+        .map_or(0o666, |m| m.permissions().mode() & 0o7777);
+    let temp = tempfile::Builder::new()
+        .prefix(&format!(
+            ".{}.",
+            path.file_name()
+                .map_or("output".into(), |n| n.to_string_lossy())
+        ))
+        .suffix(".tmp")
+        .permissions(fs::Permissions::from_mode(mode))
+        .tempfile_in(dir)
+        .with_context(|| {
+            format!(
+                "-o {name}: cannot create a temporary file in {}",
+                dir.display()
+            )
+        })?;
+    let mut out = BufWriter::with_capacity(1 << 20, temp);
+    write(&mut out).with_context(|| format!("-o {name}"))?;
+    let temp = out
+        .into_inner()
+        .map_err(|e| e.into_error())
+        .with_context(|| format!("-o {name}"))?;
+    temp.as_file()
+        .sync_all()
+        .with_context(|| format!("-o {name}"))?;
+    temp.persist(path)
+        .map_err(|e| e.error)
+        .with_context(|| format!("-o {name}: cannot replace the file"))?;
+    Ok(())
+}
+
+/// Whether an error comes from writing to a pipe whose reader has gone.
+pub fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|cause| {
+        cause.downcast_ref::<io::Error>().is_some_and(|io| io.kind() == io::ErrorKind::BrokenPipe)
+            || matches!(cause.downcast_ref::<MotionError>(), Some(MotionError::Io(io)) if io.kind() == io::ErrorKind::BrokenPipe)
+    })
+}
