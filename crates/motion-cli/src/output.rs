@@ -17,11 +17,11 @@ use motion_core::MotionError;
 pub fn write_to(
     path: Option<&Path>,
     input: Option<&Path>,
-    write: impl FnOnce(&mut dyn Write) -> Result<(), MotionError>,
+    write: impl FnOnce(&mut dyn Write) -> anyhow::Result<()>,
 ) -> anyhow::Result<()> {
     let Some(path) = path.filter(|p| p.as_os_str() != "-") else {
         let mut out = BufWriter::with_capacity(1 << 20, io::stdout().lock());
-        return Ok(write(&mut out)?);
+        return write(&mut out);
     };
     let name = path.display();
     let existing = match fs::metadata(path) {

@@ -20,13 +20,16 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Bspline(args) => bspline::run(&args),
         Command::Info(args) => info::run(&args),
         Command::Completions { shell } => {
-            let mut out = std::io::stdout().lock();
+            // generated into memory: clap_complete panics on a closed pipe
+            let mut script = Vec::new();
             clap_complete::generate(
                 shell,
                 &mut <Cli as clap::CommandFactory>::command(),
                 "motion-cli",
-                &mut out,
+                &mut script,
             );
+            let mut out = std::io::stdout().lock();
+            out.write_all(&script)?;
             out.flush()?;
             Ok(())
         }
@@ -103,10 +106,6 @@ fn write(
         residuals,
     };
     write_to(out.output.as_deref(), input.path(), |w| {
-        write_motion(format, &export, w)
-    })
-    .map_err(|e| match e.downcast::<motion_core::MotionError>() {
-        Ok(core) => input.error(core),
-        Err(e) => e,
+        write_motion(format, &export, w).map_err(|e| input.error(e))
     })
 }

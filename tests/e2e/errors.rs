@@ -1,0 +1,121 @@
+//! Every class of bad input: exit status 1, one `error:` line that names the file,
+//! line and column or the option, no partial output, the old output untouched.
+
+use motion_tests::{assert_error, motion_cli};
+
+use crate::Scratch;
+
+/// A bad input: the file to read (name and contents, or `None` for the default), the
+/// arguments before the file, and the start of the error line after `error: `.
+struct Case {
+    what: &'static str,
+    file: Option<(&'static str, &'static [u8])>,
+    args: &'static [&'static str],
+    expected: &'static str,
+}
+
+const CASES: &[Case] = &[
+    Case { what: "empty file", file: Some(("e.txt", b"")), args: &["fit"], expected: "e.txt: the input holds no poses" },
+    Case { what: "only comments", file: Some(("c.txt", b"# nothing\n\n")), args: &["fit"], expected: "c.txt: the input holds no poses" },
+    Case { what: "one pose", file: Some(("one.txt", b"0 0 0 1\n1 2 3 0\n")), args: &["fit"], expected: "one.txt: 1 pose given, but at least 2 are needed" },
+    Case { what: "odd number of seed rows", file: Some(("odd.txt", b"0 0 0 1\n0 0 0 1\n1 2 3 0\n")), args: &["fit"], expected: "odd.txt:3:1: the seed format needs N rotation rows then N translation rows, but the file has 3 rows" },
+    Case { what: "row of the wrong width", file: Some(("w.txt", b"0 0 0 1\n0 0 1\n")), args: &["fit"], expected: "w.txt:2:6: found 3 values on this line, expected 4 like the lines before it (seed format)" },
+    Case { what: "unknown width", file: Some(("u.txt", b"1 2 3 4 5 6\n")), args: &["fit"], expected: "u.txt:1:1: found 6 values on the first line, expected 4 (seed" },
+    Case { what: "not a number", file: Some(("n.txt", b"0 0 0 1\n0 0 abc 1\n")), args: &["fit"], expected: "n.txt:2:5: expected a number, found `abc`" },
+    Case { what: "NaN", file: Some(("nan.txt", b"0 0 0 1\n0 NaN 0 1\n")), args: &["fit"], expected: "nan.txt:2:3: `NaN` is not a finite number" },
+    Case { what: "infinity", file: Some(("inf.txt", b"0 0 0 1\n0 0 0 1\n1 inf 0 0\n")), args: &["fit"], expected: "inf.txt:3:3: `inf` is not a finite number" },
+    Case { what: "too large for f64", file: Some(("big.txt", b"0 0 0 1\n0 0 0 1\n1e999 0 0 0\n")), args: &["fit"], expected: "big.txt:3:1: `1e999` is too large for a 64-bit float" },
+    Case { what: "zero quaternion", file: Some(("z.txt", b"0 0 0 1\n0 0 0 0\n1 0 0 0\n2 0 0 0\n")), args: &["fit"], expected: "z.txt:2:1: the rotation quaternion has norm 0e0, below 1e-9" },
+    Case { what: "translation w not 0", file: Some(("t.txt", b"0 0 0 1\n0 0 0 1\n1 0 0 0\n2 0 0 1\n")), args: &["fit"], expected: "t.txt:4:7: the fourth value of a translation row (`x y z 0`) must be 0, found 1" },
+    Case { what: "mixed formats", file: Some(("mix.txt", b"0 0 0 1\n0.1 1 2 3 0 0 0 1\n")), args: &["fit"], expected: "mix.txt:2:11: found 8 values on this line, expected 4 like the lines before it (seed format)" },
+    Case { what: "KITTI rotation not orthonormal", file: Some(("k.txt", b"1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 1 0 1 0 0 0 0 1.1 0\n")), args: &["fit"], expected: "k.txt:2:1: the 3x3 block is not a rotation" },
+    Case { what: "TUM timestamps not increasing", file: Some(("s.tum", b"# t x y z qx qy qz qw\n0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n1 2 0 0 0 0 0 1\n")), args: &["fit", "--params", "time"], expected: "s.tum:4: timestamps must strictly increase for time parameters: pose 2 has 1 after 1" },
+    Case { what: "time parameters without timestamps", file: None, args: &["fit", "--params", "time"], expected: "--params time: poses.txt: time parameters need timestamps" },
+    Case { what: "duplicate consecutive poses, chord", file: Some(("d.txt", b"0 0 0 1\n0 0 0 1\n0 0 0 1\n0 0 0 0\n1 0 0 0\n1 0 0 0\n")), args: &["fit", "--degree", "1"], expected: "d.txt:3: poses 1 and 2 coincide, so chord parameters repeat" },
+    Case { what: "all poses equal, chord", file: Some(("same.txt", b"0 0 0 1\n0 0 0 1\n1 0 0 0\n1 0 0 0\n")), args: &["fit"], expected: "same.txt: all poses coincide, so chord parameters are undefined" },
+    Case { what: "degree 0", file: None, args: &["fit", "--degree", "0"], expected: "--degree: degree 0 is out of range: choose a degree from 1 to 3 (one less than the number of poses)" },
+    Case { what: "degree >= poses", file: None, args: &["bspline", "--degree", "4"], expected: "--degree: degree 4 is out of range: choose a degree from 1 to 3" },
+    Case { what: "ctrl above the pose count", file: None, args: &["fit", "--ctrl", "5"], expected: "--ctrl: 5 control points are out of range: with degree 3 and 4 poses choose 4 to 4" },
+    Case { what: "ctrl at most the degree", file: None, args: &["fit", "--degree", "2", "--ctrl", "2"], expected: "--ctrl: 2 control points are out of range: with degree 2 and 4 poses choose 3 to 4" },
+    Case { what: "knots of the wrong length", file: None, args: &["fit", "--knots", "0,0,1,1"], expected: "--knots: bad knot vector: 4 knots given, but 4 control points of degree 3 need 8" },
+    Case { what: "decreasing knots", file: None, args: &["fit", "--degree", "1", "--knots", "0,0,0.5,0.2,1,1"], expected: "--knots: bad knot vector: knot 3 (0.2) is smaller than knot 2 (0.5)" },
+    Case { what: "unclamped knots", file: None, args: &["fit", "--degree", "1", "--knots", "0,0.1,0.3,0.6,1,1"], expected: "--knots: bad knot vector: the vector is not clamped: it must start with 2 zeros" },
+    Case { what: "knots of the wrong length, bspline", file: None, args: &["bspline", "--degree", "2", "--knots", "0,0,0,1,1,1"], expected: "--knots: bad knot vector: 6 knots given, but 4 control points of degree 2 need 7" },
+    Case { what: "weights of the wrong count", file: None, args: &["bspline", "--weights", "1,2,3"], expected: "--weights: bad weights: 3 weights given for 4 control points" },
+    Case { what: "zero weight", file: None, args: &["bspline", "--weights", "1,0,1,1"], expected: "--weights: bad weights: weight w1 is 0: weights must be positive finite numbers" },
+    Case { what: "negative weight", file: None, args: &["bspline", "--weights", "1,1,-2,1"], expected: "--weights: bad weights: weight w2 is -2" },
+    Case { what: "resolution 0", file: None, args: &["fit", "--resolution", "0"], expected: "--resolution: resolution 0 is out of range: choose at least 1" },
+    Case { what: "radius 0", file: None, args: &["fit", "--radius", "0"], expected: "--radius: the hyperspherical radius must be a positive finite number, found 0" },
+    Case { what: "negative radius", file: None, args: &["fit", "--method", "polar", "--radius", "-2"], expected: "--radius: the hyperspherical radius must be a positive finite number, found -2" },
+    Case { what: "NaN radius", file: None, args: &["bspline", "--radius", "NaN"], expected: "--radius: the hyperspherical radius must be a positive finite number, found NaN" },
+    Case {
+        what: "Schoenberg-Whitney violation",
+        file: Some(("sw.txt", b"0 0 0 1\n0 0 0 1\n0 0 0 1\n0 0 0 1\n0 0 0 1\n0 0 0 1\n0 0 0 0\n0.01 0 0 0\n0.02 0 0 0\n0.03 0 0 0\n0.04 0 0 0\n100 0 0 0\n")),
+        args: &["fit", "--degree", "2", "--ctrl", "5", "--knots", "uniform"],
+        expected: "sw.txt: control point 3 has no data parameter inside its knot span (0.3333333333333333, 1)",
+    },
+    Case { what: "binary file", file: Some(("b.bin", b"0 0\x00\x01\x02 1\n")), args: &["fit"], expected: "b.bin: the input is not text (byte 3 is 0x00)" },
+    Case { what: "invalid UTF-8", file: Some(("l1.txt", b"0 0 0 1\n\xe9t\xe9 0 0 1\n")), args: &["fit"], expected: "l1.txt: the input is not text (byte 8 is 0xe9)" },
+    Case { what: "bad JSON", file: Some(("p.json", b"{\"poses\": [{\"rotation\": [0,0,0,1], \"translation\": [0,0]}]}")), args: &["fit"], expected: "p.json:1:" },
+    Case { what: "a directory", file: None, args: &["fit", "sub"], expected: "cannot read sub: it is a directory" },
+    Case { what: "a missing file", file: None, args: &["fit", "missing.txt"], expected: "cannot read missing.txt: No such file or directory" },
+    Case { what: "velocities in TUM", file: None, args: &["fit", "--velocities", "--format", "tum"], expected: "--velocities: TUM output has no velocity columns" },
+    Case { what: "average knots for bspline", file: None, args: &["bspline", "--knots", "average"], expected: "--knots: average knots need data parameters" },
+];
+
+#[test]
+fn every_bad_input_is_one_clear_error_and_touches_nothing() {
+    let s = Scratch::new();
+    std::fs::create_dir(s.join("sub")).unwrap();
+    s.file("out.csv", "precious\n");
+    for case in CASES {
+        let mut args: Vec<String> = case.args.iter().map(|a| a.to_string()).collect();
+        args.extend(["-o".into(), "out.csv".into()]);
+        let takes_file = !args.iter().any(|a| a == "missing.txt" || a == "sub");
+        match case.file {
+            Some((name, contents)) => args.push(s.file(name, contents)),
+            None if takes_file => args.push("poses.txt".into()),
+            None => {}
+        }
+        let before = s.listing();
+        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+        let run = motion_cli(s.path(), &refs, b"");
+        eprintln!("{}: {:?}", case.what, run.error_lines());
+        assert_error!(run, case.expected);
+        assert_eq!(
+            s.read("out.csv"),
+            "precious\n",
+            "{}: the old output stays",
+            case.what
+        );
+        assert_eq!(s.listing(), before, "{}: no file left behind", case.what);
+    }
+}
+
+#[test]
+fn usage_errors_exit_with_status_2() {
+    let s = Scratch::new();
+    for args in [
+        &["fit", "--frobnicate", "poses.txt"][..],
+        &["fit", "--method", "spline", "poses.txt"],
+        &["fit", "--degree", "three", "poses.txt"],
+        &["fit", "--ctrl", "4", "--tolerance", "1", "poses.txt"],
+        &["bspline", "--free-ends", "poses.txt"],
+        &["fit"],
+        &["completions", "tcsh"],
+    ] {
+        let run = motion_cli(s.path(), args, b"");
+        assert_eq!(run.code, Some(2), "{args:?}: {}", run.stderr);
+        assert!(run.stderr.starts_with("error:"), "{args:?}: {}", run.stderr);
+        assert!(run.stdout.is_empty());
+    }
+}
+
+#[test]
+fn warnings_do_not_change_the_exit_status() {
+    let s = Scratch::new();
+    let file = s.file("unnormalised.txt", "0 0 0 2\n0 0 1 1\n0 0 0 0\n1 0 0 0\n");
+    let run = motion_cli(s.path(), &["fit", "--degree", "1", &file], b"");
+    assert_eq!(run.code, Some(0));
+    assert!(run.stderr.starts_with("warning: unnormalised.txt: 2 quaternions were not of unit norm and normalised; furthest from 1: 2 (line 1)"), "{}", run.stderr);
+}
