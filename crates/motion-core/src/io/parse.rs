@@ -252,6 +252,16 @@ impl Parser {
         if format == InputFormat::Seed {
             self.assemble_seed()?;
         }
+        if format == InputFormat::Kitti {
+            // A matrix has no quaternion sign: choose signs that continue smoothly, so
+            // alignment has nothing to flip in what the user never wrote.
+            let flips = crate::space::alignment_flips(&self.out.poses);
+            for (pose, flip) in self.out.poses.iter_mut().zip(flips) {
+                if flip {
+                    *pose = pose.with_flipped_sign();
+                }
+            }
+        }
         let out = self.out;
         if out.poses.is_empty() {
             return Err(MotionError::Empty {
@@ -525,6 +535,22 @@ mod tests {
         let r = t.renormalised.unwrap();
         assert_eq!((r.count, r.worst_pose), (1, 1));
         assert_eq!(t.timestamps, None);
+    }
+
+    #[test]
+    fn kitti_quaternion_signs_are_continuous() {
+        // a turn about z through 180 degrees: w changes sign, the chosen signs must not jump
+        let mut text = String::new();
+        for k in 0..=40 {
+            let a = k as f64 * 0.1;
+            let (c, s) = (a.cos(), a.sin());
+            text.push_str(&format!("{c} {} 0 0 {s} {c} 0 0 0 0 1 0\n", -s));
+        }
+        let t = parse_poses(text.as_bytes(), None).unwrap();
+        for w in t.poses.windows(2) {
+            assert!(w[0].rotation().coords.dot(&w[1].rotation().coords) > 0.0);
+        }
+        assert!(crate::space::alignment_flips(&t.poses).iter().all(|f| !f));
     }
 
     #[test]
