@@ -5,8 +5,12 @@ use std::ops::Range;
 use nalgebra::{DualQuaternion, Matrix4, Quaternion, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
-use crate::bspline::basis::{BasisValues, basis_derivatives, basis_functions};
-use crate::bspline::{BSplineCurve, KnotVector};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use crate::bspline::basis::{
+    BasisValues, Degree, Dynamic, basis_derivatives, basis_in, with_degree,
+};
+use crate::bspline::{BSplineCurve, KnotVector, SpanFinder};
 use crate::space::{ImageSpace, Method, Point8, quat};
 use crate::{MotionError, Pose};
 
@@ -175,21 +179,42 @@ impl Motion {
     /// The `resolution + 1` frames at `u = z / resolution`, `z = 0..=resolution`, as
     /// matrices, computed in parallel.
     pub fn sample(&self, resolution: usize) -> Result<Vec<Matrix4<f64>>, MotionError> {
+        let mut frames = Vec::new();
+        self.sample_into(resolution, &mut frames)?;
+        Ok(frames)
+    }
+
+    /// [`sample`](Self::sample) into `out`, replacing its contents: a caller that samples
+    /// again and again (a viewer, a benchmark) reuses the buffer and its memory.
+    pub fn sample_into(
+        &self,
+        resolution: usize,
+        out: &mut Vec<Matrix4<f64>>,
+    ) -> Result<(), MotionError> {
         check_resolution(resolution)?;
-        let count = resolution + 1;
-        (0..count.div_ceil(SAMPLE_CHUNK))
-            .into_par_iter()
-            .map(|c| {
-                let range = c * SAMPLE_CHUNK..((c + 1) * SAMPLE_CHUNK).min(count);
-                let mut frames = Vec::with_capacity(range.len());
-                self.sample_range(resolution, range, false, &mut frames)?;
-                Ok(frames
-                    .iter()
-                    .map(|f| f.pose.to_matrix())
-                    .collect::<Vec<_>>())
-            })
-            .collect::<Result<Vec<_>, _>>()
-            .map(|chunks| chunks.concat())
+        let finder = SpanFinder::new(self.curve.knots());
+        // the first frame whose rotation vanishes, if any
+        let failed = AtomicUsize::new(usize::MAX);
+        out.clear();
+        with_degree!(self.degree(), d => out.par_extend(
+            (0..resolution + 1).into_par_iter().with_min_len(SAMPLE_CHUNK).map(|z| {
+                let u = parameter(z, resolution);
+                let h = self.point_with(d, finder.span(u), u);
+                matrix_from_dual(&h, self.vanishing).unwrap_or_else(|| {
+                    failed.fetch_min(z, Ordering::Relaxed);
+                    Matrix4::zeros()
+                })
+            }),
+        ));
+        match failed.into_inner() {
+            usize::MAX => Ok(()),
+            z => {
+                out.clear();
+                Err(MotionError::VanishingRealPart {
+                    u: parameter(z, resolution),
+                })
+            }
+        }
     }
 
     /// Frames `range` (indices `z`) of the sampling at `resolution`, appended to `out`,
@@ -230,12 +255,18 @@ impl Motion {
     /// `sum N_i(u) H_i` over the span.
     #[inline]
     fn point_in_span(&self, span: usize, u: f64) -> Point8 {
-        let p = self.degree();
+        self.point_with(Dynamic(self.degree()), span, u)
+    }
+
+    #[inline(always)]
+    fn point_with<D: Degree>(&self, d: D, span: usize, u: f64) -> Point8 {
+        let p = d.get();
         let mut n: BasisValues = Default::default();
-        basis_functions(span, u, p, self.curve.knots().as_slice(), &mut n);
-        let mut h = Point8::zeros();
-        for (b, c) in n[..=p].iter().zip(&self.homogeneous[span - p..=span]) {
-            h += c * *b;
+        basis_in(span, u, d, self.curve.knots().as_slice(), &mut n);
+        let control = &self.homogeneous[span - p..=span];
+        let mut h = control[0] * n[0];
+        for i in 1..=p {
+            h += control[i] * n[i];
         }
         h
     }
@@ -273,6 +304,35 @@ impl Motion {
             - t * (2.0 * a.dot(&a1) / n2);
         Ok(Velocity { linear, angular })
     }
+}
+
+/// The rational map straight to a matrix: with `s = 2 / |A|^2`, the rotation of
+/// `A/|A|` and `t = s vec(B A*)`; `None` where `|A|` vanishes.
+#[inline(always)]
+fn matrix_from_dual(h: &Point8, vanishing: f64) -> Option<Matrix4<f64>> {
+    let (x, y, z, w) = (h[0], h[1], h[2], h[3]);
+    let n2 = x * x + y * y + z * z + w * w;
+    if !(n2 > vanishing * vanishing) {
+        return None;
+    }
+    let s = 2.0 / n2;
+    let (bx, by, bz, bw) = (h[4], h[5], h[6], h[7]);
+    let (xs, ys, zs) = (x * s, y * s, z * s);
+    let (wx, wy, wz) = (w * xs, w * ys, w * zs);
+    let (xx, xy, xz) = (x * xs, x * ys, x * zs);
+    let (yy, yz, zz) = (y * ys, y * zs, z * zs);
+    // vec(B A*) = w b - bw a + a x b
+    let tx = s * (w * bx - bw * x + (y * bz - z * by));
+    let ty = s * (w * by - bw * y + (z * bx - x * bz));
+    let tz = s * (w * bz - bw * z + (x * by - y * bx));
+    #[rustfmt::skip]
+    let m = Matrix4::new(
+        1.0 - (yy + zz), xy - wz, xz + wy, tx,
+        xy + wz, 1.0 - (xx + zz), yz - wx, ty,
+        xz - wy, yz + wx, 1.0 - (xx + yy), tz,
+        0.0, 0.0, 0.0, 1.0,
+    );
+    Some(m)
 }
 
 /// `vec(p q*)`, without forming the scalar part.
@@ -334,6 +394,19 @@ mod tests {
         let q = Quaternion::new(-0.7, 0.2, 0.1, 1.5);
         let full = p * q.conjugate();
         assert!((vec_mul_conj(&p, &q) - full.imag()).amax() < 1e-15);
+    }
+
+    #[test]
+    fn fast_matrix_map_agrees_with_the_pose_map() {
+        let m = motion(Method::Polar, Some(vec![1.0, 2.5, 0.4, 1.2]));
+        for &u in &[0.0, 0.13, 0.5, 0.77, 1.0] {
+            let h = m.point_in_span(m.curve.knots().find_span(u), u);
+            let fast = matrix_from_dual(&h, m.vanishing).unwrap();
+            assert!(
+                (fast - m.pose_at(u).unwrap().to_matrix()).amax() < 1e-14,
+                "u = {u}"
+            );
+        }
     }
 
     #[test]

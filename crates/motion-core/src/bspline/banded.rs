@@ -1,6 +1,7 @@
 //! Banded linear solves with eight right-hand sides (one per coordinate of R^8),
 //! `O(n p^2)` in time and `O(n p)` in memory.
 
+use super::basis::{Degree, with_degree};
 use crate::{MotionError, Point8};
 
 /// Pivots smaller than this, relative to the row's scale, count as singular.
@@ -34,38 +35,48 @@ impl BandMatrix {
     /// Solves `A x = b` in place by Gaussian elimination without pivoting, which is
     /// stable for totally positive matrices such as B-spline collocation matrices
     /// (de Boor and Pinkus, 1977).
-    pub(crate) fn solve_in_place(mut self, rhs: &mut [Point8]) -> Result<(), MotionError> {
-        let (n, p, w) = (self.n, self.p, 2 * self.p + 1);
+    pub(crate) fn solve_in_place(self, rhs: &mut [Point8]) -> Result<(), MotionError> {
+        let p = self.p;
+        with_degree!(p, d => self.solve_with(d, rhs))
+    }
+
+    fn solve_with<D: Degree>(mut self, d: D, rhs: &mut [Point8]) -> Result<(), MotionError> {
+        let (n, p) = (self.n, d.get());
+        let w = 2 * p + 1;
         let a = &mut self.band;
-        let at = |row: usize, col: usize| row * w + col + p - row;
         for k in 0..n {
-            let pivot = a[at(k, k)];
-            let scale = a[k * w..(k + 1) * w]
+            // row k holds columns k-p..=k+p at offsets 0..w; the pivot sits at offset p
+            let row_k = k * w;
+            let pivot = a[row_k + p];
+            let scale = a[row_k..row_k + w]
                 .iter()
                 .fold(0.0f64, |m, v| m.max(v.abs()));
             if pivot.abs() <= PIVOT_TOLERANCE * scale.max(f64::MIN_POSITIVE) || !pivot.is_finite() {
                 return Err(MotionError::Singular { control_point: k });
             }
-            let last = (k + p).min(n - 1);
-            for i in k + 1..=last {
-                let factor = a[at(i, k)] / pivot;
+            let below = p.min(n - 1 - k);
+            let rk = rhs[k];
+            for i in 1..=below {
+                // row k+i holds column k at offset p-i, column k+j at offset p-i+j
+                let row_i = (k + i) * w + p - i;
+                let factor = a[row_i] / pivot;
                 if factor == 0.0 {
                     continue;
                 }
-                a[at(i, k)] = 0.0;
-                for j in k + 1..=last {
-                    a[at(i, j)] -= factor * a[at(k, j)];
+                a[row_i] = 0.0;
+                for j in 1..=p {
+                    a[row_i + j] -= factor * a[row_k + p + j];
                 }
-                let rk = rhs[k];
-                rhs[i] -= rk * factor;
+                rhs[k + i] -= rk * factor;
             }
         }
         for k in (0..n).rev() {
+            let row_k = k * w + p;
             let mut x = rhs[k];
-            for j in k + 1..=(k + p).min(n - 1) {
-                x -= rhs[j] * a[at(k, j)];
+            for j in 1..=p.min(n - 1 - k) {
+                x -= rhs[k + j] * a[row_k + j];
             }
-            rhs[k] = x / a[at(k, k)];
+            rhs[k] = x / a[row_k];
         }
         Ok(())
     }
@@ -96,7 +107,7 @@ impl SymmetricBand {
     }
 
     /// Adds to entry `(i, j)` for `j <= i <= j + p`.
-    #[inline]
+    #[cfg(test)]
     pub(crate) fn add(&mut self, i: usize, j: usize, value: f64) {
         self.band[i * (self.p + 1) + i - j] += value;
     }

@@ -48,6 +48,76 @@ pub fn find_span(n: usize, p: usize, u: f64, knots: &[f64]) -> usize {
 /// ```
 #[inline]
 pub fn basis_functions(span: usize, u: f64, p: usize, knots: &[f64], out: &mut BasisValues) {
+    basis_in(span, u, Dynamic(p), knots, out);
+}
+
+/// A degree known at compile time ([`Fixed`]) or only at run time ([`Dynamic`]): hot
+/// loops are written once over `D: Degree` and, for the common degrees, compiled with
+/// constant bounds so they unroll.
+pub(crate) trait Degree: Copy + Send + Sync {
+    fn get(self) -> usize;
+}
+
+/// A degree fixed at compile time.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Fixed<const P: usize>;
+
+impl<const P: usize> Degree for Fixed<P> {
+    #[inline(always)]
+    fn get(self) -> usize {
+        P
+    }
+}
+
+/// A degree known only at run time.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Dynamic(pub(crate) usize);
+
+impl Degree for Dynamic {
+    #[inline(always)]
+    fn get(self) -> usize {
+        self.0
+    }
+}
+
+/// Runs `$body` with `$d` bound to the degree `$p` as a [`Degree`]: [`Fixed`] for 1 to 5,
+/// [`Dynamic`] above.
+macro_rules! with_degree {
+    ($p:expr, $d:ident => $body:expr) => {
+        match $p {
+            1 => {
+                let $d = $crate::bspline::basis::Fixed::<1>;
+                $body
+            }
+            2 => {
+                let $d = $crate::bspline::basis::Fixed::<2>;
+                $body
+            }
+            3 => {
+                let $d = $crate::bspline::basis::Fixed::<3>;
+                $body
+            }
+            4 => {
+                let $d = $crate::bspline::basis::Fixed::<4>;
+                $body
+            }
+            5 => {
+                let $d = $crate::bspline::basis::Fixed::<5>;
+                $body
+            }
+            p => {
+                let $d = $crate::bspline::basis::Dynamic(p);
+                $body
+            }
+        }
+    };
+}
+pub(crate) use with_degree;
+
+/// A2.2 for any [`Degree`].
+#[inline(always)]
+pub(crate) fn basis_in<D: Degree>(span: usize, u: f64, d: D, knots: &[f64], out: &mut BasisValues) {
+    let p = d.get();
     let mut left = [0.0; MAX_DEGREE + 1];
     let mut right = [0.0; MAX_DEGREE + 1];
     out[0] = 1.0;

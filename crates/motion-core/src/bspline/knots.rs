@@ -126,6 +126,64 @@ impl KnotVector {
     }
 }
 
+/// Constant-time span search for many parameters: a table of the span at each cell of
+/// a uniform grid over `[0, 1]`, finer than the knots, then a short walk.
+#[derive(Debug, Clone)]
+pub(crate) struct SpanFinder<'a> {
+    knots: &'a [f64],
+    /// The last control point index, `n`.
+    n: usize,
+    p: usize,
+    cells: Vec<u32>,
+    scale: f64,
+}
+
+impl<'a> SpanFinder<'a> {
+    /// The most steps a lookup walks before it bisects instead.
+    const WALK: usize = 8;
+
+    pub(crate) fn new(knots: &'a KnotVector) -> Self {
+        let n = knots.control_count() - 1;
+        let p = knots.degree;
+        let count = (2 * (n + 1)).max(16);
+        let scale = count as f64;
+        let mut cells = Vec::with_capacity(count);
+        let mut span = p;
+        for c in 0..count {
+            let u = c as f64 / scale;
+            while span < n && u >= knots.knots[span + 1] {
+                span += 1;
+            }
+            cells.push(span as u32);
+        }
+        Self {
+            knots: &knots.knots,
+            n,
+            p,
+            cells,
+            scale,
+        }
+    }
+
+    /// The span of `u` in `[0, 1]`, as [`find_span`] gives it.
+    #[inline]
+    pub(crate) fn span(&self, u: f64) -> usize {
+        let c = ((u * self.scale) as usize).min(self.cells.len() - 1);
+        let mut span = self.cells[c] as usize;
+        // u * scale may round up into the next cell
+        while span > self.p && self.knots[span] > u {
+            span -= 1;
+        }
+        for _ in 0..Self::WALK {
+            if span >= self.n || u < self.knots[span + 1] {
+                return span;
+            }
+            span += 1;
+        }
+        find_span(self.n, self.p, u, self.knots)
+    }
+}
+
 fn check_shape(degree: usize, control_points: usize) -> Result<(), KnotProblem> {
     if degree == 0 || degree > MAX_DEGREE || control_points <= degree {
         // The callers check degree and count with better messages; this guards the API.
@@ -207,6 +265,25 @@ mod tests {
                 max: 2
             })
         );
+    }
+
+    #[test]
+    fn span_finder_agrees_with_bisection() {
+        // clustered knots, some cells hold many of them
+        let mut knots = vec![0.0; 4];
+        knots.extend((1..40).map(|i| 0.3 + i as f64 * 1e-4));
+        knots.extend([0.5, 0.50000001, 0.9]);
+        knots.extend([1.0; 4]);
+        let count = knots.len() - 4;
+        let k = KnotVector::try_new(knots, 3, count).unwrap();
+        let finder = SpanFinder::new(&k);
+        for i in 0..=20_000 {
+            let u = i as f64 / 20_000.0;
+            assert_eq!(finder.span(u), k.find_span(u), "u = {u}");
+        }
+        for &u in k.as_slice() {
+            assert_eq!(finder.span(u), k.find_span(u), "u = {u}");
+        }
     }
 
     #[test]

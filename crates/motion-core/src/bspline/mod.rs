@@ -9,4 +9,5 @@ mod solve;
 pub use curve::BSplineCurve;
 pub(crate) use curve::check_weights;
 pub use knots::KnotVector;
+pub(crate) use knots::SpanFinder;
 pub use solve::{Ends, interpolate, least_squares};

@@ -4,8 +4,9 @@
 use rayon::prelude::*;
 
 use super::KnotVector;
+use super::SpanFinder;
 use super::banded::{BandMatrix, SymmetricBand};
-use super::basis::{BasisValues, basis_functions};
+use super::basis::{BasisValues, Degree, basis_in, with_degree};
 use crate::{MotionError, Point8};
 
 /// How the ends of an approximation are treated.
@@ -56,15 +57,7 @@ where
     check_params(params)?;
     schoenberg_whitney(params, knots, 0..count)?;
     let p = knots.degree();
-    let mut matrix = BandMatrix::zeros(count, p);
-    let mut n: BasisValues = Default::default();
-    for (k, &u) in params.iter().enumerate() {
-        let span = knots.find_span(u);
-        basis_functions(span, u, p, knots.as_slice(), &mut n);
-        for (i, &b) in n[..=p].iter().enumerate() {
-            matrix.set(k, span - p + i, b);
-        }
-    }
+    let matrix = with_degree!(p, d => collocation(d, params, knots));
     let mut points: Vec<Point8> = (0..count)
         .into_par_iter()
         .with_min_len(CHUNK)
@@ -142,6 +135,26 @@ where
     Ok(rhs)
 }
 
+/// The collocation matrix `N_(k,i) = N_(i,p)(params[k])`, banded by Schoenberg-Whitney.
+fn collocation<D: Degree>(d: D, params: &[f64], knots: &KnotVector) -> BandMatrix {
+    let p = d.get();
+    let k = knots.as_slice();
+    let last = knots.control_count() - 1;
+    let mut matrix = BandMatrix::zeros(params.len(), p);
+    let mut n: BasisValues = Default::default();
+    let mut span = p;
+    for (row, &u) in params.iter().enumerate() {
+        while span < last && u >= k[span + 1] {
+            span += 1;
+        }
+        basis_in(span, u, d, k, &mut n);
+        for i in 0..=p {
+            matrix.set(row, span - p + i, n[i]);
+        }
+    }
+    matrix
+}
+
 /// `N^T N` and `N^T X`, accumulated over chunks of the data in parallel. Each chunk
 /// touches only the rows its parameters reach, so memory stays `O(n p)` per worker.
 fn normal_equations<F>(params: &[f64], data: &F, knots: &KnotVector) -> (SymmetricBand, Vec<Point8>)
@@ -150,31 +163,12 @@ where
 {
     let count = knots.control_count();
     let p = knots.degree();
+    let finder = SpanFinder::new(knots);
     let chunk = CHUNK.max(params.len().div_ceil(4 * rayon::current_num_threads()));
     let parts: Vec<(usize, SymmetricBand, Vec<Point8>)> = params
         .par_chunks(chunk)
         .enumerate()
-        .map(|(c, us)| {
-            let start = c * chunk;
-            let first_row = knots.find_span(us[0]) - p;
-            let rows = knots.find_span(us[us.len() - 1]) + 1 - first_row;
-            let mut gram = SymmetricBand::zeros(rows, p);
-            let mut rhs = vec![Point8::zeros(); rows];
-            let mut n: BasisValues = Default::default();
-            for (k, &u) in us.iter().enumerate() {
-                let span = knots.find_span(u);
-                basis_functions(span, u, p, knots.as_slice(), &mut n);
-                let x = data(start + k);
-                let base = span - p - first_row;
-                for i in 0..=p {
-                    rhs[base + i] += x * n[i];
-                    for j in 0..=i {
-                        gram.add(base + i, base + j, n[i] * n[j]);
-                    }
-                }
-            }
-            (first_row, gram, rhs)
-        })
+        .map(|(c, us)| with_degree!(p, d => accumulate(d, us, c * chunk, data, knots, &finder)))
         .collect();
     let mut gram = SymmetricBand::zeros(count, p);
     let mut rhs = vec![Point8::zeros(); count];
@@ -191,6 +185,48 @@ where
         }
     }
     (gram, rhs)
+}
+
+/// One chunk's share of the normal equations: data `start..start + us.len()`.
+#[inline(always)]
+fn accumulate<D: Degree, F>(
+    d: D,
+    us: &[f64],
+    start: usize,
+    data: &F,
+    knots: &KnotVector,
+    finder: &SpanFinder,
+) -> (usize, SymmetricBand, Vec<Point8>)
+where
+    F: Fn(usize) -> Point8 + Sync,
+{
+    let p = d.get();
+    let w = p + 1;
+    let k = knots.as_slice();
+    let last = knots.control_count() - 1;
+    let first_row = finder.span(us[0]) - p;
+    let rows = finder.span(us[us.len() - 1]) + 1 - first_row;
+    let mut gram = SymmetricBand::zeros(rows, p);
+    let mut rhs = vec![Point8::zeros(); rows];
+    let mut n: BasisValues = Default::default();
+    let mut span = first_row + p;
+    for (i, &u) in us.iter().enumerate() {
+        while span < last && u >= k[span + 1] {
+            span += 1;
+        }
+        basis_in(span, u, d, k, &mut n);
+        let x = data(start + i);
+        let base = span - p - first_row;
+        for a in 0..=p {
+            rhs[base + a] += x * n[a];
+            let row = &mut gram.band[(base + a) * w..(base + a) * w + a + 1];
+            for b in 0..=a {
+                // entry (base+a, base+b) sits at offset a-b of row base+a
+                row[a - b] += n[a] * n[b];
+            }
+        }
+    }
+    (first_row, gram, rhs)
 }
 
 /// Parameters must be finite, in `[0, 1]` and non-decreasing.
@@ -251,6 +287,7 @@ fn schoenberg_whitney(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bspline::basis::basis_functions;
 
     fn spline_data(params: &[f64], knots: &KnotVector, points: &[Point8]) -> Vec<Point8> {
         let curve = super::super::BSplineCurve::new(knots.clone(), points.to_vec(), None).unwrap();

@@ -1,0 +1,162 @@
+//! Criterion benchmarks of motion-core: control-point motions, interpolation,
+//! approximation and sampling from 10^3 poses (frames) up, for both methods, plus the
+//! text formats' throughput.
+//!
+//! `cargo bench -p motion-core` runs them all; `cargo bench -p motion-core -- fit/lsq`
+//! one group. Sizes go to 10^6 poses and 10^7 frames: expect minutes.
+
+#[path = "../examples/common/walk.rs"]
+mod walk;
+
+use std::time::Duration;
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use motion_core::Method;
+use motion_core::design::{ControlOptions, FitOptions, control_motion, fit};
+use motion_core::io::{Export, InputFormat, OutputFormat, parse_poses, write_motion, write_poses};
+
+fn label(n: usize) -> String {
+    format!("1e{}", (n as f64).log10().round() as u32)
+}
+
+fn method_name(prefix: &str, method: Method) -> String {
+    match method {
+        Method::DualQuat => prefix.to_string(),
+        Method::Polar => format!("{prefix}-polar"),
+    }
+}
+
+fn configure<'a>(
+    c: &'a mut Criterion,
+    name: &str,
+) -> criterion::BenchmarkGroup<'a, criterion::measurement::WallTime> {
+    let mut group = c.benchmark_group(name);
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3));
+    group
+}
+
+/// The poses as control points: images, alignment, the curve.
+fn control(c: &mut Criterion) {
+    let mut group = configure(c, "control");
+    for n in [1_000, 10_000, 100_000, 1_000_000] {
+        let poses = walk::smooth_walk(n, 1);
+        group.throughput(Throughput::Elements(n as u64));
+        for method in Method::ALL {
+            let options = ControlOptions {
+                method,
+                ..Default::default()
+            };
+            group.bench_function(
+                BenchmarkId::new(method_name("bspline", method), label(n)),
+                |b| b.iter(|| control_motion(&poses, &options).expect("control")),
+            );
+        }
+    }
+    group.finish();
+}
+
+/// Interpolation (`--ctrl` = poses) and approximation (`--ctrl` = poses / 100), from
+/// poses: parameters, knots, images, the banded solve.
+fn fits(c: &mut Criterion) {
+    let mut group = configure(c, "fit");
+    for n in [1_000, 10_000, 100_000, 1_000_000] {
+        let poses = walk::smooth_walk(n, 2);
+        group.throughput(Throughput::Elements(n as u64));
+        for method in Method::ALL {
+            let interp = FitOptions {
+                method,
+                ..Default::default()
+            };
+            group.bench_function(
+                BenchmarkId::new(method_name("interp", method), label(n)),
+                |b| b.iter(|| fit(&poses, None, &interp).expect("interpolation")),
+            );
+            let lsq = FitOptions {
+                method,
+                control_points: Some(n / 100),
+                ..Default::default()
+            };
+            group.bench_function(
+                BenchmarkId::new(method_name("lsq", method), label(n)),
+                |b| b.iter(|| fit(&poses, None, &lsq).expect("approximation")),
+            );
+        }
+    }
+    group.finish();
+}
+
+/// Sampling to 4x4 matrices into a reused buffer.
+fn sample(c: &mut Criterion) {
+    let mut group = configure(c, "sample");
+    let poses = walk::smooth_walk(10_000, 3);
+    for method in Method::ALL {
+        let design = fit(
+            &poses,
+            None,
+            &FitOptions {
+                method,
+                control_points: Some(100),
+                ..Default::default()
+            },
+        )
+        .expect("fit");
+        let mut buffer = Vec::new();
+        for frames in [1_000, 10_000, 100_000, 1_000_000, 10_000_000] {
+            group.throughput(Throughput::Elements(frames as u64));
+            group.bench_function(BenchmarkId::new(method.name(), label(frames)), |b| {
+                b.iter(|| {
+                    design
+                        .motion
+                        .sample_into(frames - 1, &mut buffer)
+                        .expect("sample")
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+/// Text in and out: parsing a TUM file, writing CSV, in bytes per second.
+fn text(c: &mut Criterion) {
+    let mut group = configure(c, "io");
+    let poses = walk::smooth_walk(100_000, 4);
+    let times: Vec<f64> = (0..poses.len()).map(|k| 1.3e9 + k as f64 * 1e-3).collect();
+    let mut tum = Vec::new();
+    write_poses(&poses, Some(&times), InputFormat::Tum, &mut tum).expect("write TUM");
+    group.throughput(Throughput::Bytes(tum.len() as u64));
+    group.bench_function("parse/tum/1e5", |b| {
+        b.iter(|| parse_poses(&tum, None).expect("parse"))
+    });
+    let design = fit(
+        &poses[..10_000],
+        None,
+        &FitOptions {
+            control_points: Some(100),
+            ..Default::default()
+        },
+    )
+    .expect("fit");
+    let export = Export {
+        design: &design,
+        resolution: 99_999,
+        velocities: false,
+        time_span: None,
+        residuals: None,
+    };
+    let mut csv = Vec::new();
+    write_motion(OutputFormat::Csv, &export, &mut csv).expect("write");
+    group.throughput(Throughput::Bytes(csv.len() as u64));
+    group.bench_function("write/csv/1e5", |b| {
+        b.iter(|| {
+            csv.clear();
+            write_motion(OutputFormat::Csv, &export, &mut csv).expect("write")
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, control, fits, sample, text);
+criterion_main!(benches);

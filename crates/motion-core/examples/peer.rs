@@ -1,0 +1,176 @@
+//! Times motion-core on the data of `bench/peer.py` and writes that data for scipy.
+//!
+//! `cargo run --release -p motion-core --example peer -- OUT_DIR` writes, per case,
+//! the 8-dimensional data (dual-quaternion images of a seeded smooth random walk), its
+//! chord parameters and averaged knots as raw little-endian f64 files, times the same
+//! operations in motion-core, and prints the timings as JSON on standard output.
+
+#[path = "common/walk.rs"]
+mod walk;
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use motion_core::bspline::{BSplineCurve, Ends, KnotVector, interpolate, least_squares};
+use motion_core::design::{FitOptions, KnotPlacement, Parametrization, parameters, place_knots};
+use motion_core::space::{DualQuatSpace, ImageSpace, auto_radius};
+use motion_core::{Motion, Point8};
+
+fn write_f64(path: &Path, values: impl IntoIterator<Item = f64>) {
+    let mut out = std::io::BufWriter::new(std::fs::File::create(path).expect("create data file"));
+    for v in values {
+        out.write_all(&v.to_le_bytes()).expect("write data");
+    }
+}
+
+/// The best of `repeats` runs, in seconds.
+fn best<T>(repeats: usize, mut f: impl FnMut() -> T) -> f64 {
+    (0..repeats)
+        .map(|_| {
+            let start = Instant::now();
+            std::hint::black_box(f());
+            start.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Peak resident memory since the last reset, in bytes (Linux).
+fn peak_rss() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    line.split_whitespace()
+        .nth(1)?
+        .parse::<u64>()
+        .ok()
+        .map(|kb| kb * 1024)
+}
+
+fn reset_peak_rss() {
+    let _ = std::fs::write("/proc/self/clear_refs", "5");
+}
+
+struct Case {
+    name: &'static str,
+    poses: usize,
+    ctrl: usize,
+}
+
+fn main() {
+    let out = PathBuf::from(
+        std::env::args()
+            .nth(1)
+            .unwrap_or_else(|| "bench/out".into()),
+    );
+    std::fs::create_dir_all(&out).expect("output directory");
+    let repeats: usize = std::env::var("PEER_REPEATS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(5);
+    let cases = [
+        Case {
+            name: "lsq",
+            poses: 1_000_000,
+            ctrl: 10_000,
+        },
+        Case {
+            name: "interp",
+            poses: 100_000,
+            ctrl: 100_000,
+        },
+    ];
+    let mut results = Vec::new();
+    for case in &cases {
+        let poses = walk::smooth_walk(case.poses, 7);
+        let radius = auto_radius(&poses);
+        let params = parameters(&poses, Parametrization::Chord, radius, None).expect("parameters");
+        let knots = place_knots(&params, 3, case.ctrl, &KnotPlacement::Average).expect("knots");
+        let flips = motion_core::space::alignment_flips(&poses);
+        let points: Vec<Point8> = poses
+            .iter()
+            .zip(&flips)
+            .map(|(p, f)| {
+                let x = DualQuatSpace.to_image(p);
+                if *f { -x } else { x }
+            })
+            .collect();
+        let dir = out.join(case.name);
+        std::fs::create_dir_all(&dir).expect("case directory");
+        write_f64(&dir.join("x.f64"), params.iter().copied());
+        write_f64(&dir.join("t.f64"), knots.as_slice().iter().copied());
+        write_f64(
+            &dir.join("y.f64"),
+            points
+                .iter()
+                .flat_map(|p| p.iter().copied().collect::<Vec<_>>()),
+        );
+        let data = |k: usize| points[k];
+        match case.name {
+            "lsq" => {
+                let free = best(repeats, || {
+                    least_squares(&params, data, &knots, Ends::Free).expect("lsq")
+                });
+                let pinned = best(repeats, || {
+                    least_squares(&params, data, &knots, Ends::Pinned).expect("lsq")
+                });
+                let options = FitOptions {
+                    control_points: Some(case.ctrl),
+                    ..FitOptions::default()
+                };
+                let full = best(repeats, || {
+                    motion_core::design::fit(&poses, None, &options).expect("fit")
+                });
+                reset_peak_rss();
+                let before = peak_rss().unwrap_or(0);
+                let design = motion_core::design::fit(&poses, None, &options).expect("fit");
+                let peak = peak_rss().unwrap_or(0);
+                let pose_bytes = (poses.len() * std::mem::size_of::<motion_core::Pose>()) as f64;
+                // sampling the fitted curve at 10^6 frames, to matrices
+                let frames = 1_000_000;
+                let mut buffer = Vec::new();
+                let sample = best(repeats, || {
+                    design
+                        .motion
+                        .sample_into(frames - 1, &mut buffer)
+                        .expect("sample")
+                });
+                // the same curve as plain 8-dimensional B-spline, for scipy's BSpline
+                let control = least_squares(&params, data, &knots, Ends::Free).expect("lsq");
+                write_f64(
+                    &dir.join("c.f64"),
+                    control
+                        .iter()
+                        .flat_map(|p| p.iter().copied().collect::<Vec<_>>()),
+                );
+                let curve = BSplineCurve::new(knots.clone(), control, None).expect("curve");
+                let motion = Motion::new(curve, &DualQuatSpace, radius);
+                let sample_free = best(repeats, || {
+                    motion.sample_into(frames - 1, &mut buffer).expect("sample")
+                });
+                let sample_fresh = best(repeats, || motion.sample(frames - 1).expect("sample"));
+                results.push(format!(
+                    "\"lsq_free\": {free}, \"lsq_pinned\": {pinned}, \"fit_from_poses\": {full}, \
+                     \"fit_peak_rss\": {peak}, \"rss_before_fit\": {before}, \"pose_array_bytes\": {pose_bytes}, \
+                     \"sample_matrices\": {sample_free}, \"sample_fresh\": {sample_fresh}, \"sample_fitted\": {sample}, \"frames\": {frames}"
+                ));
+            }
+            "interp" => {
+                let t = best(repeats, || {
+                    interpolate(&params, data, &knots).expect("interpolate")
+                });
+                let options = FitOptions::default();
+                let full = best(repeats, || {
+                    motion_core::design::fit(&poses, None, &options).expect("fit")
+                });
+                results.push(format!("\"interp\": {t}, \"interp_from_poses\": {full}"));
+            }
+            _ => unreachable!(),
+        }
+        let _ = KnotVector::clamped_uniform(1, 2);
+    }
+    println!(
+        "{{\"threads\": {}, {}}}",
+        rayon::current_num_threads(),
+        results.join(", ")
+    );
+}
