@@ -1,2 +1,21 @@
-//! motion-viewer: placeholder while the viewer is built.
-fn main() {}
+//! `motion-viewer [FILE]`: the window, or with `--screenshot` one offscreen frame.
+
+use std::process::ExitCode;
+
+use clap::Parser as _;
+use motion_viewer::{Args, app, headless};
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    let outcome = match args.screenshot.clone() {
+        Some(out) => headless::run(&args, &out).map_err(|e| format!("{e:#}")),
+        None => app::run_window(args),
+    };
+    match outcome {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("motion-viewer: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,399 @@
+//! Computing the motions: what one job needs ([`JobSpec`]), the computation itself
+//! ([`compute`], also used by the headless screenshot), and the worker thread that
+//! runs it off the UI thread ([`Worker`]).
+
+use std::sync::Arc;
+use std::sync::mpsc::{self, Receiver, Sender};
+use std::thread;
+use std::time::{Duration, Instant};
+
+use glam::{DQuat, DVec3, Mat4};
+use motion_core::bspline::Ends;
+use motion_core::design::{
+    ControlOptions, Design, FitOptions, KnotPlacement, Parametrization, Residuals, control_motion,
+    fit,
+};
+use motion_core::{Method, Pose};
+
+use super::state::Settings;
+use crate::layers::MotionKind;
+
+/// Everything one motion depends on. Two equal specs give the same motion, so the app
+/// recomputes only when the spec of a shown motion changes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JobSpec {
+    /// Which motion.
+    pub kind: MotionKind,
+    /// The document's pose version.
+    pub poses_version: u64,
+    /// The degree.
+    pub degree: usize,
+    /// Number of control points (fits).
+    pub ctrl: usize,
+    /// Frames minus one.
+    pub resolution: usize,
+    /// The hand-set radius.
+    pub radius: Option<f64>,
+    /// Data parameters (fits).
+    pub params: Parametrization,
+    /// Knots as typed.
+    pub knots: String,
+    /// Free ends (approximations).
+    pub free_ends: bool,
+    /// Weights (control-point motion).
+    pub weights: Option<Vec<f64>>,
+    /// Hemisphere alignment.
+    pub align: bool,
+    /// The image space.
+    pub method: Method,
+}
+
+impl JobSpec {
+    /// The spec of motion `kind` for `count` poses of version `poses_version`; fields
+    /// a motion does not use are left at fixed values so they do not cause recomputes.
+    pub fn new(
+        kind: MotionKind,
+        settings: &Settings,
+        count: usize,
+        has_timestamps: bool,
+        poses_version: u64,
+    ) -> Self {
+        let fit = kind != MotionKind::BSpline;
+        Self {
+            kind,
+            poses_version,
+            degree: settings.degree_for(count),
+            ctrl: if fit { settings.ctrl_for(count) } else { count },
+            resolution: settings.resolution,
+            radius: settings.radius_override(),
+            params: if fit {
+                settings.params_for(has_timestamps)
+            } else {
+                Parametrization::Uniform
+            },
+            knots: settings.knots.trim().to_owned(),
+            free_ends: fit && settings.free_ends,
+            weights: if fit { None } else { settings.weights.clone() },
+            align: settings.align,
+            method: match kind {
+                MotionKind::BSpline => settings.bspline_method,
+                MotionKind::DualQuat => Method::DualQuat,
+                MotionKind::Polar => Method::Polar,
+            },
+        }
+    }
+}
+
+/// A computed motion, ready to draw, play and export.
+#[derive(Debug, Clone)]
+pub struct MotionResult {
+    /// The spec it was computed from.
+    pub spec: JobSpec,
+    /// The designed motion.
+    pub design: Design,
+    /// The frames at `u = z / resolution`.
+    pub frames: Vec<Mat4>,
+    /// The control points mapped to poses (corners of the control polygon).
+    pub control_poses: Vec<Mat4>,
+    /// Residuals at the data (fits).
+    pub residuals: Option<Residuals>,
+    /// Time the fit, sampling and residuals took.
+    pub elapsed: Duration,
+}
+
+/// What a job produced: the motion, or the message to show.
+pub type Outcome = Result<Arc<MotionResult>, String>;
+
+/// Computes one motion: the design, its frames, control poses and residuals.
+pub fn compute(
+    spec: &JobSpec,
+    poses: &[Pose],
+    timestamps: Option<&[f64]>,
+) -> Result<MotionResult, String> {
+    let start = Instant::now();
+    let knots = spec.knots.parse::<KnotPlacement>()?;
+    let design = match spec.kind {
+        MotionKind::BSpline => control_motion(
+            poses,
+            &ControlOptions {
+                degree: spec.degree,
+                method: spec.method,
+                knots: match knots {
+                    KnotPlacement::Given(k) => Some(k),
+                    KnotPlacement::Uniform | KnotPlacement::Average => None,
+                },
+                weights: spec.weights.clone(),
+                align: spec.align,
+                radius: spec.radius,
+            },
+        ),
+        MotionKind::DualQuat | MotionKind::Polar => fit(
+            poses,
+            timestamps,
+            &FitOptions {
+                degree: spec.degree,
+                control_points: Some(spec.ctrl),
+                method: spec.method,
+                params: spec.params,
+                knots,
+                ends: if spec.free_ends {
+                    Ends::Free
+                } else {
+                    Ends::Pinned
+                },
+                align: spec.align,
+                radius: spec.radius,
+            },
+        ),
+    }
+    .map_err(|e| e.to_string())?;
+    let frames = design
+        .motion
+        .sample(spec.resolution)
+        .map_err(|e| e.to_string())?
+        .iter()
+        .map(|m| {
+            let mut cols = [0f32; 16];
+            for (c, v) in cols.iter_mut().zip(m.as_slice()) {
+                *c = *v as f32;
+            }
+            Mat4::from_cols_array(&cols)
+        })
+        .collect();
+    let residuals = design
+        .residuals(poses)
+        .transpose()
+        .map_err(|e| e.to_string())?;
+    let control_poses = control_poses(&design);
+    Ok(MotionResult {
+        spec: spec.clone(),
+        design,
+        frames,
+        control_poses,
+        residuals,
+        elapsed: start.elapsed(),
+    })
+}
+
+/// The control points of a design as poses, through the same rational map as the
+/// curve (`R(A/|A|)`, `t = 2 vec(B A*) / |A|^2`); points whose `A` vanishes are left out.
+pub fn control_poses(design: &Design) -> Vec<Mat4> {
+    let motion = &design.motion;
+    let Ok(space) = motion.method().space(motion.radius()) else {
+        return Vec::new();
+    };
+    motion
+        .curve()
+        .control_points()
+        .iter()
+        .filter_map(|p| {
+            let d = space.to_dual(p);
+            let a = DQuat::from_xyzw(d[0], d[1], d[2], d[3]);
+            let b = DQuat::from_xyzw(d[4], d[5], d[6], d[7]);
+            let n2 = a.length_squared();
+            if !(n2 > 1e-18) {
+                return None;
+            }
+            let t = b * a.conjugate();
+            let t = DVec3::new(t.x, t.y, t.z) * (2.0 / n2);
+            let r = (a / n2.sqrt()).as_quat();
+            Some(Mat4::from_rotation_translation(r.normalize(), t.as_vec3()))
+        })
+        .collect()
+}
+
+/// A job for the worker.
+#[derive(Debug, Clone)]
+pub struct Job {
+    /// What to compute.
+    pub spec: JobSpec,
+    /// The poses (shared, not copied).
+    pub poses: Arc<Vec<Pose>>,
+    /// Their timestamps.
+    pub timestamps: Option<Arc<Vec<f64>>>,
+}
+
+/// A finished job.
+#[derive(Debug, Clone)]
+pub struct Done {
+    /// The spec it was for.
+    pub spec: JobSpec,
+    /// The motion, or what went wrong.
+    pub outcome: Outcome,
+}
+
+/// A thread that computes motions. Jobs queue in a channel; when several for the same
+/// motion are waiting, only the newest is computed.
+#[derive(Debug)]
+pub struct Worker {
+    jobs: Sender<Job>,
+    done: Receiver<Done>,
+}
+
+impl Worker {
+    /// Starts the thread; `wake` is called after each finished job (to repaint the UI).
+    pub fn spawn(wake: impl Fn() + Send + 'static) -> Self {
+        let (jobs, job_rx) = mpsc::channel::<Job>();
+        let (done_tx, done) = mpsc::channel();
+        let spawned = thread::Builder::new()
+            .name("motion-viewer fits".to_owned())
+            .spawn(move || {
+                while let Ok(first) = job_rx.recv() {
+                    let mut latest: [Option<Job>; 3] = [None, None, None];
+                    let i = first.spec.kind.index();
+                    latest[i] = Some(first);
+                    while let Ok(next) = job_rx.try_recv() {
+                        let i = next.spec.kind.index();
+                        latest[i] = Some(next);
+                    }
+                    for job in latest.into_iter().flatten() {
+                        let outcome = compute(
+                            &job.spec,
+                            &job.poses,
+                            job.timestamps.as_deref().map(Vec::as_slice),
+                        )
+                        .map(Arc::new);
+                        if done_tx
+                            .send(Done {
+                                spec: job.spec,
+                                outcome,
+                            })
+                            .is_err()
+                        {
+                            return;
+                        }
+                        wake();
+                    }
+                }
+            });
+        if spawned.is_err() {
+            // No thread: the channel is closed and `submit` reports it; nothing panics.
+            let (jobs, _) = mpsc::channel();
+            return Self { jobs, done };
+        }
+        Self { jobs, done }
+    }
+
+    /// Queues a job; false when the worker has gone.
+    pub fn submit(&self, job: Job) -> bool {
+        self.jobs.send(job).is_ok()
+    }
+
+    /// A finished job, if one is waiting.
+    pub fn try_recv(&self) -> Option<Done> {
+        self.done.try_recv().ok()
+    }
+
+    /// Waits up to `timeout` for a finished job.
+    pub fn recv_timeout(&self, timeout: Duration) -> Option<Done> {
+        self.done.recv_timeout(timeout).ok()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::app::state::Document;
+
+    fn spec(kind: MotionKind, settings: &Settings) -> JobSpec {
+        JobSpec::new(kind, settings, 4, false, 0)
+    }
+
+    #[test]
+    fn every_motion_of_the_default_poses_computes() {
+        let doc = Document::bundled();
+        let settings = Settings::default();
+        for kind in MotionKind::ALL {
+            let r = compute(&spec(kind, &settings), &doc.poses, None).unwrap();
+            assert_eq!(r.frames.len(), 101);
+            assert_eq!(r.control_poses.len(), 4);
+            assert_eq!(r.residuals.is_some(), kind != MotionKind::BSpline);
+            // every motion starts on the first pose
+            assert!(r.frames[0].w_axis.truncate().length() < 1e-5);
+        }
+    }
+
+    #[test]
+    fn control_poses_of_an_interpolation_differ_from_the_data_but_of_bspline_equal_it() {
+        let doc = Document::bundled();
+        let settings = Settings::default();
+        let b = compute(&spec(MotionKind::BSpline, &settings), &doc.poses, None).unwrap();
+        for (m, p) in b.control_poses.iter().zip(doc.poses.iter()) {
+            let t = p.translation();
+            let d = m.w_axis.truncate() - glam::Vec3::new(t[0] as f32, t[1] as f32, t[2] as f32);
+            assert!(d.length() < 1e-4);
+        }
+        let f = compute(&spec(MotionKind::DualQuat, &settings), &doc.poses, None).unwrap();
+        let t = doc.poses[1].translation();
+        let d = f.control_poses[1].w_axis.truncate()
+            - glam::Vec3::new(t[0] as f32, t[1] as f32, t[2] as f32);
+        assert!(d.length() > 1e-3);
+    }
+
+    #[test]
+    fn errors_are_messages_and_bad_knots_name_the_knot() {
+        let doc = Document::bundled();
+        let settings = Settings {
+            degree: Some(7),
+            ..Default::default()
+        };
+        let e = compute(&spec(MotionKind::DualQuat, &settings), &doc.poses, None).unwrap_err();
+        assert!(e.contains("degree 7"), "{e}");
+        let settings = Settings {
+            knots: "0,0,x".to_owned(),
+            ..Default::default()
+        };
+        let e = compute(&spec(MotionKind::Polar, &settings), &doc.poses, None).unwrap_err();
+        assert!(e.contains("knot 2"), "{e}");
+    }
+
+    #[test]
+    fn unused_fields_do_not_change_the_spec() {
+        let a = Settings::default();
+        let b = Settings {
+            ctrl: Some(3),
+            free_ends: true,
+            ..Default::default()
+        };
+        assert_eq!(spec(MotionKind::BSpline, &a), spec(MotionKind::BSpline, &b));
+        assert_ne!(
+            spec(MotionKind::DualQuat, &a),
+            spec(MotionKind::DualQuat, &b)
+        );
+        let w = Settings {
+            weights: Some(vec![1.0, 2.0, 1.0, 1.0]),
+            ..Default::default()
+        };
+        assert_eq!(spec(MotionKind::Polar, &a), spec(MotionKind::Polar, &w));
+    }
+
+    #[test]
+    fn worker_computes_the_newest_job_and_wakes() {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        let wakes = Arc::new(AtomicUsize::new(0));
+        let counter = wakes.clone();
+        let worker = Worker::spawn(move || {
+            counter.fetch_add(1, Ordering::SeqCst);
+        });
+        let doc = Document::bundled();
+        let mut settings = Settings::default();
+        for resolution in [10, 20, 30] {
+            settings.resolution = resolution;
+            assert!(worker.submit(Job {
+                spec: spec(MotionKind::DualQuat, &settings),
+                poses: doc.poses.clone(),
+                timestamps: None,
+            }));
+        }
+        let mut last = None;
+        while let Some(done) = worker.recv_timeout(Duration::from_secs(20)) {
+            let frames = done.outcome.unwrap().frames.len();
+            last = Some(frames);
+            if frames == 31 {
+                break;
+            }
+        }
+        assert_eq!(last, Some(31));
+        assert!(wakes.load(Ordering::SeqCst) >= 1);
+    }
+}

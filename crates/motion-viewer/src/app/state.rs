@@ -1,0 +1,303 @@
+//! The viewer's state: the design settings (persisted), the loaded document and its
+//! edits.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use motion_core::design::{KnotPlacement, Parametrization, max_degree};
+use motion_core::io::{InputFormat, Trajectory};
+use motion_core::{Method, Pose};
+use serde::{Deserialize, Serialize};
+
+use crate::layers::{Layers, MotionKind};
+use crate::render::{OrbitCamera, UpAxis};
+
+/// The default degree, as on the command line.
+pub const DEFAULT_DEGREE: usize = 3;
+/// The default resolution, as on the command line.
+pub const DEFAULT_RESOLUTION: usize = 100;
+/// The resolution slider's range; larger values can be typed.
+pub const RESOLUTION_SLIDER_MAX: usize = 200;
+
+/// Everything the user sets that shapes the motions and the view; persisted.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Settings {
+    /// What is shown.
+    pub layers: Layers,
+    /// The degree; `None`: 3, or the highest the poses allow.
+    pub degree: Option<usize>,
+    /// Number of control points of the fits; `None`: one per pose (interpolation).
+    pub ctrl: Option<usize>,
+    /// Frames per motion minus one.
+    pub resolution: usize,
+    /// Whether the hyperspherical radius is set by hand.
+    pub manual_radius: bool,
+    /// The hand-set radius (used when `manual_radius`).
+    pub radius: f64,
+    /// Data parameters; `None`: chord, or time when the input has timestamps.
+    pub params: Option<Parametrization>,
+    /// Knots as on the command line: `average`, `uniform` or `v0,v1,...`.
+    pub knots: String,
+    /// Approximation ends free instead of pinned to the first and last pose.
+    pub free_ends: bool,
+    /// Weights of the control-point motion, one per pose; `None`: all 1.
+    pub weights: Option<Vec<f64>>,
+    /// Hemisphere alignment of the quaternions.
+    pub align: bool,
+    /// The image space of the control-point motion.
+    pub bspline_method: Method,
+    /// Factor on the automatic body size.
+    pub body_scale: f32,
+    /// Which way is up in the view.
+    pub up: UpAxis,
+    /// The motion the playback body follows.
+    pub playback: MotionKind,
+    /// Seconds for one pass of playback from `u = 0` to `u = 1`.
+    pub play_seconds: f32,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            layers: Layers::default(),
+            degree: None,
+            ctrl: None,
+            resolution: DEFAULT_RESOLUTION,
+            manual_radius: false,
+            radius: 10.0,
+            params: None,
+            knots: "average".to_owned(),
+            free_ends: false,
+            weights: None,
+            align: true,
+            bspline_method: Method::DualQuat,
+            body_scale: 1.0,
+            up: UpAxis::PlusZ,
+            playback: MotionKind::DualQuat,
+            play_seconds: 4.0,
+        }
+    }
+}
+
+impl Settings {
+    /// The degree in effect for `count` poses: the one set, or the default clamped to
+    /// what the poses allow.
+    pub fn degree_for(&self, count: usize) -> usize {
+        self.degree
+            .unwrap_or_else(|| DEFAULT_DEGREE.min(max_degree(count)).max(1))
+    }
+
+    /// The number of control points in effect for `count` poses.
+    pub fn ctrl_for(&self, count: usize) -> usize {
+        self.ctrl.unwrap_or(count)
+    }
+
+    /// The data parameters in effect.
+    pub fn params_for(&self, has_timestamps: bool) -> Parametrization {
+        self.params.unwrap_or(if has_timestamps {
+            Parametrization::Time
+        } else {
+            Parametrization::Chord
+        })
+    }
+
+    /// The hand-set radius, when it is in effect.
+    pub fn radius_override(&self) -> Option<f64> {
+        self.manual_radius.then_some(self.radius)
+    }
+
+    /// Brings degree, control points and weights into the ranges `count` poses allow,
+    /// after loading a file of another size.
+    pub fn fit_to(&mut self, count: usize) {
+        let max = max_degree(count).max(1);
+        if let Some(d) = &mut self.degree {
+            *d = (*d).clamp(1, max);
+        }
+        let degree = self.degree_for(count);
+        if let Some(c) = self.ctrl {
+            self.ctrl = (c < count).then(|| c.max(degree + 1).min(count));
+        }
+        if let Some(w) = &mut self.weights
+            && w.len() != count
+        {
+            w.resize(count, 1.0);
+        }
+    }
+
+    /// The knots as core reads them, or the reason they do not parse.
+    pub fn knot_placement(&self) -> Result<KnotPlacement, String> {
+        self.knots.trim().parse::<KnotPlacement>()
+    }
+}
+
+/// Where the shown poses came from.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Source {
+    /// The default poses bundled in the binary.
+    Bundled,
+    /// A file on disk.
+    File(PathBuf),
+    /// Bytes dropped onto the window without a path.
+    Dropped(String),
+}
+
+impl Source {
+    /// How the panel names it.
+    pub fn describe(&self) -> String {
+        match self {
+            Source::Bundled => "bundled default".to_owned(),
+            Source::File(p) => p.display().to_string(),
+            Source::Dropped(name) => format!("{name} (dropped)"),
+        }
+    }
+
+    /// The path, for files.
+    pub fn path(&self) -> Option<&PathBuf> {
+        match self {
+            Source::File(p) => Some(p),
+            _ => None,
+        }
+    }
+}
+
+/// The loaded poses and the user's edits of them.
+#[derive(Debug, Clone)]
+pub struct Document {
+    /// Where they came from.
+    pub source: Source,
+    /// The trajectory as read (for its format, lines and timestamps).
+    pub trajectory: Arc<Trajectory>,
+    /// The poses as edited (equal to the trajectory's until edited).
+    pub poses: Arc<Vec<Pose>>,
+    /// Bumped on every change of `poses`, so motions know to recompute.
+    pub version: u64,
+    /// Whether any pose differs from the file.
+    pub edited: bool,
+}
+
+impl Document {
+    /// A document of a freshly read trajectory.
+    pub fn new(source: Source, trajectory: Trajectory, version: u64) -> Self {
+        let poses = Arc::new(trajectory.poses.clone());
+        Self {
+            source,
+            trajectory: Arc::new(trajectory),
+            poses,
+            version,
+            edited: false,
+        }
+    }
+
+    /// The bundled default poses.
+    pub fn bundled() -> Self {
+        match motion_core::io::parse_poses(crate::DEFAULT_POSES, None) {
+            Ok(t) => Self::new(Source::Bundled, t, 0),
+            // The bundled file is checked by a test; never leave the viewer without data.
+            Err(_) => Self::new(
+                Source::Bundled,
+                Trajectory::from_poses(vec![Pose::identity()], None),
+                0,
+            ),
+        }
+    }
+
+    /// The timestamps, when the file carries them.
+    pub fn timestamps(&self) -> Option<&[f64]> {
+        self.trajectory.timestamps.as_deref()
+    }
+
+    /// The format the poses were read in.
+    pub fn format(&self) -> InputFormat {
+        self.trajectory.format
+    }
+
+    /// Replaces pose `index`, bumping the version.
+    pub fn set_pose(&mut self, index: usize, pose: Pose) {
+        if index >= self.poses.len() || self.poses[index] == pose {
+            return;
+        }
+        Arc::make_mut(&mut self.poses)[index] = pose;
+        self.version += 1;
+        self.edited = self.poses.as_slice() != self.trajectory.poses.as_slice();
+    }
+
+    /// Undoes every edit.
+    pub fn revert(&mut self) {
+        if self.edited {
+            self.poses = Arc::new(self.trajectory.poses.clone());
+            self.version += 1;
+            self.edited = false;
+        }
+    }
+}
+
+/// What is saved between runs (besides egui's own memory and the window's geometry).
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Persisted {
+    /// The settings.
+    pub settings: Settings,
+    /// The camera.
+    pub camera: Option<OrbitCamera>,
+    /// The last file opened.
+    pub last_file: Option<PathBuf>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_follow_the_command_line() {
+        let s = Settings::default();
+        assert_eq!(s.degree_for(10), 3);
+        assert_eq!(
+            s.degree_for(3),
+            2,
+            "too few poses: the highest degree they allow"
+        );
+        assert_eq!(s.ctrl_for(10), 10);
+        assert_eq!(s.params_for(false), Parametrization::Chord);
+        assert_eq!(s.params_for(true), Parametrization::Time);
+        assert_eq!(s.resolution, 100);
+        assert_eq!(s.knot_placement(), Ok(KnotPlacement::Average));
+    }
+
+    #[test]
+    fn fit_to_clamps_into_the_new_ranges() {
+        let mut s = Settings {
+            degree: Some(5),
+            ctrl: Some(8),
+            weights: Some(vec![2.0; 9]),
+            ..Default::default()
+        };
+        s.fit_to(4);
+        assert_eq!(s.degree, Some(3));
+        assert_eq!(s.ctrl, None, "8 of 4 poses: back to interpolation");
+        assert_eq!(s.weights.as_ref().map(Vec::len), Some(4));
+        let mut s = Settings {
+            degree: Some(3),
+            ctrl: Some(2),
+            ..Default::default()
+        };
+        s.fit_to(10);
+        assert_eq!(s.ctrl, Some(4), "at least degree + 1");
+    }
+
+    #[test]
+    fn edits_bump_the_version_and_revert() {
+        let mut doc = Document::bundled();
+        assert_eq!(doc.poses.len(), 4);
+        let v = doc.version;
+        let moved = Pose::try_from_xyzw([0., 0., 0., 1.], [9., 9., 9.]).unwrap();
+        doc.set_pose(1, moved);
+        assert!(doc.edited && doc.version > v);
+        assert_eq!(doc.poses[1], moved);
+        assert_ne!(doc.trajectory.poses[1], moved);
+        doc.revert();
+        assert!(!doc.edited);
+        assert_eq!(doc.poses.as_slice(), doc.trajectory.poses.as_slice());
+        doc.set_pose(99, moved); // out of range: ignored
+    }
+}

@@ -1,0 +1,240 @@
+//! The command line: the CLI's option names, plus the viewer's own
+//! (`--screenshot`, `--size`, `--show`).
+
+use std::path::PathBuf;
+
+use clap::Parser;
+use motion_core::Method;
+use motion_core::design::{KnotPlacement, Parametrization};
+
+use crate::app::state::Settings;
+use crate::layers::{Layer, Layers, MotionKind};
+
+/// Design and inspect rational B-spline motions interactively.
+///
+/// With `--screenshot` one frame is rendered offscreen (no window, no display server)
+/// and written as PNG; otherwise a window opens in the state the options describe.
+#[derive(Debug, Clone, Default, Parser)]
+#[command(name = "motion-viewer", version, about, long_about = None)]
+pub struct Args {
+    /// A pose file (seed, TUM, KITTI or JSON); the bundled four poses when left out.
+    pub file: Option<PathBuf>,
+
+    /// Render one frame to this PNG file and exit.
+    #[arg(long, value_name = "OUT.png")]
+    pub screenshot: Option<PathBuf>,
+
+    /// Image (or window) size in pixels.
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    pub size: Option<[u32; 2]>,
+
+    /// What to show: any of data, polygon, bspline, dq, polar.
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    pub show: Option<Vec<Layer>>,
+
+    /// Degree of the motions [default: 3, or the highest the poses allow].
+    #[arg(long, value_name = "N")]
+    pub degree: Option<usize>,
+
+    /// Number of control points of the fits [default: number of poses].
+    #[arg(long, value_name = "N")]
+    pub ctrl: Option<usize>,
+
+    /// Image space of the B-spline motion with the poses as control points (the fits
+    /// are shown in both); also the motion played back.
+    #[arg(long, value_name = "dq|polar")]
+    pub method: Option<Method>,
+
+    /// Data parameters [default: chord, or time when the input has timestamps].
+    #[arg(long, value_name = "uniform|chord|centripetal|time")]
+    pub params: Option<Parametrization>,
+
+    /// Knot placement, or the whole knot vector.
+    #[arg(
+        long,
+        value_name = "uniform|average|v0,v1,...",
+        allow_hyphen_values = true
+    )]
+    pub knots: Option<KnotPlacement>,
+
+    /// Let the ends of an approximation move off the first and last pose.
+    #[arg(long)]
+    pub free_ends: bool,
+
+    /// Turn hemisphere alignment of the quaternions off.
+    #[arg(long)]
+    pub no_align: bool,
+
+    /// Hyperspherical radius of the polar decomposition [default: 24 L / pi].
+    #[arg(long, value_name = "R", allow_negative_numbers = true)]
+    pub radius: Option<f64>,
+
+    /// Weights of the control-point motion, one per pose.
+    #[arg(long, value_name = "w0,w1,...", value_parser = parse_weights, allow_hyphen_values = true)]
+    pub weights: Option<Weights>,
+
+    /// Frames per motion, minus one [default: 100].
+    #[arg(long, value_name = "N")]
+    pub resolution: Option<usize>,
+}
+
+fn parse_size(s: &str) -> Result<[u32; 2], String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("size `{s}` is not WxH, e.g. 1280x800"))?;
+    let dim = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .ok()
+            .filter(|&n| (1..=16384).contains(&n))
+            .ok_or_else(|| format!("size `{s}`: `{v}` is not a whole number from 1 to 16384"))
+    };
+    Ok([dim(w)?, dim(h)?])
+}
+
+/// A list of weights (a newtype: clap reads a `Vec` as repeated values).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Weights(pub Vec<f64>);
+
+fn parse_weights(s: &str) -> Result<Weights, String> {
+    s.split(',')
+        .enumerate()
+        .map(|(i, v)| {
+            v.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("weight w{i} is `{}`: give numbers w0,w1,...", v.trim()))
+        })
+        .collect::<Result<_, _>>()
+        .map(Weights)
+}
+
+impl Args {
+    /// Applies the options given to `settings`, leaving the rest as they are.
+    pub fn apply(&self, settings: &mut Settings) {
+        if let Some(show) = &self.show {
+            settings.layers = Layers::only(show);
+        }
+        if let Some(d) = self.degree {
+            settings.degree = Some(d);
+        }
+        if let Some(c) = self.ctrl {
+            settings.ctrl = Some(c);
+        }
+        if let Some(m) = self.method {
+            settings.bspline_method = m;
+            settings.playback = match m {
+                Method::DualQuat => MotionKind::DualQuat,
+                Method::Polar => MotionKind::Polar,
+            };
+        }
+        if let Some(p) = self.params {
+            settings.params = Some(p);
+        }
+        if let Some(k) = &self.knots {
+            settings.knots = k.to_string();
+        }
+        if self.free_ends {
+            settings.free_ends = true;
+        }
+        if self.no_align {
+            settings.align = false;
+        }
+        if let Some(r) = self.radius {
+            settings.manual_radius = true;
+            settings.radius = r;
+        }
+        if let Some(w) = &self.weights {
+            settings.weights = Some(w.0.clone());
+        }
+        if let Some(r) = self.resolution {
+            settings.resolution = r;
+        }
+    }
+
+    /// Whether any design option was given (then they override the saved settings).
+    pub fn sets_design(&self) -> bool {
+        self.show.is_some()
+            || self.degree.is_some()
+            || self.ctrl.is_some()
+            || self.method.is_some()
+            || self.params.is_some()
+            || self.knots.is_some()
+            || self.free_ends
+            || self.no_align
+            || self.radius.is_some()
+            || self.weights.is_some()
+            || self.resolution.is_some()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cli_spellings_parse_into_settings() {
+        let args = Args::try_parse_from([
+            "motion-viewer",
+            "--degree",
+            "2",
+            "--ctrl",
+            "3",
+            "--method",
+            "polar",
+            "--params",
+            "centripetal",
+            "--knots",
+            "uniform",
+            "--free-ends",
+            "--no-align",
+            "--radius",
+            "12.5",
+            "--weights",
+            "1,2,3,4",
+            "--resolution",
+            "500",
+            "--show",
+            "data,polar",
+            "--size",
+            "640x480",
+            "poses.txt",
+        ])
+        .unwrap();
+        let mut s = Settings::default();
+        args.apply(&mut s);
+        assert_eq!(s.degree, Some(2));
+        assert_eq!(s.ctrl, Some(3));
+        assert_eq!(s.bspline_method, Method::Polar);
+        assert_eq!(s.params, Some(Parametrization::Centripetal));
+        assert_eq!(s.knots, "uniform");
+        assert!(s.free_ends && !s.align && s.manual_radius);
+        assert_eq!(s.radius, 12.5);
+        assert_eq!(s.weights, Some(vec![1.0, 2.0, 3.0, 4.0]));
+        assert_eq!(s.resolution, 500);
+        assert_eq!(s.layers, Layers::only(&[Layer::Data, Layer::Polar]));
+        assert_eq!(args.size, Some([640, 480]));
+        assert_eq!(args.file, Some(PathBuf::from("poses.txt")));
+        assert!(args.sets_design());
+    }
+
+    #[test]
+    fn knot_vectors_and_bad_values_are_reported_by_name() {
+        let args = Args::try_parse_from(["motion-viewer", "--knots", "0,0,0,0,1,1,1,1"]).unwrap();
+        let mut s = Settings::default();
+        args.apply(&mut s);
+        assert_eq!(s.knots, "0,0,0,0,1,1,1,1");
+        let e = Args::try_parse_from(["motion-viewer", "--method", "euler"]).unwrap_err();
+        assert!(e.to_string().contains("dq or polar"), "{e}");
+        let e = Args::try_parse_from(["motion-viewer", "--show", "data,cheese"]).unwrap_err();
+        assert!(e.to_string().contains("unknown layer"), "{e}");
+        let e = Args::try_parse_from(["motion-viewer", "--weights", "1,a"]).unwrap_err();
+        assert!(e.to_string().contains("w1"), "{e}");
+        let e = Args::try_parse_from(["motion-viewer", "--size", "640"]).unwrap_err();
+        assert!(e.to_string().contains("WxH"), "{e}");
+        assert!(
+            !Args::try_parse_from(["motion-viewer"])
+                .unwrap()
+                .sets_design()
+        );
+    }
+}

@@ -1,0 +1,168 @@
+//! Rendering without a window: a GPU device of its own, the same scene renderer as
+//! the window, and a PNG out. Used by `--screenshot` and by the render tests.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use anyhow::{Context as _, bail};
+use image::RgbaImage;
+
+use crate::app::compute::{JobSpec, compute};
+use crate::app::scene::{Results, build_scene};
+use crate::app::state::{Document, Settings, Source};
+use crate::cli::Args;
+use crate::input::load::load_path;
+use crate::layers::MotionKind;
+use crate::render::gpu::supported_samples;
+use crate::render::scene::MeshInstance;
+use crate::render::{OrbitCamera, SceneData, SceneRenderer, UpAxis};
+
+/// The default screenshot size.
+pub const DEFAULT_SIZE: [u32; 2] = [1280, 800];
+
+/// A GPU device and a scene renderer, with no window.
+#[derive(Debug)]
+pub struct Headless {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    /// The adapter's name and backend, for messages.
+    pub adapter: String,
+    renderer: SceneRenderer,
+    max_size: u32,
+}
+
+impl Headless {
+    /// Opens the first adapter of the primary backends (Vulkan here; `WGPU_BACKEND`
+    /// overrides). No adapter is an error that says what to install.
+    pub fn new() -> Result<Self, String> {
+        let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle();
+        descriptor.backends = wgpu::Backends::PRIMARY;
+        let instance = wgpu::Instance::new(descriptor.with_env());
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            ..Default::default()
+        }))
+        .map_err(|e| {
+            format!(
+                "no graphics adapter found ({e}): a Vulkan driver is needed; \
+                 install one (on Debian: apt install mesa-vulkan-drivers libvulkan1)"
+            )
+        })?;
+        let info = adapter.get_info();
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("motion-viewer headless"),
+            required_limits: wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits()),
+            ..Default::default()
+        }))
+        .map_err(|e| format!("the graphics adapter {} refused a device: {e}", info.name))?;
+        let renderer = SceneRenderer::new(&device, supported_samples(&adapter));
+        let max_size = device.limits().max_texture_dimension_2d;
+        Ok(Self {
+            device,
+            queue,
+            adapter: format!("{} ({:?})", info.name, info.backend),
+            renderer,
+            max_size,
+        })
+    }
+
+    /// The MSAA sample count in use.
+    pub fn sample_count(&self) -> u32 {
+        self.renderer.sample_count()
+    }
+
+    /// Renders `scene` seen by `camera` into an image of `size` pixels.
+    pub fn render(
+        &mut self,
+        scene: &SceneData,
+        camera: &OrbitCamera,
+        size: [u32; 2],
+        highlight: Option<(MeshInstance, MeshInstance)>,
+    ) -> Result<RgbaImage, String> {
+        if size[0] > self.max_size || size[1] > self.max_size {
+            return Err(format!(
+                "{}x{} is larger than this adapter's largest image, {m}x{m}",
+                size[0],
+                size[1],
+                m = self.max_size
+            ));
+        }
+        // one-off frames of unrelated scenes: versions say nothing here
+        self.renderer.forget_upload();
+        self.renderer.upload(&self.device, &self.queue, scene);
+        self.renderer.set_highlight(&self.queue, highlight);
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        self.renderer
+            .render(&self.device, &self.queue, &mut encoder, camera, size);
+        self.queue.submit([encoder.finish()]);
+        self.renderer.read_pixels(&self.device, &self.queue)
+    }
+}
+
+/// A camera looking from the default direction, framing everything in `scene`.
+pub fn framed_camera(scene: &SceneData, up: UpAxis, size: [u32; 2]) -> OrbitCamera {
+    let mut camera = OrbitCamera {
+        up,
+        ..Default::default()
+    };
+    scene.frame(&mut camera, size[0] as f32 / size[1].max(1) as f32);
+    camera
+}
+
+/// Computes every shown motion of `doc` now, on this thread. The first failure is
+/// the error, prefixed with the motion's name.
+pub fn compute_shown(doc: &Document, settings: &Settings) -> anyhow::Result<Results> {
+    let mut results: Results = Default::default();
+    for kind in MotionKind::ALL {
+        if !settings.layers.motion(kind) {
+            continue;
+        }
+        let spec = JobSpec::new(
+            kind,
+            settings,
+            doc.poses.len(),
+            doc.timestamps().is_some(),
+            doc.version,
+        );
+        let result = compute(&spec, &doc.poses, doc.timestamps())
+            .map_err(anyhow::Error::msg)
+            .with_context(|| kind.label())?;
+        results[kind.index()] = Some(Arc::new(result));
+    }
+    Ok(results)
+}
+
+/// `--screenshot`: loads, computes, renders and writes the PNG.
+pub fn run(args: &Args, out: &Path) -> anyhow::Result<()> {
+    let doc = match &args.file {
+        Some(path) => Document::new(
+            Source::File(path.clone()),
+            load_path(path).map_err(anyhow::Error::msg)?,
+            0,
+        ),
+        None => Document::bundled(),
+    };
+    let mut settings = Settings::default();
+    args.apply(&mut settings);
+    let results = compute_shown(&doc, &settings)?;
+    let scene = build_scene(&doc.poses, &settings, &results, None, 1);
+    let size = args.size.unwrap_or(DEFAULT_SIZE);
+    let camera = framed_camera(&scene, settings.up, size);
+    let mut gpu = Headless::new().map_err(anyhow::Error::msg)?;
+    let image = gpu
+        .render(&scene, &camera, size, None)
+        .map_err(anyhow::Error::msg)?;
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty())
+        && !dir.is_dir()
+    {
+        bail!(
+            "cannot write {}: {} is not a directory",
+            out.display(),
+            dir.display()
+        );
+    }
+    image
+        .save_with_format(out, image::ImageFormat::Png)
+        .with_context(|| format!("cannot write {}", out.display()))?;
+    Ok(())
+}

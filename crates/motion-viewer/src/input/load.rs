@@ -1,0 +1,167 @@
+//! Reading pose files, in every format the CLI reads, off the UI thread.
+
+use std::fs::File;
+use std::io::BufReader;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{self, Receiver, Sender};
+use std::thread;
+
+use motion_core::io::{Trajectory, parse_poses, read_poses};
+
+use crate::app::state::Source;
+
+/// Reads poses from `path`; the message names the file and, for bad content, the
+/// line and column.
+pub fn load_path(path: &Path) -> Result<Trajectory, String> {
+    let file = File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    read_poses(BufReader::new(file), None).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Reads poses from bytes named `name`.
+pub fn load_bytes(name: &str, bytes: &[u8]) -> Result<Trajectory, String> {
+    parse_poses(bytes, None).map_err(|e| format!("{name}: {e}"))
+}
+
+/// What to read.
+#[derive(Debug, Clone)]
+pub enum Request {
+    /// A file.
+    Path(PathBuf),
+    /// Dropped bytes and their name.
+    Bytes(String, std::sync::Arc<[u8]>),
+}
+
+/// A finished read.
+#[derive(Debug)]
+pub struct Loaded {
+    /// The request's number; only the newest is used.
+    pub id: u64,
+    /// Where the poses came from.
+    pub source: Source,
+    /// Whether this was a reload of the file already shown.
+    pub reload: bool,
+    /// The poses, or the message to show.
+    pub result: Result<Trajectory, String>,
+}
+
+/// Reads files on short-lived threads and hands the results back through a channel.
+#[derive(Debug)]
+pub struct Loader {
+    send: Sender<Loaded>,
+    receive: Receiver<Loaded>,
+    next_id: u64,
+    /// The newest request not yet answered.
+    pub pending: Option<u64>,
+}
+
+impl Default for Loader {
+    fn default() -> Self {
+        let (send, receive) = mpsc::channel();
+        Self {
+            send,
+            receive,
+            next_id: 0,
+            pending: None,
+        }
+    }
+}
+
+impl Loader {
+    /// Starts reading; `wake` is called when done.
+    pub fn start(&mut self, request: Request, reload: bool, wake: impl Fn() + Send + 'static) {
+        self.next_id += 1;
+        let id = self.next_id;
+        self.pending = Some(id);
+        let send = self.send.clone();
+        let work = move || {
+            let (source, result) = match request {
+                Request::Path(path) => {
+                    let result = load_path(&path);
+                    (Source::File(path), result)
+                }
+                Request::Bytes(name, bytes) => {
+                    let result = load_bytes(&name, &bytes);
+                    (Source::Dropped(name), result)
+                }
+            };
+            let _ = send.send(Loaded {
+                id,
+                source,
+                reload,
+                result,
+            });
+            wake();
+        };
+        if let Err(e) = thread::Builder::new()
+            .name("motion-viewer load".to_owned())
+            .spawn(work)
+        {
+            let _ = self.send.send(Loaded {
+                id,
+                source: Source::Bundled,
+                reload,
+                result: Err(format!("cannot start reading: {e}")),
+            });
+        }
+    }
+
+    /// The newest finished read, dropping older ones.
+    pub fn poll(&mut self) -> Option<Loaded> {
+        let mut newest = None;
+        while let Ok(done) = self.receive.try_recv() {
+            if Some(done.id) == self.pending {
+                self.pending = None;
+                newest = Some(done);
+            }
+        }
+        newest
+    }
+
+    /// Waits up to `timeout` for the pending read (for tests and startup).
+    pub fn wait(&mut self, timeout: std::time::Duration) -> Option<Loaded> {
+        let deadline = std::time::Instant::now() + timeout;
+        while self.pending.is_some() {
+            let left = deadline.saturating_duration_since(std::time::Instant::now());
+            match self.receive.recv_timeout(left) {
+                Ok(done) if Some(done.id) == self.pending => {
+                    self.pending = None;
+                    return Some(done);
+                }
+                Ok(_) => {}
+                Err(_) => return None,
+            }
+        }
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::time::Duration;
+
+    #[test]
+    fn bad_content_names_file_line_and_column() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("bad.txt");
+        std::fs::write(&path, "0 0 0 1\n0 0 x 1\n").unwrap();
+        let e = load_path(&path).unwrap_err();
+        assert!(e.contains("bad.txt: line 2, column 5"), "{e}");
+        let e = load_path(&dir.path().join("missing.txt")).unwrap_err();
+        assert!(e.contains("missing.txt"), "{e}");
+    }
+
+    #[test]
+    fn only_the_newest_request_is_answered() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.txt");
+        std::fs::write(&a, crate::DEFAULT_POSES).unwrap();
+        let mut loader = Loader::default();
+        loader.start(Request::Path(dir.path().join("nope")), false, || {});
+        loader.start(Request::Path(a.clone()), false, || {});
+        let done = loader.wait(Duration::from_secs(10)).unwrap();
+        assert_eq!(done.source, Source::File(a));
+        assert_eq!(done.result.unwrap().poses.len(), 4);
+        assert!(loader.pending.is_none());
+    }
+}

@@ -1,0 +1,103 @@
+//! The egui_wgpu paint callback of the 3D view. The GPU objects live in
+//! `CallbackResources` ([`ViewResources`]); the callback itself only carries data:
+//! the camera, the scene (with its version) and the playback highlight. The scene is
+//! rendered with depth into an offscreen texture in `prepare` and composited into
+//! egui's pass in `paint`.
+
+use std::sync::Arc;
+
+use egui::epaint::ViewportInPixels;
+use egui_wgpu::{CallbackResources, CallbackTrait, ScreenDescriptor};
+
+use super::camera::OrbitCamera;
+use super::gpu::{DrawCounts, SceneRenderer, supported_samples};
+use super::scene::{MeshInstance, SceneData};
+
+/// What the 3D view keeps in egui_wgpu's callback resources.
+#[derive(Debug)]
+pub struct ViewResources {
+    /// The scene renderer.
+    pub renderer: SceneRenderer,
+    /// egui's target format, which the composite pipeline draws into.
+    pub target_format: wgpu::TextureFormat,
+}
+
+/// Creates the view's GPU objects in the render state's callback resources.
+pub fn install(render_state: &egui_wgpu::RenderState) {
+    let renderer = SceneRenderer::new(
+        &render_state.device,
+        supported_samples(&render_state.adapter),
+    );
+    render_state
+        .renderer
+        .write()
+        .callback_resources
+        .insert(ViewResources {
+            renderer,
+            target_format: render_state.target_format,
+        });
+}
+
+/// The draw counts of the last upload, when the view's resources exist.
+pub fn draw_counts(render_state: &egui_wgpu::RenderState) -> Option<DrawCounts> {
+    render_state
+        .renderer
+        .read()
+        .callback_resources
+        .get::<ViewResources>()
+        .map(|r| r.renderer.counts())
+}
+
+/// One frame of the 3D view.
+#[derive(Debug, Clone)]
+pub struct SceneCallback {
+    /// The view's rectangle in points (the same rectangle the callback paints).
+    pub rect: egui::Rect,
+    /// The camera.
+    pub camera: OrbitCamera,
+    /// The scene; re-uploaded only when its version changes.
+    pub scene: Arc<SceneData>,
+    /// The playback highlight's triad and body.
+    pub highlight: Option<(MeshInstance, MeshInstance)>,
+}
+
+impl CallbackTrait for SceneCallback {
+    fn prepare(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        screen: &ScreenDescriptor,
+        encoder: &mut wgpu::CommandEncoder,
+        resources: &mut CallbackResources,
+    ) -> Vec<wgpu::CommandBuffer> {
+        let Some(view) = resources.get_mut::<ViewResources>() else {
+            return Vec::new();
+        };
+        let viewport = ViewportInPixels::from_points(
+            &self.rect,
+            screen.pixels_per_point,
+            screen.size_in_pixels,
+        );
+        if viewport.width_px <= 0 || viewport.height_px <= 0 {
+            return Vec::new();
+        }
+        let size = [viewport.width_px as u32, viewport.height_px as u32];
+        view.renderer.upload(device, queue, &self.scene);
+        view.renderer.set_highlight(queue, self.highlight);
+        view.renderer
+            .render(device, queue, encoder, &self.camera, size);
+        view.renderer.prepare_composite(device, view.target_format);
+        Vec::new()
+    }
+
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        pass: &mut wgpu::RenderPass<'static>,
+        resources: &CallbackResources,
+    ) {
+        if let Some(view) = resources.get::<ViewResources>() {
+            view.renderer.composite(pass);
+        }
+    }
+}

@@ -1,0 +1,688 @@
+//! The scene renderer: pipelines, meshes, instance buffers and the offscreen depth
+//! (and MSAA) targets. The window keeps one in egui_wgpu's `CallbackResources`; the
+//! headless screenshot makes its own. Both draw through [`SceneRenderer::render`].
+
+use std::sync::mpsc;
+use std::time::Duration;
+
+use wgpu::util::DeviceExt as _;
+
+use super::camera::OrbitCamera;
+use super::mesh::{Mesh, Vertex};
+use super::scene::{BACKGROUND, MeshInstance, SceneData, SegmentInstance};
+
+/// Colour format of the offscreen scene: plain 8-bit RGBA, so the colours written are
+/// the colours read back (and composited into egui's gamma-space target unchanged).
+pub const SCENE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// Depth format of the offscreen scene.
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// MSAA sample count asked for when the adapter has it.
+const MSAA: u32 = 4;
+
+/// How long a readback waits for the GPU (lavapipe is slow, but not this slow).
+const READBACK_TIMEOUT: Duration = Duration::from_secs(30);
+
+const MESH_STRIDE: u64 = std::mem::size_of::<MeshInstance>() as u64;
+const SEGMENT_STRIDE: u64 = std::mem::size_of::<SegmentInstance>() as u64;
+
+/// The frame uniform: view-projection, light direction, viewport size.
+type FrameUniform = [f32; 24];
+
+struct GpuMesh {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    count: u32,
+}
+
+impl GpuMesh {
+    fn new(device: &wgpu::Device, mesh: &Mesh, label: &str) -> Self {
+        Self {
+            vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytemuck::cast_slice(&mesh.vertices),
+                usage: wgpu::BufferUsages::VERTEX,
+            }),
+            indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytemuck::cast_slice(&mesh.indices),
+                usage: wgpu::BufferUsages::INDEX,
+            }),
+            count: mesh.indices.len() as u32,
+        }
+    }
+}
+
+/// A vertex buffer of instances that grows by doubling, never per frame.
+struct InstanceBuffer {
+    buffer: wgpu::Buffer,
+    capacity: u64,
+    label: &'static str,
+}
+
+impl InstanceBuffer {
+    fn new(device: &wgpu::Device, label: &'static str, capacity: u64) -> Self {
+        Self {
+            buffer: Self::create(device, label, capacity),
+            capacity,
+            label,
+        }
+    }
+
+    fn create(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
+        device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size,
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        })
+    }
+
+    /// Writes as many whole `stride`-byte instances of `bytes` as the device's largest
+    /// buffer holds, with room for `spare` more bytes after them; returns how many.
+    fn write(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        bytes: &[u8],
+        stride: u64,
+        spare: u64,
+    ) -> u32 {
+        let limit = device.limits().max_buffer_size;
+        let fit = ((limit.saturating_sub(spare)) / stride * stride).min(bytes.len() as u64);
+        let bytes = &bytes[..fit as usize];
+        let needed = fit + spare;
+        if needed > self.capacity {
+            self.capacity = needed.next_power_of_two().clamp(256, limit);
+            self.buffer = Self::create(device, self.label, self.capacity);
+        }
+        if !bytes.is_empty() {
+            queue.write_buffer(&self.buffer, 0, bytes);
+        }
+        (fit / stride) as u32
+    }
+}
+
+/// Offscreen targets of one viewport size.
+struct Targets {
+    size: [u32; 2],
+    msaa: Option<wgpu::TextureView>,
+    colour: wgpu::Texture,
+    colour_view: wgpu::TextureView,
+    depth: wgpu::TextureView,
+    composite: Option<wgpu::BindGroup>,
+}
+
+/// The pipeline that draws the offscreen scene into egui's render pass.
+struct Composite {
+    format: wgpu::TextureFormat,
+    pipeline: wgpu::RenderPipeline,
+}
+
+/// Counts of what the last upload holds (for tests and the status line).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct DrawCounts {
+    /// Line segments.
+    pub segments: u32,
+    /// Triads.
+    pub triads: u32,
+    /// Bodies.
+    pub bodies: u32,
+}
+
+/// Renders [`SceneData`] with depth into an offscreen texture.
+pub struct SceneRenderer {
+    sample_count: u32,
+    frame_buffer: wgpu::Buffer,
+    frame_bind_group: wgpu::BindGroup,
+    mesh_pipeline: wgpu::RenderPipeline,
+    segment_pipeline: wgpu::RenderPipeline,
+    triad_mesh: GpuMesh,
+    body_mesh: GpuMesh,
+    segments: InstanceBuffer,
+    triads: InstanceBuffer,
+    bodies: InstanceBuffer,
+    counts: DrawCounts,
+    /// Highlight instances sit in the slot after the data ones.
+    highlight: bool,
+    version: Option<u64>,
+    scene_radius: f32,
+    targets: Option<Targets>,
+    texture_layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
+    composite: Option<Composite>,
+}
+
+impl std::fmt::Debug for SceneRenderer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SceneRenderer")
+            .field("sample_count", &self.sample_count)
+            .field("counts", &self.counts)
+            .field("version", &self.version)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The MSAA sample count the adapter supports for the scene's formats: 4, or 1.
+pub fn supported_samples(adapter: &wgpu::Adapter) -> u32 {
+    let ok = |f| {
+        adapter
+            .get_texture_format_features(f)
+            .flags
+            .sample_count_supported(MSAA)
+    };
+    if ok(SCENE_FORMAT) && ok(DEPTH_FORMAT) {
+        MSAA
+    } else {
+        1
+    }
+}
+
+impl SceneRenderer {
+    /// Pipelines and buffers for `sample_count` (see [`supported_samples`]).
+    pub fn new(device: &wgpu::Device, sample_count: u32) -> Self {
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("motion-viewer scene"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("shaders/scene.wgsl").into()),
+        });
+        let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("frame"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame"),
+            size: std::mem::size_of::<FrameUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame"),
+            layout: &frame_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: frame_buffer.as_entire_binding(),
+            }],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("scene"),
+            bind_group_layouts: &[Some(&frame_layout)],
+            immediate_size: 0,
+        });
+        let depth = Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::LessEqual),
+            stencil: wgpu::StencilState::default(),
+            bias: wgpu::DepthBiasState::default(),
+        });
+        let multisample = wgpu::MultisampleState {
+            count: sample_count,
+            ..Default::default()
+        };
+        let target = [Some(wgpu::ColorTargetState::from(SCENE_FORMAT))];
+        let mesh_attributes =
+            wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3];
+        let mesh_instance_attributes = wgpu::vertex_attr_array![
+            3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4
+        ];
+        let mesh_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("meshes"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_mesh"),
+                compilation_options: Default::default(),
+                buffers: &[
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<Vertex>() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &mesh_attributes,
+                    }),
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: MESH_STRIDE,
+                        step_mode: wgpu::VertexStepMode::Instance,
+                        attributes: &mesh_instance_attributes,
+                    }),
+                ],
+            },
+            primitive: wgpu::PrimitiveState {
+                cull_mode: Some(wgpu::Face::Back),
+                ..Default::default()
+            },
+            depth_stencil: depth.clone(),
+            multisample,
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_mesh"),
+                compilation_options: Default::default(),
+                targets: &target,
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let segment_attributes =
+            wgpu::vertex_attr_array![0 => Float32x4, 1 => Float32x4, 2 => Float32x4];
+        let segment_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("segments"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_segment"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: SEGMENT_STRIDE,
+                    step_mode: wgpu::VertexStepMode::Instance,
+                    attributes: &segment_attributes,
+                })],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: depth,
+            multisample,
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_segment"),
+                compilation_options: Default::default(),
+                targets: &target,
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let texture_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("composite"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        // The texture is as large as the viewport: nearest sampling copies pixels 1:1.
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("composite"),
+            ..Default::default()
+        });
+        Self {
+            sample_count,
+            frame_buffer,
+            frame_bind_group,
+            mesh_pipeline,
+            segment_pipeline,
+            triad_mesh: GpuMesh::new(device, &Mesh::triad(), "triad"),
+            body_mesh: GpuMesh::new(device, &Mesh::body(), "body"),
+            segments: InstanceBuffer::new(device, "segments", 4096),
+            triads: InstanceBuffer::new(device, "triads", 4096),
+            bodies: InstanceBuffer::new(device, "bodies", 4096),
+            counts: DrawCounts::default(),
+            highlight: false,
+            version: None,
+            scene_radius: 1.0,
+            targets: None,
+            texture_layout,
+            sampler,
+            composite: None,
+        }
+    }
+
+    /// The MSAA sample count in use.
+    pub fn sample_count(&self) -> u32 {
+        self.sample_count
+    }
+
+    /// What the last upload holds.
+    pub fn counts(&self) -> DrawCounts {
+        self.counts
+    }
+
+    /// Forgets which scene version is on the GPU, so the next upload writes.
+    pub fn forget_upload(&mut self) {
+        self.version = None;
+    }
+
+    /// Uploads the instance arrays, unless this version is already on the GPU.
+    pub fn upload(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &SceneData) {
+        self.scene_radius = scene.radius();
+        if self.version == Some(scene.version) {
+            return;
+        }
+        self.version = Some(scene.version);
+        // More than the device's largest buffer is cut off rather than failing.
+        self.counts = DrawCounts {
+            segments: self.segments.write(
+                device,
+                queue,
+                bytemuck::cast_slice(&scene.segments),
+                SEGMENT_STRIDE,
+                0,
+            ),
+            triads: self.triads.write(
+                device,
+                queue,
+                bytemuck::cast_slice(&scene.triads),
+                MESH_STRIDE,
+                MESH_STRIDE,
+            ),
+            bodies: self.bodies.write(
+                device,
+                queue,
+                bytemuck::cast_slice(&scene.bodies),
+                MESH_STRIDE,
+                MESH_STRIDE,
+            ),
+        };
+    }
+
+    /// Sets (or clears) the playback highlight: one triad and one body drawn after the
+    /// uploaded ones, in the spare slot of their buffers.
+    pub fn set_highlight(
+        &mut self,
+        queue: &wgpu::Queue,
+        highlight: Option<(MeshInstance, MeshInstance)>,
+    ) {
+        self.highlight = highlight.is_some();
+        if let Some((triad, body)) = highlight {
+            queue.write_buffer(
+                &self.triads.buffer,
+                self.counts.triads as u64 * MESH_STRIDE,
+                bytemuck::cast_slice(&[triad]),
+            );
+            queue.write_buffer(
+                &self.bodies.buffer,
+                self.counts.bodies as u64 * MESH_STRIDE,
+                bytemuck::cast_slice(&[body]),
+            );
+        }
+    }
+
+    fn ensure_targets(&mut self, device: &wgpu::Device, size: [u32; 2]) {
+        if self.targets.as_ref().is_some_and(|t| t.size == size) {
+            return;
+        }
+        let extent = wgpu::Extent3d {
+            width: size[0],
+            height: size[1],
+            depth_or_array_layers: 1,
+        };
+        let texture = |label, format, samples, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: extent,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let colour = texture(
+            "scene colour",
+            SCENE_FORMAT,
+            1,
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_SRC,
+        );
+        let msaa = (self.sample_count > 1).then(|| {
+            texture(
+                "scene msaa",
+                SCENE_FORMAT,
+                self.sample_count,
+                wgpu::TextureUsages::RENDER_ATTACHMENT,
+            )
+            .create_view(&Default::default())
+        });
+        let depth = texture(
+            "scene depth",
+            DEPTH_FORMAT,
+            self.sample_count,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        )
+        .create_view(&Default::default());
+        let colour_view = colour.create_view(&Default::default());
+        self.targets = Some(Targets {
+            size,
+            msaa,
+            colour,
+            colour_view,
+            depth,
+            composite: None,
+        });
+    }
+
+    /// Encodes the scene pass into `encoder`, drawing into the offscreen target of
+    /// `size` pixels seen by `camera`. Call [`upload`](Self::upload) first.
+    pub fn render(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        camera: &OrbitCamera,
+        size: [u32; 2],
+    ) {
+        let size = [size[0].max(1), size[1].max(1)];
+        self.ensure_targets(device, size);
+        let aspect = size[0] as f32 / size[1] as f32;
+        let view_proj = camera.view_proj(aspect, self.scene_radius);
+        // light from over the viewer's shoulder
+        let light = ((camera.eye() - camera.target).normalize_or_zero() + camera.up.up() * 0.8)
+            .normalize_or_zero();
+        let mut uniform: FrameUniform = [0.0; 24];
+        uniform[..16].copy_from_slice(&view_proj.to_cols_array());
+        uniform[16..19].copy_from_slice(&light.to_array());
+        uniform[20] = size[0] as f32;
+        uniform[21] = size[1] as f32;
+        queue.write_buffer(&self.frame_buffer, 0, bytemuck::cast_slice(&uniform));
+
+        let Some(targets) = &self.targets else { return };
+        let [r, g, b, a] = BACKGROUND;
+        let (view, resolve) = match &targets.msaa {
+            Some(msaa) => (msaa, Some(&targets.colour_view)),
+            None => (&targets.colour_view, None),
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("scene"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: resolve,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &targets.depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_bind_group(0, &self.frame_bind_group, &[]);
+        let extra = u32::from(self.highlight);
+        // One draw per kind of thing: all segments, all triads, all bodies.
+        if self.counts.segments > 0 {
+            pass.set_pipeline(&self.segment_pipeline);
+            pass.set_vertex_buffer(0, self.segments.buffer.slice(..));
+            pass.draw(0..6, 0..self.counts.segments);
+        }
+        pass.set_pipeline(&self.mesh_pipeline);
+        for (mesh, instances, count) in [
+            (&self.triad_mesh, &self.triads, self.counts.triads + extra),
+            (&self.body_mesh, &self.bodies, self.counts.bodies + extra),
+        ] {
+            if count == 0 {
+                continue;
+            }
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_vertex_buffer(1, instances.buffer.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.count, 0, 0..count);
+        }
+    }
+
+    /// Prepares drawing the rendered scene into a pass of `format` (egui's target).
+    pub fn prepare_composite(&mut self, device: &wgpu::Device, format: wgpu::TextureFormat) {
+        if self.composite.as_ref().is_none_or(|c| c.format != format) {
+            let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("composite"),
+                source: wgpu::ShaderSource::Wgsl(include_str!("shaders/composite.wgsl").into()),
+            });
+            let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("composite"),
+                bind_group_layouts: &[Some(&self.texture_layout)],
+                immediate_size: 0,
+            });
+            let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("composite"),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &shader,
+                    entry_point: Some("vs_composite"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: wgpu::PrimitiveState::default(),
+                depth_stencil: None,
+                multisample: wgpu::MultisampleState::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &shader,
+                    entry_point: Some("fs_composite"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState::from(format))],
+                }),
+                multiview_mask: None,
+                cache: None,
+            });
+            self.composite = Some(Composite { format, pipeline });
+        }
+        if let Some(targets) = &mut self.targets
+            && targets.composite.is_none()
+        {
+            targets.composite = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("composite"),
+                layout: &self.texture_layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: wgpu::BindingResource::TextureView(&targets.colour_view),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::Sampler(&self.sampler),
+                    },
+                ],
+            }));
+        }
+    }
+
+    /// Draws the rendered scene over the pass's viewport (set by egui to the view's
+    /// rectangle). Call [`prepare_composite`](Self::prepare_composite) first.
+    pub fn composite(&self, pass: &mut wgpu::RenderPass<'_>) {
+        let (
+            Some(composite),
+            Some(Targets {
+                composite: Some(bind_group),
+                ..
+            }),
+        ) = (&self.composite, &self.targets)
+        else {
+            return;
+        };
+        pass.set_pipeline(&composite.pipeline);
+        pass.set_bind_group(0, bind_group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+
+    /// Reads the last rendered frame back as RGBA rows, top row first.
+    pub fn read_pixels(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<image::RgbaImage, String> {
+        let targets = self
+            .targets
+            .as_ref()
+            .ok_or("nothing has been rendered yet")?;
+        let [width, height] = targets.size;
+        let unpadded = width as usize * 4;
+        let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT as usize;
+        let padded = unpadded.div_ceil(align) * align;
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: (padded * height as usize) as u64,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut encoder = device.create_command_encoder(&Default::default());
+        encoder.copy_texture_to_buffer(
+            targets.colour.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded as u32),
+                    rows_per_image: None,
+                },
+            },
+            wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+        );
+        let submission = queue.submit([encoder.finish()]);
+        let (send, receive) = mpsc::channel();
+        buffer
+            .slice(..)
+            .map_async(wgpu::MapMode::Read, move |r| drop(send.send(r)));
+        device
+            .poll(wgpu::PollType::Wait {
+                submission_index: Some(submission),
+                timeout: Some(READBACK_TIMEOUT),
+            })
+            .map_err(|e| format!("waiting for the GPU failed: {e}"))?;
+        receive
+            .recv()
+            .map_err(|e| e.to_string())?
+            .map_err(|e| format!("reading the frame back failed: {e}"))?;
+        let data = {
+            let view = buffer
+                .slice(..)
+                .get_mapped_range()
+                .map_err(|e| format!("reading the frame back failed: {e}"))?;
+            view.chunks_exact(padded)
+                .flat_map(|row| &row[..unpadded])
+                .copied()
+                .collect::<Vec<u8>>()
+        };
+        buffer.unmap();
+        image::RgbaImage::from_raw(width, height, data)
+            .ok_or_else(|| "the frame read back has the wrong size".to_owned())
+    }
+}

@@ -1,0 +1,11 @@
+//! The 3D view's rendering: camera, meshes, scene data and the wgpu renderer.
+
+pub mod callback;
+pub mod camera;
+pub mod gpu;
+pub mod mesh;
+pub mod scene;
+
+pub use camera::{OrbitCamera, UpAxis};
+pub use gpu::{DrawCounts, SceneRenderer};
+pub use scene::{SceneData, SceneInput};

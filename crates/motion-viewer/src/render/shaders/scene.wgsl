@@ -1,0 +1,104 @@
+// The 3D scene: instanced meshes (triads, bodies) and instanced screen-space line
+// segments (grid, axes, paths, control polygons), drawn with depth.
+
+struct Frame {
+    view_proj: mat4x4<f32>,
+    // xyz: direction towards the light, world space
+    light: vec4<f32>,
+    // xy: viewport size in pixels
+    viewport: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> frame: Frame;
+
+struct MeshOut {
+    @builtin(position) position: vec4<f32>,
+    @location(0) colour: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+};
+
+@vertex
+fn vs_mesh(
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) colour: vec3<f32>,
+    @location(3) m0: vec4<f32>,
+    @location(4) m1: vec4<f32>,
+    @location(5) m2: vec4<f32>,
+    @location(6) m3: vec4<f32>,
+    @location(7) tint: vec4<f32>,
+) -> MeshOut {
+    let model = mat4x4<f32>(m0, m1, m2, m3);
+    var out: MeshOut;
+    out.position = frame.view_proj * model * vec4<f32>(position, 1.0);
+    // models are rotations with a uniform scale, so the model matrix maps normals too
+    out.normal = (model * vec4<f32>(normal, 0.0)).xyz;
+    out.colour = colour * tint.rgb;
+    return out;
+}
+
+@fragment
+fn fs_mesh(in: MeshOut) -> @location(0) vec4<f32> {
+    let n = normalize(in.normal);
+    let shade = 0.5 + 0.5 * max(dot(n, frame.light.xyz), 0.0);
+    return vec4<f32>(in.colour * shade, 1.0);
+}
+
+struct SegmentOut {
+    @builtin(position) position: vec4<f32>,
+    @location(0) colour: vec4<f32>,
+};
+
+// Clip-space w below which a point counts as behind the eye.
+const NEAR_W: f32 = 1e-5;
+
+@vertex
+fn vs_segment(
+    @builtin(vertex_index) corner: u32,
+    @location(0) start: vec4<f32>,
+    @location(1) end: vec4<f32>,
+    @location(2) colour: vec4<f32>,
+) -> SegmentOut {
+    var out: SegmentOut;
+    out.colour = colour;
+    var a = frame.view_proj * vec4<f32>(start.xyz, 1.0);
+    var b = frame.view_proj * vec4<f32>(end.xyz, 1.0);
+    if (a.w < NEAR_W && b.w < NEAR_W) {
+        out.position = vec4<f32>(2.0, 2.0, 2.0, 1.0); // outside the clip volume
+        return out;
+    }
+    // clip to the near side so the screen direction stays meaningful
+    if (a.w < NEAR_W) {
+        a = mix(a, b, (NEAR_W - a.w) / (b.w - a.w));
+    }
+    if (b.w < NEAR_W) {
+        b = mix(b, a, (NEAR_W - b.w) / (a.w - b.w));
+    }
+    let half_size = frame.viewport.xy * 0.5;
+    let sa = a.xy / a.w * half_size;
+    let sb = b.xy / b.w * half_size;
+    var dir = sb - sa;
+    let len = length(dir);
+    if (len < 1e-6) {
+        dir = vec2<f32>(1.0, 0.0);
+    } else {
+        dir = dir / len;
+    }
+    let normal = vec2<f32>(-dir.y, dir.x);
+    // two triangles: corners 0..5 -> (end, side)
+    let at_end = corner == 1u || corner == 2u || corner == 4u;
+    let side = select(-1.0, 1.0, corner == 2u || corner == 4u || corner == 5u);
+    let half_width = start.w * 0.5;
+    var p = select(a, b, at_end);
+    // square caps: extend each end by half the width so path segments join
+    let along = select(-half_width, half_width, at_end);
+    let offset = (normal * side * half_width + dir * along) / half_size;
+    p = vec4<f32>(p.xy + offset * p.w, p.z, p.w);
+    out.position = p;
+    return out;
+}
+
+@fragment
+fn fs_segment(in: SegmentOut) -> @location(0) vec4<f32> {
+    return in.colour;
+}

@@ -1,0 +1,603 @@
+//! The side panel "Rational B-spline Motion": input, what is shown, the design
+//! controls, residuals, playback, pose editing and export.
+
+use egui::{Color32, RichText, Slider, SliderClamping, Ui};
+use motion_core::Method;
+use motion_core::design::{Parametrization, max_degree};
+use motion_core::io::OutputFormat;
+use motion_core::space::auto_radius;
+
+use super::plot::{self, colour32};
+use crate::app::ViewerApp;
+use crate::app::state::{RESOLUTION_SLIDER_MAX, Source};
+
+/// The largest resolution the panel takes: a body is drawn per frame, and a million
+/// per motion is already more than a view can show.
+const RESOLUTION_MAX: usize = 1_000_000;
+use crate::input::dialog::Purpose;
+use crate::layers::{Layer, MotionKind};
+use crate::render::UpAxis;
+
+/// Colour of error messages.
+const ERROR: Color32 = Color32::from_rgb(255, 110, 100);
+
+/// The checkbox label of each layer.
+pub fn layer_label(layer: Layer) -> &'static str {
+    match layer {
+        Layer::Data => "Uploaded data",
+        Layer::Polygon => "Control polygon",
+        Layer::BSpline => "B-spline motion (poses as control points)",
+        Layer::DualQuat => "Dual quaternion",
+        Layer::Polar => "Polar decomposition",
+    }
+}
+
+fn swatch(ui: &mut Ui, colour: Color32) {
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(14.0, 14.0), egui::Sense::hover());
+    ui.painter().rect_filled(rect, 3.0, colour);
+}
+
+/// Shows the panel.
+pub fn show(app: &mut ViewerApp, ui: &mut Ui) {
+    egui::ScrollArea::vertical().show(ui, |ui| {
+        ui.heading("Rational B-spline Motion");
+        ui.add_space(4.0);
+        input(app, ui);
+        ui.separator();
+        layers(app, ui);
+        ui.separator();
+        design(app, ui);
+        ui.separator();
+        residuals(app, ui);
+        ui.separator();
+        playback(app, ui);
+        ui.separator();
+        editing(app, ui);
+        ui.separator();
+        export(app, ui);
+        ui.separator();
+        view(app, ui);
+    });
+}
+
+fn input(app: &mut ViewerApp, ui: &mut Ui) {
+    // Widths are fixed, not taken from the available width: a resizable panel grows to
+    // its content, and content sized from the panel would grow it every frame.
+    ui.label("Input file:");
+    ui.horizontal(|ui| {
+        let field = ui.add(
+            egui::TextEdit::singleline(&mut app.path_text)
+                .hint_text("path of a pose file")
+                .desired_width(250.0),
+        );
+        let enter = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+        if (ui.button("Load").clicked() || enter) && !app.path_text.trim().is_empty() {
+            let path = std::path::PathBuf::from(app.path_text.trim());
+            app.open_path(path);
+        }
+    });
+    ui.horizontal(|ui| {
+        if ui.button("Open…").clicked() {
+            app.open_dialog(Purpose::Open);
+        }
+        if ui
+            .add_enabled(app.doc.source.path().is_some(), egui::Button::new("Reload"))
+            .clicked()
+        {
+            app.reload();
+        }
+        if ui
+            .add_enabled(
+                app.doc.source != Source::Bundled,
+                egui::Button::new("Default poses"),
+            )
+            .clicked()
+        {
+            app.open_bundled();
+        }
+        if !app.is_idle() {
+            ui.spinner();
+        }
+    });
+    let t = &app.doc.trajectory;
+    let mut info = format!(
+        "{}: {} poses, {} format",
+        app.doc.source.describe(),
+        app.doc.poses.len(),
+        t.format
+    );
+    if let Some((t0, t1)) = t.time_span() {
+        info.push_str(&format!(", {:.3} s", t1 - t0));
+    }
+    ui.label(RichText::new(info).small());
+    if let Some(r) = t.renormalised {
+        ui.label(
+            RichText::new(format!(
+                "{} quaternions were not unit and were normalised (worst: pose {}, norm {:.6})",
+                r.count, r.worst_pose, r.worst_norm
+            ))
+            .small(),
+        );
+    }
+    if let Some(e) = &app.load_error {
+        ui.colored_label(ERROR, e);
+        ui.label(RichText::new("(showing the last poses that loaded)").small());
+    }
+    if let Some(s) = &app.status {
+        ui.label(RichText::new(s).small().italics());
+    }
+}
+
+fn layers(app: &mut ViewerApp, ui: &mut Ui) {
+    let count = app.doc.poses.len();
+    let ctrl = app.settings.ctrl_for(count);
+    let mode = if ctrl >= count {
+        "interpolation"
+    } else {
+        "approximation"
+    };
+    for layer in Layer::ALL {
+        ui.horizontal(|ui| {
+            swatch(ui, colour32(layer.colour()));
+            let mut on = app.settings.layers.get(layer);
+            if ui.checkbox(&mut on, layer_label(layer)).changed() {
+                *app.settings.layers.get_mut(layer) = on;
+            }
+            if matches!(layer, Layer::DualQuat | Layer::Polar) {
+                ui.label(RichText::new(mode).weak());
+            }
+            let kind = match layer {
+                Layer::BSpline => Some(MotionKind::BSpline),
+                Layer::DualQuat => Some(MotionKind::DualQuat),
+                Layer::Polar => Some(MotionKind::Polar),
+                _ => None,
+            };
+            if let Some(kind) = kind
+                && on
+                && app.computing(kind)
+            {
+                ui.spinner();
+            }
+        });
+        let kind = match layer {
+            Layer::BSpline => MotionKind::BSpline,
+            Layer::DualQuat => MotionKind::DualQuat,
+            Layer::Polar => MotionKind::Polar,
+            _ => continue,
+        };
+        if let Some(e) = app.motion_error(kind) {
+            ui.colored_label(ERROR, e.to_owned());
+        } else if let Some(r) = app.motion(kind) {
+            ui.label(
+                RichText::new(format!(
+                    "{} control points, {} frames, {:.1} ms",
+                    r.design.motion.curve().control_points().len(),
+                    r.frames.len(),
+                    r.elapsed.as_secs_f64() * 1e3
+                ))
+                .small()
+                .weak(),
+            );
+        }
+    }
+}
+
+fn design(app: &mut ViewerApp, ui: &mut Ui) {
+    let count = app.doc.poses.len();
+    let s = &mut app.settings;
+    let max = max_degree(count).max(1);
+    let mut degree = s.degree_for(count);
+    if ui
+        .add_enabled(count >= 2, Slider::new(&mut degree, 1..=max).text("degree"))
+        .changed()
+    {
+        s.degree = Some(degree);
+    }
+    let degree = s.degree_for(count);
+    let mut ctrl = s.ctrl_for(count);
+    let low = (degree + 1).min(count);
+    let ctrl_text = if ctrl >= count {
+        "control points (interpolation)"
+    } else {
+        "control points (approximation)"
+    };
+    if ui
+        .add_enabled(
+            count > low,
+            Slider::new(&mut ctrl, low..=count.max(low)).text(ctrl_text),
+        )
+        .changed()
+    {
+        s.ctrl = (ctrl < count).then_some(ctrl);
+    }
+    let mut resolution = s.resolution;
+    if ui
+        .add(
+            Slider::new(&mut resolution, 1..=RESOLUTION_SLIDER_MAX)
+                .clamping(SliderClamping::Never)
+                .text("resolution"),
+        )
+        .on_hover_text("1 to 200 by dragging; type a larger number into the field")
+        .changed()
+    {
+        s.resolution = resolution.clamp(1, RESOLUTION_MAX);
+    }
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut s.manual_radius, "Manual hyperspherical radius");
+        if s.manual_radius {
+            let speed = s.radius.abs().max(1e-3) * 0.01;
+            ui.add(
+                egui::DragValue::new(&mut s.radius)
+                    .range(1e-6..=1e12)
+                    .speed(speed),
+            );
+        } else {
+            ui.label(format!(
+                "R = {:.4} (automatic)",
+                auto_radius(&app.doc.poses)
+            ));
+        }
+    });
+    let has_time = app.doc.timestamps().is_some();
+    ui.horizontal(|ui| {
+        ui.label("parameters");
+        let current = s.params.map_or_else(
+            || format!("auto ({})", s.params_for(has_time)),
+            |p| p.to_string(),
+        );
+        egui::ComboBox::from_id_salt("params")
+            .selected_text(current)
+            .show_ui(ui, |ui| {
+                ui.selectable_value(
+                    &mut s.params,
+                    None,
+                    format!("auto ({})", if has_time { "time" } else { "chord" }),
+                );
+                for p in Parametrization::ALL {
+                    ui.selectable_value(&mut s.params, Some(p), p.name());
+                }
+            });
+    });
+    ui.horizontal(|ui| {
+        ui.label("knots");
+        let preset = matches!(s.knots.trim(), "average" | "uniform");
+        let shown = if preset {
+            s.knots.trim()
+        } else {
+            "given vector"
+        };
+        egui::ComboBox::from_id_salt("knots")
+            .selected_text(shown)
+            .show_ui(ui, |ui| {
+                for name in ["average", "uniform"] {
+                    if ui.selectable_label(s.knots.trim() == name, name).clicked() {
+                        s.knots = name.to_owned();
+                    }
+                }
+                if ui.selectable_label(!preset, "given vector").clicked() && preset {
+                    s.knots = "0,0,0,0,1,1,1,1".to_owned();
+                }
+            });
+        if !preset {
+            ui.add(
+                egui::TextEdit::singleline(&mut s.knots)
+                    .hint_text("v0,v1,...")
+                    .desired_width(150.0),
+            );
+        }
+    });
+    if let Err(e) = s.knot_placement() {
+        ui.colored_label(ERROR, e);
+    }
+    ui.horizontal(|ui| {
+        let approximating = s.ctrl_for(count) < count;
+        ui.add_enabled(
+            approximating,
+            egui::Checkbox::new(&mut s.free_ends, "Free ends"),
+        )
+        .on_hover_text("approximations: let the ends move off the first and last pose");
+        ui.checkbox(&mut s.align, "Hemisphere alignment");
+    });
+    ui.horizontal(|ui| {
+        ui.label("B-spline motion space");
+        egui::ComboBox::from_id_salt("bspline method")
+            .selected_text(s.bspline_method.name())
+            .show_ui(ui, |ui| {
+                for m in Method::ALL {
+                    ui.selectable_value(&mut s.bspline_method, m, m.name());
+                }
+            });
+    });
+    weights(app, ui);
+}
+
+fn weights(app: &mut ViewerApp, ui: &mut Ui) {
+    let count = app.doc.poses.len();
+    egui::CollapsingHeader::new("Weights (control-point motion)")
+        .id_salt("weights")
+        .show(ui, |ui| {
+            let s = &mut app.settings;
+            ui.horizontal(|ui| {
+                if ui.button("All 1").clicked() {
+                    s.weights = None;
+                }
+                if let Some(w) = &s.weights
+                    && w.len() != count
+                {
+                    ui.colored_label(ERROR, format!("{} weights for {count} poses", w.len()));
+                }
+            });
+            let row = ui.spacing().interact_size.y + 2.0;
+            egui::ScrollArea::vertical()
+                .max_height(160.0)
+                .id_salt("weights list")
+                .show_rows(ui, row, count, |ui, rows| {
+                    for i in rows {
+                        ui.horizontal(|ui| {
+                            let mut w = s
+                                .weights
+                                .as_ref()
+                                .and_then(|w| w.get(i).copied())
+                                .unwrap_or(1.0);
+                            ui.label(format!("w{i}"));
+                            if ui
+                                .add(egui::DragValue::new(&mut w).range(1e-3..=1e3).speed(0.01))
+                                .changed()
+                            {
+                                let list = s.weights.get_or_insert_with(|| vec![1.0; count]);
+                                list.resize(count, 1.0);
+                                list[i] = w;
+                            }
+                        });
+                    }
+                });
+        });
+}
+
+fn residuals(app: &mut ViewerApp, ui: &mut Ui) {
+    let fits: Vec<_> = [MotionKind::DualQuat, MotionKind::Polar]
+        .into_iter()
+        .filter_map(|k| {
+            app.motion(k)
+                .and_then(|r| r.residuals.clone())
+                .map(|res| (k, res))
+        })
+        .collect();
+    ui.label(RichText::new("Residuals of the fits").strong());
+    if fits.is_empty() {
+        ui.label(RichText::new("show a dual-quaternion or polar fit").weak());
+        return;
+    }
+    egui::Grid::new("residual table")
+        .striped(true)
+        .show(ui, |ui| {
+            ui.label("");
+            ui.label("max dist");
+            ui.label("RMS dist");
+            ui.label("max °");
+            ui.label("RMS °");
+            ui.end_row();
+            for (kind, r) in &fits {
+                ui.horizontal(|ui| {
+                    swatch(ui, colour32(kind.colour()));
+                    ui.label(kind.name());
+                });
+                ui.label(format!("{:.3e}", r.max_translation()));
+                ui.label(format!("{:.3e}", r.rms_translation()));
+                ui.label(format!("{:.3e}", r.max_rotation_deg()));
+                ui.label(format!("{:.3e}", r.rms_rotation_deg()));
+                ui.end_row();
+            }
+        });
+    ui.horizontal(|ui| {
+        ui.selectable_value(&mut app.plot_rotation, false, "translation");
+        ui.selectable_value(&mut app.plot_rotation, true, "rotation");
+    });
+    let refs: Vec<_> = fits.iter().map(|(k, r)| (*k, r)).collect();
+    plot::show(ui, &refs, app.plot_rotation);
+}
+
+fn shown_motions(app: &ViewerApp) -> Vec<MotionKind> {
+    MotionKind::ALL
+        .into_iter()
+        .filter(|k| app.settings.layers.motion(*k))
+        .collect()
+}
+
+fn motion_combo(ui: &mut Ui, id: &str, value: &mut MotionKind, choices: &[MotionKind]) {
+    egui::ComboBox::from_id_salt(id)
+        .selected_text(value.label())
+        .show_ui(ui, |ui| {
+            for k in choices {
+                ui.selectable_value(value, *k, k.label());
+            }
+        });
+}
+
+fn playback(app: &mut ViewerApp, ui: &mut Ui) {
+    let shown = shown_motions(app);
+    ui.label(RichText::new("Playback").strong());
+    if shown.is_empty() {
+        ui.label(RichText::new("show a motion to play it").weak());
+        return;
+    }
+    if !shown.contains(&app.settings.playback) {
+        app.settings.playback = shown[0];
+    }
+    ui.horizontal(|ui| {
+        let label = if app.playback.playing {
+            "Pause"
+        } else {
+            "Play"
+        };
+        if ui.button(label).clicked() {
+            app.playback.playing = !app.playback.playing;
+        }
+        motion_combo(ui, "playback motion", &mut app.settings.playback, &shown);
+    });
+    ui.add(Slider::new(&mut app.playback.u, 0.0..=1.0).text("u"));
+    ui.add(
+        Slider::new(&mut app.settings.play_seconds, 0.5..=60.0)
+            .logarithmic(true)
+            .text("seconds per pass"),
+    );
+}
+
+fn editing(app: &mut ViewerApp, ui: &mut Ui) {
+    ui.label(RichText::new("Edit poses").strong());
+    let count = app.doc.poses.len();
+    ui.horizontal(|ui| {
+        let mut index = app.selected.unwrap_or(0);
+        let mut selected = app.selected.is_some();
+        if ui.checkbox(&mut selected, "Selected pose").changed() {
+            app.selected = selected.then_some(index.min(count.saturating_sub(1)));
+        }
+        if selected
+            && ui
+                .add(egui::DragValue::new(&mut index).range(0..=count.saturating_sub(1)))
+                .changed()
+        {
+            app.selected = Some(index);
+        }
+    });
+    if let Some(index) = app.selected.filter(|&i| i < count) {
+        if let Some(line) = app.doc.trajectory.line_of(index) {
+            ui.label(
+                RichText::new(format!("line {line} of the file"))
+                    .small()
+                    .weak(),
+            );
+        }
+        let pose = app.doc.poses[index];
+        let t = pose.translation();
+        let scale = crate::render::scene::auto_body_size(&app.doc.poses);
+        let speed = f64::from(scale) * 0.02;
+        let mut moved = [t[0], t[1], t[2]];
+        ui.horizontal(|ui| {
+            ui.label("translation");
+            let mut changed = false;
+            for (v, name) in moved.iter_mut().zip(["x", "y", "z"]) {
+                changed |= ui
+                    .add(
+                        egui::DragValue::new(v)
+                            .speed(speed)
+                            .prefix(format!("{name} ")),
+                    )
+                    .changed();
+            }
+            if changed {
+                let d = [moved[0] - t[0], moved[1] - t[1], moved[2] - t[2]];
+                app.translate_pose(index, d);
+            }
+        });
+        if let Some(mut e) = app.euler_of(index) {
+            ui.horizontal(|ui| {
+                ui.label("rotation °");
+                let mut changed = false;
+                for (v, name) in e.iter_mut().zip(["roll ", "pitch ", "yaw "]) {
+                    changed |= ui
+                        .add(
+                            egui::DragValue::new(v)
+                                .speed(0.5)
+                                .prefix(name)
+                                .max_decimals(2),
+                        )
+                        .changed();
+                }
+                if changed {
+                    app.set_euler(index, e);
+                }
+            });
+        }
+        ui.label(
+            RichText::new("or drag the gizmo's arrows (move) and rings (turn) in the view")
+                .small()
+                .weak(),
+        );
+    }
+    ui.horizontal(|ui| {
+        if ui
+            .add_enabled(app.doc.edited, egui::Button::new("Revert edits"))
+            .clicked()
+        {
+            app.doc.revert();
+        }
+        if ui.button("Save poses…").clicked() {
+            app.open_dialog(Purpose::SavePoses);
+        }
+        if app.doc.edited {
+            ui.label(RichText::new("edited").italics());
+        }
+    });
+}
+
+fn export(app: &mut ViewerApp, ui: &mut Ui) {
+    ui.label(RichText::new("Export").strong());
+    let shown = shown_motions(app);
+    if shown.is_empty() {
+        ui.label(RichText::new("show a motion to export it").weak());
+        return;
+    }
+    if !shown.contains(&app.export.kind) {
+        app.export.kind = shown[0];
+    }
+    ui.horizontal(|ui| {
+        motion_combo(ui, "export motion", &mut app.export.kind, &shown);
+        egui::ComboBox::from_id_salt("export format")
+            .selected_text(app.export.format.name())
+            .show_ui(ui, |ui| {
+                for f in OutputFormat::ALL {
+                    ui.selectable_value(&mut app.export.format, f, f.name());
+                }
+            });
+        let ready = app.motion(app.export.kind).is_some();
+        if ui
+            .add_enabled(ready, egui::Button::new("Export…"))
+            .clicked()
+        {
+            app.open_dialog(Purpose::Export);
+        }
+    });
+}
+
+fn view(app: &mut ViewerApp, ui: &mut Ui) {
+    egui::CollapsingHeader::new("View")
+        .id_salt("view")
+        .show(ui, |ui| {
+            ui.add(
+                Slider::new(&mut app.settings.body_scale, 0.05..=10.0)
+                    .logarithmic(true)
+                    .text("body size"),
+            );
+            ui.horizontal(|ui| {
+                ui.label("up axis");
+                for up in UpAxis::ALL {
+                    if ui
+                        .selectable_label(app.settings.up == up, up.label())
+                        .clicked()
+                    {
+                        app.settings.up = up;
+                        app.frame_request = true;
+                    }
+                }
+            });
+            if ui.button("Reset camera").clicked() {
+                app.camera = crate::render::OrbitCamera {
+                    up: app.settings.up,
+                    ..Default::default()
+                };
+                app.frame_request = true;
+            }
+            let scene = app.scene();
+            ui.label(
+                RichText::new(format!(
+                    "{} triads, {} bodies, {} segments",
+                    scene.triads.len(),
+                    scene.bodies.len(),
+                    scene.segments.len()
+                ))
+                .small()
+                .weak(),
+            );
+        });
+}

@@ -1,0 +1,219 @@
+//! The 3D view: the paint callback, camera controls, picking and the gizmo.
+
+use egui::{Align2, Color32, PointerButton, Pos2, Rect, Sense, Vec2};
+use glam::Vec3;
+
+use super::gizmo::Gizmo;
+use crate::app::{GizmoDrag, ViewerApp};
+use crate::render::callback::SceneCallback;
+use crate::render::scene::{highlight, pose_origin};
+
+/// Points within which a click selects a pose.
+const PICK_RADIUS: f32 = 12.0;
+
+/// The gizmo arrows' length relative to a data body.
+const GIZMO_LENGTH: f32 = 2.6;
+
+fn glam2(v: Vec2) -> glam::Vec2 {
+    glam::Vec2::new(v.x, v.y)
+}
+
+/// The data pose nearest to `pointer` on screen, within [`PICK_RADIUS`].
+pub fn pick(app: &ViewerApp, rect: Rect, pointer: Pos2, scene_radius: f32) -> Option<usize> {
+    let size = glam2(rect.size());
+    let vp = app.camera.view_proj(size.x / size.y.max(1.0), scene_radius);
+    let mut best: Option<(f32, usize)> = None;
+    for (i, pose) in app.doc.poses.iter().enumerate() {
+        let clip = vp * pose_origin(pose).extend(1.0);
+        if clip.w <= 1e-6 {
+            continue;
+        }
+        let ndc = clip.truncate() / clip.w;
+        let p = rect.min + Vec2::new((ndc.x * 0.5 + 0.5) * size.x, (0.5 - ndc.y * 0.5) * size.y);
+        let d = p.distance(pointer);
+        if d < PICK_RADIUS && best.is_none_or(|(bd, _)| d < bd) {
+            best = Some((d, i));
+        }
+    }
+    best.map(|(_, i)| i)
+}
+
+/// The gizmo of the selected pose, if one is selected and data is shown.
+pub fn gizmo(app: &ViewerApp, rect: Rect, scene_radius: f32, body_size: f32) -> Option<Gizmo> {
+    let index = app.selected?;
+    if !app.settings.layers.data {
+        return None;
+    }
+    let pose = app.doc.poses.get(index)?;
+    Gizmo::new(
+        &app.camera,
+        pose_origin(pose),
+        body_size * GIZMO_LENGTH,
+        rect.min,
+        rect.size(),
+        scene_radius,
+    )
+}
+
+/// Frames everything shown in a view of `rect`.
+pub fn frame_all(app: &mut ViewerApp, rect: Rect) {
+    let scene = app.scene();
+    scene.frame(&mut app.camera, rect.width() / rect.height().max(1.0));
+}
+
+/// Shows the view in the remaining space.
+pub fn show(app: &mut ViewerApp, ui: &mut egui::Ui) {
+    let rect = ui.available_rect_before_wrap();
+    let response = ui.allocate_rect(rect, Sense::click_and_drag());
+    app.view_rect = Some(rect);
+    app.camera.up = app.settings.up;
+    let scene = app.scene();
+    let radius = scene.radius();
+    if app.frame_request && rect.width() > 1.0 && rect.height() > 1.0 {
+        // keep framing while motions compute, so what they add is in view too
+        frame_all(app, rect);
+        app.frame_request = !app.is_idle();
+    }
+
+    // Camera and gizmo input.
+    let gizmo_now = gizmo(app, rect, radius, scene.body_size);
+    if response.drag_started_by(PointerButton::Primary) {
+        let origin = ui.input(|i| i.pointer.press_origin());
+        app.gizmo = origin.zip(gizmo_now.as_ref()).and_then(|(p, g)| g.hit(p));
+    }
+    let delta = response.drag_delta();
+    if response.dragged_by(PointerButton::Primary) {
+        match (app.gizmo, &gizmo_now, app.selected) {
+            (Some(GizmoDrag::Translate(axis)), Some(g), Some(index)) => {
+                let amount = f64::from(g.translation(axis, delta));
+                let mut d = [0.0; 3];
+                d[axis] = amount;
+                app.translate_pose(index, d);
+            }
+            (Some(GizmoDrag::Rotate(axis)), Some(g), Some(index)) => {
+                if let Some(to) = response.interact_pointer_pos() {
+                    let angle = g.rotation(axis, to - delta, to);
+                    app.rotate_pose(index, axis, f64::from(angle));
+                }
+            }
+            _ => app.camera.orbit(glam2(delta)),
+        }
+    } else if response.dragged_by(PointerButton::Secondary)
+        || response.dragged_by(PointerButton::Middle)
+    {
+        app.camera.pan(glam2(delta), rect.height());
+    }
+    if response.drag_stopped() {
+        app.gizmo = None;
+    }
+    if response.hovered() {
+        let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
+        if scroll != 0.0 {
+            app.camera.zoom(scroll);
+        }
+        if zoom != 1.0 {
+            app.camera.zoom(zoom.ln() * 500.0);
+        }
+    }
+    if response.double_clicked() {
+        frame_all(app, rect);
+    } else if response.clicked_by(PointerButton::Primary)
+        && let Some(p) = response.interact_pointer_pos()
+    {
+        app.selected = pick(app, rect, p, radius);
+    }
+
+    let playback = app.playback_frame().map(|f| highlight(f, scene.body_size));
+    if app.has_gpu() {
+        ui.painter().add(egui_wgpu::Callback::new_paint_callback(
+            rect,
+            SceneCallback {
+                rect,
+                camera: app.camera,
+                scene: scene.clone(),
+                highlight: playback,
+            },
+        ));
+    } else {
+        ui.painter().rect_filled(rect, 0.0, Color32::from_gray(24));
+        ui.painter().text(
+            rect.center(),
+            Align2::CENTER_CENTER,
+            "the 3D view needs the wgpu renderer",
+            egui::FontId::proportional(16.0),
+            Color32::LIGHT_GRAY,
+        );
+    }
+
+    // Overlays: the gizmo, labels, and the frame-all button.
+    let painter = ui.painter_at(rect);
+    if let Some(g) = gizmo(app, rect, radius, scene.body_size) {
+        g.paint(&painter, app.gizmo);
+    }
+    if let Some(index) = app.selected
+        && let Some(pose) = app.doc.poses.get(index)
+    {
+        let size = glam2(rect.size());
+        if let Some(p) = app
+            .camera
+            .project(pose_origin(pose) + Vec3::ZERO, size, radius)
+        {
+            painter.text(
+                rect.min + Vec2::new(p.x + 10.0, p.y - 18.0),
+                Align2::LEFT_BOTTOM,
+                format!("pose {index}"),
+                egui::FontId::proportional(13.0),
+                Color32::from_rgb(255, 160, 60),
+            );
+        }
+    }
+    let hint = "left drag: orbit · right/middle drag: pan · scroll: zoom · double-click: frame all · click a pose: select";
+    painter.text(
+        rect.left_bottom() + Vec2::new(8.0, -6.0),
+        Align2::LEFT_BOTTOM,
+        hint,
+        egui::FontId::proportional(11.0),
+        Color32::from_gray(150),
+    );
+    if playback.is_some() {
+        painter.text(
+            rect.left_top() + Vec2::new(8.0, 8.0),
+            Align2::LEFT_TOP,
+            format!(
+                "u = {:.3} along the {} motion",
+                app.playback.u,
+                app.settings.playback.label()
+            ),
+            egui::FontId::proportional(13.0),
+            Color32::WHITE,
+        );
+    }
+    let button = Rect::from_min_size(
+        rect.right_top() + Vec2::new(-92.0, 8.0),
+        Vec2::new(84.0, 22.0),
+    );
+    if ui.put(button, egui::Button::new("Frame all")).clicked() {
+        frame_all(app, rect);
+    }
+}
+
+/// Darkens the window and says what happens while a file is dragged over it.
+pub fn drop_overlay(ctx: &egui::Context) {
+    let hovering = ctx.input(|i| !i.raw.hovered_files.is_empty());
+    if !hovering {
+        return;
+    }
+    let painter = ctx.layer_painter(egui::LayerId::new(
+        egui::Order::Foreground,
+        egui::Id::unique("drop overlay"),
+    ));
+    let screen = ctx.content_rect();
+    painter.rect_filled(screen, 0.0, Color32::from_black_alpha(170));
+    painter.text(
+        screen.center(),
+        Align2::CENTER_CENTER,
+        "drop a pose file to open it",
+        egui::FontId::proportional(22.0),
+        Color32::WHITE,
+    );
+}
