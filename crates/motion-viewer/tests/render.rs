@@ -1,0 +1,229 @@
+//! Render tests: the scene renderer draws offscreen (lavapipe in CI) and the pixels
+//! are read back and checked where things project.
+
+mod common;
+
+use std::sync::{Mutex, MutexGuard, OnceLock};
+
+use common::*;
+use egui_kittest::{SnapshotOptions, image_snapshot_options};
+use glam::{Vec2, Vec3};
+use motion_core::Pose;
+use motion_viewer::app::scene::build_scene;
+use motion_viewer::app::state::{Document, Settings};
+use motion_viewer::headless::{Headless, compute_shown, framed_camera};
+use motion_viewer::layers::{Layer, Layers, MotionKind};
+use motion_viewer::render::scene::{highlight, pose_matrix, pose_origin};
+use motion_viewer::render::{OrbitCamera, SceneData, UpAxis};
+
+const SIZE: [u32; 2] = [640, 400];
+
+/// One GPU device for the whole file (creating one per test is slow on lavapipe).
+fn gpu() -> MutexGuard<'static, Headless> {
+    static GPU: OnceLock<Mutex<Headless>> = OnceLock::new();
+    GPU.get_or_init(|| Mutex::new(Headless::new().expect("a Vulkan adapter (lavapipe)")))
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+}
+
+fn settings(layers: &[Layer]) -> Settings {
+    Settings {
+        layers: Layers::only(layers),
+        ..Default::default()
+    }
+}
+
+fn scene_of(doc: &Document, settings: &Settings) -> SceneData {
+    let results = compute_shown(doc, settings).unwrap();
+    build_scene(&doc.poses, settings, &results, None, 0)
+}
+
+fn render(doc: &Document, settings: &Settings) -> (image::RgbaImage, OrbitCamera, SceneData) {
+    let scene = scene_of(doc, settings);
+    let camera = framed_camera(&scene, settings.up, SIZE);
+    let image = gpu().render(&scene, &camera, SIZE, None).unwrap();
+    (image, camera, scene)
+}
+
+fn project(camera: &OrbitCamera, scene: &SceneData, p: Vec3) -> Vec2 {
+    camera
+        .project(p, Vec2::new(SIZE[0] as f32, SIZE[1] as f32), scene.radius())
+        .expect("in front of the camera")
+}
+
+#[test]
+fn data_poses_are_yellow_where_their_positions_project() {
+    let doc = Document::bundled();
+    let (image, camera, scene) = render(&doc, &settings(&[Layer::Data]));
+    for pose in doc.poses.iter() {
+        let p = project(&camera, &scene, pose_origin(pose));
+        assert!(
+            near(&image, p.x, p.y, 3, is_yellow),
+            "no yellow at {p} for {:?}",
+            pose.translation()
+        );
+    }
+    // and nowhere far from them: the middle between poses 1 and 3 is background
+    let a = project(&camera, &scene, pose_origin(&doc.poses[1]));
+    let b = project(&camera, &scene, pose_origin(&doc.poses[3]));
+    let mid = (a + b) / 2.0;
+    assert!(!near(&image, mid.x, mid.y, 3, is_yellow));
+    assert_eq!(count(&image, is_magenta, all(&image)), 0);
+}
+
+#[test]
+fn moving_a_pose_moves_its_yellow_body() {
+    let mut doc = Document::bundled();
+    let s = settings(&[Layer::Data]);
+    let scene = scene_of(&doc, &s);
+    let camera = framed_camera(&scene, s.up, SIZE);
+    let old = pose_origin(&doc.poses[2]);
+    let moved = Pose::try_from_xyzw(doc.poses[2].rotation_xyzw(), [5.0, 2.0, 1.0]).unwrap();
+    doc.set_pose(2, moved);
+    let scene = build_scene(&doc.poses, &s, &Default::default(), None, 1);
+    let image = gpu().render(&scene, &camera, SIZE, None).unwrap();
+    let p_new = project(&camera, &scene, pose_origin(&moved));
+    let p_old = project(&camera, &scene, old);
+    assert!(near(&image, p_new.x, p_new.y, 3, is_yellow));
+    assert!(!near(&image, p_old.x, p_old.y, 3, is_yellow));
+}
+
+#[test]
+fn magenta_appears_only_with_dq_and_blue_only_with_polar() {
+    let doc = Document::bundled();
+    let cases: [(&[Layer], bool, bool); 4] = [
+        (&[Layer::Data], false, false),
+        (&[Layer::Data, Layer::DualQuat], true, false),
+        (&[Layer::Data, Layer::Polar], false, true),
+        (&[Layer::Data, Layer::DualQuat, Layer::Polar], true, true),
+    ];
+    for (layers, magenta, blue) in cases {
+        let (image, camera, scene) = render(&doc, &settings(layers));
+        let m = count(&image, is_magenta, all(&image));
+        let b = count(&image, is_polar_blue, all(&image));
+        assert_eq!(m > 200, magenta, "{layers:?}: {m} magenta pixels");
+        assert_eq!(b > 200, blue, "{layers:?}: {b} blue pixels");
+        if !magenta {
+            assert_eq!(m, 0, "{layers:?}");
+        }
+        if !blue {
+            assert_eq!(b, 0, "{layers:?}");
+        }
+        // the path passes the projected sample points of the motion
+        if magenta && !blue {
+            let results = compute_shown(&doc, &settings(layers)).unwrap();
+            let dq = results[MotionKind::DualQuat.index()].as_ref().unwrap();
+            let hits = dq
+                .frames
+                .iter()
+                .step_by(5)
+                .filter(|f| {
+                    let p = project(&camera, &scene, f.w_axis.truncate());
+                    near(&image, p.x, p.y, 2, is_magenta)
+                })
+                .count();
+            let total = dq.frames.len().div_ceil(5);
+            assert!(
+                hits * 10 >= total * 8,
+                "{hits} of {total} samples are magenta"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_depth_buffer_hides_what_is_behind() {
+    // two data poses on one line of sight; the selected one is drawn orange
+    let camera = OrbitCamera::default();
+    let toward_eye = (camera.eye() - camera.target).normalize();
+    let near_pose =
+        Pose::try_from_xyzw([0., 0., 0., 1.], (toward_eye * 2.0).as_dvec3().into()).unwrap();
+    let far_pose =
+        Pose::try_from_xyzw([0., 0., 0., 1.], (-toward_eye * 2.0).as_dvec3().into()).unwrap();
+    let poses = vec![near_pose, far_pose];
+    let s = settings(&[Layer::Data]);
+    let orange = |p: [f32; 3]| {
+        let (h, sat) = hue_saturation(p);
+        (18.0..=34.0).contains(&h) && sat > 0.6
+    };
+    let centre = Vec2::new(SIZE[0] as f32 / 2.0, SIZE[1] as f32 / 2.0);
+    for (selected, centre_is_orange) in [(0, true), (1, false)] {
+        let scene = build_scene(&poses, &s, &Default::default(), Some(selected), 0);
+        let image = gpu().render(&scene, &camera, SIZE, None).unwrap();
+        let p = rgb(&image, centre.x as u32, centre.y as u32);
+        assert_eq!(orange(p), centre_is_orange, "selected {selected}: {p:?}");
+        assert_eq!(
+            is_yellow(p),
+            !centre_is_orange,
+            "selected {selected}: {p:?}"
+        );
+    }
+}
+
+#[test]
+fn the_playback_body_is_drawn_at_pose_u() {
+    let doc = Document::bundled();
+    let s = settings(&[Layer::DualQuat]);
+    let results = compute_shown(&doc, &s).unwrap();
+    let scene = build_scene(&doc.poses, &s, &results, None, 0);
+    let camera = framed_camera(&scene, UpAxis::PlusZ, SIZE);
+    let dq = results[MotionKind::DualQuat.index()].as_ref().unwrap();
+    let pose = dq.design.motion.pose_at(0.37).unwrap();
+    let white = |p: [f32; 3]| p.iter().all(|c| *c > 150.0) && hue_saturation(p).1 < 0.15;
+    let at = project(&camera, &scene, pose_origin(&pose));
+    let image = gpu()
+        .render(
+            &scene,
+            &camera,
+            SIZE,
+            Some(highlight(pose_matrix(&pose), scene.body_size)),
+        )
+        .unwrap();
+    assert!(near(&image, at.x, at.y, 3, white), "white body at u = 0.37");
+    let without = gpu().render(&scene, &camera, SIZE, None).unwrap();
+    assert!(!near(&without, at.x, at.y, 3, white));
+}
+
+#[test]
+fn rendering_uses_msaa_when_the_adapter_has_it() {
+    // lavapipe supports 4x; edges then have blended pixels between path and background
+    assert_eq!(gpu().sample_count(), 4, "{}", gpu().adapter);
+}
+
+fn snapshot(name: &str, image: &image::RgbaImage) {
+    image_snapshot_options(
+        image,
+        name,
+        &SnapshotOptions::new().threshold(1.0).max_failed_pixels(150),
+    );
+}
+
+#[test]
+fn snapshots_of_the_main_views() {
+    let doc = Document::bundled();
+    let views: [(&str, &[Layer]); 4] = [
+        ("view_data", &[Layer::Data]),
+        (
+            "view_bspline_polygon",
+            &[Layer::Data, Layer::Polygon, Layer::BSpline],
+        ),
+        (
+            "view_dq_polar",
+            &[Layer::Data, Layer::DualQuat, Layer::Polar],
+        ),
+        (
+            "view_all",
+            &[
+                Layer::Data,
+                Layer::Polygon,
+                Layer::BSpline,
+                Layer::DualQuat,
+                Layer::Polar,
+            ],
+        ),
+    ];
+    for (name, layers) in views {
+        let (image, _, _) = render(&doc, &settings(layers));
+        snapshot(name, &image);
+    }
+}

@@ -1,0 +1,697 @@
+//! Interface tests: the whole app in egui_kittest with the wgpu renderer (lavapipe in
+//! CI, no display needed). Clicks and drags go through egui's input like a user's.
+
+mod common;
+
+use std::path::Path;
+use std::sync::Arc;
+use std::time::Duration;
+
+use common::*;
+use egui::accesskit::Role;
+use egui::{Event, Modifiers, PointerButton, Pos2, Vec2};
+use egui_kittest::kittest::Queryable as _;
+use egui_kittest::{Harness, SnapshotOptions};
+use motion_viewer::app::state::Source;
+use motion_viewer::layers::{Layer, MotionKind};
+use motion_viewer::ui::panel::layer_label;
+use motion_viewer::{Args, ViewerApp};
+
+const SIZE: Vec2 = Vec2::new(1280.0, 800.0);
+
+fn harness_with(args: Args) -> Harness<'static, ViewerApp> {
+    let mut h = Harness::builder()
+        .with_size(SIZE)
+        .with_max_steps(50)
+        .wgpu()
+        .build_eframe(move |cc| ViewerApp::new(cc, &args));
+    settle(&mut h);
+    h
+}
+
+fn harness() -> Harness<'static, ViewerApp> {
+    harness_with(Args::default())
+}
+
+/// Steps until loads and fits are done and the UI stops asking for frames.
+fn settle(h: &mut Harness<'static, ViewerApp>) {
+    for _ in 0..20 {
+        assert!(
+            h.state_mut().wait_idle(Duration::from_secs(60)),
+            "background work did not finish"
+        );
+        h.run_ok();
+        if h.state().is_idle() {
+            break;
+        }
+    }
+    h.run_ok();
+}
+
+fn view_region(h: &Harness<'static, ViewerApp>) -> [u32; 4] {
+    let r = h.state().view_rect.expect("the view was laid out");
+    [
+        r.min.x.ceil() as u32,
+        r.min.y.ceil() as u32,
+        r.max.x.floor() as u32,
+        r.max.y.floor() as u32,
+    ]
+}
+
+fn click_at(h: &mut Harness<'static, ViewerApp>, pos: Pos2) {
+    h.event(Event::PointerMoved(pos));
+    h.step();
+    for pressed in [true, false] {
+        h.event(Event::PointerButton {
+            pos,
+            button: PointerButton::Primary,
+            pressed,
+            modifiers: Modifiers::NONE,
+        });
+        h.step();
+    }
+}
+
+fn drag(h: &mut Harness<'static, ViewerApp>, from: Pos2, to: Pos2) {
+    h.event(Event::PointerMoved(from));
+    h.step();
+    h.event(Event::PointerButton {
+        pos: from,
+        button: PointerButton::Primary,
+        pressed: true,
+        modifiers: Modifiers::NONE,
+    });
+    h.step();
+    for i in 1..=8 {
+        h.event(Event::PointerMoved(from + (to - from) * (i as f32 / 8.0)));
+        h.step();
+    }
+    h.event(Event::PointerButton {
+        pos: to,
+        button: PointerButton::Primary,
+        pressed: false,
+        modifiers: Modifiers::NONE,
+    });
+    h.step();
+}
+
+/// Drags slider `label` to `fraction` of its rail.
+fn move_slider(h: &mut Harness<'static, ViewerApp>, label: &str, fraction: f32) {
+    let rect = h.get_by_role_and_label(Role::Slider, label).rect();
+    let y = rect.center().y;
+    // the handle sits somewhere on the rail: press on it at its value, then drag
+    let from = Pos2::new(rect.left() + 2.0, y);
+    let to = Pos2::new(rect.left() + rect.width() * fraction, y);
+    drag(h, from, to);
+    settle(h);
+}
+
+/// Scrolls the panel with the mouse wheel until the node is in the window.
+fn reveal(h: &mut Harness<'static, ViewerApp>, role: Role, label: &str) {
+    for _ in 0..30 {
+        let rect = h.get_by_role_and_label(role, label).rect();
+        if rect.top() >= 0.0 && rect.bottom() <= SIZE.y {
+            return;
+        }
+        let over_panel = Pos2::new(120.0, SIZE.y / 2.0);
+        h.event(Event::PointerMoved(over_panel));
+        h.event(Event::MouseWheel {
+            unit: egui::MouseWheelUnit::Point,
+            delta: Vec2::new(
+                0.0,
+                if rect.bottom() > SIZE.y {
+                    -150.0
+                } else {
+                    150.0
+                },
+            ),
+            phase: egui::TouchPhase::Move,
+            source: egui::MouseWheelSource::Unknown,
+            modifiers: Modifiers::NONE,
+        });
+        h.step();
+        h.run_ok();
+    }
+    panic!("cannot scroll to {label}");
+}
+
+/// Scrolls the panel to the node with `role` and `label`, then clicks it.
+fn click(h: &mut Harness<'static, ViewerApp>, role: Role, label: &str) {
+    reveal(h, role, label);
+    h.get_by_role_and_label(role, label).click();
+    h.step();
+    settle(h);
+}
+
+/// Clicks into the path field, replaces its text and presses Load.
+fn load_via_path_field(h: &mut Harness<'static, ViewerApp>, path: &str) {
+    h.state_mut().path_text.clear();
+    h.step();
+    h.get_by_role(Role::TextInput).click();
+    h.step();
+    h.get_by_role(Role::TextInput).type_text(path);
+    h.step();
+    click(h, Role::Button, "Load");
+}
+
+fn magenta_in_view(h: &mut Harness<'static, ViewerApp>) -> usize {
+    let image = h.render().expect("a frame");
+    count(&image, is_magenta, view_region(h))
+}
+
+#[test]
+fn the_panel_shows_the_papers_controls_and_the_default_poses() {
+    let h = harness();
+    h.get_by_label("Rational B-spline Motion");
+    for layer in Layer::ALL {
+        h.get_by_role_and_label(Role::CheckBox, layer_label(layer));
+    }
+    for slider in [
+        "degree",
+        "control points (interpolation)",
+        "resolution",
+        "u",
+    ] {
+        h.get_by_role_and_label(Role::Slider, slider);
+    }
+    h.get_by_label("Manual hyperspherical radius");
+    h.get_by_label("Hemisphere alignment");
+    let app = h.state();
+    assert_eq!(app.doc.source, Source::Bundled);
+    assert_eq!(app.doc.poses.len(), 4);
+    assert!(app.motion(MotionKind::DualQuat).is_some());
+    assert!(app.motion(MotionKind::Polar).is_some());
+}
+
+#[test]
+fn each_checkbox_turns_its_layer_on_and_off_in_state_and_drawing() {
+    let mut h = harness();
+    for layer in Layer::ALL {
+        let before = h.state().settings.layers.get(layer);
+        let scene_before = h.state_mut().scene();
+        h.get_by_role_and_label(Role::CheckBox, layer_label(layer))
+            .click();
+        settle(&mut h);
+        let app = h.state_mut();
+        assert_eq!(app.settings.layers.get(layer), !before, "{layer}");
+        let scene = app.scene();
+        match layer {
+            Layer::Data => {
+                assert_eq!(scene_before.triads.len(), 4);
+                assert_eq!(scene.triads.len(), 0, "data off: no triads");
+            }
+            Layer::Polygon => assert!(scene.segments.len() > scene_before.segments.len()),
+            Layer::BSpline => {
+                assert!(app.motion(MotionKind::BSpline).is_some());
+                assert_eq!(scene.bodies.len(), scene_before.bodies.len() + 101);
+            }
+            Layer::DualQuat | Layer::Polar => {
+                assert_eq!(
+                    scene.bodies.len() + 101,
+                    scene_before.bodies.len(),
+                    "{layer}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn magenta_is_drawn_only_while_the_dq_checkbox_is_on() {
+    let mut h = harness();
+    assert!(magenta_in_view(&mut h) > 500, "dq is on by default");
+    h.get_by_role_and_label(Role::CheckBox, "Dual quaternion")
+        .click();
+    settle(&mut h);
+    assert_eq!(magenta_in_view(&mut h), 0);
+    let image = h.render().unwrap();
+    assert!(
+        count(&image, is_polar_blue, view_region(&h)) > 500,
+        "polar still drawn"
+    );
+    h.get_by_role_and_label(Role::CheckBox, "Polar decomposition")
+        .click();
+    settle(&mut h);
+    let image = h.render().unwrap();
+    assert_eq!(count(&image, is_polar_blue, view_region(&h)), 0);
+    assert!(
+        count(&image, is_yellow, view_region(&h)) > 100,
+        "data still drawn"
+    );
+}
+
+#[test]
+fn the_degree_slider_changes_the_motions_and_the_picture() {
+    let mut h = harness();
+    let before = h.render().unwrap();
+    assert_eq!(h.state().settings.degree_for(4), 3);
+    move_slider(&mut h, "degree", 0.0);
+    let app = h.state();
+    assert_eq!(app.settings.degree, Some(1));
+    let dq = app.motion(MotionKind::DualQuat).unwrap();
+    assert_eq!(dq.design.motion.degree(), 1);
+    let after = h.render().unwrap();
+    assert!(differing(&before, &after, view_region(&h), 30) > 1000);
+}
+
+#[test]
+fn the_control_point_slider_turns_interpolation_into_approximation() {
+    let mut h = harness();
+    // four poses of degree 3 only interpolate: lower the degree first
+    move_slider(&mut h, "degree", 0.0);
+    move_slider(&mut h, "control points (interpolation)", 0.0);
+    let app = h.state();
+    let ctrl = app.settings.ctrl.expect("fewer control points than poses");
+    assert!(ctrl < 4);
+    let dq = app.motion(MotionKind::DualQuat).unwrap();
+    assert_eq!(dq.design.motion.curve().control_points().len(), ctrl);
+    let residuals = dq.residuals.as_ref().unwrap();
+    assert!(
+        residuals.max_translation() > 1e-3,
+        "an approximation misses some pose"
+    );
+    // the label says which job it is
+    h.get_by_role_and_label(Role::Slider, "control points (approximation)");
+    h.get_all_by_label("approximation").next().unwrap();
+}
+
+#[test]
+fn the_resolution_slider_sets_the_number_of_bodies_and_typing_goes_past_200() {
+    let mut h = harness();
+    move_slider(&mut h, "resolution", 0.0);
+    assert_eq!(h.state().settings.resolution, 1);
+    let bodies = h.state_mut().scene().bodies.len();
+    assert_eq!(bodies, 4 + 2 * 2, "two frames per motion at resolution 1");
+    // the number field takes values beyond the slider's 200
+    let field = h
+        .get_all_by_role(Role::SpinButton)
+        .find(|n| n.value().as_deref() == Some("1"))
+        .expect("the resolution's number field");
+    field.focus();
+    h.run_steps(2);
+    for _ in 0..4 {
+        h.key_press(egui::Key::Backspace);
+        h.step();
+    }
+    h.get_by_role(Role::TextInput).type_text("500");
+    h.step();
+    h.key_press(egui::Key::Enter);
+    h.step();
+    settle(&mut h);
+    assert_eq!(h.state().settings.resolution, 500);
+    let dq = h.state().motion(MotionKind::DualQuat).unwrap().frames.len();
+    assert_eq!(dq, 501);
+}
+
+#[test]
+fn the_u_slider_moves_the_playback_body_and_play_advances_it() {
+    let mut h = harness();
+    let start = h.state().playback_frame().unwrap().w_axis;
+    move_slider(&mut h, "u", 0.5);
+    let u = h.state().playback.u;
+    assert!((0.3..=0.7).contains(&u), "{u}");
+    let middle = h.state().playback_frame().unwrap().w_axis;
+    assert!((middle - start).length() > 1.0);
+    click(&mut h, Role::Button, "Play");
+    h.run_steps(3);
+    assert!(h.state().playback.playing);
+    h.run_steps(5);
+    assert_ne!(h.state().playback.u, u, "playing moves u");
+    click(&mut h, Role::Button, "Pause");
+    h.run_steps(2);
+    assert!(!h.state().playback.playing);
+}
+
+#[test]
+fn the_manual_radius_replaces_the_automatic_one() {
+    let mut h = harness();
+    let auto = h
+        .state()
+        .motion(MotionKind::Polar)
+        .unwrap()
+        .design
+        .motion
+        .radius();
+    let expected = motion_core::space::auto_radius(&h.state().doc.poses);
+    assert_eq!(auto, expected, "R = 24 L / pi");
+    h.get_by_label_contains(&format!("R = {expected:.4} (automatic)"));
+    click(&mut h, Role::CheckBox, "Manual hyperspherical radius");
+    assert!(h.state().settings.manual_radius);
+    let manual = h
+        .state()
+        .motion(MotionKind::Polar)
+        .unwrap()
+        .design
+        .motion
+        .radius();
+    assert_eq!(manual, h.state().settings.radius);
+    assert_ne!(manual, auto);
+}
+
+#[test]
+fn a_bad_file_shows_its_line_and_column_and_keeps_the_data() {
+    let dir = temp_dir();
+    let bad = dir.path().join("bad.txt");
+    std::fs::write(&bad, "0 0 0 1\n0 0 oops 1\n").unwrap();
+    let mut h = harness();
+    let before = h.render().unwrap();
+    load_via_path_field(&mut h, bad.to_str().unwrap());
+    let message = h.state().load_error.clone().expect("an error");
+    assert!(message.contains("line 2, column 5"), "{message}");
+    h.get_by_label_contains("line 2, column 5: expected a number, found `oops`");
+    let app = h.state();
+    assert_eq!(app.doc.source, Source::Bundled, "the last good data stays");
+    assert_eq!(app.doc.poses.len(), 4);
+    let after = h.render().unwrap();
+    assert!(count(&after, is_yellow, view_region(&h)) > 100);
+    assert!(count(&after, is_magenta, view_region(&h)) > 500);
+    assert!(
+        differing(&before, &after, view_region(&h), 8) < 50,
+        "the view is unchanged"
+    );
+
+    // a missing file too
+    load_via_path_field(&mut h, &format!("{}-missing", bad.display()));
+    let message = h.state().load_error.clone().unwrap();
+    assert!(message.contains("bad.txt-missing"), "{message}");
+    assert_eq!(h.state().doc.poses.len(), 4);
+}
+
+#[test]
+fn a_good_file_loads_and_reloads_when_it_changes_on_disk() {
+    let dir = temp_dir();
+    let path = dir.path().join("helix.tum");
+    std::fs::write(&path, helix_tum(12)).unwrap();
+    let mut h = harness_with(Args {
+        file: Some(path.clone()),
+        ..Default::default()
+    });
+    let app = h.state();
+    assert_eq!(app.doc.source, Source::File(path.clone()));
+    assert_eq!(app.doc.poses.len(), 12);
+    let dq = app.motion(MotionKind::DualQuat).unwrap();
+    assert_eq!(
+        dq.spec.params,
+        motion_core::design::Parametrization::Time,
+        "timestamps: time parameters by default"
+    );
+    std::fs::write(&path, helix_tum(20)).unwrap();
+    let deadline = std::time::Instant::now() + Duration::from_secs(10);
+    while h.state().doc.poses.len() != 20 {
+        assert!(std::time::Instant::now() < deadline, "no reload");
+        std::thread::sleep(Duration::from_millis(50));
+        h.step();
+        settle(&mut h);
+    }
+    // a broken save keeps the 20 poses and says what is wrong
+    std::fs::write(&path, "0 1 2 3 0 0 0 1\n0.1 1 2\n").unwrap();
+    let deadline = std::time::Instant::now() + Duration::from_secs(10);
+    while h.state().load_error.is_none() {
+        assert!(std::time::Instant::now() < deadline, "no reload");
+        std::thread::sleep(Duration::from_millis(50));
+        h.step();
+        settle(&mut h);
+    }
+    assert!(h.state().load_error.as_ref().unwrap().contains("line 2"));
+    assert_eq!(h.state().doc.poses.len(), 20);
+}
+
+#[derive(Debug)]
+struct Dropped(std::path::PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &Path {
+        &self.0
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+#[test]
+fn a_file_dropped_on_the_window_opens() {
+    let dir = temp_dir();
+    let path = dir.path().join("dropped.tum");
+    std::fs::write(&path, helix_tum(7)).unwrap();
+    let mut h = harness();
+    h.input_mut()
+        .dropped_files
+        .push(Arc::new(Dropped(path.clone())));
+    h.step();
+    settle(&mut h);
+    assert_eq!(h.state().doc.source, Source::File(path));
+    assert_eq!(h.state().doc.poses.len(), 7);
+}
+
+#[test]
+fn clicking_a_pose_selects_it_and_the_gizmo_moves_it_and_the_motions_follow() {
+    let mut h = harness();
+    let rect = h.state().view_rect.unwrap();
+    let app = h.state_mut();
+    let radius = app.scene().radius();
+    let size = glam::Vec2::new(rect.width(), rect.height());
+    // the pose nearest the middle of the view, so its gizmo is in view
+    let screen = |app: &ViewerApp, i: usize| {
+        let t = app.doc.poses[i].translation();
+        let p = glam::Vec3::new(t[0] as f32, t[1] as f32, t[2] as f32);
+        let s = app.camera.project(p, size, radius).unwrap();
+        rect.min + Vec2::new(s.x, s.y)
+    };
+    let index = (0..4)
+        .min_by(|&a, &b| {
+            let d = |i| screen(app, i).distance(rect.center());
+            d(a).total_cmp(&d(b))
+        })
+        .unwrap();
+    let at = screen(app, index);
+    click_at(&mut h, at);
+    settle(&mut h);
+    assert_eq!(h.state().selected, Some(index));
+    assert_eq!(
+        h.state_mut().scene().bodies[index][16..19],
+        motion_viewer::render::scene::SELECTED_COLOUR
+    );
+    // clicking empty space deselects, clicking the pose again selects it
+    click_at(&mut h, rect.min + Vec2::new(5.0, 5.0));
+    settle(&mut h);
+    assert_eq!(h.state().selected, None);
+    click_at(&mut h, at);
+    settle(&mut h);
+    assert_eq!(h.state().selected, Some(index));
+
+    // drag a gizmo arrow outwards along its screen direction
+    let before = h.state().doc.poses[index];
+    let app = h.state_mut();
+    let scene = app.scene();
+    let g = motion_viewer::ui::view::gizmo(app, rect, scene.radius(), scene.body_size).unwrap();
+    let axis = (0..3)
+        .find(|&i| {
+            let tip = g.tips[i].unwrap();
+            let far = tip + (tip - g.centre).normalized() * 60.0;
+            (tip - g.centre).length() > 20.0 && rect.shrink(5.0).contains(far)
+        })
+        .expect("an arrow with room to drag");
+    let tip = g.tips[axis].unwrap();
+    let dir = (tip - g.centre).normalized();
+    drag(&mut h, tip - dir * 3.0, tip + dir * 60.0);
+    settle(&mut h);
+    let after = h.state().doc.poses[index];
+    let (tb, ta) = (before.translation(), after.translation());
+    assert!(
+        ta[axis] - tb[axis] > 0.3,
+        "moved along axis {axis}: {tb:?} -> {ta:?}"
+    );
+    for other in (0..3).filter(|&i| i != axis) {
+        assert!((ta[other] - tb[other]).abs() < 1e-9, "only along the arrow");
+    }
+    assert_eq!(
+        h.state().selected,
+        Some(index),
+        "dragging the gizmo keeps the selection"
+    );
+    assert!(h.state().doc.edited);
+    // the interpolations pass through the moved pose
+    let dq = h.state().motion(MotionKind::DualQuat).unwrap();
+    assert_eq!(dq.spec.poses_version, h.state().doc.version);
+    assert!(dq.residuals.as_ref().unwrap().max_translation() < 1e-9);
+    let u = dq.design.params.as_ref().unwrap()[index];
+    let on = dq.design.motion.pose_at(u).unwrap();
+    assert!((on.translation() - after.translation()).norm() < 1e-9);
+
+    // the rotation fields turn it, the motions follow, and Revert undoes it all
+    h.state_mut().set_euler(index, [10.0, 20.0, 30.0]);
+    settle(&mut h);
+    let turned = h.state().doc.poses[index];
+    assert!(turned.angle_to(&after) > 0.1);
+    assert_eq!(h.state_mut().euler_of(index), Some([10.0, 20.0, 30.0]));
+    click(&mut h, Role::Button, "Revert edits");
+    assert_eq!(h.state().doc.poses[index], before);
+    assert!(!h.state().doc.edited);
+}
+
+#[test]
+fn the_translation_drag_values_edit_the_selected_pose() {
+    let mut h = harness();
+    click(&mut h, Role::CheckBox, "Selected pose");
+    assert_eq!(h.state().selected, Some(0));
+    let x = h
+        .get_all_by_role(Role::SpinButton)
+        .find(|n| n.value().is_some_and(|v| v.starts_with("x ")))
+        .expect("the x field");
+    let r = x.rect();
+    drag(&mut h, r.center(), r.center() + Vec2::new(50.0, 0.0));
+    settle(&mut h);
+    let t = h.state().doc.poses[0].translation()[0];
+    assert!(t > 0.0, "dragging the x field moves pose 0: {t}");
+}
+
+#[test]
+fn exports_and_saved_poses_are_what_the_cli_writer_writes() {
+    let dir = temp_dir();
+    let mut h = harness();
+    let app = h.state_mut();
+    let csv = dir.path().join("dq.csv");
+    let note = app
+        .export_motion(
+            MotionKind::DualQuat,
+            motion_core::io::OutputFormat::Csv,
+            &csv,
+        )
+        .unwrap();
+    assert!(note.contains("101 frames"), "{note}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("u,m00,m01"));
+    assert_eq!(text.lines().count(), 102);
+    let json = dir.path().join("polar.json");
+    app.export_motion(
+        MotionKind::Polar,
+        motion_core::io::OutputFormat::Json,
+        &json,
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(&json).unwrap();
+    assert!(text.contains("\"method\":\"polar\"") && text.contains("\"residuals\""));
+    assert!(
+        app.export_motion(
+            MotionKind::BSpline,
+            motion_core::io::OutputFormat::Csv,
+            &csv
+        )
+        .is_err(),
+        "a hidden motion is not exported"
+    );
+
+    app.translate_pose(1, [0.5, 0.0, 0.0]);
+    let saved = dir.path().join("edited.txt");
+    let note = app.save_poses(&saved).unwrap();
+    assert!(note.contains("4 poses"), "{note}");
+    settle(&mut h);
+    let read = motion_core::io::parse_poses(&std::fs::read(&saved).unwrap(), None).unwrap();
+    assert_eq!(read.format, motion_core::io::InputFormat::Seed);
+    assert_eq!(read.poses.as_slice(), h.state().doc.poses.as_slice());
+    assert_eq!(
+        h.state().doc.source,
+        Source::File(saved),
+        "the saved file is shown"
+    );
+    assert!(!h.state().doc.edited);
+}
+
+#[test]
+fn settings_and_the_last_file_persist() {
+    let dir = temp_dir();
+    let path = dir.path().join("helix.tum");
+    std::fs::write(&path, helix_tum(9)).unwrap();
+    let mut h = harness_with(Args {
+        file: Some(path.clone()),
+        ..Default::default()
+    });
+    click(&mut h, Role::CheckBox, "Control polygon");
+    let saved = h.state().persisted();
+    assert!(saved.settings.layers.polygon);
+    assert_eq!(saved.last_file, Some(path.clone()));
+    // through eframe's storage and back
+    let mut storage = MemoryStorage::default();
+    eframe::set_value(&mut storage, eframe::APP_KEY, &saved);
+    let storage: &'static MemoryStorage = Box::leak(Box::new(storage));
+    let mut h = Harness::builder()
+        .with_size(SIZE)
+        .wgpu()
+        .build_eframe(move |cc| {
+            cc.storage = Some(storage);
+            ViewerApp::new(cc, &Args::default())
+        });
+    settle(&mut h);
+    let app = h.state();
+    assert!(app.settings.layers.polygon);
+    assert_eq!(app.doc.source, Source::File(path));
+    assert_eq!(app.doc.poses.len(), 9);
+    assert_eq!(app.camera, saved.camera.unwrap());
+}
+
+#[derive(Default)]
+struct MemoryStorage(std::collections::HashMap<String, String>);
+
+impl eframe::Storage for MemoryStorage {
+    fn get_string(&self, key: &str) -> Option<String> {
+        self.0.get(key).cloned()
+    }
+    fn set_string(&mut self, key: &str, value: String) {
+        self.0.insert(key.to_owned(), value);
+    }
+    fn remove_string(&mut self, key: &str) {
+        self.0.remove(key);
+    }
+    fn flush(&mut self) {}
+}
+
+#[test]
+fn command_line_options_open_the_window_in_that_state() {
+    let args = Args::try_parse_from_cli(&[
+        "--show",
+        "data,polygon,bspline",
+        "--degree",
+        "2",
+        "--method",
+        "polar",
+        "--weights",
+        "1,3,1,1",
+    ]);
+    let h = harness_with(args);
+    let app = h.state();
+    assert!(app.settings.layers.bspline && !app.settings.layers.dq);
+    let b = app.motion(MotionKind::BSpline).unwrap();
+    assert_eq!(b.design.motion.degree(), 2);
+    assert_eq!(b.design.motion.method(), motion_core::Method::Polar);
+    assert_eq!(b.design.motion.curve().weights(), &[1.0, 3.0, 1.0, 1.0]);
+}
+
+trait ParseCli {
+    fn try_parse_from_cli(args: &[&str]) -> Args;
+}
+
+impl ParseCli for Args {
+    fn try_parse_from_cli(args: &[&str]) -> Args {
+        use clap::Parser as _;
+        Args::try_parse_from(std::iter::once("motion-viewer").chain(args.iter().copied()))
+            .expect("valid options")
+    }
+}
+
+#[test]
+fn snapshot_of_the_default_window() {
+    let mut h = harness();
+    // fit timings differ from run to run
+    let timings: Vec<egui::Rect> = h
+        .get_all_by_label_contains(" ms")
+        .map(|n| n.rect())
+        .collect();
+    assert_eq!(timings.len(), 2, "one timing per shown motion");
+    for rect in timings {
+        h.mask(rect);
+    }
+    h.snapshot_options(
+        "default_window",
+        &SnapshotOptions::new().threshold(1.5).max_failed_pixels(400),
+    );
+}
