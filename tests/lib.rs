@@ -1,6 +1,8 @@
 //! Helpers for the end-to-end tests: the built binaries, run with arguments and
 //! input, their output captured.
 
+pub mod fuzzing;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::sync::OnceLock;

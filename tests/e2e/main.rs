@@ -4,6 +4,7 @@ mod commands;
 mod errors;
 mod files;
 mod formats;
+mod fuzz_corpus;
 mod golden;
 
 use std::path::{Path, PathBuf};

@@ -56,10 +56,11 @@ impl BandMatrix {
             }
             let below = p.min(n - 1 - k);
             let rk = rhs[k];
+            let inverse = 1.0 / pivot;
             for i in 1..=below {
                 // row k+i holds column k at offset p-i, column k+j at offset p-i+j
                 let row_i = (k + i) * w + p - i;
-                let factor = a[row_i] / pivot;
+                let factor = a[row_i] * inverse;
                 if factor == 0.0 {
                     continue;
                 }
@@ -76,7 +77,7 @@ impl BandMatrix {
             for j in 1..=p.min(n - 1 - k) {
                 x -= rhs[k + j] * a[row_k + j];
             }
-            rhs[k] = x / a[row_k];
+            rhs[k] = x * (1.0 / a[row_k]);
         }
         Ok(())
     }

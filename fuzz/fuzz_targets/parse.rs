@@ -1,0 +1,3 @@
+//! Every pose parser on arbitrary bytes.
+#![no_main]
+libfuzzer_sys::fuzz_target!(|data: &[u8]| motion_tests::fuzzing::parse(data));

@@ -1,0 +1,132 @@
+//! The fuzz targets' bodies, shared by `fuzz/` (cargo-fuzz) and the replay test that
+//! runs every input of `fuzz/corpus/` in `cargo test`, so CI guards each case found.
+//!
+//! Each body must not panic on any input; where the library returns a motion, its
+//! frames must be finite rigid motions (for inputs of sane magnitude).
+
+use arbitrary::{Arbitrary, Unstructured};
+use motion_core::bspline::Ends;
+use motion_core::design::{
+    ControlOptions, FitOptions, KnotPlacement, Parametrization, control_motion, fit,
+};
+use motion_core::io::{Export, InputFormat, OutputFormat, parse_poses, write_motion};
+use motion_core::{Method, Pose};
+
+/// Bytes into every parser, detected and forced.
+pub fn parse(data: &[u8]) {
+    let _ = parse_poses(data, None);
+    for format in InputFormat::ALL {
+        let _ = parse_poses(data, Some(format));
+    }
+}
+
+/// A fit or control-point job, decoded from fuzz bytes.
+#[derive(Debug, Arbitrary)]
+pub struct Job {
+    poses: Vec<([f64; 4], [f64; 3])>,
+    timestamps: Option<Vec<f64>>,
+    control_points: bool,
+    degree: u8,
+    ctrl: Option<u8>,
+    polar: bool,
+    params: u8,
+    knots: Option<Vec<f64>>,
+    uniform_knots: bool,
+    free_ends: bool,
+    align: bool,
+    radius: Option<f64>,
+    weights: Option<Vec<f64>>,
+    resolution: u8,
+    format: u8,
+}
+
+/// Decodes a job and runs it through the library's front door.
+pub fn design(data: &[u8]) {
+    let Ok(job) = Job::arbitrary(&mut Unstructured::new(data)) else {
+        return;
+    };
+    run(&job);
+}
+
+fn run(job: &Job) {
+    let poses: Vec<Pose> = job
+        .poses
+        .iter()
+        .take(64)
+        .filter_map(|(q, t)| Pose::try_from_xyzw(*q, *t).ok())
+        .collect();
+    let method = if job.polar {
+        Method::Polar
+    } else {
+        Method::DualQuat
+    };
+    let degree = usize::from(job.degree % 8);
+    let design = if job.control_points {
+        let options = ControlOptions {
+            degree,
+            method,
+            knots: job.knots.clone(),
+            weights: job.weights.clone(),
+            align: job.align,
+            radius: job.radius,
+        };
+        control_motion(&poses, &options)
+    } else {
+        let knots = match (&job.knots, job.uniform_knots) {
+            (Some(k), _) => KnotPlacement::Given(k.clone()),
+            (None, true) => KnotPlacement::Uniform,
+            (None, false) => KnotPlacement::Average,
+        };
+        let options = FitOptions {
+            degree,
+            control_points: job.ctrl.map(usize::from),
+            method,
+            params: Parametrization::ALL[usize::from(job.params) % 4],
+            knots,
+            ends: if job.free_ends {
+                Ends::Free
+            } else {
+                Ends::Pinned
+            },
+            align: job.align,
+            radius: job.radius,
+        };
+        fit(&poses, job.timestamps.as_deref(), &options)
+    };
+    let Ok(design) = design else { return };
+    let resolution = usize::from(job.resolution);
+    let sane = poses.iter().all(|p| p.translation().amax() < 1e6)
+        && job.radius.is_none_or(|r| (1e-6..1e6).contains(&r))
+        && job
+            .weights
+            .as_ref()
+            .is_none_or(|w| w.iter().all(|w| (1e-6..1e6).contains(w)));
+    match design.motion.sample(resolution) {
+        Ok(frames) if sane => {
+            for m in &frames {
+                assert!(m.iter().all(|v| v.is_finite()), "non-finite frame {m}");
+                let r = m.fixed_view::<3, 3>(0, 0);
+                let error = (r.transpose() * r - nalgebra::Matrix3::identity()).amax();
+                assert!(error < 1e-9, "rotation not orthonormal by {error}");
+            }
+        }
+        _ => {}
+    }
+    if resolution > 0 {
+        let residuals = design.residuals(&poses).and_then(Result::ok);
+        let export = Export {
+            design: &design,
+            resolution,
+            velocities: job.format % 2 == 0,
+            time_span: None,
+            residuals: residuals.as_ref(),
+        };
+        let format =
+            [OutputFormat::Csv, OutputFormat::Json, OutputFormat::Tum][usize::from(job.format) % 3];
+        let velocities = Export {
+            velocities: export.velocities && format != OutputFormat::Tum,
+            ..export
+        };
+        let _ = write_motion(format, &velocities, &mut std::io::sink());
+    }
+}
