@@ -97,6 +97,7 @@ fn drag(h: &mut Harness<'static, ViewerApp>, from: Pos2, to: Pos2) {
 
 /// Drags slider `label` to `fraction` of its rail.
 fn move_slider(h: &mut Harness<'static, ViewerApp>, label: &str, fraction: f32) {
+    reveal(h, Role::Slider, label);
     let rect = h.get_by_role_and_label(Role::Slider, label).rect();
     let y = rect.center().y;
     // the handle sits somewhere on the rail: press on it at its value, then drag
@@ -518,6 +519,42 @@ fn clicking_a_pose_selects_it_and_the_gizmo_moves_it_and_the_motions_follow() {
     let on = dq.design.motion.pose_at(u).unwrap();
     assert!((on.translation() - after.translation()).norm() < 1e-9);
 
+    // dragging along a ring turns the pose about that axis, keeping its origin
+    let app = h.state_mut();
+    let scene = app.scene();
+    let g = motion_viewer::ui::view::gizmo(app, rect, scene.radius(), scene.body_size).unwrap();
+    let (ring, from, to) = (0..3)
+        .find_map(|i| {
+            let points = &g.rings[i];
+            (0..points.len() - 4).find_map(|k| {
+                let (a, b) = (points[k], points[k + 4]);
+                let clear = g.hit(a) == Some(motion_viewer::app::GizmoDrag::Rotate(i))
+                    && rect.shrink(5.0).contains(a)
+                    && rect.shrink(5.0).contains(b)
+                    && (b - a).length() > 15.0;
+                clear.then_some((i, a, b))
+            })
+        })
+        .expect("a ring with room to drag");
+    let moved = h.state().doc.poses[index];
+    drag(&mut h, from, to);
+    settle(&mut h);
+    let turned = h.state().doc.poses[index];
+    assert!(
+        turned.angle_to(&moved) > 0.05,
+        "ring {ring} turned the pose"
+    );
+    assert!((turned.translation() - moved.translation()).norm() < 1e-9);
+    let axis = {
+        let (a, b) = (moved.rotation(), turned.rotation());
+        (b * a.inverse()).axis().unwrap().into_inner()
+    };
+    assert!(
+        axis[ring].abs() > 0.999,
+        "about world axis {ring}: {axis:?}"
+    );
+    let after = turned;
+
     // the rotation fields turn it, the motions follow, and Revert undoes it all
     h.state_mut().set_euler(index, [10.0, 20.0, 30.0]);
     settle(&mut h);
@@ -694,4 +731,119 @@ fn snapshot_of_the_default_window() {
         "default_window",
         &SnapshotOptions::new().threshold(1.5).max_failed_pixels(400),
     );
+}
+
+/// Clicks the node labelled `label` (any role), scrolling to it first.
+fn click_label(h: &mut Harness<'static, ViewerApp>, label: &str) {
+    for _ in 0..30 {
+        let rect = h.get_by_label(label).rect();
+        if rect.top() >= 0.0 && rect.bottom() <= SIZE.y {
+            break;
+        }
+        h.event(Event::PointerMoved(Pos2::new(120.0, SIZE.y / 2.0)));
+        h.event(Event::MouseWheel {
+            unit: egui::MouseWheelUnit::Point,
+            delta: Vec2::new(
+                0.0,
+                if rect.bottom() > SIZE.y {
+                    -150.0
+                } else {
+                    150.0
+                },
+            ),
+            phase: egui::TouchPhase::Move,
+            source: egui::MouseWheelSource::Unknown,
+            modifiers: Modifiers::NONE,
+        });
+        h.step();
+        h.run_ok();
+    }
+    h.get_by_label(label).click();
+    h.step();
+    settle(h);
+}
+
+#[test]
+fn the_parameter_knot_and_alignment_controls_reach_the_fits() {
+    let mut h = harness();
+    // parameters: the combo shows the automatic choice, the popup lists all four
+    click(&mut h, Role::ComboBox, "parameters");
+    click_label(&mut h, "centripetal");
+    let dq = h.state().motion(MotionKind::DualQuat).unwrap().clone();
+    assert_eq!(
+        dq.spec.params,
+        motion_core::design::Parametrization::Centripetal
+    );
+    let chordal = motion_core::design::parameters(
+        &h.state().doc.poses,
+        motion_core::design::Parametrization::Centripetal,
+        dq.design.motion.radius(),
+        None,
+    )
+    .unwrap();
+    assert_eq!(dq.design.params.as_deref(), Some(chordal.as_slice()));
+
+    // hemisphere alignment off reaches both fits
+    click(&mut h, Role::CheckBox, "Hemisphere alignment");
+    for kind in [MotionKind::DualQuat, MotionKind::Polar] {
+        assert!(!h.state().motion(kind).unwrap().spec.align, "{kind:?}");
+    }
+
+    // a given knot vector: valid ones are used, bad ones are reported
+    click(&mut h, Role::ComboBox, "knots");
+    click_label(&mut h, "given vector");
+    assert_eq!(h.state().settings.knots, "0,0,0,0,1,1,1,1");
+    let dq = h.state().motion(MotionKind::DualQuat).unwrap();
+    assert_eq!(
+        dq.design.motion.curve().knots().as_slice(),
+        &[0., 0., 0., 0., 1., 1., 1., 1.]
+    );
+    h.state_mut().settings.knots = "0,0,0,1,1,1".to_owned();
+    settle(&mut h);
+    let e = h
+        .state()
+        .motion_error(MotionKind::DualQuat)
+        .unwrap()
+        .to_owned();
+    assert!(e.contains("knots"), "{e}");
+    h.get_all_by_label_contains("knots given")
+        .next()
+        .expect("the error is shown");
+}
+
+#[test]
+fn free_ends_space_weights_and_body_size_controls_work() {
+    let mut h = harness();
+    move_slider(&mut h, "degree", 0.0);
+    move_slider(&mut h, "control points (interpolation)", 0.0);
+    click(&mut h, Role::CheckBox, "Free ends");
+    let dq = h.state().motion(MotionKind::DualQuat).unwrap();
+    assert!(dq.spec.free_ends);
+    // free ends let the fit leave the first pose
+    let first = dq.design.motion.pose_at(0.0).unwrap();
+    assert!((first.translation() - h.state().doc.poses[0].translation()).norm() > 1e-6);
+
+    click(&mut h, Role::CheckBox, layer_label(Layer::BSpline));
+    click(&mut h, Role::ComboBox, "B-spline motion space");
+    click(&mut h, Role::Button, "polar");
+    let b = h.state().motion(MotionKind::BSpline).unwrap();
+    assert_eq!(b.design.motion.method(), motion_core::Method::Polar);
+
+    click_label(&mut h, "Weights (control-point motion)");
+    let field = h
+        .get_by_role_and_label(Role::SpinButton, "w1")
+        .rect()
+        .center();
+    drag(&mut h, field, field + Vec2::new(80.0, 0.0));
+    settle(&mut h);
+    let weights = h.state().settings.weights.clone().expect("edited weights");
+    assert!(weights[1] > 1.0, "{weights:?}");
+    let b = h.state().motion(MotionKind::BSpline).unwrap();
+    assert_eq!(b.design.motion.curve().weights(), weights.as_slice());
+
+    click_label(&mut h, "View");
+    let before = h.state_mut().scene().body_size;
+    move_slider(&mut h, "body size", 1.0);
+    let after = h.state_mut().scene().body_size;
+    assert!(after > before * 3.0, "{before} -> {after}");
 }

@@ -116,6 +116,8 @@ pub struct ViewerApp {
     frame_log: Option<FrameLog>,
     /// The next load keeps the camera (the saved view of the saved last file).
     keep_camera: bool,
+    /// The window title last set.
+    title: Option<String>,
 }
 
 impl std::fmt::Debug for ViewerApp {
@@ -210,6 +212,7 @@ impl ViewerApp {
                 worst: Duration::ZERO,
             }),
             keep_camera: false,
+            title: None,
         };
         app.settings.fit_to(app.doc.poses.len());
         app.camera.up = app.settings.up;
@@ -739,7 +742,10 @@ impl eframe::App for ViewerApp {
             ctx.request_repaint();
         }
         let title = format!("motion-viewer — {}", self.doc.source.describe());
-        ctx.send_viewport_cmd(egui::ViewportCommand::Title(title));
+        if self.title.as_deref() != Some(title.as_str()) {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            self.title = Some(title);
+        }
         egui::Panel::left("controls")
             .resizable(true)
             .default_size(340.0)

@@ -223,14 +223,15 @@ fn design(app: &mut ViewerApp, ui: &mut Ui) {
         s.resolution = resolution.clamp(1, RESOLUTION_MAX);
     }
     ui.horizontal(|ui| {
-        ui.checkbox(&mut s.manual_radius, "Manual hyperspherical radius");
+        let check = ui.checkbox(&mut s.manual_radius, "Manual hyperspherical radius");
         if s.manual_radius {
             let speed = s.radius.abs().max(1e-3) * 0.01;
             ui.add(
                 egui::DragValue::new(&mut s.radius)
                     .range(1e-6..=1e12)
                     .speed(speed),
-            );
+            )
+            .labelled_by(check.id);
         } else {
             ui.label(format!(
                 "R = {:.4} (automatic)",
@@ -240,7 +241,7 @@ fn design(app: &mut ViewerApp, ui: &mut Ui) {
     });
     let has_time = app.doc.timestamps().is_some();
     ui.horizontal(|ui| {
-        ui.label("parameters");
+        let label = ui.label("parameters");
         let current = s.params.map_or_else(
             || format!("auto ({})", s.params_for(has_time)),
             |p| p.to_string(),
@@ -256,10 +257,12 @@ fn design(app: &mut ViewerApp, ui: &mut Ui) {
                 for p in Parametrization::ALL {
                     ui.selectable_value(&mut s.params, Some(p), p.name());
                 }
-            });
+            })
+            .response
+            .labelled_by(label.id);
     });
     ui.horizontal(|ui| {
-        ui.label("knots");
+        let label = ui.label("knots");
         let preset = matches!(s.knots.trim(), "average" | "uniform");
         let shown = if preset {
             s.knots.trim()
@@ -277,13 +280,16 @@ fn design(app: &mut ViewerApp, ui: &mut Ui) {
                 if ui.selectable_label(!preset, "given vector").clicked() && preset {
                     s.knots = "0,0,0,0,1,1,1,1".to_owned();
                 }
-            });
+            })
+            .response
+            .labelled_by(label.id);
         if !preset {
             ui.add(
                 egui::TextEdit::singleline(&mut s.knots)
                     .hint_text("v0,v1,...")
                     .desired_width(150.0),
-            );
+            )
+            .labelled_by(label.id);
         }
     });
     if let Err(e) = s.knot_placement() {
@@ -299,14 +305,16 @@ fn design(app: &mut ViewerApp, ui: &mut Ui) {
         ui.checkbox(&mut s.align, "Hemisphere alignment");
     });
     ui.horizontal(|ui| {
-        ui.label("B-spline motion space");
+        let label = ui.label("B-spline motion space");
         egui::ComboBox::from_id_salt("bspline method")
             .selected_text(s.bspline_method.name())
             .show_ui(ui, |ui| {
                 for m in Method::ALL {
                     ui.selectable_value(&mut s.bspline_method, m, m.name());
                 }
-            });
+            })
+            .response
+            .labelled_by(label.id);
     });
     weights(app, ui);
 }
@@ -339,9 +347,10 @@ fn weights(app: &mut ViewerApp, ui: &mut Ui) {
                                 .as_ref()
                                 .and_then(|w| w.get(i).copied())
                                 .unwrap_or(1.0);
-                            ui.label(format!("w{i}"));
+                            let label = ui.label(format!("w{i}"));
                             if ui
                                 .add(egui::DragValue::new(&mut w).range(1e-3..=1e3).speed(0.01))
+                                .labelled_by(label.id)
                                 .changed()
                             {
                                 let list = s.weights.get_or_insert_with(|| vec![1.0; count]);
@@ -355,19 +364,21 @@ fn weights(app: &mut ViewerApp, ui: &mut Ui) {
 }
 
 fn residuals(app: &mut ViewerApp, ui: &mut Ui) {
+    // shared, not copied: residuals of large inputs are long
     let fits: Vec<_> = [MotionKind::DualQuat, MotionKind::Polar]
         .into_iter()
-        .filter_map(|k| {
-            app.motion(k)
-                .and_then(|r| r.residuals.clone())
-                .map(|res| (k, res))
-        })
+        .filter_map(|k| app.motion(k).cloned())
+        .filter(|r| r.residuals.is_some())
         .collect();
     ui.label(RichText::new("Residuals of the fits").strong());
     if fits.is_empty() {
         ui.label(RichText::new("show a dual-quaternion or polar fit").weak());
         return;
     }
+    let rows: Vec<_> = fits
+        .iter()
+        .filter_map(|r| r.residuals.as_ref().map(|res| (r.spec.kind, res)))
+        .collect();
     egui::Grid::new("residual table")
         .striped(true)
         .show(ui, |ui| {
@@ -377,7 +388,7 @@ fn residuals(app: &mut ViewerApp, ui: &mut Ui) {
             ui.label("max °");
             ui.label("RMS °");
             ui.end_row();
-            for (kind, r) in &fits {
+            for (kind, r) in &rows {
                 ui.horizontal(|ui| {
                     swatch(ui, colour32(kind.colour()));
                     ui.label(kind.name());
@@ -393,8 +404,7 @@ fn residuals(app: &mut ViewerApp, ui: &mut Ui) {
         ui.selectable_value(&mut app.plot_rotation, false, "translation");
         ui.selectable_value(&mut app.plot_rotation, true, "rotation");
     });
-    let refs: Vec<_> = fits.iter().map(|(k, r)| (*k, r)).collect();
-    plot::show(ui, &refs, app.plot_rotation);
+    plot::show(ui, &rows, app.plot_rotation);
 }
 
 fn shown_motions(app: &ViewerApp) -> Vec<MotionKind> {
@@ -404,14 +414,23 @@ fn shown_motions(app: &ViewerApp) -> Vec<MotionKind> {
         .collect()
 }
 
-fn motion_combo(ui: &mut Ui, id: &str, value: &mut MotionKind, choices: &[MotionKind]) {
+fn motion_combo(
+    ui: &mut Ui,
+    label: &str,
+    id: &str,
+    value: &mut MotionKind,
+    choices: &[MotionKind],
+) {
+    let label = ui.label(label);
     egui::ComboBox::from_id_salt(id)
         .selected_text(value.label())
         .show_ui(ui, |ui| {
             for k in choices {
                 ui.selectable_value(value, *k, k.label());
             }
-        });
+        })
+        .response
+        .labelled_by(label.id);
 }
 
 fn playback(app: &mut ViewerApp, ui: &mut Ui) {
@@ -433,7 +452,13 @@ fn playback(app: &mut ViewerApp, ui: &mut Ui) {
         if ui.button(label).clicked() {
             app.playback.playing = !app.playback.playing;
         }
-        motion_combo(ui, "playback motion", &mut app.settings.playback, &shown);
+        motion_combo(
+            ui,
+            "along",
+            "playback motion",
+            &mut app.settings.playback,
+            &shown,
+        );
     });
     ui.add(Slider::new(&mut app.playback.u, 0.0..=1.0).text("u"));
     ui.add(
@@ -449,12 +474,14 @@ fn editing(app: &mut ViewerApp, ui: &mut Ui) {
     ui.horizontal(|ui| {
         let mut index = app.selected.unwrap_or(0);
         let mut selected = app.selected.is_some();
-        if ui.checkbox(&mut selected, "Selected pose").changed() {
+        let check = ui.checkbox(&mut selected, "Selected pose");
+        if check.changed() {
             app.selected = selected.then_some(index.min(count.saturating_sub(1)));
         }
         if selected
             && ui
                 .add(egui::DragValue::new(&mut index).range(0..=count.saturating_sub(1)))
+                .labelled_by(check.id)
                 .changed()
         {
             app.selected = Some(index);
@@ -474,7 +501,7 @@ fn editing(app: &mut ViewerApp, ui: &mut Ui) {
         let speed = f64::from(scale) * 0.02;
         let mut moved = [t[0], t[1], t[2]];
         ui.horizontal(|ui| {
-            ui.label("translation");
+            let label = ui.label("translation");
             let mut changed = false;
             for (v, name) in moved.iter_mut().zip(["x", "y", "z"]) {
                 changed |= ui
@@ -483,6 +510,7 @@ fn editing(app: &mut ViewerApp, ui: &mut Ui) {
                             .speed(speed)
                             .prefix(format!("{name} ")),
                     )
+                    .labelled_by(label.id)
                     .changed();
             }
             if changed {
@@ -492,7 +520,7 @@ fn editing(app: &mut ViewerApp, ui: &mut Ui) {
         });
         if let Some(mut e) = app.euler_of(index) {
             ui.horizontal(|ui| {
-                ui.label("rotation °");
+                let label = ui.label("rotation °");
                 let mut changed = false;
                 for (v, name) in e.iter_mut().zip(["roll ", "pitch ", "yaw "]) {
                     changed |= ui
@@ -502,6 +530,7 @@ fn editing(app: &mut ViewerApp, ui: &mut Ui) {
                                 .prefix(name)
                                 .max_decimals(2),
                         )
+                        .labelled_by(label.id)
                         .changed();
                 }
                 if changed {
@@ -542,14 +571,17 @@ fn export(app: &mut ViewerApp, ui: &mut Ui) {
         app.export.kind = shown[0];
     }
     ui.horizontal(|ui| {
-        motion_combo(ui, "export motion", &mut app.export.kind, &shown);
+        motion_combo(ui, "motion", "export motion", &mut app.export.kind, &shown);
+        let label = ui.label("as");
         egui::ComboBox::from_id_salt("export format")
             .selected_text(app.export.format.name())
             .show_ui(ui, |ui| {
                 for f in OutputFormat::ALL {
                     ui.selectable_value(&mut app.export.format, f, f.name());
                 }
-            });
+            })
+            .response
+            .labelled_by(label.id);
         let ready = app.motion(app.export.kind).is_some();
         if ui
             .add_enabled(ready, egui::Button::new("Export…"))
