@@ -117,7 +117,7 @@ fn run(job: &Job) {
         let export = Export {
             design: &design,
             resolution,
-            velocities: job.format % 2 == 0,
+            velocities: job.format.is_multiple_of(2),
             time_span: None,
             residuals: residuals.as_ref(),
         };
