@@ -77,7 +77,7 @@ pub struct InputArgs {
     /// Pose file: seed, TUM, KITTI or JSON (detected); - reads standard input.
     #[arg(value_name = "FILE")]
     pub file: PathBuf,
-    /// Read FILE in this format instead of detecting it [seed, tum, kitti, json].
+    /// Read FILE in this format instead of detecting it.
     #[arg(long, value_name = "FORMAT", value_parser = names(&["seed", "tum", "kitti", "json"]).try_map(|s| s.parse::<InputFormat>()))]
     pub input_format: Option<InputFormat>,
 }

@@ -12,7 +12,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use motion_core::bspline::{BSplineCurve, Ends, KnotVector, interpolate, least_squares};
+use motion_core::bspline::{BSplineCurve, Ends, interpolate, least_squares};
 use motion_core::design::{FitOptions, KnotPlacement, Parametrization, parameters, place_knots};
 use motion_core::space::{DualQuatSpace, ImageSpace, auto_radius};
 use motion_core::{Motion, Point8};
@@ -82,6 +82,14 @@ fn main() {
     let mut results = Vec::new();
     for case in &cases {
         let poses = walk::smooth_walk(case.poses, 7);
+        // peak memory of a whole fit from poses: the poses plus what the fit allocates
+        reset_peak_rss();
+        let options = FitOptions {
+            control_points: Some(case.ctrl),
+            ..FitOptions::default()
+        };
+        drop(motion_core::design::fit(&poses, None, &options).expect("fit"));
+        let fit_peak = peak_rss().unwrap_or(0);
         let radius = auto_radius(&poses);
         let params = parameters(&poses, Parametrization::Chord, radius, None).expect("parameters");
         let knots = place_knots(&params, 3, case.ctrl, &KnotPlacement::Average).expect("knots");
@@ -113,17 +121,10 @@ fn main() {
                 let pinned = best(repeats, || {
                     least_squares(&params, data, &knots, Ends::Pinned).expect("lsq")
                 });
-                let options = FitOptions {
-                    control_points: Some(case.ctrl),
-                    ..FitOptions::default()
-                };
                 let full = best(repeats, || {
                     motion_core::design::fit(&poses, None, &options).expect("fit")
                 });
-                reset_peak_rss();
-                let before = peak_rss().unwrap_or(0);
                 let design = motion_core::design::fit(&poses, None, &options).expect("fit");
-                let peak = peak_rss().unwrap_or(0);
                 let pose_bytes = (poses.len() * std::mem::size_of::<motion_core::Pose>()) as f64;
                 // sampling the fitted curve at 10^6 frames, to matrices
                 let frames = 1_000_000;
@@ -150,7 +151,7 @@ fn main() {
                 let sample_fresh = best(repeats, || motion.sample(frames - 1).expect("sample"));
                 results.push(format!(
                     "\"lsq_free\": {free}, \"lsq_pinned\": {pinned}, \"fit_from_poses\": {full}, \
-                     \"fit_peak_rss\": {peak}, \"rss_before_fit\": {before}, \"pose_array_bytes\": {pose_bytes}, \
+                     \"fit_peak_rss\": {fit_peak}, \"pose_array_bytes\": {pose_bytes}, \
                      \"sample_matrices\": {sample_free}, \"sample_fresh\": {sample_fresh}, \"sample_fitted\": {sample}, \"frames\": {frames}"
                 ));
             }
@@ -158,7 +159,6 @@ fn main() {
                 let t = best(repeats, || {
                     interpolate(&params, data, &knots).expect("interpolate")
                 });
-                let options = FitOptions::default();
                 let full = best(repeats, || {
                     motion_core::design::fit(&poses, None, &options).expect("fit")
                 });
@@ -166,7 +166,6 @@ fn main() {
             }
             _ => unreachable!(),
         }
-        let _ = KnotVector::clamped_uniform(1, 2);
     }
     println!(
         "{{\"threads\": {}, {}}}",
