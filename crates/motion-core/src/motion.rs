@@ -1,16 +1,13 @@
 //! A rational B-spline motion: a curve in an image space, mapped to SE(3).
 
 use std::ops::Range;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nalgebra::{DualQuaternion, Matrix4, Quaternion, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-use crate::bspline::basis::{
-    BasisValues, Degree, Dynamic, basis_derivatives, basis_in, with_degree,
-};
-use crate::bspline::{BSplineCurve, KnotVector, SpanFinder};
+use crate::bspline::basis::{Degree, Dynamic, with_degree};
+use crate::bspline::{BSplineCurve, KnotVector, Pieces, SpanFinder};
 use crate::space::{ImageSpace, Method, Point8, quat};
 use crate::{MotionError, Pose};
 
@@ -46,8 +43,9 @@ pub struct Motion {
     method: Method,
     radius: f64,
     curve: BSplineCurve,
-    /// `w_i L(P_i)`: control points of the homogeneous curve in dual-quaternion coordinates.
-    homogeneous: Vec<Point8>,
+    /// The homogeneous curve, control points `w_i L(P_i)` in dual-quaternion
+    /// coordinates, as polynomial pieces.
+    pieces: Pieces,
     /// `|A|` below which the rotation counts as undefined.
     vanishing: f64,
 }
@@ -86,11 +84,12 @@ impl Motion {
             .iter()
             .map(|h| h.fixed_rows::<4>(0).norm())
             .fold(0.0, f64::max);
+        let pieces = Pieces::new(curve.knots(), &homogeneous);
         Self {
             method: space.method(),
             radius,
             curve,
-            homogeneous,
+            pieces,
             vanishing: VANISHING * scale,
         }
     }
@@ -260,15 +259,7 @@ impl Motion {
 
     #[inline(always)]
     fn point_with<D: Degree>(&self, d: D, span: usize, u: f64) -> Point8 {
-        let p = d.get();
-        let mut n: BasisValues = Default::default();
-        basis_in(span, u, d, self.curve.knots().as_slice(), &mut n);
-        let control = &self.homogeneous[span - p..=span];
-        let mut h = control[0] * n[0];
-        for i in 1..=p {
-            h += control[i] * n[i];
-        }
-        h
+        self.pieces.point(d, span, u, self.curve.knots().as_slice())
     }
 
     /// The rational map: rotation `A/|A|`, translation `2 vec(B A*) / (A . A)`.
@@ -284,14 +275,12 @@ impl Motion {
     }
 
     fn velocity_in_span(&self, span: usize, u: f64) -> Result<Velocity, MotionError> {
-        let p = self.degree();
-        let d = basis_derivatives(span, u, p, 1, self.curve.knots().as_slice());
-        let (mut h, mut h1) = (Point8::zeros(), Point8::zeros());
-        for i in 0..=p {
-            let c = &self.homogeneous[span - p + i];
-            h += c * d[0][i];
-            h1 += c * d[1][i];
-        }
+        let (h, h1) = self.pieces.point_and_derivative(
+            Dynamic(self.degree()),
+            span,
+            u,
+            self.curve.knots().as_slice(),
+        );
         let (a, b, a1, b1) = (quat(&h, 0), quat(&h, 1), quat(&h1, 0), quat(&h1, 1));
         let n2 = a.norm_squared();
         if !(n2.sqrt() > self.vanishing) {

@@ -134,8 +134,8 @@ pub(crate) fn basis_in<D: Degree>(span: usize, u: f64, d: D, knots: &[f64], out:
     }
 }
 
-/// The highest derivative order [`basis_derivatives`] computes.
-pub const MAX_DERIVATIVE: usize = 2;
+/// The highest derivative order [`basis_derivatives`] computes: all that are non-zero.
+pub const MAX_DERIVATIVE: usize = MAX_DEGREE;
 
 /// The non-zero basis functions and their derivatives up to `order` (at most
 /// [`MAX_DERIVATIVE`]) (A2.3): `out[k][i]` is the `k`-th derivative of

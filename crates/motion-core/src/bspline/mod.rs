@@ -4,10 +4,12 @@ mod banded;
 pub mod basis;
 mod curve;
 mod knots;
+mod pieces;
 mod solve;
 
 pub use curve::BSplineCurve;
 pub(crate) use curve::check_weights;
 pub use knots::KnotVector;
 pub(crate) use knots::SpanFinder;
+pub(crate) use pieces::Pieces;
 pub use solve::{Ends, interpolate, least_squares};

@@ -1,0 +1,104 @@
+//! The piecewise polynomial form of a B-spline curve: on each non-empty knot span
+//! `[u_s, u_(s+1))`, `C(u) = sum_k c_(s,k) (u - u_s)^k`, so a point costs `p` fused
+//! multiply-adds per coordinate (Horner) instead of the `O(p^2)` basis recurrence and
+//! its chain of divisions. The coefficients come once per span from the derivatives
+//! at its start (A2.3): `c_(s,k) = C^(k)(u_s) / k!`.
+
+use super::KnotVector;
+use super::basis::{Degree, basis_derivatives};
+use crate::Point8;
+
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Pieces {
+    p: usize,
+    /// `p + 1` coefficients per span `s = p..=n`, span-major.
+    coefficients: Vec<Point8>,
+}
+
+impl Pieces {
+    /// The pieces of the polynomial curve with control points `points` on `knots`.
+    pub(crate) fn new(knots: &KnotVector, points: &[Point8]) -> Self {
+        let p = knots.degree();
+        let n = knots.control_count() - 1;
+        let k = knots.as_slice();
+        let mut coefficients = vec![Point8::zeros(); (n + 1 - p) * (p + 1)];
+        for s in p..=n {
+            if k[s] == k[s + 1] {
+                continue; // empty span: never evaluated
+            }
+            let d = basis_derivatives(s, k[s], p, p, k);
+            let mut factorial = 1.0;
+            for order in 0..=p {
+                if order > 0 {
+                    factorial *= order as f64;
+                }
+                let mut c = Point8::zeros();
+                for i in 0..=p {
+                    c += points[s - p + i] * d[order][i];
+                }
+                coefficients[(s - p) * (p + 1) + order] = c / factorial;
+            }
+        }
+        Self { p, coefficients }
+    }
+
+    /// `C(u)` on span `span`, which must be the span of `u`.
+    #[inline(always)]
+    pub(crate) fn point<D: Degree>(&self, d: D, span: usize, u: f64, knots: &[f64]) -> Point8 {
+        let p = d.get();
+        let c = &self.coefficients[(span - p) * (p + 1)..(span - p + 1) * (p + 1)];
+        let t = u - knots[span];
+        let mut h = c[p];
+        for k in (0..p).rev() {
+            h = h * t + c[k];
+        }
+        h
+    }
+
+    /// `C(u)` and `C'(u)` on span `span`.
+    #[inline]
+    pub(crate) fn point_and_derivative<D: Degree>(
+        &self,
+        d: D,
+        span: usize,
+        u: f64,
+        knots: &[f64],
+    ) -> (Point8, Point8) {
+        let p = d.get();
+        debug_assert_eq!(p, self.p);
+        let c = &self.coefficients[(span - p) * (p + 1)..(span - p + 1) * (p + 1)];
+        let t = u - knots[span];
+        let (mut h, mut h1) = (c[p], Point8::zeros());
+        for k in (0..p).rev() {
+            h1 = h1 * t + h;
+            h = h * t + c[k];
+        }
+        (h, h1)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::basis::Dynamic;
+    use super::*;
+    use crate::bspline::BSplineCurve;
+
+    #[test]
+    fn pieces_agree_with_de_boor_and_its_derivative() {
+        let knots = KnotVector::try_new(vec![0., 0., 0., 0., 0.2, 0.2, 0.55, 1., 1., 1., 1.], 3, 7)
+            .unwrap();
+        let points: Vec<Point8> = (0..7)
+            .map(|i| Point8::from_fn(|r, _| ((i * 8 + r) as f64 * 0.77).sin()))
+            .collect();
+        let curve = BSplineCurve::new(knots.clone(), points.clone(), None).unwrap();
+        let pieces = Pieces::new(&knots, &points);
+        for z in 0..=200 {
+            let u = z as f64 / 200.0;
+            let span = knots.find_span(u);
+            let (h, h1) = pieces.point_and_derivative(Dynamic(3), span, u, knots.as_slice());
+            assert!((h - curve.point(u)).amax() < 1e-14, "u = {u}");
+            assert_eq!(h, pieces.point(Dynamic(3), span, u, knots.as_slice()));
+            assert!((h1 - curve.derivative(u)).amax() < 1e-12, "u = {u}");
+        }
+    }
+}
