@@ -107,12 +107,14 @@ fn the_readme_shows_real_output() {
     assert_ok!(run);
     let actual: Vec<&str> = run.stdout.lines().take(4).collect();
     for (shown, actual) in shown.iter().zip(&actual) {
-        // the README may shorten rows with "..."; what it shows must be the real start
-        let shown = shown.trim_end_matches("...");
-        assert!(
-            actual.starts_with(shown),
-            "README shows `{shown}`, the program writes `{actual}`"
-        );
+        // the README may cut a row after a comma with "...": what it shows must be the
+        // real start of the row, numbers equal to the last bits that may differ
+        let shown = shown.strip_suffix(",...").unwrap_or(shown);
+        let fields = shown.split(',').count();
+        let start: Vec<&str> = actual.split(',').take(fields).collect();
+        if let Err(diff) = same(shown, &start.join(",")) {
+            panic!("README shows `{shown}`, the program writes `{actual}`: {diff}");
+        }
     }
 }
 

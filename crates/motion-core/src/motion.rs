@@ -1,12 +1,13 @@
 //! A rational B-spline motion: a curve in an image space, mapped to SE(3).
 
 use std::ops::Range;
+use std::sync::OnceLock;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nalgebra::{DualQuaternion, Matrix4, Quaternion, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
-use crate::bspline::basis::{Degree, Dynamic, with_degree};
+use crate::bspline::basis::{BasisValues, Degree, Derivatives, Dynamic, basis_in, with_degree};
 use crate::bspline::{BSplineCurve, KnotVector, Pieces, SpanFinder};
 use crate::space::{ImageSpace, Method, Point8, quat};
 use crate::{MotionError, Pose};
@@ -43,9 +44,11 @@ pub struct Motion {
     method: Method,
     radius: f64,
     curve: BSplineCurve,
-    /// The homogeneous curve, control points `w_i L(P_i)` in dual-quaternion
-    /// coordinates, as polynomial pieces.
-    pieces: Pieces,
+    /// Control points of the homogeneous curve, `w_i L(P_i)` in dual-quaternion
+    /// coordinates.
+    homogeneous: Vec<Point8>,
+    /// The homogeneous curve as polynomial pieces, built on the first dense sampling.
+    pieces: OnceLock<Pieces>,
     /// `|A|` below which the rotation counts as undefined.
     vanishing: f64,
 }
@@ -84,12 +87,12 @@ impl Motion {
             .iter()
             .map(|h| h.fixed_rows::<4>(0).norm())
             .fold(0.0, f64::max);
-        let pieces = Pieces::new(curve.knots(), &homogeneous);
         Self {
             method: space.method(),
             radius,
             curve,
-            pieces,
+            homogeneous,
+            pieces: OnceLock::new(),
             vanishing: VANISHING * scale,
         }
     }
@@ -172,7 +175,7 @@ impl Motion {
     pub fn velocity_at(&self, u: f64) -> Result<Velocity, MotionError> {
         check_u(u)?;
         let span = self.curve.knots().find_span(u);
-        self.velocity_in_span(span, u)
+        self.velocity_in_span(span, u, None)
     }
 
     /// The `resolution + 1` frames at `u = z / resolution`, `z = 0..=resolution`, as
@@ -192,13 +195,14 @@ impl Motion {
     ) -> Result<(), MotionError> {
         check_resolution(resolution)?;
         let finder = SpanFinder::new(self.curve.knots());
+        let pieces = self.pieces_for(resolution + 1);
         // the first frame whose rotation vanishes, if any
         let failed = AtomicUsize::new(usize::MAX);
         out.clear();
         with_degree!(self.degree(), d => out.par_extend(
             (0..resolution + 1).into_par_iter().with_min_len(SAMPLE_CHUNK).map(|z| {
                 let u = parameter(z, resolution);
-                let h = self.point_with(d, finder.span(u), u);
+                let h = self.point_with(d, finder.span(u), u, pieces);
                 matrix_from_dual(&h, self.vanishing).unwrap_or_else(|| {
                     failed.fetch_min(z, Ordering::Relaxed);
                     Matrix4::zeros()
@@ -232,6 +236,7 @@ impl Motion {
         let last = knots.control_count() - 1;
         let k = knots.as_slice();
         let mut span = knots.find_span(parameter(range.start, resolution));
+        let pieces = self.pieces_for(resolution + 1);
         for z in range {
             let u = parameter(z, resolution);
             if !(0.0..=1.0).contains(&u) {
@@ -240,9 +245,10 @@ impl Motion {
             while span < last && u >= k[span + 1] {
                 span += 1;
             }
-            let pose = self.pose_from(&self.point_in_span(span, u), u)?;
+            let pose =
+                self.pose_from(&self.point_with(Dynamic(self.degree()), span, u, pieces), u)?;
             let velocity = if velocities {
-                Some(self.velocity_in_span(span, u)?)
+                Some(self.velocity_in_span(span, u, pieces)?)
             } else {
                 None
             };
@@ -251,15 +257,37 @@ impl Motion {
         Ok(())
     }
 
-    /// `sum N_i(u) H_i` over the span.
+    /// The polynomial pieces, when sampling `frames` frames pays for building them (two
+    /// frames per span at least); `None` to evaluate by the basis recurrence.
+    fn pieces_for(&self, frames: usize) -> Option<&Pieces> {
+        let spans = self.curve.knots().control_count() - self.degree();
+        (frames >= 2 * spans).then(|| {
+            self.pieces
+                .get_or_init(|| Pieces::new(self.curve.knots(), &self.homogeneous))
+        })
+    }
+
+    /// `sum N_i(u) H_i` over the span, by the basis recurrence.
     #[inline]
     fn point_in_span(&self, span: usize, u: f64) -> Point8 {
-        self.point_with(Dynamic(self.degree()), span, u)
+        self.point_with(Dynamic(self.degree()), span, u, None)
     }
 
     #[inline(always)]
-    fn point_with<D: Degree>(&self, d: D, span: usize, u: f64) -> Point8 {
-        self.pieces.point(d, span, u, self.curve.knots().as_slice())
+    fn point_with<D: Degree>(&self, d: D, span: usize, u: f64, pieces: Option<&Pieces>) -> Point8 {
+        let knots = self.curve.knots().as_slice();
+        if let Some(pieces) = pieces {
+            return pieces.point(d, span, u, knots);
+        }
+        let p = d.get();
+        let mut n: BasisValues = Default::default();
+        basis_in(span, u, d, knots, &mut n);
+        let control = &self.homogeneous[span - p..=span];
+        let mut h = control[0] * n[0];
+        for i in 1..=p {
+            h += control[i] * n[i];
+        }
+        h
     }
 
     /// The rational map: rotation `A/|A|`, translation `2 vec(B A*) / (A . A)`.
@@ -274,13 +302,27 @@ impl Motion {
         Ok(Pose::new(UnitQuaternion::new_unchecked(a / norm), t))
     }
 
-    fn velocity_in_span(&self, span: usize, u: f64) -> Result<Velocity, MotionError> {
-        let (h, h1) = self.pieces.point_and_derivative(
-            Dynamic(self.degree()),
-            span,
-            u,
-            self.curve.knots().as_slice(),
-        );
+    fn velocity_in_span(
+        &self,
+        span: usize,
+        u: f64,
+        pieces: Option<&Pieces>,
+    ) -> Result<Velocity, MotionError> {
+        let (p, knots) = (self.degree(), self.curve.knots().as_slice());
+        let (h, h1) = match pieces {
+            Some(pieces) => pieces.point_and_derivative(Dynamic(p), span, u, knots),
+            None => {
+                let mut d = Derivatives::new();
+                d.compute(span, u, p, 1, knots);
+                let control = &self.homogeneous[span - p..=span];
+                let (mut h, mut h1) = (Point8::zeros(), Point8::zeros());
+                for i in 0..=p {
+                    h += control[i] * d.ders[0][i];
+                    h1 += control[i] * d.ders[1][i];
+                }
+                (h, h1)
+            }
+        };
         let (a, b, a1, b1) = (quat(&h, 0), quat(&h, 1), quat(&h1, 0), quat(&h1, 1));
         let n2 = a.norm_squared();
         if !(n2.sqrt() > self.vanishing) {
@@ -442,12 +484,19 @@ mod tests {
     fn sample_range_agrees_with_pointwise_evaluation() {
         let m = motion(Method::DualQuat, None);
         let mut frames = Vec::new();
-        m.sample_range(7, 2..7, true, &mut frames).unwrap();
-        for f in &frames {
-            assert!(f.pose.approx_eq(&m.pose_at(f.u).unwrap(), 1e-15));
-            assert_eq!(f.velocity.unwrap(), m.velocity_at(f.u).unwrap());
+        // sampling evaluates by polynomial pieces, pointwise queries by the recurrence
+        for resolution in [7, 100] {
+            frames.clear();
+            m.sample_range(resolution, 2..7, true, &mut frames).unwrap();
+            assert_eq!(frames.len(), 5);
+            for f in &frames {
+                assert!(f.pose.approx_eq(&m.pose_at(f.u).unwrap(), 1e-14));
+                let (v, w) = (f.velocity.unwrap(), m.velocity_at(f.u).unwrap());
+                assert!(
+                    (v.linear - w.linear).amax() < 1e-13 && (v.angular - w.angular).amax() < 1e-13
+                );
+            }
         }
-        assert_eq!(frames.len(), 5);
     }
 
     #[test]

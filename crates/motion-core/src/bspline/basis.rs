@@ -155,67 +155,98 @@ pub fn basis_derivatives(
     order: usize,
     knots: &[f64],
 ) -> [BasisValues; MAX_DERIVATIVE + 1] {
-    const M: usize = MAX_DEGREE + 1;
-    let mut ders = [[0.0; M]; MAX_DERIVATIVE + 1];
-    let mut ndu = [[0.0; M]; M];
-    let mut left = [0.0; M];
-    let mut right = [0.0; M];
-    ndu[0][0] = 1.0;
-    for j in 1..=p {
-        left[j] = u - knots[span + 1 - j];
-        right[j] = knots[span + j] - u;
-        let mut saved = 0.0;
-        for r in 0..j {
-            // lower triangle: knot differences; upper: basis functions
-            ndu[j][r] = right[r + 1] + left[j - r];
-            let temp = ndu[r][j - 1] / ndu[j][r];
-            ndu[r][j] = saved + right[r + 1] * temp;
-            saved = left[j - r] * temp;
+    let mut scratch = Derivatives::new();
+    scratch.compute(span, u, p, order, knots);
+    scratch.ders
+}
+
+const M: usize = MAX_DEGREE + 1;
+
+/// A2.3 with its scratch space kept between calls, for loops over many spans: only
+/// the `(p + 1)^2` entries in use are touched.
+#[derive(Debug, Clone)]
+pub(crate) struct Derivatives {
+    /// `ders[k][i]`: the `k`-th derivative of `N_(span-p+i, p)`, after [`compute`](Self::compute).
+    pub(crate) ders: [BasisValues; MAX_DERIVATIVE + 1],
+    ndu: [[f64; M]; M],
+    a: [[f64; M]; 2],
+}
+
+impl Derivatives {
+    pub(crate) fn new() -> Self {
+        Self {
+            ders: [[0.0; M]; MAX_DERIVATIVE + 1],
+            ndu: [[0.0; M]; M],
+            a: [[0.0; M]; 2],
         }
-        ndu[j][j] = saved;
     }
-    for j in 0..=p {
-        ders[0][j] = ndu[j][p];
-    }
-    let order = order.min(p).min(MAX_DERIVATIVE);
-    let mut a = [[0.0; M]; 2];
-    for r in 0..=p {
-        let (mut s1, mut s2) = (0, 1);
-        a[0][0] = 1.0;
+
+    pub(crate) fn compute(&mut self, span: usize, u: f64, p: usize, order: usize, knots: &[f64]) {
+        let Self { ders, ndu, a } = self;
+        let mut left = [0.0; M];
+        let mut right = [0.0; M];
+        ndu[0][0] = 1.0;
+        for j in 1..=p {
+            left[j] = u - knots[span + 1 - j];
+            right[j] = knots[span + j] - u;
+            let mut saved = 0.0;
+            for r in 0..j {
+                // lower triangle: knot differences; upper: basis functions
+                ndu[j][r] = right[r + 1] + left[j - r];
+                let temp = ndu[r][j - 1] / ndu[j][r];
+                ndu[r][j] = saved + right[r + 1] * temp;
+                saved = left[j - r] * temp;
+            }
+            ndu[j][j] = saved;
+        }
+        let order = order.min(MAX_DERIVATIVE);
+        for row in ders.iter_mut().take(order + 1) {
+            row[..=p].fill(0.0);
+        }
+        for j in 0..=p {
+            ders[0][j] = ndu[j][p];
+        }
+        let order = order.min(p);
+        for row in a.iter_mut() {
+            row[..=p].fill(0.0);
+        }
+        for r in 0..=p {
+            let (mut s1, mut s2) = (0, 1);
+            a[0][0] = 1.0;
+            for k in 1..=order {
+                let mut d = 0.0;
+                let rk = r as isize - k as isize;
+                let pk = p - k;
+                if rk >= 0 {
+                    let rk = rk as usize;
+                    a[s2][0] = a[s1][0] / ndu[pk + 1][rk];
+                    d = a[s2][0] * ndu[rk][pk];
+                }
+                let j1 = if rk >= -1 { 1 } else { (-rk) as usize };
+                let j2 = if r as isize - 1 <= pk as isize {
+                    k - 1
+                } else {
+                    p - r
+                };
+                for j in j1..=j2 {
+                    let c = (rk + j as isize) as usize;
+                    a[s2][j] = (a[s1][j] - a[s1][j - 1]) / ndu[pk + 1][c];
+                    d += a[s2][j] * ndu[c][pk];
+                }
+                if r <= pk {
+                    a[s2][k] = -a[s1][k - 1] / ndu[pk + 1][r];
+                    d += a[s2][k] * ndu[r][pk];
+                }
+                ders[k][r] = d;
+                std::mem::swap(&mut s1, &mut s2);
+            }
+        }
+        let mut factor = p as f64;
         for k in 1..=order {
-            let mut d = 0.0;
-            let rk = r as isize - k as isize;
-            let pk = p - k;
-            if rk >= 0 {
-                let rk = rk as usize;
-                a[s2][0] = a[s1][0] / ndu[pk + 1][rk];
-                d = a[s2][0] * ndu[rk][pk];
+            for v in &mut ders[k][..=p] {
+                *v *= factor;
             }
-            let j1 = if rk >= -1 { 1 } else { (-rk) as usize };
-            let j2 = if r as isize - 1 <= pk as isize {
-                k - 1
-            } else {
-                p - r
-            };
-            for j in j1..=j2 {
-                let c = (rk + j as isize) as usize;
-                a[s2][j] = (a[s1][j] - a[s1][j - 1]) / ndu[pk + 1][c];
-                d += a[s2][j] * ndu[c][pk];
-            }
-            if r <= pk {
-                a[s2][k] = -a[s1][k - 1] / ndu[pk + 1][r];
-                d += a[s2][k] * ndu[r][pk];
-            }
-            ders[k][r] = d;
-            std::mem::swap(&mut s1, &mut s2);
+            factor *= (p - k) as f64;
         }
     }
-    let mut factor = p as f64;
-    for k in 1..=order {
-        for v in &mut ders[k][..=p] {
-            *v *= factor;
-        }
-        factor *= (p - k) as f64;
-    }
-    ders
 }

@@ -75,7 +75,7 @@ impl KnotVector {
         let mut start = 0;
         while start < expected {
             let value = knots[start];
-            let end = start + knots[start..].partition_point(|&k| k == value);
+            let end = start + knots[start..].iter().take_while(|&&k| k == value).count();
             let multiplicity = end - start;
             let max = if value == 0.0 || value == 1.0 {
                 count

@@ -11,5 +11,5 @@ pub use curve::BSplineCurve;
 pub(crate) use curve::check_weights;
 pub use knots::KnotVector;
 pub(crate) use knots::SpanFinder;
-pub(crate) use pieces::Pieces;
+pub(crate) use pieces::{BasisPieces, Pieces};
 pub use solve::{Ends, interpolate, least_squares};

@@ -5,7 +5,7 @@
 //! at its start (A2.3): `c_(s,k) = C^(k)(u_s) / k!`.
 
 use super::KnotVector;
-use super::basis::{Degree, basis_derivatives};
+use super::basis::{BasisValues, Degree, Derivatives};
 use crate::Point8;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -22,11 +22,13 @@ impl Pieces {
         let n = knots.control_count() - 1;
         let k = knots.as_slice();
         let mut coefficients = vec![Point8::zeros(); (n + 1 - p) * (p + 1)];
+        let mut scratch = Derivatives::new();
         for s in p..=n {
             if k[s] == k[s + 1] {
                 continue; // empty span: never evaluated
             }
-            let d = basis_derivatives(s, k[s], p, p, k);
+            scratch.compute(s, k[s], p, p, k);
+            let d = &scratch.ders;
             let mut factorial = 1.0;
             for order in 0..=p {
                 if order > 0 {
@@ -77,11 +79,94 @@ impl Pieces {
     }
 }
 
+/// The basis functions themselves as polynomial pieces: on span `s`,
+/// `N_(s-p+i)(u) = sum_k b_(s,k,i) (u - u_s)^k`. For fits with many data points per span
+/// this evaluates all `p + 1` values with `p (p + 1)` independent multiply-adds.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct BasisPieces {
+    p: usize,
+    /// `(p + 1)^2` coefficients per span, `[k][i]` within a span.
+    coefficients: Vec<f64>,
+}
+
+impl BasisPieces {
+    pub(crate) fn new(knots: &KnotVector) -> Self {
+        let p = knots.degree();
+        let n = knots.control_count() - 1;
+        let k = knots.as_slice();
+        let w = p + 1;
+        let mut coefficients = vec![0.0; (n + 1 - p) * w * w];
+        let mut scratch = Derivatives::new();
+        for s in p..=n {
+            if k[s] == k[s + 1] {
+                continue;
+            }
+            scratch.compute(s, k[s], p, p, k);
+            let d = &scratch.ders;
+            let mut factorial = 1.0;
+            for order in 0..=p {
+                if order > 0 {
+                    factorial *= order as f64;
+                }
+                for i in 0..=p {
+                    coefficients[(s - p) * w * w + order * w + i] = d[order][i] / factorial;
+                }
+            }
+        }
+        Self { p, coefficients }
+    }
+
+    /// The `p + 1` non-zero basis functions at `u` on span `span`, into `out[0..=p]`.
+    #[inline(always)]
+    pub(crate) fn values<D: Degree>(
+        &self,
+        d: D,
+        span: usize,
+        u: f64,
+        knots: &[f64],
+        out: &mut BasisValues,
+    ) {
+        let p = d.get();
+        let w = p + 1;
+        let c = &self.coefficients[(span - p) * w * w..(span - p + 1) * w * w];
+        let t = u - knots[span];
+        out[..w].copy_from_slice(&c[p * w..p * w + w]);
+        for order in (0..p).rev() {
+            for i in 0..w {
+                out[i] = out[i] * t + c[order * w + i];
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::basis::Dynamic;
     use super::*;
     use crate::bspline::BSplineCurve;
+
+    #[test]
+    fn basis_pieces_agree_with_the_recurrence() {
+        let knots = KnotVector::try_new(vec![0., 0., 0., 0., 0.2, 0.2, 0.55, 1., 1., 1., 1.], 3, 7)
+            .unwrap();
+        let table = BasisPieces::new(&knots);
+        for z in 0..=300 {
+            let u = z as f64 / 300.0;
+            let span = knots.find_span(u);
+            let (mut a, mut b): (BasisValues, BasisValues) = Default::default();
+            table.values(Dynamic(3), span, u, knots.as_slice(), &mut a);
+            crate::bspline::basis::basis_functions(span, u, 3, knots.as_slice(), &mut b);
+            for i in 0..4 {
+                assert!(
+                    (a[i] - b[i]).abs() < 1e-14,
+                    "u = {u}, i = {i}: {} vs {}",
+                    a[i],
+                    b[i]
+                );
+            }
+        }
+        assert_eq!(table.p, 3);
+    }
 
     #[test]
     fn pieces_agree_with_de_boor_and_its_derivative() {

@@ -4,9 +4,9 @@
 use rayon::prelude::*;
 
 use super::KnotVector;
-use super::SpanFinder;
 use super::banded::{BandMatrix, SymmetricBand};
 use super::basis::{BasisValues, Degree, basis_in, with_degree};
+use super::{BasisPieces, SpanFinder};
 use crate::{MotionError, Point8};
 
 /// How the ends of an approximation are treated.
@@ -164,11 +164,13 @@ where
     let count = knots.control_count();
     let p = knots.degree();
     let finder = SpanFinder::new(knots);
+    // with many points per span, tabulated basis pieces beat the recurrence's divisions
+    let table = (params.len() >= 4 * count).then(|| BasisPieces::new(knots));
     let chunk = CHUNK.max(params.len().div_ceil(4 * rayon::current_num_threads()));
     let parts: Vec<(usize, SymmetricBand, Vec<Point8>)> = params
         .par_chunks(chunk)
         .enumerate()
-        .map(|(c, us)| with_degree!(p, d => accumulate(d, us, c * chunk, data, knots, &finder)))
+        .map(|(c, us)| with_degree!(p, d => accumulate(d, us, c * chunk, data, knots, &finder, table.as_ref())))
         .collect();
     let mut gram = SymmetricBand::zeros(count, p);
     let mut rhs = vec![Point8::zeros(); count];
@@ -196,6 +198,7 @@ fn accumulate<D: Degree, F>(
     data: &F,
     knots: &KnotVector,
     finder: &SpanFinder,
+    table: Option<&BasisPieces>,
 ) -> (usize, SymmetricBand, Vec<Point8>)
 where
     F: Fn(usize) -> Point8 + Sync,
@@ -214,7 +217,10 @@ where
         while span < last && u >= k[span + 1] {
             span += 1;
         }
-        basis_in(span, u, d, k, &mut n);
+        match table {
+            Some(table) => table.values(d, span, u, k, &mut n),
+            None => basis_in(span, u, d, k, &mut n),
+        }
         let x = data(start + i);
         let base = span - p - first_row;
         for a in 0..=p {

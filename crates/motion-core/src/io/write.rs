@@ -456,32 +456,40 @@ mod tests {
 
     #[test]
     fn csv_round_trips_full_precision() {
-        let text = export_to(OutputFormat::Csv, true, 3 * CHUNK + 5);
+        let resolution = 3 * CHUNK + 5;
+        let text = export_to(OutputFormat::Csv, true, resolution);
         let poses = poses();
         let design = fit(&poses, None, &FitOptions::default()).unwrap();
+        let mut frames = Vec::new();
+        design
+            .motion
+            .sample_range(resolution, 0..resolution + 1, true, &mut frames)
+            .unwrap();
         let mut lines = text.lines();
         assert!(lines.next().unwrap().ends_with("m33,vx,vy,vz,wx,wy,wz"));
         let rows: Vec<Vec<f64>> = lines
             .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
             .collect();
-        assert_eq!(rows.len(), 3 * CHUNK + 6);
-        for row in rows.iter().step_by(997) {
-            let m = design.motion.matrix_at(row[0]).unwrap();
+        assert_eq!(rows.len(), resolution + 1);
+        // every number reads back to the very bits that were sampled
+        let bits = |v: f64| {
+            if v == 0.0 {
+                0f64.to_bits()
+            } else {
+                v.to_bits()
+            }
+        };
+        for (row, frame) in rows.iter().zip(&frames).step_by(97) {
+            assert_eq!(row[0].to_bits(), frame.u.to_bits());
+            let m = frame.pose.to_matrix();
             for r in 0..4 {
                 for c in 0..4 {
-                    assert_eq!(
-                        row[1 + 4 * r + c].to_bits(),
-                        if m[(r, c)] == 0.0 {
-                            0f64.to_bits()
-                        } else {
-                            m[(r, c)].to_bits()
-                        }
-                    );
+                    assert_eq!(row[1 + 4 * r + c].to_bits(), bits(m[(r, c)]));
                 }
             }
-            let v = design.motion.velocity_at(row[0]).unwrap();
-            assert_eq!(row[17], v.linear.x);
-            assert_eq!(row[22], v.angular.z);
+            let v = frame.velocity.unwrap();
+            assert_eq!(row[17].to_bits(), bits(v.linear.x));
+            assert_eq!(row[22].to_bits(), bits(v.angular.z));
         }
     }
 
