@@ -9,7 +9,8 @@ mod polar;
 use std::fmt;
 use std::str::FromStr;
 
-use nalgebra::{Quaternion, SVector, Vector3, Vector4};
+use nalgebra::{Quaternion, SVector, Vector3};
+use rayon::prelude::*;
 
 pub use dual_quat::DualQuatSpace;
 pub use polar::PolarSpace;
@@ -133,16 +134,25 @@ pub fn check_radius(radius: f64) -> Result<f64, MotionError> {
 /// assert_eq!(alignment_flips(&[a, b, a]), vec![false, true, false]);
 /// ```
 pub fn alignment_flips(poses: &[Pose]) -> Vec<bool> {
-    let mut flips = Vec::with_capacity(poses.len());
-    let mut previous: Option<Vector4<f64>> = None;
-    for pose in poses {
-        let mut q = pose.rotation().coords;
-        let flip = previous.is_some_and(|p| q.dot(&p) < 0.0);
-        if flip {
-            q = -q;
-        }
-        flips.push(flip);
-        previous = Some(q);
+    // The aligned q_(k-1) is +-q_(k-1), so q_k flips exactly when an odd number of the
+    // raw products q_j . q_(j-1), j <= k, are negative: a prefix XOR of signs that are
+    // computed independently.
+    let mut flips: Vec<bool> = (0..poses.len())
+        .into_par_iter()
+        .with_min_len(1 << 14)
+        .map(|k| {
+            k > 0
+                && poses[k]
+                    .rotation()
+                    .coords
+                    .dot(&poses[k - 1].rotation().coords)
+                    < 0.0
+        })
+        .collect();
+    let mut flip = false;
+    for f in &mut flips {
+        flip ^= *f;
+        *f = flip;
     }
     flips
 }
@@ -191,6 +201,38 @@ mod tests {
         assert!(check_radius(-1.0).is_err());
         assert!(check_radius(f64::NAN).is_err());
         assert_eq!(check_radius(2.5).unwrap(), 2.5);
+    }
+
+    #[test]
+    fn prefix_alignment_matches_the_sequential_rule() {
+        // the rule as the spec states it, one pose after the other
+        let sequential = |poses: &[Pose]| {
+            let mut out = Vec::new();
+            let mut previous: Option<nalgebra::Vector4<f64>> = None;
+            for p in poses {
+                let mut q = p.rotation().coords;
+                let flip = previous.is_some_and(|r| q.dot(&r) < 0.0);
+                if flip {
+                    q = -q;
+                }
+                out.push(flip);
+                previous = Some(q);
+            }
+            out
+        };
+        let poses: Vec<Pose> = (0..50_000)
+            .map(|k| {
+                let a = k as f64 * 0.37;
+                let q = [
+                    a.sin(),
+                    (1.3 * a).cos(),
+                    0.2,
+                    if k % 7 == 0 { -1.0 } else { 0.5 },
+                ];
+                Pose::try_from_xyzw(q, [0.0; 3]).unwrap()
+            })
+            .collect();
+        assert_eq!(alignment_flips(&poses), sequential(&poses));
     }
 
     #[test]
