@@ -1,87 +1,10 @@
 //! Banded linear solves with eight right-hand sides (one per coordinate of R^8),
 //! `O(n p^2)` in time and `O(n p)` in memory.
 
-use super::basis::{Degree, with_degree};
 use crate::{MotionError, Point8};
 
 /// Pivots smaller than this, relative to the row's scale, count as singular.
 const PIVOT_TOLERANCE: f64 = 1e-12;
-
-/// A square matrix with `p` sub- and `p` super-diagonals, stored row by row: row `k`
-/// holds columns `k-p..=k+p`.
-#[derive(Debug)]
-pub(crate) struct BandMatrix {
-    n: usize,
-    p: usize,
-    band: Vec<f64>,
-}
-
-impl BandMatrix {
-    pub(crate) fn zeros(n: usize, p: usize) -> Self {
-        Self {
-            n,
-            p,
-            band: vec![0.0; n * (2 * p + 1)],
-        }
-    }
-
-    /// Entry `(row, col)`, which must lie within the band.
-    #[inline]
-    pub(crate) fn set(&mut self, row: usize, col: usize, value: f64) {
-        debug_assert!(col + self.p >= row && col <= row + self.p);
-        self.band[row * (2 * self.p + 1) + col + self.p - row] = value;
-    }
-
-    /// Solves `A x = b` in place by Gaussian elimination without pivoting, which is
-    /// stable for totally positive matrices such as B-spline collocation matrices
-    /// (de Boor and Pinkus, 1977).
-    pub(crate) fn solve_in_place(self, rhs: &mut [Point8]) -> Result<(), MotionError> {
-        let p = self.p;
-        with_degree!(p, d => self.solve_with(d, rhs))
-    }
-
-    fn solve_with<D: Degree>(mut self, d: D, rhs: &mut [Point8]) -> Result<(), MotionError> {
-        let (n, p) = (self.n, d.get());
-        let w = 2 * p + 1;
-        let a = &mut self.band;
-        for k in 0..n {
-            // row k holds columns k-p..=k+p at offsets 0..w; the pivot sits at offset p
-            let row_k = k * w;
-            let pivot = a[row_k + p];
-            let scale = a[row_k..row_k + w]
-                .iter()
-                .fold(0.0f64, |m, v| m.max(v.abs()));
-            if pivot.abs() <= PIVOT_TOLERANCE * scale.max(f64::MIN_POSITIVE) || !pivot.is_finite() {
-                return Err(MotionError::Singular { control_point: k });
-            }
-            let below = p.min(n - 1 - k);
-            let rk = rhs[k];
-            let inverse = 1.0 / pivot;
-            for i in 1..=below {
-                // row k+i holds column k at offset p-i, column k+j at offset p-i+j
-                let row_i = (k + i) * w + p - i;
-                let factor = a[row_i] * inverse;
-                if factor == 0.0 {
-                    continue;
-                }
-                a[row_i] = 0.0;
-                for j in 1..=p {
-                    a[row_i + j] -= factor * a[row_k + p + j];
-                }
-                rhs[k + i] -= rk * factor;
-            }
-        }
-        for k in (0..n).rev() {
-            let row_k = k * w + p;
-            let mut x = rhs[k];
-            for j in 1..=p.min(n - 1 - k) {
-                x -= rhs[k + j] * a[row_k + j];
-            }
-            rhs[k] = x * (1.0 / a[row_k]);
-        }
-        Ok(())
-    }
-}
 
 /// A symmetric positive (semi-)definite matrix of bandwidth `p`, lower band stored
 /// row by row: row `i` holds columns `i-p..=i` at offsets `i - j`.
@@ -186,41 +109,6 @@ mod tests {
         (0..n)
             .map(|i| Point8::from_fn(|r, _| ((i * 8 + r) as f64).cos()))
             .collect()
-    }
-
-    #[test]
-    fn band_lu_matches_dense_solve() {
-        let (n, p) = (9, 2);
-        let mut band = BandMatrix::zeros(n, p);
-        let mut dense = DMatrix::zeros(n, n);
-        for i in 0..n {
-            for j in i.saturating_sub(p)..=(i + p).min(n - 1) {
-                let v = if i == j {
-                    4.0
-                } else {
-                    1.0 / (1.0 + (i + 2 * j) as f64)
-                };
-                band.set(i, j, v);
-                dense[(i, j)] = v;
-            }
-        }
-        let mut b = rhs(n);
-        let dense_sol: Vec<Vec<f64>> = (0..8)
-            .map(|c| {
-                let lu = dense.clone().lu();
-                lu.solve(&nalgebra::DVector::from_fn(n, |i, _| b[i][c]))
-                    .unwrap()
-                    .iter()
-                    .copied()
-                    .collect()
-            })
-            .collect();
-        band.solve_in_place(&mut b).unwrap();
-        for i in 0..n {
-            for c in 0..8 {
-                assert!((b[i][c] - dense_sol[c][i]).abs() < 1e-12);
-            }
-        }
     }
 
     #[test]

@@ -4,7 +4,7 @@
 use rayon::prelude::*;
 
 use super::KnotVector;
-use super::banded::{BandMatrix, SymmetricBand};
+use super::banded::SymmetricBand;
 use super::basis::{BasisValues, Degree, basis_in, with_degree};
 use super::{BasisPieces, SpanFinder};
 use crate::{MotionError, Point8};
@@ -56,15 +56,7 @@ where
     }
     check_params(params)?;
     schoenberg_whitney(params, knots, 0..count)?;
-    let p = knots.degree();
-    let matrix = with_degree!(p, d => collocation(d, params, knots));
-    let mut points: Vec<Point8> = (0..count)
-        .into_par_iter()
-        .with_min_len(CHUNK)
-        .map(&data)
-        .collect();
-    matrix.solve_in_place(&mut points)?;
-    Ok(points)
+    with_degree!(knots.degree(), d => solve_collocation(d, params, &data, knots))
 }
 
 /// Control points of the curve on `knots` that fits `data(k)` at `params[k]` in the
@@ -135,24 +127,102 @@ where
     Ok(rhs)
 }
 
-/// The collocation matrix `N_(k,i) = N_(i,p)(params[k])`, banded by Schoenberg-Whitney.
-fn collocation<D: Degree>(d: D, params: &[f64], knots: &KnotVector) -> BandMatrix {
+/// Solves `N P = X` for the collocation matrix `N_(k,i) = N_(i,p)(params[k])` in one
+/// streaming pass: each row is built when elimination first needs it, into a ring of
+/// `p + 1` band rows, and only the upper factor (`p` entries and the reciprocal pivot
+/// per row) is kept for the back substitution. Gaussian elimination without pivoting is
+/// stable here: collocation matrices are totally positive (de Boor and Pinkus, 1977).
+/// Schoenberg-Whitney (checked before) keeps every row inside the band `k-p..=k+p`.
+fn solve_collocation<D: Degree, F>(
+    d: D,
+    params: &[f64],
+    data: &F,
+    knots: &KnotVector,
+) -> Result<Vec<Point8>, MotionError>
+where
+    F: Fn(usize) -> Point8,
+{
+    const PIVOT_TOLERANCE: f64 = 1e-12;
+    // rows whose basis values are computed together: independent, so their divisions
+    // overlap, and few enough to stay in the first-level cache
+    const BLOCK: usize = 256;
     let p = d.get();
+    let (w, ring) = (2 * p + 1, p + 1);
+    let n = params.len();
     let k = knots.as_slice();
     let last = knots.control_count() - 1;
-    let mut matrix = BandMatrix::zeros(params.len(), p);
-    let mut n: BasisValues = Default::default();
+    // band rows k..k+p; row r lives in slot r % ring, column c at offset c - r + p
+    let mut band = vec![0.0; ring * w];
+    // per row: the reciprocal pivot, then the p entries right of the diagonal
+    let mut upper = vec![0.0; n * ring];
+    let mut x: Vec<Point8> = Vec::with_capacity(n);
+    let mut block_basis = vec![0.0; BLOCK * ring];
+    let mut block_span = [0usize; BLOCK];
+    let mut block_start = 0;
     let mut span = p;
-    for (row, &u) in params.iter().enumerate() {
-        while span < last && u >= k[span + 1] {
-            span += 1;
+    let mut next_row = 0;
+    let mut push_row = |band: &mut [f64], x: &mut Vec<Point8>| {
+        let r = next_row;
+        if r % BLOCK == 0 {
+            block_start = r;
+            let mut values: BasisValues = Default::default();
+            for (i, &u) in params[r..(r + BLOCK).min(n)].iter().enumerate() {
+                while span < last && u >= k[span + 1] {
+                    span += 1;
+                }
+                basis_in(span, u, d, k, &mut values);
+                block_span[i] = span;
+                block_basis[i * ring..(i + 1) * ring].copy_from_slice(&values[..ring]);
+            }
         }
-        basis_in(span, u, d, k, &mut n);
-        for i in 0..=p {
-            matrix.set(row, span - p + i, n[i]);
+        let i = r - block_start;
+        let row = &mut band[(r % ring) * w..(r % ring + 1) * w];
+        row.fill(0.0);
+        // columns span-p..=span at offsets span - r..
+        let offset = block_span[i] - r;
+        row[offset..offset + ring].copy_from_slice(&block_basis[i * ring..(i + 1) * ring]);
+        x.push(data(r));
+        next_row += 1;
+    };
+    for _ in 0..n.min(ring) {
+        push_row(&mut band, &mut x);
+    }
+    for row in 0..n {
+        let at = (row % ring) * w;
+        let pivot = band[at + p];
+        let scale = band[at..at + w].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if pivot.abs() <= PIVOT_TOLERANCE * scale.max(f64::MIN_POSITIVE) || !pivot.is_finite() {
+            return Err(MotionError::Singular { control_point: row });
+        }
+        let inverse = 1.0 / pivot;
+        upper[row * ring] = inverse;
+        upper[row * ring + 1..(row + 1) * ring].copy_from_slice(&band[at + p + 1..at + w]);
+        let xr = x[row];
+        for i in 1..=p.min(n - 1 - row) {
+            // row + i holds column `row` at offset p - i, column row + j at p - i + j
+            let below = ((row + i) % ring) * w + p - i;
+            let factor = band[below] * inverse;
+            if factor != 0.0 {
+                for j in 1..=p {
+                    band[below + j] -= factor * band[at + p + j];
+                }
+                x[row + i] -= xr * factor;
+            }
+        }
+        if row + ring < n {
+            // the pivot row's slot takes the next row
+            push_row(&mut band, &mut x);
         }
     }
-    matrix
+    for row in (0..n).rev() {
+        let u = &upper[row * ring..(row + 1) * ring];
+        let mut v = x[row];
+        for j in 1..=p.min(n - 1 - row) {
+            v -= x[row + j] * u[j];
+        }
+        x[row] = v * u[0];
+    }
+    Ok(x)
 }
 
 /// `N^T N` and `N^T X`, accumulated over chunks of the data in parallel. Each chunk
@@ -316,6 +386,46 @@ mod tests {
         let got = interpolate(&params, |k| data[k], &knots).unwrap();
         for (a, b) in got.iter().zip(&truth) {
             assert!((a - b).amax() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn streaming_collocation_solve_matches_a_dense_solve() {
+        for p in 1..=7 {
+            let n = 40;
+            let params: Vec<f64> = (0..n)
+                .map(|k| (k as f64 / (n - 1) as f64).powf(1.5))
+                .collect();
+            let knots =
+                crate::design::place_knots(&params, p, n, &crate::design::KnotPlacement::Average)
+                    .unwrap();
+            let data: Vec<Point8> = (0..n)
+                .map(|k| Point8::from_fn(|r, _| ((k * 8 + r) as f64 * 0.3).cos()))
+                .collect();
+            let got = interpolate(&params, |k| data[k], &knots).unwrap();
+            let mut dense = nalgebra::DMatrix::zeros(n, n);
+            for (row, &u) in params.iter().enumerate() {
+                let span = knots.find_span(u);
+                let mut b: BasisValues = Default::default();
+                basis_functions(span, u, p, knots.as_slice(), &mut b);
+                for i in 0..=p {
+                    dense[(row, span - p + i)] = b[i];
+                }
+            }
+            let lu = dense.lu();
+            for c in 0..8 {
+                let sol = lu
+                    .solve(&nalgebra::DVector::from_fn(n, |k, _| data[k][c]))
+                    .unwrap();
+                for k in 0..n {
+                    assert!(
+                        (sol[k] - got[k][c]).abs() < 1e-10,
+                        "p = {p}, row {k}: {} vs {}",
+                        sol[k],
+                        got[k][c]
+                    );
+                }
+            }
         }
     }
 
