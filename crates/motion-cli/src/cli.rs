@@ -117,6 +117,15 @@ pub struct OutputArgs {
     pub velocities: bool,
 }
 
+impl OutputArgs {
+    /// The format asked for, else the one the output file's extension names, else CSV.
+    pub fn format(&self) -> OutputFormat {
+        self.format
+            .or_else(|| self.output.as_deref().and_then(OutputFormat::from_path))
+            .unwrap_or(OutputFormat::Csv)
+    }
+}
+
 /// `motion-cli fit`.
 #[derive(Debug, Args)]
 pub struct FitArgs {

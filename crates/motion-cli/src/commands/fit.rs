@@ -2,6 +2,7 @@
 
 use motion_core::bspline::Ends;
 use motion_core::design::{FitOptions, Parametrization, Residuals, fit, fit_within};
+use motion_core::io::OutputFormat;
 
 use super::{degree, warn_flips, write};
 use crate::cli::FitArgs;
@@ -51,14 +52,8 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         }
         None => {
             let design = fit(&t.poses, timestamps, &options).map_err(|e| input.error(e))?;
-            let needs_residuals = args.report
-                || args.output.format == Some(motion_core::io::OutputFormat::Json)
-                || args
-                    .output
-                    .output
-                    .as_deref()
-                    .and_then(motion_core::io::OutputFormat::from_path)
-                    == Some(motion_core::io::OutputFormat::Json);
+            // residuals cost an evaluation per pose: only for the table and JSON
+            let needs_residuals = args.report || args.output.format() == OutputFormat::Json;
             let residuals: Option<Residuals> = match needs_residuals {
                 true => design
                     .residuals(&t.poses)

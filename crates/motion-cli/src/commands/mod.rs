@@ -90,10 +90,7 @@ fn write(
     input: &Input,
     out: &OutputArgs,
 ) -> anyhow::Result<()> {
-    let format = out
-        .format
-        .or_else(|| out.output.as_deref().and_then(OutputFormat::from_path))
-        .unwrap_or(OutputFormat::Csv);
+    let format = out.format();
     if out.velocities && format == OutputFormat::Tum {
         anyhow::bail!("--velocities: TUM output has no velocity columns; use --format csv or json");
     }
