@@ -1,5 +1,6 @@
 //! Output files: atomic replacement, special files, the input protected, closed pipes.
 
+use std::os::unix::fs::FileTypeExt;
 use std::process::{Command, Stdio};
 
 use motion_tests::{assert_error, assert_ok, bin, cli};
@@ -79,21 +80,10 @@ fn special_files_are_written_not_replaced() {
         std::fs::metadata("/dev/null")
             .unwrap()
             .file_type()
-            .is_char_device_like()
+            .is_char_device()
     );
     let run = cli!(s; "fit", "-o", ".", "poses.txt");
     assert_error!(run, "-o .: is a directory");
-}
-
-trait CharDevice {
-    fn is_char_device_like(&self) -> bool;
-}
-
-impl CharDevice for std::fs::FileType {
-    fn is_char_device_like(&self) -> bool {
-        use std::os::unix::fs::FileTypeExt;
-        self.is_char_device()
-    }
 }
 
 #[test]
@@ -110,18 +100,7 @@ fn a_named_pipe_is_written_directly() {
     assert_ok!(run);
     let text = reader.join().expect("reader");
     assert_eq!(text.lines().count(), 5);
-    assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo_like());
-}
-
-trait Fifo {
-    fn is_fifo_like(&self) -> bool;
-}
-
-impl Fifo for std::fs::FileType {
-    fn is_fifo_like(&self) -> bool {
-        use std::os::unix::fs::FileTypeExt;
-        self.is_fifo()
-    }
+    assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
 }
 
 #[test]

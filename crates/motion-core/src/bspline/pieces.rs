@@ -5,7 +5,7 @@
 //! at its start (A2.3): `c_(s,k) = C^(k)(u_s) / k!`.
 
 use super::KnotVector;
-use super::basis::{BasisValues, Degree, Derivatives};
+use super::basis::{BasisValues, Degree, Derivatives, MAX_DERIVATIVE};
 use crate::Point8;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -15,32 +15,43 @@ pub(crate) struct Pieces {
     coefficients: Vec<Point8>,
 }
 
+/// Calls `f(s, b)` for every non-empty span `s`, with `b[k][i]` the Taylor coefficient
+/// `N^(k)_(s-p+i)(u_s) / k!` of its basis functions at the span start.
+fn for_each_span(knots: &KnotVector, mut f: impl FnMut(usize, &[BasisValues; MAX_DERIVATIVE + 1])) {
+    let p = knots.degree();
+    let k = knots.as_slice();
+    let mut scratch = Derivatives::new();
+    for s in p..knots.control_count() {
+        if k[s] == k[s + 1] {
+            continue; // empty span: never evaluated
+        }
+        scratch.compute(s, k[s], p, p, k);
+        let mut factorial = 1.0;
+        for order in 1..=p {
+            factorial *= order as f64;
+            for v in &mut scratch.ders[order][..=p] {
+                *v /= factorial;
+            }
+        }
+        f(s, &scratch.ders);
+    }
+}
+
 impl Pieces {
     /// The pieces of the polynomial curve with control points `points` on `knots`.
     pub(crate) fn new(knots: &KnotVector, points: &[Point8]) -> Self {
         let p = knots.degree();
-        let n = knots.control_count() - 1;
-        let k = knots.as_slice();
-        let mut coefficients = vec![Point8::zeros(); (n + 1 - p) * (p + 1)];
-        let mut scratch = Derivatives::new();
-        for s in p..=n {
-            if k[s] == k[s + 1] {
-                continue; // empty span: never evaluated
-            }
-            scratch.compute(s, k[s], p, p, k);
-            let d = &scratch.ders;
-            let mut factorial = 1.0;
+        let spans = knots.control_count() - p;
+        let mut coefficients = vec![Point8::zeros(); spans * (p + 1)];
+        for_each_span(knots, |s, b| {
             for order in 0..=p {
-                if order > 0 {
-                    factorial *= order as f64;
-                }
                 let mut c = Point8::zeros();
                 for i in 0..=p {
-                    c += points[s - p + i] * d[order][i];
+                    c += points[s - p + i] * b[order][i];
                 }
-                coefficients[(s - p) * (p + 1) + order] = c / factorial;
+                coefficients[(s - p) * (p + 1) + order] = c;
             }
-        }
+        });
         Self { p, coefficients }
     }
 
@@ -92,27 +103,14 @@ pub(crate) struct BasisPieces {
 impl BasisPieces {
     pub(crate) fn new(knots: &KnotVector) -> Self {
         let p = knots.degree();
-        let n = knots.control_count() - 1;
-        let k = knots.as_slice();
         let w = p + 1;
-        let mut coefficients = vec![0.0; (n + 1 - p) * w * w];
-        let mut scratch = Derivatives::new();
-        for s in p..=n {
-            if k[s] == k[s + 1] {
-                continue;
-            }
-            scratch.compute(s, k[s], p, p, k);
-            let d = &scratch.ders;
-            let mut factorial = 1.0;
+        let mut coefficients = vec![0.0; (knots.control_count() - p) * w * w];
+        for_each_span(knots, |s, b| {
             for order in 0..=p {
-                if order > 0 {
-                    factorial *= order as f64;
-                }
-                for i in 0..=p {
-                    coefficients[(s - p) * w * w + order * w + i] = d[order][i] / factorial;
-                }
+                coefficients[(s - p) * w * w + order * w..(s - p) * w * w + order * w + w]
+                    .copy_from_slice(&b[order][..w]);
             }
-        }
+        });
         Self { p, coefficients }
     }
 
