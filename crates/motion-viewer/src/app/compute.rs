@@ -97,6 +97,8 @@ pub struct MotionResult {
     pub control_poses: Vec<Mat4>,
     /// Residuals at the data (fits).
     pub residuals: Option<Residuals>,
+    /// The residuals for plotting: translation and rotation per pose, thinned.
+    pub residual_series: [Vec<[f64; 2]>; 2],
     /// Time the fit, sampling and residuals took.
     pub elapsed: Duration,
 }
@@ -165,14 +167,45 @@ pub fn compute(
         .transpose()
         .map_err(|e| e.to_string())?;
     let control_poses = control_poses(&design);
+    let residual_series = residuals.as_ref().map_or_else(Default::default, |r| {
+        [
+            residual_series(r.per_pose.iter().map(|p| p.translation)),
+            residual_series(r.per_pose.iter().map(|p| p.rotation_deg)),
+        ]
+    });
     Ok(MotionResult {
         spec: spec.clone(),
         design,
         frames,
         control_poses,
         residuals,
+        residual_series,
         elapsed: start.elapsed(),
     })
+}
+
+/// Points per plotted residual line, at most.
+pub const PLOT_POINTS: usize = 2000;
+
+/// `(pose index, value)` pairs for a plot, at most [`PLOT_POINTS`]: long inputs keep
+/// the largest value of each bucket, so peaks stay visible and plotting stays fast.
+pub fn residual_series(values: impl ExactSizeIterator<Item = f64>) -> Vec<[f64; 2]> {
+    let bucket = values.len().div_ceil(PLOT_POINTS).max(1);
+    let mut out = Vec::with_capacity(values.len().min(PLOT_POINTS));
+    let mut best = (0usize, f64::NEG_INFINITY);
+    for (k, v) in values.enumerate() {
+        if k % bucket == 0 || v > best.1 {
+            best = (k, v);
+        }
+        if k % bucket == bucket - 1 {
+            out.push([best.0 as f64, best.1]);
+            best = (0, f64::NEG_INFINITY);
+        }
+    }
+    if best.1 > f64::NEG_INFINITY {
+        out.push([best.0 as f64, best.1]);
+    }
+    out
 }
 
 /// The control points of a design as poses, through the same rational map as the
@@ -345,6 +378,19 @@ mod tests {
         };
         let e = compute(&spec(MotionKind::Polar, &settings), &doc.poses, None).unwrap_err();
         assert!(e.contains("knot 2"), "{e}");
+    }
+
+    #[test]
+    fn residual_series_keeps_peaks_when_thinning() {
+        let mut values = vec![0.0; 10_001];
+        values[7777] = 5.0;
+        let s = residual_series(values.into_iter());
+        assert!(s.len() <= PLOT_POINTS + 1);
+        assert!(s.iter().any(|p| p == &[7777.0, 5.0]));
+        assert_eq!(
+            residual_series([1.0, 2.0].into_iter()),
+            vec![[0.0, 1.0], [1.0, 2.0]]
+        );
     }
 
     #[test]

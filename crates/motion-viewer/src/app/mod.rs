@@ -139,16 +139,20 @@ struct SceneKey {
     layers: crate::layers::Layers,
     selected: Option<usize>,
     body_scale: f32,
+    max_bodies: usize,
     up: crate::render::UpAxis,
 }
 
-/// Frame timing printed to stderr when `MOTION_VIEWER_FRAME_LOG` is set.
+/// Frame timing printed to stderr when `MOTION_VIEWER_FRAME_LOG` is set (for
+/// measuring); with the value `orbit` the camera also turns, so every frame redraws
+/// the 3D view.
 #[derive(Debug)]
 struct FrameLog {
     since: Instant,
     frames: u32,
     ui_time: Duration,
     worst: Duration,
+    orbit: bool,
 }
 
 impl ViewerApp {
@@ -205,11 +209,12 @@ impl ViewerApp {
             results_version: 0,
             wake,
             has_gpu: false,
-            frame_log: std::env::var_os("MOTION_VIEWER_FRAME_LOG").map(|_| FrameLog {
+            frame_log: std::env::var_os("MOTION_VIEWER_FRAME_LOG").map(|v| FrameLog {
                 since: Instant::now(),
                 frames: 0,
                 ui_time: Duration::ZERO,
                 worst: Duration::ZERO,
+                orbit: v == "orbit",
             }),
             keep_camera: false,
             title: None,
@@ -490,6 +495,7 @@ impl ViewerApp {
             layers: self.settings.layers,
             selected: self.selected,
             body_scale: self.settings.body_scale,
+            max_bodies: self.settings.max_bodies,
             up: self.settings.up,
         };
         if self.scene_key.as_ref() != Some(&key) {
@@ -722,6 +728,7 @@ impl ViewerApp {
                 frames: 0,
                 ui_time: Duration::ZERO,
                 worst: Duration::ZERO,
+                orbit: log.orbit,
             };
         }
     }
@@ -753,7 +760,10 @@ impl eframe::App for ViewerApp {
         egui::CentralPanel::no_frame().show(ui, |ui| crate::ui::view::show(self, ui));
         crate::ui::view::drop_overlay(&ctx);
         self.log_frame(start.elapsed());
-        if self.frame_log.is_some() {
+        if let Some(log) = &self.frame_log {
+            if log.orbit {
+                self.camera.yaw += 0.01;
+            }
             ctx.request_repaint();
         }
     }
@@ -776,7 +786,8 @@ pub fn run_window(args: Args) -> Result<(), String> {
         // the 3D view has its own depth buffer and MSAA; egui's pass needs neither
         depth_buffer: 0,
         multisampling: 0,
-        persist_window: true,
+        // an explicit --size wins over the saved window geometry
+        persist_window: args.size.is_none(),
         ..Default::default()
     };
     eframe::run_native(

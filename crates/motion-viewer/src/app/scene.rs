@@ -38,6 +38,7 @@ pub fn build_scene(
             layers: settings.layers,
             motions,
             body_scale: settings.body_scale,
+            max_bodies: settings.max_bodies,
             up: settings.up,
         },
         version,

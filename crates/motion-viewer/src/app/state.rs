@@ -16,6 +16,8 @@ use crate::render::{OrbitCamera, UpAxis};
 pub const DEFAULT_DEGREE: usize = 3;
 /// The default resolution, as on the command line.
 pub const DEFAULT_RESOLUTION: usize = 100;
+/// The default of [`Settings::max_bodies`].
+pub const DEFAULT_MAX_BODIES: usize = 20_000;
 /// The resolution slider's range; larger values can be typed.
 pub const RESOLUTION_SLIDER_MAX: usize = 200;
 
@@ -49,6 +51,9 @@ pub struct Settings {
     pub bspline_method: Method,
     /// Factor on the automatic body size.
     pub body_scale: f32,
+    /// Most data poses, and most samples per motion, drawn with a body; beyond it every
+    /// k-th is drawn (paths stay whole).
+    pub max_bodies: usize,
     /// Which way is up in the view.
     pub up: UpAxis,
     /// The motion the playback body follows.
@@ -73,6 +78,7 @@ impl Default for Settings {
             align: true,
             bspline_method: Method::DualQuat,
             body_scale: 1.0,
+            max_bodies: DEFAULT_MAX_BODIES,
             up: UpAxis::PlusZ,
             playback: MotionKind::DualQuat,
             play_seconds: 4.0,
@@ -174,19 +180,32 @@ pub struct Document {
     pub version: u64,
     /// Whether any pose differs from the file.
     pub edited: bool,
+    /// The automatic hyperspherical radius of `poses` (kept, not recomputed per frame).
+    pub auto_radius: f64,
+    /// The automatic body size of `poses`.
+    pub body_size: f32,
 }
 
 impl Document {
     /// A document of a freshly read trajectory.
     pub fn new(source: Source, trajectory: Trajectory, version: u64) -> Self {
         let poses = Arc::new(trajectory.poses.clone());
-        Self {
+        let mut doc = Self {
             source,
             trajectory: Arc::new(trajectory),
             poses,
             version,
             edited: false,
-        }
+            auto_radius: 1.0,
+            body_size: 1.0,
+        };
+        doc.measure();
+        doc
+    }
+
+    fn measure(&mut self) {
+        self.auto_radius = motion_core::space::auto_radius(&self.poses);
+        self.body_size = crate::render::scene::auto_body_size(&self.poses);
     }
 
     /// The bundled default poses.
@@ -220,6 +239,7 @@ impl Document {
         Arc::make_mut(&mut self.poses)[index] = pose;
         self.version += 1;
         self.edited = self.poses.as_slice() != self.trajectory.poses.as_slice();
+        self.measure();
     }
 
     /// Undoes every edit.
@@ -228,6 +248,7 @@ impl Document {
             self.poses = Arc::new(self.trajectory.poses.clone());
             self.version += 1;
             self.edited = false;
+            self.measure();
         }
     }
 }

@@ -113,6 +113,15 @@ struct Targets {
     composite: Option<wgpu::BindGroup>,
 }
 
+/// What one offscreen frame showed.
+#[derive(Debug, Clone, PartialEq)]
+struct Drawn {
+    version: Option<u64>,
+    camera: OrbitCamera,
+    size: [u32; 2],
+    highlight: Option<(MeshInstance, MeshInstance)>,
+}
+
 /// The pipeline that draws the offscreen scene into egui's render pass.
 struct Composite {
     format: wgpu::TextureFormat,
@@ -144,7 +153,9 @@ pub struct SceneRenderer {
     bodies: InstanceBuffer,
     counts: DrawCounts,
     /// Highlight instances sit in the slot after the data ones.
-    highlight: bool,
+    highlight: Option<(MeshInstance, MeshInstance)>,
+    /// What the offscreen texture holds now; an unchanged frame is not drawn again.
+    drawn: Option<Drawn>,
     version: Option<u64>,
     scene_radius: f32,
     targets: Option<Targets>,
@@ -334,7 +345,8 @@ impl SceneRenderer {
             triads: InstanceBuffer::new(device, "triads", 4096),
             bodies: InstanceBuffer::new(device, "bodies", 4096),
             counts: DrawCounts::default(),
-            highlight: false,
+            highlight: None,
+            drawn: None,
             version: None,
             scene_radius: 1.0,
             targets: None,
@@ -357,6 +369,7 @@ impl SceneRenderer {
     /// Forgets which scene version is on the GPU, so the next upload writes.
     pub fn forget_upload(&mut self) {
         self.version = None;
+        self.drawn = None;
     }
 
     /// Uploads the instance arrays, unless this version is already on the GPU.
@@ -399,7 +412,7 @@ impl SceneRenderer {
         queue: &wgpu::Queue,
         highlight: Option<(MeshInstance, MeshInstance)>,
     ) {
-        self.highlight = highlight.is_some();
+        self.highlight = highlight;
         if let Some((triad, body)) = highlight {
             queue.write_buffer(
                 &self.triads.buffer,
@@ -460,6 +473,7 @@ impl SceneRenderer {
         )
         .create_view(&Default::default());
         let colour_view = colour.create_view(&Default::default());
+        self.drawn = None;
         self.targets = Some(Targets {
             size,
             msaa,
@@ -471,7 +485,9 @@ impl SceneRenderer {
     }
 
     /// Encodes the scene pass into `encoder`, drawing into the offscreen target of
-    /// `size` pixels seen by `camera`. Call [`upload`](Self::upload) first.
+    /// `size` pixels seen by `camera`. Call [`upload`](Self::upload) first. A frame
+    /// like the last one is not drawn again: egui repaints for every hover in the
+    /// panel, and a large scene on a software rasteriser takes long to draw.
     pub fn render(
         &mut self,
         device: &wgpu::Device,
@@ -482,6 +498,16 @@ impl SceneRenderer {
     ) {
         let size = [size[0].max(1), size[1].max(1)];
         self.ensure_targets(device, size);
+        let drawn = Drawn {
+            version: self.version,
+            camera: *camera,
+            size,
+            highlight: self.highlight,
+        };
+        if self.drawn.as_ref() == Some(&drawn) {
+            return;
+        }
+        self.drawn = Some(drawn);
         let aspect = size[0] as f32 / size[1] as f32;
         let view_proj = camera.view_proj(aspect, self.scene_radius);
         // light from over the viewer's shoulder
@@ -524,7 +550,7 @@ impl SceneRenderer {
             multiview_mask: None,
         });
         pass.set_bind_group(0, &self.frame_bind_group, &[]);
-        let extra = u32::from(self.highlight);
+        let extra = u32::from(self.highlight.is_some());
         // One draw per kind of thing: all segments, all triads, all bodies.
         if self.counts.segments > 0 {
             pass.set_pipeline(&self.segment_pipeline);

@@ -99,6 +99,9 @@ pub struct SceneInput<'a> {
     pub motions: Vec<MotionDraw<'a>>,
     /// Factor on the automatic body size.
     pub body_scale: f32,
+    /// Most data poses, and most samples per motion, drawn with a body (every k-th
+    /// beyond it).
+    pub max_bodies: usize,
     /// Which way is up (the grid lies across it).
     pub up: UpAxis,
 }
@@ -120,6 +123,10 @@ pub struct SceneData {
     pub frame_points: Vec<Vec3>,
     /// Length of a data body, in world units.
     pub body_size: f32,
+    /// Every how many data poses one is drawn (1: all).
+    pub data_stride: usize,
+    /// Every how many motion samples one is drawn with a body (1: all).
+    pub sample_stride: usize,
 }
 
 impl SceneData {
@@ -225,15 +232,24 @@ pub fn build(input: &SceneInput, version: u64) -> SceneData {
     let mut data = SceneData {
         version,
         body_size: size,
+        data_stride: 1,
+        sample_stride: 1,
         ..Default::default()
     };
 
     // Content first: its bounds place the grid.
     let mut content = Vec::new();
+    let max = input.max_bodies.max(1);
+    let data_stride = input.poses.len().div_ceil(max).max(1);
+    data.data_stride = data_stride;
     if layers.data {
         for (i, pose) in input.poses.iter().enumerate() {
-            let frame = pose_matrix(pose);
             let selected = input.selected == Some(i);
+            // thinned out beyond `max_bodies`, always keeping the ends and the selection
+            if i % data_stride != 0 && i + 1 != input.poses.len() && !selected {
+                continue;
+            }
+            let frame = pose_matrix(pose);
             data.triads
                 .push(mesh_instance(frame, size * TRIAD, [1.0; 3]));
             let (colour, scale) = if selected {
@@ -262,9 +278,13 @@ pub fn build(input: &SceneInput, version: u64) -> SceneData {
             data.segments
                 .push(segment(origin(&w[0]), origin(&w[1]), PATH_WIDTH, colour));
         }
-        for frame in motion.frames {
-            data.bodies
-                .push(mesh_instance(*frame, size * SAMPLE_BODY, colour));
+        let stride = motion.frames.len().div_ceil(max).max(1);
+        data.sample_stride = data.sample_stride.max(stride);
+        for (z, frame) in motion.frames.iter().enumerate() {
+            if z % stride == 0 || z + 1 == motion.frames.len() {
+                data.bodies
+                    .push(mesh_instance(*frame, size * SAMPLE_BODY, colour));
+            }
         }
         // The data polygon already is the control polygon of the control-point motion.
         if layers.polygon && motion.kind != MotionKind::BSpline {
@@ -377,6 +397,7 @@ mod tests {
             layers: Layers::only(&[Layer::Data]),
             motions: vec![],
             body_scale: 1.0,
+            max_bodies: 1000,
             up: UpAxis::PlusZ,
         };
         let data = build(&input, 7);
@@ -403,6 +424,7 @@ mod tests {
             layers: Layers::NONE,
             motions: vec![],
             body_scale: 1.0,
+            max_bodies: 1000,
             up: UpAxis::PlusZ,
         };
         let empty = build(&base, 0);
@@ -424,6 +446,27 @@ mod tests {
         let paths = with.segments.iter().filter(|s| s[8..11] == magenta).count();
         assert_eq!(paths, 4);
         assert!(empty.segments.iter().all(|s| s[8..11] != magenta));
+    }
+
+    #[test]
+    fn many_poses_are_thinned_but_keep_ends_and_selection() {
+        let poses: Vec<Pose> = (0..10_001)
+            .map(|k| Pose::try_from_xyzw([0., 0., 0., 1.], [k as f64, 0.0, 0.0]).unwrap())
+            .collect();
+        let input = SceneInput {
+            poses: &poses,
+            selected: Some(7),
+            layers: Layers::only(&[Layer::Data]),
+            motions: vec![],
+            body_scale: 1.0,
+            max_bodies: 1000,
+            up: UpAxis::PlusZ,
+        };
+        let data = build(&input, 0);
+        assert_eq!(data.data_stride, 11);
+        assert!(data.triads.len() <= 1002 && data.triads.len() >= 900);
+        let xs: Vec<f32> = data.bodies.iter().map(|b| b[12]).collect();
+        assert!(xs.contains(&0.0) && xs.contains(&7.0) && xs.contains(&10_000.0));
     }
 
     #[test]

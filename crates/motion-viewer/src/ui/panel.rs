@@ -5,7 +5,6 @@ use egui::{Color32, RichText, Slider, SliderClamping, Ui};
 use motion_core::Method;
 use motion_core::design::{Parametrization, max_degree};
 use motion_core::io::OutputFormat;
-use motion_core::space::auto_radius;
 
 use super::plot::{self, colour32};
 use crate::app::ViewerApp;
@@ -233,10 +232,7 @@ fn design(app: &mut ViewerApp, ui: &mut Ui) {
             )
             .labelled_by(check.id);
         } else {
-            ui.label(format!(
-                "R = {:.4} (automatic)",
-                auto_radius(&app.doc.poses)
-            ));
+            ui.label(format!("R = {:.4} (automatic)", app.doc.auto_radius));
         }
     });
     let has_time = app.doc.timestamps().is_some();
@@ -404,7 +400,19 @@ fn residuals(app: &mut ViewerApp, ui: &mut Ui) {
         ui.selectable_value(&mut app.plot_rotation, false, "translation");
         ui.selectable_value(&mut app.plot_rotation, true, "rotation");
     });
-    plot::show(ui, &rows, app.plot_rotation);
+    let lines: Vec<_> = fits
+        .iter()
+        .map(|r| {
+            let [translation, rotation] = &r.residual_series;
+            let series = if app.plot_rotation {
+                rotation
+            } else {
+                translation
+            };
+            (r.spec.kind, series.as_slice())
+        })
+        .collect();
+    plot::show(ui, &lines, app.plot_rotation);
 }
 
 fn shown_motions(app: &ViewerApp) -> Vec<MotionKind> {
@@ -497,7 +505,7 @@ fn editing(app: &mut ViewerApp, ui: &mut Ui) {
         }
         let pose = app.doc.poses[index];
         let t = pose.translation();
-        let scale = crate::render::scene::auto_body_size(&app.doc.poses);
+        let scale = app.doc.body_size;
         let speed = f64::from(scale) * 0.02;
         let mut moved = [t[0], t[1], t[2]];
         ui.horizontal(|ui| {
@@ -620,6 +628,14 @@ fn view(app: &mut ViewerApp, ui: &mut Ui) {
                 };
                 app.frame_request = true;
             }
+            ui.add(
+                Slider::new(&mut app.settings.max_bodies, 100..=1_000_000)
+                    .logarithmic(true)
+                    .text("most bodies per layer"),
+            )
+            .on_hover_text(
+                "beyond this many poses or samples, every k-th is drawn; paths stay whole",
+            );
             let scene = app.scene();
             ui.label(
                 RichText::new(format!(
@@ -631,5 +647,30 @@ fn view(app: &mut ViewerApp, ui: &mut Ui) {
                 .small()
                 .weak(),
             );
+            if scene.data_stride > 1 || scene.sample_stride > 1 {
+                ui.label(
+                    RichText::new(format!(
+                        "drawing {}, {}",
+                        every(scene.data_stride, "data pose"),
+                        every(scene.sample_stride, "motion sample")
+                    ))
+                    .small(),
+                );
+            }
         });
+}
+
+/// "every pose", "every 2nd pose", "every 11th pose"...
+fn every(n: usize, what: &str) -> String {
+    if n <= 1 {
+        return format!("every {what}");
+    }
+    let suffix = match (n % 10, n % 100) {
+        (_, 11..=13) => "th",
+        (1, _) => "st",
+        (2, _) => "nd",
+        (3, _) => "rd",
+        _ => "th",
+    };
+    format!("every {n}{suffix} {what}")
 }
