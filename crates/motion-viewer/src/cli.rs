@@ -9,6 +9,7 @@ use motion_core::design::{KnotPlacement, Parametrization};
 
 use crate::app::state::Settings;
 use crate::layers::{Layer, Layers, MotionKind};
+use crate::render::UpAxis;
 
 /// Design and inspect rational B-spline motions interactively.
 ///
@@ -31,6 +32,11 @@ pub struct Args {
     /// What to show: any of data, polygon, bspline, dq, polar.
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     pub show: Option<Vec<Layer>>,
+
+    /// Which world axis points up in the view: z, y, or -y (camera frames such as
+    /// KITTI's) [default: z].
+    #[arg(long, value_name = "z|y|-y", allow_hyphen_values = true)]
+    pub up: Option<UpAxis>,
 
     /// Degree of the motions [default: 3, or the highest the poses allow].
     #[arg(long, value_name = "N")]
@@ -114,6 +120,9 @@ impl Args {
         if let Some(show) = &self.show {
             settings.layers = Layers::only(show);
         }
+        if let Some(up) = self.up {
+            settings.up = up;
+        }
         if let Some(d) = self.degree {
             settings.degree = Some(d);
         }
@@ -150,21 +159,6 @@ impl Args {
             settings.resolution = r;
         }
     }
-
-    /// Whether any design option was given (then they override the saved settings).
-    pub fn sets_design(&self) -> bool {
-        self.show.is_some()
-            || self.degree.is_some()
-            || self.ctrl.is_some()
-            || self.method.is_some()
-            || self.params.is_some()
-            || self.knots.is_some()
-            || self.free_ends
-            || self.no_align
-            || self.radius.is_some()
-            || self.weights.is_some()
-            || self.resolution.is_some()
-    }
 }
 
 #[cfg(test)]
@@ -197,6 +191,8 @@ mod tests {
             "data,polar",
             "--size",
             "640x480",
+            "--up",
+            "-y",
             "poses.txt",
         ])
         .unwrap();
@@ -213,8 +209,8 @@ mod tests {
         assert_eq!(s.resolution, 500);
         assert_eq!(s.layers, Layers::only(&[Layer::Data, Layer::Polar]));
         assert_eq!(args.size, Some([640, 480]));
+        assert_eq!(s.up, UpAxis::MinusY);
         assert_eq!(args.file, Some(PathBuf::from("poses.txt")));
-        assert!(args.sets_design());
     }
 
     #[test]
@@ -231,10 +227,5 @@ mod tests {
         assert!(e.to_string().contains("w1"), "{e}");
         let e = Args::try_parse_from(["motion-viewer", "--size", "640"]).unwrap_err();
         assert!(e.to_string().contains("WxH"), "{e}");
-        assert!(
-            !Args::try_parse_from(["motion-viewer"])
-                .unwrap()
-                .sets_design()
-        );
     }
 }

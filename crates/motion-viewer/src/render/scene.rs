@@ -336,7 +336,8 @@ pub fn build(input: &SceneInput, version: u64) -> SceneData {
     .unwrap_or(b);
     let span = (local.max.x - local.min.x).max(local.max.y - local.min.y);
     let step = grid_step(span.max(1e-3));
-    let height = local.min.z.min(0.0);
+    // just under the content, wherever it floats (motion-capture data sits a metre up)
+    let height = local.min.z;
     let (x0, x1) = (
         (local.min.x / step).floor() - 1.0,
         (local.max.x / step).ceil() + 1.0,
