@@ -601,7 +601,8 @@ impl ViewerApp {
         }
         let [x, y, z, w] = self.doc.poses.get(index)?.rotation_xyzw();
         let (yaw, pitch, roll) = DQuat::from_xyzw(x, y, z, w).to_euler(EulerRot::ZYX);
-        let e = [roll, pitch, yaw].map(f64::to_degrees);
+        // `+ 0.0` turns -0 into 0, which the fields would show as "-0.0"
+        let e = [roll, pitch, yaw].map(|a| a.to_degrees() + 0.0);
         self.euler = Some((index, self.doc.version, e));
         Some(e)
     }
@@ -795,5 +796,7 @@ pub fn run_window(args: Args) -> Result<(), String> {
         options,
         Box::new(move |cc| Ok(Box::new(ViewerApp::new(cc, &args)))),
     )
-    .map_err(|e| format!("cannot open the window: {e}"))
+    .map_err(|e| {
+        format!("cannot open the window: {e} (to render without one, use --screenshot OUT.png)")
+    })
 }

@@ -1,7 +1,6 @@
 //! The 3D view: the paint callback, camera controls, picking and the gizmo.
 
 use egui::{Align2, Color32, PointerButton, Pos2, Rect, Sense, Vec2};
-use glam::Vec3;
 
 use super::gizmo::Gizmo;
 use crate::app::{GizmoDrag, ViewerApp};
@@ -154,10 +153,7 @@ pub fn show(app: &mut ViewerApp, ui: &mut egui::Ui) {
         && let Some(pose) = app.doc.poses.get(index)
     {
         let size = glam2(rect.size());
-        if let Some(p) = app
-            .camera
-            .project(pose_origin(pose) + Vec3::ZERO, size, radius)
-        {
+        if let Some(p) = app.camera.project(pose_origin(pose), size, radius) {
             painter.text(
                 rect.min + Vec2::new(p.x + 10.0, p.y - 18.0),
                 Align2::LEFT_BOTTOM,
