@@ -17,7 +17,7 @@ fn glam2(v: Vec2) -> glam::Vec2 {
     glam::Vec2::new(v.x, v.y)
 }
 
-/// The data pose nearest to `pointer` on screen, within [`PICK_RADIUS`].
+/// The data pose nearest to `pointer` on screen, within 12 points.
 pub fn pick(app: &ViewerApp, rect: Rect, pointer: Pos2, scene_radius: f32) -> Option<usize> {
     let size = glam2(rect.size());
     let vp = app.camera.view_proj(size.x / size.y.max(1.0), scene_radius);
