@@ -55,7 +55,7 @@ def main():
     x, t, y = load("lsq")
     k = 3
     norm_eq = best(lambda: make_lsq_spline(x, y, t, k=k, method="norm-eq"))
-    qr = best(lambda: make_lsq_spline(x, y, t, k=k, method="qr"), repeats=min(REPEATS, 3))
+    qr = best(lambda: make_lsq_spline(x, y, t, k=k, method="qr"), repeats=1)  # ~50 s a run
     # same curve: scipy's free-end least squares is motion-core's Ends::Free
     spline = make_lsq_spline(x, y, t, k=k, method="norm-eq")
     c = np.fromfile(OUT / "lsq" / "c.f64", dtype="<f8").reshape(-1, 8)

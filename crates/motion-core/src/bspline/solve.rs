@@ -59,6 +59,94 @@ where
     with_degree!(knots.degree(), d => solve_collocation(d, params, &data, knots))
 }
 
+/// Solves `N P = X`, `N_(k,i) = N_(i,p)(params[k])`, in one pass over the data: rows
+/// enter a ring of band rows a block at a time (their basis values computed together,
+/// so the recurrence's divisions overlap), elimination follows `p` rows behind, and
+/// only the upper factor is kept for back substitution. Gaussian elimination without
+/// pivoting is stable here: collocation matrices are totally positive (de Boor and
+/// Pinkus, 1977), and Schoenberg-Whitney (checked before) keeps each row within the
+/// band `k-p..=k+p`. Single-threaded, it beat a parallel build of the whole band on
+/// this project's machine: the band's page faults cost more than its rows.
+fn solve_collocation<D: Degree, F>(
+    d: D,
+    params: &[f64],
+    data: &F,
+    knots: &KnotVector,
+) -> Result<Vec<Point8>, MotionError>
+where
+    F: Fn(usize) -> Point8,
+{
+    const PIVOT_TOLERANCE: f64 = 1e-12;
+    const BLOCK: usize = 256;
+    const RING: usize = 2 * BLOCK;
+    let p = d.get();
+    let (w, up) = (2 * p + 1, p + 1);
+    let n = params.len();
+    let k = knots.as_slice();
+    let last = knots.control_count() - 1;
+    // row r in slot r % RING, column c at offset c - r + p
+    let mut ring = vec![0.0; RING * w];
+    // per row: the reciprocal pivot, then the p entries right of the diagonal
+    let mut upper = vec![0.0; n * up];
+    let mut x: Vec<Point8> = Vec::with_capacity(n);
+    let mut basis: BasisValues = Default::default();
+    let (mut span, mut inserted, mut pivot) = (p, 0, 0);
+    while pivot < n {
+        while inserted < n && inserted + BLOCK <= pivot + RING {
+            let end = (inserted + BLOCK).min(n);
+            for r in inserted..end {
+                let u = params[r];
+                while span < last && u >= k[span + 1] {
+                    span += 1;
+                }
+                basis_in(span, u, d, k, &mut basis);
+                let slot = &mut ring[(r % RING) * w..(r % RING + 1) * w];
+                slot.fill(0.0);
+                let offset = span - r;
+                slot[offset..offset + up].copy_from_slice(&basis[..up]);
+            }
+            x.extend((inserted..end).map(data));
+            inserted = end;
+        }
+        // pivots whose p rows below are in the ring
+        let limit = if inserted == n { n } else { inserted - p };
+        while pivot < limit {
+            let at = (pivot % RING) * w;
+            let value = ring[at + p];
+            let scale = ring[at..at + w].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            if value.abs() <= PIVOT_TOLERANCE * scale.max(f64::MIN_POSITIVE) || !value.is_finite() {
+                return Err(MotionError::Singular {
+                    control_point: pivot,
+                });
+            }
+            let inverse = 1.0 / value;
+            upper[pivot * up] = inverse;
+            upper[pivot * up + 1..(pivot + 1) * up].copy_from_slice(&ring[at + p + 1..at + w]);
+            let xr = x[pivot];
+            for i in 1..=p.min(n - 1 - pivot) {
+                let below = ((pivot + i) % RING) * w + p - i;
+                let factor = ring[below] * inverse;
+                if factor != 0.0 {
+                    for j in 1..=p {
+                        ring[below + j] -= factor * ring[at + p + j];
+                    }
+                    x[pivot + i] -= xr * factor;
+                }
+            }
+            pivot += 1;
+        }
+    }
+    for row in (0..n).rev() {
+        let u = &upper[row * up..(row + 1) * up];
+        let mut v = x[row];
+        for j in 1..=p.min(n - 1 - row) {
+            v -= x[row + j] * u[j];
+        }
+        x[row] = v * u[0];
+    }
+    Ok(x)
+}
+
 /// Control points of the curve on `knots` that fits `data(k)` at `params[k]` in the
 /// least-squares sense, through the banded normal equations `(N^T N) P = N^T X`
 /// (NURBS Book eq. 9.63-9.67), in `O(m p^2 + n p^2)`; no dense matrix is formed.
@@ -125,104 +213,6 @@ where
         gram.solve_in_place(&mut rhs, 0)?;
     }
     Ok(rhs)
-}
-
-/// Solves `N P = X` for the collocation matrix `N_(k,i) = N_(i,p)(params[k])` in one
-/// streaming pass: each row is built when elimination first needs it, into a ring of
-/// `p + 1` band rows, and only the upper factor (`p` entries and the reciprocal pivot
-/// per row) is kept for the back substitution. Gaussian elimination without pivoting is
-/// stable here: collocation matrices are totally positive (de Boor and Pinkus, 1977).
-/// Schoenberg-Whitney (checked before) keeps every row inside the band `k-p..=k+p`.
-fn solve_collocation<D: Degree, F>(
-    d: D,
-    params: &[f64],
-    data: &F,
-    knots: &KnotVector,
-) -> Result<Vec<Point8>, MotionError>
-where
-    F: Fn(usize) -> Point8,
-{
-    const PIVOT_TOLERANCE: f64 = 1e-12;
-    // rows whose basis values are computed together: independent, so their divisions
-    // overlap, and few enough to stay in the first-level cache
-    const BLOCK: usize = 256;
-    let p = d.get();
-    let (w, ring) = (2 * p + 1, p + 1);
-    let n = params.len();
-    let k = knots.as_slice();
-    let last = knots.control_count() - 1;
-    // band rows k..k+p; row r lives in slot r % ring, column c at offset c - r + p
-    let mut band = vec![0.0; ring * w];
-    // per row: the reciprocal pivot, then the p entries right of the diagonal
-    let mut upper = vec![0.0; n * ring];
-    let mut x: Vec<Point8> = Vec::with_capacity(n);
-    let mut block_basis = vec![0.0; BLOCK * ring];
-    let mut block_span = [0usize; BLOCK];
-    let mut block_start = 0;
-    let mut span = p;
-    let mut next_row = 0;
-    let mut push_row = |band: &mut [f64], x: &mut Vec<Point8>| {
-        let r = next_row;
-        if r % BLOCK == 0 {
-            block_start = r;
-            let mut values: BasisValues = Default::default();
-            for (i, &u) in params[r..(r + BLOCK).min(n)].iter().enumerate() {
-                while span < last && u >= k[span + 1] {
-                    span += 1;
-                }
-                basis_in(span, u, d, k, &mut values);
-                block_span[i] = span;
-                block_basis[i * ring..(i + 1) * ring].copy_from_slice(&values[..ring]);
-            }
-        }
-        let i = r - block_start;
-        let row = &mut band[(r % ring) * w..(r % ring + 1) * w];
-        row.fill(0.0);
-        // columns span-p..=span at offsets span - r..
-        let offset = block_span[i] - r;
-        row[offset..offset + ring].copy_from_slice(&block_basis[i * ring..(i + 1) * ring]);
-        x.push(data(r));
-        next_row += 1;
-    };
-    for _ in 0..n.min(ring) {
-        push_row(&mut band, &mut x);
-    }
-    for row in 0..n {
-        let at = (row % ring) * w;
-        let pivot = band[at + p];
-        let scale = band[at..at + w].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        if pivot.abs() <= PIVOT_TOLERANCE * scale.max(f64::MIN_POSITIVE) || !pivot.is_finite() {
-            return Err(MotionError::Singular { control_point: row });
-        }
-        let inverse = 1.0 / pivot;
-        upper[row * ring] = inverse;
-        upper[row * ring + 1..(row + 1) * ring].copy_from_slice(&band[at + p + 1..at + w]);
-        let xr = x[row];
-        for i in 1..=p.min(n - 1 - row) {
-            // row + i holds column `row` at offset p - i, column row + j at p - i + j
-            let below = ((row + i) % ring) * w + p - i;
-            let factor = band[below] * inverse;
-            if factor != 0.0 {
-                for j in 1..=p {
-                    band[below + j] -= factor * band[at + p + j];
-                }
-                x[row + i] -= xr * factor;
-            }
-        }
-        if row + ring < n {
-            // the pivot row's slot takes the next row
-            push_row(&mut band, &mut x);
-        }
-    }
-    for row in (0..n).rev() {
-        let u = &upper[row * ring..(row + 1) * ring];
-        let mut v = x[row];
-        for j in 1..=p.min(n - 1 - row) {
-            v -= x[row + j] * u[j];
-        }
-        x[row] = v * u[0];
-    }
-    Ok(x)
 }
 
 /// `N^T N` and `N^T X`, accumulated over chunks of the data in parallel. Each chunk
@@ -390,7 +380,7 @@ mod tests {
     }
 
     #[test]
-    fn streaming_collocation_solve_matches_a_dense_solve() {
+    fn collocation_solve_matches_a_dense_solve() {
         for p in 1..=7 {
             let n = 40;
             let params: Vec<f64> = (0..n)
@@ -425,6 +415,28 @@ mod tests {
                         got[k][c]
                     );
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn interpolation_across_many_ring_blocks_hits_the_data() {
+        for p in [1, 3, 6] {
+            let n = 1337;
+            let params: Vec<f64> = (0..n)
+                .map(|k| ((k as f64 / (n - 1) as f64) * 1.3).sin() / 1.3f64.sin())
+                .collect();
+            let knots =
+                crate::design::place_knots(&params, p, n, &crate::design::KnotPlacement::Average)
+                    .unwrap();
+            let data = |k: usize| Point8::from_fn(|r, _| (params[k] * (r + 1) as f64 * 9.0).sin());
+            let points = interpolate(&params, data, &knots).unwrap();
+            let curve = super::super::BSplineCurve::new(knots, points, None).unwrap();
+            for k in (0..n).step_by(7) {
+                assert!(
+                    (curve.point(params[k]) - data(k)).amax() < 1e-10,
+                    "p = {p}, k = {k}"
+                );
             }
         }
     }
