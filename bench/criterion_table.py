@@ -27,18 +27,27 @@ def fmt(seconds):
 
 def main():
     rows = []
-    for estimates in sorted(ROOT.glob("*/*/*/new/estimates.json")):
-        group, function, label = estimates.parts[-5:-2]
+    for estimates in sorted(ROOT.glob("**/new/estimates.json")):
+        parts = estimates.relative_to(ROOT).parts[:-2]
+        if parts[0] == "report" or len(parts) < 2:
+            continue
+        benchmark = json.loads((estimates.parent / "benchmark.json").read_text())
         median = json.loads(estimates.read_text())["median"]["point_estimate"] * 1e-9
-        rows.append((group, function, label, median))
+        throughput = benchmark.get("throughput") or {}
+        rows.append((benchmark["full_id"], median, throughput))
     if not rows:
         sys.exit("no criterion results: run `cargo bench -p motion-core` first")
-    print("| benchmark | median | per pose or frame |")
+    print("| benchmark | median | per pose or frame, or throughput |")
     print("|---|---:|---:|")
-    for group, function, label, median in rows:
-        n = size(label)
-        per = fmt(median / n) if n else ""
-        print(f"| `{group}/{function}/{label}` | {fmt(median)} | {per} |")
+    for name, median, throughput in rows:
+        if "Bytes" in throughput:
+            per = f"{throughput['Bytes'] / median / 1e6:.0f} MB/s"
+        elif "Elements" in throughput:
+            per = fmt(median / throughput["Elements"])
+        else:
+            n = size(name.rsplit("/", 1)[-1])
+            per = fmt(median / n) if n else ""
+        print(f"| `{name}` | {fmt(median)} | {per} |")
 
 
 if __name__ == "__main__":
