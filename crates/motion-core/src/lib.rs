@@ -31,6 +31,9 @@ mod motion;
 mod pose;
 pub mod space;
 
+/// nalgebra, whose types the API uses (matrices, quaternions), at the version it uses.
+pub use nalgebra;
+
 pub use error::{KnotProblem, MotionError, ParseProblem, PoseProblem, Result, WeightProblem};
 pub use motion::{Frame, Motion, Velocity, check_resolution};
 pub use pose::{MIN_QUATERNION_NORM, Pose};

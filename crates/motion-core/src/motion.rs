@@ -162,6 +162,23 @@ impl Motion {
         Ok(self.pose_at(u)?.to_matrix())
     }
 
+    /// The control points as poses, through the same rational map as the curve: for the
+    /// control-point job, the (aligned) input poses; for a fit, where its control
+    /// points sit in SE(3). `None` where a control point's rotation part vanishes.
+    ///
+    /// ```
+    /// use motion_core::{Motion, Pose, Method};
+    /// let b = Pose::try_from_xyzw([0., 0., 1., 1.], [2., 0., 0.]).unwrap();
+    /// let motion = Motion::from_control_poses(&[Pose::identity(), b], 1, Method::Polar, 3.0, None, None).unwrap();
+    /// assert!(motion.control_poses()[1].unwrap().approx_eq(&b, 1e-12));
+    /// ```
+    pub fn control_poses(&self) -> Vec<Option<Pose>> {
+        self.homogeneous
+            .iter()
+            .map(|h| self.pose_from(h, f64::NAN).ok())
+            .collect()
+    }
+
     /// The velocity at `u`: the linear velocity of the body origin and the angular
     /// velocity, per unit `u`, from the derivative basis functions (A2.3).
     ///

@@ -7,7 +7,7 @@ use std::sync::mpsc::{self, Receiver, Sender};
 use std::thread;
 use std::time::{Duration, Instant};
 
-use glam::{DQuat, DVec3, Mat4};
+use glam::Mat4;
 use motion_core::bspline::Ends;
 use motion_core::design::{
     ControlOptions, Design, FitOptions, KnotPlacement, Parametrization, Residuals, control_motion,
@@ -154,13 +154,7 @@ pub fn compute(
         .sample(spec.resolution)
         .map_err(|e| e.to_string())?
         .iter()
-        .map(|m| {
-            let mut cols = [0f32; 16];
-            for (c, v) in cols.iter_mut().zip(m.as_slice()) {
-                *c = *v as f32;
-            }
-            Mat4::from_cols_array(&cols)
-        })
+        .map(to_mat4)
         .collect();
     let residuals = design
         .residuals(poses)
@@ -208,31 +202,25 @@ pub fn residual_series(values: impl ExactSizeIterator<Item = f64>) -> Vec<[f64; 
     out
 }
 
-/// The control points of a design as poses, through the same rational map as the
-/// curve (`R(A/|A|)`, `t = 2 vec(B A*) / |A|^2`); points whose `A` vanishes are left out.
+/// The control points of a design as poses (motion-core's rational map); points whose
+/// rotation part vanishes are left out.
 pub fn control_poses(design: &Design) -> Vec<Mat4> {
-    let motion = &design.motion;
-    let Ok(space) = motion.method().space(motion.radius()) else {
-        return Vec::new();
-    };
-    motion
-        .curve()
-        .control_points()
-        .iter()
-        .filter_map(|p| {
-            let d = space.to_dual(p);
-            let a = DQuat::from_xyzw(d[0], d[1], d[2], d[3]);
-            let b = DQuat::from_xyzw(d[4], d[5], d[6], d[7]);
-            let n2 = a.length_squared();
-            if !(n2 > 1e-18) {
-                return None;
-            }
-            let t = b * a.conjugate();
-            let t = DVec3::new(t.x, t.y, t.z) * (2.0 / n2);
-            let r = (a / n2.sqrt()).as_quat();
-            Some(Mat4::from_rotation_translation(r.normalize(), t.as_vec3()))
-        })
+    design
+        .motion
+        .control_poses()
+        .into_iter()
+        .flatten()
+        .map(|p| to_mat4(&p.to_matrix()))
         .collect()
+}
+
+/// A 4x4 matrix in the renderer's precision (both column major).
+fn to_mat4(m: &motion_core::nalgebra::Matrix4<f64>) -> Mat4 {
+    let mut cols = [0f32; 16];
+    for (c, v) in cols.iter_mut().zip(m.as_slice()) {
+        *c = *v as f32;
+    }
+    Mat4::from_cols_array(&cols)
 }
 
 /// A job for the worker.
