@@ -198,15 +198,7 @@ fn names(values: &'static [&'static str]) -> PossibleValuesParser {
 }
 
 fn parse_weights(s: &str) -> Result<Weights, String> {
-    s.split(',')
-        .enumerate()
-        .map(|(i, v)| {
-            v.trim()
-                .parse::<f64>()
-                .map_err(|_| format!("weight w{i} is `{}`: give numbers w0,w1,...", v.trim()))
-        })
-        .collect::<Result<Vec<_>, _>>()
-        .map(Weights)
+    motion_core::design::parse_weights(s).map(Weights)
 }
 
 fn parse_tolerance(s: &str) -> Result<Tolerance, String> {

@@ -103,15 +103,7 @@ fn parse_size(s: &str) -> Result<[u32; 2], String> {
 pub struct Weights(pub Vec<f64>);
 
 fn parse_weights(s: &str) -> Result<Weights, String> {
-    s.split(',')
-        .enumerate()
-        .map(|(i, v)| {
-            v.trim()
-                .parse::<f64>()
-                .map_err(|_| format!("weight w{i} is `{}`: give numbers w0,w1,...", v.trim()))
-        })
-        .collect::<Result<_, _>>()
-        .map(Weights)
+    motion_core::design::parse_weights(s).map(Weights)
 }
 
 impl Args {

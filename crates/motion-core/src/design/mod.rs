@@ -136,6 +136,25 @@ impl Default for ControlOptions {
     }
 }
 
+/// Parses weights written `w0,w1,...` (as on command lines); checking them against the
+/// poses is [`control_motion`]'s job.
+///
+/// ```
+/// use motion_core::design::parse_weights;
+/// assert_eq!(parse_weights("1, 2.5,3"), Ok(vec![1.0, 2.5, 3.0]));
+/// assert_eq!(parse_weights("1,x").unwrap_err(), "weight w1 is `x`: give numbers w0,w1,...");
+/// ```
+pub fn parse_weights(s: &str) -> Result<Vec<f64>, String> {
+    s.split(',')
+        .enumerate()
+        .map(|(i, v)| {
+            v.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("weight w{i} is `{}`: give numbers w0,w1,...", v.trim()))
+        })
+        .collect()
+}
+
 /// The highest degree `count` poses allow: `count - 1`, at most [`MAX_DEGREE`].
 pub fn max_degree(count: usize) -> usize {
     count.saturating_sub(1).min(MAX_DEGREE)
