@@ -428,6 +428,11 @@ mod tests {
             }
         }
         assert_eq!(last, Some(31));
+        // the worker wakes the UI just after sending: give it that moment
+        let deadline = Instant::now() + Duration::from_secs(10);
+        while wakes.load(Ordering::SeqCst) == 0 && Instant::now() < deadline {
+            thread::sleep(Duration::from_millis(1));
+        }
         assert!(wakes.load(Ordering::SeqCst) >= 1);
     }
 }
