@@ -340,22 +340,8 @@ fn split_lines(text: &str, size: usize) -> Vec<&str> {
 
 fn parse_piece(format: InputFormat, piece: &str, first_line: usize) -> Result<Output, MotionError> {
     let mut out = Output::default();
-    let expected = format.width().unwrap_or(0);
     for (line_no, line) in (first_line..).zip(piece.split_inclusive('\n')) {
         if let Some(row) = parse_row(line, line_no)? {
-            if row.width != expected {
-                let column = if row.width > expected {
-                    row.starts[expected] as usize
-                } else {
-                    line.trim_end().len()
-                };
-                let problem = ParseProblem::WrongWidth {
-                    found: row.width,
-                    expected,
-                    format,
-                };
-                return Err(parse_error(line_no, char_column(line, column), problem));
-            }
             add_row(format, &row, line, line_no, &mut out)?;
         }
     }
@@ -373,12 +359,18 @@ fn add_row(
     let v = &row.values;
     let expected = format.width().unwrap_or(0);
     if row.width != expected {
+        // an extra value is pointed at; a missing one, at the line's end
+        let column = if row.width > expected {
+            row.starts[expected] as usize
+        } else {
+            line.trim_end().len()
+        };
         let problem = ParseProblem::WrongWidth {
             found: row.width,
             expected,
             format,
         };
-        return Err(parse_error(line_no, 1, problem));
+        return Err(parse_error(line_no, char_column(line, column), problem));
     }
     let lno = u32::try_from(line_no).unwrap_or(u32::MAX);
     match format {
