@@ -109,10 +109,20 @@ fn move_slider(h: &mut Harness<'static, ViewerApp>, label: &str, fraction: f32) 
 
 /// Scrolls the panel with the mouse wheel until the node is in the window.
 fn reveal(h: &mut Harness<'static, ViewerApp>, role: Role, label: &str) {
+    if !scroll_to(h, |h| h.get_by_role_and_label(role, label).rect()) {
+        panic!("cannot scroll to {label}");
+    }
+}
+
+/// Scrolls the panel until the rect `find` gives lies in the window; false if it never does.
+fn scroll_to(
+    h: &mut Harness<'static, ViewerApp>,
+    find: impl Fn(&Harness<'static, ViewerApp>) -> egui::Rect,
+) -> bool {
     for _ in 0..30 {
-        let rect = h.get_by_role_and_label(role, label).rect();
+        let rect = find(h);
         if rect.top() >= 0.0 && rect.bottom() <= SIZE.y {
-            return;
+            return true;
         }
         let over_panel = Pos2::new(120.0, SIZE.y / 2.0);
         h.event(Event::PointerMoved(over_panel));
@@ -133,7 +143,7 @@ fn reveal(h: &mut Harness<'static, ViewerApp>, role: Role, label: &str) {
         h.step();
         h.run_ok();
     }
-    panic!("cannot scroll to {label}");
+    false
 }
 
 /// Scrolls the panel to the node with `role` and `label`, then clicks it.
@@ -735,29 +745,8 @@ fn snapshot_of_the_default_window() {
 
 /// Clicks the node labelled `label` (any role), scrolling to it first.
 fn click_label(h: &mut Harness<'static, ViewerApp>, label: &str) {
-    for _ in 0..30 {
-        let rect = h.get_by_label(label).rect();
-        if rect.top() >= 0.0 && rect.bottom() <= SIZE.y {
-            break;
-        }
-        h.event(Event::PointerMoved(Pos2::new(120.0, SIZE.y / 2.0)));
-        h.event(Event::MouseWheel {
-            unit: egui::MouseWheelUnit::Point,
-            delta: Vec2::new(
-                0.0,
-                if rect.bottom() > SIZE.y {
-                    -150.0
-                } else {
-                    150.0
-                },
-            ),
-            phase: egui::TouchPhase::Move,
-            source: egui::MouseWheelSource::Unknown,
-            modifiers: Modifiers::NONE,
-        });
-        h.step();
-        h.run_ok();
-    }
+    // as before: click even if scrolling never brought it fully into view
+    scroll_to(h, |h| h.get_by_label(label).rect());
     h.get_by_label(label).click();
     h.step();
     settle(h);

@@ -21,7 +21,9 @@ pub struct Mesh {
 pub const AXIS_COLOURS: [[f32; 3]; 3] = [[0.92, 0.22, 0.2], [0.3, 0.82, 0.25], [0.3, 0.52, 0.95]];
 
 impl Mesh {
-    fn quad(&mut self, corners: [Vec3; 4], colour: [f32; 3]) {
+    /// Pushes a flat face's vertices (normal from its first three corners); returns the
+    /// index of the first.
+    fn face(&mut self, corners: &[Vec3], colour: [f32; 3]) -> u32 {
         let normal = (corners[1] - corners[0])
             .cross(corners[2] - corners[0])
             .normalize_or_zero();
@@ -31,20 +33,17 @@ impl Mesh {
                 c.x, c.y, c.z, normal.x, normal.y, normal.z, colour[0], colour[1], colour[2],
             ]);
         }
+        base
+    }
+
+    fn quad(&mut self, corners: [Vec3; 4], colour: [f32; 3]) {
+        let base = self.face(&corners, colour);
         self.indices
             .extend_from_slice(&[base, base + 1, base + 2, base, base + 2, base + 3]);
     }
 
     fn triangle(&mut self, corners: [Vec3; 3], colour: [f32; 3]) {
-        let normal = (corners[1] - corners[0])
-            .cross(corners[2] - corners[0])
-            .normalize_or_zero();
-        let base = self.vertices.len() as u32;
-        for c in corners {
-            self.vertices.push([
-                c.x, c.y, c.z, normal.x, normal.y, normal.z, colour[0], colour[1], colour[2],
-            ]);
-        }
+        let base = self.face(&corners, colour);
         self.indices.extend_from_slice(&[base, base + 1, base + 2]);
     }
 
