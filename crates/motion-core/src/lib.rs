@@ -35,6 +35,8 @@ pub mod space;
 pub use nalgebra;
 
 pub use error::{KnotProblem, MotionError, ParseProblem, PoseProblem, Result, WeightProblem};
-pub use motion::{Frame, Motion, Velocity, check_resolution};
+pub use motion::{
+    Acceleration, DerivativeOrder, Frame, Motion, Sampler, Velocity, check_resolution,
+};
 pub use pose::{MIN_QUATERNION_NORM, Pose};
 pub use space::{ImageSpace, Method, Point8};

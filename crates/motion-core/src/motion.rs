@@ -63,6 +63,70 @@ pub struct Velocity {
     pub angular: Vector3<f64>,
 }
 
+impl Velocity {
+    /// Per second instead of per unit `u`, for a parameter `u = (tau - tau_0) / span`
+    /// (time parameters, docs/math.md §9): divided by `span`.
+    pub fn per_time(self, span: f64) -> Self {
+        Self {
+            linear: self.linear / span,
+            angular: self.angular / span,
+        }
+    }
+
+    /// In the body frame of `pose`: `R^T v` and `R^T omega` (docs/math.md §9).
+    pub fn in_body(self, pose: &Pose) -> Self {
+        let r = pose.rotation();
+        Self {
+            linear: r.inverse_transform_vector(&self.linear),
+            angular: r.inverse_transform_vector(&self.angular),
+        }
+    }
+}
+
+/// The acceleration of a moving body at one instant, in world coordinates, per unit of
+/// the curve parameter `u` squared (docs/math.md §9).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Acceleration {
+    /// The acceleration of the body's origin, `t''(u)`.
+    pub linear: Vector3<f64>,
+    /// The angular acceleration `alpha = omega'(u)`.
+    pub angular: Vector3<f64>,
+}
+
+impl Acceleration {
+    /// Per second squared instead of per unit `u` squared, for a parameter
+    /// `u = (tau - tau_0) / span`: divided by `span^2`.
+    pub fn per_time(self, span: f64) -> Self {
+        let s = 1.0 / (span * span);
+        Self {
+            linear: self.linear * s,
+            angular: self.angular * s,
+        }
+    }
+
+    /// In the body frame of `pose`: `R^T t''` (what an accelerometer sees before
+    /// gravity) and `R^T alpha` (docs/math.md §9).
+    pub fn in_body(self, pose: &Pose) -> Self {
+        let r = pose.rotation();
+        Self {
+            linear: r.inverse_transform_vector(&self.linear),
+            angular: r.inverse_transform_vector(&self.angular),
+        }
+    }
+}
+
+/// Which derivatives a sampled [`Frame`] carries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+pub enum DerivativeOrder {
+    /// The pose alone.
+    #[default]
+    Pose,
+    /// The pose and its velocity.
+    Velocity,
+    /// The pose, its velocity and its acceleration.
+    Acceleration,
+}
+
 /// One sampled frame of a motion.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Frame {
@@ -72,6 +136,28 @@ pub struct Frame {
     pub pose: Pose,
     /// Its velocity, when asked for.
     pub velocity: Option<Velocity>,
+    /// Its acceleration, when asked for.
+    pub acceleration: Option<Acceleration>,
+}
+
+impl Frame {
+    /// Derivatives per second instead of per unit `u`, for `u = (tau - tau_0) / span`.
+    pub fn per_time(self, span: f64) -> Self {
+        Self {
+            velocity: self.velocity.map(|v| v.per_time(span)),
+            acceleration: self.acceleration.map(|a| a.per_time(span)),
+            ..self
+        }
+    }
+
+    /// Derivatives in the body frame (`R^T` applied to all four vectors).
+    pub fn in_body(self) -> Self {
+        Self {
+            velocity: self.velocity.map(|v| v.in_body(&self.pose)),
+            acceleration: self.acceleration.map(|a| a.in_body(&self.pose)),
+            ..self
+        }
+    }
 }
 
 impl Motion {
@@ -190,9 +276,83 @@ impl Motion {
     /// assert!((v.linear.x - 2.0).abs() < 1e-12 && v.angular.norm() < 1e-12);
     /// ```
     pub fn velocity_at(&self, u: f64) -> Result<Velocity, MotionError> {
+        Ok(self
+            .frame_at(u, DerivativeOrder::Velocity)?
+            .velocity
+            .unwrap_or_default())
+    }
+
+    /// The acceleration at `u`: the linear acceleration `t''` of the body origin and the
+    /// angular acceleration `alpha = omega'`, per unit `u` squared, from the second
+    /// derivatives of the basis functions (docs/math.md §9). At a knot this is the
+    /// right-hand limit (the left-hand one at `u = 1`): for degree `p <= 2` the
+    /// acceleration jumps there.
+    ///
+    /// ```
+    /// use motion_core::{Motion, Pose, Method};
+    /// let at = |x: f64, y: f64| Pose::try_from_xyzw([0., 0., 0., 1.], [x, y, 0.]).unwrap();
+    /// // control points of the parabola t(u) = (2u, 4u^2, 0): t'' = (0, 8, 0)
+    /// let motion = Motion::from_control_poses(&[at(0., 0.), at(1., 0.), at(2., 4.)], 2, Method::DualQuat, 1.0, None, None).unwrap();
+    /// let a = motion.acceleration_at(0.3).unwrap();
+    /// assert!((a.linear - motion_core::nalgebra::Vector3::new(0., 8., 0.)).amax() < 1e-12);
+    /// ```
+    ///
+    /// # Errors
+    /// [`MotionError::ParameterOutOfRange`] for `u` outside `[0, 1]`,
+    /// [`MotionError::VanishingRealPart`] where the rotation is undefined.
+    pub fn acceleration_at(&self, u: f64) -> Result<Acceleration, MotionError> {
+        Ok(self
+            .frame_at(u, DerivativeOrder::Acceleration)?
+            .acceleration
+            .unwrap_or_default())
+    }
+
+    /// The frame at `u` with the derivatives `order` asks for, per unit `u`, in world
+    /// coordinates.
+    ///
+    /// # Errors
+    /// As [`acceleration_at`](Self::acceleration_at).
+    pub fn frame_at(&self, u: f64, order: DerivativeOrder) -> Result<Frame, MotionError> {
         check_u(u)?;
         let span = self.curve.knots().find_span(u);
-        self.velocity_in_span(span, u, None)
+        self.frame_in_span(span, u, order, None)
+    }
+
+    /// Frames at the parameters `us` (each in `[0, 1]`, in any order, repeats allowed),
+    /// appended to `out`, with the derivatives `order` asks for. Nothing is allocated
+    /// per frame; the span search walks on from the previous parameter, so sorted
+    /// parameters cost no search at all.
+    ///
+    /// ```
+    /// use motion_core::{DerivativeOrder, Motion, Pose, Method};
+    /// let b = Pose::try_from_xyzw([0., 0., 0., 1.], [2., 0., 0.]).unwrap();
+    /// let motion = Motion::from_control_poses(&[Pose::identity(), b], 1, Method::DualQuat, 1.0, None, None).unwrap();
+    /// let mut frames = Vec::new();
+    /// motion.sample_at(&[0.75, 0.25, 0.25], DerivativeOrder::Velocity, &mut frames).unwrap();
+    /// assert_eq!(frames[0].pose.translation().x, 1.5);
+    /// assert_eq!(frames[2].velocity.unwrap().linear.x, 2.0);
+    /// ```
+    ///
+    /// # Errors
+    /// [`MotionError::ParameterOutOfRange`] for a parameter outside `[0, 1]`,
+    /// [`MotionError::VanishingRealPart`] where the rotation is undefined.
+    pub fn sample_at(
+        &self,
+        us: &[f64],
+        order: DerivativeOrder,
+        out: &mut Vec<Frame>,
+    ) -> Result<(), MotionError> {
+        self.sampler(us.len()).frames_at(us, order, out)
+    }
+
+    /// A sampler for about `frames` frames in all: it decides once whether polynomial
+    /// pieces pay (and builds them), so that callers sampling in chunks, on several
+    /// threads, share that decision.
+    pub fn sampler(&self, frames: usize) -> Sampler<'_> {
+        Sampler {
+            motion: self,
+            pieces: self.pieces_for(frames),
+        }
     }
 
     /// The `resolution + 1` frames at `u = z / resolution`, `z = 0..=resolution`, as
@@ -238,40 +398,18 @@ impl Motion {
     }
 
     /// Frames `range` (indices `z`) of the sampling at `resolution`, appended to `out`,
-    /// with velocities if asked. Span search is incremental, nothing is allocated per
-    /// frame.
+    /// with the derivatives `order` asks for. Span search is incremental, nothing is
+    /// allocated per frame.
     pub fn sample_range(
         &self,
         resolution: usize,
         range: Range<usize>,
-        velocities: bool,
+        order: DerivativeOrder,
         out: &mut Vec<Frame>,
     ) -> Result<(), MotionError> {
         check_resolution(resolution)?;
-        out.reserve(range.len());
-        let knots = self.curve.knots();
-        let last = knots.control_count() - 1;
-        let k = knots.as_slice();
-        let mut span = knots.find_span(parameter(range.start, resolution));
-        let pieces = self.pieces_for(resolution + 1);
-        for z in range {
-            let u = parameter(z, resolution);
-            if !(0.0..=1.0).contains(&u) {
-                return Err(MotionError::ParameterOutOfRange { u });
-            }
-            while span < last && u >= k[span + 1] {
-                span += 1;
-            }
-            let pose =
-                self.pose_from(&self.point_with(Dynamic(self.degree()), span, u, pieces), u)?;
-            let velocity = if velocities {
-                Some(self.velocity_in_span(span, u, pieces)?)
-            } else {
-                None
-            };
-            out.push(Frame { u, pose, velocity });
-        }
-        Ok(())
+        self.sampler(resolution + 1)
+            .frames(range.map(|z| parameter(z, resolution)), order, out)
     }
 
     /// The polynomial pieces, when sampling `frames` frames pays for building them (two
@@ -319,38 +457,149 @@ impl Motion {
         Ok(Pose::new(UnitQuaternion::new_unchecked(a / norm), t))
     }
 
-    fn velocity_in_span(
+    /// `C`, `C'` and `C''` (as far as `order` needs) on `span`.
+    #[inline]
+    fn derivatives_in_span(
         &self,
         span: usize,
         u: f64,
+        order: DerivativeOrder,
         pieces: Option<&Pieces>,
-    ) -> Result<Velocity, MotionError> {
+    ) -> [Point8; 3] {
         let (p, knots) = (self.degree(), self.curve.knots().as_slice());
-        let (h, h1) = match pieces {
-            Some(pieces) => pieces.point_and_derivative(Dynamic(p), span, u, knots),
-            None => {
-                let mut d = Derivatives::new();
-                d.compute(span, u, p, 1, knots);
-                let control = &self.homogeneous[span - p..=span];
-                let (mut h, mut h1) = (Point8::zeros(), Point8::zeros());
-                for i in 0..=p {
-                    h += control[i] * d.ders[0][i];
-                    h1 += control[i] * d.ders[1][i];
-                }
-                (h, h1)
+        match (pieces, order) {
+            (Some(pieces), DerivativeOrder::Pose) => [
+                pieces.point(Dynamic(p), span, u, knots),
+                Point8::zeros(),
+                Point8::zeros(),
+            ],
+            (Some(pieces), DerivativeOrder::Velocity) => {
+                let (h, h1) = pieces.point_and_derivative(Dynamic(p), span, u, knots);
+                [h, h1, Point8::zeros()]
             }
-        };
-        let (a, b, a1, b1) = (quat(&h, 0), quat(&h, 1), quat(&h1, 0), quat(&h1, 1));
-        let n2 = a.norm_squared();
-        if !(n2.sqrt() > self.vanishing) {
-            return Err(MotionError::VanishingRealPart { u });
+            (Some(pieces), DerivativeOrder::Acceleration) => {
+                pieces.point_and_two_derivatives(Dynamic(p), span, u, knots)
+            }
+            (None, DerivativeOrder::Pose) => [
+                self.point_in_span(span, u),
+                Point8::zeros(),
+                Point8::zeros(),
+            ],
+            (None, _) => {
+                let mut d = Derivatives::new();
+                d.compute(span, u, p, order as usize, knots);
+                let control = &self.homogeneous[span - p..=span];
+                let mut h = [Point8::zeros(); 3];
+                for (k, hk) in h.iter_mut().enumerate().take(order as usize + 1) {
+                    for i in 0..=p {
+                        *hk += control[i] * d.ders[k][i];
+                    }
+                }
+                h
+            }
         }
-        // omega = 2 vec(A' A*) / |A|^2; t = 2 vec(B A*) / |A|^2, differentiated.
-        let angular = vec_mul_conj(&a1, &a) * (2.0 / n2);
-        let t = vec_mul_conj(&b, &a) * (2.0 / n2);
-        let linear = (vec_mul_conj(&b1, &a) + vec_mul_conj(&b, &a1)) * (2.0 / n2)
-            - t * (2.0 * a.dot(&a1) / n2);
-        Ok(Velocity { linear, angular })
+    }
+
+    /// The frame at `u` on `span`, `span` the span of `u`.
+    #[inline]
+    fn frame_in_span(
+        &self,
+        span: usize,
+        u: f64,
+        order: DerivativeOrder,
+        pieces: Option<&Pieces>,
+    ) -> Result<Frame, MotionError> {
+        let [h, h1, h2] = self.derivatives_in_span(span, u, order, pieces);
+        let pose = self.pose_from(&h, u)?;
+        if order == DerivativeOrder::Pose {
+            return Ok(Frame {
+                u,
+                pose,
+                velocity: None,
+                acceleration: None,
+            });
+        }
+        let (a, b, a1, b1) = (quat(&h, 0), quat(&h, 1), quat(&h1, 0), quat(&h1, 1));
+        // D = A . A; t = N / D with N = 2 vec(B A*); omega = 2 vec(A' A*) / D
+        // (docs/math.md §9), differentiated once and, if asked, twice.
+        let inv_d = 1.0 / a.norm_squared();
+        let d1 = 2.0 * a.dot(&a1);
+        let t = *pose.translation();
+        let angular = vec_mul_conj(&a1, &a) * (2.0 * inv_d);
+        let n1 = (vec_mul_conj(&b1, &a) + vec_mul_conj(&b, &a1)) * 2.0;
+        let linear = (n1 - t * d1) * inv_d;
+        let velocity = Velocity { linear, angular };
+        let acceleration = (order == DerivativeOrder::Acceleration).then(|| {
+            let (a2, b2) = (quat(&h2, 0), quat(&h2, 1));
+            let d2 = 2.0 * (a1.dot(&a1) + a.dot(&a2));
+            let n2 = (vec_mul_conj(&b2, &a) + vec_mul_conj(&b1, &a1) * 2.0 + vec_mul_conj(&b, &a2))
+                * 2.0;
+            Acceleration {
+                linear: (n2 - linear * (2.0 * d1) - t * d2) * inv_d,
+                // vec(A' A'*) = 0, so omega' has no A' A'* term
+                angular: (vec_mul_conj(&a2, &a) * 2.0 - angular * d1) * inv_d,
+            }
+        });
+        Ok(Frame {
+            u,
+            pose,
+            velocity: Some(velocity),
+            acceleration,
+        })
+    }
+}
+
+/// Samples one motion at many parameters, from one decision on polynomial pieces
+/// (see [`Motion::sampler`]). Cheap to copy and shareable between threads.
+#[derive(Debug, Clone, Copy)]
+pub struct Sampler<'a> {
+    motion: &'a Motion,
+    pieces: Option<&'a Pieces>,
+}
+
+impl Sampler<'_> {
+    /// Frames at `us`, appended to `out`, as [`Motion::sample_at`] describes.
+    ///
+    /// # Errors
+    /// As [`Motion::sample_at`].
+    pub fn frames_at(
+        &self,
+        us: &[f64],
+        order: DerivativeOrder,
+        out: &mut Vec<Frame>,
+    ) -> Result<(), MotionError> {
+        self.frames(us.iter().copied(), order, out)
+    }
+
+    fn frames(
+        &self,
+        us: impl ExactSizeIterator<Item = f64>,
+        order: DerivativeOrder,
+        out: &mut Vec<Frame>,
+    ) -> Result<(), MotionError> {
+        out.reserve(us.len());
+        let knots = self.motion.curve.knots();
+        let last = knots.control_count() - 1;
+        let k = knots.as_slice();
+        let mut span = knots.degree();
+        for u in us {
+            check_u(u)?;
+            if u < k[span] {
+                span = knots.find_span(u);
+            }
+            // a walk of a few spans, else a bisection
+            let mut steps = 0;
+            while span < last && u >= k[span + 1] {
+                span += 1;
+                steps += 1;
+                if steps == 8 {
+                    span = knots.find_span(u);
+                    break;
+                }
+            }
+            out.push(self.motion.frame_in_span(span, u, order, self.pieces)?);
+        }
+        Ok(())
     }
 }
 
@@ -504,7 +753,8 @@ mod tests {
         // sampling evaluates by polynomial pieces, pointwise queries by the recurrence
         for resolution in [7, 100] {
             frames.clear();
-            m.sample_range(resolution, 2..7, true, &mut frames).unwrap();
+            m.sample_range(resolution, 2..7, DerivativeOrder::Velocity, &mut frames)
+                .unwrap();
             assert_eq!(frames.len(), 5);
             for f in &frames {
                 assert!(f.pose.approx_eq(&m.pose_at(f.u).unwrap(), 1e-14));
@@ -555,5 +805,203 @@ mod tests {
         let curve = BSplineCurve::new(knots, vec![x * 3.0, x * 3.0], None).unwrap();
         let m = Motion::new(curve, &DualQuatSpace, 1.0);
         assert!(m.pose_at(0.3).unwrap().approx_eq(&p, 1e-14));
+    }
+
+    /// Seven control poses of degree `p` on clamped uniform knots: interior knots to
+    /// cross.
+    fn wavy(p: usize, method: Method, weights: Option<Vec<f64>>) -> Motion {
+        let poses: Vec<Pose> = (0..7)
+            .map(|i| {
+                let x = i as f64;
+                pose(
+                    [
+                        0.3 * (x * 0.9).sin(),
+                        0.2 * x.cos(),
+                        0.4 * (x * 0.5).sin(),
+                        1.0,
+                    ],
+                    [x, (x * 1.3).sin() * 2.0, 0.5 * x * x - x],
+                )
+            })
+            .collect();
+        Motion::from_control_poses(&poses, p, method, 2.0, None, weights).unwrap()
+    }
+
+    #[test]
+    fn acceleration_matches_finite_differences_of_the_velocity() {
+        let weights = Some(vec![1.0, 2.5, 0.4, 1.2, 0.8, 1.7, 1.0]);
+        for method in Method::ALL {
+            for weights in [None, weights.clone()] {
+                for p in [3, 4] {
+                    let m = wavy(p, method, weights.clone());
+                    // away from the knots 0.25, 0.5, 0.75 (p = 3) and 1/3, 2/3 (p = 4)
+                    for &u in &[0.1, 0.37, 0.45, 0.6, 0.81, 0.93] {
+                        let h = 1e-5;
+                        let (va, vb) =
+                            (m.velocity_at(u - h).unwrap(), m.velocity_at(u + h).unwrap());
+                        let a = m.acceleration_at(u).unwrap();
+                        let fd_linear = (vb.linear - va.linear) / (2.0 * h);
+                        let fd_angular = (vb.angular - va.angular) / (2.0 * h);
+                        let scale = 1.0 + a.linear.amax();
+                        assert!(
+                            (a.linear - fd_linear).amax() < 1e-5 * scale,
+                            "{method} p={p} u={u}: {} vs {}",
+                            a.linear,
+                            fd_linear
+                        );
+                        assert!(
+                            (a.angular - fd_angular).amax() < 1e-5 * (1.0 + a.angular.amax()),
+                            "{method} p={p} u={u}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn pieces_and_recurrence_give_the_same_accelerations() {
+        let m = wavy(
+            3,
+            Method::Polar,
+            Some(vec![1.0, 2.5, 0.4, 1.2, 0.8, 1.7, 1.0]),
+        );
+        let us: Vec<f64> = (0..=400).map(|z| z as f64 / 400.0).rev().collect();
+        let mut frames = Vec::new();
+        // 401 frames on 4 spans: evaluated by polynomial pieces, in falling order
+        m.sample_at(&us, DerivativeOrder::Acceleration, &mut frames)
+            .unwrap();
+        assert!(m.pieces.get().is_some());
+        for f in &frames {
+            let g = m.frame_at(f.u, DerivativeOrder::Acceleration).unwrap();
+            assert!(f.pose.approx_eq(&g.pose, 1e-13), "u = {}", f.u);
+            let (a, b) = (f.acceleration.unwrap(), g.acceleration.unwrap());
+            let scale = 1.0 + b.linear.amax() + b.angular.amax();
+            assert!(
+                (a.linear - b.linear).amax() < 1e-11 * scale
+                    && (a.angular - b.angular).amax() < 1e-11 * scale,
+                "u = {}",
+                f.u
+            );
+            let (v, g) = (f.velocity.unwrap(), g.velocity.unwrap());
+            assert!((v.linear - g.linear).amax() < 1e-11 * scale, "u = {}", f.u);
+        }
+    }
+
+    #[test]
+    fn accelerations_jump_at_knots_for_degree_two_and_take_the_right_hand_limit() {
+        let h = 1e-9;
+        for p in [1, 2, 3] {
+            let m = wavy(p, Method::DualQuat, None);
+            let knots = m.curve().knots().as_slice().to_vec();
+            let interior = &knots[p + 1..knots.len() - p - 1];
+            assert!(!interior.is_empty());
+            for &k in interior {
+                let at = m.acceleration_at(k).unwrap();
+                let (left, right) = (
+                    m.acceleration_at(k - h).unwrap(),
+                    m.acceleration_at(k + h).unwrap(),
+                );
+                let jump = (right.linear - left.linear).amax();
+                // the value at the knot is the right-hand limit
+                assert!((at.linear - right.linear).amax() < 1e-5 * (1.0 + at.linear.amax()));
+                if p <= 2 {
+                    assert!(jump > 1e-2, "p = {p}, knot {k}: jump {jump}");
+                } else {
+                    assert!(jump < 1e-5 * (1.0 + at.linear.amax()), "p = {p}, knot {k}");
+                }
+            }
+            // at u = 1, the left-hand limit
+            let (end, before) = (
+                m.acceleration_at(1.0).unwrap(),
+                m.acceleration_at(1.0 - h).unwrap(),
+            );
+            assert!((end.linear - before.linear).amax() < 1e-5 * (1.0 + end.linear.amax()));
+        }
+    }
+
+    #[test]
+    fn body_frame_applies_the_transposed_rotation_to_all_four_vectors() {
+        let m = wavy(3, Method::DualQuat, None);
+        let f = m.frame_at(0.4, DerivativeOrder::Acceleration).unwrap();
+        let b = f.in_body();
+        let r = f.pose.rotation().to_rotation_matrix();
+        let (v, a) = (f.velocity.unwrap(), f.acceleration.unwrap());
+        let (vb, ab) = (b.velocity.unwrap(), b.acceleration.unwrap());
+        for (world, body) in [
+            (v.linear, vb.linear),
+            (v.angular, vb.angular),
+            (a.linear, ab.linear),
+            (a.angular, ab.angular),
+        ] {
+            assert!((r * body - world).amax() < 1e-12);
+            assert!(world.amax() > 1e-3);
+        }
+        let t = f.per_time(4.0);
+        assert_eq!(t.velocity.unwrap().linear, v.linear / 4.0);
+        assert_eq!(t.acceleration.unwrap().angular, a.angular / 16.0);
+    }
+
+    #[test]
+    fn fit_of_a_screw_reproduces_its_closed_form_derivatives() {
+        use crate::design::{FitOptions, Parametrization, fit};
+        // rotation w tau about z, translation (r cos w tau, r sin w tau, v tau)
+        let (w, r, v) = (1.3, 2.0, 0.5);
+        let taus: Vec<f64> = (0..=2000).map(|k| 10.0 + k as f64 * 0.002).collect();
+        let screw = |tau: f64| {
+            let half = 0.5 * w * tau;
+            pose(
+                [0., 0., half.sin(), half.cos()],
+                [r * (w * tau).cos(), r * (w * tau).sin(), v * tau],
+            )
+        };
+        let poses: Vec<Pose> = taus.iter().map(|&t| screw(t)).collect();
+        let span = taus[2000] - taus[0];
+        for method in Method::ALL {
+            let options = FitOptions {
+                degree: 5,
+                control_points: Some(40),
+                method,
+                params: Parametrization::Time,
+                ..FitOptions::default()
+            };
+            let design = fit(&poses, Some(&taus), &options).unwrap();
+            let residual = design.residuals(&poses).unwrap().unwrap().max_translation();
+            assert!(residual < 1e-8, "{method}: fit accuracy {residual}");
+            for k in (0..=2000).step_by(37) {
+                let u = (taus[k] - taus[0]) / span;
+                let f = design
+                    .motion
+                    .frame_at(u.min(1.0), DerivativeOrder::Acceleration)
+                    .unwrap()
+                    .per_time(span);
+                let (vel, acc) = (f.velocity.unwrap(), f.acceleration.unwrap());
+                let c = w * taus[k];
+                let omega = Vector3::new(0., 0., w);
+                let ddt = Vector3::new(-r * w * w * c.cos(), -r * w * w * c.sin(), 0.);
+                let dt = Vector3::new(-r * w * c.sin(), r * w * c.cos(), v);
+                assert!(
+                    (vel.angular - omega).amax() < 1e-6,
+                    "{method} tau={}",
+                    taus[k]
+                );
+                assert!((vel.linear - dt).amax() < 1e-6, "{method} tau={}", taus[k]);
+                assert!(
+                    (acc.linear - ddt).amax() < 1e-4,
+                    "{method} tau={}: {}",
+                    taus[k],
+                    acc.linear - ddt
+                );
+                assert!(
+                    acc.angular.amax() < 1e-4,
+                    "{method} tau={}: {}",
+                    taus[k],
+                    acc.angular
+                );
+                // in the body frame the centripetal acceleration is constant, -r w^2 along x
+                let body = f.in_body().acceleration.unwrap().linear;
+                assert!((body - Vector3::new(-r * w * w, 0., 0.)).amax() < 1e-4);
+            }
+        }
     }
 }

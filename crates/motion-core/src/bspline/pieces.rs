@@ -88,6 +88,29 @@ impl Pieces {
         }
         (h, h1)
     }
+
+    /// `C(u)`, `C'(u)` and `C''(u)` on span `span`, by Horner's scheme carried to the
+    /// second derivative (`q2` accumulates `C''/2`).
+    #[inline]
+    pub(crate) fn point_and_two_derivatives<D: Degree>(
+        &self,
+        d: D,
+        span: usize,
+        u: f64,
+        knots: &[f64],
+    ) -> [Point8; 3] {
+        let p = d.get();
+        debug_assert_eq!(p, self.p);
+        let c = &self.coefficients[(span - p) * (p + 1)..(span - p + 1) * (p + 1)];
+        let t = u - knots[span];
+        let (mut h, mut h1, mut q2) = (c[p], Point8::zeros(), Point8::zeros());
+        for k in (0..p).rev() {
+            q2 = q2 * t + h1;
+            h1 = h1 * t + h;
+            h = h * t + c[k];
+        }
+        [h, h1, q2 * 2.0]
+    }
 }
 
 /// The basis functions themselves as polynomial pieces: on span `s`,
@@ -182,6 +205,19 @@ mod tests {
             assert!((h - curve.point(u)).amax() < 1e-14, "u = {u}");
             assert_eq!(h, pieces.point(Dynamic(3), span, u, knots.as_slice()));
             assert!((h1 - curve.derivative(u)).amax() < 1e-12, "u = {u}");
+            let [g, g1, g2] =
+                pieces.point_and_two_derivatives(Dynamic(3), span, u, knots.as_slice());
+            assert!(
+                (g - h).amax() < 1e-15 && (g1 - h1).amax() < 1e-13,
+                "u = {u}"
+            );
+            // the second derivative against the basis derivatives (A2.3)
+            let d = crate::bspline::basis::basis_derivatives(span, u, 3, 2, knots.as_slice());
+            let mut expected = Point8::zeros();
+            for i in 0..=3 {
+                expected += points[span - 3 + i] * d[2][i];
+            }
+            assert!((g2 - expected).amax() < 1e-10, "u = {u}");
         }
     }
 }

@@ -13,7 +13,7 @@ use rayon::prelude::*;
 
 use super::InputFormat;
 use crate::design::{Design, Residuals};
-use crate::{Frame, MotionError, Pose, check_resolution};
+use crate::{DerivativeOrder, Frame, MotionError, Pose, check_resolution};
 
 /// Frames per chunk.
 const CHUNK: usize = 2048;
@@ -287,7 +287,12 @@ where
             .into_par_iter()
             .map(|range| {
                 let mut frames = Vec::with_capacity(range.len());
-                motion.sample_range(export.resolution, range, export.velocities, &mut frames)?;
+                let order = if export.velocities {
+                    DerivativeOrder::Velocity
+                } else {
+                    DerivativeOrder::Pose
+                };
+                motion.sample_range(export.resolution, range, order, &mut frames)?;
                 let mut buf = Vec::with_capacity(frames.len() * 400);
                 let mut num = Num::default();
                 for f in &frames {
@@ -463,7 +468,12 @@ mod tests {
         let mut frames = Vec::new();
         design
             .motion
-            .sample_range(resolution, 0..resolution + 1, true, &mut frames)
+            .sample_range(
+                resolution,
+                0..resolution + 1,
+                DerivativeOrder::Velocity,
+                &mut frames,
+            )
             .unwrap();
         let mut lines = text.lines();
         assert!(lines.next().unwrap().ends_with("m33,vx,vy,vz,wx,wy,wz"));
