@@ -5,9 +5,9 @@
 //! (`X_0..X_m`, `P_0..P_n`, `w0,w1,..`); file positions are 1-based lines and
 //! columns.
 
-use std::fmt;
-
-use crate::design::Parametrization;
+use crate::format::InputFormat;
+use crate::limits::{MAX_DEGREE, MAX_RESOLUTION, MIN_QUATERNION_NORM, ROTATION_TOLERANCE};
+use crate::parametrization::Parametrization;
 
 /// Everything that can go wrong in motion-core.
 ///
@@ -141,9 +141,10 @@ pub enum MotionError {
         /// The radius given.
         value: f64,
     },
-    /// Sampling needs at least one step.
+    /// Sampling needs at least one step, and at most [`MAX_RESOLUTION`].
     #[error(
-        "resolution {value} is out of range: choose at least 1 (frames are written at u = 0, 1/r, .., 1)"
+        "resolution {value} is out of range: choose at least 1 and at most {MAX_RESOLUTION} \
+         (frames are written at u = 0, 1/r, .., 1)"
     )]
     InvalidResolution {
         /// The resolution given.
@@ -196,96 +197,117 @@ pub enum MotionError {
         /// The curve parameter where it vanishes.
         u: f64,
     },
+    /// A result too large to hold in memory.
+    #[error("{count} {what} do not fit in memory: {change}")]
+    TooLarge {
+        /// How many items were asked for.
+        count: usize,
+        /// What they are ("frames", ...).
+        what: &'static str,
+        /// What to change.
+        change: &'static str,
+    },
     /// Reading or writing failed.
     #[error("{0}")]
     Io(#[from] std::io::Error),
 }
 
 /// What is wrong with a pose's numbers.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum PoseProblem {
-    /// The rotation quaternion is (nearly) zero.
+    /// The rotation quaternion is (nearly) zero: its norm is below [`MIN_QUATERNION_NORM`].
+    #[error(
+        "the rotation quaternion has norm {norm:e}, below {MIN_QUATERNION_NORM:e}: \
+         give a non-zero quaternion x y z w"
+    )]
     ZeroQuaternion {
         /// Its norm.
         norm: f64,
     },
     /// A number is NaN or infinite.
+    #[error("the {part} holds a NaN or infinite number: give finite numbers")]
     NonFinite {
         /// Which part: "rotation", "translation" or "timestamp".
         part: &'static str,
     },
 }
 
-impl fmt::Display for PoseProblem {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::ZeroQuaternion { norm } => write!(
-                f,
-                "the rotation quaternion has norm {norm:e}, below 1e-9: give a non-zero quaternion x y z w"
-            ),
-            Self::NonFinite { part } => write!(
-                f,
-                "the {part} holds a NaN or infinite number: give finite numbers"
-            ),
-        }
-    }
-}
-
 /// What is wrong with a line of an input file.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum ParseProblem {
     /// Text where a number was expected.
+    #[error("expected a number, found `{found}`")]
     NotANumber {
         /// The text found.
         found: String,
     },
     /// A NaN or infinity literal.
+    #[error("`{found}` is not a finite number: give a finite number")]
     NotFinite {
         /// The text found.
         found: String,
     },
     /// A number beyond the range of f64.
+    #[error("`{found}` is too large for a 64-bit float")]
     TooLarge {
         /// The text found.
         found: String,
     },
     /// A line with the wrong number of values for its format.
+    #[error(
+        "found {found} value{s} on this line, expected {expected} like the lines before it ({format} format)",
+        s = if *found == 1 { "" } else { "s" }
+    )]
     WrongWidth {
         /// Values found on the line.
         found: usize,
         /// Values the format needs.
         expected: usize,
         /// The format.
-        format: crate::io::InputFormat,
+        format: InputFormat,
     },
     /// The first line's width matches no format.
+    #[error(
+        "found {found} value{s} on the first line, expected 4 (seed: `x y z w` rows), \
+         8 (TUM: `timestamp tx ty tz qx qy qz qw`) or 12 (KITTI: a row-major 3x4 matrix)",
+        s = if *found == 1 { "" } else { "s" }
+    )]
     UnknownWidth {
         /// Values found on the line.
         found: usize,
     },
     /// A line too long to be a line of poses.
+    #[error(
+        "this line is longer than {limit} bytes: expected short lines of numbers (is this a pose file?)"
+    )]
     LineTooLong {
         /// The longest line accepted, in bytes.
         limit: usize,
     },
     /// The seed format needs as many translation rows as rotation rows.
+    #[error(
+        "the seed format needs N rotation rows then N translation rows, but the file has {rows} rows (an odd number)"
+    )]
     OddRowCount {
         /// Rows found.
         rows: usize,
     },
     /// The fourth value of a seed translation row must be 0.
+    #[error("the fourth value of a translation row (`x y z 0`) must be 0, found {found}")]
     TranslationW {
         /// The value found.
         found: f64,
     },
-    /// A rotation quaternion of (nearly) zero norm.
-    ZeroQuaternion {
-        /// Its norm.
-        norm: f64,
-    },
+    /// The numbers of a pose are unusable (a zero quaternion, say).
+    #[error(transparent)]
+    Pose(#[from] PoseProblem),
     /// A KITTI rotation block that is not a rotation.
+    #[error(
+        "the 3x3 block is not a rotation (|R^T R - I| = {deviation:.2e}, det = {determinant:.6}): \
+         give an orthonormal rotation with determinant 1 (tolerance {ROTATION_TOLERANCE:e})"
+    )]
     NotARotation {
         /// Largest entry of `R^T R - I`.
         deviation: f64,
@@ -293,62 +315,11 @@ pub enum ParseProblem {
         determinant: f64,
     },
     /// Malformed JSON, or JSON of the wrong shape.
+    #[error("{message}")]
     Json {
         /// serde_json's description.
         message: String,
     },
-}
-
-impl fmt::Display for ParseProblem {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::NotANumber { found } => write!(f, "expected a number, found `{found}`"),
-            Self::NotFinite { found } => {
-                write!(f, "`{found}` is not a finite number: give a finite number")
-            }
-            Self::TooLarge { found } => write!(f, "`{found}` is too large for a 64-bit float"),
-            Self::WrongWidth {
-                found,
-                expected,
-                format,
-            } => write!(
-                f,
-                "found {found} value{s} on this line, expected {expected} like the lines before it ({format} format)",
-                s = if *found == 1 { "" } else { "s" }
-            ),
-            Self::UnknownWidth { found } => write!(
-                f,
-                "found {found} value{s} on the first line, expected 4 (seed: `x y z w` rows), \
-                 8 (TUM: `timestamp tx ty tz qx qy qz qw`) or 12 (KITTI: a row-major 3x4 matrix)",
-                s = if *found == 1 { "" } else { "s" }
-            ),
-            Self::LineTooLong { limit } => write!(
-                f,
-                "this line is longer than {limit} bytes: expected short lines of numbers (is this a pose file?)"
-            ),
-            Self::OddRowCount { rows } => write!(
-                f,
-                "the seed format needs N rotation rows then N translation rows, but the file has {rows} rows (an odd number)"
-            ),
-            Self::TranslationW { found } => write!(
-                f,
-                "the fourth value of a translation row (`x y z 0`) must be 0, found {found}"
-            ),
-            Self::ZeroQuaternion { norm } => write!(
-                f,
-                "the rotation quaternion has norm {norm:e}, below 1e-9: give a non-zero quaternion"
-            ),
-            Self::NotARotation {
-                deviation,
-                determinant,
-            } => write!(
-                f,
-                "the 3x3 block is not a rotation (|R^T R - I| = {deviation:.2e}, det = {determinant:.6}): \
-                 give an orthonormal rotation with determinant 1 (tolerance 1e-5)"
-            ),
-            Self::Json { message } => write!(f, "{message}"),
-        }
-    }
 }
 
 /// What is wrong with a knot vector.
@@ -400,6 +371,23 @@ pub enum KnotProblem {
         index: usize,
         /// Its value.
         found: f64,
+    },
+    /// A degree outside `1..=MAX_DEGREE`, or no more control points than the degree.
+    #[error(
+        "degree {degree} with {control_points} control points: choose a degree from 1 to {MAX_DEGREE} \
+         and more control points than the degree"
+    )]
+    Shape {
+        /// The degree.
+        degree: usize,
+        /// Number of control points.
+        control_points: usize,
+    },
+    /// More knots than fit in memory.
+    #[error("{control_points} control points need more knots than fit in memory: use fewer")]
+    TooLarge {
+        /// Number of control points.
+        control_points: usize,
     },
     /// A knot value repeats more often than the degree allows.
     #[error(

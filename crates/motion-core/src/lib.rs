@@ -26,8 +26,11 @@
 pub mod bspline;
 pub mod design;
 mod error;
+mod format;
 pub mod io;
+mod limits;
 mod motion;
+mod parametrization;
 mod pose;
 pub mod space;
 
@@ -35,8 +38,9 @@ pub mod space;
 pub use nalgebra;
 
 pub use error::{KnotProblem, MotionError, ParseProblem, PoseProblem, Result, WeightProblem};
+pub use limits::{MAX_RESOLUTION, MIN_QUATERNION_NORM, ROTATION_TOLERANCE};
 pub use motion::{
     Acceleration, DerivativeOrder, Frame, Motion, Sampler, Velocity, check_resolution,
 };
-pub use pose::{MIN_QUATERNION_NORM, Pose};
+pub use pose::Pose;
 pub use space::{ImageSpace, Method, Point8};

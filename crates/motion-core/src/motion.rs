@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use crate::bspline::basis::{BasisValues, Degree, Derivatives, Dynamic, basis_in, with_degree};
 use crate::bspline::{BSplineCurve, KnotVector, Pieces, SpanFinder};
 use crate::space::{ImageSpace, Method, Point8, quat};
-use crate::{MotionError, Pose};
+use crate::{MAX_RESOLUTION, MotionError, Pose};
 
 /// `|A|` below this fraction of the largest control point's makes the rotation undefined.
 const VANISHING: f64 = 1e-9;
@@ -376,6 +376,7 @@ impl Motion {
         // the first frame whose rotation vanishes, if any
         let failed = AtomicUsize::new(usize::MAX);
         out.clear();
+        reserve(out, resolution + 1)?;
         with_degree!(self.degree(), d => out.par_extend(
             (0..resolution + 1).into_par_iter().with_min_len(SAMPLE_CHUNK).map(|z| {
                 let u = parameter(z, resolution);
@@ -408,6 +409,13 @@ impl Motion {
         out: &mut Vec<Frame>,
     ) -> Result<(), MotionError> {
         check_resolution(resolution)?;
+        if !range.is_empty() && range.end > resolution + 1 {
+            // refused before any frame is written: the first index past the end
+            let z = range.start.max(resolution + 1);
+            return Err(MotionError::ParameterOutOfRange {
+                u: parameter(z, resolution),
+            });
+        }
         self.sampler(resolution + 1)
             .frames(range.map(|z| parameter(z, resolution)), order, out)
     }
@@ -577,7 +585,7 @@ impl Sampler<'_> {
         order: DerivativeOrder,
         out: &mut Vec<Frame>,
     ) -> Result<(), MotionError> {
-        out.reserve(us.len());
+        reserve(out, us.len())?;
         let knots = self.motion.curve.knots();
         let last = knots.control_count() - 1;
         let k = knots.as_slice();
@@ -649,6 +657,15 @@ fn parameter(z: usize, resolution: usize) -> f64 {
     }
 }
 
+/// Room for `count` more frames in `out`, or an error where memory is short.
+fn reserve<T>(out: &mut Vec<T>, count: usize) -> Result<(), MotionError> {
+    out.try_reserve(count).map_err(|_| MotionError::TooLarge {
+        count,
+        what: "frames",
+        change: "choose a smaller resolution",
+    })
+}
+
 fn check_u(u: f64) -> Result<(), MotionError> {
     if (0.0..=1.0).contains(&u) {
         Ok(())
@@ -657,9 +674,18 @@ fn check_u(u: f64) -> Result<(), MotionError> {
     }
 }
 
-/// Resolutions must be at least 1.
+/// Resolutions must be at least 1 and at most [`MAX_RESOLUTION`].
+///
+/// ```
+/// use motion_core::{check_resolution, MAX_RESOLUTION};
+/// assert!(check_resolution(100).is_ok());
+/// assert!(check_resolution(0).is_err() && check_resolution(MAX_RESOLUTION + 1).is_err());
+/// ```
+///
+/// # Errors
+/// [`MotionError::InvalidResolution`] outside `1..=MAX_RESOLUTION`.
 pub fn check_resolution(resolution: usize) -> Result<(), MotionError> {
-    if resolution == 0 {
+    if resolution == 0 || resolution > MAX_RESOLUTION {
         Err(MotionError::InvalidResolution { value: resolution })
     } else {
         Ok(())

@@ -3,9 +3,7 @@
 use nalgebra::{Matrix3, Matrix4, Point3, Quaternion, Rotation3, UnitQuaternion, Vector3};
 
 use crate::error::PoseProblem;
-
-/// Quaternions with a norm below this are rejected as zero.
-pub const MIN_QUATERNION_NORM: f64 = 1e-9;
+use crate::limits::MIN_QUATERNION_NORM;
 
 /// A rigid-body pose: it maps a body point `p` to `q p q* + t`.
 ///
@@ -52,7 +50,8 @@ impl Pose {
     /// A pose from a quaternion `[x, y, z, w]` (scalar last, any non-zero norm:
     /// it is normalised) and a translation `[x, y, z]`.
     ///
-    /// Fails on NaN or infinite numbers and on quaternions of norm below 1e-9.
+    /// Fails on NaN or infinite numbers and on quaternions of norm below
+    /// [`MIN_QUATERNION_NORM`](crate::MIN_QUATERNION_NORM).
     pub fn try_from_xyzw(q: [f64; 4], t: [f64; 3]) -> Result<Self, PoseProblem> {
         if !q.iter().all(|v| v.is_finite()) {
             return Err(PoseProblem::NonFinite { part: "rotation" });
@@ -62,13 +61,20 @@ impl Pose {
                 part: "translation",
             });
         }
-        let quaternion = Quaternion::new(q[3], q[0], q[1], q[2]);
-        let norm = quaternion.norm();
+        // scaled by the largest component first, so that huge components do not
+        // overflow the norm (nor tiny ones underflow it)
+        let largest = q.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+        if largest == 0.0 {
+            return Err(PoseProblem::ZeroQuaternion { norm: 0.0 });
+        }
+        let quaternion = Quaternion::new(q[3], q[0], q[1], q[2]) / largest;
+        let scaled = quaternion.norm();
+        let norm = largest * scaled;
         if norm < MIN_QUATERNION_NORM {
             return Err(PoseProblem::ZeroQuaternion { norm });
         }
         Ok(Self {
-            rotation: UnitQuaternion::new_unchecked(quaternion / norm),
+            rotation: UnitQuaternion::new_unchecked(quaternion / scaled),
             translation: Vector3::from(t),
         })
     }

@@ -5,8 +5,7 @@
 //! allocate nothing: scratch space lives on the stack, which bounds the degree by
 //! [`MAX_DEGREE`].
 
-/// The highest degree the library evaluates.
-pub const MAX_DEGREE: usize = 15;
+pub use crate::limits::MAX_DEGREE;
 
 /// Non-zero basis function values at one parameter: `N_(span-p+i, p)(u)` at index `i`.
 pub type BasisValues = [f64; MAX_DEGREE + 1];

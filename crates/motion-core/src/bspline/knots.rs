@@ -1,5 +1,6 @@
-use super::basis::{MAX_DEGREE, find_span};
+use super::basis::find_span;
 use crate::error::KnotProblem;
+use crate::limits::MAX_DEGREE;
 
 /// A clamped knot vector on `[0, 1]` that has checked itself: `n + p + 2` finite,
 /// non-decreasing values, `p + 1` zeros first and `p + 1` ones last, no interior
@@ -27,7 +28,11 @@ impl KnotVector {
         check_shape(degree, control_points)?;
         let n = control_points - 1;
         let spans = (n - degree + 1) as f64;
-        let mut knots = vec![0.0; degree + 1];
+        let mut knots = Vec::new();
+        knots
+            .try_reserve_exact(control_points.saturating_add(degree + 1))
+            .map_err(|_| KnotProblem::TooLarge { control_points })?;
+        knots.resize(degree + 1, 0.0);
         knots.extend((1..=n - degree).map(|j| j as f64 / spans));
         knots.extend(std::iter::repeat_n(1.0, degree + 1));
         Ok(Self { knots, degree })
@@ -41,7 +46,7 @@ impl KnotVector {
         control_points: usize,
     ) -> Result<Self, KnotProblem> {
         check_shape(degree, control_points)?;
-        let expected = control_points + degree + 1;
+        let expected = control_points.saturating_add(degree + 1);
         if knots.len() != expected {
             return Err(KnotProblem::Count {
                 found: knots.len(),
@@ -120,9 +125,11 @@ impl KnotVector {
         find_span(self.control_count() - 1, self.degree, u, &self.knots)
     }
 
-    /// The support `(u_i, u_(i+p+1))` of basis function `i`.
-    pub fn support(&self, i: usize) -> (f64, f64) {
-        (self.knots[i], self.knots[i + self.degree + 1])
+    /// The support `(u_i, u_(i+p+1))` of basis function `i`; `None` for `i` past the
+    /// last control point.
+    pub fn support(&self, i: usize) -> Option<(f64, f64)> {
+        let end = self.knots.get(i.checked_add(self.degree + 1)?)?;
+        Some((self.knots[i], *end))
     }
 }
 
@@ -186,12 +193,9 @@ impl<'a> SpanFinder<'a> {
 
 fn check_shape(degree: usize, control_points: usize) -> Result<(), KnotProblem> {
     if degree == 0 || degree > MAX_DEGREE || control_points <= degree {
-        // The callers check degree and count with better messages; this guards the API.
-        return Err(KnotProblem::Count {
-            found: control_points + degree + 1,
-            expected: 2 * (degree.clamp(1, MAX_DEGREE) + 1),
-            control_points,
+        return Err(KnotProblem::Shape {
             degree,
+            control_points,
         });
     }
     Ok(())

@@ -12,4 +12,5 @@ pub(crate) use curve::check_weights;
 pub use knots::KnotVector;
 pub(crate) use knots::SpanFinder;
 pub(crate) use pieces::{BasisPieces, Pieces};
+pub(crate) use solve::check_params;
 pub use solve::{Ends, interpolate, least_squares};

@@ -296,7 +296,8 @@ where
 }
 
 /// Parameters must be finite, in `[0, 1]` and non-decreasing.
-fn check_params(params: &[f64]) -> Result<(), MotionError> {
+/// Data parameters must be finite, non-decreasing and within `[0, 1]`.
+pub(crate) fn check_params(params: &[f64]) -> Result<(), MotionError> {
     let mut previous = 0.0;
     for (index, &u) in params.iter().enumerate() {
         if !(previous..=1.0).contains(&u) {
@@ -319,7 +320,10 @@ fn schoenberg_whitney(
     let mut k = 0;
     let mut last = f64::NEG_INFINITY;
     for i in points {
-        let (start, end) = knots.support(i);
+        // `points` lie within 0..=n, the control points
+        let Some((start, end)) = knots.support(i) else {
+            break;
+        };
         loop {
             let Some(&t) = params.get(k) else {
                 return Err(MotionError::SchoenbergWhitney {

@@ -1,7 +1,8 @@
 use std::fmt;
 
-use crate::MotionError;
-use crate::bspline::KnotVector;
+use crate::bspline::{KnotVector, check_params};
+use crate::limits::MAX_DEGREE;
+use crate::{KnotProblem, MotionError};
 
 /// How the knots of a fit are placed (spec section 4).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -68,46 +69,74 @@ impl std::str::FromStr for KnotPlacement {
 /// let knots = place_knots(&u, 3, 5, &KnotPlacement::Average).unwrap();
 /// assert!((knots.as_slice()[4] - 28.0 / 51.0).abs() < 1e-15);
 /// ```
+///
+/// # Errors
+/// [`KnotProblem::Shape`](crate::KnotProblem::Shape) for a degree outside
+/// `1..=MAX_DEGREE` or `control_points <= degree`; for averaged knots
+/// [`MotionError::ControlCountOutOfRange`] with more control points than parameters,
+/// and [`MotionError::InvalidParameters`] for parameters that are not finite,
+/// non-decreasing and within `[0, 1]`; the checks of [`KnotVector::try_new`] for given
+/// knots.
 pub fn place_knots(
     params: &[f64],
     degree: usize,
     control_points: usize,
     placement: &KnotPlacement,
 ) -> Result<KnotVector, MotionError> {
+    match placement {
+        KnotPlacement::Given(k) => Ok(KnotVector::try_new(k.clone(), degree, control_points)?),
+        KnotPlacement::Uniform => Ok(KnotVector::clamped_uniform(degree, control_points)?),
+        KnotPlacement::Average => averaged(params, degree, control_points),
+    }
+}
+
+/// Knots averaged from the data parameters, after checking that the shape and the
+/// parameters allow them.
+fn averaged(
+    params: &[f64],
+    degree: usize,
+    control_points: usize,
+) -> Result<KnotVector, MotionError> {
+    if degree == 0 || degree > MAX_DEGREE || control_points <= degree {
+        return Err(KnotProblem::Shape {
+            degree,
+            control_points,
+        }
+        .into());
+    }
+    if control_points > params.len() {
+        return Err(MotionError::ControlCountOutOfRange {
+            ctrl: control_points,
+            degree,
+            poses: params.len(),
+            min: degree + 1,
+            max: params.len(),
+        });
+    }
+    check_params(params)?;
+    // from here 1 <= p < n + 1 <= m + 1: every index below is in range
     let p = degree;
     let n = control_points - 1;
     let m = params.len() - 1;
-    let interior: Vec<f64> = match placement {
-        KnotPlacement::Given(k) => {
-            return Ok(KnotVector::try_new(k.clone(), degree, control_points)?);
-        }
-        KnotPlacement::Uniform => return Ok(KnotVector::clamped_uniform(degree, control_points)?),
-        KnotPlacement::Average if n == m => {
-            // u_(j+p) = (1/p) sum_(i=j)^(j+p-1) ubar_i, as a sliding window
-            let mut sum: f64 = params[1..p].iter().sum();
-            (1..=n - p)
-                .map(|j| {
-                    sum += params[j + p - 1];
-                    let v = sum / p as f64;
-                    sum -= params[j];
-                    v
-                })
-                .collect()
-        }
-        KnotPlacement::Average => {
-            let d = m as f64 / (n - p + 1) as f64;
-            (1..=n - p)
-                .map(|j| {
-                    let jd = j as f64 * d;
-                    let i = (jd.floor() as usize).min(m - 1);
-                    let a = jd - i as f64;
-                    (1.0 - a) * params[i] + a * params[i + 1]
-                })
-                .collect()
-        }
-    };
     let mut knots = vec![0.0; p + 1];
-    knots.extend(interior);
+    if n == m {
+        // u_(j+p) = (1/p) sum_(i=j)^(j+p-1) ubar_i, as a sliding window
+        let mut sum: f64 = params[1..p].iter().sum();
+        knots.extend((1..=n - p).map(|j| {
+            sum += params[j + p - 1];
+            let v = sum / p as f64;
+            sum -= params[j];
+            v
+        }));
+    } else {
+        let d = m as f64 / (n - p + 1) as f64;
+        knots.extend((1..=n - p).map(|j| {
+            let jd = j as f64 * d;
+            let i = (jd.floor() as usize).min(m - 1);
+            let a = jd - i as f64;
+            (1.0 - a) * params[i] + a * params[i + 1]
+        }));
+    }
     knots.extend(std::iter::repeat_n(1.0, p + 1));
     Ok(KnotVector::try_new(knots, degree, control_points)?)
 }

@@ -7,8 +7,9 @@ mod residuals;
 
 use std::fmt;
 
+pub use crate::parametrization::Parametrization;
 pub use knots::{KnotPlacement, place_knots};
-pub use params::{Parametrization, chord_lengths, parameters};
+pub use params::{chord_lengths, parameters};
 pub use residuals::{Residual, Residuals, Tolerance};
 
 use crate::bspline::basis::MAX_DEGREE;

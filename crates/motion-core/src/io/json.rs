@@ -3,7 +3,7 @@
 use serde::Deserialize;
 
 use super::{InputFormat, Renormalised, Trajectory};
-use crate::error::{ParseProblem, PoseProblem};
+use crate::error::ParseProblem;
 use crate::{MotionError, Pose};
 
 #[derive(Deserialize)]
@@ -45,16 +45,10 @@ pub(super) fn parse(bytes: &[u8]) -> Result<Trajectory, MotionError> {
     for (k, p) in file.poses.iter().enumerate() {
         let pose = Pose::try_from_xyzw(p.rotation, p.translation).map_err(|problem| {
             let (line, column) = at(k);
-            match problem {
-                PoseProblem::ZeroQuaternion { norm } => MotionError::Parse {
-                    line,
-                    column,
-                    problem: ParseProblem::ZeroQuaternion { norm },
-                },
-                other => MotionError::InvalidPose {
-                    index: k,
-                    problem: other,
-                },
+            MotionError::Parse {
+                line,
+                column,
+                problem: problem.into(),
             }
         })?;
         Renormalised::note(

@@ -15,80 +15,11 @@ mod json;
 mod parse;
 mod write;
 
-use std::fmt;
-use std::str::FromStr;
-
+pub use crate::format::InputFormat;
 pub use parse::{parse_poses, read_poses};
 pub use write::{Export, OutputFormat, write_motion, write_poses};
 
 use crate::Pose;
-
-/// The pose file formats.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum InputFormat {
-    /// Rotation rows `x y z w`, then translation rows `x y z 0` (the original program's).
-    Seed,
-    /// `timestamp tx ty tz qx qy qz qw` (the TUM RGB-D benchmark's).
-    Tum,
-    /// A row-major 3x4 matrix per line (the KITTI odometry benchmark's).
-    Kitti,
-    /// `{"poses": [{"rotation": [x,y,z,w], "translation": [x,y,z]}, ...]}`.
-    Json,
-}
-
-impl InputFormat {
-    /// All formats.
-    pub const ALL: [InputFormat; 4] = [Self::Seed, Self::Tum, Self::Kitti, Self::Json];
-
-    /// The name used on command lines.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Seed => "seed",
-            Self::Tum => "tum",
-            Self::Kitti => "kitti",
-            Self::Json => "json",
-        }
-    }
-
-    /// Values per line of a text format.
-    pub fn width(self) -> Option<usize> {
-        match self {
-            Self::Seed => Some(4),
-            Self::Tum => Some(8),
-            Self::Kitti => Some(12),
-            Self::Json => None,
-        }
-    }
-
-    /// What a valid file looks like, for messages.
-    pub(crate) fn example(self) -> &'static str {
-        match self {
-            Self::Seed => "expected N rotation rows `x y z w` then N translation rows `x y z 0`",
-            Self::Tum => "expected lines `timestamp tx ty tz qx qy qz qw`",
-            Self::Kitti => "expected lines of 12 numbers, a row-major 3x4 matrix",
-            Self::Json => {
-                r#"expected {"poses": [{"rotation": [x,y,z,w], "translation": [x,y,z]}, ...]}"#
-            }
-        }
-    }
-}
-
-impl fmt::Display for InputFormat {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for InputFormat {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Self::ALL
-            .into_iter()
-            .find(|f| f.name() == s)
-            .ok_or_else(|| format!("unknown input format `{s}`: choose seed, tum, kitti or json"))
-    }
-}
 
 /// Quaternions whose norm differs from 1 by more than this are reported as renormalised.
 pub const RENORMALISE_TOLERANCE: f64 = 1e-6;

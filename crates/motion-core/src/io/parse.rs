@@ -7,8 +7,8 @@ use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
 use super::{InputFormat, Renormalised, Trajectory, json};
-use crate::error::{ParseProblem, PoseProblem};
-use crate::{MotionError, Pose};
+use crate::error::ParseProblem;
+use crate::{MotionError, Pose, ROTATION_TOLERANCE};
 
 /// Bytes read per block.
 const BLOCK: usize = 8 << 20;
@@ -16,8 +16,6 @@ const BLOCK: usize = 8 << 20;
 const MAX_LINE: usize = 1 << 20;
 /// Bytes per parallel piece of a block, at least.
 const PIECE: usize = 256 << 10;
-/// KITTI rotations are orthonormal to about 2e-7 (six significant digits).
-const ROTATION_TOLERANCE: f64 = 1e-5;
 /// The fourth value of a seed translation row must be zero to within this.
 const TRANSLATION_W_TOLERANCE: f64 = 1e-12;
 
@@ -420,16 +418,7 @@ fn norm4(q: &[f64; 4]) -> f64 {
 }
 
 fn make_pose(q: [f64; 4], t: [f64; 3], line: usize, column: usize) -> Result<Pose, MotionError> {
-    Pose::try_from_xyzw(q, t).map_err(|problem| match problem {
-        PoseProblem::ZeroQuaternion { norm } => {
-            parse_error(line, column, ParseProblem::ZeroQuaternion { norm })
-        }
-        // numbers were checked finite when parsed
-        other => MotionError::InvalidPose {
-            index: 0,
-            problem: other,
-        },
-    })
+    Pose::try_from_xyzw(q, t).map_err(|problem| parse_error(line, column, problem.into()))
 }
 
 /// The values of a line, or `None` for a blank or comment line.

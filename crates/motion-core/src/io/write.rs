@@ -13,7 +13,7 @@ use rayon::prelude::*;
 
 use super::InputFormat;
 use crate::design::{Design, Residuals};
-use crate::{DerivativeOrder, Frame, MotionError, Pose, check_resolution};
+use crate::{DerivativeOrder, Frame, MotionError, Pose, PoseProblem, check_resolution};
 
 /// Frames per chunk.
 const CHUNK: usize = 2048;
@@ -344,12 +344,18 @@ impl Num {
 /// let back = parse_poses(&out, None).unwrap().poses;
 /// assert!(back.iter().zip(&poses).all(|(a, b)| a.approx_eq(b, 1e-15)));
 /// ```
+///
+/// # Errors
+/// [`MotionError::TimestampCount`] unless there is one timestamp per pose,
+/// [`MotionError::InvalidPose`] for a NaN or infinite translation or timestamp (it
+/// would not read back), and [`MotionError::Io`] when writing fails.
 pub fn write_poses<W: Write + ?Sized>(
     poses: &[Pose],
     timestamps: Option<&[f64]>,
     format: InputFormat,
     out: &mut W,
 ) -> Result<(), MotionError> {
+    check_writable(poses, timestamps)?;
     let mut buf = Vec::with_capacity(poses.len() * 120);
     let num = &mut Num::default();
     let row = |buf: &mut Vec<u8>, num: &mut Num, values: &[f64], sep: u8| {
@@ -421,6 +427,32 @@ pub fn write_poses<W: Write + ?Sized>(
     }
     out.write_all(&buf)?;
     out.flush()?;
+    Ok(())
+}
+
+/// Poses and timestamps that a pose file can hold: finite numbers, one time per pose.
+fn check_writable(poses: &[Pose], timestamps: Option<&[f64]>) -> Result<(), MotionError> {
+    let invalid = |index, part| MotionError::InvalidPose {
+        index,
+        problem: PoseProblem::NonFinite { part },
+    };
+    if let Some(index) = poses
+        .iter()
+        .position(|p| !p.translation().iter().all(|v| v.is_finite()))
+    {
+        return Err(invalid(index, "translation"));
+    }
+    if let Some(t) = timestamps {
+        if t.len() != poses.len() {
+            return Err(MotionError::TimestampCount {
+                found: t.len(),
+                poses: poses.len(),
+            });
+        }
+        if let Some(index) = t.iter().position(|v| !v.is_finite()) {
+            return Err(invalid(index, "timestamp"));
+        }
+    }
     Ok(())
 }
 
