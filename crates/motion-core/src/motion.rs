@@ -186,6 +186,10 @@ impl Motion {
     /// The B-spline motion with the poses as control points, on clamped uniform knots
     /// (or `knots`, checked), with optional `weights`; no alignment (see
     /// [`design::control_motion`](crate::design::control_motion) for the full job).
+    ///
+    /// # Errors
+    /// [`MotionError::InvalidRadius`] for the polar method, [`MotionError::Knots`]
+    /// for a degree or knots that do not fit the poses, [`MotionError::Weights`].
     pub fn from_control_poses(
         poses: &[Pose],
         degree: usize,
@@ -229,6 +233,9 @@ impl Motion {
 
     /// The curve point at `u` in dual-quaternion coordinates, scaled by the rational
     /// denominator (the map to SE(3) ignores scale).
+    ///
+    /// # Errors
+    /// [`MotionError::ParameterOutOfRange`] for `u` outside `[0, 1]` (or NaN).
     pub fn dual_at(&self, u: f64) -> Result<DualQuaternion<f64>, MotionError> {
         check_u(u)?;
         let span = self.curve.knots().find_span(u);
@@ -237,6 +244,10 @@ impl Motion {
     }
 
     /// The pose at `u` in `[0, 1]`.
+    ///
+    /// # Errors
+    /// [`MotionError::ParameterOutOfRange`] for `u` outside `[0, 1]` (or NaN),
+    /// [`MotionError::VanishingRealPart`] where the rotation is undefined.
     pub fn pose_at(&self, u: f64) -> Result<Pose, MotionError> {
         check_u(u)?;
         let span = self.curve.knots().find_span(u);
@@ -244,6 +255,9 @@ impl Motion {
     }
 
     /// The 4x4 matrix `[[R, t], [0 0 0 1]]` at `u` in `[0, 1]`.
+    ///
+    /// # Errors
+    /// As [`pose_at`](Self::pose_at).
     pub fn matrix_at(&self, u: f64) -> Result<Matrix4<f64>, MotionError> {
         Ok(self.pose_at(u)?.to_matrix())
     }
@@ -275,6 +289,9 @@ impl Motion {
     /// let v = motion.velocity_at(0.5).unwrap();
     /// assert!((v.linear.x - 2.0).abs() < 1e-12 && v.angular.norm() < 1e-12);
     /// ```
+    ///
+    /// # Errors
+    /// As [`pose_at`](Self::pose_at).
     pub fn velocity_at(&self, u: f64) -> Result<Velocity, MotionError> {
         Ok(self
             .frame_at(u, DerivativeOrder::Velocity)?
@@ -357,6 +374,11 @@ impl Motion {
 
     /// The `resolution + 1` frames at `u = z / resolution`, `z = 0..=resolution`, as
     /// matrices, computed in parallel.
+    ///
+    /// # Errors
+    /// [`MotionError::InvalidResolution`], [`MotionError::TooLarge`] when the frames
+    /// do not fit in memory, [`MotionError::VanishingRealPart`] at the first frame whose
+    /// rotation is undefined.
     pub fn sample(&self, resolution: usize) -> Result<Vec<Matrix4<f64>>, MotionError> {
         let mut frames = Vec::new();
         self.sample_into(resolution, &mut frames)?;
@@ -365,6 +387,9 @@ impl Motion {
 
     /// [`sample`](Self::sample) into `out`, replacing its contents: a caller that samples
     /// again and again (a viewer, a benchmark) reuses the buffer and its memory.
+    ///
+    /// # Errors
+    /// As [`sample`](Self::sample); `out` is left empty.
     pub fn sample_into(
         &self,
         resolution: usize,
@@ -401,6 +426,11 @@ impl Motion {
     /// Frames `range` (indices `z`) of the sampling at `resolution`, appended to `out`,
     /// with the derivatives `order` asks for. Span search is incremental, nothing is
     /// allocated per frame.
+    ///
+    /// # Errors
+    /// [`MotionError::InvalidResolution`]; [`MotionError::ParameterOutOfRange`], before
+    /// any frame is written, when `range` reaches past frame `resolution`;
+    /// [`MotionError::VanishingRealPart`] where the rotation is undefined.
     pub fn sample_range(
         &self,
         resolution: usize,

@@ -52,6 +52,11 @@ impl Pose {
     ///
     /// Fails on NaN or infinite numbers and on quaternions of norm below
     /// [`MIN_QUATERNION_NORM`](crate::MIN_QUATERNION_NORM).
+    ///
+    /// # Errors
+    /// [`PoseProblem::NonFinite`] for a NaN or infinite number,
+    /// [`PoseProblem::ZeroQuaternion`] for a quaternion of norm below
+    /// [`MIN_QUATERNION_NORM`](crate::MIN_QUATERNION_NORM).
     pub fn try_from_xyzw(q: [f64; 4], t: [f64; 3]) -> Result<Self, PoseProblem> {
         if !q.iter().all(|v| v.is_finite()) {
             return Err(PoseProblem::NonFinite { part: "rotation" });
@@ -83,6 +88,10 @@ impl Pose {
     /// within `tolerance` (largest entry of `R^T R - I`, and `|det R - 1|`).
     ///
     /// On failure returns the deviation and the determinant.
+    ///
+    /// # Errors
+    /// The deviation and the determinant when the matrix is not a rotation to within
+    /// `tolerance`, or when a number is NaN or the translation is not finite.
     pub fn try_from_rotation_matrix(
         r: &Matrix3<f64>,
         t: Vector3<f64>,

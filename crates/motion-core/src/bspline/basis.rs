@@ -21,6 +21,11 @@ pub type BasisValues = [f64; MAX_DEGREE + 1];
 /// assert_eq!(find_span(7, 2, 5.0, &knots), 7);
 /// assert_eq!(find_span(7, 2, 4.0, &knots), 7);
 /// ```
+///
+/// # Panics
+/// When `knots` holds fewer than `n + 2` values or `p > n`. This is the raw
+/// building block; [`KnotVector::find_span`](super::KnotVector::find_span) checks
+/// its shape once, when it is made, and cannot panic.
 #[inline]
 pub fn find_span(n: usize, p: usize, u: f64, knots: &[f64]) -> usize {
     if u >= knots[n + 1] {
@@ -45,6 +50,11 @@ pub fn find_span(n: usize, p: usize, u: f64, knots: &[f64]) -> usize {
 /// basis_functions(4, 2.5, 2, &knots, &mut n);
 /// assert_eq!(&n[..3], &[0.125, 0.75, 0.125]);
 /// ```
+///
+/// # Panics
+/// When `p > MAX_DEGREE`, `span < p - 1` or `knots` holds fewer than `span + p + 1`
+/// values: the raw building block, for callers that hold a checked
+/// [`KnotVector`](super::KnotVector) and its spans.
 #[inline]
 pub fn basis_functions(span: usize, u: f64, p: usize, knots: &[f64], out: &mut BasisValues) {
     basis_in(span, u, Dynamic(p), knots, out);
@@ -147,6 +157,9 @@ pub const MAX_DERIVATIVE: usize = MAX_DEGREE;
 /// assert_eq!(&d[0][..3], &[0.125, 0.75, 0.125]);
 /// assert_eq!(&d[1][..3], &[-0.5, 0.0, 0.5]);
 /// ```
+///
+/// # Panics
+/// As [`basis_functions`].
 pub fn basis_derivatives(
     span: usize,
     u: f64,

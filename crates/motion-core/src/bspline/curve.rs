@@ -23,6 +23,12 @@ pub struct BSplineCurve {
 impl BSplineCurve {
     /// A curve from knots, control points and optional weights (default 1); one
     /// weight per control point, each positive and finite.
+    ///
+    /// # Errors
+    /// [`MotionError::Knots`] with [`KnotProblem::Count`](crate::KnotProblem::Count)
+    /// unless there is one control point per basis function of `knots`;
+    /// [`MotionError::Weights`] unless there is one positive finite weight per control
+    /// point.
     pub fn new(
         knots: KnotVector,
         points: Vec<Point8>,

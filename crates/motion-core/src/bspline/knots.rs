@@ -24,6 +24,11 @@ impl KnotVector {
     /// interior `u_(p+j) = j / (n - p + 1)`, `j = 1..n-p`.
     ///
     /// Needs `1 <= degree <= MAX_DEGREE` and `control_points > degree`.
+    ///
+    /// # Errors
+    /// [`KnotProblem::Shape`] for a degree outside `1..=MAX_DEGREE` or
+    /// `control_points <= degree`; [`KnotProblem::TooLarge`] when the knots do not fit in
+    /// memory.
     pub fn clamped_uniform(degree: usize, control_points: usize) -> Result<Self, KnotProblem> {
         check_shape(degree, control_points)?;
         let n = control_points - 1;
@@ -40,6 +45,13 @@ impl KnotVector {
 
     /// Checks a user-given knot vector for `control_points` control points of degree
     /// `degree`.
+    ///
+    /// # Errors
+    /// [`KnotProblem::Shape`] as for [`clamped_uniform`](Self::clamped_uniform);
+    /// [`KnotProblem::Count`] unless there are `control_points + degree + 1` knots; then
+    /// [`KnotProblem::NotFinite`], [`KnotProblem::Decreasing`],
+    /// [`KnotProblem::NotClamped`] or [`KnotProblem::Multiplicity`] for the first knot
+    /// that breaks the rules above.
     pub fn try_new(
         knots: Vec<f64>,
         degree: usize,

@@ -63,6 +63,9 @@ pub struct Design {
 impl Design {
     /// Per-pose residuals of a fit at its data parameters (`None` for control-point
     /// mode): translation error `|t(ubar_k) - t_k|` and rotation error in degrees.
+    ///
+    /// # Errors
+    /// The inner result fails as [`Residuals::compute`] does.
     pub fn residuals(&self, poses: &[Pose]) -> Option<Result<Residuals, MotionError>> {
         self.params
             .as_ref()
@@ -145,6 +148,10 @@ impl Default for ControlOptions {
 /// assert_eq!(parse_weights("1, 2.5,3"), Ok(vec![1.0, 2.5, 3.0]));
 /// assert_eq!(parse_weights("1,x").unwrap_err(), "weight w1 is `x`: give numbers w0,w1,...");
 /// ```
+///
+/// # Errors
+/// A message naming the first entry that is not a number. Signs and sizes are
+/// checked later, against the poses.
 pub fn parse_weights(s: &str) -> Result<Vec<f64>, String> {
     s.split(',')
         .enumerate()
@@ -235,6 +242,14 @@ fn flipped(flips: &[bool]) -> Vec<usize> {
 /// let approx = fit(&poses, None, &options).unwrap();
 /// assert_eq!(approx.motion.curve().control_points().len(), 4);
 /// ```
+///
+/// # Errors
+/// [`MotionError::TooFewPoses`] for fewer than 2 poses,
+/// [`MotionError::DegreeOutOfRange`], [`MotionError::ControlCountOutOfRange`],
+/// [`MotionError::InvalidRadius`]; the errors of [`parameters`] and
+/// [`place_knots`]; [`MotionError::CoincidentPoses`] when interpolating poses whose
+/// parameters repeat; [`MotionError::SchoenbergWhitney`] or
+/// [`MotionError::Singular`] when the knots leave a control point without data.
 pub fn fit(
     poses: &[Pose],
     timestamps: Option<&[f64]>,
@@ -296,6 +311,11 @@ pub fn fit(
 /// let design = control_motion(&poses, &options).unwrap();
 /// assert!(design.motion.pose_at(0.0).unwrap().approx_eq(&poses[0], 1e-12));
 /// ```
+///
+/// # Errors
+/// [`MotionError::TooFewPoses`], [`MotionError::DegreeOutOfRange`],
+/// [`MotionError::InvalidRadius`], [`MotionError::Knots`] for unusable `knots` and
+/// [`MotionError::Weights`] for unusable `weights`.
 pub fn control_motion(poses: &[Pose], options: &ControlOptions) -> Result<Design, MotionError> {
     check_degree(poses.len(), options.degree, "for a B-spline motion")?;
     let radius = radius(poses, options.radius)?;
@@ -324,6 +344,10 @@ pub fn control_motion(poses: &[Pose], options: &ControlOptions) -> Result<Design
 /// with its residuals. Residuals are not strictly monotonic in the count, so this is
 /// the smallest count bisection finds, not a proven minimum. Counts whose fit fails
 /// (a singular system) count as not within.
+///
+/// # Errors
+/// As [`fit`] with as many control points as poses: counts below that which fail
+/// only count as not within `tolerance`.
 pub fn fit_within(
     poses: &[Pose],
     timestamps: Option<&[f64]>,

@@ -15,6 +15,13 @@ use crate::{MotionError, Pose};
 /// let u = parameters(&poses, Parametrization::Chord, 1.0, None).unwrap();
 /// assert_eq!(u, vec![0.0, 0.25, 1.0]);
 /// ```
+///
+/// # Errors
+/// [`MotionError::TooFewPoses`] for fewer than 2 poses; for chord-like
+/// parameters [`MotionError::NoMotion`] when all poses coincide; for time parameters
+/// [`MotionError::MissingTimestamps`], [`MotionError::TimestampCount`],
+/// [`MotionError::InvalidPose`] for a NaN or infinite timestamp and
+/// [`MotionError::TimestampsNotIncreasing`].
 pub fn parameters(
     poses: &[Pose],
     kind: Parametrization,

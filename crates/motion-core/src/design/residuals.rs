@@ -29,6 +29,10 @@ pub struct Residuals {
 
 impl Residuals {
     /// The residuals of `motion` at `params` against `poses`.
+    ///
+    /// # Errors
+    /// [`MotionError::ParameterOutOfRange`] for a parameter outside `[0, 1]`,
+    /// [`MotionError::VanishingRealPart`] where the motion has no rotation.
     pub fn compute(motion: &Motion, poses: &[Pose], params: &[f64]) -> Result<Self, MotionError> {
         let per_pose = poses
             .par_iter()

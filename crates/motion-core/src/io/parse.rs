@@ -33,12 +33,21 @@ const TRANSLATION_W_TOLERANCE: f64 = 1e-12;
 /// let err = parse_poses(b"0 0 0 1\n0 0 x 1\n", None).unwrap_err();
 /// assert_eq!(err.to_string(), "line 2, column 5: expected a number, found `x`");
 /// ```
+///
+/// # Errors
+/// As [`read_poses`].
 pub fn parse_poses(bytes: &[u8], format: Option<InputFormat>) -> Result<Trajectory, MotionError> {
     read_poses(bytes, format)
 }
 
 /// Reads poses from a stream, block by block: memory holds the poses and one block,
 /// never the whole text (JSON excepted).
+///
+/// # Errors
+/// [`MotionError::Parse`] with the line, column and [`ParseProblem`](crate::ParseProblem)
+/// of the first bad value; [`MotionError::Empty`] for an input without poses,
+/// [`MotionError::Binary`] for one that is not text, [`MotionError::Io`] when
+/// reading fails.
 pub fn read_poses<R: Read>(
     mut reader: R,
     format: Option<InputFormat>,

@@ -115,6 +115,11 @@ impl Export<'_> {
 /// let text = String::from_utf8(out).unwrap();
 /// assert_eq!(text.lines().nth(2).unwrap(), "0.5,1.0,0.0,0.0,0.5,0.0,1.0,0.0,0.0,0.0,0.0,1.0,0.0,0.0,0.0,0.0,1.0");
 /// ```
+///
+/// # Errors
+/// [`MotionError::InvalidResolution`], [`MotionError::VanishingRealPart`] where
+/// the motion has no rotation, [`MotionError::Io`] when writing fails (what was
+/// written before stays written: write to a temporary file to keep outputs whole).
 pub fn write_motion<W: Write + ?Sized>(
     format: OutputFormat,
     export: &Export,

@@ -68,6 +68,10 @@ impl Method {
 
     /// The image space of this method, with the hyperspherical radius `radius`
     /// (used by `polar` only).
+    ///
+    /// # Errors
+    /// [`MotionError::InvalidRadius`] for the polar method with a radius that is not
+    /// positive and finite.
     pub fn space(self, radius: f64) -> Result<Box<dyn ImageSpace>, MotionError> {
         Ok(match self {
             Method::DualQuat => Box::new(DualQuatSpace),
@@ -114,6 +118,9 @@ pub fn auto_radius(poses: &[Pose]) -> f64 {
 }
 
 /// Checks a user-given radius: positive and finite.
+///
+/// # Errors
+/// [`MotionError::InvalidRadius`] for a radius that is not positive and finite.
 pub fn check_radius(radius: f64) -> Result<f64, MotionError> {
     if radius.is_finite() && radius > 0.0 {
         Ok(radius)

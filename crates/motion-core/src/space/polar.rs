@@ -24,6 +24,9 @@ pub struct PolarSpace {
 
 impl PolarSpace {
     /// The space of radius `radius`, which must be positive and finite.
+    ///
+    /// # Errors
+    /// [`MotionError::InvalidRadius`] for a radius that is not positive and finite.
     pub fn new(radius: f64) -> Result<Self, MotionError> {
         Ok(Self {
             radius: check_radius(radius)?,
