@@ -207,9 +207,83 @@ pub enum MotionError {
         /// What to change.
         change: &'static str,
     },
+    /// A saved motion (the JSON that `--format json` writes) cannot be read back: the
+    /// problem is at `path`, a JSON path such as `knots[3]` or `control_points[2][5]`.
+    #[error("{path}: {problem}")]
+    MotionFile {
+        /// Where in the document: a top-level key, with indices into arrays.
+        path: String,
+        /// What is wrong there.
+        problem: MotionFileProblem,
+    },
+    /// A knot cannot be inserted into a motion.
+    #[error("cannot insert knot {value}: {problem}")]
+    InsertKnot {
+        /// The knot value asked for.
+        value: f64,
+        /// Why not.
+        problem: InsertProblem,
+    },
     /// Reading or writing failed.
     #[error("{0}")]
     Io(#[from] std::io::Error),
+}
+
+/// What is wrong at one place of a saved motion.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MotionFileProblem {
+    /// A required key is absent.
+    #[error("missing: a saved motion needs {expected}")]
+    Missing {
+        /// What belongs there.
+        expected: &'static str,
+    },
+    /// The schema version is not one this library reads.
+    #[error(
+        "version {found} is not one this program reads: it reads version {supported} \
+         (write the motion again with this program's --format json)"
+    )]
+    Version {
+        /// The version found, as written.
+        found: String,
+        /// The version this library reads and writes.
+        supported: u32,
+    },
+    /// A value of the wrong kind or out of range.
+    #[error("{message}")]
+    Invalid {
+        /// What is wrong and what is expected.
+        message: String,
+    },
+    /// The knots do not make a clamped knot vector for the control points.
+    #[error("{0}")]
+    Knots(KnotProblem),
+    /// The weights do not fit the control points.
+    #[error("{0}")]
+    Weights(WeightProblem),
+}
+
+/// Why a knot cannot be inserted.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum InsertProblem {
+    /// Only interior knots can be inserted (the ends are already clamped).
+    #[error("knots are inserted strictly inside (0, 1); choose values between 0 and 1")]
+    Outside,
+    /// The knot would repeat more often than the degree allows.
+    #[error(
+        "it would appear {multiplicity} times, at most {max} allowed (the degree): \
+         the knot vector already holds it {existing} times"
+    )]
+    Multiplicity {
+        /// How often the value would appear after insertion.
+        multiplicity: usize,
+        /// How often it appears before.
+        existing: usize,
+        /// The degree, the most an interior knot may appear.
+        max: usize,
+    },
 }
 
 /// What is wrong with a pose's numbers.

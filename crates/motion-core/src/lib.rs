@@ -37,7 +37,10 @@ pub mod space;
 /// nalgebra, whose types the API uses (matrices, quaternions), at the version it uses.
 pub use nalgebra;
 
-pub use error::{KnotProblem, MotionError, ParseProblem, PoseProblem, Result, WeightProblem};
+pub use error::{
+    InsertProblem, KnotProblem, MotionError, MotionFileProblem, ParseProblem, PoseProblem, Result,
+    WeightProblem,
+};
 pub use limits::{MAX_RESOLUTION, MIN_QUATERNION_NORM, ROTATION_TOLERANCE};
 pub use motion::{
     Acceleration, DerivativeOrder, Frame, Motion, Sampler, Velocity, check_resolution,

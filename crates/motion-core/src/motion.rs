@@ -211,6 +211,30 @@ impl Motion {
         ))
     }
 
+    /// The same motion on a finer knot vector: the knots `values` inserted into the
+    /// curve (A5.1 on the homogeneous control points, docs/math.md §12), one more
+    /// control point and weight per value. Every frame stays the same to rounding.
+    ///
+    /// ```
+    /// use motion_core::{Motion, Pose, Method};
+    /// let b = Pose::try_from_xyzw([0., 0., 1., 1.], [2., 0., 0.]).unwrap();
+    /// let c = Pose::try_from_xyzw([0., 1., 1., 1.], [2., 3., 0.]).unwrap();
+    /// let motion = Motion::from_control_poses(&[Pose::identity(), b, c], 2, Method::DualQuat, 1.0, None, None).unwrap();
+    /// let refined = motion.insert_knots(&[0.5]).unwrap();
+    /// assert_eq!(refined.curve().control_points().len(), 4);
+    /// assert!(refined.pose_at(0.3).unwrap().approx_eq(&motion.pose_at(0.3).unwrap(), 1e-12));
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`MotionError::InsertKnot`] for a value outside `(0, 1)` or one that would appear
+    /// more often than the degree.
+    pub fn insert_knots(&self, values: &[f64]) -> Result<Self, MotionError> {
+        let curve = self.curve.insert_knots(values)?;
+        let space = self.method.space(self.radius)?;
+        Ok(Self::new(curve, space.as_ref(), self.radius))
+    }
+
     /// The method of the image space.
     pub fn method(&self) -> Method {
         self.method

@@ -5,6 +5,7 @@ pub mod basis;
 mod curve;
 mod knots;
 mod pieces;
+mod refine;
 mod solve;
 
 pub use curve::BSplineCurve;
