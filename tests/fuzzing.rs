@@ -9,7 +9,7 @@ use motion_core::bspline::Ends;
 use motion_core::design::{
     ControlOptions, FitOptions, KnotPlacement, Parametrization, control_motion, fit,
 };
-use motion_core::io::{Export, InputFormat, OutputFormat, parse_poses, write_motion};
+use motion_core::io::{Export, InputFormat, OutputFormat, parse_motion, parse_poses, write_motion};
 use motion_core::{Method, Pose};
 
 /// Bytes into every parser, detected and forced.
@@ -18,6 +18,34 @@ pub fn parse(data: &[u8]) {
     for format in InputFormat::ALL {
         let _ = parse_poses(data, Some(format));
     }
+}
+
+/// Bytes into the saved-motion reader. A motion it accepts must sample without
+/// panicking, write back to JSON that reads to the same curve, and take a knot.
+pub fn motion(data: &[u8]) {
+    let Ok(saved) = parse_motion(data) else {
+        return;
+    };
+    let motion = &saved.design.motion;
+    let _ = motion.sample(16);
+    let export = Export {
+        design: &saved.design,
+        resolution: 4,
+        velocities: true,
+        time_span: saved.time_span,
+        residuals: saved.residuals.as_ref(),
+    };
+    let mut json = Vec::new();
+    if write_motion(OutputFormat::Json, &export, &mut json).is_ok() {
+        let again = parse_motion(&json).expect("a written motion reads back");
+        assert_eq!(
+            again.design.motion.curve(),
+            motion.curve(),
+            "the curve changed"
+        );
+        assert_eq!(again.time_span, saved.time_span);
+    }
+    let _ = motion.insert_knots(&[0.5, 0.5, 1.0 / 3.0]);
 }
 
 /// A fit or control-point job, decoded from fuzz bytes.

@@ -176,7 +176,7 @@ fn output_format_follows_the_extension() {
     for (name, check) in [
         (
             "out.json",
-            (|t: &str| t.starts_with("{\"mode\"")) as fn(&str) -> bool,
+            (|t: &str| t.starts_with("{\"version\":1,\"mode\"")) as fn(&str) -> bool,
         ),
         ("out.csv", |t: &str| t.starts_with("u,m00")),
         ("out.tum", |t: &str| {

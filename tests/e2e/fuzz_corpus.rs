@@ -26,3 +26,8 @@ fn parse_corpus_replays_without_panics() {
 fn design_corpus_replays_without_panics() {
     replay("design", fuzzing::design);
 }
+
+#[test]
+fn motion_corpus_replays_without_panics() {
+    replay("motion", fuzzing::motion);
+}

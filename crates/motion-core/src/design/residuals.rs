@@ -3,7 +3,7 @@ use rayon::prelude::*;
 use crate::{Motion, MotionError, Pose};
 
 /// The error of a fit at one data pose.
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Residual {
     /// `|t(ubar_k) - t_k|`, in the input's length unit.
     pub translation: f64,

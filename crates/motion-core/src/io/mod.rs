@@ -1,5 +1,6 @@
 //! File formats: pose files in ([`read_poses`], [`parse_poses`]), motions out
-//! ([`write_motion`]), and poses out again ([`write_poses`]).
+//! ([`write_motion`]) and back in from their JSON ([`read_motion`], [`parse_motion`]),
+//! and poses out again ([`write_poses`]).
 //!
 //! Inputs, detected from the first line unless forced:
 //! - `seed`: `N` rotation rows `x y z w`, then `N` translation rows `x y z 0`;
@@ -13,10 +14,12 @@
 
 mod json;
 mod parse;
+mod saved;
 mod write;
 
 pub use crate::format::InputFormat;
 pub use parse::{parse_poses, read_poses};
+pub use saved::{MOTION_FILE_VERSION, SavedMotion, parse_motion, read_motion};
 pub use write::{Export, OutputFormat, write_motion, write_poses};
 
 use crate::Pose;

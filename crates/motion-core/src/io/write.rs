@@ -11,7 +11,7 @@ use std::str::FromStr;
 
 use rayon::prelude::*;
 
-use super::InputFormat;
+use super::{InputFormat, MOTION_FILE_VERSION};
 use crate::design::{Design, Residuals};
 use crate::{DerivativeOrder, Frame, MotionError, Pose, PoseProblem, check_resolution};
 
@@ -24,7 +24,9 @@ pub enum OutputFormat {
     /// A header `u,m00,m01,..,m33`, then one row-major matrix per frame.
     #[default]
     Csv,
-    /// One object: the curve (knots, control points, weights), frames, residuals.
+    /// One object, the saved form of the motion ([`parse_motion`](super::parse_motion)
+    /// reads it back): version, the curve (knots, control points, weights), frames,
+    /// residuals.
     Json,
     /// `timestamp tx ty tz qx qy qz qw` per frame.
     Tum,
@@ -192,7 +194,7 @@ fn write_json<W: Write + ?Sized>(export: &Export, out: &mut W) -> Result<(), Mot
     let num = &mut Num::default();
     head.extend_from_slice(
         format!(
-            "{{\"mode\":\"{}\",\"method\":\"{}\",\"degree\":{},\"radius\":",
+            "{{\"version\":{MOTION_FILE_VERSION},\"mode\":\"{}\",\"method\":\"{}\",\"degree\":{},\"radius\":",
             design.mode,
             motion.method(),
             motion.degree()

@@ -1,0 +1,862 @@
+//! Saved motions: the JSON that [`write_motion`](super::write_motion) writes with
+//! [`OutputFormat::Json`](super::OutputFormat::Json), read back to the very motion
+//! that wrote it.
+//!
+//! The document is read in one streaming pass: the curve's keys into typed values,
+//! `frames` and any key this version does not know skipped without building them, so
+//! a file of a million frames costs no more memory than its curve. Every problem
+//! names its JSON path (`knots[3]`, `control_points[2][5]`, `weights`).
+
+use std::cell::RefCell;
+use std::fmt;
+use std::io::Read;
+
+use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, MapAccess, SeqAccess, Visitor};
+
+use crate::bspline::basis::MAX_DEGREE;
+use crate::bspline::{BSplineCurve, KnotVector, check_weights};
+use crate::design::{Design, Mode, Residual, Residuals};
+use crate::error::{KnotProblem, MotionFileProblem, ParseProblem, WeightProblem};
+use crate::space::check_radius;
+use crate::{Method, Motion, MotionError, Point8};
+
+/// The schema version of saved motions that this library writes and reads.
+pub const MOTION_FILE_VERSION: u32 = 1;
+
+/// A motion read back from its saved form, with what the run that wrote it recorded.
+#[derive(Debug, Clone)]
+pub struct SavedMotion {
+    /// The motion, the job that made it and its data parameters; `flipped` is empty
+    /// (no poses were aligned to read it).
+    pub design: Design,
+    /// `(tau_0, tau_m)` when the data parameters were times.
+    pub time_span: Option<(f64, f64)>,
+    /// The fit's residuals, when the file has them.
+    pub residuals: Option<Residuals>,
+}
+
+/// Reads a saved motion (see [`parse_motion`]).
+///
+/// # Errors
+///
+/// As [`parse_motion`], and [`MotionError::Io`] when reading fails.
+pub fn read_motion<R: Read>(mut reader: R) -> Result<SavedMotion, MotionError> {
+    let mut bytes = Vec::new();
+    reader.read_to_end(&mut bytes)?;
+    parse_motion(&bytes)
+}
+
+/// Parses a saved motion: the JSON object that `--format json` writes, `"version": 1`.
+///
+/// Required keys: `version`, `mode`, `method`, `degree`, `radius`, `knots` (the whole
+/// clamped vector), `control_points` (image points `P_i`, 8 numbers each) and
+/// `weights`; optional: `params`, `time_span` and `residuals`. `frames` and any other
+/// key (such as `smoothing`) are skipped: the motion is evaluated from its curve.
+///
+/// ```
+/// use motion_core::{Pose, design::{control_motion, ControlOptions}};
+/// use motion_core::io::{parse_motion, write_motion, Export, OutputFormat};
+/// let poses = [Pose::identity(), Pose::try_from_xyzw([0., 0., 1., 1.], [1., 2., 0.]).unwrap()];
+/// let design = control_motion(&poses, &ControlOptions { degree: 1, ..Default::default() }).unwrap();
+/// let export = Export { design: &design, resolution: 4, velocities: false, time_span: None, residuals: None };
+/// let mut json = Vec::new();
+/// write_motion(OutputFormat::Json, &export, &mut json).unwrap();
+/// let saved = parse_motion(&json).unwrap();
+/// assert_eq!(saved.design.motion.sample(7).unwrap(), design.motion.sample(7).unwrap());
+///
+/// let e = parse_motion(br#"{"version": 1, "mode": "bspline"}"#).unwrap_err();
+/// assert_eq!(e.to_string(), "method: missing: a saved motion needs the method, \"dq\" or \"polar\"");
+/// ```
+///
+/// # Errors
+///
+/// [`MotionError::Parse`] (line and column) when the bytes are not JSON or not an
+/// object; [`MotionError::MotionFile`] naming the JSON path of a missing key, a wrong
+/// version, a value of the wrong kind or out of range (numbers beyond f64 included),
+/// knots that do not make a clamped vector for the control points, or weights that
+/// are not one positive number per control point.
+pub fn parse_motion(bytes: &[u8]) -> Result<SavedMotion, MotionError> {
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    let failure = Failure::default();
+    let mut de = serde_json::Deserializer::from_slice(bytes);
+    let fields = de
+        .deserialize_map(Top { failure: &failure })
+        .and_then(|f| de.end().map(|()| f))
+        .map_err(|e| failure.into_error(e))?;
+    fields.build()
+}
+
+/// The first place where a value failed, recorded by the innermost seed that saw it.
+#[derive(Default)]
+struct Failure(RefCell<Option<(String, Option<MotionFileProblem>)>>);
+
+impl Failure {
+    /// Records `path` (and a typed problem) unless a deeper value already failed.
+    fn record<E>(
+        &self,
+        path: impl FnOnce() -> String,
+        problem: Option<MotionFileProblem>,
+        e: E,
+    ) -> E {
+        let mut slot = self.0.borrow_mut();
+        if slot.is_none() {
+            *slot = Some((path(), problem));
+        }
+        e
+    }
+
+    /// The error of a failed pass: at the recorded path for a value of the wrong kind
+    /// or range, at a line and column for anything that is not JSON.
+    fn into_error(self, e: serde_json::Error) -> MotionError {
+        let message = without_position(&e);
+        let out_of_range = message.starts_with("number out of range");
+        match self.0.into_inner() {
+            Some((path, problem)) if e.is_data() || out_of_range => MotionError::MotionFile {
+                path,
+                problem: problem.unwrap_or_else(|| MotionFileProblem::Invalid {
+                    message: if out_of_range {
+                        "a number out of range of 64-bit floats: give finite numbers".into()
+                    } else {
+                        message
+                    },
+                }),
+            },
+            _ => MotionError::Parse {
+                line: e.line().max(1),
+                column: e.column().max(1),
+                problem: ParseProblem::Json {
+                    message: format!("{message}; expected a saved motion {EXAMPLE}"),
+                },
+            },
+        }
+    }
+}
+
+const EXAMPLE: &str = r#"{"version": 1, "mode": .., "method": .., "degree": .., "radius": .., "knots": [..], "control_points": [[8 numbers], ..], "weights": [..]}"#;
+
+/// serde_json's message without its own " at line L column C".
+fn without_position(e: &serde_json::Error) -> String {
+    let message = e.to_string();
+    match message.rfind(" at line ") {
+        Some(i) => message[..i].to_string(),
+        None => message,
+    }
+}
+
+/// The keys read, before they are checked against each other.
+#[derive(Default)]
+struct Fields {
+    version: bool,
+    mode: Option<String>,
+    method: Option<String>,
+    degree: Option<u64>,
+    radius: Option<f64>,
+    knots: Option<Vec<f64>>,
+    control_points: Option<Vec<Point8>>,
+    weights: Option<Vec<f64>>,
+    params: Option<Vec<f64>>,
+    time_span: Option<Vec<f64>>,
+    residuals: Option<Vec<Residual>>,
+}
+
+fn at(path: &str, problem: MotionFileProblem) -> MotionError {
+    MotionError::MotionFile {
+        path: path.to_string(),
+        problem,
+    }
+}
+
+fn invalid(path: &str, message: impl Into<String>) -> MotionError {
+    at(
+        path,
+        MotionFileProblem::Invalid {
+            message: message.into(),
+        },
+    )
+}
+
+fn required<T>(value: Option<T>, path: &str, expected: &'static str) -> Result<T, MotionError> {
+    value.ok_or_else(|| at(path, MotionFileProblem::Missing { expected }))
+}
+
+impl Fields {
+    /// Checks the keys against each other and builds the motion.
+    fn build(self) -> Result<SavedMotion, MotionError> {
+        if !self.version {
+            return Err(at(
+                "version",
+                MotionFileProblem::Missing {
+                    expected: "\"version\": 1 (files from before versioning: write them again)",
+                },
+            ));
+        }
+        let mode = required(
+            self.mode,
+            "mode",
+            "the job, \"bspline\", \"interpolation\" or \"approximation\"",
+        )?;
+        let mode = [Mode::ControlPoints, Mode::Interpolation, Mode::Approximation]
+            .into_iter()
+            .find(|m| m.name() == mode)
+            .ok_or_else(|| {
+                invalid(
+                    "mode",
+                    format!("unknown mode \"{mode}\": choose \"bspline\", \"interpolation\" or \"approximation\""),
+                )
+            })?;
+        let method = required(self.method, "method", "the method, \"dq\" or \"polar\"")?;
+        let method: Method = method.parse().map_err(|e: String| invalid("method", e))?;
+        let degree = required(self.degree, "degree", "the degree, an integer from 1")?;
+        let degree = usize::try_from(degree)
+            .ok()
+            .filter(|d| (1..=MAX_DEGREE).contains(d))
+            .ok_or_else(|| {
+                invalid(
+                    "degree",
+                    format!("degree {degree} is out of range: choose 1 to {MAX_DEGREE}"),
+                )
+            })?;
+        let radius = required(
+            self.radius,
+            "radius",
+            "the hyperspherical radius, a positive number",
+        )?;
+        let space = check_radius(radius)
+            .and_then(|r| method.space(r))
+            .map_err(|_| {
+                invalid(
+                    "radius",
+                    format!("radius {radius} is not a positive finite number"),
+                )
+            })?;
+        let knots = required(self.knots, "knots", "the whole clamped knot vector")?;
+        let points = required(
+            self.control_points,
+            "control_points",
+            "the control points, arrays of 8 image coordinates",
+        )?;
+        let weights = required(self.weights, "weights", "one weight per control point")?;
+        if points.len() <= degree {
+            return Err(invalid(
+                "control_points",
+                format!(
+                    "{} control points, but degree {degree} needs at least {}",
+                    points.len(),
+                    degree + 1
+                ),
+            ));
+        }
+        let count = points.len();
+        let knots = KnotVector::try_new(knots, degree, count).map_err(|problem| {
+            let path = match problem {
+                KnotProblem::NotFinite { index, .. }
+                | KnotProblem::Decreasing { index, .. }
+                | KnotProblem::NotClamped { index, .. } => format!("knots[{index}]"),
+                _ => "knots".to_string(),
+            };
+            MotionError::MotionFile {
+                path,
+                problem: MotionFileProblem::Knots(problem),
+            }
+        })?;
+        check_weights(&weights, count).map_err(|problem| {
+            let path = match problem {
+                WeightProblem::NotPositive { index, .. } => format!("weights[{index}]"),
+                _ => "weights".to_string(),
+            };
+            MotionError::MotionFile {
+                path,
+                problem: MotionFileProblem::Weights(problem),
+            }
+        })?;
+        if let Some(params) = &self.params
+            && let Some(k) = (0..params.len()).find(|&k| {
+                !(0.0..=1.0).contains(&params[k]) || (k > 0 && params[k] < params[k - 1])
+            })
+        {
+            return Err(invalid(
+                &format!("params[{k}]"),
+                format!(
+                    "data parameter {} must be within [0, 1] and not below the one before",
+                    params[k]
+                ),
+            ));
+        }
+        let time_span = match self.time_span.as_deref() {
+            None => None,
+            Some(&[t0, t1]) if t0.is_finite() && t1.is_finite() && t0 < t1 => Some((t0, t1)),
+            Some(_) => {
+                return Err(invalid(
+                    "time_span",
+                    "give [first, last], the first and last timestamps, first < last",
+                ));
+            }
+        };
+        let residuals = match (self.residuals, &self.params) {
+            (Some(r), Some(p)) if r.len() != p.len() => {
+                return Err(invalid(
+                    "residuals.per_pose",
+                    format!(
+                        "{} residuals for {} data parameters: give one per pose",
+                        r.len(),
+                        p.len()
+                    ),
+                ));
+            }
+            (r, _) => r.map(|per_pose| Residuals { per_pose }),
+        };
+        let curve = BSplineCurve::new(knots, points, Some(weights))?;
+        Ok(SavedMotion {
+            design: Design {
+                motion: Motion::new(curve, space.as_ref(), radius),
+                mode,
+                params: self.params,
+                flipped: Vec::new(),
+            },
+            time_span,
+            residuals,
+        })
+    }
+}
+
+/// The top-level object.
+struct Top<'a> {
+    failure: &'a Failure,
+}
+
+impl<'de> Visitor<'de> for Top<'_> {
+    type Value = Fields;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("a saved motion, a JSON object")
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Fields, A::Error> {
+        let failure = self.failure;
+        let mut f = Fields::default();
+        while let Some(key) = map.next_key::<String>()? {
+            let key = key.as_str();
+            let fail = |e: A::Error| failure.record(|| key.to_string(), None, e);
+            let seen = match key {
+                "version" => {
+                    let v: serde_json::Value = map.next_value().map_err(fail)?;
+                    if v.as_u64() != Some(u64::from(MOTION_FILE_VERSION)) {
+                        let problem = MotionFileProblem::Version {
+                            found: v.to_string(),
+                            supported: MOTION_FILE_VERSION,
+                        };
+                        return Err(failure.record(
+                            || key.to_string(),
+                            Some(problem),
+                            de::Error::custom("unsupported version"),
+                        ));
+                    }
+                    std::mem::replace(&mut f.version, true)
+                }
+                "mode" => f.mode.replace(map.next_value().map_err(fail)?).is_some(),
+                "method" => f.method.replace(map.next_value().map_err(fail)?).is_some(),
+                "degree" => f.degree.replace(map.next_value().map_err(fail)?).is_some(),
+                "radius" => f.radius.replace(map.next_value().map_err(fail)?).is_some(),
+                "knots" | "weights" | "params" | "time_span" => {
+                    let seed = Numbers { key, failure };
+                    let values = Some(map.next_value_seed(seed).map_err(fail)?);
+                    let slot = match key {
+                        "knots" => &mut f.knots,
+                        "weights" => &mut f.weights,
+                        "params" => &mut f.params,
+                        _ => &mut f.time_span,
+                    };
+                    std::mem::replace(slot, values).is_some()
+                }
+                "control_points" => {
+                    let seed = Points { failure };
+                    let points = map.next_value_seed(seed).map_err(fail)?;
+                    f.control_points.replace(points).is_some()
+                }
+                "residuals" => {
+                    let r: ResidualsIn = map.next_value().map_err(fail)?;
+                    f.residuals.replace(r.per_pose).is_some()
+                }
+                _ => {
+                    map.next_value::<IgnoredAny>()?;
+                    false
+                }
+            };
+            if seen {
+                return Err(fail(de::Error::custom(format!(
+                    "`{key}` appears twice: give each key once"
+                ))));
+            }
+        }
+        Ok(f)
+    }
+}
+
+/// The part of `residuals` that is data; maxima and RMS follow from it.
+#[derive(serde::Deserialize)]
+struct ResidualsIn {
+    per_pose: Vec<Residual>,
+}
+
+/// An array of numbers under a top-level key; a bad element fails at `key[i]`.
+struct Numbers<'a> {
+    key: &'a str,
+    failure: &'a Failure,
+}
+
+impl<'de> DeserializeSeed<'de> for Numbers<'_> {
+    type Value = Vec<f64>;
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Vec<f64>, D::Error> {
+        d.deserialize_seq(self)
+    }
+}
+
+impl<'de> Visitor<'de> for Numbers<'_> {
+    type Value = Vec<f64>;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("an array of numbers")
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Vec<f64>, A::Error> {
+        let mut values = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(1 << 16));
+        loop {
+            let i = values.len();
+            let next = seq.next_element::<f64>().map_err(|e| {
+                self.failure
+                    .record(|| format!("{}[{i}]", self.key), None, e)
+            })?;
+            match next {
+                Some(v) => values.push(v),
+                None => return Ok(values),
+            }
+        }
+    }
+}
+
+/// `control_points`: arrays of 8 numbers.
+struct Points<'a> {
+    failure: &'a Failure,
+}
+
+impl<'de> DeserializeSeed<'de> for Points<'_> {
+    type Value = Vec<Point8>;
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Vec<Point8>, D::Error> {
+        d.deserialize_seq(self)
+    }
+}
+
+impl<'de> Visitor<'de> for Points<'_> {
+    type Value = Vec<Point8>;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("an array of control points, each an array of 8 numbers")
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Vec<Point8>, A::Error> {
+        let mut points = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(1 << 16));
+        loop {
+            let index = points.len();
+            let seed = Point {
+                index,
+                failure: self.failure,
+            };
+            let next = seq.next_element_seed(seed).map_err(|e| {
+                self.failure
+                    .record(|| format!("control_points[{index}]"), None, e)
+            })?;
+            match next {
+                Some(p) => points.push(p),
+                None => return Ok(points),
+            }
+        }
+    }
+}
+
+/// One control point: exactly 8 numbers.
+struct Point<'a> {
+    index: usize,
+    failure: &'a Failure,
+}
+
+impl<'de> DeserializeSeed<'de> for Point<'_> {
+    type Value = Point8;
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Point8, D::Error> {
+        d.deserialize_seq(self)
+    }
+}
+
+impl<'de> Visitor<'de> for Point<'_> {
+    type Value = Point8;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("a control point, an array of 8 image coordinates")
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Point8, A::Error> {
+        let i = self.index;
+        let mut p = Point8::zeros();
+        for j in 0..8 {
+            let fail = |e: A::Error| {
+                self.failure
+                    .record(|| format!("control_points[{i}][{j}]"), None, e)
+            };
+            match seq.next_element::<f64>().map_err(fail)? {
+                Some(v) => p[j] = v,
+                None => return Err(de::Error::invalid_length(j, &self)),
+            }
+        }
+        match seq.next_element::<IgnoredAny>()? {
+            None => Ok(p),
+            Some(_) => Err(de::Error::custom(
+                "more than 8 numbers: a control point has 8 image coordinates",
+            )),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Pose;
+    use crate::design::{ControlOptions, FitOptions, Parametrization, control_motion, fit};
+    use crate::io::{Export, OutputFormat, write_motion};
+
+    fn poses() -> Vec<Pose> {
+        (0..9)
+            .map(|k| {
+                let a = 0.37 * k as f64;
+                Pose::try_from_xyzw(
+                    [0.3 * a.sin(), -0.1 * a, (a / 2.).sin(), (a / 2.).cos()],
+                    [3.0 * a.cos(), a.sin(), 0.7 * a],
+                )
+                .unwrap()
+            })
+            .collect()
+    }
+
+    fn saved(
+        design: &Design,
+        time_span: Option<(f64, f64)>,
+        residuals: Option<&Residuals>,
+    ) -> Vec<u8> {
+        let export = Export {
+            design,
+            resolution: 10,
+            velocities: false,
+            time_span,
+            residuals,
+        };
+        let mut out = Vec::new();
+        write_motion(OutputFormat::Json, &export, &mut out).unwrap();
+        out
+    }
+
+    /// A written fit with time parameters, as text to edit.
+    fn text() -> String {
+        let poses = poses();
+        let times: Vec<f64> = (0..poses.len())
+            .map(|k| 100.0 + 0.1 * (k * k) as f64)
+            .collect();
+        let options = FitOptions {
+            control_points: Some(6),
+            method: Method::Polar,
+            params: Parametrization::Time,
+            ..FitOptions::default()
+        };
+        let design = fit(&poses, Some(&times), &options).unwrap();
+        let residuals = design.residuals(&poses).unwrap().unwrap();
+        String::from_utf8(saved(&design, Some((100.0, 106.4)), Some(&residuals))).unwrap()
+    }
+
+    fn error(text: &str) -> (String, String) {
+        match parse_motion(text.as_bytes()).unwrap_err() {
+            MotionError::MotionFile { path, problem } => (path, problem.to_string()),
+            other => panic!("not a motion-file error: {other}"),
+        }
+    }
+
+    /// `text` with the value of top-level `key` replaced by `value`.
+    fn with(text: &str, key: &str, value: &str) -> String {
+        let mut v: serde_json::Value = serde_json::from_str(text).unwrap();
+        // spliced as text: the value may be JSON that serde_json refuses (1e999)
+        v[key] = serde_json::json!("@value@");
+        v.to_string().replace("\"@value@\"", value)
+    }
+
+    fn without(text: &str, key: &str) -> String {
+        let mut v: serde_json::Value = serde_json::from_str(text).unwrap();
+        v.as_object_mut().unwrap().remove(key);
+        v.to_string()
+    }
+
+    #[test]
+    fn every_job_reads_back_to_the_same_bits() {
+        let poses = poses();
+        let weights = Some((0..poses.len()).map(|k| 0.5 + 0.37 * k as f64).collect());
+        let designs = [
+            fit(&poses, None, &FitOptions::default()).unwrap(),
+            fit(
+                &poses,
+                None,
+                &FitOptions {
+                    control_points: Some(5),
+                    degree: 4,
+                    method: Method::Polar,
+                    radius: Some(std::f64::consts::PI),
+                    ..FitOptions::default()
+                },
+            )
+            .unwrap(),
+            control_motion(
+                &poses,
+                &ControlOptions {
+                    degree: 2,
+                    weights,
+                    method: Method::Polar,
+                    ..Default::default()
+                },
+            )
+            .unwrap(),
+        ];
+        for design in &designs {
+            let back = parse_motion(&saved(design, None, None)).unwrap();
+            let (a, b) = (design.motion.curve(), back.design.motion.curve());
+            assert_eq!(a, b, "{}", design.mode);
+            assert_eq!(back.design.mode, design.mode);
+            assert_eq!(back.design.params, design.params);
+            assert_eq!(
+                back.design.motion.radius().to_bits(),
+                design.motion.radius().to_bits()
+            );
+            // the same frames, bit for bit (zero signs aside: files write 0 for -0)
+            let (fa, fb) = (
+                design.motion.sample(333).unwrap(),
+                back.design.motion.sample(333).unwrap(),
+            );
+            assert_eq!(fa, fb);
+        }
+    }
+
+    #[test]
+    fn thousands_of_seventeen_digit_numbers_read_back_exactly() {
+        // serde_json parses floats exactly only with its float_roundtrip feature
+        let poses: Vec<Pose> = (0..3000)
+            .map(|k| {
+                let a = k as f64 * 0.7310585786300049;
+                Pose::try_from_xyzw(
+                    [a.sin(), (1.3 * a).cos(), (0.7 * a).sin(), 1.1],
+                    [a.cos() * 1e3, a.sin() / 7.0, (a * a).sqrt()],
+                )
+                .unwrap()
+            })
+            .collect();
+        let options = ControlOptions {
+            degree: 5,
+            align: false,
+            weights: Some((0..3000).map(|k| 1.0 + (k as f64).sqrt() / 3.0).collect()),
+            ..Default::default()
+        };
+        let design = control_motion(&poses, &options).unwrap();
+        let back = parse_motion(&saved(&design, None, None)).unwrap();
+        let (a, b) = (design.motion.curve(), back.design.motion.curve());
+        let weights = a.weights().iter().zip(b.weights()).filter(|(x, y)| x != y);
+        assert_eq!(weights.count(), 0, "weights that changed");
+        let coordinates = a
+            .control_points()
+            .iter()
+            .zip(b.control_points())
+            .flat_map(|(x, y)| x.iter().zip(y.iter()).filter(|(x, y)| x != y));
+        assert_eq!(coordinates.count(), 0, "coordinates that changed");
+    }
+
+    #[test]
+    fn time_span_and_residuals_come_back() {
+        let text = text();
+        let back = parse_motion(text.as_bytes()).unwrap();
+        assert_eq!(back.time_span, Some((100.0, 106.4)));
+        assert_eq!(back.residuals.as_ref().unwrap().per_pose.len(), 9);
+        assert_eq!(back.design.mode, Mode::Approximation);
+        // and write again to the same text
+        let again = saved(&back.design, back.time_span, back.residuals.as_ref());
+        assert_eq!(String::from_utf8(again).unwrap(), text);
+    }
+
+    #[test]
+    fn unknown_keys_and_frames_are_skipped() {
+        let text = with(&text(), "smoothing", r#"{"lambda": 0.5, "gcv": 1e-3}"#);
+        let text = with(&text, "frames", r#"[{"anything": [1, 2, {"x": null}]}]"#);
+        assert!(parse_motion(text.as_bytes()).is_ok());
+        let text = without(&without(&text, "frames"), "residuals");
+        assert!(parse_motion(text.as_bytes()).unwrap().residuals.is_none());
+    }
+
+    #[test]
+    fn not_json_is_placed_at_a_line_and_column() {
+        let e = parse_motion(b"{\"version\": 1,\n  \"mode\": x}").unwrap_err();
+        assert!(
+            matches!(
+                e,
+                MotionError::Parse {
+                    line: 2,
+                    column: 11,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let text = text();
+        let e = parse_motion(&text.as_bytes()[..text.len() / 2]).unwrap_err();
+        assert!(matches!(e, MotionError::Parse { .. }), "{e}");
+        assert!(e.to_string().contains("EOF"), "{e}");
+        let e = parse_motion(b"[1, 2]").unwrap_err();
+        assert!(e.to_string().contains("expected a saved motion"), "{e}");
+        assert!(matches!(parse_motion(b""), Err(MotionError::Parse { .. })));
+    }
+
+    #[test]
+    fn version_is_checked_first() {
+        let text = text();
+        assert!(text.starts_with("{\"version\":1,"));
+        for bad in ["2", "\"1\"", "1.5", "null"] {
+            let (path, message) = error(&with(&text, "version", bad));
+            assert_eq!(path, "version");
+            assert!(
+                message.contains(&format!("version {bad} is not")),
+                "{message}"
+            );
+        }
+        // a later version's file fails on its version, whatever else it holds
+        let (path, _) = error(r#"{"version": 2, "knots": "elsewhere"}"#);
+        assert_eq!(path, "version");
+        let (path, message) = error(&without(&text, "version"));
+        assert_eq!(
+            (path.as_str(), message.starts_with("missing")),
+            ("version", true)
+        );
+    }
+
+    #[test]
+    fn each_missing_key_is_named() {
+        let text = text();
+        for key in [
+            "mode",
+            "method",
+            "degree",
+            "radius",
+            "knots",
+            "control_points",
+            "weights",
+        ] {
+            let (path, message) = error(&without(&text, key));
+            assert_eq!(path, key);
+            assert!(
+                message.starts_with("missing: a saved motion needs"),
+                "{message}"
+            );
+        }
+    }
+
+    #[test]
+    fn bad_values_are_named_by_their_path() {
+        let text = text();
+        let cases = [
+            (
+                "knots",
+                "[0, 0, 0, 0, 0.5, \"x\"]",
+                "knots[5]",
+                "invalid type: string",
+            ),
+            (
+                "knots",
+                "[0, 0, 0, 0, 0.5, 1e999]",
+                "knots[5]",
+                "out of range",
+            ),
+            (
+                "knots",
+                "[0, 0, 0, 0, 0.6, 0.5, 1, 1, 1, 1]",
+                "knots[5]",
+                "must not decrease",
+            ),
+            (
+                "knots",
+                "[0, 0, 0, 0, 0.5, 1, 1, 1, 1]",
+                "knots",
+                "9 knots given, but 6 control points",
+            ),
+            (
+                "knots",
+                "[0, 0, 0, 0.1, 0.5, 0.6, 1, 1, 1, 1]",
+                "knots[3]",
+                "not clamped",
+            ),
+            ("knots", "{}", "knots", "expected an array of numbers"),
+            (
+                "weights",
+                "[1, 1, 1, 0, 1, 1]",
+                "weights[3]",
+                "weight w3 is 0",
+            ),
+            ("weights", "[1, 1, -2, 1, 1, 1]", "weights[2]", "positive"),
+            (
+                "weights",
+                "[1, 1]",
+                "weights",
+                "2 weights given for 6 control points",
+            ),
+            ("degree", "0", "degree", "out of range"),
+            ("degree", "2.5", "degree", "invalid type"),
+            ("degree", "99", "degree", "out of range"),
+            ("radius", "-1", "radius", "positive"),
+            ("method", "\"quat\"", "method", "choose dq or polar"),
+            ("mode", "\"fit\"", "mode", "unknown mode"),
+            ("params", "[0, 0.5, 0.4]", "params[2]", "not below"),
+            ("time_span", "[1, 1]", "time_span", "first < last"),
+            (
+                "control_points",
+                "[[1, 2, 3]]",
+                "control_points[0]",
+                "invalid length 3",
+            ),
+            ("control_points", "7", "control_points", "invalid type"),
+        ];
+        for (key, value, want_path, want) in cases {
+            let (path, message) = error(&with(&text, key, value));
+            assert_eq!(path, want_path, "{key} = {value}: {message}");
+            assert!(message.contains(want), "{key} = {value}: {message}");
+        }
+    }
+
+    #[test]
+    fn control_point_coordinates_are_named() {
+        let text = text();
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        v["control_points"][2][5] = serde_json::json!("five");
+        let (path, message) = error(&v.to_string());
+        assert_eq!(path, "control_points[2][5]");
+        assert!(message.contains("expected f64"), "{message}");
+        v["control_points"][2] = serde_json::json!([0, 1, 2, 3, 4, 5, 6, 7, 8]);
+        let (path, message) = error(&v.to_string());
+        assert_eq!(path, "control_points[2]");
+        assert!(message.contains("more than 8"), "{message}");
+        // one control point fewer: the knots no longer agree
+        v["control_points"][2] = serde_json::json!([0, 1, 2, 3, 4, 5, 6, 7]);
+        v["control_points"].as_array_mut().unwrap().truncate(5);
+        let (path, message) = error(&v.to_string());
+        assert_eq!(path, "knots");
+        assert!(
+            message.contains("10 knots given, but 5 control points"),
+            "{message}"
+        );
+    }
+
+    #[test]
+    fn duplicate_keys_are_refused() {
+        let text = text();
+        let doubled = text.replacen("\"degree\":3,", "\"degree\":3,\"degree\":2,", 1);
+        let (path, message) = error(&doubled);
+        assert_eq!(path, "degree");
+        assert!(message.contains("appears twice"), "{message}");
+    }
+}
