@@ -224,6 +224,44 @@ pub enum MotionError {
         /// Why not.
         problem: InsertProblem,
     },
+    /// A parameter of the IMU noise model is negative, NaN or infinite.
+    #[error(
+        "IMU noise {name} is {value}: give noise densities and random walks as finite numbers >= 0 \
+         (sigma_g rad/s/sqrt(Hz), sigma_a m/s^2/sqrt(Hz), sigma_bg rad/s^2/sqrt(Hz), sigma_ba m/s^3/sqrt(Hz))"
+    )]
+    InvalidImuNoise {
+        /// Which parameter: `sigma_g`, `sigma_a`, `sigma_bg` or `sigma_ba`.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// Gravity must be a finite vector.
+    #[error("gravity ({x}, {y}, {z}) is not finite: give three finite numbers in m/s^2")]
+    InvalidGravity {
+        /// Its x component.
+        x: f64,
+        /// Its y component.
+        y: f64,
+        /// Its z component.
+        z: f64,
+    },
+    /// A noisy IMU needs at least two samples at increasing times, to know each step `dt`.
+    #[error(
+        "IMU sample {index}: {why}, but noise needs at least two samples at strictly increasing times \
+         (each step dt scales it): sort the times and drop repeats, or sample at a rate"
+    )]
+    ImuNoiseSteps {
+        /// 0-based index of the sample.
+        index: usize,
+        /// What is wrong with it.
+        why: &'static str,
+    },
+    /// Rates per second need a time span of positive length.
+    #[error("the time span is {seconds} s: rates per second need a positive finite span")]
+    InvalidTimeSpan {
+        /// The span, in seconds.
+        seconds: f64,
+    },
     /// Reading or writing failed.
     #[error("{0}")]
     Io(#[from] std::io::Error),

@@ -12,12 +12,14 @@
 //! Text formats separate numbers by whitespace or commas and allow `#` comments and
 //! blank lines.
 
+mod imu_csv;
 mod json;
 mod parse;
 mod saved;
 mod write;
 
 pub use crate::format::InputFormat;
+pub use imu_csv::{IMU_HEADER, write_imu};
 pub use parse::{parse_poses, read_poses};
 pub use saved::{MOTION_FILE_VERSION, SavedMotion, parse_motion, read_motion};
 pub use write::{Export, OutputFormat, write_motion, write_poses};
