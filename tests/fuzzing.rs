@@ -34,6 +34,7 @@ pub fn motion(data: &[u8]) {
         velocities: true,
         time_span: saved.time_span,
         residuals: saved.residuals.as_ref(),
+        gltf: Default::default(),
     };
     let mut json = Vec::new();
     if write_motion(OutputFormat::Json, &export, &mut json).is_ok() {
@@ -148,9 +149,9 @@ fn run(job: &Job) {
             velocities: job.format.is_multiple_of(2),
             time_span: None,
             residuals: residuals.as_ref(),
+            gltf: Default::default(),
         };
-        let format =
-            [OutputFormat::Csv, OutputFormat::Json, OutputFormat::Tum][usize::from(job.format) % 3];
+        let format = OutputFormat::ALL[usize::from(job.format) % OutputFormat::ALL.len()];
         let velocities = Export {
             velocities: export.velocities && format != OutputFormat::Tum,
             ..export

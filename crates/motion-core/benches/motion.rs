@@ -1,6 +1,6 @@
 //! Criterion benchmarks of motion-core: control-point motions, interpolation,
 //! approximation and sampling from 10^3 poses (frames) up, for both methods, plus the
-//! text formats' throughput.
+//! text formats' throughput, and glTF export of 10^6 frames.
 //!
 //! `cargo bench -p motion-core` runs them all; `cargo bench -p motion-core -- fit/lsq`
 //! one group. Sizes go to 10^6 poses and 10^7 frames: expect minutes.
@@ -11,9 +11,12 @@ mod walk;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use motion_core::Method;
 use motion_core::design::{ControlOptions, FitOptions, control_motion, fit};
-use motion_core::io::{Export, InputFormat, OutputFormat, parse_poses, write_motion, write_poses};
+use motion_core::io::{
+    AnimatedBody, Export, GltfContainer, GltfScene, InputFormat, OutputFormat, UpAxis, parse_poses,
+    write_gltf, write_motion, write_poses,
+};
+use motion_core::{Method, Pose};
 
 fn label(n: usize) -> String {
     format!("1e{}", (n as f64).log10().round() as u32)
@@ -145,6 +148,7 @@ fn text(c: &mut Criterion) {
         velocities: false,
         time_span: None,
         residuals: None,
+        gltf: Default::default(),
     };
     let mut csv = Vec::new();
     write_motion(OutputFormat::Csv, &export, &mut csv).expect("write");
@@ -158,5 +162,67 @@ fn text(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, control, fits, sample, text);
+/// glTF export of 10^6 frames (sampling included), binary and embedded; and the
+/// writer alone on poses already sampled.
+fn gltf(c: &mut Criterion) {
+    let mut group = configure(c, "gltf");
+    let poses = walk::smooth_walk(1000, 5);
+    let design = fit(
+        &poses,
+        None,
+        &FitOptions {
+            control_points: Some(100),
+            ..Default::default()
+        },
+    )
+    .expect("fit");
+    let frames = 1_000_000;
+    let export = Export {
+        design: &design,
+        resolution: frames - 1,
+        velocities: false,
+        time_span: None,
+        residuals: None,
+        gltf: Default::default(),
+    };
+    group.throughput(Throughput::Elements(frames as u64));
+    let mut out = Vec::new();
+    for format in [OutputFormat::Glb, OutputFormat::Gltf] {
+        group.bench_function(format!("{format}/1e6"), |b| {
+            b.iter(|| {
+                out.clear();
+                write_motion(format, &export, &mut out).expect("write")
+            })
+        });
+    }
+    let sampled: Vec<Pose> = (0..frames)
+        .map(|z| {
+            design
+                .motion
+                .pose_at(z as f64 / (frames - 1) as f64)
+                .expect("pose")
+        })
+        .collect();
+    let times: Vec<f64> = (0..frames).map(|z| z as f64 * 1e-3).collect();
+    let body = AnimatedBody {
+        name: "walk",
+        colour: [0.94, 0.1, 0.86],
+        times: &times,
+        poses: &sampled,
+    };
+    let scene = GltfScene {
+        bodies: &[body],
+        markers: &[],
+        up: UpAxis::PlusZ,
+    };
+    group.bench_function("write_gltf/glb/1e6", |b| {
+        b.iter(|| {
+            out.clear();
+            write_gltf(&scene, GltfContainer::Glb, &mut out).expect("write")
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, control, fits, sample, text, gltf);
 criterion_main!(benches);

@@ -262,6 +262,30 @@ pub enum MotionError {
         /// The span, in seconds.
         seconds: f64,
     },
+    /// An animation's duration must be a positive finite number of seconds.
+    #[error(
+        "the duration {value} s is not a positive number of seconds: give a duration above 0, e.g. 5"
+    )]
+    InvalidDuration {
+        /// The duration given.
+        value: f64,
+    },
+    /// glTF key times must be finite, start at 0 or later and strictly increase in single
+    /// precision, the precision glTF stores them in.
+    #[error(
+        "animation `{animation}`: key {index} at {time} s {problem}: glTF key times must start at 0 or \
+         later and strictly increase at single precision; sample fewer frames or over a longer time"
+    )]
+    InvalidKeyTime {
+        /// The animation's name.
+        animation: String,
+        /// 0-based index of the key.
+        index: usize,
+        /// Its time in seconds.
+        time: f64,
+        /// What is wrong with it.
+        problem: &'static str,
+    },
     /// Reading or writing failed.
     #[error("{0}")]
     Io(#[from] std::io::Error),

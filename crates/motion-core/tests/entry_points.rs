@@ -475,9 +475,11 @@ fn write_everything(
                 velocities,
                 time_span: Some((0.0, f64::NAN)),
                 residuals,
+                gltf: Default::default(),
             };
             let mut out = Vec::new();
-            if write_motion(format, &export, &mut out).is_ok() && format != OutputFormat::Json {
+            let text_rows = matches!(format, OutputFormat::Csv | OutputFormat::Tum);
+            if write_motion(format, &export, &mut out).is_ok() && text_rows {
                 let lines = out.split(|&b| b == b'\n').filter(|l| !l.is_empty()).count();
                 assert_eq!(lines, resolution + 2, "{format}");
             }

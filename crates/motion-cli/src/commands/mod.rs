@@ -101,6 +101,7 @@ fn write(
         velocities: out.velocities,
         time_span,
         residuals,
+        gltf: Default::default(),
     };
     write_to(out.output.as_deref(), input.path(), |w| {
         write_motion(format, &export, w).map_err(|e| input.error(e))

@@ -1,6 +1,7 @@
 //! File formats: pose files in ([`read_poses`], [`parse_poses`]), motions out
-//! ([`write_motion`]) and back in from their JSON ([`read_motion`], [`parse_motion`]),
-//! and poses out again ([`write_poses`]).
+//! ([`write_motion`], and glTF scenes of several motions: [`write_gltf`]) and back in
+//! from their JSON ([`read_motion`], [`parse_motion`]), and poses out again
+//! ([`write_poses`]).
 //!
 //! Inputs, detected from the first line unless forced:
 //! - `seed`: `N` rotation rows `x y z w`, then `N` translation rows `x y z 0`;
@@ -12,17 +13,23 @@
 //! Text formats separate numbers by whitespace or commas and allow `#` comments and
 //! blank lines.
 
+mod gltf;
 mod imu_csv;
 mod json;
 mod parse;
 mod saved;
+mod up;
 mod write;
 
 pub use crate::format::InputFormat;
+pub use gltf::{
+    AXIS_COLOURS, AnimatedBody, DEFAULT_DURATION, GltfContainer, GltfScene, Markers, write_gltf,
+};
 pub use imu_csv::{IMU_HEADER, write_imu};
 pub use parse::{parse_poses, read_poses};
 pub use saved::{MOTION_FILE_VERSION, SavedMotion, parse_motion, read_motion};
-pub use write::{Export, OutputFormat, write_motion, write_poses};
+pub use up::UpAxis;
+pub use write::{Export, GltfOptions, OutputFormat, write_motion, write_poses};
 
 use crate::Pose;
 

@@ -58,7 +58,7 @@ pub fn read_motion<R: Read>(mut reader: R) -> Result<SavedMotion, MotionError> {
 /// use motion_core::io::{parse_motion, write_motion, Export, OutputFormat};
 /// let poses = [Pose::identity(), Pose::try_from_xyzw([0., 0., 1., 1.], [1., 2., 0.]).unwrap()];
 /// let design = control_motion(&poses, &ControlOptions { degree: 1, ..Default::default() }).unwrap();
-/// let export = Export { design: &design, resolution: 4, velocities: false, time_span: None, residuals: None };
+/// let export = Export { design: &design, resolution: 4, velocities: false, time_span: None, residuals: None, gltf: Default::default() };
 /// let mut json = Vec::new();
 /// write_motion(OutputFormat::Json, &export, &mut json).unwrap();
 /// let saved = parse_motion(&json).unwrap();
@@ -546,6 +546,7 @@ mod tests {
             velocities: false,
             time_span,
             residuals,
+            gltf: Default::default(),
         };
         let mut out = Vec::new();
         write_motion(OutputFormat::Json, &export, &mut out).unwrap();

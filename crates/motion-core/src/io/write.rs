@@ -1,4 +1,4 @@
-//! Writers: sampled motions as CSV, JSON or TUM, and poses in every input format.
+//! Writers: sampled motions as CSV, JSON, TUM or glTF, and poses in every input format.
 //!
 //! Frames are sampled and formatted in chunks on all cores and written in order, so
 //! memory holds a few chunks, never the whole output.
@@ -11,9 +11,10 @@ use std::str::FromStr;
 
 use rayon::prelude::*;
 
-use super::{InputFormat, MOTION_FILE_VERSION};
-use crate::design::{Design, Residuals};
-use crate::{DerivativeOrder, Frame, MotionError, Pose, PoseProblem, check_resolution};
+use super::gltf::{AnimatedBody, DEFAULT_DURATION, GltfContainer, GltfScene, write_gltf};
+use super::{InputFormat, MOTION_FILE_VERSION, UpAxis};
+use crate::design::{Design, Mode, Residuals};
+use crate::{DerivativeOrder, Frame, Method, MotionError, Pose, PoseProblem, check_resolution};
 
 /// Frames per chunk.
 const CHUNK: usize = 2048;
@@ -30,11 +31,15 @@ pub enum OutputFormat {
     Json,
     /// `timestamp tx ty tz qx qy qz qw` per frame.
     Tum,
+    /// glTF 2.0 binary: the motion as an animated node (docs/math.md §13).
+    Glb,
+    /// glTF 2.0 JSON with the buffer embedded.
+    Gltf,
 }
 
 impl OutputFormat {
     /// All formats.
-    pub const ALL: [OutputFormat; 3] = [Self::Csv, Self::Json, Self::Tum];
+    pub const ALL: [OutputFormat; 5] = [Self::Csv, Self::Json, Self::Tum, Self::Glb, Self::Gltf];
 
     /// The name used on command lines.
     pub fn name(self) -> &'static str {
@@ -42,15 +47,25 @@ impl OutputFormat {
             Self::Csv => "csv",
             Self::Json => "json",
             Self::Tum => "tum",
+            Self::Glb => "glb",
+            Self::Gltf => "gltf",
         }
     }
 
-    /// The format a file name's extension asks for: `.csv`, `.json`, or `.tum`/`.txt`.
+    /// Whether the format is binary (not for a terminal).
+    pub fn is_binary(self) -> bool {
+        self == Self::Glb
+    }
+
+    /// The format a file name's extension asks for: `.csv`, `.json`, `.tum`/`.txt`,
+    /// `.glb` or `.gltf`.
     pub fn from_path(path: &Path) -> Option<Self> {
         match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
             "csv" => Some(Self::Csv),
             "json" => Some(Self::Json),
             "tum" | "txt" => Some(Self::Tum),
+            "glb" => Some(Self::Glb),
+            "gltf" => Some(Self::Gltf),
             _ => None,
         }
     }
@@ -68,7 +83,9 @@ impl FromStr for OutputFormat {
         Self::ALL
             .into_iter()
             .find(|f| f.name() == s)
-            .ok_or_else(|| format!("unknown output format `{s}`: choose csv, json or tum"))
+            .ok_or_else(|| {
+                format!("unknown output format `{s}`: choose csv, json, tum, glb or gltf")
+            })
     }
 }
 
@@ -86,6 +103,27 @@ pub struct Export<'a> {
     pub time_span: Option<(f64, f64)>,
     /// The fit's residuals, for JSON.
     pub residuals: Option<&'a Residuals>,
+    /// The animation's length and axes, for glTF.
+    pub gltf: GltfOptions,
+}
+
+/// How a motion becomes a glTF animation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GltfOptions {
+    /// Seconds from `u = 0` to `u = 1` when the parameters are not times (with
+    /// [`Export::time_span`] the key times are `tau - tau_0`).
+    pub duration: f64,
+    /// The world's up axis.
+    pub up: UpAxis,
+}
+
+impl Default for GltfOptions {
+    fn default() -> Self {
+        Self {
+            duration: DEFAULT_DURATION,
+            up: UpAxis::default(),
+        }
+    }
 }
 
 impl Export<'_> {
@@ -111,17 +149,23 @@ impl Export<'_> {
 /// use motion_core::{Pose, design::{control_motion, ControlOptions}, io::{write_motion, Export, OutputFormat}};
 /// let poses = [Pose::identity(), Pose::try_from_xyzw([0., 0., 0., 1.], [1., 0., 0.]).unwrap()];
 /// let design = control_motion(&poses, &ControlOptions { degree: 1, ..Default::default() }).unwrap();
-/// let export = Export { design: &design, resolution: 2, velocities: false, time_span: None, residuals: None };
+/// let export = Export { design: &design, resolution: 2, velocities: false, time_span: None, residuals: None, gltf: Default::default() };
 /// let mut out = Vec::new();
 /// write_motion(OutputFormat::Csv, &export, &mut out).unwrap();
 /// let text = String::from_utf8(out).unwrap();
 /// assert_eq!(text.lines().nth(2).unwrap(), "0.5,1.0,0.0,0.0,0.5,0.0,1.0,0.0,0.0,0.0,0.0,1.0,0.0,0.0,0.0,0.0,1.0");
 /// ```
 ///
+/// glTF formats write one animated body keyed at every frame, named and coloured after
+/// the motion (`bspline` green, `dq` fits magenta, `polar` fits blue, as in the viewer);
+/// velocities are not part of them.
+///
 /// # Errors
-/// [`MotionError::InvalidResolution`], [`MotionError::VanishingRealPart`] where
-/// the motion has no rotation, [`MotionError::Io`] when writing fails (what was
-/// written before stays written: write to a temporary file to keep outputs whole).
+/// [`MotionError::InvalidResolution`], [`MotionError::InvalidDuration`] for a glTF
+/// duration that is not positive and finite, [`MotionError::VanishingRealPart`] where
+/// the motion has no rotation, the errors of [`write_gltf`], [`MotionError::Io`] when
+/// writing fails (what was written before stays written: write to a temporary file to
+/// keep outputs whole).
 pub fn write_motion<W: Write + ?Sized>(
     format: OutputFormat,
     export: &Export,
@@ -132,6 +176,8 @@ pub fn write_motion<W: Write + ?Sized>(
         OutputFormat::Csv => write_csv(export, out)?,
         OutputFormat::Tum => write_tum(export, out)?,
         OutputFormat::Json => write_json(export, out)?,
+        OutputFormat::Glb => write_gltf_motion(export, GltfContainer::Glb, out)?,
+        OutputFormat::Gltf => write_gltf_motion(export, GltfContainer::Gltf, out)?,
     }
     out.flush()?;
     Ok(())
@@ -274,6 +320,91 @@ fn write_json<W: Write + ?Sized>(export: &Export, out: &mut W) -> Result<(), Mot
     tail.extend_from_slice(b"}\n");
     out.write_all(&tail)?;
     Ok(())
+}
+
+/// The most keys one glTF animation gets here: 44 bytes each stay within a 4 GiB buffer.
+const MAX_GLTF_KEYS: usize = 1 << 26;
+
+fn write_gltf_motion<W: Write + ?Sized>(
+    export: &Export,
+    container: GltfContainer,
+    out: &mut W,
+) -> Result<(), MotionError> {
+    let duration = export.gltf.duration;
+    if !(duration > 0.0 && duration.is_finite()) {
+        return Err(MotionError::InvalidDuration { value: duration });
+    }
+    // key times tau - tau_0 = u (tau_m - tau_0), else u times the duration
+    let span = match export.time_span {
+        Some((t0, t1)) => t1 - t0,
+        None => duration,
+    };
+    let too_large = |count| MotionError::TooLarge {
+        count,
+        what: "glTF keys",
+        change: "choose a smaller resolution (a glTF buffer holds at most 4 GiB)",
+    };
+    let count = export
+        .resolution
+        .checked_add(1)
+        .filter(|&c| c <= MAX_GLTF_KEYS)
+        .ok_or(too_large(export.resolution))?;
+    let mut poses = Vec::new();
+    poses
+        .try_reserve_exact(count)
+        .map_err(|_| too_large(count))?;
+    poses.resize(count, Pose::identity());
+    let motion = &export.design.motion;
+    poses
+        .par_chunks_mut(CHUNK)
+        .enumerate()
+        .try_for_each(|(c, chunk)| {
+            let start = c * CHUNK;
+            let mut frames = Vec::with_capacity(chunk.len());
+            motion.sample_range(
+                export.resolution,
+                start..start + chunk.len(),
+                DerivativeOrder::Pose,
+                &mut frames,
+            )?;
+            for (pose, frame) in chunk.iter_mut().zip(&frames) {
+                *pose = frame.pose;
+            }
+            Ok::<_, MotionError>(())
+        })?;
+    let times: Vec<f64> = (0..count)
+        .map(|z| {
+            if z == export.resolution {
+                span
+            } else {
+                z as f64 / export.resolution as f64 * span
+            }
+        })
+        .collect();
+    let design = export.design;
+    let name = format!("{} {}", design.mode, motion.method());
+    let body = AnimatedBody {
+        name: &name,
+        colour: motion_colour(design.mode, motion.method()),
+        times: &times,
+        poses: &poses,
+    };
+    let scene = GltfScene {
+        bodies: &[body],
+        markers: &[],
+        up: export.gltf.up,
+    };
+    write_gltf(&scene, container, out)
+}
+
+/// The viewer's colour of a motion: the control-point motion green, fits magenta (dual
+/// quaternions) or blue (polar).
+fn motion_colour(mode: Mode, method: Method) -> [f32; 3] {
+    match (mode, method) {
+        (Mode::ControlPoints, _) => [0.1, 0.82, 0.5],
+        (_, Method::DualQuat) => [0.94, 0.1, 0.86],
+        (_, Method::Polar) => [0.16, 0.42, 1.0],
+    }
 }
 
 /// Samples and formats frames chunk by chunk on all cores, writing them in order.
@@ -492,6 +623,7 @@ mod tests {
             velocities,
             time_span: None,
             residuals: Some(&residuals),
+            gltf: GltfOptions::default(),
         };
         let mut out = Vec::new();
         write_motion(format, &export, &mut out).unwrap();

@@ -629,6 +629,7 @@ impl ViewerApp {
             velocities: false,
             time_span,
             residuals: result.residuals.as_ref(),
+            gltf: Default::default(),
         };
         let fail = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
         let file = File::create(path).map_err(|e| fail(&e))?;
