@@ -1,6 +1,7 @@
 //! Criterion benchmarks of motion-core: control-point motions, interpolation,
 //! approximation and sampling from 10^3 poses (frames) up, for both methods, plus the
-//! text formats' throughput, and glTF export of 10^6 frames.
+//! text formats' throughput, glTF export of 10^6 frames, and saved motions (reading
+//! back, knot insertion).
 //!
 //! `cargo bench -p motion-core` runs them all; `cargo bench -p motion-core -- fit/lsq`
 //! one group. Sizes go to 10^6 poses and 10^7 frames: expect minutes.
@@ -13,8 +14,8 @@ use std::time::Duration;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use motion_core::design::{ControlOptions, FitOptions, control_motion, fit};
 use motion_core::io::{
-    AnimatedBody, Export, GltfContainer, GltfScene, InputFormat, OutputFormat, UpAxis, parse_poses,
-    write_gltf, write_motion, write_poses,
+    AnimatedBody, Export, GltfContainer, GltfScene, InputFormat, OutputFormat, UpAxis,
+    parse_motion, parse_poses, write_gltf, write_motion, write_poses,
 };
 use motion_core::{Method, Pose};
 
@@ -224,5 +225,33 @@ fn gltf(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, control, fits, sample, text, gltf);
+/// Saved motions: reading one back (10^5 control points, 10^5 frames skipped), and
+/// inserting 10^3 knots into it in one sweep.
+fn saved(c: &mut Criterion) {
+    let mut group = configure(c, "saved");
+    let poses = walk::smooth_walk(100_000, 5);
+    let design = fit(&poses, None, &FitOptions::default()).expect("fit");
+    let export = Export {
+        design: &design,
+        resolution: 99_999,
+        velocities: false,
+        time_span: None,
+        residuals: None,
+        gltf: Default::default(),
+    };
+    let mut json = Vec::new();
+    write_motion(OutputFormat::Json, &export, &mut json).expect("write");
+    group.throughput(Throughput::Bytes(json.len() as u64));
+    group.bench_function("read/1e5", |b| {
+        b.iter(|| parse_motion(&json).expect("read"))
+    });
+    let values: Vec<f64> = (1..=1000).map(|i| (i as f64 * 0.618_034).fract()).collect();
+    group.throughput(Throughput::Elements(values.len() as u64));
+    group.bench_function("insert/1e3-into-1e5", |b| {
+        b.iter(|| design.motion.insert_knots(&values).expect("insert"))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, control, fits, sample, text, gltf, saved);
 criterion_main!(benches);

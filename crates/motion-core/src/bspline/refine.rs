@@ -1,5 +1,5 @@
-//! Knot insertion (The NURBS Book, A5.1): more control points, the same curve
-//! (docs/math.md §12).
+//! Knot insertion (The NURBS Book, A5.1; A5.4 for several values in one sweep): more
+//! control points, the same curve (docs/math.md §12).
 //!
 //! A rational curve is refined through its homogeneous control points
 //! `(w_i P_i, w_i)` in R^9: insertion is linear there, so the refined homogeneous curve
@@ -25,8 +25,10 @@ struct Control {
 impl BSplineCurve {
     /// The same curve with the knots `values` inserted: one more control point and
     /// weight per value, the knot vector the old one with `values` added (in order).
-    /// Equal values insert a knot several times. Each value goes through A5.1 on the
-    /// homogeneous control points `(w_i P_i, w_i)`.
+    /// Equal values insert a knot several times. One value (once or repeated) goes
+    /// through A5.1 on the homogeneous control points `(w_i P_i, w_i)`; several go
+    /// through A5.4, the same insertions in one sweep, linear in the control points
+    /// plus the values.
     ///
     /// ```
     /// use motion_core::{Point8, bspline::{BSplineCurve, KnotVector}};
@@ -57,7 +59,8 @@ impl BSplineCurve {
         // check every value before inserting any
         let old = self.knots().as_slice();
         for run in sorted.chunk_by(|a, b| a == b) {
-            let existing = old.iter().filter(|&&k| k == run[0]).count();
+            let existing =
+                old.partition_point(|&k| k <= run[0]) - old.partition_point(|&k| k < run[0]);
             if existing + run.len() > p {
                 return Err(MotionError::InsertKnot {
                     value: run[0],
@@ -69,8 +72,7 @@ impl BSplineCurve {
                 });
             }
         }
-        let mut knots = old.to_vec();
-        let mut points: Vec<Control> = self
+        let points: Vec<Control> = self
             .control_points()
             .iter()
             .zip(self.weights())
@@ -79,9 +81,13 @@ impl BSplineCurve {
                 kept: Some(*x),
             })
             .collect();
-        for run in sorted.chunk_by(|a, b| a == b) {
-            (knots, points) = insert(&knots, p, &points, run[0], run.len());
-        }
+        let (knots, points) = match sorted.as_slice() {
+            [] => (old.to_vec(), points),
+            // one value, once or repeated: A5.1
+            [u, ..] if sorted.iter().all(|v| v == u) => insert(old, p, &points, *u, sorted.len()),
+            // several: all in one sweep (A5.4), linear in control points plus values
+            _ => refine(old, p, &points, &sorted),
+        };
         let weights: Vec<f64> = points.iter().map(|c| c.h[8]).collect();
         let points: Vec<Point8> = points
             .iter()
@@ -124,6 +130,51 @@ fn insert(knots: &[f64], p: usize, pw: &[Control], u: f64, r: usize) -> (Vec<f64
         qw[i] = blended(rw[i - l]);
     }
     (uq, qw)
+}
+
+/// A5.4: inserts the sorted values `x` (each strictly inside the knot range, none
+/// beyond multiplicity `p`) into the curve of degree `p` with homogeneous control
+/// points `pw`, in one sweep from the right: the same curve as A5.1 value by value.
+fn refine(knots: &[f64], p: usize, pw: &[Control], x: &[f64]) -> (Vec<f64>, Vec<Control>) {
+    let n = pw.len() - 1;
+    let m = n + p + 1;
+    let r = x.len() - 1;
+    let span = |u: f64| knots.partition_point(|&k| k <= u) - 1;
+    let a = span(x[0]);
+    let b = span(x[r]) + 1;
+    let mut qw = vec![pw[0]; n + r + 2];
+    let mut ubar = vec![0.0; m + r + 2];
+    qw[..=a - p].copy_from_slice(&pw[..=a - p]);
+    qw[b + r..].copy_from_slice(&pw[b - 1..]);
+    ubar[..=a].copy_from_slice(&knots[..=a]);
+    ubar[b + p + r + 1..].copy_from_slice(&knots[b + p..]);
+    let mut i = b + p - 1;
+    let mut k = b + p + r;
+    for j in (0..=r).rev() {
+        while x[j] <= knots[i] && i > a {
+            qw[k - p - 1] = pw[i - p - 1];
+            ubar[k] = knots[i];
+            k -= 1;
+            i -= 1;
+        }
+        qw[k - p - 1] = qw[k - p];
+        for l in 1..=p {
+            let ind = k - p + l;
+            let alpha = ubar[k + l] - x[j];
+            if alpha == 0.0 {
+                qw[ind - 1] = qw[ind];
+            } else {
+                let alpha = alpha / (ubar[k + l] - knots[i + l - p]);
+                qw[ind - 1] = Control {
+                    h: qw[ind - 1].h * alpha + qw[ind].h * (1.0 - alpha),
+                    kept: None,
+                };
+            }
+        }
+        ubar[k] = x[j];
+        k -= 1;
+    }
+    (ubar, qw)
 }
 
 #[cfg(test)]
@@ -275,6 +326,39 @@ mod tests {
         assert_eq!(once.knots(), stepwise.knots());
         for (a, b) in once.control_points().iter().zip(stepwise.control_points()) {
             assert!((a - b).amax() < 1e-13);
+        }
+    }
+
+    #[test]
+    fn one_sweep_agrees_with_one_value_at_a_time() {
+        // A5.4 over many values against A5.1 value by value, with repeats and values
+        // on existing knots, at both ends of the range
+        for p in 1..=5 {
+            let c = curve(p, 3 * p + 4, None);
+            let mut values: Vec<f64> = (1..40).map(|i| (i as f64 * 0.618).fract()).collect();
+            values.extend([1e-9, 1.0 - 1e-9]);
+            if p > 1 {
+                // 0.5 is a knot already
+                values.extend([0.3, 0.3, 0.5]);
+            }
+            let swept = c.insert_knots(&values).unwrap();
+            let mut stepwise = c.clone();
+            for v in &values {
+                stepwise = stepwise.insert_knots(&[*v]).unwrap();
+            }
+            assert_eq!(swept.knots(), stepwise.knots(), "p = {p}");
+            for (x, y) in swept.control_points().iter().zip(stepwise.control_points()) {
+                assert!((x - y).amax() < 1e-12, "p = {p}");
+            }
+            for (x, y) in swept.weights().iter().zip(stepwise.weights()) {
+                assert!((x - y).abs() < 1e-12, "p = {p}");
+            }
+            for u in grid() {
+                assert!(
+                    (swept.point(u) - dense_point(&c, u)).amax() < 1e-12,
+                    "p = {p}"
+                );
+            }
         }
     }
 
