@@ -9,7 +9,9 @@ use motion_core::bspline::Ends;
 use motion_core::design::{
     ControlOptions, FitOptions, KnotPlacement, Parametrization, control_motion, fit,
 };
-use motion_core::io::{Export, InputFormat, OutputFormat, parse_motion, parse_poses, write_motion};
+use motion_core::io::{
+    Export, InputFormat, OutputFormat, Timestamps, parse_motion, parse_poses, write_motion,
+};
 use motion_core::{Method, Pose};
 
 /// Bytes into every parser, detected and forced.
@@ -120,7 +122,13 @@ fn run(job: &Job) {
             align: job.align,
             radius: job.radius,
         };
-        fit(&poses, job.timestamps.as_deref(), &options)
+        // invalid times (NaN) are refused before the fit, as from a file
+        let times = match job.timestamps.clone().map(Timestamps::from_seconds) {
+            Some(Err(_)) => return,
+            Some(Ok(t)) => Some(t),
+            None => None,
+        };
+        fit(&poses, times.as_ref(), &options)
     };
     let Ok(design) = design else { return };
     let resolution = usize::from(job.resolution);
@@ -153,7 +161,8 @@ fn run(job: &Job) {
         };
         let format = OutputFormat::ALL[usize::from(job.format) % OutputFormat::ALL.len()];
         let velocities = Export {
-            velocities: export.velocities && format != OutputFormat::Tum,
+            velocities: export.velocities
+                && !matches!(format, OutputFormat::Tum | OutputFormat::Euroc),
             ..export
         };
         let _ = write_motion(format, &velocities, &mut std::io::sink());

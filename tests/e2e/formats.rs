@@ -37,6 +37,23 @@ fn tum_text(times: &[f64]) -> String {
     s
 }
 
+/// EuRoC ground truth: header, nanoseconds, quaternion scalar first, spaces after the
+/// commas, and the velocity and bias columns that are ignored.
+fn euroc_text(times: &[i64]) -> String {
+    let mut s = String::from(
+        "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], q_RS_z [], \
+         v_RS_R_x [m s^-1], v_RS_R_y [m s^-1], v_RS_R_z [m s^-1], b_w_RS_S_x [rad s^-1], b_w_RS_S_y [rad s^-1], \
+         b_w_RS_S_z [rad s^-1], b_a_RS_S_x [m s^-2], b_a_RS_S_y [m s^-2], b_a_RS_S_z [m s^-2]\n",
+    );
+    for ((q, t), time) in default_poses().iter().zip(times) {
+        s.push_str(&format!(
+            "{time}, {}, {}, {}, {}, {}, {}, {}, 0.1, 0.2, 0.3, 0, 0, 0, 0, 0, 0\n",
+            t[0], t[1], t[2], q[3], q[0], q[1], q[2]
+        ));
+    }
+    s
+}
+
 fn kitti_text() -> String {
     let mut s = String::new();
     for (q, t) in default_poses() {
@@ -92,6 +109,8 @@ fn every_input_format_gives_the_same_motion() {
             "tum",
         ),
         (&*s.file("poses.kitti", kitti_text()), "kitti"),
+        // a .csv name says nothing: the header says EuRoC
+        (&*s.file("data.csv", euroc_text(&[5, 7, 9, 11])), "euroc"),
         (&*s.file("poses.json", json_text()), "json"),
     ];
     let reference = cli!(s; "fit", "--params", "uniform", "poses.txt");
@@ -206,5 +225,140 @@ fn tum_output_reads_back_as_poses() {
         again.stdout.contains("format        tum") && again.stdout.contains("poses         101"),
         "{}",
         again.stdout
+    );
+}
+
+/// EuRoC stamps near 1.4e18 ns are beyond f64's exact integers: parameters come from
+/// integer differences and EuRoC output writes integer nanoseconds, the ends unchanged.
+#[test]
+fn euroc_nanoseconds_stay_exact_in_and_out() {
+    let s = Scratch::new();
+    let t0: i64 = 1_403_636_579_758_555_392;
+    // steps of 1, 3 and 4 ns: in f64 the absolute stamps would all be one number
+    let times = [t0, t0 + 1, t0 + 4, t0 + 8];
+    let file = s.file("gt.csv", euroc_text(&times));
+    let info = cli!(s; "info", &file);
+    assert_ok!(info);
+    assert!(
+        info.stdout.contains(
+            "timestamps    1403636579758555392 to 1403636579758555400 ns (0.000000008 s)"
+        ),
+        "{}",
+        info.stdout
+    );
+    let v = json(&cli!(s; "fit", "--format", "json", &file).stdout);
+    assert_eq!(numbers(&v["params"]), vec![0.0, 0.125, 0.5, 1.0]);
+    assert_eq!(v["time_span"][0].as_i64(), Some(t0));
+    assert_eq!(v["time_unit"], "ns");
+    let out = cli!(s; "fit", "--format", "euroc", "--resolution", "8", "-o", "out.csv", &file);
+    assert_ok!(out);
+    let text = s.read("out.csv");
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some(
+            "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z []"
+        )
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let stamps: Vec<i64> = rows.iter().map(|r| r[0].parse().unwrap()).collect();
+    assert_eq!(stamps, (0..=8).map(|z| t0 + z).collect::<Vec<_>>());
+    // the frames are the poses where the motion interpolates them, scalar first
+    let poses = default_poses();
+    let (q, t) = poses[3];
+    let last: Vec<f64> = rows[8][1..].iter().map(|x| x.parse().unwrap()).collect();
+    let expected = [t[0], t[1], t[2], q[3], q[0], q[1], q[2]];
+    let sign = if last[3] * q[3] < 0.0 { -1.0 } else { 1.0 };
+    for (i, (a, b)) in last.iter().zip(expected).enumerate() {
+        let b = if i >= 3 { sign * b } else { b };
+        assert!((a - b).abs() < 1e-9, "{a} {b}");
+    }
+    // the written file reads back as EuRoC with the same stamps
+    let again = cli!(s; "info", "out.csv");
+    assert!(
+        again.stdout.contains("format        euroc"),
+        "{}",
+        again.stdout
+    );
+    assert!(again.stdout.contains("poses         9"), "{}", again.stdout);
+}
+
+/// TUM seconds become exact nanoseconds in EuRoC output: `100.5` is `100500000000`.
+#[test]
+fn tum_seconds_become_exact_euroc_nanoseconds() {
+    let s = Scratch::new();
+    let tum = s.file(
+        "run.tum",
+        tum_text(&[1311868229.5760, 1311868230.0, 1311868230.5, 1311868231.5760]),
+    );
+    let out = cli!(s; "fit", "--format", "euroc", "--resolution", "2", &tum);
+    assert_ok!(out);
+    let stamps: Vec<&str> = out
+        .stdout
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(
+        stamps,
+        [
+            "1311868229576000000",
+            "1311868230576000000",
+            "1311868231576000000"
+        ]
+    );
+}
+
+/// A repeated stamp (TUM fr2_desk has one) is two data terms at one parameter for an
+/// approximation; interpolation names both lines.
+#[test]
+fn repeated_timestamps_are_fine_for_approximation() {
+    let s = Scratch::new();
+    let mut text = String::from("# timestamp tx ty tz qx qy qz qw\n");
+    for k in 0..400 {
+        let a = 0.01 * k as f64;
+        // pose 200 repeats the time of pose 199, as recorded
+        let time = 1305031102.175304 + 0.01 * (k - usize::from(k >= 200)) as f64;
+        text.push_str(&format!(
+            "{time:.6} {} {} {} 0 0 {} {}\n",
+            a.cos(),
+            a.sin(),
+            0.1 * a,
+            (a / 2.0).sin(),
+            (a / 2.0).cos()
+        ));
+    }
+    let file = s.file("desk.txt", text);
+    let fit = cli!(s; "fit", "--ctrl", "300", "--format", "json", &file);
+    assert_ok!(fit);
+    let v = json(&fit.stdout);
+    let params = numbers(&v["params"]);
+    assert_eq!(params[199], params[200]);
+    // the curve passes between the two poses of one instant, close to every other
+    let residual = |k: usize| {
+        v["residuals"]["per_pose"][k]["translation"]
+            .as_f64()
+            .unwrap()
+    };
+    let gap = ((2.0 * 0.005f64.sin()).powi(2) + 0.001f64.powi(2)).sqrt();
+    let split = residual(199) + residual(200);
+    assert!(
+        split >= gap * (1.0 - 1e-9) && split < gap * 1.05,
+        "{split} vs {gap}"
+    );
+    let others = (0..400)
+        .filter(|k| !(195..205).contains(k))
+        .map(residual)
+        .fold(0.0, f64::max);
+    assert!(others < 1e-4, "{others}");
+    let interpolation = cli!(s; "fit", &file);
+    motion_tests::assert_error!(
+        interpolation,
+        "desk.txt:202: poses 199 and 200 have the same timestamp 1305031104.165304"
+    );
+    assert!(
+        interpolation.stderr.contains("(lines 201 and 202)"),
+        "{}",
+        interpolation.stderr
     );
 }

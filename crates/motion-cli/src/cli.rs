@@ -78,7 +78,7 @@ pub struct InputArgs {
     #[arg(value_name = "FILE")]
     pub file: PathBuf,
     /// Read FILE in this format instead of detecting it.
-    #[arg(long, value_name = "FORMAT", value_parser = names(&["seed", "tum", "kitti", "json"]).try_map(|s| s.parse::<InputFormat>()))]
+    #[arg(long, value_name = "FORMAT", value_parser = names(&["seed", "tum", "euroc", "kitti", "json"]).try_map(|s| s.parse::<InputFormat>()))]
     pub input_format: Option<InputFormat>,
 }
 
@@ -106,7 +106,7 @@ pub struct OutputArgs {
     #[arg(long, value_name = "N", default_value_t = 100)]
     pub resolution: usize,
     /// Output format [default: from the -o file's extension, else csv].
-    #[arg(long, value_name = "FORMAT", value_parser = names(&["csv", "json", "tum"]).try_map(|s| s.parse::<OutputFormat>()))]
+    #[arg(long, value_name = "FORMAT", value_parser = names(&["csv", "json", "tum", "euroc"]).try_map(|s| s.parse::<OutputFormat>()))]
     pub format: Option<OutputFormat>,
     /// Write to FILE (atomically: a temporary beside it, then a rename) instead of standard output.
     #[arg(short, long, value_name = "FILE")]

@@ -92,6 +92,12 @@ pub fn locate(e: &MotionError, name: &str, trajectory: Option<&Trajectory>) -> S
         MotionError::InvalidPose { index, .. } => at_pose(*index),
         MotionError::TimestampsNotIncreasing { index, .. } => at_pose(*index),
         MotionError::CoincidentPoses { second, .. } => at_pose(*second),
+        MotionError::RepeatedTimestamp { first, second, .. } => {
+            match trajectory.and_then(|t| Some((t.line_of(*first)?, t.line_of(*second)?))) {
+                Some((a, b)) => format!("{name}:{b}: {e} (lines {a} and {b})"),
+                None => format!("{name}: {e}"),
+            }
+        }
         MotionError::Knots(_) => format!("--knots: {e}"),
         MotionError::Weights(_) => format!("--weights: {e}"),
         MotionError::DegreeOutOfRange { .. } => format!("--degree: {e}"),

@@ -14,7 +14,7 @@ use std::time::Duration;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use motion_core::design::{ControlOptions, FitOptions, control_motion, fit};
 use motion_core::io::{
-    AnimatedBody, Export, GltfContainer, GltfScene, InputFormat, OutputFormat, UpAxis,
+    AnimatedBody, Export, GltfContainer, GltfScene, InputFormat, OutputFormat, Timestamps, UpAxis,
     parse_motion, parse_poses, write_gltf, write_motion, write_poses,
 };
 use motion_core::{Method, Pose};
@@ -123,17 +123,33 @@ fn sample(c: &mut Criterion) {
     group.finish();
 }
 
-/// Text in and out: parsing a TUM file, writing CSV, in bytes per second.
+/// Text in and out: parsing 10^6 poses of each text format, writing CSV, in bytes per
+/// second.
 fn text(c: &mut Criterion) {
     let mut group = configure(c, "io");
-    let poses = walk::smooth_walk(100_000, 4);
-    let times: Vec<f64> = (0..poses.len()).map(|k| 1.3e9 + k as f64 * 1e-3).collect();
-    let mut tum = Vec::new();
-    write_poses(&poses, Some(&times), InputFormat::Tum, &mut tum).expect("write TUM");
-    group.throughput(Throughput::Bytes(tum.len() as u64));
-    group.bench_function("parse/tum/1e5", |b| {
-        b.iter(|| parse_poses(&tum, None).expect("parse"))
-    });
+    let poses = walk::smooth_walk(1_000_000, 4);
+    let seconds: Vec<f64> = (0..poses.len()).map(|k| 1.3e9 + k as f64 * 1e-3).collect();
+    let nanoseconds: Vec<i64> = (0..poses.len() as i64)
+        .map(|k| 1_403_636_579_758_555_392 + k * 5_000_000)
+        .collect();
+    for (format, times) in [
+        (
+            InputFormat::Tum,
+            Some(Timestamps::from_seconds(seconds).expect("times")),
+        ),
+        (
+            InputFormat::Euroc,
+            Some(Timestamps::from_nanoseconds(nanoseconds)),
+        ),
+        (InputFormat::Kitti, None),
+    ] {
+        let mut text = Vec::new();
+        write_poses(&poses, times.as_ref(), format, &mut text).expect("write");
+        group.throughput(Throughput::Bytes(text.len() as u64));
+        group.bench_function(format!("parse/{format}/1e6"), |b| {
+            b.iter(|| parse_poses(&text, None).expect("parse"))
+        });
+    }
     let design = fit(
         &poses[..10_000],
         None,

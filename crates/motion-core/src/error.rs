@@ -105,7 +105,7 @@ pub enum MotionError {
     },
     /// Time parameters were asked for, but the input has no timestamps.
     #[error(
-        "time parameters need timestamps, and this input has none: use a TUM file or other parameters"
+        "time parameters need timestamps, and this input has none: use a TUM or EuRoC file or other parameters"
     )]
     MissingTimestamps,
     /// The number of timestamps differs from the number of poses.
@@ -116,18 +116,56 @@ pub enum MotionError {
         /// Number of poses.
         poses: usize,
     },
-    /// Timestamps must strictly increase.
+    /// Timestamps must not decrease.
     #[error(
-        "timestamps must strictly increase for time parameters: pose {index} has {time} after {previous}; \
-         sort the poses, drop the duplicate, or use other parameters"
+        "timestamps must not decrease for time parameters: pose {index} has {time} after {previous}; \
+         sort the poses or use other parameters"
     )]
     TimestampsNotIncreasing {
-        /// 0-based index of the pose whose timestamp is not larger than the previous one.
+        /// 0-based index of the pose whose timestamp is smaller than the previous one.
         index: usize,
-        /// The previous pose's timestamp.
-        previous: f64,
-        /// This pose's timestamp.
-        time: f64,
+        /// The previous pose's timestamp, as written.
+        previous: String,
+        /// This pose's timestamp, as written.
+        time: String,
+    },
+    /// Two consecutive poses share a timestamp: with time parameters, interpolation
+    /// through both is singular (approximation and smoothing accept them).
+    #[error(
+        "poses {first} and {second} have the same timestamp {time}, so interpolation with time parameters is singular: \
+         drop one of them, use fewer control points (approximation accepts repeated times), or use other parameters"
+    )]
+    RepeatedTimestamp {
+        /// 0-based index of the first of the two poses.
+        first: usize,
+        /// 0-based index of the second.
+        second: usize,
+        /// The timestamp, as written.
+        time: String,
+    },
+    /// Every timestamp is the same, so time parameters have no span to divide by.
+    #[error(
+        "all timestamps are equal ({time}), so time parameters are undefined: use other parameters"
+    )]
+    NoTimeSpan {
+        /// The one timestamp, as written.
+        time: String,
+    },
+    /// A times file that is a pose file without timestamps.
+    #[error(
+        "this {format} pose file carries no timestamps: give a TUM, EuRoC or JSON file with times, or one time per line"
+    )]
+    UntimedPoses {
+        /// The format read.
+        format: crate::io::InputFormat,
+    },
+    /// A time given through the API (or in a list of times) is unusable.
+    #[error("time {index}: {problem}")]
+    InvalidTime {
+        /// 0-based index of the time.
+        index: usize,
+        /// What is wrong with it.
+        problem: crate::io::TimeProblem,
     },
     /// A knot vector is unusable.
     #[error("bad knot vector: {0}")]
@@ -407,7 +445,8 @@ pub enum ParseProblem {
     /// The first line's width matches no format.
     #[error(
         "found {found} value{s} on the first line, expected 4 (seed: `x y z w` rows), \
-         8 (TUM: `timestamp tx ty tz qx qy qz qw`) or 12 (KITTI: a row-major 3x4 matrix)",
+         8 (TUM: `timestamp tx ty tz qx qy qz qw`), 12 (KITTI: a row-major 3x4 matrix) \
+         or EuRoC's comma-separated `timestamp,px,py,pz,qw,qx,qy,qz,..` after a `#timestamp,..` header",
         s = if *found == 1 { "" } else { "s" }
     )]
     UnknownWidth {
@@ -450,6 +489,29 @@ pub enum ParseProblem {
         /// Its determinant.
         determinant: f64,
     },
+    /// A EuRoC line with fewer than its eight columns.
+    #[error(
+        "found {found} value{s} on this line, expected at least {expected} \
+         (euroc format: `timestamp,px,py,pz,qw,qx,qy,qz`, further columns ignored)",
+        s = if *found == 1 { "" } else { "s" }
+    )]
+    TooFewColumns {
+        /// Values found on the line.
+        found: usize,
+        /// Values the format needs at least.
+        expected: usize,
+    },
+    /// A times file line with more than one value.
+    #[error(
+        "found {found} values on this line: a times file holds one time per line (or is a TUM or EuRoC pose file)"
+    )]
+    OneTimePerLine {
+        /// Values found on the line.
+        found: usize,
+    },
+    /// A timestamp that is not one of its format's unit.
+    #[error("{0}")]
+    Time(crate::io::TimeProblem),
     /// Malformed JSON, or JSON of the wrong shape.
     #[error("{message}")]
     Json {

@@ -4,14 +4,19 @@
 use std::fmt;
 use std::str::FromStr;
 
+use crate::io::TimeUnit;
+
 /// The pose file formats.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum InputFormat {
     /// Rotation rows `x y z w`, then translation rows `x y z 0` (the original program's).
     Seed,
-    /// `timestamp tx ty tz qx qy qz qw` (the TUM RGB-D benchmark's).
+    /// `timestamp tx ty tz qx qy qz qw` (the TUM RGB-D benchmark's), seconds.
     Tum,
+    /// `timestamp,px,py,pz,qw,qx,qy,qz[,...]` (the EuRoC MAV dataset's), integer
+    /// nanoseconds, quaternion scalar first, further columns ignored.
+    Euroc,
     /// A row-major 3x4 matrix per line (the KITTI odometry benchmark's).
     Kitti,
     /// `{"poses": [{"rotation": [x,y,z,w], "translation": [x,y,z]}, ...]}`.
@@ -20,23 +25,34 @@ pub enum InputFormat {
 
 impl InputFormat {
     /// All formats.
-    pub const ALL: [InputFormat; 4] = [Self::Seed, Self::Tum, Self::Kitti, Self::Json];
+    pub const ALL: [InputFormat; 5] = [Self::Seed, Self::Tum, Self::Euroc, Self::Kitti, Self::Json];
 
     /// The name used on command lines.
     pub fn name(self) -> &'static str {
         match self {
             Self::Seed => "seed",
             Self::Tum => "tum",
+            Self::Euroc => "euroc",
             Self::Kitti => "kitti",
             Self::Json => "json",
         }
     }
 
-    /// Values per line of a text format.
+    /// The unit of the format's timestamps, `None` for formats without them (JSON's
+    /// optional times are seconds).
+    pub fn time_unit(self) -> Option<TimeUnit> {
+        match self {
+            Self::Tum | Self::Json => Some(TimeUnit::Seconds),
+            Self::Euroc => Some(TimeUnit::Nanoseconds),
+            Self::Seed | Self::Kitti => None,
+        }
+    }
+
+    /// Values per line of a text format (EuRoC: at least this many).
     pub fn width(self) -> Option<usize> {
         match self {
             Self::Seed => Some(4),
-            Self::Tum => Some(8),
+            Self::Tum | Self::Euroc => Some(8),
             Self::Kitti => Some(12),
             Self::Json => None,
         }
@@ -47,6 +63,9 @@ impl InputFormat {
         match self {
             Self::Seed => "expected N rotation rows `x y z w` then N translation rows `x y z 0`",
             Self::Tum => "expected lines `timestamp tx ty tz qx qy qz qw`",
+            Self::Euroc => {
+                "expected lines `timestamp,px,py,pz,qw,qx,qy,qz` (integer nanoseconds, quaternion scalar first)"
+            }
             Self::Kitti => "expected lines of 12 numbers, a row-major 3x4 matrix",
             Self::Json => {
                 r#"expected {"poses": [{"rotation": [x,y,z,w], "translation": [x,y,z]}, ...]}"#
@@ -67,6 +86,8 @@ impl FromStr for InputFormat {
         Self::ALL
             .into_iter()
             .find(|f| f.name() == s)
-            .ok_or_else(|| format!("unknown input format `{s}`: choose seed, tum, kitti or json"))
+            .ok_or_else(|| {
+                format!("unknown input format `{s}`: choose seed, tum, euroc, kitti or json")
+            })
     }
 }

@@ -316,7 +316,12 @@ mod tests {
             params: Parametrization::Time,
             ..FitOptions::default()
         };
-        let design = fit(&poses, Some(&taus), &options).unwrap();
+        let design = fit(
+            &poses,
+            Some(&crate::io::Timestamps::from_seconds(taus.clone()).unwrap()),
+            &options,
+        )
+        .unwrap();
         let span = taus[1500];
         let us: Vec<f64> = (0..=700).map(|k| (0.5 + k as f64 * 0.01) / span).collect();
         let r = simulate(&design.motion, &us, span, &ImuOptions::default()).unwrap();

@@ -1045,7 +1045,12 @@ mod tests {
                 params: Parametrization::Time,
                 ..FitOptions::default()
             };
-            let design = fit(&poses, Some(&taus), &options).unwrap();
+            let design = fit(
+                &poses,
+                Some(&crate::io::Timestamps::from_seconds(taus.clone()).unwrap()),
+                &options,
+            )
+            .unwrap();
             let residual = design.residuals(&poses).unwrap().unwrap().max_translation();
             assert!(residual < 1e-8, "{method}: fit accuracy {residual}");
             for k in (0..=2000).step_by(37) {

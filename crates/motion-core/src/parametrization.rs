@@ -16,7 +16,8 @@ pub enum Parametrization {
     Chord,
     /// The square root of the chord length.
     Centripetal,
-    /// From the input's timestamps: `ubar_k = (tau_k - tau_0) / (tau_m - tau_0)`.
+    /// From the input's timestamps: `ubar_k = (tau_k - tau_0) / (tau_m - tau_0)`, the
+    /// differences exact in the timestamps' unit ([`crate::io::TimeSpan::parameter`]).
     Time,
 }
 

@@ -8,7 +8,8 @@ use motion_core::design::{
     chord_lengths, control_motion, fit, fit_within, max_degree, parameters, place_knots,
 };
 use motion_core::io::{
-    Export, InputFormat, OutputFormat, parse_poses, read_poses, write_motion, write_poses,
+    Export, InputFormat, OutputFormat, Time, TimeSpan, Timestamps, parse_poses, read_poses,
+    write_motion, write_poses,
 };
 use motion_core::nalgebra::{Matrix3, Matrix4, UnitQuaternion, Vector3};
 use motion_core::space::{alignment_flips, auto_radius, check_radius};
@@ -16,6 +17,13 @@ use motion_core::{
     DerivativeOrder, MAX_RESOLUTION, Method, Motion, Point8, Pose, check_resolution,
 };
 use proptest::prelude::*;
+
+/// Timestamps from arbitrary floats, `None` where they cannot be times (NaN).
+fn times(stamps: &Option<Vec<f64>>) -> Option<Timestamps> {
+    stamps
+        .clone()
+        .and_then(|s| Timestamps::from_seconds(s).ok())
+}
 
 /// Any float: ordinary ones, and the ones that break code (NaN, infinities, huge,
 /// tiny, negative zero).
@@ -373,7 +381,7 @@ proptest! {
         if let Ok(k) = place_knots(&params, degree, control_points, &placement) {
             prop_assert_eq!(k.control_count(), control_points);
         }
-        if let Ok(u) = parameters(&poses, kind, radius, stamps.as_deref()) {
+        if let Ok(u) = parameters(&poses, kind, radius, times(&stamps).as_ref()) {
             prop_assert_eq!(u.len(), poses.len());
             prop_assert!(u.windows(2).all(|w| w[0] <= w[1]), "{:?}", u);
             prop_assert!(u[0] == 0.0 && u[u.len() - 1] == 1.0, "{:?}", u);
@@ -404,7 +412,7 @@ proptest! {
     #[test]
     fn fits_return(poses in any_poses(), stamps in prop::option::of(floats()), options in fit_options(),
                    u in wild(), resolution in resolution(), translation in wild(), angle in wild()) {
-        if let Ok(design) = fit(&poses, stamps.as_deref(), &options) {
+        if let Ok(design) = fit(&poses, times(&stamps).as_ref(), &options) {
             prop_assert_eq!(design.motion.curve().control_points().len(),
                             options.control_points.unwrap_or(poses.len()));
             let residuals = design.residuals(&poses).expect("a fit has parameters");
@@ -415,7 +423,7 @@ proptest! {
             write_everything(&design, resolution, residuals.as_ref().ok());
         }
         let tolerance = Tolerance { translation, rotation_deg: Some(angle) };
-        if let Ok((design, residuals)) = fit_within(&poses, stamps.as_deref(), &options, tolerance) {
+        if let Ok((design, residuals)) = fit_within(&poses, times(&stamps).as_ref(), &options, tolerance) {
             prop_assert_eq!(residuals.per_pose.len(), poses.len());
             let _ = Residuals::compute(&design.motion, &poses, &[u, 0.5, 2.0]);
         }
@@ -446,7 +454,7 @@ proptest! {
     fn writing_poses_returns(poses in any_poses(), stamps in prop::option::of(floats()),
                              format in prop::sample::select(InputFormat::ALL.to_vec())) {
         let mut out = Vec::new();
-        if write_poses(&poses, stamps.as_deref(), format, &mut out).is_ok() && tame(&poses) && !poses.is_empty() {
+        if write_poses(&poses, times(&stamps).as_ref(), format, &mut out).is_ok() && tame(&poses) && !poses.is_empty() {
             let back = parse_poses(&out, Some(format));
             prop_assert!(back.is_ok(), "{:?}", back);
             prop_assert_eq!(back.unwrap().poses.len(), poses.len());
@@ -473,7 +481,10 @@ fn write_everything(
                 design,
                 resolution,
                 velocities,
-                time_span: Some((0.0, f64::NAN)),
+                time_span: Some(TimeSpan {
+                    first: Time::Seconds(0.0),
+                    last: Time::Seconds(f64::NAN),
+                }),
                 residuals,
                 gltf: Default::default(),
             };

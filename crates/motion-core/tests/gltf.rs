@@ -9,8 +9,8 @@ use motion_core::design::{
     ControlOptions, Design, FitOptions, Parametrization, control_motion, fit,
 };
 use motion_core::io::{
-    AnimatedBody, Export, GltfContainer, GltfOptions, GltfScene, Markers, OutputFormat, UpAxis,
-    write_gltf, write_motion,
+    AnimatedBody, Export, GltfContainer, GltfOptions, GltfScene, Markers, OutputFormat, TimeSpan,
+    Timestamps, UpAxis, write_gltf, write_motion,
 };
 use motion_core::nalgebra::{Matrix3, Matrix4, Quaternion, UnitQuaternion, Vector3};
 use motion_core::{Method, MotionError, Pose};
@@ -206,7 +206,7 @@ fn validate(files: &[PathBuf]) {
 struct Case {
     name: &'static str,
     design: Design,
-    time_span: Option<(f64, f64)>,
+    time_span: Option<TimeSpan>,
 }
 
 fn cases() -> Vec<Case> {
@@ -214,6 +214,7 @@ fn cases() -> Vec<Case> {
     let times: Vec<f64> = (0..poses.len())
         .map(|k| 1000.0 + 0.4 * k as f64 + 0.05 * (k * k) as f64)
         .collect();
+    let stamps = Timestamps::from_seconds(times.clone()).unwrap();
     let timed = FitOptions {
         params: Parametrization::Time,
         method: Method::Polar,
@@ -241,8 +242,8 @@ fn cases() -> Vec<Case> {
         },
         Case {
             name: "time",
-            design: fit(&poses, Some(&times), &timed).unwrap(),
-            time_span: Some((times[0], *times.last().unwrap())),
+            design: fit(&poses, Some(&stamps), &timed).unwrap(),
+            time_span: stamps.span(),
         },
     ]
 }
@@ -278,7 +279,7 @@ fn motions_export_valid_gltf_that_reads_back_to_their_matrices() {
                 assert_eq!(anims.len(), 1, "{what}");
                 let (node, times, matrices) = &anims[0];
                 assert_eq!(times.len(), resolution + 1);
-                let span = case.time_span.map_or(duration, |(t0, t1)| t1 - t0);
+                let span = case.time_span.map_or(duration, |s| s.seconds());
                 let motion = &case.design.motion;
                 let size = 10.0;
                 for (z, (time, m)) in times.iter().zip(matrices).enumerate() {

@@ -31,7 +31,7 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         align: !args.curve.no_align,
         radius: args.curve.radius,
     };
-    let timestamps = t.timestamps.as_deref();
+    let timestamps = t.timestamps.as_ref();
     let (design, residuals) = match args.tolerance {
         Some(tolerance) => {
             let (design, residuals) = fit_within(&t.poses, timestamps, &options, tolerance)

@@ -4,6 +4,7 @@ use std::fmt::Write as _;
 use std::io::Write;
 
 use motion_core::design::{chord_lengths, max_degree};
+use motion_core::io::Time;
 use motion_core::space::{alignment_flips, auto_radius, check_radius};
 
 use crate::cli::InfoArgs;
@@ -27,24 +28,29 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
     writeln!(s, "poses         {count}{lines}")?;
     match &t.timestamps {
         Some(tau) if count > 1 => {
-            let steps: Vec<f64> = tau.windows(2).map(|w| w[1] - w[0]).collect();
+            let times: Vec<Time> = tau.iter().collect();
+            // steps from exact differences (integers for nanoseconds)
+            let steps: Vec<f64> = times.windows(2).map(|w| w[1].seconds_since(w[0])).collect();
             let (lo, hi) = min_max(&steps);
             writeln!(
                 s,
-                "timestamps    {} to {} ({} s), steps {} s to {} s{}",
-                tau[0],
-                tau[count - 1],
-                tau[count - 1] - tau[0],
+                "timestamps    {} to {} {} ({} s), steps {} s to {} s{}",
+                tau.text(0),
+                tau.text(count - 1),
+                tau.unit(),
+                tau.seconds_since_first(count - 1),
                 lo,
                 hi,
                 if lo > 0.0 {
                     ""
+                } else if lo == 0.0 {
+                    " (repeated: interpolation with --params time will fail, approximation is fine)"
                 } else {
-                    " (not increasing: --params time will fail)"
+                    " (decreasing: --params time will fail)"
                 }
             )?;
         }
-        Some(tau) => writeln!(s, "timestamps    {}", tau[0])?,
+        Some(tau) => writeln!(s, "timestamps    {} {}", tau.text(0), tau.unit())?,
         None => writeln!(s, "timestamps    none")?,
     }
     let axis = |i: usize| min_max(&poses.iter().map(|p| p.translation()[i]).collect::<Vec<_>>());

@@ -7,7 +7,7 @@ mod info;
 use std::io::Write;
 
 use motion_core::design::{Design, Residuals, max_degree};
-use motion_core::io::{Export, OutputFormat, write_motion};
+use motion_core::io::{Export, OutputFormat, TimeSpan, write_motion};
 
 use crate::cli::{Cli, Command, CurveArgs, OutputArgs};
 use crate::input::{Input, note, warn};
@@ -86,13 +86,20 @@ fn warn_flips(design: &Design, input: &Input) {
 fn write(
     design: &Design,
     residuals: Option<&Residuals>,
-    time_span: Option<(f64, f64)>,
+    time_span: Option<TimeSpan>,
     input: &Input,
     out: &OutputArgs,
 ) -> anyhow::Result<()> {
     let format = out.format();
-    if out.velocities && format == OutputFormat::Tum {
-        anyhow::bail!("--velocities: TUM output has no velocity columns; use --format csv or json");
+    if out.velocities && matches!(format, OutputFormat::Tum | OutputFormat::Euroc) {
+        anyhow::bail!(
+            "--velocities: {} output has no velocity columns; use --format csv or json",
+            if format == OutputFormat::Tum {
+                "TUM"
+            } else {
+                "EuRoC"
+            }
+        );
     }
     motion_core::check_resolution(out.resolution).map_err(|e| input.error(e))?;
     let export = Export {

@@ -14,6 +14,7 @@ pub use residuals::{Residual, Residuals, Tolerance};
 
 use crate::bspline::basis::MAX_DEGREE;
 use crate::bspline::{self, BSplineCurve, Ends, KnotVector};
+use crate::io::Timestamps;
 use crate::space::{ImageSpace, Method, alignment_flips, auto_radius, check_radius};
 use crate::{Motion, MotionError, Point8, Pose};
 
@@ -252,7 +253,7 @@ fn flipped(flips: &[bool]) -> Vec<usize> {
 /// [`MotionError::Singular`] when the knots leave a control point without data.
 pub fn fit(
     poses: &[Pose],
-    timestamps: Option<&[f64]>,
+    timestamps: Option<&Timestamps>,
     options: &FitOptions,
 ) -> Result<Design, MotionError> {
     let count = poses.len();
@@ -272,6 +273,15 @@ pub fn fit(
     let params = parameters(poses, options.params, radius, timestamps)?;
     let interpolating = ctrl == count;
     if interpolating && let Some(k) = (1..count).find(|&k| params[k] <= params[k - 1]) {
+        if let Some(tau) = timestamps.filter(|_| options.params == Parametrization::Time)
+            && tau.get(k) == tau.get(k - 1)
+        {
+            return Err(MotionError::RepeatedTimestamp {
+                first: k - 1,
+                second: k,
+                time: tau.text(k).to_string(),
+            });
+        }
         return Err(MotionError::CoincidentPoses {
             first: k - 1,
             second: k,
@@ -350,7 +360,7 @@ pub fn control_motion(poses: &[Pose], options: &ControlOptions) -> Result<Design
 /// only count as not within `tolerance`.
 pub fn fit_within(
     poses: &[Pose],
-    timestamps: Option<&[f64]>,
+    timestamps: Option<&Timestamps>,
     options: &FitOptions,
     tolerance: Tolerance,
 ) -> Result<(Design, Residuals), MotionError> {

@@ -1,5 +1,6 @@
 use rayon::prelude::*;
 
+use crate::io::Timestamps;
 use crate::parametrization::Parametrization;
 use crate::{MotionError, Pose};
 
@@ -26,7 +27,7 @@ pub fn parameters(
     poses: &[Pose],
     kind: Parametrization,
     radius: f64,
-    timestamps: Option<&[f64]>,
+    timestamps: Option<&Timestamps>,
 ) -> Result<Vec<f64>, MotionError> {
     let m = poses.len().saturating_sub(1);
     if m == 0 {
@@ -90,7 +91,10 @@ fn cumulative(steps: &[f64], total: f64) -> Vec<f64> {
     out
 }
 
-fn time_parameters(count: usize, timestamps: Option<&[f64]>) -> Result<Vec<f64>, MotionError> {
+/// `ubar_k = u(tau_k)` by [`crate::io::TimeSpan::parameter`], the formula samples at
+/// given times use too. Equal consecutive times are allowed (two data terms at one
+/// parameter); decreasing ones are not.
+fn time_parameters(count: usize, timestamps: Option<&Timestamps>) -> Result<Vec<f64>, MotionError> {
     let tau = timestamps.ok_or(MotionError::MissingTimestamps)?;
     if tau.len() != count {
         return Err(MotionError::TimestampCount {
@@ -98,23 +102,25 @@ fn time_parameters(count: usize, timestamps: Option<&[f64]>) -> Result<Vec<f64>,
             poses: count,
         });
     }
-    if let Some(index) = tau.iter().position(|t| !t.is_finite()) {
-        return Err(MotionError::InvalidPose {
-            index,
-            problem: crate::error::PoseProblem::NonFinite { part: "timestamp" },
-        });
-    }
-    if let Some(k) = (1..count).find(|&k| !(tau[k] > tau[k - 1])) {
+    let decreasing = match (tau.seconds(), tau.nanoseconds()) {
+        (Some(s), _) => (1..count).find(|&k| !(s[k] >= s[k - 1])),
+        (_, Some(ns)) => (1..count).find(|&k| ns[k] < ns[k - 1]),
+        _ => None,
+    };
+    if let Some(k) = decreasing {
         return Err(MotionError::TimestampsNotIncreasing {
             index: k,
-            previous: tau[k - 1],
-            time: tau[k],
+            previous: tau.text(k - 1).to_string(),
+            time: tau.text(k).to_string(),
         });
     }
-    let (t0, span) = (tau[0], tau[count - 1] - tau[0]);
-    let mut u: Vec<f64> = tau.iter().map(|t| ((t - t0) / span).min(1.0)).collect();
-    u[count - 1] = 1.0;
-    Ok(u)
+    let span = tau.span().ok_or(MotionError::MissingTimestamps)?;
+    if span.first == span.last {
+        return Err(MotionError::NoTimeSpan {
+            time: tau.text(0).to_string(),
+        });
+    }
+    Ok(tau.iter().map(|t| span.parameter(t)).collect())
 }
 
 #[cfg(test)]
@@ -149,29 +155,44 @@ mod tests {
     }
 
     #[test]
-    fn time_parameters_need_increasing_timestamps() {
+    fn time_parameters_allow_equal_but_not_decreasing_timestamps() {
         let poses = [Pose::identity(); 3];
-        let u = parameters(
-            &poses,
-            Parametrization::Time,
-            1.0,
-            Some(&[10.0, 11.0, 14.0]),
-        )
-        .unwrap();
-        assert_eq!(u, vec![0.0, 0.25, 1.0]);
-        let err = parameters(
-            &poses,
-            Parametrization::Time,
-            1.0,
-            Some(&[10.0, 10.0, 14.0]),
-        )
-        .unwrap_err();
+        let time = |values: &[f64]| {
+            parameters(
+                &poses,
+                Parametrization::Time,
+                1.0,
+                Some(&Timestamps::from_seconds(values.to_vec()).unwrap()),
+            )
+        };
+        assert_eq!(time(&[10.0, 11.0, 14.0]).unwrap(), vec![0.0, 0.25, 1.0]);
+        assert_eq!(time(&[10.0, 10.0, 14.0]).unwrap(), vec![0.0, 0.0, 1.0]);
+        let err = time(&[10.0, 9.5, 14.0]).unwrap_err();
         assert!(matches!(
-            err,
-            MotionError::TimestampsNotIncreasing { index: 1, .. }
+            &err,
+            MotionError::TimestampsNotIncreasing { index: 1, previous, time } if previous == "10.0" && time == "9.5"
+        ));
+        assert!(matches!(
+            time(&[3.0, 3.0, 3.0]).unwrap_err(),
+            MotionError::NoTimeSpan { .. }
         ));
         let err = parameters(&poses, Parametrization::Time, 1.0, None).unwrap_err();
         assert!(matches!(err, MotionError::MissingTimestamps));
+    }
+
+    #[test]
+    fn nanosecond_time_parameters_difference_in_integers() {
+        // 1.4e18 ns: consecutive stamps 1 ns apart are one f64 apart only after differencing
+        let base = 1_403_636_579_758_555_392i64;
+        let ns = Timestamps::from_nanoseconds(vec![base, base + 1, base + 3, base + 4]);
+        let u = parameters(
+            &[Pose::identity(); 4],
+            Parametrization::Time,
+            1.0,
+            Some(&ns),
+        )
+        .unwrap();
+        assert_eq!(u, vec![0.0, 0.25, 0.75, 1.0]);
     }
 
     #[test]

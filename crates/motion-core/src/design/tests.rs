@@ -411,6 +411,39 @@ fn coincident_poses_stop_chord_interpolation_only() {
 }
 
 #[test]
+fn repeated_timestamps_stop_time_interpolation_only() {
+    // like TUM fr2_desk: one instant written twice, with two different poses
+    let poses = helix(40);
+    let mut seconds: Vec<f64> = (0..40).map(|k| 100.0 + 0.1 * k as f64).collect();
+    seconds[21] = seconds[20];
+    let times = crate::io::Timestamps::from_seconds(seconds).unwrap();
+    let options = |ctrl| FitOptions {
+        params: Parametrization::Time,
+        control_points: ctrl,
+        ..Default::default()
+    };
+    let e = fit(&poses, Some(&times), &options(None)).unwrap_err();
+    assert!(
+        matches!(&e, MotionError::RepeatedTimestamp { first: 20, second: 21, time } if time == "102.0"),
+        "{e}"
+    );
+    // approximation takes both poses as two data terms at one parameter
+    let design = fit(&poses, Some(&times), &options(Some(12))).unwrap();
+    let params = design.params.as_deref().unwrap();
+    assert_eq!(params[20], params[21]);
+    let residuals = design.residuals(&poses).unwrap().unwrap();
+    assert!(residuals.max_translation().is_finite());
+    // the pinned ends still hold
+    assert!(
+        design
+            .motion
+            .pose_at(1.0)
+            .unwrap()
+            .approx_eq(&poses[39], 1e-9)
+    );
+}
+
+#[test]
 fn starved_control_points_are_a_schoenberg_whitney_error() {
     // chord parameters crowd into the first half: most of the length is in one step
     let mut poses: Vec<Pose> = (0..8)

@@ -81,7 +81,11 @@ pub(super) fn parse(bytes: &[u8]) -> Result<Trajectory, MotionError> {
         .collect();
     Ok(Trajectory {
         poses,
-        timestamps: timed.then_some(timestamps),
+        timestamps: if timed {
+            Some(super::Timestamps::from_seconds(timestamps)?)
+        } else {
+            None
+        },
         format: InputFormat::Json,
         lines,
         renormalised,
@@ -177,7 +181,10 @@ mod tests {
         ]}"#;
         let t = parse_poses(text.as_bytes(), None).unwrap();
         assert_eq!(t.poses.len(), 2);
-        assert_eq!(t.timestamps, Some(vec![0.5, 1.5]));
+        assert_eq!(
+            t.timestamps.as_ref().unwrap().seconds(),
+            Some(&[0.5, 1.5][..])
+        );
         assert_eq!(t.line_of(1), Some(3));
     }
 

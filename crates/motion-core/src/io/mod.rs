@@ -5,7 +5,9 @@
 //!
 //! Inputs, detected from the first line unless forced:
 //! - `seed`: `N` rotation rows `x y z w`, then `N` translation rows `x y z 0`;
-//! - `tum`: `timestamp tx ty tz qx qy qz qw` per line;
+//! - `tum`: `timestamp tx ty tz qx qy qz qw` per line, times in seconds;
+//! - `euroc`: `timestamp,px,py,pz,qw,qx,qy,qz[,...]` per line (quaternion scalar first,
+//!   further columns ignored), times in integer nanoseconds, a `#timestamp,...` header;
 //! - `kitti`: 12 numbers per line, a row-major 3x4 matrix `[R | t]`;
 //! - `json`: `{"poses": [{"rotation": [x,y,z,w], "translation": [x,y,z]}, ...]}`, each
 //!   pose with an optional `"time"`.
@@ -18,6 +20,7 @@ mod imu_csv;
 mod json;
 mod parse;
 mod saved;
+mod time;
 mod up;
 mod write;
 
@@ -26,8 +29,9 @@ pub use gltf::{
     AXIS_COLOURS, AnimatedBody, DEFAULT_DURATION, GltfContainer, GltfScene, Markers, write_gltf,
 };
 pub use imu_csv::{IMU_HEADER, write_imu};
-pub use parse::{parse_poses, read_poses};
+pub use parse::{parse_poses, read_poses, read_times};
 pub use saved::{MOTION_FILE_VERSION, SavedMotion, parse_motion, read_motion};
+pub use time::{Time, TimeProblem, TimeSpan, TimeUnit, Timestamps};
 pub use up::UpAxis;
 pub use write::{Export, GltfOptions, OutputFormat, write_motion, write_poses};
 
@@ -95,8 +99,8 @@ impl Renormalised {
 pub struct Trajectory {
     /// The poses, quaternions normalised, signs as given.
     pub poses: Vec<Pose>,
-    /// One timestamp per pose, when the format carries them.
-    pub timestamps: Option<Vec<f64>>,
+    /// One timestamp per pose, when the format carries them, as written.
+    pub timestamps: Option<Timestamps>,
     /// The format read.
     pub format: InputFormat,
     /// The 1-based line where each pose starts (for seed files, its rotation row).
@@ -107,7 +111,7 @@ pub struct Trajectory {
 
 impl Trajectory {
     /// Poses without a file behind them.
-    pub fn from_poses(poses: Vec<Pose>, timestamps: Option<Vec<f64>>) -> Self {
+    pub fn from_poses(poses: Vec<Pose>, timestamps: Option<Timestamps>) -> Self {
         Self {
             lines: Vec::new(),
             poses,
@@ -123,8 +127,7 @@ impl Trajectory {
     }
 
     /// The timestamps of the first and last pose.
-    pub fn time_span(&self) -> Option<(f64, f64)> {
-        let t = self.timestamps.as_ref()?;
-        Some((*t.first()?, *t.last()?))
+    pub fn time_span(&self) -> Option<TimeSpan> {
+        self.timestamps.as_ref()?.span()
     }
 }

@@ -6,7 +6,8 @@ use std::io::Read;
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
-use super::{InputFormat, Renormalised, Trajectory, json};
+use super::time::{TimestampsBuilder, parse_nanoseconds};
+use super::{InputFormat, Renormalised, TimeProblem, TimeUnit, Timestamps, Trajectory, json};
 use crate::error::ParseProblem;
 use crate::{MotionError, Pose, ROTATION_TOLERANCE};
 
@@ -20,15 +21,23 @@ const PIECE: usize = 256 << 10;
 const TRANSLATION_W_TOLERANCE: f64 = 1e-12;
 
 /// Parses poses from bytes in memory; `format` forces a format, else it is detected
-/// (JSON by a leading `{`, text formats by the first line's width).
+/// from the content, never a file name: JSON by a leading `{`, EuRoC by its
+/// `#timestamp,...` header or by comma-separated lines that start with an integer
+/// nanosecond stamp, the other text formats by the first line's width.
 ///
 /// ```
-/// use motion_core::io::{parse_poses, InputFormat};
+/// use motion_core::io::{parse_poses, InputFormat, Time};
 /// let tum = b"# time x y z qx qy qz qw\n0.0 1 2 3 0 0 0 1\n0.5 1 2 4 0 0 0 1\n";
 /// let read = parse_poses(tum, None).unwrap();
 /// assert_eq!(read.format, InputFormat::Tum);
-/// assert_eq!(read.timestamps, Some(vec![0.0, 0.5]));
+/// assert_eq!(read.timestamps.as_ref().unwrap().get(1), Some(Time::Seconds(0.5)));
 /// assert_eq!(read.line_of(1), Some(3));
+///
+/// let euroc = b"#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], q_RS_z []\n\
+///     1403636579758555392, 4.688, -1.786, 0.783, 0.534, -0.153, -0.827, -0.082\n";
+/// let read = parse_poses(euroc, None).unwrap();
+/// assert_eq!(read.format, InputFormat::Euroc);
+/// assert_eq!(read.timestamps.as_ref().unwrap().text(0), "1403636579758555392");
 ///
 /// let err = parse_poses(b"0 0 0 1\n0 0 x 1\n", None).unwrap_err();
 /// assert_eq!(err.to_string(), "line 2, column 5: expected a number, found `x`");
@@ -37,41 +46,55 @@ const TRANSLATION_W_TOLERANCE: f64 = 1e-12;
 /// # Errors
 /// As [`read_poses`].
 pub fn parse_poses(bytes: &[u8], format: Option<InputFormat>) -> Result<Trajectory, MotionError> {
-    read_poses(bytes, format)
+    check_no_nul(bytes, 0)?;
+    if wants_json(format, bytes) {
+        return json::parse(bytes);
+    }
+    // one block: the text is in memory already
+    let mut parser = Parser::new(format);
+    parser.feed(bytes)?;
+    parser.finish()
 }
 
-/// Reads poses from a stream, block by block: memory holds the poses and one block,
-/// never the whole text (JSON excepted).
+/// Reads poses from a stream, block by block: memory holds the poses and two blocks,
+/// never the whole text (JSON excepted); the next block is read while the cores parse
+/// the last. Formats are detected as by [`parse_poses`].
 ///
 /// # Errors
-/// [`MotionError::Parse`] with the line, column and [`ParseProblem`](crate::ParseProblem)
-/// of the first bad value; [`MotionError::Empty`] for an input without poses,
-/// [`MotionError::Binary`] for one that is not text, [`MotionError::Io`] when
-/// reading fails.
+/// [`MotionError::Parse`] at the line and column of the first bad value or line,
+/// [`MotionError::Empty`] when there are no poses, [`MotionError::Binary`] for input
+/// that is not text, [`MotionError::Io`] when reading fails.
 pub fn read_poses<R: Read>(
     mut reader: R,
     format: Option<InputFormat>,
 ) -> Result<Trajectory, MotionError> {
     let mut parser = Parser::new(format);
     let mut buf: Vec<u8> = Vec::new();
+    let mut eof = read_block(&mut reader, &mut buf, 0)?;
+    if wants_json(format, &buf) {
+        reader.read_to_end(&mut buf)?;
+        check_no_nul(&buf, 0)?;
+        return json::parse(&buf);
+    }
     loop {
-        let before = buf.len();
-        let n = reader.by_ref().take(BLOCK as u64).read_to_end(&mut buf)?;
-        check_no_nul(&buf[before..], parser.consumed + before)?;
-        let eof = n == 0;
-        if parser.format.is_none() && wants_json(format, &buf) {
-            reader.read_to_end(&mut buf)?;
-            check_no_nul(&buf, parser.consumed)?;
-            return json::parse(&buf);
-        }
         if eof {
             parser.feed(&buf)?;
             return parser.finish();
         }
         match memchr::memrchr(b'\n', &buf) {
             Some(last) => {
-                parser.feed(&buf[..=last])?;
-                buf.drain(..=last);
+                let (whole, tail) = buf.split_at(last + 1);
+                let mut next = Vec::with_capacity(BLOCK + tail.len());
+                next.extend_from_slice(tail);
+                let offset = parser.consumed + whole.len();
+                let mut fed = Ok(());
+                let read = rayon::in_place_scope(|s| {
+                    s.spawn(|_| fed = parser.feed(whole));
+                    read_block(&mut reader, &mut next, offset)
+                });
+                fed?;
+                eof = read?;
+                buf = next;
             }
             None if buf.len() > MAX_LINE => {
                 return Err(parse_error(
@@ -80,9 +103,118 @@ pub fn read_poses<R: Read>(
                     ParseProblem::LineTooLong { limit: MAX_LINE },
                 ));
             }
-            None => {}
+            None => eof = read_block(&mut reader, &mut buf, parser.consumed)?,
         }
     }
+}
+
+/// Appends up to a block to `buf` (which starts at byte `offset` of the input), checked
+/// for NUL bytes; whether the input has ended.
+fn read_block<R: Read>(
+    reader: &mut R,
+    buf: &mut Vec<u8>,
+    offset: usize,
+) -> Result<bool, MotionError> {
+    let before = buf.len();
+    let n = reader.by_ref().take(BLOCK as u64).read_to_end(buf)?;
+    check_no_nul(&buf[before..], offset + before)?;
+    Ok(n == 0)
+}
+
+/// Reads the times of a times file (what `--at` takes): the timestamps of any
+/// timestamped pose file (TUM, EuRoC, JSON with times), converted exactly to `unit`
+/// (docs/math.md §8), or one time per line in `unit` with `#` comments and blank
+/// lines. Each time keeps its text, so that outputs can carry it unchanged.
+///
+/// ```
+/// use motion_core::io::{read_times, Time, TimeUnit};
+/// let t = read_times(&b"# t\n1311868229.5760\n1311868229.6\n"[..], TimeUnit::Seconds).unwrap();
+/// assert_eq!(t.text(0), "1311868229.5760");
+/// let euroc = &b"#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z []\n\
+///     1403636579758555392,0,0,0,1,0,0,0\n"[..];
+/// let t = read_times(euroc, TimeUnit::Seconds).unwrap();
+/// assert_eq!(t.text(0), "1403636579.758555392");
+/// let err = read_times(&b"1\n2 3\n"[..], TimeUnit::Seconds).unwrap_err();
+/// assert_eq!(err.to_string(), "line 2, column 3: found 2 values on this line: a times file holds one time per line (or is a TUM or EuRoC pose file)");
+/// ```
+///
+/// # Errors
+/// [`MotionError::Parse`] at the line and column of a value that is not a time of
+/// `unit` (not a number, NaN, a fraction of a nanosecond...) or of a line with more
+/// than one value; [`MotionError::Empty`] when the file holds no times;
+/// [`MotionError::UntimedPoses`] for a pose file without timestamps; what
+/// [`read_poses`] returns for a bad pose file.
+pub fn read_times<R: Read>(mut reader: R, unit: TimeUnit) -> Result<Timestamps, MotionError> {
+    let mut bytes = Vec::new();
+    reader.read_to_end(&mut bytes)?;
+    check_no_nul(&bytes, 0)?;
+    let body = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
+    let text = std::str::from_utf8(body).map_err(|e| MotionError::Binary {
+        offset: bytes.len() - body.len() + e.valid_up_to(),
+        byte: body[e.valid_up_to()],
+    })?;
+    let mut euroc_header = false;
+    let mut first_row = None;
+    let json = wants_json(None, body);
+    for (line_no, line) in (1..).zip(text.split_inclusive('\n')).filter(|_| !json) {
+        euroc_header |= is_euroc_header(line);
+        if let Some(row) = parse_row(line, line_no)? {
+            first_row = Some(row.width);
+            break;
+        }
+    }
+    if json || euroc_header || first_row.is_some_and(|w| w > 1) {
+        let poses = parse_poses(&bytes, None)?;
+        let Some(times) = &poses.timestamps else {
+            return Err(MotionError::UntimedPoses {
+                format: poses.format,
+            });
+        };
+        return times.to_unit(unit).map_err(|e| match e {
+            MotionError::InvalidTime { index, problem } => parse_error(
+                poses.line_of(index).unwrap_or(1),
+                1,
+                ParseProblem::Time(problem),
+            ),
+            other => other,
+        });
+    }
+    let mut times = TimestampsBuilder::new(unit);
+    for (line_no, line) in (1..).zip(text.split_inclusive('\n')) {
+        let Some(row) = parse_row(line, line_no)? else {
+            continue;
+        };
+        if row.width > 1 {
+            let column = char_column(line, row.starts[1] as usize);
+            return Err(parse_error(
+                line_no,
+                column,
+                ParseProblem::OneTimePerLine { found: row.width },
+            ));
+        }
+        let field = row.first(line);
+        let pushed = match unit {
+            TimeUnit::Seconds => {
+                times.push_seconds(row.values[0], field);
+                Ok(())
+            }
+            TimeUnit::Nanoseconds => times.push(field),
+        };
+        pushed.map_err(|problem| {
+            parse_error(
+                line_no,
+                char_column(line, row.starts[0] as usize),
+                ParseProblem::Time(problem),
+            )
+        })?;
+    }
+    let times = times.finish();
+    if times.is_empty() {
+        return Err(MotionError::Empty {
+            expected: "expected one time per line, or a TUM, EuRoC or JSON pose file with timestamps",
+        });
+    }
+    Ok(times)
 }
 
 /// JSON when forced, or when the first non-blank byte opens an object or array.
@@ -122,7 +254,16 @@ struct Row {
     values: [f64; 12],
     /// Byte offsets in the line of the first 13 values.
     starts: [u32; 13],
+    /// Byte offset in the line where the first value ends.
+    first_end: u32,
     width: usize,
+}
+
+impl Row {
+    /// The text of the first value (a timestamp).
+    fn first<'a>(&self, line: &'a str) -> &'a str {
+        &line[self.starts[0] as usize..self.first_end as usize]
+    }
 }
 
 /// A seed row kept until the file's end tells rotations from translations.
@@ -137,7 +278,7 @@ struct SeedRow {
 #[derive(Default)]
 struct Output {
     poses: Vec<Pose>,
-    timestamps: Vec<f64>,
+    times: TimestampsBuilder,
     lines: Vec<u32>,
     seed: Vec<SeedRow>,
     renormalised: Option<Renormalised>,
@@ -148,7 +289,7 @@ impl Output {
         let offset = self.poses.len();
         Renormalised::merge(&mut self.renormalised, other.renormalised, offset);
         self.poses.extend(other.poses);
-        self.timestamps.extend(other.timestamps);
+        self.times.append(other.times);
         self.lines.extend(other.lines);
         self.seed.extend(other.seed);
     }
@@ -157,6 +298,8 @@ impl Output {
 struct Parser {
     forced: Option<InputFormat>,
     format: Option<InputFormat>,
+    /// A `#timestamp,...` header came before the first data line.
+    euroc_header: bool,
     /// Lines consumed so far.
     line: usize,
     /// Bytes consumed so far.
@@ -169,75 +312,78 @@ impl Parser {
         Self {
             forced,
             format: None,
+            euroc_header: false,
             line: 0,
             consumed: 0,
             out: Output::default(),
         }
     }
 
-    /// Parses a block of whole lines (the last may lack its newline at the end of input).
+    /// Parses a block of whole lines (the last may lack its newline at the end of input):
+    /// the lines up to the first data line one by one (they decide the format), the rest
+    /// in pieces on all cores, first checked as text and counted, then parsed.
     fn feed(&mut self, mut block: &[u8]) -> Result<(), MotionError> {
         if self.consumed == 0 && block.starts_with(b"\xEF\xBB\xBF") {
             block = &block[3..];
             self.consumed = 3;
         }
-        if let Err(e) = std::str::from_utf8(block) {
-            let offset = e.valid_up_to();
-            return Err(MotionError::Binary {
-                offset: self.consumed + offset,
-                byte: block[offset],
-            });
-        }
-        let text = std::str::from_utf8(block).unwrap_or_default();
-        let mut rest = text;
-        if self.format.is_none() {
-            // Lines up to the first data line decide the format.
-            while !rest.is_empty() && self.format.is_none() {
-                let end = rest.find('\n').map_or(rest.len(), |i| i + 1);
-                let (line, tail) = rest.split_at(end);
-                self.line += 1;
-                if let Some(row) = parse_row(line, self.line)? {
-                    let format = match (self.forced, row.width) {
-                        (Some(f), _) => f,
-                        (None, 4) => InputFormat::Seed,
-                        (None, 8) => InputFormat::Tum,
-                        (None, 12) => InputFormat::Kitti,
-                        (None, found) => {
-                            return Err(parse_error(
-                                self.line,
-                                1,
-                                ParseProblem::UnknownWidth { found },
-                            ));
-                        }
-                    };
-                    self.format = Some(format);
-                    let mut out = Output::default();
-                    add_row(format, &row, line, self.line, &mut out)?;
-                    self.out.append(out);
-                }
-                rest = tail;
+        let mut rest = block;
+        while !rest.is_empty() && self.format.is_none() {
+            let end = memchr::memchr(b'\n', rest).map_or(rest.len(), |i| i + 1);
+            let at = self.consumed + (block.len() - rest.len());
+            let line = text(&rest[..end], at)?;
+            rest = &rest[end..];
+            self.line += 1;
+            self.euroc_header |= is_euroc_header(line);
+            if let Some(row) = parse_row(line, self.line)? {
+                let format = match (self.forced, row.width) {
+                    (Some(f), _) => f,
+                    _ if self.euroc_header || looks_euroc(line, &row) => InputFormat::Euroc,
+                    (None, 4) => InputFormat::Seed,
+                    (None, 8) => InputFormat::Tum,
+                    (None, 12) => InputFormat::Kitti,
+                    (None, found) => {
+                        return Err(parse_error(
+                            self.line,
+                            1,
+                            ParseProblem::UnknownWidth { found },
+                        ));
+                    }
+                };
+                self.format = Some(format);
+                add_row(format, &row, line, self.line, &mut self.out)?;
             }
         }
         let Some(format) = self.format else {
             self.consumed += block.len();
             return Ok(());
         };
+        let start = self.consumed + (block.len() - rest.len());
         let pieces = split_lines(
             rest,
             PIECE.max(rest.len() / (4 * rayon::current_num_threads()).max(1)),
         );
-        let mut first_lines = Vec::with_capacity(pieces.len());
+        // text and line counts first, so that a binary byte anywhere in the block is
+        // reported as such, and each piece knows its first line
+        let checked: Vec<Result<(&str, usize), MotionError>> = pieces
+            .par_iter()
+            .map(|&(offset, piece)| {
+                let t = text(piece, start + offset)?;
+                Ok((t, memchr::memchr_iter(b'\n', piece).count()))
+            })
+            .collect();
+        let mut texts = Vec::with_capacity(pieces.len());
         let mut line = self.line;
-        for piece in &pieces {
-            first_lines.push(line + 1);
-            line += memchr::memchr_iter(b'\n', piece.as_bytes()).count();
+        for result in checked {
+            let (t, lines) = result?;
+            texts.push((t, line + 1));
+            line += lines;
         }
-        if pieces.last().is_some_and(|p| !p.ends_with('\n')) {
+        if rest.last().is_some_and(|&b| b != b'\n') {
             line += 1;
         }
-        let results: Vec<Result<Output, MotionError>> = pieces
-            .par_iter()
-            .zip(first_lines)
+        let results: Vec<Result<Output, MotionError>> = texts
+            .into_par_iter()
             .map(|(piece, first)| parse_piece(format, piece, first))
             .collect();
         for result in results {
@@ -251,7 +397,7 @@ impl Parser {
     fn finish(mut self) -> Result<Trajectory, MotionError> {
         let Some(format) = self.format else {
             let expected = self.forced.map_or(
-                "expected poses in the seed, TUM, KITTI or JSON format",
+                "expected poses in the seed, TUM, EuRoC, KITTI or JSON format",
                 InputFormat::example,
             );
             return Err(MotionError::Empty { expected });
@@ -276,7 +422,7 @@ impl Parser {
             });
         }
         Ok(Trajectory {
-            timestamps: (format == InputFormat::Tum).then_some(out.timestamps),
+            timestamps: format.time_unit().map(|_| out.times.finish()),
             poses: out.poses,
             format,
             lines: out.lines,
@@ -309,7 +455,8 @@ impl Parser {
                     r.values,
                     [t.values[0], t.values[1], t.values[2]],
                     r.line as usize,
-                    1,
+                    "",
+                    0,
                 )?;
                 Ok((pose, norm4(&r.values)))
             })
@@ -325,24 +472,33 @@ impl Parser {
     }
 }
 
-/// Splits text into pieces of about `size` bytes that end at line ends.
-fn split_lines(text: &str, size: usize) -> Vec<&str> {
+/// Splits bytes into pieces of about `size` bytes that end at line ends, each with its
+/// offset.
+fn split_lines(bytes: &[u8], size: usize) -> Vec<(usize, &[u8])> {
     let mut pieces = Vec::new();
-    let mut rest = text;
-    while rest.len() > size {
-        match memchr::memchr(b'\n', &rest.as_bytes()[size..]) {
+    let mut offset = 0;
+    while bytes.len() - offset > size {
+        match memchr::memchr(b'\n', &bytes[offset + size..]) {
             Some(i) => {
-                let (piece, tail) = rest.split_at(size + i + 1);
-                pieces.push(piece);
-                rest = tail;
+                let end = offset + size + i + 1;
+                pieces.push((offset, &bytes[offset..end]));
+                offset = end;
             }
             None => break,
         }
     }
-    if !rest.is_empty() {
-        pieces.push(rest);
+    if offset < bytes.len() {
+        pieces.push((offset, &bytes[offset..]));
     }
     pieces
+}
+
+/// The bytes as text, or where they stop being text (`offset`: of `bytes` in the input).
+fn text(bytes: &[u8], offset: usize) -> Result<&str, MotionError> {
+    std::str::from_utf8(bytes).map_err(|e| MotionError::Binary {
+        offset: offset + e.valid_up_to(),
+        byte: bytes[e.valid_up_to()],
+    })
 }
 
 fn parse_piece(format: InputFormat, piece: &str, first_line: usize) -> Result<Output, MotionError> {
@@ -365,17 +521,28 @@ fn add_row(
 ) -> Result<(), MotionError> {
     let v = &row.values;
     let expected = format.width().unwrap_or(0);
-    if row.width != expected {
+    let fits = match format {
+        // further columns (velocities, biases) are ignored
+        InputFormat::Euroc => row.width >= expected,
+        _ => row.width == expected,
+    };
+    if !fits {
         // an extra value is pointed at; a missing one, at the line's end
         let column = if row.width > expected {
             row.starts[expected] as usize
         } else {
             line.trim_end().len()
         };
-        let problem = ParseProblem::WrongWidth {
-            found: row.width,
-            expected,
-            format,
+        let problem = match format {
+            InputFormat::Euroc => ParseProblem::TooFewColumns {
+                found: row.width,
+                expected,
+            },
+            _ => ParseProblem::WrongWidth {
+                found: row.width,
+                expected,
+                format,
+            },
         };
         return Err(parse_error(line_no, char_column(line, column), problem));
     }
@@ -388,15 +555,26 @@ fn add_row(
         }),
         InputFormat::Tum => {
             let q = [v[4], v[5], v[6], v[7]];
-            let pose = make_pose(
-                q,
-                [v[1], v[2], v[3]],
-                line_no,
-                char_column(line, row.starts[4] as usize),
-            )?;
+            let pose = make_pose(q, [v[1], v[2], v[3]], line_no, line, row.starts[4])?;
             Renormalised::note(&mut out.renormalised, out.poses.len(), norm4(&q));
             out.poses.push(pose);
-            out.timestamps.push(v[0]);
+            out.times.push_seconds(v[0], row.first(line));
+            out.lines.push(lno);
+        }
+        InputFormat::Euroc => {
+            let text = row.first(line);
+            let ns = parse_nanoseconds(text).ok_or_else(|| {
+                let problem = ParseProblem::Time(TimeProblem::NotNanoseconds {
+                    found: shorten(text),
+                });
+                parse_error(line_no, char_column(line, row.starts[0] as usize), problem)
+            })?;
+            // scalar first in the file, scalar last here
+            let q = [v[5], v[6], v[7], v[4]];
+            let pose = make_pose(q, [v[1], v[2], v[3]], line_no, line, row.starts[4])?;
+            Renormalised::note(&mut out.renormalised, out.poses.len(), norm4(&q));
+            out.poses.push(pose);
+            out.times.push_nanoseconds_text(ns, text);
             out.lines.push(lno);
         }
         InputFormat::Kitti => {
@@ -426,44 +604,86 @@ fn norm4(q: &[f64; 4]) -> f64 {
     q.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
 
-fn make_pose(q: [f64; 4], t: [f64; 3], line: usize, column: usize) -> Result<Pose, MotionError> {
-    Pose::try_from_xyzw(q, t).map_err(|problem| parse_error(line, column, problem.into()))
+/// The pose of a row; a bad pose is reported at byte `offset` of `text` (the column
+/// is counted only then).
+fn make_pose(
+    q: [f64; 4],
+    t: [f64; 3],
+    line: usize,
+    text: &str,
+    offset: u32,
+) -> Result<Pose, MotionError> {
+    Pose::try_from_xyzw(q, t)
+        .map_err(|problem| parse_error(line, char_column(text, offset as usize), problem.into()))
 }
 
-/// The values of a line, or `None` for a blank or comment line.
+/// The values of a line, or `None` for a blank or comment line. Each number is found
+/// and parsed in one pass (`fast_float2::parse_partial`); only a bad field is scanned
+/// again, to say what is wrong with it.
 fn parse_row(line: &str, line_no: usize) -> Result<Option<Row>, MotionError> {
-    let content = match memchr::memchr(b'#', line.as_bytes()) {
-        Some(i) => &line[..i],
-        None => line,
-    };
-    let bytes = content.as_bytes();
+    let bytes = line.as_bytes();
     let mut row = Row {
         values: [0.0; 12],
         starts: [0; 13],
+        first_end: 0,
         width: 0,
     };
+    let ends_field = |i: usize| bytes.get(i).is_none_or(|&b| is_separator(b) || b == b'#');
     let mut i = 0;
     while i < bytes.len() {
-        if is_separator(bytes[i]) {
+        let b = bytes[i];
+        if is_separator(b) {
             i += 1;
             continue;
         }
-        let start = i;
-        while i < bytes.len() && !is_separator(bytes[i]) {
-            i += 1;
+        if b == b'#' {
+            break;
         }
-        let field = &content[start..i];
+        let start = i;
+        let value = match fast_float2::parse_partial::<f64, _>(&bytes[i..]) {
+            Ok((v, n)) if v.is_finite() && ends_field(i + n) => {
+                i += n;
+                v
+            }
+            _ => {
+                while !ends_field(i) {
+                    i += 1;
+                }
+                parse_number(&line[start..i])
+                    .map_err(|p| parse_error(line_no, char_column(line, start), p))?
+            }
+        };
+        if row.width == 0 {
+            row.first_end = i as u32;
+        }
         if row.width < 13 {
             row.starts[row.width] = start as u32;
         }
-        let value =
-            parse_number(field).map_err(|p| parse_error(line_no, char_column(line, start), p))?;
         if row.width < 12 {
             row.values[row.width] = value;
         }
         row.width += 1;
     }
     Ok((row.width > 0).then_some(row))
+}
+
+/// `#timestamp,...` or `#timestamp [ns],...`: EuRoC's header (TUM's `# timestamp tx ..`
+/// has no comma).
+fn is_euroc_header(line: &str) -> bool {
+    line.trim_start()
+        .strip_prefix('#')
+        .is_some_and(|h| h.trim_start().starts_with("timestamp") && h.contains(','))
+}
+
+/// A comma-separated data line whose first value is an integer: EuRoC when the width
+/// fits no other format, or when the integer has the 16 or more digits of nanoseconds
+/// since 1970.
+fn looks_euroc(line: &str, row: &Row) -> bool {
+    let first = row.first(line);
+    line.contains(',')
+        && first.bytes().all(|b| b.is_ascii_digit())
+        && row.width >= 8
+        && (first.len() >= 16 || !matches!(row.width, 8 | 12))
 }
 
 #[inline]
@@ -646,6 +866,119 @@ mod tests {
         assert!(
             e.starts_with(&format!("line {}, column ", k - 5 + 2)),
             "{e}"
+        );
+    }
+
+    const EUROC_HEAD: &str = "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], q_RS_z [], v_RS_R_x [m s^-1]\n";
+
+    #[test]
+    fn euroc_reads_scalar_first_with_exact_nanoseconds() {
+        let text = format!(
+            "{EUROC_HEAD}1403636579758555392, 1, 2, 3, 0, 0, 0, 1, 9.5\n1403636579763555584,4,5,6,1,0,0,0,0.1,0.2\n"
+        );
+        let t = parse_poses(text.as_bytes(), None).unwrap();
+        assert_eq!(t.format, InputFormat::Euroc);
+        // w x y z = 0 0 0 1: a half turn about z, stored x y z w
+        assert_eq!(t.poses[0].rotation_xyzw(), [0., 0., 1., 0.]);
+        assert_eq!(t.poses[1].rotation_xyzw(), [0., 0., 0., 1.]);
+        assert_eq!(t.poses[1].translation().as_slice(), &[4., 5., 6.]);
+        let times = t.timestamps.as_ref().unwrap();
+        assert_eq!(
+            times.nanoseconds(),
+            Some(&[1_403_636_579_758_555_392, 1_403_636_579_763_555_584][..])
+        );
+        assert_eq!(times.text(1), "1403636579763555584");
+        assert_eq!(times.seconds_since_first(1), 0.005_000_192);
+        // a header is not needed when the stamps look like nanoseconds
+        let bare = "1403636579758555392,1,2,3,1,0,0,0\n";
+        assert_eq!(
+            parse_poses(bare.as_bytes(), None).unwrap().format,
+            InputFormat::Euroc
+        );
+        // nor when the width fits no other format
+        let wide = "5,1,2,3,1,0,0,0,0,0,0,0,0,0,0,0,0\n";
+        assert_eq!(
+            parse_poses(wide.as_bytes(), None).unwrap().format,
+            InputFormat::Euroc
+        );
+        // TUM's own header is not EuRoC's, and comma TUM with small times stays TUM
+        let tum = "# timestamp tx ty tz qx qy qz qw\n1,1,2,3,0,0,0,1\n";
+        assert_eq!(
+            parse_poses(tum.as_bytes(), None).unwrap().format,
+            InputFormat::Tum
+        );
+        let forced = parse_poses(b"1,1,2,3,1,0,0,0\n", Some(InputFormat::Euroc)).unwrap();
+        assert_eq!(forced.poses[0].rotation_xyzw(), [0., 0., 0., 1.]);
+    }
+
+    #[test]
+    fn euroc_errors_name_line_and_column() {
+        let e = |body: &str| err(&format!("{EUROC_HEAD}{body}"));
+        assert_eq!(
+            e("1,1,2,3,1,0,0,0\n2,1,2,3,1,0,0\n"),
+            "line 3, column 14: found 7 values on this line, expected at least 8 (euroc format: `timestamp,px,py,pz,qw,qx,qy,qz`, further columns ignored)"
+        );
+        assert!(
+            e("1,1,2,3,1,0,0,0\n2.5, 1,2,3,1,0,0,0\n")
+                .starts_with("line 3, column 1: `2.5` is not a time in nanoseconds"),
+        );
+        assert!(
+            e("-1,1,2,3,1,0,0,0\n")
+                .starts_with("line 2, column 1: `-1` is not a time in nanoseconds")
+        );
+        assert!(
+            e("1, 1, 2, 3, 0, 0, 0, 0\n")
+                .starts_with("line 2, column 13: the rotation quaternion has norm 0e0")
+        );
+        assert!(e("").starts_with("the input holds no poses"));
+    }
+
+    #[test]
+    fn times_files_one_per_line_or_poses() {
+        let t = read_times(
+            &b"# times\n\n0.5\n  1.25 # c\n1.25\n"[..],
+            TimeUnit::Seconds,
+        )
+        .unwrap();
+        assert_eq!(t.seconds(), Some(&[0.5, 1.25, 1.25][..]));
+        assert_eq!(t.text(1), "1.25");
+        let ns = read_times(&b"1403636579758555392\n7\n"[..], TimeUnit::Nanoseconds).unwrap();
+        assert_eq!(ns.nanoseconds(), Some(&[1_403_636_579_758_555_392, 7][..]));
+        // a TUM file's times, as nanoseconds for EuRoC input
+        let tum = b"# timestamp tx ty tz qx qy qz qw\n1311868229.5760 0 0 0 0 0 0 1\n";
+        let t = read_times(&tum[..], TimeUnit::Nanoseconds).unwrap();
+        assert_eq!(t.nanoseconds(), Some(&[1_311_868_229_576_000_000][..]));
+        let t = read_times(&tum[..], TimeUnit::Seconds).unwrap();
+        assert_eq!(t.text(0), "1311868229.5760");
+        let json = br#"{"poses": [{"rotation": [0,0,0,1], "translation": [0,0,0], "time": 2.5}]}"#;
+        assert_eq!(
+            read_times(&json[..], TimeUnit::Seconds).unwrap().seconds(),
+            Some(&[2.5][..])
+        );
+        let bad = |text: &[u8], unit| read_times(text, unit).unwrap_err().to_string();
+        assert_eq!(
+            bad(b"1\nx\n", TimeUnit::Seconds),
+            "line 2, column 1: expected a number, found `x`"
+        );
+        assert!(
+            bad(b"1\n  NaN\n", TimeUnit::Seconds)
+                .starts_with("line 2, column 3: `NaN` is not a finite number")
+        );
+        assert!(
+            bad(b"1\n2.5\n", TimeUnit::Nanoseconds)
+                .starts_with("line 2, column 1: `2.5` is not a time in nanoseconds")
+        );
+        assert!(
+            bad(b"# none\n\n", TimeUnit::Seconds)
+                .starts_with("the input holds no poses: expected one time per line")
+        );
+        assert!(
+            bad(b"1 0 0 0 0 1 0 0 0 0 1 0\n", TimeUnit::Seconds)
+                .starts_with("this kitti pose file carries no timestamps")
+        );
+        assert!(
+            bad(b"-1.5 0 0 0 0 0 0 1\n", TimeUnit::Nanoseconds)
+                .starts_with("line 1, column 1: `-1.5` is not a time in nanoseconds")
         );
     }
 

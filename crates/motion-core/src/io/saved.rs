@@ -13,6 +13,7 @@ use std::io::Read;
 
 use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, MapAccess, SeqAccess, Visitor};
 
+use super::{Time, TimeSpan, TimeUnit};
 use crate::bspline::basis::MAX_DEGREE;
 use crate::bspline::{BSplineCurve, KnotVector, check_weights};
 use crate::design::{Design, Mode, Residual, Residuals};
@@ -29,8 +30,8 @@ pub struct SavedMotion {
     /// The motion, the job that made it and its data parameters; `flipped` is empty
     /// (no poses were aligned to read it).
     pub design: Design,
-    /// `(tau_0, tau_m)` when the data parameters were times.
-    pub time_span: Option<(f64, f64)>,
+    /// `(tau_0, tau_m)` when the data parameters were times, in their unit.
+    pub time_span: Option<TimeSpan>,
     /// The fit's residuals, when the file has them.
     pub residuals: Option<Residuals>,
 }
@@ -155,7 +156,8 @@ struct Fields {
     control_points: Option<Vec<Point8>>,
     weights: Option<Vec<f64>>,
     params: Option<Vec<f64>>,
-    time_span: Option<Vec<f64>>,
+    time_span: Option<Vec<serde_json::Number>>,
+    time_unit: Option<TimeUnit>,
     residuals: Option<Vec<Residual>>,
 }
 
@@ -282,9 +284,23 @@ impl Fields {
                 ),
             ));
         }
+        let unit = self.time_unit.unwrap_or(TimeUnit::Seconds);
+        let time = |n: &serde_json::Number| match unit {
+            TimeUnit::Seconds => n.as_f64().filter(|v| v.is_finite()).map(Time::Seconds),
+            TimeUnit::Nanoseconds => n.as_i64().map(Time::Nanoseconds),
+        };
         let time_span = match self.time_span.as_deref() {
             None => None,
-            Some(&[t0, t1]) if t0.is_finite() && t1.is_finite() && t0 < t1 => Some((t0, t1)),
+            Some([t0, t1]) => match (time(t0), time(t1)) {
+                (Some(first), Some(last)) if first < last => Some(TimeSpan { first, last }),
+                _ => {
+                    return Err(invalid(
+                        "time_span",
+                        "give [first, last], the first and last timestamps, first < last \
+                         (integers for time_unit \"ns\")",
+                    ));
+                }
+            },
             Some(_) => {
                 return Err(invalid(
                     "time_span",
@@ -357,17 +373,25 @@ impl<'de> Visitor<'de> for Top<'_> {
                 "method" => f.method.replace(map.next_value().map_err(fail)?).is_some(),
                 "degree" => f.degree.replace(map.next_value().map_err(fail)?).is_some(),
                 "radius" => f.radius.replace(map.next_value().map_err(fail)?).is_some(),
-                "knots" | "weights" | "params" | "time_span" => {
+                "knots" | "weights" | "params" => {
                     let seed = Numbers { key, failure };
                     let values = Some(map.next_value_seed(seed).map_err(fail)?);
                     let slot = match key {
                         "knots" => &mut f.knots,
                         "weights" => &mut f.weights,
-                        "params" => &mut f.params,
-                        _ => &mut f.time_span,
+                        _ => &mut f.params,
                     };
                     std::mem::replace(slot, values).is_some()
                 }
+                // exact: nanoseconds beyond 2^53 stay integers
+                "time_span" => f
+                    .time_span
+                    .replace(map.next_value().map_err(fail)?)
+                    .is_some(),
+                "time_unit" => f
+                    .time_unit
+                    .replace(map.next_value().map_err(fail)?)
+                    .is_some(),
                 "control_points" => {
                     let seed = Points { failure };
                     let points = map.next_value_seed(seed).map_err(fail)?;
@@ -520,7 +544,7 @@ mod tests {
     use super::*;
     use crate::Pose;
     use crate::design::{ControlOptions, FitOptions, Parametrization, control_motion, fit};
-    use crate::io::{Export, OutputFormat, write_motion};
+    use crate::io::{Export, OutputFormat, Timestamps, write_motion};
 
     fn poses() -> Vec<Pose> {
         (0..9)
@@ -537,7 +561,7 @@ mod tests {
 
     fn saved(
         design: &Design,
-        time_span: Option<(f64, f64)>,
+        time_span: Option<TimeSpan>,
         residuals: Option<&Residuals>,
     ) -> Vec<u8> {
         let export = Export {
@@ -565,9 +589,10 @@ mod tests {
             params: Parametrization::Time,
             ..FitOptions::default()
         };
+        let times = Timestamps::from_seconds(times).unwrap();
         let design = fit(&poses, Some(&times), &options).unwrap();
         let residuals = design.residuals(&poses).unwrap().unwrap();
-        String::from_utf8(saved(&design, Some((100.0, 106.4)), Some(&residuals))).unwrap()
+        String::from_utf8(saved(&design, times.span(), Some(&residuals))).unwrap()
     }
 
     fn error(text: &str) -> (String, String) {
@@ -675,7 +700,13 @@ mod tests {
     fn time_span_and_residuals_come_back() {
         let text = text();
         let back = parse_motion(text.as_bytes()).unwrap();
-        assert_eq!(back.time_span, Some((100.0, 106.4)));
+        assert_eq!(
+            back.time_span,
+            Some(TimeSpan {
+                first: Time::Seconds(100.0),
+                last: Time::Seconds(106.4)
+            })
+        );
         assert_eq!(back.residuals.as_ref().unwrap().per_pose.len(), 9);
         assert_eq!(back.design.mode, Mode::Approximation);
         // and write again to the same text
@@ -814,6 +845,7 @@ mod tests {
             ("mode", "\"fit\"", "mode", "unknown mode"),
             ("params", "[0, 0.5, 0.4]", "params[2]", "not below"),
             ("time_span", "[1, 1]", "time_span", "first < last"),
+            ("time_unit", "\"ns\"", "time_span", "integers for time_unit"),
             (
                 "control_points",
                 "[[1, 2, 3]]",

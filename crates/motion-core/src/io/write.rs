@@ -1,4 +1,5 @@
-//! Writers: sampled motions as CSV, JSON, TUM or glTF, and poses in every input format.
+//! Writers: sampled motions as CSV, JSON, TUM, EuRoC or glTF, and poses in every input
+//! format.
 //!
 //! Frames are sampled and formatted in chunks on all cores and written in order, so
 //! memory holds a few chunks, never the whole output.
@@ -12,7 +13,8 @@ use std::str::FromStr;
 use rayon::prelude::*;
 
 use super::gltf::{AnimatedBody, DEFAULT_DURATION, GltfContainer, GltfScene, write_gltf};
-use super::{InputFormat, MOTION_FILE_VERSION, UpAxis};
+use super::time::ns_to_decimal_seconds;
+use super::{InputFormat, MOTION_FILE_VERSION, Time, TimeSpan, TimeUnit, Timestamps, UpAxis};
 use crate::design::{Design, Mode, Residuals};
 use crate::{DerivativeOrder, Frame, Method, MotionError, Pose, PoseProblem, check_resolution};
 
@@ -35,11 +37,24 @@ pub enum OutputFormat {
     Glb,
     /// glTF 2.0 JSON with the buffer embedded.
     Gltf,
+    /// EuRoC's header, then `timestamp,px,py,pz,qw,qx,qy,qz` per frame (integer
+    /// nanoseconds, quaternion scalar first).
+    Euroc,
 }
+
+/// The header of EuRoC files (docs/math.md §13).
+pub const EUROC_HEADER: &str = "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z []";
 
 impl OutputFormat {
     /// All formats.
-    pub const ALL: [OutputFormat; 5] = [Self::Csv, Self::Json, Self::Tum, Self::Glb, Self::Gltf];
+    pub const ALL: [OutputFormat; 6] = [
+        Self::Csv,
+        Self::Json,
+        Self::Tum,
+        Self::Euroc,
+        Self::Glb,
+        Self::Gltf,
+    ];
 
     /// The name used on command lines.
     pub fn name(self) -> &'static str {
@@ -47,6 +62,7 @@ impl OutputFormat {
             Self::Csv => "csv",
             Self::Json => "json",
             Self::Tum => "tum",
+            Self::Euroc => "euroc",
             Self::Glb => "glb",
             Self::Gltf => "gltf",
         }
@@ -58,7 +74,8 @@ impl OutputFormat {
     }
 
     /// The format a file name's extension asks for: `.csv`, `.json`, `.tum`/`.txt`,
-    /// `.glb` or `.gltf`.
+    /// `.glb` or `.gltf` (EuRoC files are `.csv` too: they are asked for by name, never
+    /// by extension).
     pub fn from_path(path: &Path) -> Option<Self> {
         match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
             "csv" => Some(Self::Csv),
@@ -84,7 +101,7 @@ impl FromStr for OutputFormat {
             .into_iter()
             .find(|f| f.name() == s)
             .ok_or_else(|| {
-                format!("unknown output format `{s}`: choose csv, json, tum, glb or gltf")
+                format!("unknown output format `{s}`: choose csv, json, tum, euroc, glb or gltf")
             })
     }
 }
@@ -98,9 +115,9 @@ pub struct Export<'a> {
     pub resolution: usize,
     /// Append the linear and angular velocity to each frame.
     pub velocities: bool,
-    /// `(tau_0, tau_m)` when the parameters came from timestamps: TUM timestamps become
-    /// `tau_0 + u (tau_m - tau_0)` and velocities are per second.
-    pub time_span: Option<(f64, f64)>,
+    /// `(tau_0, tau_m)` when the parameters came from timestamps: TUM and EuRoC
+    /// timestamps become `tau_0 + u (tau_m - tau_0)` and velocities are per second.
+    pub time_span: Option<TimeSpan>,
     /// The fit's residuals, for JSON.
     pub residuals: Option<&'a Residuals>,
     /// The animation's length and axes, for glTF.
@@ -127,17 +144,39 @@ impl Default for GltfOptions {
 }
 
 impl Export<'_> {
-    fn timestamp(&self, u: f64) -> f64 {
+    /// The time of parameter `u` in seconds: `u` itself without a time span.
+    fn seconds_at(&self, u: f64, buf: &mut Vec<u8>, num: &mut Num) {
+        match self.time_span.map(|s| s.time_at(u)) {
+            Some(Time::Nanoseconds(ns)) => {
+                let mut text = String::new();
+                ns_to_decimal_seconds(ns, &mut text);
+                buf.extend_from_slice(text.as_bytes());
+            }
+            Some(Time::Seconds(s)) => num.put(buf, s),
+            None => num.put(buf, u),
+        }
+    }
+
+    /// The time of parameter `u` in integer nanoseconds, `tau_0 + round(u T)` in
+    /// integers; a span in seconds is converted first (each end to the nanosecond of its
+    /// shortest decimal). Without a span, `u` seconds.
+    fn nanoseconds_at(&self, u: f64) -> i64 {
         match self.time_span {
-            Some((t0, t1)) => t0 + u * (t1 - t0),
-            None => u,
+            Some(span) => {
+                let ns = TimeSpan {
+                    first: span.first.to_unit(TimeUnit::Nanoseconds),
+                    last: span.last.to_unit(TimeUnit::Nanoseconds),
+                };
+                ns.time_at(u).nanoseconds()
+            }
+            None => (u * 1e9).round() as i64,
         }
     }
 
     /// Velocities are per unit `u`; per second when `u` came from time.
     fn velocity_scale(&self) -> f64 {
-        match self.time_span {
-            Some((t0, t1)) if t1 > t0 => 1.0 / (t1 - t0),
+        match self.time_span.map(|s| s.seconds()) {
+            Some(seconds) if seconds > 0.0 => 1.0 / seconds,
             _ => 1.0,
         }
     }
@@ -175,6 +214,7 @@ pub fn write_motion<W: Write + ?Sized>(
     match format {
         OutputFormat::Csv => write_csv(export, out)?,
         OutputFormat::Tum => write_tum(export, out)?,
+        OutputFormat::Euroc => write_euroc(export, out)?,
         OutputFormat::Json => write_json(export, out)?,
         OutputFormat::Glb => write_gltf_motion(export, GltfContainer::Glb, out)?,
         OutputFormat::Gltf => write_gltf_motion(export, GltfContainer::Gltf, out)?,
@@ -218,7 +258,7 @@ fn write_csv<W: Write + ?Sized>(export: &Export, out: &mut W) -> Result<(), Moti
 fn write_tum<W: Write + ?Sized>(export: &Export, out: &mut W) -> Result<(), MotionError> {
     out.write_all(b"# timestamp tx ty tz qx qy qz qw\n")?;
     write_frames(export, out, |f, buf, num| {
-        num.put(buf, export.timestamp(f.u));
+        export.seconds_at(f.u, buf, num);
         for x in f
             .pose
             .translation()
@@ -230,6 +270,30 @@ fn write_tum<W: Write + ?Sized>(export: &Export, out: &mut W) -> Result<(), Moti
         }
         buf.push(b'\n');
     })
+}
+
+fn write_euroc<W: Write + ?Sized>(export: &Export, out: &mut W) -> Result<(), MotionError> {
+    out.write_all(EUROC_HEADER.as_bytes())?;
+    out.write_all(b"\n")?;
+    write_frames(export, out, |f, buf, num| {
+        euroc_row(buf, num, export.nanoseconds_at(f.u), &f.pose);
+    })
+}
+
+/// `ns,px,py,pz,qw,qx,qy,qz`.
+fn euroc_row(buf: &mut Vec<u8>, num: &mut Num, ns: i64, pose: &Pose) {
+    buf.extend_from_slice(itoa::Buffer::new().format(ns).as_bytes());
+    euroc_fields(buf, num, pose);
+}
+
+/// `,px,py,pz,qw,qx,qy,qz` and the line's end.
+fn euroc_fields(buf: &mut Vec<u8>, num: &mut Num, pose: &Pose) {
+    let q = pose.rotation_xyzw();
+    for x in pose.translation().iter().chain(&[q[3], q[0], q[1], q[2]]) {
+        buf.push(b',');
+        num.put(buf, *x);
+    }
+    buf.push(b'\n');
 }
 
 fn write_json<W: Write + ?Sized>(export: &Export, out: &mut W) -> Result<(), MotionError> {
@@ -254,9 +318,21 @@ fn write_json<W: Write + ?Sized>(export: &Export, out: &mut W) -> Result<(), Mot
         head.extend_from_slice(b",\"params\":");
         num.array(&mut head, params);
     }
-    if let Some((t0, t1)) = export.time_span {
-        head.extend_from_slice(b",\"time_span\":");
-        num.array(&mut head, &[t0, t1]);
+    if let Some(span) = export.time_span {
+        // in the input's unit, nanoseconds as exact integers
+        head.extend_from_slice(b",\"time_span\":[");
+        for (i, t) in [span.first, span.last].into_iter().enumerate() {
+            if i > 0 {
+                head.push(b',');
+            }
+            match t {
+                Time::Seconds(s) => num.put(&mut head, s),
+                Time::Nanoseconds(ns) => {
+                    head.extend_from_slice(itoa::Buffer::new().format(ns).as_bytes())
+                }
+            }
+        }
+        head.extend_from_slice(format!("],\"time_unit\":\"{}\"", span.unit()).as_bytes());
     }
     head.extend_from_slice(b",\"control_points\":[");
     for (i, p) in curve.control_points().iter().enumerate() {
@@ -336,7 +412,7 @@ fn write_gltf_motion<W: Write + ?Sized>(
     }
     // key times tau - tau_0 = u (tau_m - tau_0), else u times the duration
     let span = match export.time_span {
-        Some((t0, t1)) => t1 - t0,
+        Some(span) => span.seconds(),
         None => duration,
     };
     let too_large = |count| MotionError::TooLarge {
@@ -471,29 +547,43 @@ impl Num {
 }
 
 /// Writes poses in one of the input formats, so that they read back as they are.
-/// TUM files take `timestamps`, or the pose index when there are none; JSON carries
-/// them when given.
+/// TUM and EuRoC files take `timestamps` (their text unchanged in the format's own
+/// unit, converted exactly otherwise), or the pose index when there are none; JSON
+/// carries them, in seconds, when given.
 ///
 /// ```
-/// use motion_core::{Pose, io::{parse_poses, write_poses, InputFormat}};
+/// use motion_core::{Pose, io::{parse_poses, write_poses, InputFormat, Timestamps}};
 /// let poses = vec![Pose::identity(), Pose::try_from_xyzw([0., 1., 0., 1.], [1., 2., 3.]).unwrap()];
 /// let mut out = Vec::new();
 /// write_poses(&poses, None, InputFormat::Seed, &mut out).unwrap();
 /// let back = parse_poses(&out, None).unwrap().poses;
 /// assert!(back.iter().zip(&poses).all(|(a, b)| a.approx_eq(b, 1e-15)));
+///
+/// let times = Timestamps::from_nanoseconds(vec![1_403_636_579_758_555_392, 1_403_636_579_763_555_584]);
+/// let mut out = Vec::new();
+/// write_poses(&poses, Some(&times), InputFormat::Euroc, &mut out).unwrap();
+/// let text = String::from_utf8(out).unwrap();
+/// assert_eq!(text.lines().nth(2).unwrap(), "1403636579763555584,1.0,2.0,3.0,0.7071067811865475,0.0,0.7071067811865475,0.0");
 /// ```
 ///
 /// # Errors
 /// [`MotionError::TimestampCount`] unless there is one timestamp per pose,
-/// [`MotionError::InvalidPose`] for a NaN or infinite translation or timestamp (it
-/// would not read back), and [`MotionError::Io`] when writing fails.
+/// [`MotionError::InvalidPose`] for a NaN or infinite translation (it would not read
+/// back), [`MotionError::InvalidTime`] when times in seconds cannot be nanoseconds
+/// (EuRoC: negative, or beyond i64), and [`MotionError::Io`] when writing fails.
 pub fn write_poses<W: Write + ?Sized>(
     poses: &[Pose],
-    timestamps: Option<&[f64]>,
+    timestamps: Option<&Timestamps>,
     format: InputFormat,
     out: &mut W,
 ) -> Result<(), MotionError> {
     check_writable(poses, timestamps)?;
+    // the times in the format's own unit, texts kept
+    let converted = match (timestamps, format.time_unit()) {
+        (Some(t), Some(unit)) if t.unit() != unit => Some(t.to_unit(unit)?),
+        _ => None,
+    };
+    let times = converted.as_ref().or(timestamps);
     let mut buf = Vec::with_capacity(poses.len() * 120);
     let num = &mut Num::default();
     let row = |buf: &mut Vec<u8>, num: &mut Num, values: &[f64], sep: u8| {
@@ -505,7 +595,6 @@ pub fn write_poses<W: Write + ?Sized>(
         }
         buf.push(b'\n');
     };
-    let time = |k: usize| timestamps.and_then(|t| t.get(k).copied());
     match format {
         InputFormat::Seed => {
             for p in poses {
@@ -519,22 +608,29 @@ pub fn write_poses<W: Write + ?Sized>(
         InputFormat::Tum => {
             buf.extend_from_slice(b"# timestamp tx ty tz qx qy qz qw\n");
             for (k, p) in poses.iter().enumerate() {
+                match times {
+                    Some(t) => buf.extend_from_slice(t.text(k).as_bytes()),
+                    None => num.put(&mut buf, k as f64),
+                }
                 let (t, q) = (p.translation(), p.rotation_xyzw());
+                buf.push(b' ');
                 row(
                     &mut buf,
                     num,
-                    &[
-                        time(k).unwrap_or(k as f64),
-                        t.x,
-                        t.y,
-                        t.z,
-                        q[0],
-                        q[1],
-                        q[2],
-                        q[3],
-                    ],
+                    &[t.x, t.y, t.z, q[0], q[1], q[2], q[3]],
                     b' ',
                 );
+            }
+        }
+        InputFormat::Euroc => {
+            buf.extend_from_slice(EUROC_HEADER.as_bytes());
+            buf.push(b'\n');
+            for (k, p) in poses.iter().enumerate() {
+                match times {
+                    Some(t) => buf.extend_from_slice(t.text(k).as_bytes()),
+                    None => buf.extend_from_slice(itoa::Buffer::new().format(k).as_bytes()),
+                }
+                euroc_fields(&mut buf, num, p);
             }
         }
         InputFormat::Kitti => {
@@ -554,9 +650,9 @@ pub fn write_poses<W: Write + ?Sized>(
                 num.array(&mut buf, &p.rotation_xyzw());
                 buf.extend_from_slice(b", \"translation\": ");
                 num.array(&mut buf, &[t.x, t.y, t.z]);
-                if let Some(t) = time(k) {
+                if let Some(t) = times.and_then(|t| t.get(k)) {
                     buf.extend_from_slice(b", \"time\": ");
-                    num.put(&mut buf, t);
+                    num.put(&mut buf, t.as_seconds());
                 }
                 buf.extend_from_slice(if k + 1 < poses.len() { b"},\n" } else { b"}\n" });
             }
@@ -569,7 +665,7 @@ pub fn write_poses<W: Write + ?Sized>(
 }
 
 /// Poses and timestamps that a pose file can hold: finite numbers, one time per pose.
-fn check_writable(poses: &[Pose], timestamps: Option<&[f64]>) -> Result<(), MotionError> {
+fn check_writable(poses: &[Pose], timestamps: Option<&Timestamps>) -> Result<(), MotionError> {
     let invalid = |index, part| MotionError::InvalidPose {
         index,
         problem: PoseProblem::NonFinite { part },
@@ -580,16 +676,14 @@ fn check_writable(poses: &[Pose], timestamps: Option<&[f64]>) -> Result<(), Moti
     {
         return Err(invalid(index, "translation"));
     }
-    if let Some(t) = timestamps {
-        if t.len() != poses.len() {
-            return Err(MotionError::TimestampCount {
-                found: t.len(),
-                poses: poses.len(),
-            });
-        }
-        if let Some(index) = t.iter().position(|v| !v.is_finite()) {
-            return Err(invalid(index, "timestamp"));
-        }
+    // Timestamps are finite by construction
+    if let Some(t) = timestamps
+        && t.len() != poses.len()
+    {
+        return Err(MotionError::TimestampCount {
+            found: t.len(),
+            poses: poses.len(),
+        });
     }
     Ok(())
 }
@@ -701,14 +795,18 @@ mod tests {
         let text = export_to(OutputFormat::Tum, false, 20);
         let back = parse_poses(text.as_bytes(), None).unwrap();
         assert_eq!(back.poses.len(), 21);
-        assert_eq!(back.timestamps.as_ref().unwrap()[20], 1.0);
+        assert_eq!(
+            back.timestamps.as_ref().unwrap().get(20),
+            Some(Time::Seconds(1.0))
+        );
         assert!(back.poses[0].approx_eq(&poses()[0], 1e-15));
     }
 
     #[test]
     fn poses_round_trip_through_every_format() {
         let poses = poses();
-        let times: Vec<f64> = (0..poses.len()).map(|k| 10.0 + k as f64 * 0.25).collect();
+        let values: Vec<f64> = (0..poses.len()).map(|k| 10.0 + k as f64 * 0.25).collect();
+        let times = Timestamps::from_seconds(values.clone()).unwrap();
         for format in InputFormat::ALL {
             let mut out = Vec::new();
             write_poses(&poses, Some(&times), format, &mut out).unwrap();
@@ -717,8 +815,12 @@ mod tests {
             for (a, b) in back.poses.iter().zip(&poses) {
                 assert!(a.approx_eq(b, 1e-12), "{format}");
             }
-            if matches!(format, InputFormat::Tum | InputFormat::Json) {
-                assert_eq!(back.timestamps.as_deref(), Some(&times[..]));
+            let back_times = back.timestamps.map(|t| t.to_seconds());
+            match format {
+                InputFormat::Tum | InputFormat::Json | InputFormat::Euroc => {
+                    assert_eq!(back_times.as_deref(), Some(&values[..]), "{format}")
+                }
+                _ => assert_eq!(back_times, None),
             }
         }
     }

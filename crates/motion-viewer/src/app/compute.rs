@@ -13,6 +13,7 @@ use motion_core::design::{
     ControlOptions, Design, FitOptions, KnotPlacement, Parametrization, Residuals, control_motion,
     fit,
 };
+use motion_core::io::Timestamps;
 use motion_core::{Method, Pose};
 
 use super::state::Settings;
@@ -110,7 +111,7 @@ pub type Outcome = Result<Arc<MotionResult>, String>;
 pub fn compute(
     spec: &JobSpec,
     poses: &[Pose],
-    timestamps: Option<&[f64]>,
+    timestamps: Option<&Timestamps>,
 ) -> Result<MotionResult, String> {
     let start = Instant::now();
     let knots = spec.knots.parse::<KnotPlacement>()?;
@@ -231,7 +232,7 @@ pub struct Job {
     /// The poses (shared, not copied).
     pub poses: Arc<Vec<Pose>>,
     /// Their timestamps.
-    pub timestamps: Option<Arc<Vec<f64>>>,
+    pub timestamps: Option<Arc<Timestamps>>,
 }
 
 /// A finished job.
@@ -268,12 +269,8 @@ impl Worker {
                         latest[i] = Some(next);
                     }
                     for job in latest.into_iter().flatten() {
-                        let outcome = compute(
-                            &job.spec,
-                            &job.poses,
-                            job.timestamps.as_deref().map(Vec::as_slice),
-                        )
-                        .map(Arc::new);
+                        let outcome =
+                            compute(&job.spec, &job.poses, job.timestamps.as_deref()).map(Arc::new);
                         if done_tx
                             .send(Done {
                                 spec: job.spec,

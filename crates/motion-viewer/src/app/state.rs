@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use motion_core::design::{KnotPlacement, Parametrization, max_degree};
-use motion_core::io::{InputFormat, Trajectory};
+use motion_core::io::{InputFormat, Timestamps, Trajectory};
 use motion_core::{Method, Pose};
 use serde::{Deserialize, Serialize};
 
@@ -222,8 +222,8 @@ impl Document {
     }
 
     /// The timestamps, when the file carries them.
-    pub fn timestamps(&self) -> Option<&[f64]> {
-        self.trajectory.timestamps.as_deref()
+    pub fn timestamps(&self) -> Option<&Timestamps> {
+        self.trajectory.timestamps.as_ref()
     }
 
     /// The format the poses were read in.

@@ -105,8 +105,8 @@ fn input(app: &mut ViewerApp, ui: &mut Ui) {
         app.doc.poses.len(),
         t.format
     );
-    if let Some((t0, t1)) = t.time_span() {
-        info.push_str(&format!(", {:.3} s", t1 - t0));
+    if let Some(span) = t.time_span() {
+        info.push_str(&format!(", {:.3} s", span.seconds()));
     }
     ui.label(RichText::new(info).small());
     if let Some(r) = t.renormalised {

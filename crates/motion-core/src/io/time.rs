@@ -1,0 +1,679 @@
+//! Timestamps as pose files write them: the exact text, its unit, and exact
+//! differences (docs/math.md §8).
+//!
+//! TUM times are seconds, read as the nearest f64 and differenced in f64; EuRoC times
+//! are integer nanoseconds (about 1.4e18, beyond f64's 2^53) and are differenced in
+//! integers before any conversion to f64. Each time keeps the text it was read from, so
+//! that a file's `1311868229.5760` is written back as `1311868229.5760`.
+
+use std::fmt;
+
+use crate::MotionError;
+
+/// The unit of a file's timestamps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+pub enum TimeUnit {
+    /// Seconds, any decimal number (TUM, JSON).
+    #[serde(rename = "s")]
+    Seconds,
+    /// Integer nanoseconds (EuRoC).
+    #[serde(rename = "ns")]
+    Nanoseconds,
+}
+
+impl TimeUnit {
+    /// The unit's symbol: `s` or `ns`.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Self::Seconds => "s",
+            Self::Nanoseconds => "ns",
+        }
+    }
+}
+
+impl fmt::Display for TimeUnit {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.symbol())
+    }
+}
+
+/// One time (or a difference of two) in its unit.
+///
+/// Ordering compares values of one unit; times of different units are not ordered.
+#[derive(Debug, Clone, Copy, PartialEq, PartialOrd)]
+pub enum Time {
+    /// Seconds.
+    Seconds(f64),
+    /// Integer nanoseconds.
+    Nanoseconds(i64),
+}
+
+impl Time {
+    /// Its unit.
+    pub fn unit(self) -> TimeUnit {
+        match self {
+            Self::Seconds(_) => TimeUnit::Seconds,
+            Self::Nanoseconds(_) => TimeUnit::Nanoseconds,
+        }
+    }
+
+    /// The integer nanoseconds of this time (converted by [`Time::to_unit`]).
+    pub fn nanoseconds(self) -> i64 {
+        match self.to_unit(TimeUnit::Nanoseconds) {
+            Self::Nanoseconds(ns) => ns,
+            Self::Seconds(_) => 0,
+        }
+    }
+
+    /// The nearest f64 number of seconds.
+    pub fn as_seconds(self) -> f64 {
+        match self {
+            Self::Seconds(s) => s,
+            Self::Nanoseconds(ns) => ns as f64 / 1e9,
+        }
+    }
+
+    /// The same time in `unit`: nanoseconds become the nearest f64 seconds; seconds
+    /// become the nanosecond nearest to the shortest decimal that reads back as the
+    /// same f64 (so `1311868229.576` is `1311868229576000000` ns, not a neighbour f64
+    /// multiplication would round to), saturating at the ends of i64.
+    pub fn to_unit(self, unit: TimeUnit) -> Time {
+        match (self, unit) {
+            (Self::Seconds(s), TimeUnit::Nanoseconds) => Self::Nanoseconds(
+                decimal_seconds_to_ns(ryu::Buffer::new().format(s)).unwrap_or(if s < 0.0 {
+                    i64::MIN
+                } else {
+                    i64::MAX
+                }),
+            ),
+            (Self::Nanoseconds(_), TimeUnit::Seconds) => Self::Seconds(self.as_seconds()),
+            _ => self,
+        }
+    }
+
+    /// `self - earlier` in f64 seconds, taken exactly in integers for nanoseconds
+    /// before the one rounding to f64. `earlier` is converted to `self`'s unit first.
+    pub fn seconds_since(self, earlier: Time) -> f64 {
+        match (self, earlier.to_unit(self.unit())) {
+            (Self::Nanoseconds(a), Self::Nanoseconds(b)) => (a as i128 - b as i128) as f64 / 1e9,
+            (a, b) => a.as_seconds() - b.as_seconds(),
+        }
+    }
+}
+
+impl fmt::Display for Time {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Seconds(s) => write!(f, "{s} s"),
+            Self::Nanoseconds(ns) => write!(f, "{ns} ns"),
+        }
+    }
+}
+
+/// The first and last time of a trajectory, which define time parameters
+/// `u(tau) = (tau - tau_0) / (tau_m - tau_0)` (docs/math.md §8).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeSpan {
+    /// `tau_0`.
+    pub first: Time,
+    /// `tau_m`.
+    pub last: Time,
+}
+
+impl TimeSpan {
+    /// The span's unit (that of `first`).
+    pub fn unit(&self) -> TimeUnit {
+        self.first.unit()
+    }
+
+    /// `tau_m - tau_0` in seconds.
+    pub fn seconds(&self) -> f64 {
+        self.last.seconds_since(self.first)
+    }
+
+    /// The curve parameter of time `tau`: `(tau - tau_0) / (tau_m - tau_0)`, the
+    /// difference taken in the span's unit (integers for nanoseconds), at most 1.
+    /// Data parameters are computed by this very function, so sampling at a pose's own
+    /// time returns that pose. A time outside the span gives `u` outside `[0, 1]`; a
+    /// span of zero length gives NaN.
+    ///
+    /// ```
+    /// use motion_core::io::{Time, TimeSpan};
+    /// let span = TimeSpan { first: Time::Nanoseconds(1_403_636_579_758_555_392), last: Time::Nanoseconds(1_403_636_579_768_555_392) };
+    /// assert_eq!(span.parameter(Time::Nanoseconds(1_403_636_579_761_055_392)), 0.25);
+    /// assert_eq!(span.parameter(span.last), 1.0);
+    /// ```
+    pub fn parameter(&self, tau: Time) -> f64 {
+        let unit = self.unit();
+        let (tau, last) = (tau.to_unit(unit), self.last.to_unit(unit));
+        let (elapsed, total) = match (tau, last, self.first) {
+            (Time::Nanoseconds(t), Time::Nanoseconds(l), Time::Nanoseconds(f)) => (
+                (t as i128 - f as i128) as f64,
+                (l as i128 - f as i128) as f64,
+            ),
+            (t, l, f) => (
+                t.as_seconds() - f.as_seconds(),
+                l.as_seconds() - f.as_seconds(),
+            ),
+        };
+        (elapsed / total).min(1.0)
+    }
+
+    /// Whether `tau_0 <= tau <= tau_m`, compared in the span's unit.
+    pub fn contains(&self, tau: Time) -> bool {
+        let unit = self.unit();
+        let tau = tau.to_unit(unit);
+        self.first <= tau && tau <= self.last.to_unit(unit)
+    }
+
+    /// The time at parameter `u`: `tau_0 + u (tau_m - tau_0)`, rounded to the nearest
+    /// nanosecond for nanosecond spans (`u` 0 and 1 give the ends exactly).
+    pub fn time_at(&self, u: f64) -> Time {
+        match (self.first, self.last.to_unit(self.unit())) {
+            (Time::Nanoseconds(f), Time::Nanoseconds(l)) => {
+                let offset = (u * (l as i128 - f as i128) as f64).round() as i128;
+                Time::Nanoseconds(
+                    (f as i128 + offset).clamp(i64::MIN as i128, i64::MAX as i128) as i64,
+                )
+            }
+            (_, l) if u == 1.0 => l,
+            (f, l) => Time::Seconds(f.as_seconds() + u * (l.as_seconds() - f.as_seconds())),
+        }
+    }
+}
+
+/// Per-pose timestamps: values in one unit, and the text each was read from, kept in
+/// one buffer (no allocation per time).
+///
+/// ```
+/// use motion_core::io::{Time, TimeUnit, Timestamps};
+/// let t = Timestamps::parse_texts(["1311868229.5760", "1311868229.6"], TimeUnit::Seconds).unwrap();
+/// assert_eq!(t.text(0), "1311868229.5760");
+/// assert_eq!(t.get(1), Some(Time::Seconds(1311868229.6)));
+/// let ns = Timestamps::from_nanoseconds(vec![1_403_636_579_758_555_392, 1_403_636_579_763_555_584]);
+/// assert_eq!(ns.text(1), "1403636579763555584");
+/// assert_eq!(ns.seconds_since_first(1), 0.005000192); // exact difference, one rounding
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Timestamps {
+    values: Values,
+    /// The texts, back to back.
+    text: String,
+    /// The end of text `k` in `text`; it starts where text `k - 1` ends.
+    ends: Vec<usize>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Values {
+    Seconds(Vec<f64>),
+    Nanoseconds(Vec<i64>),
+}
+
+impl Timestamps {
+    /// Times in seconds, their texts the shortest that read back to the same f64.
+    ///
+    /// # Errors
+    /// [`MotionError::InvalidPose`] for a NaN or infinite time (indexed by its pose).
+    pub fn from_seconds(values: Vec<f64>) -> Result<Self, MotionError> {
+        if let Some(index) = values.iter().position(|t| !t.is_finite()) {
+            return Err(MotionError::InvalidPose {
+                index,
+                problem: crate::error::PoseProblem::NonFinite { part: "timestamp" },
+            });
+        }
+        let mut builder = TimestampsBuilder::default();
+        let mut buf = ryu::Buffer::new();
+        for &v in &values {
+            builder.push_text(buf.format(if v == 0.0 { 0.0 } else { v }));
+        }
+        Ok(Self {
+            values: Values::Seconds(values),
+            text: builder.text,
+            ends: builder.ends,
+        })
+    }
+
+    /// Times in integer nanoseconds, their texts the decimal integers.
+    pub fn from_nanoseconds(values: Vec<i64>) -> Self {
+        let mut builder = TimestampsBuilder::default();
+        for &v in &values {
+            builder.push_text(itoa::Buffer::new().format(v));
+        }
+        Self {
+            values: Values::Nanoseconds(values),
+            text: builder.text,
+            ends: builder.ends,
+        }
+    }
+
+    /// Times parsed from their texts in `unit`, each text kept as given.
+    ///
+    /// # Errors
+    /// [`MotionError::InvalidTime`] naming the index of the first text that is not a
+    /// finite number (seconds) or a non-negative integer (nanoseconds).
+    pub fn parse_texts<'a>(
+        texts: impl IntoIterator<Item = &'a str>,
+        unit: TimeUnit,
+    ) -> Result<Self, MotionError> {
+        let mut builder = TimestampsBuilder::new(unit);
+        for (index, text) in texts.into_iter().enumerate() {
+            builder
+                .push(text)
+                .map_err(|problem| MotionError::InvalidTime { index, problem })?;
+        }
+        Ok(builder.finish())
+    }
+
+    /// How many times.
+    pub fn len(&self) -> usize {
+        self.ends.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.ends.is_empty()
+    }
+
+    /// Their unit.
+    pub fn unit(&self) -> TimeUnit {
+        match self.values {
+            Values::Seconds(_) => TimeUnit::Seconds,
+            Values::Nanoseconds(_) => TimeUnit::Nanoseconds,
+        }
+    }
+
+    /// Time `k`.
+    pub fn get(&self, k: usize) -> Option<Time> {
+        match &self.values {
+            Values::Seconds(v) => v.get(k).map(|&s| Time::Seconds(s)),
+            Values::Nanoseconds(v) => v.get(k).map(|&ns| Time::Nanoseconds(ns)),
+        }
+    }
+
+    /// The text time `k` was read from (or formatted as). Panics when `k >= len()`.
+    pub fn text(&self, k: usize) -> &str {
+        let start = if k == 0 { 0 } else { self.ends[k - 1] };
+        &self.text[start..self.ends[k]]
+    }
+
+    /// All times, in order.
+    pub fn iter(&self) -> impl ExactSizeIterator<Item = Time> + '_ {
+        (0..self.len()).map(|k| self.get(k).unwrap_or(Time::Seconds(f64::NAN)))
+    }
+
+    /// All times as f64 seconds (nearest; lossy for nanoseconds near 1.4e18).
+    pub fn to_seconds(&self) -> Vec<f64> {
+        match &self.values {
+            Values::Seconds(v) => v.clone(),
+            Values::Nanoseconds(v) => v.iter().map(|&ns| ns as f64 / 1e9).collect(),
+        }
+    }
+
+    /// The nanosecond values, when that is the unit.
+    pub fn nanoseconds(&self) -> Option<&[i64]> {
+        match &self.values {
+            Values::Nanoseconds(v) => Some(v),
+            Values::Seconds(_) => None,
+        }
+    }
+
+    /// The second values, when that is the unit.
+    pub fn seconds(&self) -> Option<&[f64]> {
+        match &self.values {
+            Values::Seconds(v) => Some(v),
+            Values::Nanoseconds(_) => None,
+        }
+    }
+
+    /// `tau_k - tau_0` in seconds, the difference exact in integers for nanoseconds.
+    /// Panics when `k >= len()`.
+    pub fn seconds_since_first(&self, k: usize) -> f64 {
+        match &self.values {
+            Values::Seconds(v) => v[k] - v[0],
+            Values::Nanoseconds(v) => (v[k] as i128 - v[0] as i128) as f64 / 1e9,
+        }
+    }
+
+    /// The first and last time, `None` when empty.
+    pub fn span(&self) -> Option<TimeSpan> {
+        Some(TimeSpan {
+            first: self.get(0)?,
+            last: self.get(self.len().checked_sub(1)?)?,
+        })
+    }
+
+    /// The same instants in `unit`, converted exactly from the decimal text: seconds
+    /// become integer nanoseconds (rounded to the nearest, ties away from zero, when the
+    /// text has more than nine decimals), nanoseconds become decimal seconds
+    /// (`1403636579758555392` -> `1403636579.758555392`).
+    ///
+    /// # Errors
+    /// [`MotionError::InvalidTime`] for a second count beyond the nanoseconds of i64, or
+    /// negative.
+    ///
+    /// ```
+    /// use motion_core::io::{TimeUnit, Timestamps};
+    /// let s = Timestamps::parse_texts(["1403636579.758555392", "0.5"], TimeUnit::Seconds).unwrap();
+    /// let ns = s.to_unit(TimeUnit::Nanoseconds).unwrap();
+    /// assert_eq!(ns.nanoseconds(), Some(&[1_403_636_579_758_555_392, 500_000_000][..]));
+    /// assert_eq!(ns.to_unit(TimeUnit::Seconds).unwrap().text(0), "1403636579.758555392");
+    /// ```
+    pub fn to_unit(&self, unit: TimeUnit) -> Result<Self, MotionError> {
+        if unit == self.unit() {
+            return Ok(self.clone());
+        }
+        let mut builder = TimestampsBuilder::new(unit);
+        let mut scratch = String::new();
+        for k in 0..self.len() {
+            let text = self.text(k);
+            let converted = match unit {
+                TimeUnit::Nanoseconds => {
+                    let ns = decimal_seconds_to_ns(text)
+                        .filter(|ns| *ns >= 0)
+                        .ok_or_else(|| MotionError::InvalidTime {
+                            index: k,
+                            problem: TimeProblem::NotNanoseconds {
+                                found: text.to_string(),
+                            },
+                        })?;
+                    builder.push_nanoseconds(ns);
+                    continue;
+                }
+                TimeUnit::Seconds => {
+                    scratch.clear();
+                    ns_to_decimal_seconds(self.nanoseconds().map_or(0, |v| v[k]), &mut scratch);
+                    scratch.as_str()
+                }
+            };
+            builder
+                .push(converted)
+                .map_err(|problem| MotionError::InvalidTime { index: k, problem })?;
+        }
+        Ok(builder.finish())
+    }
+}
+
+/// What is wrong with a time's text.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum TimeProblem {
+    /// Not a finite decimal number of seconds.
+    NotSeconds {
+        /// The text.
+        found: String,
+    },
+    /// Not a non-negative integer number of nanoseconds within i64.
+    NotNanoseconds {
+        /// The text.
+        found: String,
+    },
+}
+
+impl fmt::Display for TimeProblem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NotSeconds { found } => write!(
+                f,
+                "`{found}` is not a time in seconds: give a finite decimal number"
+            ),
+            Self::NotNanoseconds { found } => write!(
+                f,
+                "`{found}` is not a time in nanoseconds: give a non-negative integer below 2^63 (EuRoC timestamps are integer nanoseconds)"
+            ),
+        }
+    }
+}
+
+/// Collects times and their texts (what parsers fill, piece by piece).
+#[derive(Debug, Default)]
+pub(crate) struct TimestampsBuilder {
+    seconds: Vec<f64>,
+    nanoseconds: Vec<i64>,
+    nanos: bool,
+    text: String,
+    ends: Vec<usize>,
+}
+
+impl TimestampsBuilder {
+    pub(crate) fn new(unit: TimeUnit) -> Self {
+        Self {
+            nanos: unit == TimeUnit::Nanoseconds,
+            ..Self::default()
+        }
+    }
+
+    fn push_text(&mut self, text: &str) {
+        self.text.push_str(text);
+        self.ends.push(self.text.len());
+    }
+
+    /// Adds a time in seconds whose value was already parsed from `text`.
+    pub(crate) fn push_seconds(&mut self, value: f64, text: &str) {
+        self.seconds.push(value);
+        self.push_text(text);
+    }
+
+    fn push_nanoseconds(&mut self, value: i64) {
+        self.nanoseconds.push(value);
+        self.push_text(itoa::Buffer::new().format(value));
+    }
+
+    /// Adds a time in nanoseconds whose value was already parsed from `text`.
+    pub(crate) fn push_nanoseconds_text(&mut self, value: i64, text: &str) {
+        self.nanoseconds.push(value);
+        self.push_text(text);
+    }
+
+    /// Parses and adds one text in the builder's unit.
+    pub(crate) fn push(&mut self, text: &str) -> Result<(), TimeProblem> {
+        if self.nanos {
+            let ns = parse_nanoseconds(text).ok_or_else(|| TimeProblem::NotNanoseconds {
+                found: text.to_string(),
+            })?;
+            self.push_nanoseconds_text(ns, text);
+        } else {
+            let s = parse_seconds(text).ok_or_else(|| TimeProblem::NotSeconds {
+                found: text.to_string(),
+            })?;
+            self.push_seconds(s, text);
+        }
+        Ok(())
+    }
+
+    pub(crate) fn append(&mut self, other: TimestampsBuilder) {
+        let offset = self.text.len();
+        self.seconds.extend(other.seconds);
+        self.nanoseconds.extend(other.nanoseconds);
+        self.text.push_str(&other.text);
+        self.ends.extend(other.ends.iter().map(|e| e + offset));
+    }
+
+    /// The times, in the unit of what was pushed (the builder's own when empty).
+    pub(crate) fn finish(self) -> Timestamps {
+        let nanos = self.nanos || !self.nanoseconds.is_empty();
+        Timestamps {
+            values: if nanos {
+                Values::Nanoseconds(self.nanoseconds)
+            } else {
+                Values::Seconds(self.seconds)
+            },
+            text: self.text,
+            ends: self.ends,
+        }
+    }
+}
+
+/// A finite decimal number.
+fn parse_seconds(text: &str) -> Option<f64> {
+    text.parse::<f64>().ok().filter(|v| v.is_finite())
+}
+
+/// A non-negative decimal integer within i64 (a leading `+` allowed).
+pub(crate) fn parse_nanoseconds(text: &str) -> Option<i64> {
+    let digits = text.strip_prefix('+').unwrap_or(text);
+    if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    digits.parse::<i64>().ok()
+}
+
+/// Decimal seconds (`[+-]digits[.digits][e[+-]digits]`) as nanoseconds, rounded to the
+/// nearest, ties away from zero; `None` when not a number or beyond i64.
+fn decimal_seconds_to_ns(text: &str) -> Option<i64> {
+    let (negative, rest) = match text.as_bytes().first()? {
+        b'-' => (true, &text[1..]),
+        b'+' => (false, &text[1..]),
+        _ => (false, text),
+    };
+    let (mantissa, exponent) = match rest.find(['e', 'E']) {
+        Some(i) => (&rest[..i], rest[i + 1..].parse::<i32>().ok()?),
+        None => (rest, 0),
+    };
+    let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+    if int.is_empty() && frac.is_empty()
+        || !int.bytes().chain(frac.bytes()).all(|b| b.is_ascii_digit())
+    {
+        return None;
+    }
+    // value in ns = D * 10^shift, D the digits without leading zeros
+    let digits: Vec<u8> = int
+        .bytes()
+        .chain(frac.bytes())
+        .skip_while(|&b| b == b'0')
+        .map(|b| b - b'0')
+        .collect();
+    let shift = i64::from(exponent) + 9 - i64::try_from(frac.len()).ok()?;
+    let dropped = usize::try_from(-shift).unwrap_or(0);
+    let keep = digits.len().saturating_sub(dropped);
+    if keep > 20 {
+        return None;
+    }
+    let mut value: i128 = 0;
+    for &d in &digits[..keep] {
+        value = value * 10 + i128::from(d);
+    }
+    for _ in 0..shift.max(0) {
+        value = value.checked_mul(10)?;
+        if value > i128::from(i64::MAX) {
+            return None;
+        }
+    }
+    // the first dropped digit rounds (zero when the dropped part starts with zeros)
+    let round = dropped > 0 && dropped <= digits.len() && digits[keep] >= 5;
+    value += i128::from(round);
+    i64::try_from(if negative { -value } else { value }).ok()
+}
+
+/// `ns` as decimal seconds, trailing zeros of the fraction dropped (one digit kept).
+pub(crate) fn ns_to_decimal_seconds(ns: i64, out: &mut String) {
+    use std::fmt::Write;
+    let sign = if ns < 0 { "-" } else { "" };
+    let abs = ns.unsigned_abs();
+    let mut frac = format!("{:09}", abs % 1_000_000_000);
+    while frac.len() > 1 && frac.ends_with('0') {
+        frac.pop();
+    }
+    let _ = write!(out, "{sign}{}.{frac}", abs / 1_000_000_000);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimal_seconds_convert_exactly() {
+        let cases = [
+            ("1403636579.758555392", Some(1_403_636_579_758_555_392)),
+            ("1311868229.5760", Some(1_311_868_229_576_000_000)),
+            ("0.5", Some(500_000_000)),
+            (".5", Some(500_000_000)),
+            ("5.", Some(5_000_000_000)),
+            ("1e-9", Some(1)),
+            ("1.5e3", Some(1_500_000_000_000)),
+            ("0.0000000004", Some(0)),
+            ("0.0000000005", Some(1)),
+            ("0.00000000049999", Some(0)),
+            ("-2.25", Some(-2_250_000_000)),
+            ("1e10", None),
+            ("9223372036.854775807", Some(i64::MAX)),
+            ("9223372036.854775808", None),
+            ("x", None),
+            ("", None),
+            (".", None),
+        ];
+        for (text, expected) in cases {
+            assert_eq!(decimal_seconds_to_ns(text), expected, "{text}");
+        }
+        // the same rounding as the nearest f64 times 1e9, where f64 is exact enough
+        for k in 0..2000u32 {
+            let s = f64::from(k) * 0.001_234_567;
+            let text = format!("{s}");
+            let ns = decimal_seconds_to_ns(&text).unwrap();
+            assert!((ns as f64 - s * 1e9).abs() <= 1.0, "{text}");
+        }
+    }
+
+    #[test]
+    fn nanoseconds_format_as_seconds_and_back() {
+        for ns in [
+            0i64,
+            1,
+            999_999_999,
+            1_000_000_000,
+            1_403_636_579_758_555_392,
+            i64::MAX,
+        ] {
+            let mut s = String::new();
+            ns_to_decimal_seconds(ns, &mut s);
+            assert_eq!(decimal_seconds_to_ns(&s), Some(ns), "{s}");
+        }
+        let mut s = String::new();
+        ns_to_decimal_seconds(1_500_000_000, &mut s);
+        assert_eq!(s, "1.5");
+    }
+
+    #[test]
+    fn parameters_use_exact_nanosecond_differences() {
+        // 2^60 + small steps: f64 of the absolute times could not tell them apart
+        let base = 1i64 << 60;
+        let span = TimeSpan {
+            first: Time::Nanoseconds(base),
+            last: Time::Nanoseconds(base + 4),
+        };
+        assert_eq!(span.parameter(Time::Nanoseconds(base + 1)), 0.25);
+        assert_eq!(span.parameter(Time::Nanoseconds(base + 3)), 0.75);
+        assert!(span.parameter(Time::Nanoseconds(base - 1)) < 0.0);
+        assert!(!span.contains(Time::Nanoseconds(base + 5)));
+        assert!(span.contains(Time::Nanoseconds(base + 4)));
+        assert_eq!(span.time_at(0.75), Time::Nanoseconds(base + 3));
+        assert_eq!(span.seconds(), 4e-9);
+        let s = TimeSpan {
+            first: Time::Seconds(10.0),
+            last: Time::Seconds(14.0),
+        };
+        assert_eq!(s.parameter(Time::Seconds(11.0)), 0.25);
+        assert_eq!(s.time_at(1.0), Time::Seconds(14.0));
+    }
+
+    #[test]
+    fn texts_are_kept_and_checked() {
+        let t = Timestamps::parse_texts(["1", "+2", "003"], TimeUnit::Nanoseconds).unwrap();
+        assert_eq!((t.text(0), t.text(1), t.text(2)), ("1", "+2", "003"));
+        assert_eq!(t.nanoseconds(), Some(&[1, 2, 3][..]));
+        for bad in ["1.5", "-1", "9223372036854775808", "", "1e3"] {
+            let e = Timestamps::parse_texts(["0", bad], TimeUnit::Nanoseconds).unwrap_err();
+            assert!(
+                matches!(e, MotionError::InvalidTime { index: 1, .. }),
+                "{bad}"
+            );
+        }
+        assert!(Timestamps::parse_texts(["NaN"], TimeUnit::Seconds).is_err());
+        assert!(Timestamps::from_seconds(vec![0.0, f64::INFINITY]).is_err());
+        let s = Timestamps::from_seconds(vec![0.1, 2.0]).unwrap();
+        assert_eq!((s.text(0), s.text(1)), ("0.1", "2.0"));
+        assert!(
+            s.to_unit(TimeUnit::Nanoseconds).unwrap().nanoseconds()
+                == Some(&[100_000_000, 2_000_000_000][..])
+        );
+    }
+}
