@@ -226,6 +226,35 @@ pub enum MotionError {
         /// 0-based index of the control point where elimination broke down.
         control_point: usize,
     },
+    /// Smoothing needs a second derivative.
+    #[error(
+        "smoothing penalises the second derivative, which degree {degree} does not have: \
+         use degree 2 or more, or drop the smoothing"
+    )]
+    SmoothingDegree {
+        /// The degree asked for.
+        degree: usize,
+    },
+    /// The smoothing weight is negative or not finite.
+    #[error(
+        "the smoothing weight {lambda} is not allowed: give a finite LAMBDA >= 0 (0 is the plain fit) or `auto`"
+    )]
+    InvalidSmoothing {
+        /// The weight given.
+        lambda: f64,
+    },
+    /// The smoothing system cannot be solved in double precision.
+    #[error(
+        "the smoothing system with lambda {lambda} is singular at control point {control_point} \
+         in double precision: use a smaller LAMBDA (a very large one only approaches a straight line) \
+         or fewer control points"
+    )]
+    SmoothingSingular {
+        /// The smoothing weight.
+        lambda: f64,
+        /// 0-based index of the control point where elimination broke down.
+        control_point: usize,
+    },
     /// The rotation part of the curve vanishes, so no rotation is defined there.
     #[error(
         "the curve's rotation part vanishes at u = {u}: no rotation is defined there; \

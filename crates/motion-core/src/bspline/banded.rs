@@ -51,10 +51,45 @@ impl SymmetricBand {
     /// Solves `A x = b` in place by banded Cholesky factorisation. `offset` is added to
     /// row numbers in errors (the index of row 0 among all control points).
     pub(crate) fn solve_in_place(
-        mut self,
+        self,
         rhs: &mut [Point8],
         offset: usize,
     ) -> Result<(), MotionError> {
+        self.cholesky(offset)?.solve_in_place(rhs);
+        Ok(())
+    }
+
+    /// `self + lambda * other`, both of one size and bandwidth.
+    pub(crate) fn plus_scaled(&self, lambda: f64, other: &Self) -> Self {
+        debug_assert!(self.n == other.n && self.p == other.p);
+        Self {
+            n: self.n,
+            p: self.p,
+            band: self
+                .band
+                .iter()
+                .zip(&other.band)
+                .map(|(a, b)| a + lambda * b)
+                .collect(),
+        }
+    }
+
+    /// `trace(self * other)` for symmetric band matrices of one size and bandwidth:
+    /// `sum_ij a_ij b_ij`, each off-diagonal pair counted twice.
+    pub(crate) fn trace_of_product(&self, other: &Self) -> f64 {
+        let w = self.p + 1;
+        self.band
+            .chunks_exact(w)
+            .zip(other.band.chunks_exact(w))
+            .map(|(a, b)| {
+                a[0] * b[0] + 2.0 * a[1..].iter().zip(&b[1..]).map(|(x, y)| x * y).sum::<f64>()
+            })
+            .sum()
+    }
+
+    /// The banded Cholesky factor `L` (`A = L L^T`), in `O(n p^2)`. `offset` is added to
+    /// row numbers in errors (the index of row 0 among all control points).
+    pub(crate) fn cholesky(mut self, offset: usize) -> Result<BandCholesky, MotionError> {
         let (n, p) = (self.n, self.p);
         let w = p + 1;
         let l = &mut self.band;
@@ -80,6 +115,20 @@ impl SymmetricBand {
                 l[i * w + i - j] = s / d;
             }
         }
+        Ok(BandCholesky(self))
+    }
+}
+
+/// The lower Cholesky factor `L` of a symmetric positive definite band matrix, stored
+/// as [`SymmetricBand`] stores its lower band.
+#[derive(Debug, Clone)]
+pub(crate) struct BandCholesky(SymmetricBand);
+
+impl BandCholesky {
+    /// Solves `L L^T x = b` in place.
+    pub(crate) fn solve_in_place(&self, rhs: &mut [Point8]) {
+        let SymmetricBand { n, p, ref band } = self.0;
+        let (w, l) = (p + 1, band);
         // L y = b
         for i in 0..n {
             let mut y = rhs[i];
@@ -96,7 +145,42 @@ impl SymmetricBand {
             }
             rhs[i] = x / l[i * w];
         }
-        Ok(())
+    }
+
+    /// The band `|i - j| <= p` of the inverse `S = A^-1`, in `O(n p^2)` without forming
+    /// `S` (Hutchinson and de Hoog 1985; Takahashi et al. 1973). With `A = L L^T` and
+    /// `l_kj = L_kj / L_jj`, `S` satisfies `L^T S = D^-1 L^-1` (`D = diag(L_jj^2)`), whose
+    /// upper triangle reads, for `j >= i`:
+    /// `S_ij = delta_ij / L_ii^2 - sum_(k=i+1)^(i+p) l_ki S_kj`.
+    /// Rows go from last to first; every `S_kj` needed lies inside the band.
+    pub(crate) fn inverse_band(&self) -> SymmetricBand {
+        let SymmetricBand { n, p, ref band } = self.0;
+        let w = p + 1;
+        let l = band;
+        let mut s = SymmetricBand::zeros(n, p);
+        // S_(a,b) for |a - b| <= p, read from the lower band
+        let at = |a: usize, b: usize| if a >= b { a * w + a - b } else { b * w + b - a };
+        let mut ratios = vec![0.0; w];
+        for i in (0..n).rev() {
+            let last = (i + p).min(n - 1);
+            let d = l[i * w];
+            for k in i + 1..=last {
+                ratios[k - i] = l[k * w + k - i] / d;
+            }
+            for j in (i + 1..=last).rev() {
+                let mut v = 0.0;
+                for k in i + 1..=last {
+                    v -= ratios[k - i] * s.band[at(k, j)];
+                }
+                s.band[j * w + j - i] = v;
+            }
+            let mut v = 1.0 / (d * d);
+            for k in i + 1..=last {
+                v -= ratios[k - i] * s.band[k * w + k - i];
+            }
+            s.band[i * w] = v;
+        }
+        s
     }
 }
 
@@ -154,5 +238,39 @@ mod tests {
         singular.add(2, 2, 1.0);
         let err = singular.solve_in_place(&mut rhs(3), 4).unwrap_err();
         assert!(matches!(err, MotionError::Singular { control_point: 5 }));
+    }
+
+    #[test]
+    fn inverse_band_matches_the_dense_inverse() {
+        for (n, p) in [(1, 2), (5, 1), (12, 3), (20, 5), (9, 8)] {
+            let mut band = SymmetricBand::zeros(n, p);
+            let mut dense = DMatrix::zeros(n, n);
+            for i in 0..n {
+                for j in i.saturating_sub(p)..=i {
+                    let v = if i == j {
+                        3.0 + (i as f64).sin()
+                    } else {
+                        0.4 * ((i * 7 + j) as f64).cos()
+                    };
+                    band.add(i, j, v);
+                    dense[(i, j)] = v;
+                    dense[(j, i)] = v;
+                }
+            }
+            let inverse = dense.clone().try_inverse().unwrap();
+            let got = band.clone().cholesky(0).unwrap().inverse_band();
+            for i in 0..n {
+                for j in i.saturating_sub(p)..=i {
+                    assert!(
+                        (got.get(i, j) - inverse[(i, j)]).abs() < 1e-12,
+                        "n = {n}, p = {p}, ({i}, {j})"
+                    );
+                }
+            }
+            // trace(S A) = n
+            assert!((got.trace_of_product(&band) - n as f64).abs() < 1e-12);
+            let twice = band.plus_scaled(1.0, &band);
+            assert!((twice.get(n - 1, n - 1) - 2.0 * dense[(n - 1, n - 1)]).abs() < 1e-15);
+        }
     }
 }

@@ -4,8 +4,10 @@ mod banded;
 pub mod basis;
 mod curve;
 mod knots;
+mod penalty;
 mod pieces;
 mod refine;
+mod smooth;
 mod solve;
 
 pub use curve::BSplineCurve;
@@ -14,4 +16,5 @@ pub use knots::KnotVector;
 pub(crate) use knots::SpanFinder;
 pub(crate) use pieces::{BasisPieces, Pieces};
 pub(crate) use solve::check_params;
+pub use smooth::{AUTO_LOG10_RANGE, Smoothed, Smoothing, SmoothingScore, smooth};
 pub use solve::{Ends, interpolate, least_squares};

@@ -217,7 +217,11 @@ where
 
 /// `N^T N` and `N^T X`, accumulated over chunks of the data in parallel. Each chunk
 /// touches only the rows its parameters reach, so memory stays `O(n p)` per worker.
-fn normal_equations<F>(params: &[f64], data: &F, knots: &KnotVector) -> (SymmetricBand, Vec<Point8>)
+pub(crate) fn normal_equations<F>(
+    params: &[f64],
+    data: &F,
+    knots: &KnotVector,
+) -> (SymmetricBand, Vec<Point8>)
 where
     F: Fn(usize) -> Point8 + Sync,
 {
