@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import scipy
-from scipy.interpolate import BSpline, make_interp_spline, make_lsq_spline
+from scipy.interpolate import BSpline, make_interp_spline, make_lsq_spline, make_smoothing_spline
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "bench" / "out"
@@ -67,11 +67,20 @@ def main():
     xi, ti, yi = load("interp")
     interp = best(lambda: make_interp_spline(xi, yi, k=k, t=ti))
 
+    xs, _, ys = load("smooth")
+    lam = ours["smooth_lambda"]
+    smoothing = best(lambda: [make_smoothing_spline(xs, ys[:, c], lam=lam) for c in range(8)], repeats=1)
+    fitted = np.stack([make_smoothing_spline(xs, ys[:, c], lam=lam)(xs) for c in range(8)], axis=1)
+    f = np.fromfile(OUT / "smooth" / "f.f64", dtype="<f8").reshape(-1, 8)
+    smooth_agreement = float(np.max(np.abs(fitted - f)) / np.max(np.abs(f)))
+
     rows = [
         ("lsq 1e6 poses -> 1e4 ctrl, norm-eq", norm_eq, ours["lsq_free"]),
         ("lsq 1e6 poses -> 1e4 ctrl, qr", qr, ours["lsq_free"]),
         ("interpolation 1e5 poses", interp, ours["interp"]),
         ("evaluate 1e6 frames (ours: to 4x4 matrices)", evaluate, ours["sample_matrices"]),
+        ("smoothing 1e5 poses, as many ctrl, fixed lambda", smoothing, ours["smooth_fixed"]),
+        ("  ours with lambda by GCV (auto)", smoothing, ours["smooth_auto"]),
     ]
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores; "
           f"python {platform.python_version()}, numpy {np.__version__}, scipy {scipy.__version__}; "
@@ -85,6 +94,9 @@ def main():
           f"{ours['fit_peak_rss'] / 2**20:.0f} MiB / {ours['pose_array_bytes'] / 2**20:.0f} MiB "
           f"= {ours['fit_peak_rss'] / ours['pose_array_bytes']:.2f}x")
     print(f"control points agree with scipy's to {agreement:.1e} (relative)")
+    print(f"smoothing: lambda {lam:.3e} (GCV {ours['smooth_gcv']:.3e}, tr H {ours['smooth_trace']:.1f}); "
+          f"auto / fixed = {ours['smooth_auto'] / ours['smooth_fixed']:.1f}x; "
+          f"smoothed values agree with scipy's (knots at every x) to {smooth_agreement:.1e} (relative)")
 
 
 if __name__ == "__main__":

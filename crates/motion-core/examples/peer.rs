@@ -12,7 +12,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use motion_core::bspline::{BSplineCurve, Ends, interpolate, least_squares};
+use motion_core::bspline::{BSplineCurve, Ends, Smoothing, interpolate, least_squares, smooth};
 use motion_core::design::{FitOptions, KnotPlacement, Parametrization, parameters, place_knots};
 use motion_core::space::{DualQuatSpace, ImageSpace, auto_radius};
 use motion_core::{Motion, Point8};
@@ -75,6 +75,11 @@ fn main() {
         },
         Case {
             name: "interp",
+            poses: 100_000,
+            ctrl: 100_000,
+        },
+        Case {
+            name: "smooth",
             poses: 100_000,
             ctrl: 100_000,
         },
@@ -163,6 +168,33 @@ fn main() {
                     motion_core::design::fit(&poses, None, &options).expect("fit")
                 });
                 results.push(format!("\"interp\": {t}, \"interp_from_poses\": {full}"));
+            }
+            "smooth" => {
+                // free ends, as scipy's make_smoothing_spline; lambda as GCV chooses it
+                let auto = best(repeats, || {
+                    smooth(&params, data, &knots, Ends::Free, Smoothing::Auto).expect("auto")
+                });
+                let chosen =
+                    smooth(&params, data, &knots, Ends::Free, Smoothing::Auto).expect("auto");
+                let lambda = chosen.score.lambda;
+                let fixed = best(repeats, || {
+                    smooth(&params, data, &knots, Ends::Free, Smoothing::Fixed(lambda))
+                        .expect("smooth")
+                });
+                let curve = BSplineCurve::new(knots.clone(), chosen.points, None).expect("curve");
+                // the smoothed values at the data, to compare with scipy's
+                write_f64(
+                    &dir.join("f.f64"),
+                    params
+                        .iter()
+                        .flat_map(|&u| curve.point(u).iter().copied().collect::<Vec<_>>()),
+                );
+                results.push(format!(
+                    "\"smooth_fixed\": {fixed}, \"smooth_auto\": {auto}, \"smooth_lambda\": {lambda}, \
+                     \"smooth_gcv\": {}, \"smooth_trace\": {}",
+                    chosen.score.gcv.unwrap_or(f64::NAN),
+                    chosen.score.trace
+                ));
             }
             _ => unreachable!(),
         }

@@ -1,6 +1,7 @@
 //! Banded linear solves with eight right-hand sides (one per coordinate of R^8),
 //! `O(n p^2)` in time and `O(n p)` in memory.
 
+use super::basis::{Degree, with_degree};
 use crate::{MotionError, Point8};
 
 /// Pivots smaller than this, relative to the row's scale, count as singular.
@@ -59,6 +60,17 @@ impl SymmetricBand {
         Ok(())
     }
 
+    /// Adds `part`, whose row 0 is row `first_row` here, into this matrix.
+    pub(crate) fn add_rows(&mut self, first_row: usize, part: &Self) {
+        let w = self.p + 1;
+        for (g, v) in self.band[first_row * w..(first_row + part.n) * w]
+            .iter_mut()
+            .zip(&part.band)
+        {
+            *g += v;
+        }
+    }
+
     /// `self + lambda * other`, both of one size and bandwidth.
     pub(crate) fn plus_scaled(&self, lambda: f64, other: &Self) -> Self {
         debug_assert!(self.n == other.n && self.p == other.p);
@@ -89,8 +101,13 @@ impl SymmetricBand {
 
     /// The banded Cholesky factor `L` (`A = L L^T`), in `O(n p^2)`. `offset` is added to
     /// row numbers in errors (the index of row 0 among all control points).
-    pub(crate) fn cholesky(mut self, offset: usize) -> Result<BandCholesky, MotionError> {
-        let (n, p) = (self.n, self.p);
+    pub(crate) fn cholesky(self, offset: usize) -> Result<BandCholesky, MotionError> {
+        with_degree!(self.p, d => self.cholesky_in(d, offset))
+    }
+
+    #[inline(always)]
+    fn cholesky_in<D: Degree>(mut self, d: D, offset: usize) -> Result<BandCholesky, MotionError> {
+        let (n, p) = (self.n, d.get());
         let w = p + 1;
         let l = &mut self.band;
         for j in 0..n {
@@ -127,7 +144,12 @@ pub(crate) struct BandCholesky(SymmetricBand);
 impl BandCholesky {
     /// Solves `L L^T x = b` in place.
     pub(crate) fn solve_in_place(&self, rhs: &mut [Point8]) {
-        let SymmetricBand { n, p, ref band } = self.0;
+        with_degree!(self.0.p, d => self.solve_in(d, rhs))
+    }
+
+    #[inline(always)]
+    fn solve_in<D: Degree>(&self, d: D, rhs: &mut [Point8]) {
+        let (n, p, band) = (self.0.n, d.get(), &self.0.band);
         let (w, l) = (p + 1, band);
         // L y = b
         for i in 0..n {
@@ -154,7 +176,12 @@ impl BandCholesky {
     /// `S_ij = delta_ij / L_ii^2 - sum_(k=i+1)^(i+p) l_ki S_kj`.
     /// Rows go from last to first; every `S_kj` needed lies inside the band.
     pub(crate) fn inverse_band(&self) -> SymmetricBand {
-        let SymmetricBand { n, p, ref band } = self.0;
+        with_degree!(self.0.p, d => self.inverse_in(d))
+    }
+
+    #[inline(always)]
+    fn inverse_in<D: Degree>(&self, d: D) -> SymmetricBand {
+        let (n, p, band) = (self.0.n, d.get(), &self.0.band);
         let w = p + 1;
         let l = band;
         let mut s = SymmetricBand::zeros(n, p);

@@ -15,6 +15,6 @@ pub(crate) use curve::check_weights;
 pub use knots::KnotVector;
 pub(crate) use knots::SpanFinder;
 pub(crate) use pieces::{BasisPieces, Pieces};
-pub(crate) use solve::check_params;
 pub use smooth::{AUTO_LOG10_RANGE, Smoothed, Smoothing, SmoothingScore, smooth};
+pub(crate) use solve::check_params;
 pub use solve::{Ends, interpolate, least_squares};

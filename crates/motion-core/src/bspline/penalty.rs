@@ -5,7 +5,7 @@ use rayon::prelude::*;
 
 use super::KnotVector;
 use super::banded::SymmetricBand;
-use super::basis::Derivatives;
+use super::basis::{BasisValues, Degree, Dynamic, MAX_DEGREE, basis_in, with_degree};
 
 /// Spans per parallel work item, at least.
 const CHUNK: usize = 1 << 13;
@@ -45,9 +45,7 @@ pub(crate) fn gauss_legendre(q: usize) -> Vec<(f64, f64)> {
 /// `G_ij = integral_0^1 N_i'' N_j'' du` over all control points, bandwidth `p`
 /// (`p >= 2`). On each non-empty span `N_i''` is a polynomial of degree `p - 2`, so the
 /// products have degree `2p - 4` and `p - 1` Gauss-Legendre nodes per span (exact to
-/// degree `2p - 3`) give the integral exactly. The second derivatives at the nodes come
-/// from each span's Taylor coefficients at its start (one A2.3 per span), spans in
-/// parallel chunks.
+/// degree `2p - 3`) give the integral exactly. Spans in parallel chunks.
 pub(crate) fn roughness(knots: &KnotVector) -> SymmetricBand {
     let p = knots.degree();
     let count = knots.control_count();
@@ -56,48 +54,87 @@ pub(crate) fn roughness(knots: &KnotVector) -> SymmetricBand {
     let chunk = CHUNK.max(spans.len().div_ceil(4 * rayon::current_num_threads()));
     let parts: Vec<(usize, SymmetricBand)> = spans
         .par_chunks(chunk)
-        .map(|spans| span_share(knots, spans, &nodes))
+        .map(|spans| with_degree!(p, d => span_share(d, knots, spans, &nodes)))
         .collect();
     let mut g = SymmetricBand::zeros(count, p);
-    let w = p + 1;
     for (first_row, part) in parts {
-        for (g, v) in g.band[first_row * w..(first_row + part.n) * w]
-            .iter_mut()
-            .zip(&part.band)
-        {
-            *g += v;
-        }
+        g.add_rows(first_row, &part);
     }
     g
 }
 
+/// `1 / (b - a)`, or 0 for an empty interval: the convention `0 / 0 = 0` of the
+/// derivative formula, whose zero denominators only meet zero basis functions.
+#[inline(always)]
+fn reciprocal(a: f64, b: f64) -> f64 {
+    if b > a { 1.0 / (b - a) } else { 0.0 }
+}
+
 /// The share of spans `spans` (consecutive) in `G`: rows `spans[0] - p..`.
-fn span_share(knots: &KnotVector, spans: &[usize], nodes: &[(f64, f64)]) -> (usize, SymmetricBand) {
-    let p = knots.degree();
+///
+/// On span `s` the second derivatives `N_(s-p..=s, p)''` are a fixed linear map `C`
+/// (`(p + 1) x (p - 1)`, from the knots alone) of the degree `p - 2` basis values
+/// `N_(s-p+2..=s, p-2)`: the derivative formula (NURBS Book eq. 2.9),
+/// `N_(i,k)' = k (N_(i,k-1) / (u_(i+k) - u_i) - N_(i+1,k-1) / (u_(i+k+1) - u_(i+1)))`,
+/// applied for `k = p - 1` and `k = p`. `C` comes once per span, then each node costs
+/// one degree `p - 2` recurrence and `(p + 1)(p - 1)` multiply-adds.
+#[inline(always)]
+fn span_share<D: Degree>(
+    d: D,
+    knots: &KnotVector,
+    spans: &[usize],
+    nodes: &[(f64, f64)],
+) -> (usize, SymmetricBand) {
+    let p = d.get();
+    let q = p - 2;
     let w = p + 1;
     let k = knots.as_slice();
     let first_row = spans[0] - p;
     let mut g = SymmetricBand::zeros(spans.len() + p, p);
-    let mut scratch = Derivatives::new();
-    let mut second = vec![0.0; w];
+    // c[j][r]: the weight of N_(s-q+r, q) in N_(s-p+j, p)''
+    let mut c = [[0.0; MAX_DEGREE + 1]; MAX_DEGREE + 1];
+    let mut first = [[0.0; MAX_DEGREE + 1]; MAX_DEGREE + 1];
+    let (mut low, mut second): (BasisValues, BasisValues) = Default::default();
     for &s in spans {
         let h = k[s + 1] - k[s];
         if h <= 0.0 {
             continue; // empty span: no integral
         }
-        scratch.compute(s, k[s], p, p, k);
+        // first[j][r]: the weight of N_(s-q+r, q) in N_(s-p+1+j, p-1)'
+        for (j, row) in first.iter_mut().enumerate().take(p) {
+            let i = s - p + 1 + j;
+            let (a, b) = (
+                reciprocal(k[i], k[i + p - 1]),
+                reciprocal(k[i + 1], k[i + p]),
+            );
+            row[..=q].fill(0.0);
+            if j >= 1 {
+                row[j - 1] += (p - 1) as f64 * a;
+            }
+            if j <= q {
+                row[j] -= (p - 1) as f64 * b;
+            }
+        }
+        for (j, row) in c.iter_mut().enumerate().take(w) {
+            let i = s - p + j;
+            let (a, b) = (
+                reciprocal(k[i], k[i + p]),
+                reciprocal(k[i + 1], k[i + p + 1]),
+            );
+            for r in 0..=q {
+                let left = if j >= 1 { first[j - 1][r] } else { 0.0 };
+                let right = if j < p { first[j][r] } else { 0.0 };
+                row[r] = p as f64 * (left * a - right * b);
+            }
+        }
+        let base = s - p - first_row;
         for &(x, weight) in nodes {
-            let t = 0.5 * h * (1.0 + x);
-            // N_i''(u_s + t) = sum_(r=2)^p N_i^(r)(u_s) t^(r-2) / (r-2)!, by Horner
-            for (i, v) in second.iter_mut().enumerate() {
-                let mut acc = 0.0;
-                for r in (2..=p).rev() {
-                    acc = acc * t / (r - 1) as f64 + scratch.ders[r][i];
-                }
-                *v = acc;
+            let u = k[s] + 0.5 * h * (1.0 + x);
+            basis_in(s, u, Dynamic(q), k, &mut low);
+            for (v, row) in second.iter_mut().zip(&c).take(w) {
+                *v = row[..=q].iter().zip(&low).map(|(c, n)| c * n).sum();
             }
             let scale = 0.5 * h * weight;
-            let base = s - p - first_row;
             for a in 0..=p {
                 let row = &mut g.band[(base + a) * w..(base + a) * w + a + 1];
                 for b in 0..=a {

@@ -110,7 +110,7 @@ pub struct SmoothingScore {
 /// // a line plus a wiggle: heavy smoothing leaves the line
 /// let data = |k: usize| Point8::repeat(1.0 + params[k] + 0.01 * (90.0 * params[k]).sin());
 /// let knots = KnotVector::clamped_uniform(3, 40).unwrap();
-/// let heavy = smooth(&params, data, &knots, Ends::Free, Smoothing::Fixed(1e9)).unwrap();
+/// let heavy = smooth(&params, data, &knots, Ends::Free, Smoothing::Fixed(1e5)).unwrap();
 /// assert!((heavy.points[0][0] - 1.0).abs() < 1e-3 && (heavy.points[39][0] - 2.0).abs() < 1e-3);
 /// let auto = smooth(&params, data, &knots, Ends::Free, Smoothing::Auto).unwrap();
 /// assert!(auto.score.lambda > 0.0 && auto.score.gcv.is_some());

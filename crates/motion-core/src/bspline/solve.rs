@@ -239,16 +239,10 @@ where
     let mut gram = SymmetricBand::zeros(count, p);
     let mut rhs = vec![Point8::zeros(); count];
     for (first_row, part, part_rhs) in parts {
-        let w = p + 1;
         for (r, x) in part_rhs.iter().enumerate() {
             rhs[first_row + r] += x;
         }
-        for (g, v) in gram.band[first_row * w..(first_row + part.n) * w]
-            .iter_mut()
-            .zip(&part.band)
-        {
-            *g += v;
-        }
+        gram.add_rows(first_row, &part);
     }
     (gram, rhs)
 }
