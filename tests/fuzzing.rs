@@ -92,22 +92,22 @@ fn run(job: &Job) {
         Method::DualQuat
     };
     let degree = usize::from(job.degree % 8);
+    let knots = match (&job.knots, job.uniform_knots) {
+        (Some(k), _) => KnotPlacement::Given(k.clone()),
+        (None, true) => KnotPlacement::Uniform,
+        (None, false) => KnotPlacement::Average,
+    };
     let design = if job.control_points {
         let options = ControlOptions {
             degree,
             method,
-            knots: job.knots.clone(),
+            knots,
             weights: job.weights.clone(),
             align: job.align,
             radius: job.radius,
         };
         control_motion(&poses, &options)
     } else {
-        let knots = match (&job.knots, job.uniform_knots) {
-            (Some(k), _) => KnotPlacement::Given(k.clone()),
-            (None, true) => KnotPlacement::Uniform,
-            (None, false) => KnotPlacement::Average,
-        };
         let options = FitOptions {
             degree,
             control_points: job.ctrl.map(usize::from),

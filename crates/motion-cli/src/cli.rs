@@ -4,8 +4,9 @@ use std::path::PathBuf;
 
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand};
-use motion_core::Method;
-use motion_core::design::{KnotPlacement, Parametrization, Tolerance};
+use motion_args::{ControlDesignArgs, CurveArgs, FitDesignArgs};
+use motion_core::DEFAULT_RESOLUTION;
+use motion_core::design::Tolerance;
 use motion_core::io::{InputFormat, OutputFormat};
 
 const EXAMPLES: &str = "\
@@ -82,28 +83,11 @@ pub struct InputArgs {
     pub input_format: Option<InputFormat>,
 }
 
-/// Options every motion shares.
-#[derive(Debug, Args)]
-pub struct CurveArgs {
-    /// Degree of the B-spline [default: 3, or the highest the poses allow].
-    #[arg(long, value_name = "N")]
-    pub degree: Option<usize>,
-    /// Image space: dual quaternions or their polar decomposition.
-    #[arg(long, value_name = "METHOD", default_value = "dq", value_parser = names(&["dq", "polar"]).try_map(|s| s.parse::<Method>()))]
-    pub method: Method,
-    /// Keep the quaternions' signs as given (no hemisphere alignment).
-    #[arg(long)]
-    pub no_align: bool,
-    /// Hyperspherical radius R > 0 [default: 24 L / pi, L the largest translation component].
-    #[arg(long, value_name = "R", allow_negative_numbers = true)]
-    pub radius: Option<f64>,
-}
-
 /// What to write, and where.
 #[derive(Debug, Args)]
 pub struct OutputArgs {
     /// Number of steps: frames are written at u = 0, 1/N, .., 1.
-    #[arg(long, value_name = "N", default_value_t = 100)]
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_RESOLUTION)]
     pub resolution: usize,
     /// Output format [default: from the -o file's extension, else csv].
     #[arg(long, value_name = "FORMAT", value_parser = names(&["csv", "json", "tum", "euroc"]).try_map(|s| s.parse::<OutputFormat>()))]
@@ -133,27 +117,11 @@ pub struct FitArgs {
     pub input: InputArgs,
     #[command(flatten)]
     pub curve: CurveArgs,
-    /// Number of control points: the number of poses interpolates, fewer approximate
-    /// [default: the number of poses].
-    #[arg(long, value_name = "N", conflicts_with = "tolerance")]
-    pub ctrl: Option<usize>,
-    /// Data parameters [default: chord, or time when the input has timestamps].
-    #[arg(long, value_name = "KIND", value_parser = names(&["uniform", "chord", "centripetal", "time"]).try_map(|s| s.parse::<Parametrization>()))]
-    pub params: Option<Parametrization>,
-    /// Knots: uniform, average, or the whole vector v0,v1,... (clamped, n + p + 2 values).
-    #[arg(
-        long,
-        value_name = "KNOTS",
-        default_value = "average",
-        allow_hyphen_values = true
-    )]
-    pub knots: KnotPlacement,
-    /// Let the ends of an approximation move too (default: pinned to the first and last pose).
-    #[arg(long)]
-    pub free_ends: bool,
+    #[command(flatten)]
+    pub design: FitDesignArgs,
     /// Choose the fewest control points whose residuals stay within T length units and DEG
     /// degrees, and report the count chosen.
-    #[arg(long, value_name = "T[,DEG]", value_parser = parse_tolerance, allow_hyphen_values = true)]
+    #[arg(long, value_name = "T[,DEG]", value_parser = parse_tolerance, allow_hyphen_values = true, conflicts_with = "ctrl")]
     pub tolerance: Option<Tolerance>,
     /// Print the residual table to standard error.
     #[arg(long)]
@@ -169,12 +137,8 @@ pub struct BsplineArgs {
     pub input: InputArgs,
     #[command(flatten)]
     pub curve: CurveArgs,
-    /// Knots: uniform (the default) or the whole vector v0,v1,... (clamped, poses + p + 1 values).
-    #[arg(long, value_name = "KNOTS", allow_hyphen_values = true)]
-    pub knots: Option<KnotPlacement>,
-    /// One weight per pose, w0,w1,... (positive; default all 1).
-    #[arg(long, value_name = "W0,W1,..", value_parser = parse_weights, allow_hyphen_values = true)]
-    pub weights: Option<Weights>,
+    #[command(flatten)]
+    pub design: ControlDesignArgs,
     #[command(flatten)]
     pub output: OutputArgs,
 }
@@ -189,16 +153,8 @@ pub struct InfoArgs {
     pub radius: Option<f64>,
 }
 
-/// A list of weights (a newtype: clap treats `Vec` as repeated values).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Weights(pub Vec<f64>);
-
 fn names(values: &'static [&'static str]) -> PossibleValuesParser {
     PossibleValuesParser::new(values)
-}
-
-fn parse_weights(s: &str) -> Result<Weights, String> {
-    motion_core::design::parse_weights(s).map(Weights)
 }
 
 fn parse_tolerance(s: &str) -> Result<Tolerance, String> {
@@ -236,7 +192,7 @@ mod tests {
     }
 
     #[test]
-    fn tolerance_and_weights_parse() {
+    fn tolerance_parses() {
         assert_eq!(
             parse_tolerance("0.01,0.5"),
             Ok(Tolerance {
@@ -253,7 +209,5 @@ mod tests {
         );
         assert!(parse_tolerance("-1").is_err());
         assert!(parse_tolerance("1,2,3").is_err());
-        assert_eq!(parse_weights("1, 2.5,3"), Ok(Weights(vec![1.0, 2.5, 3.0])));
-        assert!(parse_weights("1,x").unwrap_err().contains("w1 is `x`"));
     }
 }

@@ -168,7 +168,7 @@ pub enum MotionError {
         problem: crate::io::TimeProblem,
     },
     /// A knot vector is unusable.
-    #[error("bad knot vector: {0}")]
+    #[error("{kind}{0}", kind = if matches!(.0, KnotProblem::AverageWithoutData) { "" } else { "bad knot vector: " })]
     Knots(#[from] KnotProblem),
     /// Weights are unusable.
     #[error("bad weights: {0}")]
@@ -553,6 +553,9 @@ pub enum ParseProblem {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum KnotProblem {
+    /// Averaged knots asked for where there are no data parameters to average.
+    #[error("average knots need data parameters, which only fit has; give uniform or v0,v1,...")]
+    AverageWithoutData,
     /// Wrong number of knots.
     #[error(
         "{found} knots given, but {control_points} control points of degree {degree} need {expected} \

@@ -44,7 +44,8 @@ pub use error::{
 };
 pub use limits::{MAX_RESOLUTION, MIN_QUATERNION_NORM, ROTATION_TOLERANCE};
 pub use motion::{
-    Acceleration, DerivativeOrder, Frame, Motion, Sampler, Velocity, check_resolution,
+    Acceleration, DEFAULT_RESOLUTION, DerivativeOrder, Frame, Motion, Sampler, Velocity,
+    check_resolution,
 };
 pub use pose::Pose;
 pub use space::{ImageSpace, Method, Point8};

@@ -8,7 +8,7 @@ use nalgebra::{DualQuaternion, Matrix4, Quaternion, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
 use crate::bspline::basis::{BasisValues, Degree, Derivatives, Dynamic, basis_in, with_degree};
-use crate::bspline::{BSplineCurve, KnotVector, Pieces, SpanFinder};
+use crate::bspline::{BSplineCurve, Pieces, SpanFinder};
 use crate::space::{ImageSpace, Method, Point8, quat};
 use crate::{MAX_RESOLUTION, MotionError, Pose};
 
@@ -31,9 +31,10 @@ const SAMPLE_CHUNK: usize = 4096;
 ///
 /// ```
 /// use motion_core::{Motion, Pose, Method};
+/// use motion_core::design::{ControlOptions, control_motion};
 /// let a = Pose::identity();
 /// let b = Pose::try_from_xyzw([0., 0., 1., 1.], [2., 0., 0.]).unwrap();
-/// let motion = Motion::from_control_poses(&[a, b], 1, Method::DualQuat, 1.0, None, None).unwrap();
+/// let motion = control_motion(&[a, b], &ControlOptions { degree: 1, method: Method::DualQuat, radius: Some(1.0), ..Default::default() }).unwrap().motion;
 /// let end = motion.pose_at(1.0).unwrap();
 /// assert!(end.approx_eq(&b, 1e-12));
 /// let frames = motion.sample(10).unwrap(); // 11 matrices at u = 0, 0.1, .., 1
@@ -183,43 +184,16 @@ impl Motion {
         }
     }
 
-    /// The B-spline motion with the poses as control points, on clamped uniform knots
-    /// (or `knots`, checked), with optional `weights`; no alignment (see
-    /// [`design::control_motion`](crate::design::control_motion) for the full job).
-    ///
-    /// # Errors
-    /// [`MotionError::InvalidRadius`] for the polar method, [`MotionError::Knots`]
-    /// for a degree or knots that do not fit the poses, [`MotionError::Weights`].
-    pub fn from_control_poses(
-        poses: &[Pose],
-        degree: usize,
-        method: Method,
-        radius: f64,
-        knots: Option<Vec<f64>>,
-        weights: Option<Vec<f64>>,
-    ) -> Result<Self, MotionError> {
-        let space = method.space(radius)?;
-        let knots = match knots {
-            Some(k) => KnotVector::try_new(k, degree, poses.len())?,
-            None => KnotVector::clamped_uniform(degree, poses.len())?,
-        };
-        let points = poses.iter().map(|p| space.to_image(p)).collect();
-        Ok(Self::new(
-            BSplineCurve::new(knots, points, weights)?,
-            space.as_ref(),
-            radius,
-        ))
-    }
-
     /// The same motion on a finer knot vector: the knots `values` inserted into the
     /// curve (A5.1 on the homogeneous control points, docs/math.md §12), one more
     /// control point and weight per value. Every frame stays the same to rounding.
     ///
     /// ```
     /// use motion_core::{Motion, Pose, Method};
+    /// use motion_core::design::{ControlOptions, control_motion};
     /// let b = Pose::try_from_xyzw([0., 0., 1., 1.], [2., 0., 0.]).unwrap();
     /// let c = Pose::try_from_xyzw([0., 1., 1., 1.], [2., 3., 0.]).unwrap();
-    /// let motion = Motion::from_control_poses(&[Pose::identity(), b, c], 2, Method::DualQuat, 1.0, None, None).unwrap();
+    /// let motion = control_motion(&[Pose::identity(), b, c], &ControlOptions { degree: 2, method: Method::DualQuat, radius: Some(1.0), ..Default::default() }).unwrap().motion;
     /// let refined = motion.insert_knots(&[0.5]).unwrap();
     /// assert_eq!(refined.curve().control_points().len(), 4);
     /// assert!(refined.pose_at(0.3).unwrap().approx_eq(&motion.pose_at(0.3).unwrap(), 1e-12));
@@ -292,8 +266,9 @@ impl Motion {
     ///
     /// ```
     /// use motion_core::{Motion, Pose, Method};
+    /// use motion_core::design::{ControlOptions, control_motion};
     /// let b = Pose::try_from_xyzw([0., 0., 1., 1.], [2., 0., 0.]).unwrap();
-    /// let motion = Motion::from_control_poses(&[Pose::identity(), b], 1, Method::Polar, 3.0, None, None).unwrap();
+    /// let motion = control_motion(&[Pose::identity(), b], &ControlOptions { degree: 1, method: Method::Polar, radius: Some(3.0), ..Default::default() }).unwrap().motion;
     /// assert!(motion.control_poses()[1].unwrap().approx_eq(&b, 1e-12));
     /// ```
     pub fn control_poses(&self) -> Vec<Option<Pose>> {
@@ -308,8 +283,9 @@ impl Motion {
     ///
     /// ```
     /// use motion_core::{Motion, Pose, Method};
+    /// use motion_core::design::{ControlOptions, control_motion};
     /// let b = Pose::try_from_xyzw([0., 0., 0., 1.], [2., 0., 0.]).unwrap();
-    /// let motion = Motion::from_control_poses(&[Pose::identity(), b], 1, Method::DualQuat, 1.0, None, None).unwrap();
+    /// let motion = control_motion(&[Pose::identity(), b], &ControlOptions { degree: 1, method: Method::DualQuat, radius: Some(1.0), ..Default::default() }).unwrap().motion;
     /// let v = motion.velocity_at(0.5).unwrap();
     /// assert!((v.linear.x - 2.0).abs() < 1e-12 && v.angular.norm() < 1e-12);
     /// ```
@@ -331,9 +307,10 @@ impl Motion {
     ///
     /// ```
     /// use motion_core::{Motion, Pose, Method};
+    /// use motion_core::design::{ControlOptions, control_motion};
     /// let at = |x: f64, y: f64| Pose::try_from_xyzw([0., 0., 0., 1.], [x, y, 0.]).unwrap();
     /// // control points of the parabola t(u) = (2u, 4u^2, 0): t'' = (0, 8, 0)
-    /// let motion = Motion::from_control_poses(&[at(0., 0.), at(1., 0.), at(2., 4.)], 2, Method::DualQuat, 1.0, None, None).unwrap();
+    /// let motion = control_motion(&[at(0., 0.), at(1., 0.), at(2., 4.)], &ControlOptions { degree: 2, method: Method::DualQuat, radius: Some(1.0), ..Default::default() }).unwrap().motion;
     /// let a = motion.acceleration_at(0.3).unwrap();
     /// assert!((a.linear - motion_core::nalgebra::Vector3::new(0., 8., 0.)).amax() < 1e-12);
     /// ```
@@ -366,8 +343,9 @@ impl Motion {
     ///
     /// ```
     /// use motion_core::{DerivativeOrder, Motion, Pose, Method};
+    /// use motion_core::design::{ControlOptions, control_motion};
     /// let b = Pose::try_from_xyzw([0., 0., 0., 1.], [2., 0., 0.]).unwrap();
-    /// let motion = Motion::from_control_poses(&[Pose::identity(), b], 1, Method::DualQuat, 1.0, None, None).unwrap();
+    /// let motion = control_motion(&[Pose::identity(), b], &ControlOptions { degree: 1, method: Method::DualQuat, radius: Some(1.0), ..Default::default() }).unwrap().motion;
     /// let mut frames = Vec::new();
     /// motion.sample_at(&[0.75, 0.25, 0.25], DerivativeOrder::Velocity, &mut frames).unwrap();
     /// assert_eq!(frames[0].pose.translation().x, 1.5);
@@ -728,6 +706,9 @@ fn check_u(u: f64) -> Result<(), MotionError> {
     }
 }
 
+/// The resolution used when none is given: 101 frames, at `u = 0, 0.01, .., 1`.
+pub const DEFAULT_RESOLUTION: usize = 100;
+
 /// Resolutions must be at least 1 and at most [`MAX_RESOLUTION`].
 ///
 /// ```
@@ -749,10 +730,31 @@ pub fn check_resolution(resolution: usize) -> Result<(), MotionError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bspline::KnotVector;
+    use crate::design::{ControlOptions, KnotPlacement, control_motion};
     use crate::space::DualQuatSpace;
 
     fn pose(q: [f64; 4], t: [f64; 3]) -> Pose {
         Pose::try_from_xyzw(q, t).unwrap()
+    }
+
+    /// The poses as control points, signs as given.
+    fn control(
+        poses: &[Pose],
+        degree: usize,
+        method: Method,
+        radius: f64,
+        weights: Option<Vec<f64>>,
+    ) -> Motion {
+        let options = ControlOptions {
+            degree,
+            method,
+            weights,
+            align: false,
+            radius: Some(radius),
+            ..Default::default()
+        };
+        control_motion(poses, &options).unwrap().motion
     }
 
     fn motion(method: Method, weights: Option<Vec<f64>>) -> Motion {
@@ -762,7 +764,7 @@ mod tests {
             pose([-0.1, 0.4, 0.2, 0.8], [3., 1., -1.]),
             pose([0.3, -0.2, 0.5, 0.7], [4., -1., 2.]),
         ];
-        Motion::from_control_poses(&poses, 3, method, 3.0, None, weights).unwrap()
+        control(&poses, 3, method, 3.0, weights)
     }
 
     #[test]
@@ -850,15 +852,7 @@ mod tests {
     fn vanishing_real_part_is_an_error_naming_u() {
         // q and -q as control points, no alignment: A(1/2) = 0.
         let a = pose([0., 0., 0., 1.], [1., 0., 0.]);
-        let m = Motion::from_control_poses(
-            &[a, a.with_flipped_sign()],
-            1,
-            Method::DualQuat,
-            1.0,
-            None,
-            None,
-        )
-        .unwrap();
+        let m = control(&[a, a.with_flipped_sign()], 1, Method::DualQuat, 1.0, None);
         assert!(matches!(
             m.pose_at(0.5),
             Err(MotionError::VanishingRealPart { u: 0.5 })
@@ -904,7 +898,19 @@ mod tests {
                 )
             })
             .collect();
-        Motion::from_control_poses(&poses, p, method, 2.0, None, weights).unwrap()
+        control_motion(
+            &poses,
+            &ControlOptions {
+                degree: p,
+                method,
+                radius: Some(2.0),
+                knots: KnotPlacement::Uniform,
+                weights,
+                align: false,
+            },
+        )
+        .unwrap()
+        .motion
     }
 
     #[test]

@@ -26,6 +26,22 @@ impl Parametrization {
     pub const ALL: [Parametrization; 4] =
         [Self::Uniform, Self::Chord, Self::Centripetal, Self::Time];
 
+    /// The parameters used when none are given: [`Time`](Self::Time) when the input
+    /// has timestamps, else [`Chord`](Self::Chord).
+    ///
+    /// ```
+    /// use motion_core::design::Parametrization;
+    /// assert_eq!(Parametrization::default_for(true), Parametrization::Time);
+    /// assert_eq!(Parametrization::default_for(false), Parametrization::Chord);
+    /// ```
+    pub fn default_for(has_timestamps: bool) -> Self {
+        if has_timestamps {
+            Self::Time
+        } else {
+            Self::Chord
+        }
+    }
+
     /// The name used on command lines and in files.
     pub fn name(self) -> &'static str {
         match self {

@@ -171,7 +171,7 @@ fn control_options() -> impl Strategy<Value = ControlOptions> {
     let likely = (
         1..5usize,
         method(),
-        Just(None),
+        Just(KnotPlacement::Uniform),
         prop::option::of(prop::collection::vec(0.1..10.0f64, 0..14)),
         any::<bool>(),
         Just(None),
@@ -179,7 +179,7 @@ fn control_options() -> impl Strategy<Value = ControlOptions> {
     let any = (
         degree(),
         method(),
-        prop::option::of(floats()),
+        placement(),
         prop::option::of(floats()),
         any::<bool>(),
         prop::option::of(wild()),
@@ -437,11 +437,6 @@ proptest! {
             prop_assert!(design.residuals(&poses).is_none());
             exercise(&design.motion, u, resolution, tame(&poses));
             write_everything(&design, resolution, None);
-        }
-        let radius = options.radius.unwrap_or(1.0);
-        if let Ok(motion) = Motion::from_control_poses(&poses, options.degree, options.method, radius,
-                                                       options.knots.clone(), options.weights.clone()) {
-            exercise(&motion, u, resolution, tame(&poses));
         }
     }
 

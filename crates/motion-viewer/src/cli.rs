@@ -4,11 +4,10 @@
 use std::path::PathBuf;
 
 use clap::Parser;
-use motion_core::Method;
-use motion_core::design::{KnotPlacement, Parametrization};
+use motion_args::DesignArgs;
 
 use crate::app::state::Settings;
-use crate::layers::{Layer, Layers, MotionKind};
+use crate::layers::{Layer, Layers};
 use crate::render::UpAxis;
 
 /// Design and inspect rational B-spline motions interactively.
@@ -38,46 +37,11 @@ pub struct Args {
     #[arg(long, value_name = "z|y|-y", allow_hyphen_values = true)]
     pub up: Option<UpAxis>,
 
-    /// Degree of the motions [default: 3, or the highest the poses allow].
-    #[arg(long, value_name = "N")]
-    pub degree: Option<usize>,
-
-    /// Number of control points of the fits [default: number of poses].
-    #[arg(long, value_name = "N")]
-    pub ctrl: Option<usize>,
-
-    /// Image space of the B-spline motion with the poses as control points (the fits
-    /// are shown in both); also the motion played back.
-    #[arg(long, value_name = "dq|polar")]
-    pub method: Option<Method>,
-
-    /// Data parameters [default: chord, or time when the input has timestamps].
-    #[arg(long, value_name = "uniform|chord|centripetal|time")]
-    pub params: Option<Parametrization>,
-
-    /// Knot placement, or the whole knot vector.
-    #[arg(
-        long,
-        value_name = "uniform|average|v0,v1,...",
-        allow_hyphen_values = true
-    )]
-    pub knots: Option<KnotPlacement>,
-
-    /// Let the ends of an approximation move off the first and last pose.
-    #[arg(long)]
-    pub free_ends: bool,
-
-    /// Turn hemisphere alignment of the quaternions off.
-    #[arg(long)]
-    pub no_align: bool,
-
-    /// Hyperspherical radius of the polar decomposition [default: 24 L / pi].
-    #[arg(long, value_name = "R", allow_negative_numbers = true)]
-    pub radius: Option<f64>,
-
-    /// Weights of the control-point motion, one per pose.
-    #[arg(long, value_name = "w0,w1,...", value_parser = parse_weights, allow_hyphen_values = true)]
-    pub weights: Option<Weights>,
+    /// The design options, as motion-cli spells them. `--method` chooses the image
+    /// space of the control-point motion and the one played back (the fits are shown
+    /// in both).
+    #[command(flatten)]
+    pub design: DesignArgs,
 
     /// Frames per motion, minus one [default: 100].
     #[arg(long, value_name = "N")]
@@ -98,14 +62,6 @@ fn parse_size(s: &str) -> Result<[u32; 2], String> {
     Ok([dim(w)?, dim(h)?])
 }
 
-/// A list of weights (a newtype: clap reads a `Vec` as repeated values).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Weights(pub Vec<f64>);
-
-fn parse_weights(s: &str) -> Result<Weights, String> {
-    motion_core::design::parse_weights(s).map(Weights)
-}
-
 impl Args {
     /// Applies the options given to `settings`, leaving the rest as they are.
     pub fn apply(&self, settings: &mut Settings) {
@@ -115,38 +71,7 @@ impl Args {
         if let Some(up) = self.up {
             settings.up = up;
         }
-        if let Some(d) = self.degree {
-            settings.degree = Some(d);
-        }
-        if let Some(c) = self.ctrl {
-            settings.ctrl = Some(c);
-        }
-        if let Some(m) = self.method {
-            settings.bspline_method = m;
-            settings.playback = match m {
-                Method::DualQuat => MotionKind::DualQuat,
-                Method::Polar => MotionKind::Polar,
-            };
-        }
-        if let Some(p) = self.params {
-            settings.params = Some(p);
-        }
-        if let Some(k) = &self.knots {
-            settings.knots = k.to_string();
-        }
-        if self.free_ends {
-            settings.free_ends = true;
-        }
-        if self.no_align {
-            settings.align = false;
-        }
-        if let Some(r) = self.radius {
-            settings.manual_radius = true;
-            settings.radius = r;
-        }
-        if let Some(w) = &self.weights {
-            settings.weights = Some(w.0.clone());
-        }
+        settings.apply_design(&self.design);
         if let Some(r) = self.resolution {
             settings.resolution = r;
         }
@@ -156,6 +81,8 @@ impl Args {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use motion_core::Method;
+    use motion_core::design::Parametrization;
 
     #[test]
     fn cli_spellings_parse_into_settings() {
@@ -212,7 +139,7 @@ mod tests {
         args.apply(&mut s);
         assert_eq!(s.knots, "0,0,0,0,1,1,1,1");
         let e = Args::try_parse_from(["motion-viewer", "--method", "euler"]).unwrap_err();
-        assert!(e.to_string().contains("dq or polar"), "{e}");
+        assert!(e.to_string().contains("dq, polar"), "{e}");
         let e = Args::try_parse_from(["motion-viewer", "--show", "data,cheese"]).unwrap_err();
         assert!(e.to_string().contains("unknown layer"), "{e}");
         let e = Args::try_parse_from(["motion-viewer", "--weights", "1,a"]).unwrap_err();

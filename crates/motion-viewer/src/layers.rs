@@ -171,6 +171,15 @@ impl MotionKind {
         self as usize
     }
 
+    /// Its image space: the fits' own, or `bspline_method` for the control-point motion.
+    pub fn method(self, bspline_method: motion_core::Method) -> motion_core::Method {
+        match self {
+            MotionKind::BSpline => bspline_method,
+            MotionKind::DualQuat => motion_core::Method::DualQuat,
+            MotionKind::Polar => motion_core::Method::Polar,
+        }
+    }
+
     /// The layer that shows it.
     pub fn layer(self) -> Layer {
         match self {

@@ -402,7 +402,7 @@ fn a_good_file_loads_and_reloads_when_it_changes_on_disk() {
     assert_eq!(app.doc.poses.len(), 12);
     let dq = app.motion(MotionKind::DualQuat).unwrap();
     assert_eq!(
-        dq.spec.params,
+        dq.spec.fit_options().unwrap().params,
         motion_core::design::Parametrization::Time,
         "timestamps: time parameters by default"
     );
@@ -760,7 +760,7 @@ fn the_parameter_knot_and_alignment_controls_reach_the_fits() {
     click_label(&mut h, "centripetal");
     let dq = h.state().motion(MotionKind::DualQuat).unwrap().clone();
     assert_eq!(
-        dq.spec.params,
+        dq.spec.fit_options().unwrap().params,
         motion_core::design::Parametrization::Centripetal
     );
     let chordal = motion_core::design::parameters(
@@ -775,7 +775,16 @@ fn the_parameter_knot_and_alignment_controls_reach_the_fits() {
     // hemisphere alignment off reaches both fits
     click(&mut h, Role::CheckBox, "Hemisphere alignment");
     for kind in [MotionKind::DualQuat, MotionKind::Polar] {
-        assert!(!h.state().motion(kind).unwrap().spec.align, "{kind:?}");
+        assert!(
+            !h.state()
+                .motion(kind)
+                .unwrap()
+                .spec
+                .fit_options()
+                .unwrap()
+                .align,
+            "{kind:?}"
+        );
     }
 
     // a given knot vector: valid ones are used, bad ones are reported
@@ -807,7 +816,10 @@ fn free_ends_space_weights_and_body_size_controls_work() {
     move_slider(&mut h, "control points (interpolation)", 0.0);
     click(&mut h, Role::CheckBox, "Free ends");
     let dq = h.state().motion(MotionKind::DualQuat).unwrap();
-    assert!(dq.spec.free_ends);
+    assert_eq!(
+        dq.spec.fit_options().unwrap().ends,
+        motion_core::bspline::Ends::Free
+    );
     // free ends let the fit leave the first pose
     let first = dq.design.motion.pose_at(0.0).unwrap();
     assert!((first.translation() - h.state().doc.poses[0].translation()).norm() > 1e-6);

@@ -1,10 +1,9 @@
 //! `motion-cli fit`: interpolation or approximation.
 
-use motion_core::bspline::Ends;
-use motion_core::design::{FitOptions, Parametrization, Residuals, fit, fit_within};
+use motion_core::design::{Parametrization, Residuals, fit, fit_within};
 use motion_core::io::OutputFormat;
 
-use super::{degree, warn_flips, write};
+use super::{notes, warn_flips, write};
 use crate::cli::FitArgs;
 use crate::input::{Input, note};
 use crate::report;
@@ -12,25 +11,16 @@ use crate::report;
 pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     let input = Input::read(&args.input)?;
     let t = &input.trajectory;
-    let params = args.params.unwrap_or(if t.timestamps.is_some() {
-        Parametrization::Time
-    } else {
-        Parametrization::Chord
-    });
-    let options = FitOptions {
-        degree: degree(&args.curve, &input),
-        control_points: args.ctrl,
-        method: args.curve.method,
-        params,
-        knots: args.knots.clone(),
-        ends: if args.free_ends {
-            Ends::Free
-        } else {
-            Ends::Pinned
-        },
-        align: !args.curve.no_align,
-        radius: args.curve.radius,
-    };
+    let resolved = motion_args::resolve_fit(
+        &args.curve,
+        &args.design,
+        t.poses.len(),
+        t.timestamps.is_some(),
+    )
+    .map_err(|e| input.error(e))?;
+    notes(&resolved.notes);
+    let options = resolved.options;
+    let params = options.params;
     let timestamps = t.timestamps.as_ref();
     let (design, residuals) = match args.tolerance {
         Some(tolerance) => {

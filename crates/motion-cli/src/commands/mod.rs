@@ -6,10 +6,10 @@ mod info;
 
 use std::io::Write;
 
-use motion_core::design::{Design, Residuals, max_degree};
+use motion_core::design::{Design, Residuals};
 use motion_core::io::{Export, OutputFormat, TimeSpan, write_motion};
 
-use crate::cli::{Cli, Command, CurveArgs, OutputArgs};
+use crate::cli::{Cli, Command, OutputArgs};
 use crate::input::{Input, note, warn};
 use crate::output::write_to;
 
@@ -36,20 +36,10 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     }
 }
 
-/// The degree asked for, or 3, or, when the poses are too few for 3, the highest they
-/// allow (with a note).
-fn degree(curve: &CurveArgs, input: &Input) -> usize {
-    let count = input.trajectory.poses.len();
-    match curve.degree {
-        Some(d) => d,
-        None if count >= 2 && max_degree(count) < 3 => {
-            let d = max_degree(count);
-            note(&format!(
-                "{count} poses allow degree {d} at most; using degree {d} (choose with --degree)"
-            ));
-            d
-        }
-        None => 3,
+/// Shows the notes of resolving the options.
+fn notes(notes: &[String]) {
+    for n in notes {
+        note(n);
     }
 }
 

@@ -182,8 +182,9 @@ mod tests {
     use proptest::prelude::*;
 
     use super::*;
+    use crate::Method;
+    use crate::design::{ControlOptions, KnotPlacement, control_motion};
     use crate::error::InsertProblem;
-    use crate::{Method, Motion};
 
     /// A curve of `count` control points of degree `p` on `knots` (or uniform ones),
     /// with unequal weights.
@@ -432,7 +433,19 @@ mod tests {
             .collect();
         for method in Method::ALL {
             let weights = Some(vec![1.0, 2.0, 0.5, 1.5, 1.0, 3.0, 0.8]);
-            let m = Motion::from_control_poses(&poses, 3, method, 4.0, None, weights).unwrap();
+            let m = control_motion(
+                &poses,
+                &ControlOptions {
+                    degree: 3,
+                    method,
+                    radius: Some(4.0),
+                    knots: KnotPlacement::Uniform,
+                    weights,
+                    align: false,
+                },
+            )
+            .unwrap()
+            .motion;
             let refined = m.insert_knots(&[0.05, 0.5, 0.5, 0.6, 0.93]).unwrap();
             assert_eq!(refined.curve().control_points().len(), 12);
             let (a, b) = (m.sample(1000).unwrap(), refined.sample(1000).unwrap());

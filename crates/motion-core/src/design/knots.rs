@@ -4,8 +4,13 @@ use crate::bspline::{KnotVector, check_params};
 use crate::limits::MAX_DEGREE;
 use crate::{KnotProblem, MotionError};
 
-/// How the knots of a fit are placed (spec section 4).
-#[derive(Debug, Clone, PartialEq, Default)]
+/// How the knots of a motion are placed (spec section 4).
+///
+/// Written as on command lines (`uniform`, `average`, `v0,v1,...`), also in serde.
+/// Fits default to [`Average`](Self::Average); the control-point job, which has no
+/// data parameters, to [`Uniform`](Self::Uniform) and refuses `Average`.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(into = "String", try_from = "String")]
 pub enum KnotPlacement {
     /// Clamped uniform.
     Uniform,
@@ -35,11 +40,24 @@ impl fmt::Display for KnotPlacement {
     }
 }
 
+impl From<KnotPlacement> for String {
+    fn from(k: KnotPlacement) -> String {
+        k.to_string()
+    }
+}
+
+impl TryFrom<String> for KnotPlacement {
+    type Error = String;
+    fn try_from(s: String) -> Result<Self, String> {
+        s.parse()
+    }
+}
+
 impl std::str::FromStr for KnotPlacement {
     type Err = String;
     /// `uniform`, `average`, or comma-separated numbers `v0,v1,...`.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
+        match s.trim() {
             "uniform" => Ok(Self::Uniform),
             "average" => Ok(Self::Average),
             _ => s

@@ -16,7 +16,7 @@ use crate::bspline::basis::MAX_DEGREE;
 use crate::bspline::{self, BSplineCurve, Ends, KnotVector};
 use crate::io::Timestamps;
 use crate::space::{ImageSpace, Method, alignment_flips, auto_radius, check_radius};
-use crate::{Motion, MotionError, Point8, Pose};
+use crate::{KnotProblem, Motion, MotionError, Point8, Pose};
 
 /// Which job made a motion.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
@@ -74,6 +74,22 @@ impl Design {
     }
 }
 
+/// The degree used when none is given: cubic, the lowest degree whose motions have
+/// continuous accelerations.
+pub const DEFAULT_DEGREE: usize = 3;
+
+/// The degree used for `count` poses when none is given: [`DEFAULT_DEGREE`], or the
+/// highest the poses allow when they are too few for it (at least 1).
+///
+/// ```
+/// use motion_core::design::default_degree;
+/// assert_eq!(default_degree(100), 3);
+/// assert_eq!(default_degree(3), 2);
+/// ```
+pub fn default_degree(count: usize) -> usize {
+    DEFAULT_DEGREE.min(max_degree(count)).max(1)
+}
+
 /// Options of the fit job (interpolation or approximation).
 #[derive(Debug, Clone, PartialEq)]
 pub struct FitOptions {
@@ -99,7 +115,7 @@ pub struct FitOptions {
 impl Default for FitOptions {
     fn default() -> Self {
         Self {
-            degree: 3,
+            degree: DEFAULT_DEGREE,
             control_points: None,
             method: Method::DualQuat,
             params: Parametrization::Chord,
@@ -118,8 +134,9 @@ pub struct ControlOptions {
     pub degree: usize,
     /// The image space.
     pub method: Method,
-    /// A knot vector replacing the clamped uniform one.
-    pub knots: Option<Vec<f64>>,
+    /// Knot placement: clamped uniform (the default) or a given vector;
+    /// [`KnotPlacement::Average`] is refused, there being no data parameters.
+    pub knots: KnotPlacement,
     /// One weight per pose (default 1).
     pub weights: Option<Vec<f64>>,
     /// Hemisphere alignment of the quaternions.
@@ -131,9 +148,9 @@ pub struct ControlOptions {
 impl Default for ControlOptions {
     fn default() -> Self {
         Self {
-            degree: 3,
+            degree: DEFAULT_DEGREE,
             method: Method::DualQuat,
-            knots: None,
+            knots: KnotPlacement::Uniform,
             weights: None,
             align: true,
             radius: None,
@@ -331,8 +348,9 @@ pub fn control_motion(poses: &[Pose], options: &ControlOptions) -> Result<Design
     let radius = radius(poses, options.radius)?;
     let space = options.method.space(radius)?;
     let knots = match &options.knots {
-        Some(k) => KnotVector::try_new(k.clone(), options.degree, poses.len())?,
-        None => KnotVector::clamped_uniform(options.degree, poses.len())?,
+        KnotPlacement::Given(k) => KnotVector::try_new(k.clone(), options.degree, poses.len())?,
+        KnotPlacement::Uniform => KnotVector::clamped_uniform(options.degree, poses.len())?,
+        KnotPlacement::Average => return Err(KnotProblem::AverageWithoutData.into()),
     };
     if let Some(w) = &options.weights {
         bspline::check_weights(w, poses.len())?;

@@ -362,7 +362,7 @@ fn checks_counts_with_actionable_messages() {
     let e = control_motion(
         &poses,
         &ControlOptions {
-            knots: Some(vec![0.0; 8]),
+            knots: KnotPlacement::Given(vec![0.0; 8]),
             ..Default::default()
         },
     )

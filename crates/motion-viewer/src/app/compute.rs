@@ -8,13 +8,9 @@ use std::thread;
 use std::time::{Duration, Instant};
 
 use glam::Mat4;
-use motion_core::bspline::Ends;
-use motion_core::design::{
-    ControlOptions, Design, FitOptions, KnotPlacement, Parametrization, Residuals, control_motion,
-    fit,
-};
+use motion_core::Pose;
+use motion_core::design::{ControlOptions, Design, FitOptions, Residuals, control_motion, fit};
 use motion_core::io::Timestamps;
-use motion_core::{Method, Pose};
 
 use super::state::Settings;
 use crate::layers::MotionKind;
@@ -27,31 +23,43 @@ pub struct JobSpec {
     pub kind: MotionKind,
     /// The document's pose version.
     pub poses_version: u64,
-    /// The degree.
-    pub degree: usize,
-    /// Number of control points (fits).
-    pub ctrl: usize,
     /// Frames minus one.
     pub resolution: usize,
-    /// The hand-set radius.
-    pub radius: Option<f64>,
-    /// Data parameters (fits).
-    pub params: Parametrization,
-    /// Knots as typed.
-    pub knots: String,
-    /// Free ends (approximations).
-    pub free_ends: bool,
-    /// Weights (control-point motion).
-    pub weights: Option<Vec<f64>>,
-    /// Hemisphere alignment.
-    pub align: bool,
-    /// The image space.
-    pub method: Method,
+    /// The job with core's options, resolved from the settings as the command line
+    /// resolves its options; or why the settings do not make one (a mistyped knot).
+    pub job: Result<DesignJob, String>,
 }
 
 impl JobSpec {
-    /// The spec of motion `kind` for `count` poses of version `poses_version`; fields
-    /// a motion does not use are left at fixed values so they do not cause recomputes.
+    /// The fit options, for a fit whose settings make one.
+    pub fn fit_options(&self) -> Option<&FitOptions> {
+        match &self.job {
+            Ok(DesignJob::Fit(o)) => Some(o),
+            _ => None,
+        }
+    }
+
+    /// The control-point options, for the control-point motion when its settings make one.
+    pub fn control_options(&self) -> Option<&ControlOptions> {
+        match &self.job {
+            Ok(DesignJob::Control(o)) => Some(o),
+            _ => None,
+        }
+    }
+}
+
+/// One of core's two design jobs, with its options.
+#[derive(Debug, Clone, PartialEq)]
+pub enum DesignJob {
+    /// Interpolation or approximation.
+    Fit(FitOptions),
+    /// The poses as control points.
+    Control(ControlOptions),
+}
+
+impl JobSpec {
+    /// The spec of motion `kind` for `count` poses of version `poses_version`. Only the
+    /// options of the motion's own job enter it, so other settings cause no recompute.
     pub fn new(
         kind: MotionKind,
         settings: &Settings,
@@ -59,28 +67,30 @@ impl JobSpec {
         has_timestamps: bool,
         poses_version: u64,
     ) -> Self {
-        let fit = kind != MotionKind::BSpline;
+        let job = settings.design().and_then(|design| {
+            let job = match kind {
+                MotionKind::BSpline => design.resolve_control(count).map(|r| {
+                    DesignJob::Control(ControlOptions {
+                        method: settings.bspline_method,
+                        ..r.options
+                    })
+                }),
+                MotionKind::DualQuat | MotionKind::Polar => {
+                    design.resolve_fit(count, has_timestamps).map(|r| {
+                        DesignJob::Fit(FitOptions {
+                            method: kind.method(settings.bspline_method),
+                            ..r.options
+                        })
+                    })
+                }
+            };
+            job.map_err(|e| e.to_string())
+        });
         Self {
             kind,
             poses_version,
-            degree: settings.degree_for(count),
-            ctrl: if fit { settings.ctrl_for(count) } else { count },
             resolution: settings.resolution,
-            radius: settings.radius_override(),
-            params: if fit {
-                settings.params_for(has_timestamps)
-            } else {
-                Parametrization::Uniform
-            },
-            knots: settings.knots.trim().to_owned(),
-            free_ends: fit && settings.free_ends,
-            weights: if fit { None } else { settings.weights.clone() },
-            align: settings.align,
-            method: match kind {
-                MotionKind::BSpline => settings.bspline_method,
-                MotionKind::DualQuat => Method::DualQuat,
-                MotionKind::Polar => Method::Polar,
-            },
+            job,
         }
     }
 }
@@ -114,40 +124,9 @@ pub fn compute(
     timestamps: Option<&Timestamps>,
 ) -> Result<MotionResult, String> {
     let start = Instant::now();
-    let knots = spec.knots.parse::<KnotPlacement>()?;
-    let design = match spec.kind {
-        MotionKind::BSpline => control_motion(
-            poses,
-            &ControlOptions {
-                degree: spec.degree,
-                method: spec.method,
-                knots: match knots {
-                    KnotPlacement::Given(k) => Some(k),
-                    KnotPlacement::Uniform | KnotPlacement::Average => None,
-                },
-                weights: spec.weights.clone(),
-                align: spec.align,
-                radius: spec.radius,
-            },
-        ),
-        MotionKind::DualQuat | MotionKind::Polar => fit(
-            poses,
-            timestamps,
-            &FitOptions {
-                degree: spec.degree,
-                control_points: Some(spec.ctrl),
-                method: spec.method,
-                params: spec.params,
-                knots,
-                ends: if spec.free_ends {
-                    Ends::Free
-                } else {
-                    Ends::Pinned
-                },
-                align: spec.align,
-                radius: spec.radius,
-            },
-        ),
+    let design = match spec.job.clone()? {
+        DesignJob::Control(options) => control_motion(poses, &options),
+        DesignJob::Fit(options) => fit(poses, timestamps, &options),
     }
     .map_err(|e| e.to_string())?;
     let frames = design

@@ -618,7 +618,7 @@ impl ViewerApp {
             .motion(kind)
             .ok_or_else(|| format!("the {} motion is not shown or not computed", kind.label()))?;
         let time_span =
-            if result.spec.params == Parametrization::Time && kind != MotionKind::BSpline {
+            if result.spec.fit_options().map(|o| o.params) == Some(Parametrization::Time) {
                 self.doc.trajectory.time_span()
             } else {
                 None

@@ -4,7 +4,8 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use motion_core::design::{KnotPlacement, Parametrization, max_degree};
+use motion_args::{ControlDesignArgs, CurveArgs, DesignArgs, FitDesignArgs, Weights};
+use motion_core::design::{KnotPlacement, Parametrization, default_degree, max_degree};
 use motion_core::io::{InputFormat, Timestamps, Trajectory};
 use motion_core::{Method, Pose};
 use serde::{Deserialize, Serialize};
@@ -12,10 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::layers::{Layers, MotionKind};
 use crate::render::{OrbitCamera, UpAxis};
 
-/// The default degree, as on the command line.
-pub const DEFAULT_DEGREE: usize = 3;
-/// The default resolution, as on the command line.
-pub const DEFAULT_RESOLUTION: usize = 100;
+pub use motion_core::DEFAULT_RESOLUTION;
 /// The default of [`Settings::max_bodies`].
 pub const DEFAULT_MAX_BODIES: usize = 20_000;
 /// The resolution slider's range; larger values can be typed.
@@ -39,7 +37,9 @@ pub struct Settings {
     pub radius: f64,
     /// Data parameters; `None`: chord, or time when the input has timestamps.
     pub params: Option<Parametrization>,
-    /// Knots as on the command line: `average`, `uniform` or `v0,v1,...`.
+    /// Knots as typed, as on the command line: `average`, `uniform` or `v0,v1,...`;
+    /// empty for each job's default (average for fits, uniform for control points).
+    #[serde(rename = "knot_text")]
     pub knots: String,
     /// Approximation ends free instead of pinned to the first and last pose.
     pub free_ends: bool,
@@ -72,7 +72,7 @@ impl Default for Settings {
             manual_radius: false,
             radius: 10.0,
             params: None,
-            knots: "average".to_owned(),
+            knots: String::new(),
             free_ends: false,
             weights: None,
             align: true,
@@ -90,8 +90,7 @@ impl Settings {
     /// The degree in effect for `count` poses: the one set, or the default clamped to
     /// what the poses allow.
     pub fn degree_for(&self, count: usize) -> usize {
-        self.degree
-            .unwrap_or_else(|| DEFAULT_DEGREE.min(max_degree(count)).max(1))
+        self.degree.unwrap_or_else(|| default_degree(count))
     }
 
     /// The number of control points in effect for `count` poses.
@@ -101,11 +100,8 @@ impl Settings {
 
     /// The data parameters in effect.
     pub fn params_for(&self, has_timestamps: bool) -> Parametrization {
-        self.params.unwrap_or(if has_timestamps {
-            Parametrization::Time
-        } else {
-            Parametrization::Chord
-        })
+        self.params
+            .unwrap_or_else(|| Parametrization::default_for(has_timestamps))
     }
 
     /// The hand-set radius, when it is in effect.
@@ -131,9 +127,79 @@ impl Settings {
         }
     }
 
-    /// The knots as core reads them, or the reason they do not parse.
-    pub fn knot_placement(&self) -> Result<KnotPlacement, String> {
-        self.knots.trim().parse::<KnotPlacement>()
+    /// The knots as core reads them (`None`: each job's default), or the reason they
+    /// do not parse.
+    pub fn knot_placement(&self) -> Result<Option<KnotPlacement>, String> {
+        match self.knots.trim() {
+            "" => Ok(None),
+            text => text.parse::<KnotPlacement>().map(Some),
+        }
+    }
+
+    /// The design options these settings hold, as the command line spells them; the
+    /// control-point motion's method is [`Self::bspline_method`].
+    ///
+    /// # Errors
+    /// The knots' parse error, when the typed knots are not a placement.
+    pub fn design(&self) -> Result<DesignArgs, String> {
+        Ok(DesignArgs {
+            curve: CurveArgs {
+                degree: self.degree,
+                method: Some(self.bspline_method),
+                no_align: !self.align,
+                radius: self.radius_override(),
+                knots: self.knot_placement()?,
+            },
+            fit: FitDesignArgs {
+                ctrl: self.ctrl,
+                params: self.params,
+                free_ends: self.free_ends,
+            },
+            control: ControlDesignArgs {
+                weights: self.weights.clone().map(Weights),
+            },
+        })
+    }
+
+    /// Takes the options given in `design`, leaving the others as they are.
+    pub fn apply_design(&mut self, design: &DesignArgs) {
+        let DesignArgs {
+            curve,
+            fit,
+            control,
+        } = design;
+        if let Some(d) = curve.degree {
+            self.degree = Some(d);
+        }
+        if let Some(m) = curve.method {
+            self.bspline_method = m;
+            self.playback = match m {
+                Method::DualQuat => MotionKind::DualQuat,
+                Method::Polar => MotionKind::Polar,
+            };
+        }
+        if curve.no_align {
+            self.align = false;
+        }
+        if let Some(r) = curve.radius {
+            self.manual_radius = true;
+            self.radius = r;
+        }
+        if let Some(k) = &curve.knots {
+            self.knots = k.to_string();
+        }
+        if let Some(c) = fit.ctrl {
+            self.ctrl = Some(c);
+        }
+        if let Some(p) = fit.params {
+            self.params = Some(p);
+        }
+        if fit.free_ends {
+            self.free_ends = true;
+        }
+        if let Some(w) = &control.weights {
+            self.weights = Some(w.0.clone());
+        }
     }
 }
 
@@ -282,7 +348,7 @@ mod tests {
         assert_eq!(s.params_for(false), Parametrization::Chord);
         assert_eq!(s.params_for(true), Parametrization::Time);
         assert_eq!(s.resolution, 100);
-        assert_eq!(s.knot_placement(), Ok(KnotPlacement::Average));
+        assert_eq!(s.knot_placement(), Ok(None));
     }
 
     #[test]

@@ -259,27 +259,34 @@ fn design(app: &mut ViewerApp, ui: &mut Ui) {
     });
     ui.horizontal(|ui| {
         let label = ui.label("knots");
-        let preset = matches!(s.knots.trim(), "average" | "uniform");
-        let shown = if preset {
-            s.knots.trim()
-        } else {
-            "given vector"
-        };
+        // "" is each job's default: average for the fits, uniform for control points
+        let presets = [
+            ("", "default"),
+            ("average", "average"),
+            ("uniform", "uniform"),
+        ];
+        let preset = presets.iter().find(|(text, _)| s.knots.trim() == *text);
+        let shown = preset.map_or("given vector", |(_, name)| name);
         egui::ComboBox::from_id_salt("knots")
             .selected_text(shown)
             .show_ui(ui, |ui| {
-                for name in ["average", "uniform"] {
-                    if ui.selectable_label(s.knots.trim() == name, name).clicked() {
-                        s.knots = name.to_owned();
+                for (text, name) in presets {
+                    if ui.selectable_label(s.knots.trim() == text, name).clicked() {
+                        s.knots = text.to_owned();
                     }
                 }
-                if ui.selectable_label(!preset, "given vector").clicked() && preset {
+                if ui
+                    .selectable_label(preset.is_none(), "given vector")
+                    .clicked()
+                    && preset.is_some()
+                {
                     s.knots = "0,0,0,0,1,1,1,1".to_owned();
                 }
             })
             .response
+            .on_hover_text("default: average knots for the fits, uniform for the control points")
             .labelled_by(label.id);
-        if !preset {
+        if preset.is_none() {
             ui.add(
                 egui::TextEdit::singleline(&mut s.knots)
                     .hint_text("v0,v1,...")

@@ -1,0 +1,383 @@
+//! The design options of rational-motion, declared once.
+//!
+//! `motion-cli` and `motion-viewer` take the same options, spelled the same, with the
+//! same defaults: both flatten these [`clap::Args`] groups and turn them into
+//! motion-core's option types by one resolve step ([`resolve_fit`],
+//! [`resolve_control`]), in the spirit of ripgrep's low-level to high-level
+//! arguments. The groups also (de)serialise, so the viewer persists exactly what the
+//! command line sets.
+//!
+//! | group | options | used by |
+//! |---|---|---|
+//! | [`CurveArgs`] | `--degree`, `--method`, `--no-align`, `--radius`, `--knots` | every motion |
+//! | [`FitDesignArgs`] | `--ctrl`, `--params`, `--free-ends` | fits |
+//! | [`ControlDesignArgs`] | `--weights` | the poses as control points |
+//! | [`DesignArgs`] | all of the above | the viewer, which shows both jobs |
+//!
+//! Every default is motion-core's ([`DEFAULT_DEGREE`](motion_core::design::DEFAULT_DEGREE),
+//! [`Parametrization::default_for`], [`FitOptions::default`], ...); this crate only
+//! decides which applies.
+//!
+//! ```
+//! use clap::Parser;
+//! use motion_args::{CurveArgs, FitDesignArgs, resolve_fit};
+//!
+//! #[derive(Parser)]
+//! struct Cli {
+//!     #[command(flatten)]
+//!     curve: CurveArgs,
+//!     #[command(flatten)]
+//!     fit: FitDesignArgs,
+//! }
+//!
+//! let cli = Cli::parse_from(["fit", "--ctrl", "4", "--method", "polar"]);
+//! let resolved = resolve_fit(&cli.curve, &cli.fit, 10, false).unwrap();
+//! assert_eq!(resolved.options.degree, 3);
+//! assert_eq!(resolved.options.control_points, Some(4));
+//! assert_eq!(resolved.options.method, motion_core::Method::Polar);
+//! assert!(resolved.notes.is_empty());
+//! ```
+
+use clap::Args;
+use clap::builder::{PossibleValuesParser, TypedValueParser};
+use motion_core::bspline::Ends;
+use motion_core::design::{
+    ControlOptions, FitOptions, KnotPlacement, Parametrization, default_degree, max_degree,
+    parse_weights,
+};
+use motion_core::{KnotProblem, Method, MotionError};
+use serde::{Deserialize, Serialize};
+
+/// Options every motion shares: degree, image space, alignment, radius, knots.
+#[derive(Debug, Clone, PartialEq, Default, Args, Serialize, Deserialize)]
+#[serde(default)]
+pub struct CurveArgs {
+    /// Degree of the B-spline [default: 3, or the highest the poses allow].
+    #[arg(long, value_name = "N")]
+    pub degree: Option<usize>,
+    /// Image space: dual quaternions or their polar decomposition [default: dq].
+    #[arg(long, value_name = "METHOD", value_parser = names(&["dq", "polar"]).try_map(|s| s.parse::<Method>()))]
+    pub method: Option<Method>,
+    /// Keep the quaternions' signs as given (no hemisphere alignment).
+    #[arg(long)]
+    pub no_align: bool,
+    /// Hyperspherical radius R > 0 [default: 24 L / pi, L the largest translation component].
+    #[arg(long, value_name = "R", allow_negative_numbers = true)]
+    pub radius: Option<f64>,
+    /// Knots: uniform, average, or the whole clamped vector v0,v1,... (control points +
+    /// degree + 1 values) [default: average for fits, uniform for the poses as control points].
+    #[arg(long, value_name = "KNOTS", allow_hyphen_values = true)]
+    pub knots: Option<KnotPlacement>,
+}
+
+/// Options of the fits: control-point count, data parameters, end treatment.
+#[derive(Debug, Clone, PartialEq, Default, Args, Serialize, Deserialize)]
+#[serde(default)]
+pub struct FitDesignArgs {
+    /// Number of control points: the number of poses interpolates, fewer approximate
+    /// [default: the number of poses].
+    #[arg(long, value_name = "N")]
+    pub ctrl: Option<usize>,
+    /// Data parameters [default: chord, or time when the input has timestamps].
+    #[arg(long, value_name = "KIND", value_parser = names(&["uniform", "chord", "centripetal", "time"]).try_map(|s| s.parse::<Parametrization>()))]
+    pub params: Option<Parametrization>,
+    /// Let the ends of an approximation move too (default: pinned to the first and last pose).
+    #[arg(long)]
+    pub free_ends: bool,
+}
+
+/// Options of the motion with the poses as control points.
+#[derive(Debug, Clone, PartialEq, Default, Args, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ControlDesignArgs {
+    /// One weight per pose, w0,w1,... (positive; default all 1).
+    #[arg(long, value_name = "W0,W1,..", value_parser = parse_weight_list, allow_hyphen_values = true)]
+    pub weights: Option<Weights>,
+}
+
+/// Every design option: what the viewer takes, which shows fits and the control-point
+/// motion side by side.
+#[derive(Debug, Clone, PartialEq, Default, Args, Serialize, Deserialize)]
+#[serde(default)]
+pub struct DesignArgs {
+    /// Options every motion shares.
+    #[command(flatten)]
+    pub curve: CurveArgs,
+    /// Options of the fits.
+    #[command(flatten)]
+    pub fit: FitDesignArgs,
+    /// Options of the control-point motion.
+    #[command(flatten)]
+    pub control: ControlDesignArgs,
+}
+
+impl DesignArgs {
+    /// The fit options in effect; see [`resolve_fit`].
+    ///
+    /// # Errors
+    /// As [`resolve_fit`].
+    pub fn resolve_fit(
+        &self,
+        count: usize,
+        has_timestamps: bool,
+    ) -> Result<Resolved<FitOptions>, MotionError> {
+        resolve_fit(&self.curve, &self.fit, count, has_timestamps)
+    }
+
+    /// The control-point options in effect; see [`resolve_control`].
+    ///
+    /// # Errors
+    /// As [`resolve_control`].
+    pub fn resolve_control(&self, count: usize) -> Result<Resolved<ControlOptions>, MotionError> {
+        resolve_control(&self.curve, &self.control, count)
+    }
+}
+
+/// A list of weights (a newtype: clap reads a `Vec` as repeated values).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct Weights(pub Vec<f64>);
+
+/// Options resolved against the poses they are for, with the notes to show the user
+/// about choices made for them (such as a lower default degree).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Resolved<T> {
+    /// The options for motion-core.
+    pub options: T,
+    /// Notes for the user, one sentence each, without a `note:` prefix.
+    pub notes: Vec<String>,
+}
+
+impl CurveArgs {
+    /// The degree for `count` poses: the one given, else
+    /// [`default_degree`](motion_core::design::default_degree), with a note when that
+    /// is below 3 because the poses are few. A given degree is not checked here: the
+    /// job's error says what range to choose from.
+    pub fn degree_for(&self, count: usize) -> (usize, Option<String>) {
+        match self.degree {
+            Some(d) => (d, None),
+            None => {
+                let d = default_degree(count);
+                let note = (count >= 2 && d < motion_core::design::DEFAULT_DEGREE).then(|| {
+                    format!(
+                        "{count} poses allow degree {} at most; using degree {d} (choose with --degree)",
+                        max_degree(count)
+                    )
+                });
+                (d, note)
+            }
+        }
+    }
+}
+
+/// The fit options for `count` poses (`has_timestamps`: whether they carry times).
+///
+/// Defaults: [`resolve`](CurveArgs::degree_for)d degree, interpolation, dual
+/// quaternions, time parameters with timestamps and chord otherwise, average knots,
+/// pinned ends, alignment on, the automatic radius.
+///
+/// # Errors
+/// None today: every value is checked by the fit itself, which places its error at
+/// the option. The `Result` leaves room for options checked against the poses.
+pub fn resolve_fit(
+    curve: &CurveArgs,
+    fit: &FitDesignArgs,
+    count: usize,
+    has_timestamps: bool,
+) -> Result<Resolved<FitOptions>, MotionError> {
+    let (degree, note) = curve.degree_for(count);
+    let defaults = FitOptions::default();
+    Ok(Resolved {
+        options: FitOptions {
+            degree,
+            control_points: fit.ctrl,
+            method: curve.method.unwrap_or(defaults.method),
+            params: fit
+                .params
+                .unwrap_or_else(|| Parametrization::default_for(has_timestamps)),
+            knots: curve.knots.clone().unwrap_or(defaults.knots),
+            ends: if fit.free_ends {
+                Ends::Free
+            } else {
+                defaults.ends
+            },
+            align: !curve.no_align,
+            radius: curve.radius,
+        },
+        notes: note.into_iter().collect(),
+    })
+}
+
+/// The control-point options for `count` poses.
+///
+/// # Errors
+/// [`MotionError::Knots`] for `--knots average`, which needs data parameters that
+/// only fits have.
+pub fn resolve_control(
+    curve: &CurveArgs,
+    control: &ControlDesignArgs,
+    count: usize,
+) -> Result<Resolved<ControlOptions>, MotionError> {
+    let (degree, note) = curve.degree_for(count);
+    let defaults = ControlOptions::default();
+    let knots = curve.knots.clone().unwrap_or(defaults.knots);
+    if knots == KnotPlacement::Average {
+        return Err(KnotProblem::AverageWithoutData.into());
+    }
+    Ok(Resolved {
+        options: ControlOptions {
+            degree,
+            method: curve.method.unwrap_or(defaults.method),
+            knots,
+            weights: control.weights.as_ref().map(|w| w.0.clone()),
+            align: !curve.no_align,
+            radius: curve.radius,
+        },
+        notes: note.into_iter().collect(),
+    })
+}
+
+fn names(values: &'static [&'static str]) -> PossibleValuesParser {
+    PossibleValuesParser::new(values)
+}
+
+fn parse_weight_list(s: &str) -> Result<Weights, String> {
+    parse_weights(s).map(Weights)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::{CommandFactory, Parser};
+
+    #[derive(Debug, Parser)]
+    struct Viewer {
+        #[command(flatten)]
+        design: DesignArgs,
+    }
+
+    fn parse(args: &[&str]) -> DesignArgs {
+        Viewer::try_parse_from(std::iter::once("test").chain(args.iter().copied()))
+            .unwrap()
+            .design
+    }
+
+    #[test]
+    fn options_are_consistent() {
+        Viewer::command().debug_assert();
+    }
+
+    #[test]
+    fn defaults_come_from_core() {
+        let d = DesignArgs::default();
+        let fit = d.resolve_fit(10, false).unwrap().options;
+        assert_eq!(fit, FitOptions::default());
+        let with_time = d.resolve_fit(10, true).unwrap().options;
+        assert_eq!(with_time.params, Parametrization::Time);
+        let control = d.resolve_control(10).unwrap().options;
+        assert_eq!(control, ControlOptions::default());
+    }
+
+    #[test]
+    fn every_option_reaches_the_options() {
+        let d = parse(&[
+            "--degree",
+            "2",
+            "--ctrl",
+            "5",
+            "--method",
+            "polar",
+            "--params",
+            "centripetal",
+            "--knots",
+            "uniform",
+            "--free-ends",
+            "--no-align",
+            "--radius",
+            "12.5",
+            "--weights",
+            "1,2,3,4",
+        ]);
+        let fit = d.resolve_fit(8, true).unwrap().options;
+        assert_eq!(
+            fit,
+            FitOptions {
+                degree: 2,
+                control_points: Some(5),
+                method: Method::Polar,
+                params: Parametrization::Centripetal,
+                knots: KnotPlacement::Uniform,
+                ends: Ends::Free,
+                align: false,
+                radius: Some(12.5),
+            }
+        );
+        let control = d.resolve_control(4).unwrap().options;
+        assert_eq!(
+            control,
+            ControlOptions {
+                degree: 2,
+                method: Method::Polar,
+                knots: KnotPlacement::Uniform,
+                weights: Some(vec![1.0, 2.0, 3.0, 4.0]),
+                align: false,
+                radius: Some(12.5),
+            }
+        );
+    }
+
+    #[test]
+    fn few_poses_lower_the_default_degree_with_a_note() {
+        let r = DesignArgs::default().resolve_fit(3, false).unwrap();
+        assert_eq!(r.options.degree, 2);
+        assert_eq!(
+            r.notes,
+            ["3 poses allow degree 2 at most; using degree 2 (choose with --degree)"]
+        );
+        // a given degree is the user's: no note, checked by the job
+        let r = parse(&["--degree", "3"]).resolve_fit(3, false).unwrap();
+        assert_eq!((r.options.degree, r.notes.len()), (3, 0));
+    }
+
+    #[test]
+    fn knots_default_per_job_and_average_needs_data() {
+        let d = parse(&["--knots", "average"]);
+        assert_eq!(
+            d.resolve_fit(5, false).unwrap().options.knots,
+            KnotPlacement::Average
+        );
+        let e = d.resolve_control(5).unwrap_err();
+        assert!(e.to_string().contains("only fit has"), "{e}");
+        let d = parse(&["--knots", "0,0,0,0,1,1,1,1"]);
+        let expected = KnotPlacement::Given(vec![0., 0., 0., 0., 1., 1., 1., 1.]);
+        assert_eq!(d.resolve_fit(4, false).unwrap().options.knots, expected);
+        assert_eq!(d.resolve_control(4).unwrap().options.knots, expected);
+    }
+
+    #[test]
+    fn bad_values_are_reported_by_name() {
+        let e = Viewer::try_parse_from(["test", "--method", "euler"]).unwrap_err();
+        assert!(e.to_string().contains("dq, polar"), "{e}");
+        let e = Viewer::try_parse_from(["test", "--weights", "1,a"]).unwrap_err();
+        assert!(e.to_string().contains("w1"), "{e}");
+        let e = Viewer::try_parse_from(["test", "--knots", "0,x"]).unwrap_err();
+        assert!(e.to_string().contains("knot 1 is `x`"), "{e}");
+    }
+
+    #[test]
+    fn settings_round_trip_through_serde() {
+        let d = parse(&[
+            "--degree",
+            "2",
+            "--knots",
+            "0,0,0,1,1,1",
+            "--weights",
+            "1,2",
+        ]);
+        let json = serde_json::to_string(&d).unwrap();
+        assert_eq!(serde_json::from_str::<DesignArgs>(&json).unwrap(), d);
+        // persisted settings from before a field existed still load
+        let old: DesignArgs = serde_json::from_str(r#"{"curve": {"degree": 4}}"#).unwrap();
+        assert_eq!(old.curve.degree, Some(4));
+    }
+}
