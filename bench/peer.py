@@ -7,6 +7,7 @@ those very arrays, and prints one table with the ratios. Not part of `cargo test
 
     bench/setup            # once: a virtual environment with numpy and scipy from PyPI
     bench/.venv/bin/python bench/peer.py
+    bench/.venv/bin/python bench/peer.py --timed   # the robotics case alone
 """
 
 import json
@@ -19,7 +20,8 @@ from pathlib import Path
 
 import numpy as np
 import scipy
-from scipy.interpolate import BSpline, make_interp_spline, make_lsq_spline, make_smoothing_spline
+from scipy.interpolate import BSpline, CubicSpline, make_interp_spline, make_lsq_spline, make_smoothing_spline
+from scipy.spatial.transform import Rotation, RotationSpline
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "bench" / "out"
@@ -43,13 +45,67 @@ def load(case):
     return x, t, y
 
 
+def timed_case():
+    """10^5 timestamped poses interpolated, evaluated at 10^6 instants with first and
+    second derivatives: scipy's RotationSpline (rotations, order 0, 1, 2) plus a
+    CubicSpline on the translations, built on the same times."""
+    d = OUT / "timed"
+    tau = np.fromfile(d / "tau.f64", dtype="<f8")
+    at = np.fromfile(d / "at.f64", dtype="<f8")
+    q = np.fromfile(d / "q.f64", dtype="<f8").reshape(-1, 4)  # x y z w, as scipy
+    p = np.fromfile(d / "p.f64", dtype="<f8").reshape(-1, 3)
+    rotations = Rotation.from_quat(q)
+    # scipy's splines want times near zero for accuracy; the shift is part of the job
+    result = {}
+
+    def run():
+        t = tau - tau[0]
+        s = at - tau[0]
+        rs = RotationSpline(t, rotations)
+        cs = CubicSpline(t, p)
+        result["r"] = rs(s)
+        result["w"] = rs(s, 1)
+        result["alpha"] = rs(s, 2)
+        result["t"] = cs(s)
+        result["v"] = cs(s, 1)
+        result["a"] = cs(s, 2)
+
+    elapsed = best(run, repeats=min(REPEATS, 3))
+    ours = np.fromfile(d / "ours.f64", dtype="<f8").reshape(-1, 15)
+    pick = slice(None, None, 1000)
+    # different splines through the same data: they agree to the interpolation error
+    # RotationSpline's rates are in the body frame: ours (world) rotated by R^T
+    body = result["r"][pick].inv()
+    ours[:, 9:12] = body.apply(ours[:, 9:12])
+    ours[:, 12:15] = body.apply(ours[:, 12:15])
+    names = [("translation", "t", 0), ("velocity", "v", 3), ("acceleration", "a", 6),
+             ("angular velocity", "w", 9), ("angular acceleration", "alpha", 12)]
+    agreement = {}
+    for name, key, col in names:
+        theirs = result[key][pick]
+        diff = np.linalg.norm(ours[:, col:col + 3] - theirs, axis=1)
+        agreement[name] = float(np.median(diff) / np.sqrt(np.mean(np.sum(theirs**2, axis=1))))
+    return elapsed, agreement
+
+
 def main():
+    only_timed = "--timed" in sys.argv[1:]
     print("building and timing motion-core ...", file=sys.stderr)
+    env = dict(os.environ, **({"PEER_ONLY_TIMED": "1"} if only_timed else {}))
     cargo = subprocess.run(
         ["cargo", "run", "--quiet", "--release", "-p", "motion-core", "--example", "peer", "--", str(OUT)],
-        cwd=ROOT, check=True, capture_output=True, text=True,
+        cwd=ROOT, check=True, capture_output=True, text=True, env=env,
     )
     ours = json.loads(cargo.stdout)
+    if only_timed:
+        timed, agreement_timed = timed_case()
+        print(f"1e5 timed poses + 1e6 samples with vel + acc: scipy {timed * 1e3:.1f} ms, "
+              f"motion-core {ours['timed'] * 1e3:.1f} ms ({ours['threads']} threads, "
+              f"{timed / ours['timed']:.1f}x), {ours['timed_one_thread'] * 1e3:.1f} ms "
+              f"on 1 thread ({timed / ours['timed_one_thread']:.1f}x)")
+        print("median |ours - scipy| / rms(scipy) at 1000 instants: " +
+              ", ".join(f"{k} {v:.1e}" for k, v in agreement_timed.items()))
+        return
 
     print("timing scipy ...", file=sys.stderr)
     x, t, y = load("lsq")
@@ -73,6 +129,7 @@ def main():
     fitted = np.stack([make_smoothing_spline(xs, ys[:, c], lam=lam)(xs) for c in range(8)], axis=1)
     f = np.fromfile(OUT / "smooth" / "f.f64", dtype="<f8").reshape(-1, 8)
     smooth_agreement = float(np.max(np.abs(fitted - f)) / np.max(np.abs(f)))
+    timed, agreement_timed = timed_case()
 
     rows = [
         ("lsq 1e6 poses -> 1e4 ctrl, norm-eq", norm_eq, ours["lsq_free"]),
@@ -81,6 +138,8 @@ def main():
         ("evaluate 1e6 frames (ours: to 4x4 matrices)", evaluate, ours["sample_matrices"]),
         ("smoothing 1e5 poses, as many ctrl, fixed lambda", smoothing, ours["smooth_fixed"]),
         ("  ours with lambda by GCV (auto)", smoothing, ours["smooth_auto"]),
+        ("1e5 timed poses + 1e6 samples, vel + acc", timed, ours["timed"]),
+        ("  the same, motion-core on 1 thread", timed, ours["timed_one_thread"]),
     ]
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores; "
           f"python {platform.python_version()}, numpy {np.__version__}, scipy {scipy.__version__}; "
@@ -97,6 +156,8 @@ def main():
     print(f"smoothing: lambda {lam:.3e} (GCV {ours['smooth_gcv']:.3e}, tr H {ours['smooth_trace']:.1f}); "
           f"auto / fixed = {ours['smooth_auto'] / ours['smooth_fixed']:.1f}x; "
           f"smoothed values agree with scipy's (knots at every x) to {smooth_agreement:.1e} (relative)")
+    print("timed case, median |ours - scipy| / rms(scipy) at 1000 instants: " +
+          ", ".join(f"{k} {v:.1e}" for k, v in agreement_timed.items()))
 
 
 if __name__ == "__main__":

@@ -12,12 +12,13 @@ mod walk;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use motion_core::design::{ControlOptions, FitOptions, control_motion, fit};
+use motion_core::design::{ControlOptions, FitOptions, Parametrization, control_motion, fit};
+use motion_core::imu::{ImuOptions, simulate};
 use motion_core::io::{
     AnimatedBody, Export, GltfContainer, GltfScene, InputFormat, OutputFormat, Timestamps, UpAxis,
     parse_motion, parse_poses, write_gltf, write_motion, write_poses,
 };
-use motion_core::{Method, Pose};
+use motion_core::{DerivativeOrder, Frame, Method, Pose};
 
 fn label(n: usize) -> String {
     format!("1e{}", (n as f64).log10().round() as u32)
@@ -120,6 +121,60 @@ fn sample(c: &mut Criterion) {
             });
         }
     }
+    group.finish();
+}
+
+/// The robotics job of `bench/peer.py`: interpolation of 10^5 timestamped poses with
+/// time parameters, then 10^6 instants with velocities and accelerations per second;
+/// the sampling alone; and a clean synthetic IMU at the same instants.
+fn timed(c: &mut Criterion) {
+    let mut group = configure(c, "timed");
+    let (count, instants) = (100_000, 1_000_000);
+    let poses = walk::smooth_walk(count, 9);
+    let tau: Vec<f64> = (0..count)
+        .map(|k| 1.4e9 + k as f64 * 0.01 + 0.003 * (k as f64 * 0.7).sin())
+        .collect();
+    let span = tau[count - 1] - tau[0];
+    let tau = Timestamps::from_seconds(tau).expect("finite times");
+    let us: Vec<f64> = (0..instants)
+        .map(|k| k as f64 / (instants - 1) as f64)
+        .collect();
+    let options = FitOptions {
+        params: Parametrization::Time,
+        ..Default::default()
+    };
+    let mut frames: Vec<Frame> = Vec::with_capacity(instants);
+    group.throughput(Throughput::Elements(instants as u64));
+    group.bench_function("interp-1e5+sample-acc/1e6", |b| {
+        b.iter(|| {
+            let design = fit(&poses, Some(&tau), &options).expect("fit");
+            frames.clear();
+            design
+                .motion
+                .sample_at(&us, DerivativeOrder::Acceleration, &mut frames)
+                .expect("sample");
+            frames.iter_mut().for_each(|f| *f = f.per_time(span));
+        })
+    });
+    let design = fit(&poses, Some(&tau), &options).expect("fit");
+    for (name, order) in [
+        ("sample-pose", DerivativeOrder::Pose),
+        ("sample-vel", DerivativeOrder::Velocity),
+        ("sample-acc", DerivativeOrder::Acceleration),
+    ] {
+        group.bench_function(BenchmarkId::new(name, label(instants)), |b| {
+            b.iter(|| {
+                frames.clear();
+                design
+                    .motion
+                    .sample_at(&us, order, &mut frames)
+                    .expect("sample")
+            })
+        });
+    }
+    group.bench_function(BenchmarkId::new("imu", label(instants)), |b| {
+        b.iter(|| simulate(&design.motion, &us, span, &ImuOptions::default()).expect("imu"))
+    });
     group.finish();
 }
 
@@ -269,5 +324,5 @@ fn saved(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, control, fits, sample, text, gltf, saved);
+criterion_group!(benches, control, fits, sample, timed, text, gltf, saved);
 criterion_main!(benches);

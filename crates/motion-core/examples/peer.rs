@@ -14,8 +14,9 @@ use std::time::Instant;
 
 use motion_core::bspline::{BSplineCurve, Ends, Smoothing, interpolate, least_squares, smooth};
 use motion_core::design::{FitOptions, KnotPlacement, Parametrization, parameters, place_knots};
+use motion_core::io::{Time, Timestamps};
 use motion_core::space::{DualQuatSpace, ImageSpace, auto_radius};
-use motion_core::{Motion, Point8};
+use motion_core::{DerivativeOrder, Frame, Motion, Point8};
 
 fn write_f64(path: &Path, values: impl IntoIterator<Item = f64>) {
     let mut out = std::io::BufWriter::new(std::fs::File::create(path).expect("create data file"));
@@ -67,6 +68,11 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(5);
+    // the robotics case alone, for quick runs
+    if std::env::var("PEER_ONLY_TIMED").is_ok() {
+        println!("{{{}}}", timed(&out, repeats));
+        return;
+    }
     let cases = [
         Case {
             name: "lsq",
@@ -199,9 +205,88 @@ fn main() {
             _ => unreachable!(),
         }
     }
+    results.push(timed(&out, repeats));
     println!(
         "{{\"threads\": {}, {}}}",
         rayon::current_num_threads(),
         results.join(", ")
     );
+}
+
+/// Interpolation of 10^5 timestamped poses with time parameters, then 10^6 samples at
+/// instants with velocities and accelerations per second (scipy: `RotationSpline`
+/// with `order=0,1,2` plus a `CubicSpline` on the translations). Writes the poses,
+/// their times and the instants; returns the timings as JSON members.
+fn timed(out: &Path, repeats: usize) -> String {
+    let (count, instants) = (100_000, 1_000_000);
+    let poses = walk::smooth_walk(count, 9);
+    // irregular, increasing stamps near a Unix time, as a dataset's
+    let tau: Vec<f64> = (0..count)
+        .map(|k| 1.4e9 + k as f64 * 0.01 + 0.003 * (k as f64 * 0.7).sin())
+        .collect();
+    let (t0, span) = (tau[0], tau[count - 1] - tau[0]);
+    let at: Vec<f64> = (0..instants)
+        .map(|k| t0 + span * k as f64 / (instants - 1) as f64)
+        .collect();
+    let dir = out.join("timed");
+    std::fs::create_dir_all(&dir).expect("case directory");
+    write_f64(&dir.join("tau.f64"), tau.iter().copied());
+    write_f64(&dir.join("at.f64"), at.iter().copied());
+    write_f64(
+        &dir.join("q.f64"),
+        poses.iter().flat_map(|p| p.rotation_xyzw()),
+    );
+    write_f64(
+        &dir.join("p.f64"),
+        poses.iter().flat_map(|p| {
+            let t = p.translation();
+            [t.x, t.y, t.z]
+        }),
+    );
+    let options = FitOptions {
+        params: Parametrization::Time,
+        ..FitOptions::default()
+    };
+    let mut frames: Vec<Frame> = Vec::with_capacity(instants);
+    let mut us = Vec::with_capacity(instants);
+    let stamps = Timestamps::from_seconds(tau.clone()).expect("finite times");
+    let time_span = stamps.span().expect("times");
+    let mut run = || {
+        let design = motion_core::design::fit(&poses, Some(&stamps), &options).expect("fit");
+        // u by the formula of the data parameters (docs/math.md §8)
+        us.clear();
+        us.extend(at.iter().map(|&t| time_span.parameter(Time::Seconds(t))));
+        frames.clear();
+        design
+            .motion
+            .sample_at(&us, DerivativeOrder::Acceleration, &mut frames)
+            .expect("sample");
+        // per second, as the CLI writes them
+        frames.iter_mut().for_each(|f| *f = f.per_time(span));
+    };
+    let all = best(repeats, &mut run);
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("pool")
+        .install(|| best(repeats, &mut run));
+    // our derivatives at every 1000th instant, for the agreement check
+    write_f64(
+        &dir.join("ours.f64"),
+        frames.iter().step_by(1000).flat_map(|f| {
+            let (v, a) = (
+                f.velocity.unwrap_or_default(),
+                f.acceleration.unwrap_or_default(),
+            );
+            let t = f.pose.translation();
+            [t.x, t.y, t.z]
+                .into_iter()
+                .chain(v.linear.iter().copied())
+                .chain(a.linear.iter().copied())
+                .chain(v.angular.iter().copied())
+                .chain(a.angular.iter().copied())
+                .collect::<Vec<_>>()
+        }),
+    );
+    format!("\"timed\": {all}, \"timed_one_thread\": {one}, \"timed_instants\": {instants}")
 }

@@ -333,13 +333,13 @@ impl Motion {
     pub fn frame_at(&self, u: f64, order: DerivativeOrder) -> Result<Frame, MotionError> {
         check_u(u)?;
         let span = self.curve.knots().find_span(u);
-        self.frame_in_span(span, u, order, None)
+        self.frame_in_span(Dynamic(self.degree()), span, u, order, None)
     }
 
     /// Frames at the parameters `us` (each in `[0, 1]`, in any order, repeats allowed),
-    /// appended to `out`, with the derivatives `order` asks for. Nothing is allocated
-    /// per frame; the span search walks on from the previous parameter, so sorted
-    /// parameters cost no search at all.
+    /// appended to `out` in the order of `us`, with the derivatives `order` asks for,
+    /// computed in parallel. Nothing is allocated per frame; within a chunk the span
+    /// search walks on from the previous parameter, so sorted parameters cost no search.
     ///
     /// ```
     /// use motion_core::{DerivativeOrder, Motion, Pose, Method};
@@ -353,15 +353,58 @@ impl Motion {
     /// ```
     ///
     /// # Errors
-    /// [`MotionError::ParameterOutOfRange`] for a parameter outside `[0, 1]`,
-    /// [`MotionError::VanishingRealPart`] where the rotation is undefined.
+    /// For the first parameter (in the order of `us`) that fails:
+    /// [`MotionError::ParameterOutOfRange`] outside `[0, 1]`,
+    /// [`MotionError::VanishingRealPart`] where the rotation is undefined. `out` is
+    /// then as it was.
     pub fn sample_at(
         &self,
         us: &[f64],
         order: DerivativeOrder,
         out: &mut Vec<Frame>,
     ) -> Result<(), MotionError> {
-        self.sampler(us.len()).frames_at(us, order, out)
+        let sampler = self.sampler(us.len());
+        let start = out.len();
+        // the lowest index that failed, if any
+        let failed = AtomicUsize::new(usize::MAX);
+        with_degree!(self.degree(), d => out.par_extend(
+            us.par_iter()
+                .enumerate()
+                .with_min_len(SAMPLE_CHUNK)
+                // each work item walks its spans on from the last one
+                .map_init(
+                    || self.degree(),
+                    |span, (i, &u)| {
+                        sampler
+                            .span(*span, u)
+                            .and_then(|s| {
+                                *span = s;
+                                self.frame_in_span(d, s, u, order, sampler.pieces)
+                            })
+                            .unwrap_or_else(|_| {
+                                failed.fetch_min(i, Ordering::Relaxed);
+                                Frame {
+                                    u,
+                                    pose: Pose::identity(),
+                                    velocity: None,
+                                    acceleration: None,
+                                }
+                            })
+                    },
+                ),
+        ));
+        match failed.into_inner() {
+            usize::MAX => Ok(()),
+            i => {
+                out.truncate(start);
+                // the same evaluation again, for its error
+                let mut scratch = Vec::new();
+                Err(sampler
+                    .frames_at(&us[i..=i], order, &mut scratch)
+                    .err()
+                    .unwrap_or(MotionError::ParameterOutOfRange { u: us[i] }))
+            }
+        }
     }
 
     /// A sampler for about `frames` frames in all: it decides once whether polynomial
@@ -499,40 +542,41 @@ impl Motion {
 
     /// `C`, `C'` and `C''` (as far as `order` needs) on `span`.
     #[inline]
-    fn derivatives_in_span(
+    fn derivatives_in_span<D: Degree>(
         &self,
+        d: D,
         span: usize,
         u: f64,
         order: DerivativeOrder,
         pieces: Option<&Pieces>,
     ) -> [Point8; 3] {
-        let (p, knots) = (self.degree(), self.curve.knots().as_slice());
+        let (p, knots) = (d.get(), self.curve.knots().as_slice());
         match (pieces, order) {
             (Some(pieces), DerivativeOrder::Pose) => [
-                pieces.point(Dynamic(p), span, u, knots),
+                pieces.point(d, span, u, knots),
                 Point8::zeros(),
                 Point8::zeros(),
             ],
             (Some(pieces), DerivativeOrder::Velocity) => {
-                let (h, h1) = pieces.point_and_derivative(Dynamic(p), span, u, knots);
+                let (h, h1) = pieces.point_and_derivative(d, span, u, knots);
                 [h, h1, Point8::zeros()]
             }
             (Some(pieces), DerivativeOrder::Acceleration) => {
-                pieces.point_and_two_derivatives(Dynamic(p), span, u, knots)
+                pieces.point_and_two_derivatives(d, span, u, knots)
             }
             (None, DerivativeOrder::Pose) => [
-                self.point_in_span(span, u),
+                self.point_with(d, span, u, None),
                 Point8::zeros(),
                 Point8::zeros(),
             ],
             (None, _) => {
-                let mut d = Derivatives::new();
-                d.compute(span, u, p, order as usize, knots);
+                let mut ders = Derivatives::new();
+                ders.compute(span, u, p, order as usize, knots);
                 let control = &self.homogeneous[span - p..=span];
                 let mut h = [Point8::zeros(); 3];
                 for (k, hk) in h.iter_mut().enumerate().take(order as usize + 1) {
                     for i in 0..=p {
-                        *hk += control[i] * d.ders[k][i];
+                        *hk += control[i] * ders.ders[k][i];
                     }
                 }
                 h
@@ -541,15 +585,16 @@ impl Motion {
     }
 
     /// The frame at `u` on `span`, `span` the span of `u`.
-    #[inline]
-    fn frame_in_span(
+    #[inline(always)]
+    fn frame_in_span<D: Degree>(
         &self,
+        d: D,
         span: usize,
         u: f64,
         order: DerivativeOrder,
         pieces: Option<&Pieces>,
     ) -> Result<Frame, MotionError> {
-        let [h, h1, h2] = self.derivatives_in_span(span, u, order, pieces);
+        let [h, h1, h2] = self.derivatives_in_span(d, span, u, order, pieces);
         let pose = self.pose_from(&h, u)?;
         if order == DerivativeOrder::Pose {
             return Ok(Frame {
@@ -598,10 +643,11 @@ pub struct Sampler<'a> {
 }
 
 impl Sampler<'_> {
-    /// Frames at `us`, appended to `out`, as [`Motion::sample_at`] describes.
+    /// Frames at `us`, appended to `out`, as [`Motion::sample_at`] describes (on the
+    /// calling thread).
     ///
     /// # Errors
-    /// As [`Motion::sample_at`].
+    /// As [`Motion::sample_at`]; `out` then holds the frames before the failure.
     pub fn frames_at(
         &self,
         us: &[f64],
@@ -617,29 +663,35 @@ impl Sampler<'_> {
         order: DerivativeOrder,
         out: &mut Vec<Frame>,
     ) -> Result<(), MotionError> {
-        reserve(out, us.len())?;
-        let knots = self.motion.curve.knots();
-        let last = knots.control_count() - 1;
-        let k = knots.as_slice();
-        let mut span = knots.degree();
-        for u in us {
-            check_u(u)?;
-            if u < k[span] {
-                span = knots.find_span(u);
+        out.reserve(us.len());
+        with_degree!(self.motion.degree(), d => {
+            let mut span = self.motion.degree();
+            for u in us {
+                span = self.span(span, u)?;
+                out.push(self.motion.frame_in_span(d, span, u, order, self.pieces)?);
             }
-            // a walk of a few spans, else a bisection
-            let mut steps = 0;
-            while span < last && u >= k[span + 1] {
-                span += 1;
-                steps += 1;
-                if steps == 8 {
-                    span = knots.find_span(u);
-                    break;
-                }
-            }
-            out.push(self.motion.frame_in_span(span, u, order, self.pieces)?);
-        }
+        });
         Ok(())
+    }
+
+    /// The span of `u`, walking on from `span` (the previous parameter's) for a few
+    /// spans, else bisecting.
+    #[inline(always)]
+    fn span(&self, mut span: usize, u: f64) -> Result<usize, MotionError> {
+        check_u(u)?;
+        let knots = self.motion.curve.knots();
+        let k = knots.as_slice();
+        let last = knots.control_count() - 1;
+        if u < k[span] {
+            return Ok(knots.find_span(u));
+        }
+        for _ in 0..8 {
+            if span >= last || u < k[span + 1] {
+                return Ok(span);
+            }
+            span += 1;
+        }
+        Ok(knots.find_span(u))
     }
 }
 
@@ -972,6 +1024,30 @@ mod tests {
             let (v, g) = (f.velocity.unwrap(), g.velocity.unwrap());
             assert!((v.linear - g.linear).amax() < 1e-11 * scale, "u = {}", f.u);
         }
+    }
+
+    #[test]
+    fn sample_at_reports_the_first_bad_parameter_and_leaves_out_as_it_was() {
+        let m = wavy(3, Method::DualQuat, None);
+        let mut us: Vec<f64> = (0..20_000).map(|z| z as f64 / 20_000.0).collect();
+        us[15_000] = 1.5;
+        us[9_000] = -0.25;
+        let mut frames = vec![m.frame_at(0.5, DerivativeOrder::Pose).unwrap()];
+        let err = m
+            .sample_at(&us, DerivativeOrder::Velocity, &mut frames)
+            .unwrap_err();
+        assert!(
+            matches!(err, MotionError::ParameterOutOfRange { u: -0.25 }),
+            "{err}"
+        );
+        assert_eq!(frames.len(), 1);
+        us[9_000] = 0.0;
+        us[15_000] = 1.0;
+        m.sample_at(&us, DerivativeOrder::Pose, &mut frames)
+            .unwrap();
+        assert_eq!(frames.len(), 20_001);
+        assert_eq!(frames[15_001].u, 1.0);
+        assert!(frames[15_001].velocity.is_none());
     }
 
     #[test]
