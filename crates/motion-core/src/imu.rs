@@ -112,10 +112,10 @@ pub struct ImuReading {
 /// strictly increasing parameters.
 ///
 /// ```
-/// use motion_core::{Motion, Method, Pose, imu::{simulate, ImuOptions}};
+/// use motion_core::{Pose, design::{ControlOptions, control_motion}, imu::{simulate, ImuOptions}};
 /// // a body at rest, z up: the accelerometer reads +9.81 on z
 /// let rest = Pose::try_from_xyzw([0., 0., 0., 1.], [1., 2., 3.]).unwrap();
-/// let motion = Motion::from_control_poses(&[rest, rest], 1, Method::DualQuat, 1.0, None, None).unwrap();
+/// let motion = control_motion(&[rest, rest], &ControlOptions { degree: 1, radius: Some(1.0), ..Default::default() }).unwrap().motion;
 /// let readings = simulate(&motion, &[0.0, 0.5, 1.0], 10.0, &ImuOptions::default()).unwrap();
 /// assert!((readings[1].accel.z - 9.81).abs() < 1e-12 && readings[1].gyro.norm() < 1e-12);
 /// ```
@@ -256,11 +256,16 @@ impl Normal {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::{FitOptions, Parametrization, fit};
-    use crate::{Method, Pose};
+    use crate::Pose;
+    use crate::design::{ControlOptions, FitOptions, Parametrization, control_motion, fit};
 
     fn at_rest(pose: Pose) -> Motion {
-        Motion::from_control_poses(&[pose, pose], 1, Method::DualQuat, 1.0, None, None).unwrap()
+        let options = ControlOptions {
+            degree: 1,
+            radius: Some(1.0),
+            ..ControlOptions::default()
+        };
+        control_motion(&[pose, pose], &options).unwrap().motion
     }
 
     fn grid(count: usize) -> Vec<f64> {
