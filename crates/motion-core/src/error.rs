@@ -1,7 +1,7 @@
 //! The one error type of the library.
 //!
 //! Every message says what is wrong and what to change. Indices of poses,
-//! control points, knots and weights are 0-based, as in the spec
+//! control points, knots and weights are 0-based, as in docs/math.md
 //! (`X_0..X_m`, `P_0..P_n`, `w0,w1,..`); file positions are 1-based lines and
 //! columns.
 

@@ -8,7 +8,7 @@
 //! SE(3) by one rational map ([`Motion`]), sampled to 4x4 matrices and written in the
 //! formats of [`io`].
 //!
-//! The math contract is the project's `MOTION.md`. Conventions: quaternions are
+//! The math is written down in the repository's `docs/math.md`. Conventions: quaternions are
 //! stored `(x, y, z, w)`, scalar last; a pose maps a body point `p` to `q p q* + t`;
 //! matrices are written row-major, translation in the last column.
 //!

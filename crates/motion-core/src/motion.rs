@@ -19,7 +19,7 @@ const VANISHING: f64 = 1e-9;
 const SAMPLE_CHUNK: usize = 4096;
 
 /// A rigid-body motion: a rational B-spline curve `C(u)` in an image space, and the
-/// rational map of spec section 5 to SE(3). With `C(u)` in dual-quaternion
+/// rational map of docs/math.md §5 to SE(3). With `C(u)` in dual-quaternion
 /// coordinates `(A, B)`, the pose at `u` has rotation `R(A/|A|)` and translation
 /// `t = 2 vec(B A*) / (A . A)`: every body point moves on a rational curve of degree
 /// `2p`.

@@ -3,7 +3,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-/// How data parameters `ubar_k` are chosen (spec section 4).
+/// How data parameters `ubar_k` are chosen (docs/math.md §4).
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
 )]

@@ -218,7 +218,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn clamped_uniform_is_the_spec_formula() {
+    fn clamped_uniform_is_the_formula_of_math_section_3() {
         let k = KnotVector::clamped_uniform(3, 4).unwrap();
         assert_eq!(k.as_slice(), &[0., 0., 0., 0., 1., 1., 1., 1.]);
         let k = KnotVector::clamped_uniform(1, 5).unwrap();

@@ -4,7 +4,7 @@ use crate::bspline::{KnotVector, check_params};
 use crate::limits::MAX_DEGREE;
 use crate::{KnotProblem, MotionError};
 
-/// How the knots of a motion are placed (spec section 4).
+/// How the knots of a motion are placed (docs/math.md §4).
 ///
 /// Written as on command lines (`uniform`, `average`, `v0,v1,...`), also in serde.
 /// Fits default to [`Average`](Self::Average); the control-point job, which has no

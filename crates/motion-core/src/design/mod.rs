@@ -1,4 +1,4 @@
-//! The three jobs of spec section 4: the poses as control points, interpolation and
+//! The three jobs of docs/math.md §4: the poses as control points, interpolation and
 //! approximation; and the residuals of a fit.
 
 mod knots;
@@ -242,7 +242,7 @@ fn flipped(flips: &[bool]) -> Vec<usize> {
 }
 
 /// Interpolates (`control_points` = number of poses) or approximates (fewer) the
-/// poses with a B-spline motion (spec section 4).
+/// poses with a B-spline motion (docs/math.md §4).
 ///
 /// ```
 /// use motion_core::{Pose, design::{fit, FitOptions}};
@@ -327,7 +327,7 @@ pub fn fit(
     })
 }
 
-/// The B-spline motion with the (aligned) poses as control points (spec section 4).
+/// The B-spline motion with the (aligned) poses as control points (docs/math.md §4).
 ///
 /// ```
 /// use motion_core::{Pose, design::{control_motion, ControlOptions}};

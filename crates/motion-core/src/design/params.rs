@@ -4,7 +4,7 @@ use crate::io::Timestamps;
 use crate::parametrization::Parametrization;
 use crate::{MotionError, Pose};
 
-/// The data parameters `ubar_0 = 0 <= .. <= ubar_m = 1` of the poses (spec section 4).
+/// The data parameters `ubar_0 = 0 <= .. <= ubar_m = 1` of the poses (docs/math.md §4).
 ///
 /// `radius` weighs rotation against translation in chord lengths; `timestamps` are
 /// needed for [`Parametrization::Time`].
@@ -58,7 +58,7 @@ pub fn parameters(
 
 /// The chord lengths between consecutive poses,
 /// `d_k = sqrt(|t_k - t_(k-1)|^2 + (R theta_k)^2)`, `theta_k` the angle of the relative
-/// rotation (spec section 4).
+/// rotation (docs/math.md §4).
 ///
 /// ```
 /// use motion_core::{Pose, design::chord_lengths};

@@ -1,4 +1,4 @@
-//! The invariants of spec section 6, as unit and property tests.
+//! The invariants of docs/math.md §6, as unit and property tests.
 
 use proptest::prelude::*;
 

@@ -27,7 +27,7 @@ pub type Point8 = SVector<f64, 8>;
 ///
 /// [`to_dual`](ImageSpace::to_dual) must be *linear*: then the B-spline curve maps
 /// to a B-spline curve in dual-quaternion coordinates, and the motion stays
-/// rational (spec section 5).
+/// rational (docs/math.md §5).
 pub trait ImageSpace: fmt::Debug + Send + Sync {
     /// The method this space implements.
     fn method(&self) -> Method;
@@ -39,7 +39,7 @@ pub trait ImageSpace: fmt::Debug + Send + Sync {
     fn to_dual(&self, x: &Point8) -> Point8;
 }
 
-/// The two methods of the spec: B-splines on dual quaternions or on their polar
+/// The two methods (docs/math.md §2): B-splines on dual quaternions or on their polar
 /// decomposition (double quaternions).
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
@@ -129,7 +129,7 @@ pub fn check_radius(radius: f64) -> Result<f64, MotionError> {
     }
 }
 
-/// Hemisphere alignment (spec section 1): for `k = 1..m`, flip `q_k` when
+/// Hemisphere alignment (docs/math.md §1): for `k = 1..m`, flip `q_k` when
 /// `q_k . q_(k-1) < 0`, comparing with the already aligned `q_(k-1)`.
 ///
 /// Returns, per pose, whether its quaternion is flipped.
@@ -212,7 +212,7 @@ mod tests {
 
     #[test]
     fn prefix_alignment_matches_the_sequential_rule() {
-        // the rule as the spec states it, one pose after the other
+        // the rule as docs/math.md §1 states it, one pose after the other
         let sequential = |poses: &[Pose]| {
             let mut out = Vec::new();
             let mut previous: Option<nalgebra::Vector4<f64>> = None;
