@@ -66,6 +66,10 @@ const CASES: &[Case] = &[
     Case { what: "a directory", file: None, args: &["fit", "sub"], expected: "cannot read sub: it is a directory" },
     Case { what: "a missing file", file: None, args: &["fit", "missing.txt"], expected: "cannot read missing.txt: No such file or directory" },
     Case { what: "velocities in TUM", file: None, args: &["fit", "--velocities", "--format", "tum"], expected: "--velocities: TUM output has no velocity columns" },
+    Case { what: "duration 0", file: None, args: &["fit", "--format", "glb", "--duration", "0"], expected: "--duration: the duration 0 s is not a positive number of seconds" },
+    Case { what: "negative duration", file: None, args: &["bspline", "--format", "gltf", "--duration", "-1"], expected: "--duration: the duration -1 s is not a positive number of seconds" },
+    Case { what: "NaN duration", file: None, args: &["fit", "--duration", "NaN"], expected: "--duration: the duration NaN s is not a positive number of seconds" },
+    Case { what: "velocities in glTF", file: None, args: &["fit", "--velocities", "--format", "glb"], expected: "--velocities: glTF output animates poses only" },
     Case { what: "average knots for bspline", file: None, args: &["bspline", "--knots", "average"], expected: "--knots: average knots need data parameters" },
 ];
 

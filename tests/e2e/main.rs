@@ -6,6 +6,7 @@ mod errors;
 mod files;
 mod formats;
 mod fuzz_corpus;
+mod gltf;
 mod golden;
 
 use std::path::{Path, PathBuf};

@@ -13,6 +13,7 @@
 //! | [`FitDesignArgs`] | `--ctrl`, `--params`, `--free-ends` | fits |
 //! | [`ControlDesignArgs`] | `--weights` | the poses as control points |
 //! | [`DesignArgs`] | all of the above | the viewer, which shows both jobs |
+//! | [`UpArgs`] | `--up` | the viewer's view, the CLI's glTF output |
 //!
 //! Every default is motion-core's ([`DEFAULT_DEGREE`](motion_core::design::DEFAULT_DEGREE),
 //! [`Parametrization::default_for`], [`FitOptions::default`], ...); this crate only
@@ -45,6 +46,7 @@ use motion_core::design::{
     ControlOptions, FitOptions, KnotPlacement, Parametrization, default_degree, max_degree,
     parse_weights,
 };
+use motion_core::io::UpAxis;
 use motion_core::{KnotProblem, Method, MotionError};
 use serde::{Deserialize, Serialize};
 
@@ -130,6 +132,23 @@ impl DesignArgs {
     /// As [`resolve_control`].
     pub fn resolve_control(&self, count: usize) -> Result<Resolved<ControlOptions>, MotionError> {
         resolve_control(&self.curve, &self.control, count)
+    }
+}
+
+/// Which world axis points up in the poses, for the viewer's view and glTF output.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Args, Serialize, Deserialize)]
+#[serde(default)]
+pub struct UpArgs {
+    /// Which world axis points up in the poses: z, y, or -y (camera frames such as
+    /// KITTI's) [default: z].
+    #[arg(long, value_name = "z|y|-y", allow_hyphen_values = true, value_parser = names(&["z", "y", "-y"]).try_map(|s| s.parse::<UpAxis>()))]
+    pub up: Option<UpAxis>,
+}
+
+impl UpArgs {
+    /// The axis given, else `+z`.
+    pub fn axis(self) -> UpAxis {
+        self.up.unwrap_or_default()
     }
 }
 

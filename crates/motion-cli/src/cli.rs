@@ -4,10 +4,10 @@ use std::path::PathBuf;
 
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand};
-use motion_args::{ControlDesignArgs, CurveArgs, FitDesignArgs};
+use motion_args::{ControlDesignArgs, CurveArgs, FitDesignArgs, UpArgs};
 use motion_core::DEFAULT_RESOLUTION;
 use motion_core::design::Tolerance;
-use motion_core::io::{InputFormat, OutputFormat};
+use motion_core::io::{DEFAULT_DURATION, InputFormat, OutputFormat};
 
 const EXAMPLES: &str = "\
 Examples:
@@ -89,8 +89,9 @@ pub struct OutputArgs {
     /// Number of steps: frames are written at u = 0, 1/N, .., 1.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_RESOLUTION)]
     pub resolution: usize,
-    /// Output format [default: from the -o file's extension, else csv].
-    #[arg(long, value_name = "FORMAT", value_parser = names(&["csv", "json", "tum", "euroc"]).try_map(|s| s.parse::<OutputFormat>()))]
+    /// Output format [default: from the -o file's extension, else csv]; glb and gltf write
+    /// a glTF 2.0 animation (binary, or JSON with the buffer embedded).
+    #[arg(long, value_name = "FORMAT", value_parser = names(&["csv", "json", "tum", "euroc", "glb", "gltf"]).try_map(|s| s.parse::<OutputFormat>()))]
     pub format: Option<OutputFormat>,
     /// Write to FILE (atomically: a temporary beside it, then a rename) instead of standard output.
     #[arg(short, long, value_name = "FILE")]
@@ -99,6 +100,13 @@ pub struct OutputArgs {
     /// (per second with --params time).
     #[arg(long)]
     pub velocities: bool,
+    /// glTF: seconds from u = 0 to u = 1 when the parameters are not times (with time
+    /// parameters the keys are at the poses' own seconds).
+    #[arg(long, value_name = "SECONDS", default_value_t = DEFAULT_DURATION, allow_negative_numbers = true)]
+    pub duration: f64,
+    /// glTF: which way is up in the poses (the file is written in glTF's y-up axes).
+    #[command(flatten)]
+    pub up: UpArgs,
 }
 
 impl OutputArgs {

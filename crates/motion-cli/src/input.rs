@@ -104,6 +104,7 @@ pub fn locate(e: &MotionError, name: &str, trajectory: Option<&Trajectory>) -> S
         MotionError::ControlCountOutOfRange { .. } => format!("--ctrl: {e}"),
         MotionError::InvalidRadius { .. } => format!("--radius: {e}"),
         MotionError::InvalidResolution { .. } => format!("--resolution: {e}"),
+        MotionError::InvalidDuration { .. } => format!("--duration: {e}"),
         MotionError::MissingTimestamps => format!("--params time: {name}: {e}"),
         _ => format!("{name}: {e}"),
     }

@@ -4,10 +4,10 @@ mod bspline;
 mod fit;
 mod info;
 
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 
 use motion_core::design::{Design, Residuals};
-use motion_core::io::{Export, OutputFormat, TimeSpan, write_motion};
+use motion_core::io::{Export, GltfOptions, OutputFormat, TimeSpan, write_motion};
 
 use crate::cli::{Cli, Command, OutputArgs};
 use crate::input::{Input, note, warn};
@@ -91,6 +91,18 @@ fn write(
             }
         );
     }
+    if out.velocities && matches!(format, OutputFormat::Glb | OutputFormat::Gltf) {
+        anyhow::bail!(
+            "--velocities: glTF output animates poses only; use --format csv or json for velocities"
+        );
+    }
+    let to_stdout = out.output.as_deref().is_none_or(|p| p.as_os_str() == "-");
+    refuse_binary_on_terminal(format, to_stdout && std::io::stdout().is_terminal())?;
+    if !(out.duration > 0.0 && out.duration.is_finite()) {
+        return Err(input.error(motion_core::MotionError::InvalidDuration {
+            value: out.duration,
+        }));
+    }
     motion_core::check_resolution(out.resolution).map_err(|e| input.error(e))?;
     let export = Export {
         design,
@@ -98,9 +110,47 @@ fn write(
         velocities: out.velocities,
         time_span,
         residuals,
-        gltf: Default::default(),
+        gltf: GltfOptions {
+            duration: out.duration,
+            up: out.up.axis(),
+        },
     };
     write_to(out.output.as_deref(), input.path(), |w| {
         write_motion(format, &export, w).map_err(|e| input.error(e))
     })
+}
+
+/// Binary output is refused where it would land on a terminal (garbage on the screen, a
+/// terminal left in a strange state): `to_terminal` is whether standard output is one
+/// and is where the output goes.
+fn refuse_binary_on_terminal(format: OutputFormat, to_terminal: bool) -> anyhow::Result<()> {
+    if format.is_binary() && to_terminal {
+        anyhow::bail!(
+            "--format {format}: binary output is not written to a terminal; give -o FILE.{format}, \
+             pipe it into a file, or use --format gltf for text"
+        );
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn binary_output_is_refused_only_on_a_terminal() {
+        let refused = refuse_binary_on_terminal(OutputFormat::Glb, true).unwrap_err();
+        assert!(
+            refused
+                .to_string()
+                .starts_with("--format glb: binary output is not written to a terminal")
+        );
+        assert!(refuse_binary_on_terminal(OutputFormat::Glb, false).is_ok());
+        for format in OutputFormat::ALL
+            .into_iter()
+            .filter(|f| *f != OutputFormat::Glb)
+        {
+            assert!(refuse_binary_on_terminal(format, true).is_ok(), "{format}");
+        }
+    }
 }
