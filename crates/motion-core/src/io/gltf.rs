@@ -11,10 +11,11 @@
 use std::io::Write;
 
 use nalgebra::{Matrix3, Vector3};
+use rayon::prelude::*;
 use serde_json::{Value, json};
 
 use super::UpAxis;
-use crate::{MotionError, Pose};
+use crate::{DerivativeOrder, Motion, MotionError, Pose, check_resolution};
 
 /// The default length of an animation without time parameters, in seconds.
 pub const DEFAULT_DURATION: f64 = 5.0;
@@ -45,6 +46,96 @@ pub struct AnimatedBody<'a> {
     pub times: &'a [f64],
     /// The pose at each key time, in world axes.
     pub poses: &'a [Pose],
+}
+
+/// The most keys one animation gets from [`AnimationKeys::sample`]: 44 bytes each stay
+/// within a 4 GiB buffer.
+pub const MAX_KEYS: usize = 1 << 26;
+
+/// A motion sampled for animation: `resolution + 1` frames at `u = z / resolution`, keyed
+/// at `u` times a length in seconds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnimationKeys {
+    /// Key times in seconds, `0` to the length.
+    pub times: Vec<f64>,
+    /// The poses there, in world axes.
+    pub poses: Vec<Pose>,
+}
+
+impl AnimationKeys {
+    /// Samples `motion` at `resolution` steps (in parallel) over `seconds` (`tau_m - tau_0`
+    /// with time parameters, else the animation's chosen length).
+    ///
+    /// ```
+    /// use motion_core::{Pose, design::{control_motion, ControlOptions}, io::AnimationKeys};
+    /// let poses = [Pose::identity(), Pose::try_from_xyzw([0., 0., 1., 1.], [1., 0., 0.]).unwrap()];
+    /// let design = control_motion(&poses, &ControlOptions { degree: 1, ..Default::default() }).unwrap();
+    /// let keys = AnimationKeys::sample(&design.motion, 4, 2.0).unwrap();
+    /// assert_eq!(keys.times, [0.0, 0.5, 1.0, 1.5, 2.0]);
+    /// assert!(keys.poses[4].approx_eq(&poses[1], 1e-12));
+    /// ```
+    ///
+    /// # Errors
+    /// [`MotionError::InvalidResolution`] for 0, [`MotionError::InvalidDuration`] for
+    /// `seconds` not positive and finite, [`MotionError::TooLarge`] above [`MAX_KEYS`]
+    /// keys or where memory is short, [`MotionError::VanishingRealPart`] where the
+    /// motion has no rotation.
+    pub fn sample(motion: &Motion, resolution: usize, seconds: f64) -> Result<Self, MotionError> {
+        check_resolution(resolution)?;
+        if !(seconds > 0.0 && seconds.is_finite()) {
+            return Err(MotionError::InvalidDuration { value: seconds });
+        }
+        let too_large = |count| MotionError::TooLarge {
+            count,
+            what: "glTF keys",
+            change: "choose a smaller resolution (a glTF buffer holds at most 4 GiB)",
+        };
+        let count = resolution
+            .checked_add(1)
+            .filter(|&c| c <= MAX_KEYS)
+            .ok_or(too_large(resolution))?;
+        let mut poses = Vec::new();
+        poses
+            .try_reserve_exact(count)
+            .map_err(|_| too_large(count))?;
+        poses.resize(count, Pose::identity());
+        const CHUNK: usize = 4096;
+        poses
+            .par_chunks_mut(CHUNK)
+            .enumerate()
+            .try_for_each(|(c, chunk)| {
+                let start = c * CHUNK;
+                let mut frames = Vec::with_capacity(chunk.len());
+                motion.sample_range(
+                    resolution,
+                    start..start + chunk.len(),
+                    DerivativeOrder::Pose,
+                    &mut frames,
+                )?;
+                for (pose, frame) in chunk.iter_mut().zip(&frames) {
+                    *pose = frame.pose;
+                }
+                Ok::<_, MotionError>(())
+            })?;
+        // u_z = z / r exactly as sampled, the last key exactly the length
+        let times = (0..count)
+            .map(|z| match z == resolution {
+                true => seconds,
+                false => z as f64 / resolution as f64 * seconds,
+            })
+            .collect();
+        Ok(Self { times, poses })
+    }
+
+    /// The keys as a body named `name` in `colour` (gamma-space RGB).
+    pub fn body<'a>(&'a self, name: &'a str, colour: [f32; 3]) -> AnimatedBody<'a> {
+        AnimatedBody {
+            name,
+            colour,
+            times: &self.times,
+            poses: &self.poses,
+        }
+    }
 }
 
 /// Static poses shown as small bodies (the data poses of a fit, say).

@@ -26,7 +26,8 @@ mod write;
 
 pub use crate::format::InputFormat;
 pub use gltf::{
-    AXIS_COLOURS, AnimatedBody, DEFAULT_DURATION, GltfContainer, GltfScene, Markers, write_gltf,
+    AXIS_COLOURS, AnimatedBody, AnimationKeys, DEFAULT_DURATION, GltfContainer, GltfScene,
+    MAX_KEYS, Markers, write_gltf,
 };
 pub use imu_csv::{IMU_HEADER, write_imu};
 pub use parse::{parse_poses, read_poses, read_times};

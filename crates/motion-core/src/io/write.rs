@@ -12,7 +12,7 @@ use std::str::FromStr;
 
 use rayon::prelude::*;
 
-use super::gltf::{AnimatedBody, DEFAULT_DURATION, GltfContainer, GltfScene, write_gltf};
+use super::gltf::{AnimationKeys, DEFAULT_DURATION, GltfContainer, GltfScene, write_gltf};
 use super::time::ns_to_decimal_seconds;
 use super::{InputFormat, MOTION_FILE_VERSION, Time, TimeSpan, TimeUnit, Timestamps, UpAxis};
 use crate::design::{Design, Mode, Residuals};
@@ -398,9 +398,6 @@ fn write_json<W: Write + ?Sized>(export: &Export, out: &mut W) -> Result<(), Mot
     Ok(())
 }
 
-/// The most keys one glTF animation gets here: 44 bytes each stay within a 4 GiB buffer.
-const MAX_GLTF_KEYS: usize = 1 << 26;
-
 fn write_gltf_motion<W: Write + ?Sized>(
     export: &Export,
     container: GltfContainer,
@@ -415,56 +412,13 @@ fn write_gltf_motion<W: Write + ?Sized>(
         Some(span) => span.seconds(),
         None => duration,
     };
-    let too_large = |count| MotionError::TooLarge {
-        count,
-        what: "glTF keys",
-        change: "choose a smaller resolution (a glTF buffer holds at most 4 GiB)",
-    };
-    let count = export
-        .resolution
-        .checked_add(1)
-        .filter(|&c| c <= MAX_GLTF_KEYS)
-        .ok_or(too_large(export.resolution))?;
-    let mut poses = Vec::new();
-    poses
-        .try_reserve_exact(count)
-        .map_err(|_| too_large(count))?;
-    poses.resize(count, Pose::identity());
-    let motion = &export.design.motion;
-    poses
-        .par_chunks_mut(CHUNK)
-        .enumerate()
-        .try_for_each(|(c, chunk)| {
-            let start = c * CHUNK;
-            let mut frames = Vec::with_capacity(chunk.len());
-            motion.sample_range(
-                export.resolution,
-                start..start + chunk.len(),
-                DerivativeOrder::Pose,
-                &mut frames,
-            )?;
-            for (pose, frame) in chunk.iter_mut().zip(&frames) {
-                *pose = frame.pose;
-            }
-            Ok::<_, MotionError>(())
-        })?;
-    let times: Vec<f64> = (0..count)
-        .map(|z| {
-            if z == export.resolution {
-                span
-            } else {
-                z as f64 / export.resolution as f64 * span
-            }
-        })
-        .collect();
-    let design = export.design;
-    let name = format!("{} {}", design.mode, motion.method());
-    let body = AnimatedBody {
-        name: &name,
-        colour: motion_colour(design.mode, motion.method()),
-        times: &times,
-        poses: &poses,
-    };
+    if !(span > 0.0 && span.is_finite()) {
+        return Err(MotionError::InvalidTimeSpan { seconds: span });
+    }
+    let keys = AnimationKeys::sample(&export.design.motion, export.resolution, span)?;
+    let (mode, method) = (export.design.mode, export.design.motion.method());
+    let name = format!("{mode} {method}");
+    let body = keys.body(&name, motion_colour(mode, method));
     let scene = GltfScene {
         bodies: &[body],
         markers: &[],
