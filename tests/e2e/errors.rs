@@ -14,6 +14,9 @@ struct Case {
     expected: &'static str,
 }
 
+/// A saved cubic interpolation of the bundled poses (knots 0,0,0,0,1,1,1,1).
+const SAVED: &[u8] = include_bytes!("../../fuzz/corpus/motion/valid-fit");
+
 const CASES: &[Case] = &[
     Case { what: "empty file", file: Some(("e.txt", b"")), args: &["fit"], expected: "e.txt: the input holds no poses" },
     Case { what: "only comments", file: Some(("c.txt", b"# nothing\n\n")), args: &["fit"], expected: "c.txt: the input holds no poses" },
@@ -71,6 +74,20 @@ const CASES: &[Case] = &[
     Case { what: "NaN duration", file: None, args: &["fit", "--duration", "NaN"], expected: "--duration: the duration NaN s is not a positive number of seconds" },
     Case { what: "velocities in glTF", file: None, args: &["fit", "--velocities", "--format", "glb"], expected: "--velocities: glTF output animates poses only" },
     Case { what: "average knots for bspline", file: None, args: &["bspline", "--knots", "average"], expected: "--knots: average knots need data parameters" },
+    Case { what: "motion file not JSON", file: Some(("m.json", b"0 0 0 1\n0 0 0 0\n")), args: &["sample"], expected: "m.json:1:1: invalid type: integer `0`, expected a JSON object; a saved motion is" },
+    Case { what: "motion file truncated", file: Some(("m.json", include_bytes!("../../fuzz/corpus/motion/truncated"))), args: &["sample"], expected: "m.json:1:1065: EOF while parsing a list" },
+    Case { what: "a pose file as a motion", file: None, args: &["sample"], expected: "poses.txt:1:1: expected value; a saved motion is" },
+    Case { what: "motion of the wrong version", file: Some(("m.json", include_bytes!("../../fuzz/corpus/motion/wrong-version"))), args: &["sample"], expected: "m.json: version: version 2 is not one this program reads: it reads version 1" },
+    Case { what: "motion without a version", file: Some(("m.json", include_bytes!("../../fuzz/corpus/motion/no-version"))), args: &["refine", "--insert", "0.5"], expected: "m.json: version: missing" },
+    Case { what: "knots and control points disagree", file: Some(("m.json", include_bytes!("../../fuzz/corpus/motion/knots-disagree"))), args: &["sample"], expected: "m.json: knots: 7 knots given, but 4 control points of degree 3 need 8" },
+    Case { what: "non-positive weight in a motion", file: Some(("m.json", include_bytes!("../../fuzz/corpus/motion/negative-weight"))), args: &["sample"], expected: "m.json: weights[1]: weight w1 is -1: weights must be positive finite numbers" },
+    Case { what: "motion without weights", file: Some(("m.json", include_bytes!("../../fuzz/corpus/motion/missing-weights"))), args: &["sample"], expected: "m.json: weights: missing: a saved motion needs one weight per control point" },
+    Case { what: "control point of 7 numbers", file: Some(("m.json", include_bytes!("../../fuzz/corpus/motion/seven-coordinates"))), args: &["sample"], expected: "m.json: control_points[0]: invalid length 7, expected a control point" },
+    Case { what: "number beyond f64 in a motion", file: Some(("m.json", include_bytes!("../../fuzz/corpus/motion/huge-number"))), args: &["sample"], expected: "m.json: radius: a number out of range of 64-bit floats" },
+    Case { what: "insert outside (0, 1)", file: Some(("m.json", SAVED)), args: &["refine", "--insert", "0.5,1.5"], expected: "--insert: cannot insert knot 1.5: knots are inserted strictly inside (0, 1)" },
+    Case { what: "insert at an end", file: Some(("m.json", SAVED)), args: &["refine", "--insert", "0"], expected: "--insert: cannot insert knot 0: knots are inserted strictly inside (0, 1)" },
+    Case { what: "insert beyond multiplicity p", file: Some(("m.json", SAVED)), args: &["refine", "--insert", "0.5,0.5,0.5,0.5"], expected: "--insert: cannot insert knot 0.5: it would appear 4 times, at most 3 allowed (the degree)" },
+    Case { what: "velocities in TUM, sample", file: Some(("m.json", SAVED)), args: &["sample", "--velocities", "--format", "tum"], expected: "--velocities: TUM output has no velocity columns" },
 ];
 
 #[test]
@@ -113,6 +130,10 @@ fn usage_errors_exit_with_status_2() {
         &["bspline", "--free-ends", "poses.txt"],
         &["fit"],
         &["completions", "tcsh"],
+        &["sample"],
+        &["refine", "poses.txt"],
+        &["refine", "--insert", "x", "poses.txt"],
+        &["refine", "--insert", "", "poses.txt"],
     ] {
         let run = motion_cli(s.path(), args, b"");
         assert_eq!(run.code, Some(2), "{args:?}: {}", run.stderr);

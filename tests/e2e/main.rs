@@ -8,6 +8,7 @@ mod formats;
 mod fuzz_corpus;
 mod gltf;
 mod golden;
+mod saved;
 
 use std::path::{Path, PathBuf};
 

@@ -35,6 +35,23 @@ Examples:
   # pull the motion towards the second pose, with explicit knots
   motion-cli bspline --degree 2 --weights 1,4,1,1 --knots 0,0,0,0.3,1,1,1 assets/poses.txt";
 
+const SAMPLE_EXAMPLES: &str = "\
+Examples:
+  # save a fit once, then sample it again at any resolution, without fitting
+  motion-cli fit --ctrl 200 -o motion.json groundtruth.txt
+  motion-cli sample --resolution 10000 --velocities motion.json
+
+  # the saved motion as TUM, for evo
+  motion-cli sample --format tum -o motion.tum motion.json";
+
+const REFINE_EXAMPLES: &str = "\
+Examples:
+  # two more control points, the same motion: knots at u = 0.25 and 0.5
+  motion-cli refine --insert 0.25,0.5 -o refined.json motion.json
+
+  # a knot of multiplicity 2 at the middle, and the refined motion sampled as CSV
+  motion-cli refine --insert 0.5,0.5 --format csv motion.json";
+
 const INFO_EXAMPLES: &str = "\
 Examples:
   motion-cli info assets/poses.txt
@@ -59,6 +76,14 @@ pub enum Command {
     /// The rational B-spline motion with the poses as its control points.
     #[command(after_help = BSPLINE_EXAMPLES)]
     Bspline(BsplineArgs),
+    /// Evaluate a saved motion (the JSON of --format json) again, without fitting: the
+    /// frames of the run that wrote it, or any other sampling.
+    #[command(after_help = SAMPLE_EXAMPLES)]
+    Sample(SampleArgs),
+    /// Insert knots into a saved motion: one more control point each, the same motion
+    /// (written as JSON unless --format or -o say otherwise).
+    #[command(after_help = REFINE_EXAMPLES)]
+    Refine(RefineArgs),
     /// Show what a pose file holds: format, pose count, radius, chord lengths.
     #[command(after_help = INFO_EXAMPLES)]
     Info(InfoArgs),
@@ -112,9 +137,15 @@ pub struct OutputArgs {
 impl OutputArgs {
     /// The format asked for, else the one the output file's extension names, else CSV.
     pub fn format(&self) -> OutputFormat {
+        self.format_or(OutputFormat::Csv)
+    }
+
+    /// The format asked for, else the one the output file's extension names, else
+    /// `default`.
+    pub fn format_or(&self, default: OutputFormat) -> OutputFormat {
         self.format
             .or_else(|| self.output.as_deref().and_then(OutputFormat::from_path))
-            .unwrap_or(OutputFormat::Csv)
+            .unwrap_or(default)
     }
 }
 
@@ -151,6 +182,30 @@ pub struct BsplineArgs {
     pub output: OutputArgs,
 }
 
+/// `motion-cli sample`.
+#[derive(Debug, Args)]
+pub struct SampleArgs {
+    /// A saved motion, the JSON that --format json writes; - reads standard input.
+    #[arg(value_name = "MOTION.json")]
+    pub motion: PathBuf,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+/// `motion-cli refine`.
+#[derive(Debug, Args)]
+pub struct RefineArgs {
+    /// A saved motion, the JSON that --format json writes; - reads standard input.
+    #[arg(value_name = "MOTION.json")]
+    pub motion: PathBuf,
+    /// Knots to insert, u1,u2,..: each strictly inside (0, 1); a value given twice is
+    /// inserted twice (at most the degree times in all).
+    #[arg(long, value_name = "U1,U2,..", required = true, value_parser = parse_knots, allow_hyphen_values = true)]
+    pub insert: Knots,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
 /// `motion-cli info`.
 #[derive(Debug, Args)]
 pub struct InfoArgs {
@@ -159,6 +214,24 @@ pub struct InfoArgs {
     /// Hyperspherical radius for the chord lengths [default: the automatic one].
     #[arg(long, value_name = "R", allow_negative_numbers = true)]
     pub radius: Option<f64>,
+}
+
+/// Knot values to insert (a newtype: clap treats `Vec` as repeated values).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Knots(pub Vec<f64>);
+
+fn parse_knots(s: &str) -> Result<Knots, String> {
+    s.split(',')
+        .map(|v| {
+            v.trim().parse::<f64>().map_err(|_| {
+                format!(
+                    "`{}` is not a number: give knots u1,u2,.. in (0, 1)",
+                    v.trim()
+                )
+            })
+        })
+        .collect::<Result<_, _>>()
+        .map(Knots)
 }
 
 fn names(values: &'static [&'static str]) -> PossibleValuesParser {

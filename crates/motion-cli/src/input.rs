@@ -1,12 +1,13 @@
-//! Reading the pose file, and placing core errors at a file, line, column or option.
+//! Reading the pose file or a saved motion, and placing core errors at a file, line,
+//! column or option.
 
 use std::fs::File;
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, anyhow};
 use motion_core::MotionError;
-use motion_core::io::{Trajectory, read_poses};
+use motion_core::io::{SavedMotion, Trajectory, read_motion, read_poses};
 
 use crate::cli::InputArgs;
 
@@ -20,28 +21,28 @@ pub struct Input {
     pub trajectory: Trajectory,
 }
 
+/// Opens `file` for reading, `-` standard input; with the name messages use and the
+/// path (`None` for standard input). `what` names what the file should be.
+fn open(file: &Path, what: &str) -> anyhow::Result<(String, Option<PathBuf>, Box<dyn Read>)> {
+    if file.as_os_str() == "-" {
+        return Ok(("<stdin>".into(), None, Box::new(std::io::stdin().lock())));
+    }
+    let name = file.display().to_string();
+    let meta = std::fs::metadata(file).with_context(|| format!("cannot read {name}"))?;
+    if meta.is_dir() {
+        anyhow::bail!("cannot read {name}: it is a directory; give {what}");
+    }
+    let reader = File::open(file).with_context(|| format!("cannot read {name}"))?;
+    Ok((name, Some(file.to_path_buf()), Box::new(reader)))
+}
+
 impl Input {
     /// Reads `args.file` (or standard input for `-`) and warns about renormalised
     /// quaternions.
     pub fn read(args: &InputArgs) -> anyhow::Result<Self> {
-        let is_stdin = args.file.as_os_str() == "-";
-        let name = if is_stdin {
-            "<stdin>".to_string()
-        } else {
-            args.file.display().to_string()
-        };
-        let located = |e: MotionError| anyhow!(locate(&e, &name, None));
-        let trajectory = if is_stdin {
-            read_poses(std::io::stdin().lock(), args.input_format).map_err(located)?
-        } else {
-            let path = &args.file;
-            let meta = std::fs::metadata(path).with_context(|| format!("cannot read {name}"))?;
-            if meta.is_dir() {
-                anyhow::bail!("cannot read {name}: it is a directory; give a pose file");
-            }
-            let file = File::open(path).with_context(|| format!("cannot read {name}"))?;
-            read_poses(file, args.input_format).map_err(located)?
-        };
+        let (name, path, reader) = open(&args.file, "a pose file")?;
+        let trajectory =
+            read_poses(reader, args.input_format).map_err(|e| anyhow!(locate(&e, &name, None)))?;
         if let Some(r) = trajectory.renormalised {
             let line = trajectory
                 .line_of(r.worst_pose)
@@ -56,23 +57,80 @@ impl Input {
         }
         Ok(Self {
             name,
-            path: (!is_stdin).then(|| args.file.clone()),
+            path,
             trajectory,
         })
     }
 
     /// A core error placed at this file's lines.
     pub fn error(&self, e: MotionError) -> anyhow::Error {
-        match e {
-            // kept typed: a closed pipe must stay recognisable
-            MotionError::Io(_) => anyhow::Error::new(e).context(self.name.clone()),
-            _ => anyhow!(locate(&e, &self.name, Some(&self.trajectory))),
-        }
+        self.source().error(e)
     }
 
     /// The input's path, if it is a file.
     pub fn path(&self) -> Option<&Path> {
         self.path.as_deref()
+    }
+
+    /// Where the motion written from this input came from.
+    pub fn source(&self) -> Source<'_> {
+        Source {
+            name: &self.name,
+            path: self.path(),
+            trajectory: Some(&self.trajectory),
+        }
+    }
+}
+
+/// A saved motion (the JSON of `--format json`) read from a file.
+pub struct MotionInput {
+    /// The path as the user gave it, for messages.
+    pub name: String,
+    /// The file, `None` for standard input.
+    pub path: Option<PathBuf>,
+    /// What was read.
+    pub saved: SavedMotion,
+}
+
+impl MotionInput {
+    /// Reads the saved motion in `file` (or standard input for `-`).
+    pub fn read(file: &Path) -> anyhow::Result<Self> {
+        let what = "a motion written by --format json";
+        let (name, path, reader) = open(file, what)?;
+        let saved = read_motion(reader).map_err(|e| anyhow!(locate(&e, &name, None)))?;
+        Ok(Self { name, path, saved })
+    }
+
+    /// Where the motion written from this input came from.
+    pub fn source(&self) -> Source<'_> {
+        Source {
+            name: &self.name,
+            path: self.path.as_deref(),
+            trajectory: None,
+        }
+    }
+}
+
+/// What a written motion came from: the name errors use, the file never to overwrite,
+/// and the poses' lines when there are poses.
+#[derive(Clone, Copy)]
+pub struct Source<'a> {
+    /// The input's name, for messages.
+    pub name: &'a str,
+    /// The input file, `None` for standard input.
+    pub path: Option<&'a Path>,
+    /// The poses, to place errors about one pose at its line.
+    pub trajectory: Option<&'a Trajectory>,
+}
+
+impl Source<'_> {
+    /// A core error placed at this input.
+    pub fn error(&self, e: MotionError) -> anyhow::Error {
+        match e {
+            // kept typed: a closed pipe must stay recognisable
+            MotionError::Io(_) => anyhow::Error::new(e).context(self.name.to_string()),
+            _ => anyhow!(locate(&e, self.name, self.trajectory)),
+        }
     }
 }
 
@@ -105,6 +163,7 @@ pub fn locate(e: &MotionError, name: &str, trajectory: Option<&Trajectory>) -> S
         MotionError::InvalidRadius { .. } => format!("--radius: {e}"),
         MotionError::InvalidResolution { .. } => format!("--resolution: {e}"),
         MotionError::InvalidDuration { .. } => format!("--duration: {e}"),
+        MotionError::InsertKnot { .. } => format!("--insert: {e}"),
         MotionError::MissingTimestamps => format!("--params time: {name}: {e}"),
         _ => format!("{name}: {e}"),
     }

@@ -402,8 +402,8 @@ pub enum InsertProblem {
     Outside,
     /// The knot would repeat more often than the degree allows.
     #[error(
-        "it would appear {multiplicity} times, at most {max} allowed (the degree): \
-         the knot vector already holds it {existing} times"
+        "it would appear {multiplicity} times, at most {max} allowed (the degree){}",
+        held(*existing)
     )]
     Multiplicity {
         /// How often the value would appear after insertion.
@@ -413,6 +413,15 @@ pub enum InsertProblem {
         /// The degree, the most an interior knot may appear.
         max: usize,
     },
+}
+
+/// ", of which the knot vector holds N already", when it holds any.
+fn held(existing: usize) -> String {
+    match existing {
+        0 => String::new(),
+        1 => ", and the knot vector holds it once already".into(),
+        n => format!(", and the knot vector holds it {n} times already"),
+    }
 }
 
 /// What is wrong with a pose's numbers.

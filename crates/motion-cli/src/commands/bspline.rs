@@ -15,5 +15,12 @@ pub fn run(args: &BsplineArgs) -> anyhow::Result<()> {
     let design =
         control_motion(&input.trajectory.poses, &resolved.options).map_err(|e| input.error(e))?;
     warn_flips(&design, &input);
-    write(&design, None, None, &input, &args.output)
+    write(
+        args.output.format(),
+        &design,
+        None,
+        None,
+        &input.source(),
+        &args.output,
+    )
 }

@@ -63,5 +63,12 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     let time_span = (params == Parametrization::Time)
         .then(|| t.time_span())
         .flatten();
-    write(&design, residuals.as_ref(), time_span, &input, &args.output)
+    write(
+        args.output.format(),
+        &design,
+        residuals.as_ref(),
+        time_span,
+        &input.source(),
+        &args.output,
+    )
 }

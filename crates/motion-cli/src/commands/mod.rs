@@ -3,6 +3,8 @@
 mod bspline;
 mod fit;
 mod info;
+mod refine;
+mod sample;
 
 use std::io::{IsTerminal, Write};
 
@@ -10,7 +12,7 @@ use motion_core::design::{Design, Residuals};
 use motion_core::io::{Export, GltfOptions, OutputFormat, TimeSpan, write_motion};
 
 use crate::cli::{Cli, Command, OutputArgs};
-use crate::input::{Input, note, warn};
+use crate::input::{Input, Source, note, warn};
 use crate::output::write_to;
 
 /// Runs the command.
@@ -18,6 +20,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Fit(args) => fit::run(&args),
         Command::Bspline(args) => bspline::run(&args),
+        Command::Sample(args) => sample::run(&args),
+        Command::Refine(args) => refine::run(&args),
         Command::Info(args) => info::run(&args),
         Command::Completions { shell } => {
             // generated into memory: clap_complete panics on a closed pipe
@@ -72,15 +76,16 @@ fn warn_flips(design: &Design, input: &Input) {
     ));
 }
 
-/// Samples the design and writes it where the output options say.
+/// Samples the design and writes it in `format` where the output options say: the one
+/// way every command writes a motion. `source` places errors and is never overwritten.
 fn write(
+    format: OutputFormat,
     design: &Design,
     residuals: Option<&Residuals>,
     time_span: Option<TimeSpan>,
-    input: &Input,
+    source: &Source,
     out: &OutputArgs,
 ) -> anyhow::Result<()> {
-    let format = out.format();
     if out.velocities && matches!(format, OutputFormat::Tum | OutputFormat::Euroc) {
         anyhow::bail!(
             "--velocities: {} output has no velocity columns; use --format csv or json",
@@ -99,11 +104,11 @@ fn write(
     let to_stdout = out.output.as_deref().is_none_or(|p| p.as_os_str() == "-");
     refuse_binary_on_terminal(format, to_stdout && std::io::stdout().is_terminal())?;
     if !(out.duration > 0.0 && out.duration.is_finite()) {
-        return Err(input.error(motion_core::MotionError::InvalidDuration {
+        return Err(source.error(motion_core::MotionError::InvalidDuration {
             value: out.duration,
         }));
     }
-    motion_core::check_resolution(out.resolution).map_err(|e| input.error(e))?;
+    motion_core::check_resolution(out.resolution).map_err(|e| source.error(e))?;
     let export = Export {
         design,
         resolution: out.resolution,
@@ -115,8 +120,8 @@ fn write(
             up: out.up.axis(),
         },
     };
-    write_to(out.output.as_deref(), input.path(), |w| {
-        write_motion(format, &export, w).map_err(|e| input.error(e))
+    write_to(out.output.as_deref(), source.path, |w| {
+        write_motion(format, &export, w).map_err(|e| source.error(e))
     })
 }
 

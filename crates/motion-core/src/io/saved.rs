@@ -126,7 +126,9 @@ impl Failure {
                 line: e.line().max(1),
                 column: e.column().max(1),
                 problem: ParseProblem::Json {
-                    message: format!("{message}; expected a saved motion {EXAMPLE}"),
+                    message: format!(
+                        "{message}; a saved motion is the JSON that --format json writes, {EXAMPLE}"
+                    ),
                 },
             },
         }
@@ -344,7 +346,7 @@ impl<'de> Visitor<'de> for Top<'_> {
     type Value = Fields;
 
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str("a saved motion, a JSON object")
+        f.write_str("a JSON object")
     }
 
     fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Fields, A::Error> {
@@ -742,7 +744,11 @@ mod tests {
         assert!(matches!(e, MotionError::Parse { .. }), "{e}");
         assert!(e.to_string().contains("EOF"), "{e}");
         let e = parse_motion(b"[1, 2]").unwrap_err();
-        assert!(e.to_string().contains("expected a saved motion"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("expected a JSON object; a saved motion is"),
+            "{e}"
+        );
         assert!(matches!(parse_motion(b""), Err(MotionError::Parse { .. })));
     }
 
