@@ -484,3 +484,27 @@ fn bad_key_times_and_durations_are_errors() {
         assert!(err.to_string().contains("positive number of seconds"));
     }
 }
+
+#[test]
+fn keys_at_given_parameters_match_the_grid() {
+    use motion_core::io::AnimationKeys;
+    let design = fit(&poses(6), None, &FitOptions::default()).unwrap();
+    let grid = AnimationKeys::sample(&design.motion, 10, 2.0).unwrap();
+    let us: Vec<f64> = (0..=10).map(|z| z as f64 / 10.0).collect();
+    let at = AnimationKeys::at(&design.motion, &us, grid.times.clone()).unwrap();
+    assert_eq!(grid.times.last(), Some(&2.0));
+    for (a, b) in grid.poses.iter().zip(&at.poses) {
+        assert!(a.approx_eq(b, 1e-12));
+    }
+    assert!(matches!(
+        AnimationKeys::at(&design.motion, &us, vec![0.0]),
+        Err(MotionError::TimestampCount {
+            found: 1,
+            poses: 11
+        })
+    ));
+    assert!(matches!(
+        AnimationKeys::sample(&design.motion, 10, 0.0),
+        Err(MotionError::InvalidDuration { .. })
+    ));
+}

@@ -127,6 +127,33 @@ impl AnimationKeys {
         Ok(Self { times, poses })
     }
 
+    /// Samples `motion` at the parameters `us`, keyed at `times` (seconds from the start,
+    /// one per parameter: `tau_k - tau_0` when the parameters come from times).
+    ///
+    /// ```
+    /// use motion_core::{Pose, design::{control_motion, ControlOptions}, io::AnimationKeys};
+    /// let poses = [Pose::identity(), Pose::try_from_xyzw([0., 0., 0., 1.], [2., 0., 0.]).unwrap()];
+    /// let design = control_motion(&poses, &ControlOptions { degree: 1, ..Default::default() }).unwrap();
+    /// let keys = AnimationKeys::at(&design.motion, &[0.25, 0.5], vec![1.0, 2.0]).unwrap();
+    /// assert_eq!(keys.poses[1].translation().x, 1.0);
+    /// ```
+    ///
+    /// # Errors
+    /// [`MotionError::TimestampCount`] unless there is one time per parameter, and the
+    /// errors of [`Motion::sample_at`].
+    pub fn at(motion: &Motion, us: &[f64], times: Vec<f64>) -> Result<Self, MotionError> {
+        if times.len() != us.len() {
+            return Err(MotionError::TimestampCount {
+                found: times.len(),
+                poses: us.len(),
+            });
+        }
+        let mut frames = Vec::new();
+        motion.sample_at(us, DerivativeOrder::Pose, &mut frames)?;
+        let poses = frames.iter().map(|f| f.pose).collect();
+        Ok(Self { times, poses })
+    }
+
     /// The keys as a body named `name` in `colour` (gamma-space RGB).
     pub fn body<'a>(&'a self, name: &'a str, colour: [f32; 3]) -> AnimatedBody<'a> {
         AnimatedBody {
