@@ -174,3 +174,27 @@ fn glb_is_refused_on_a_terminal() {
     assert_eq!(out.status.code(), Some(0));
     assert!(String::from_utf8_lossy(&out.stdout).contains("\"version\":\"2.0\""));
 }
+
+/// `sample` of a saved motion writes the very file `fit` wrote, time parameters and all.
+#[test]
+fn sample_of_a_saved_motion_writes_the_same_gltf() {
+    let s = Scratch::new();
+    let tum = s.file(
+        "run.tum",
+        "10 0 0 0 0 0 0 1\n11 1 0 0 0 0 0.2 1\n13 2 1 0 0 0 0.4 1\n14 3 1 1 0 0 0 1\n",
+    );
+    let fit = cli!(s; "fit", "--resolution", "12", "--up", "-y", "-o", "fit.glb", &tum);
+    assert_ok!(fit);
+    let saved = cli!(s; "fit", "--resolution", "12", "-o", "motion.json", &tum);
+    assert_ok!(saved);
+    let sample =
+        cli!(s; "sample", "--resolution", "12", "--up", "-y", "-o", "sample.glb", "motion.json");
+    assert_ok!(sample);
+    let (a, b) = (
+        std::fs::read(s.join("fit.glb")).unwrap(),
+        std::fs::read(s.join("sample.glb")).unwrap(),
+    );
+    assert_eq!(a, b);
+    let (times, _) = Asset::glb(&a).keys();
+    assert_eq!(times.last(), Some(&4.0), "tau_m - tau_0");
+}
