@@ -323,6 +323,37 @@ pub enum MotionError {
         /// What is wrong with it.
         why: &'static str,
     },
+    /// Times to sample at lie outside the trajectory: no extrapolation.
+    #[error(
+        "time {first} is outside the trajectory's times [{start}, {end}] ({count} of {total} times are): \
+         sampling does not extrapolate; drop those times, or clip them (--clip)"
+    )]
+    TimesOutside {
+        /// The first time outside, as written.
+        first: String,
+        /// How many times are outside.
+        count: usize,
+        /// How many times there are.
+        total: usize,
+        /// The trajectory's first time.
+        start: String,
+        /// Its last time.
+        end: String,
+    },
+    /// A sampling rate must be positive and finite.
+    #[error("rate {value} Hz: give a positive finite number of samples per second")]
+    InvalidRate {
+        /// The rate given.
+        value: f64,
+    },
+    /// Sampling at times needs a motion whose parameter is time.
+    #[error(
+        "{what} needs time parameters: fit a timestamped input (TUM, EuRoC, JSON with times) with --params time"
+    )]
+    NeedsTimeParameters {
+        /// What asked: `--at`, `--rate`, `the IMU`.
+        what: &'static str,
+    },
     /// Rates per second need a time span of positive length.
     #[error("the time span is {seconds} s: rates per second need a positive finite span")]
     InvalidTimeSpan {

@@ -17,6 +17,7 @@
 
 mod gltf;
 mod imu_csv;
+mod instants;
 mod json;
 mod parse;
 mod saved;
@@ -30,11 +31,14 @@ pub use gltf::{
     MAX_KEYS, Markers, write_gltf,
 };
 pub use imu_csv::{IMU_HEADER, write_imu};
+pub use instants::SampleTimes;
 pub use parse::{parse_poses, read_poses, read_times};
 pub use saved::{MOTION_FILE_VERSION, SavedMotion, parse_motion, read_motion};
 pub use time::{Time, TimeProblem, TimeSpan, TimeUnit, Timestamps};
 pub use up::UpAxis;
-pub use write::{Export, GltfOptions, OutputFormat, write_motion, write_poses};
+pub use write::{
+    Axes, Export, GltfOptions, OutputFormat, Sampling, write_motion, write_motion_with, write_poses,
+};
 
 use crate::Pose;
 

@@ -14,7 +14,9 @@ use rayon::prelude::*;
 
 use super::gltf::{AnimationKeys, DEFAULT_DURATION, GltfContainer, GltfScene, write_gltf};
 use super::time::ns_to_decimal_seconds;
-use super::{InputFormat, MOTION_FILE_VERSION, Time, TimeSpan, TimeUnit, Timestamps, UpAxis};
+use super::{
+    InputFormat, MOTION_FILE_VERSION, SampleTimes, Time, TimeSpan, TimeUnit, Timestamps, UpAxis,
+};
 use crate::design::{Design, Mode, Residuals};
 use crate::{DerivativeOrder, Frame, Method, MotionError, Pose, PoseProblem, check_resolution};
 
@@ -172,12 +174,151 @@ impl Export<'_> {
             None => (u * 1e9).round() as i64,
         }
     }
+}
 
-    /// Velocities are per unit `u`; per second when `u` came from time.
-    fn velocity_scale(&self) -> f64 {
-        match self.time_span.map(|s| s.seconds()) {
-            Some(seconds) if seconds > 0.0 => 1.0 / seconds,
-            _ => 1.0,
+/// The axes velocities and accelerations are written in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Axes {
+    /// The world frame: `t'`, `omega`, `t''`, `alpha` as they are.
+    #[default]
+    World,
+    /// The body frame: `R^T` applied to all four (docs/math.md §9).
+    Body,
+}
+
+/// Where a motion is sampled beyond its resolution's grid, and what each frame carries
+/// beyond [`Export`]'s pose and velocity.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Sampling<'a> {
+    /// Append the linear acceleration `t''` of the origin and the angular acceleration
+    /// `alpha` (per second squared with time parameters).
+    pub accelerations: bool,
+    /// The axes of the derivatives.
+    pub axes: Axes,
+    /// Sample at these times instead of `u = z / resolution`: rows carry their times
+    /// (CSV's first column `t`, seconds; TUM seconds and EuRoC nanoseconds as written
+    /// in the times' texts). Needs [`Export::time_span`]. glTF keeps the grid.
+    pub times: Option<&'a SampleTimes>,
+}
+
+/// Writes the sampled motion in `format`, as [`write_motion`] does, at the times and
+/// with the derivatives `sampling` asks for.
+///
+/// ```
+/// use motion_core::{Pose, design::{fit, FitOptions, Parametrization}};
+/// use motion_core::io::{write_motion_with, Export, OutputFormat, Sampling, SampleTimes, TimeUnit, Timestamps};
+/// let poses: Vec<Pose> = (0..4).map(|k| Pose::try_from_xyzw([0., 0., 0., 1.], [k as f64, 0., 0.]).unwrap()).collect();
+/// let stamps = Timestamps::parse_texts(["10.0", "10.5", "11.0", "11.5"], TimeUnit::Seconds).unwrap();
+/// let design = fit(&poses, Some(&stamps), &FitOptions { params: Parametrization::Time, ..Default::default() }).unwrap();
+/// let span = stamps.span().unwrap();
+/// let at = Timestamps::parse_texts(["10.50", "11.25"], TimeUnit::Seconds).unwrap();
+/// let times = SampleTimes::at(&at, span, false).unwrap();
+/// let export = Export { design: &design, resolution: 1, velocities: true, time_span: Some(span), residuals: None, gltf: Default::default() };
+/// let sampling = Sampling { times: Some(&times), accelerations: true, ..Default::default() };
+/// let mut out = Vec::new();
+/// write_motion_with(OutputFormat::Tum, &export, &sampling, &mut out).unwrap();
+/// let text = String::from_utf8(out).unwrap();
+/// assert!(text.lines().nth(1).unwrap().starts_with("10.50 1.0 0.0 0.0 "));
+/// ```
+///
+/// # Errors
+/// As [`write_motion`]; [`MotionError::NeedsTimeParameters`] for times without a time
+/// span; [`MotionError::InvalidTime`] for times that have no nanosecond form (EuRoC).
+pub fn write_motion_with<W: Write + ?Sized>(
+    format: OutputFormat,
+    export: &Export,
+    sampling: &Sampling,
+    out: &mut W,
+) -> Result<(), MotionError> {
+    check_resolution(export.resolution)?;
+    if sampling.times.is_some() && export.time_span.is_none() {
+        return Err(MotionError::NeedsTimeParameters {
+            what: "sampling at times",
+        });
+    }
+    let rows = Rows::new(export, sampling, format)?;
+    match format {
+        OutputFormat::Csv => write_csv(&rows, out)?,
+        OutputFormat::Tum => write_tum(&rows, out)?,
+        OutputFormat::Euroc => write_euroc(&rows, out)?,
+        OutputFormat::Json => write_json(&rows, out)?,
+        OutputFormat::Glb => write_gltf_motion(export, GltfContainer::Glb, out)?,
+        OutputFormat::Gltf => write_gltf_motion(export, GltfContainer::Gltf, out)?,
+    }
+    out.flush()?;
+    Ok(())
+}
+
+/// What the row writers need: the export, the sampling, and the times' texts in the
+/// output's unit.
+struct Rows<'a> {
+    export: &'a Export<'a>,
+    sampling: &'a Sampling<'a>,
+    /// The times' texts: seconds, or nanoseconds for EuRoC.
+    texts: Option<Timestamps>,
+}
+
+impl<'a> Rows<'a> {
+    fn new(
+        export: &'a Export<'a>,
+        sampling: &'a Sampling<'a>,
+        format: OutputFormat,
+    ) -> Result<Self, MotionError> {
+        let unit = match format {
+            OutputFormat::Euroc => TimeUnit::Nanoseconds,
+            _ => TimeUnit::Seconds,
+        };
+        let texts = sampling.times.map(|t| t.times_in(unit)).transpose()?;
+        Ok(Self {
+            export,
+            sampling,
+            texts,
+        })
+    }
+
+    fn order(&self) -> DerivativeOrder {
+        if self.sampling.accelerations {
+            DerivativeOrder::Acceleration
+        } else if self.export.velocities {
+            DerivativeOrder::Velocity
+        } else {
+            DerivativeOrder::Pose
+        }
+    }
+
+    /// Row `k`'s time, in seconds: the given text, else `tau_0 + u T`, else `u`.
+    fn seconds(&self, k: usize, f: &Frame, buf: &mut Vec<u8>, num: &mut Num) {
+        match &self.texts {
+            Some(t) => buf.extend_from_slice(t.text(k).as_bytes()),
+            None => self.export.seconds_at(f.u, buf, num),
+        }
+    }
+
+    /// Row `k`'s time in integer nanoseconds.
+    fn nanoseconds(&self, k: usize, f: &Frame, buf: &mut Vec<u8>) {
+        match &self.texts {
+            Some(t) => buf.extend_from_slice(t.text(k).as_bytes()),
+            None => buf.extend_from_slice(
+                itoa::Buffer::new()
+                    .format(self.export.nanoseconds_at(f.u))
+                    .as_bytes(),
+            ),
+        }
+    }
+
+    /// The derivative columns of a row, velocities then accelerations, as asked.
+    fn derivatives(&self, f: &Frame, buf: &mut Vec<u8>, num: &mut Num) {
+        let velocity = f.velocity.filter(|_| self.export.velocities);
+        let vectors = velocity
+            .map(|v| [v.linear, v.angular])
+            .into_iter()
+            .chain(f.acceleration.map(|a| [a.linear, a.angular]))
+            .flatten();
+        for v in vectors {
+            for x in v.iter() {
+                buf.push(b',');
+                num.put(buf, *x);
+            }
         }
     }
 }
@@ -210,34 +351,29 @@ pub fn write_motion<W: Write + ?Sized>(
     export: &Export,
     out: &mut W,
 ) -> Result<(), MotionError> {
-    check_resolution(export.resolution)?;
-    match format {
-        OutputFormat::Csv => write_csv(export, out)?,
-        OutputFormat::Tum => write_tum(export, out)?,
-        OutputFormat::Euroc => write_euroc(export, out)?,
-        OutputFormat::Json => write_json(export, out)?,
-        OutputFormat::Glb => write_gltf_motion(export, GltfContainer::Glb, out)?,
-        OutputFormat::Gltf => write_gltf_motion(export, GltfContainer::Gltf, out)?,
-    }
-    out.flush()?;
-    Ok(())
+    write_motion_with(format, export, &Sampling::default(), out)
 }
 
-fn write_csv<W: Write + ?Sized>(export: &Export, out: &mut W) -> Result<(), MotionError> {
-    let mut header = String::from("u");
+fn write_csv<W: Write + ?Sized>(rows: &Rows, out: &mut W) -> Result<(), MotionError> {
+    let mut header = String::from(if rows.texts.is_some() { "t" } else { "u" });
     for r in 0..4 {
         for c in 0..4 {
             header.push_str(&format!(",m{r}{c}"));
         }
     }
-    if export.velocities {
+    if rows.export.velocities {
         header.push_str(",vx,vy,vz,wx,wy,wz");
+    }
+    if rows.sampling.accelerations {
+        header.push_str(",ax,ay,az,alphax,alphay,alphaz");
     }
     header.push('\n');
     out.write_all(header.as_bytes())?;
-    let scale = export.velocity_scale();
-    write_frames(export, out, |f, buf, num| {
-        num.put(buf, f.u);
+    write_frames(rows, out, |k, f, buf, num| {
+        match rows.texts {
+            Some(_) => rows.seconds(k, f, buf, num),
+            None => num.put(buf, f.u),
+        }
         let m = f.pose.to_matrix();
         for r in 0..4 {
             for c in 0..4 {
@@ -245,20 +381,15 @@ fn write_csv<W: Write + ?Sized>(export: &Export, out: &mut W) -> Result<(), Moti
                 num.put(buf, m[(r, c)]);
             }
         }
-        if let Some(v) = f.velocity {
-            for x in v.linear.iter().chain(v.angular.iter()) {
-                buf.push(b',');
-                num.put(buf, x * scale);
-            }
-        }
+        rows.derivatives(f, buf, num);
         buf.push(b'\n');
     })
 }
 
-fn write_tum<W: Write + ?Sized>(export: &Export, out: &mut W) -> Result<(), MotionError> {
+fn write_tum<W: Write + ?Sized>(rows: &Rows, out: &mut W) -> Result<(), MotionError> {
     out.write_all(b"# timestamp tx ty tz qx qy qz qw\n")?;
-    write_frames(export, out, |f, buf, num| {
-        export.seconds_at(f.u, buf, num);
+    write_frames(rows, out, |k, f, buf, num| {
+        rows.seconds(k, f, buf, num);
         for x in f
             .pose
             .translation()
@@ -272,18 +403,13 @@ fn write_tum<W: Write + ?Sized>(export: &Export, out: &mut W) -> Result<(), Moti
     })
 }
 
-fn write_euroc<W: Write + ?Sized>(export: &Export, out: &mut W) -> Result<(), MotionError> {
+fn write_euroc<W: Write + ?Sized>(rows: &Rows, out: &mut W) -> Result<(), MotionError> {
     out.write_all(EUROC_HEADER.as_bytes())?;
     out.write_all(b"\n")?;
-    write_frames(export, out, |f, buf, num| {
-        euroc_row(buf, num, export.nanoseconds_at(f.u), &f.pose);
+    write_frames(rows, out, |k, f, buf, num| {
+        rows.nanoseconds(k, f, buf);
+        euroc_fields(buf, num, &f.pose);
     })
-}
-
-/// `ns,px,py,pz,qw,qx,qy,qz`.
-fn euroc_row(buf: &mut Vec<u8>, num: &mut Num, ns: i64, pose: &Pose) {
-    buf.extend_from_slice(itoa::Buffer::new().format(ns).as_bytes());
-    euroc_fields(buf, num, pose);
 }
 
 /// `,px,py,pz,qw,qx,qy,qz` and the line's end.
@@ -296,7 +422,8 @@ fn euroc_fields(buf: &mut Vec<u8>, num: &mut Num, pose: &Pose) {
     buf.push(b'\n');
 }
 
-fn write_json<W: Write + ?Sized>(export: &Export, out: &mut W) -> Result<(), MotionError> {
+fn write_json<W: Write + ?Sized>(rows: &Rows, out: &mut W) -> Result<(), MotionError> {
+    let export = rows.export;
     let design = export.design;
     let motion = &design.motion;
     let curve = motion.curve();
@@ -343,15 +470,25 @@ fn write_json<W: Write + ?Sized>(export: &Export, out: &mut W) -> Result<(), Mot
     }
     head.extend_from_slice(b"],\"weights\":");
     num.array(&mut head, curve.weights());
+    if export.velocities || rows.sampling.accelerations {
+        head.extend_from_slice(match rows.sampling.axes {
+            Axes::World => b",\"derivative_axes\":\"world\"",
+            Axes::Body => b",\"derivative_axes\":\"body\"",
+        });
+    }
     head.extend_from_slice(b",\"frames\":[");
     out.write_all(&head)?;
-    let scale = export.velocity_scale();
-    write_frames(export, out, |f, buf, num| {
-        if f.u != 0.0 {
+    write_frames(rows, out, |k, f, buf, num| {
+        if k != 0 {
             buf.push(b',');
         }
         buf.extend_from_slice(b"{\"u\":");
         num.put(buf, f.u);
+        if rows.texts.is_some() {
+            // the time as given, a JSON number
+            buf.extend_from_slice(b",\"t\":");
+            rows.seconds(k, f, buf, num);
+        }
         buf.extend_from_slice(b",\"matrix\":[");
         let m = f.pose.to_matrix();
         for r in 0..4 {
@@ -361,11 +498,18 @@ fn write_json<W: Write + ?Sized>(export: &Export, out: &mut W) -> Result<(), Mot
             num.array(buf, &[m[(r, 0)], m[(r, 1)], m[(r, 2)], m[(r, 3)]]);
         }
         buf.push(b']');
-        if let Some(v) = f.velocity {
+        if let Some(v) = f.velocity.filter(|_| export.velocities) {
             buf.extend_from_slice(b",\"velocity\":{\"linear\":");
-            num.array(buf, (v.linear * scale).as_slice());
+            num.array(buf, v.linear.as_slice());
             buf.extend_from_slice(b",\"angular\":");
-            num.array(buf, (v.angular * scale).as_slice());
+            num.array(buf, v.angular.as_slice());
+            buf.push(b'}');
+        }
+        if let Some(a) = f.acceleration {
+            buf.extend_from_slice(b",\"acceleration\":{\"linear\":");
+            num.array(buf, a.linear.as_slice());
+            buf.extend_from_slice(b",\"angular\":");
+            num.array(buf, a.angular.as_slice());
             buf.push(b'}');
         }
         buf.push(b'}');
@@ -437,15 +581,23 @@ fn motion_colour(mode: Mode, method: Method) -> [f32; 3] {
     }
 }
 
-/// Samples and formats frames chunk by chunk on all cores, writing them in order.
-fn write_frames<W, F>(export: &Export, out: &mut W, row: F) -> Result<(), MotionError>
+/// Samples and formats frames chunk by chunk on all cores, writing them in order:
+/// the grid `u = z / resolution` or the given times, derivatives per second with time
+/// parameters and in the axes asked for. `row` gets each frame's index.
+fn write_frames<W, F>(rows: &Rows, out: &mut W, row: F) -> Result<(), MotionError>
 where
     W: Write + ?Sized,
-    F: Fn(&Frame, &mut Vec<u8>, &mut Num) + Sync,
+    F: Fn(usize, &Frame, &mut Vec<u8>, &mut Num) + Sync,
 {
-    let count = export.resolution + 1;
+    let export = rows.export;
+    let times = rows.sampling.times.map(|t| t.parameters());
+    let count = times.map_or(export.resolution + 1, <[f64]>::len);
     let batch = CHUNK * 4 * rayon::current_num_threads();
     let motion = &export.design.motion;
+    let sampler = motion.sampler(count);
+    let order = rows.order();
+    let span = export.time_span.map(|s| s.seconds()).filter(|&s| s > 0.0);
+    let body = rows.sampling.axes == Axes::Body;
     for start in (0..count).step_by(batch) {
         let ranges: Vec<Range<usize>> = (start..(start + batch).min(count))
             .step_by(CHUNK)
@@ -455,16 +607,18 @@ where
             .into_par_iter()
             .map(|range| {
                 let mut frames = Vec::with_capacity(range.len());
-                let order = if export.velocities {
-                    DerivativeOrder::Velocity
-                } else {
-                    DerivativeOrder::Pose
-                };
-                motion.sample_range(export.resolution, range, order, &mut frames)?;
+                match times {
+                    Some(us) => sampler.frames_at(&us[range.clone()], order, &mut frames)?,
+                    None => {
+                        motion.sample_range(export.resolution, range.clone(), order, &mut frames)?
+                    }
+                }
                 let mut buf = Vec::with_capacity(frames.len() * 400);
                 let mut num = Num::default();
-                for f in &frames {
-                    row(f, &mut buf, &mut num);
+                for (k, f) in range.zip(&frames) {
+                    let f = span.map_or(*f, |s| f.per_time(s));
+                    let f = if body { f.in_body() } else { f };
+                    row(k, &f, &mut buf, &mut num);
                 }
                 Ok(buf)
             })
