@@ -121,6 +121,7 @@ fn run(job: &Job) {
             },
             align: job.align,
             radius: job.radius,
+            smoothing: None,
         };
         // invalid times (NaN) are refused before the fit, as from a file
         let times = match job.timestamps.clone().map(Timestamps::from_seconds) {

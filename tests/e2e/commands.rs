@@ -265,6 +265,92 @@ fn tolerance_picks_a_count_and_report_prints_the_table() {
     );
 }
 
+/// A TUM helix with a deterministic wobble on the positions: something to smooth.
+fn wobbly_helix(count: usize) -> String {
+    let mut text = String::from("# t x y z qx qy qz qw\n");
+    for k in 0..count {
+        let a = k as f64 * 0.02;
+        let wobble = 0.01 * ((k * 7919 % 101) as f64 / 50.0 - 1.0);
+        text.push_str(&format!(
+            "{} {} {} {} 0 0 {} {}\n",
+            k as f64 * 0.1,
+            3.0 * a.cos() + wobble,
+            3.0 * a.sin() - wobble,
+            0.5 * a,
+            (a / 2.0).sin(),
+            (a / 2.0).cos()
+        ));
+    }
+    text
+}
+
+#[test]
+fn smooth_auto_notes_and_writes_lambda_and_gcv() {
+    let s = Scratch::new();
+    let helix = s.file("helix.tum", wobbly_helix(300));
+    let run = cli!(s; "fit", "--smooth", "auto", "--report", "--format", "json", &helix);
+    assert_ok!(run);
+    let note = run
+        .stderr
+        .lines()
+        .find(|l| l.starts_with("note: --smooth auto chose lambda "))
+        .expect("a note with the chosen lambda");
+    let v = json(&run.stdout);
+    let lambda = v["smoothing"]["lambda"].as_f64().unwrap();
+    let gcv = v["smoothing"]["gcv"].as_f64().unwrap();
+    assert!(lambda > 1e-12 && lambda < 1e6, "{lambda}");
+    assert!(gcv > 0.0);
+    // the note and the JSON agree
+    let noted: f64 = note["note: --smooth auto chose lambda ".len()..]
+        .split_whitespace()
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        (noted - lambda).abs() <= 1e-6 * lambda,
+        "{note} vs {lambda}"
+    );
+    assert!(note.contains(&format!("GCV {gcv:.6e}")), "{note}");
+    // as many control points as poses, but not an interpolation: residuals remain
+    assert_eq!(v["control_points"].as_array().unwrap().len(), 300);
+    assert_eq!(v["mode"], "approximation");
+    let max = v["residuals"]["max_translation"].as_f64().unwrap();
+    assert!(max > 1e-4 && max < 0.05, "{max}");
+    assert!(run.stderr.contains("max translation"), "{}", run.stderr);
+    // a fixed lambda gives that lambda's own score; the chosen one scores best
+    let fixed =
+        cli!(s; "fit", "--smooth", &format!("{}", lambda * 10.0), "--format", "json", &helix);
+    assert_ok!(fixed);
+    let w = json(&fixed.stdout);
+    assert_eq!(w["smoothing"]["lambda"].as_f64().unwrap(), lambda * 10.0);
+    assert!(w["smoothing"]["gcv"].as_f64().unwrap() > gcv);
+    assert!(
+        fixed.stderr.contains("note: --smooth lambda "),
+        "{}",
+        fixed.stderr
+    );
+}
+
+#[test]
+fn smooth_zero_is_the_plain_fit() {
+    let s = Scratch::new();
+    let helix = s.file("helix.tum", wobbly_helix(120));
+    for ctrl in ["40", "120"] {
+        let plain = cli!(s; "fit", "--ctrl", ctrl, "--params", "chord", &helix);
+        let zero = cli!(s; "fit", "--ctrl", ctrl, "--params", "chord", "--smooth", "0", &helix);
+        assert_ok!(plain);
+        assert_ok!(zero);
+        assert_eq!(plain.stdout, zero.stdout, "--ctrl {ctrl}");
+    }
+    // and smoothing takes the repeated timestamp that stops interpolation
+    let mut text = wobbly_helix(60);
+    text = text.replacen("\n0.1 ", "\n0 ", 1);
+    let repeated = s.file("repeated.tum", text);
+    assert_eq!(cli!(s; "fit", &repeated).code, Some(1));
+    assert_ok!(cli!(s; "fit", "--smooth", "1e-6", "--free-ends", &repeated));
+}
+
 #[test]
 fn bspline_weights_and_knots() {
     let s = Scratch::new();

@@ -53,6 +53,10 @@ const CASES: &[Case] = &[
     Case { what: "weights of the wrong count", file: None, args: &["bspline", "--weights", "1,2,3"], expected: "--weights: bad weights: 3 weights given for 4 control points" },
     Case { what: "zero weight", file: None, args: &["bspline", "--weights", "1,0,1,1"], expected: "--weights: bad weights: weight w1 is 0: weights must be positive finite numbers" },
     Case { what: "negative weight", file: None, args: &["bspline", "--weights", "1,1,-2,1"], expected: "--weights: bad weights: weight w2 is -2" },
+    Case { what: "negative smoothing", file: None, args: &["fit", "--smooth", "-1"], expected: "--smooth: the smoothing weight -1 is not allowed: give a finite LAMBDA >= 0" },
+    Case { what: "NaN smoothing", file: None, args: &["fit", "--smooth", "NaN"], expected: "--smooth: the smoothing weight NaN is not allowed" },
+    Case { what: "smoothing at degree 1", file: None, args: &["fit", "--degree", "1", "--smooth", "auto"], expected: "--smooth: smoothing penalises the second derivative, which degree 1 does not have: use degree 2 or more" },
+    Case { what: "tolerance with smoothing", file: None, args: &["fit", "--tolerance", "0.1", "--smooth", "auto"], expected: "--tolerance with --smooth: a tolerance and smoothing do not combine" },
     Case { what: "resolution 0", file: None, args: &["fit", "--resolution", "0"], expected: "--resolution: resolution 0 is out of range: choose at least 1" },
     Case { what: "radius 0", file: None, args: &["fit", "--radius", "0"], expected: "--radius: the hyperspherical radius must be a positive finite number, found 0" },
     Case { what: "negative radius", file: None, args: &["fit", "--method", "polar", "--radius", "-2"], expected: "--radius: the hyperspherical radius must be a positive finite number, found -2" },
@@ -149,4 +153,17 @@ fn warnings_do_not_change_the_exit_status() {
     let run = motion_cli(s.path(), &["fit", "--degree", "1", &file], b"");
     assert_eq!(run.code, Some(0));
     assert!(run.stderr.starts_with("warning: unnormalised.txt: 2 quaternions were not of unit norm and normalised; furthest from 1: 2 (line 1)"), "{}", run.stderr);
+}
+
+#[test]
+fn a_smoothing_weight_that_is_not_a_number_is_a_usage_error() {
+    let s = Scratch::new();
+    let run = motion_cli(s.path(), &["fit", "--smooth", "lots", "poses.txt"], b"");
+    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("`lots` is not a number: give a smoothing weight LAMBDA >= 0 (0 is the plain fit) or `auto`"),
+        "{}",
+        run.stderr
+    );
+    assert!(run.stdout.is_empty());
 }

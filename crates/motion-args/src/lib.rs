@@ -10,7 +10,7 @@
 //! | group | options | used by |
 //! |---|---|---|
 //! | [`CurveArgs`] | `--degree`, `--method`, `--no-align`, `--radius`, `--knots` | every motion |
-//! | [`FitDesignArgs`] | `--ctrl`, `--params`, `--free-ends` | fits |
+//! | [`FitDesignArgs`] | `--ctrl`, `--params`, `--free-ends`, `--smooth` | fits |
 //! | [`ControlDesignArgs`] | `--weights` | the poses as control points |
 //! | [`DesignArgs`] | all of the above | the viewer, which shows both jobs |
 //! | [`UpArgs`] | `--up` | the viewer's view, the CLI's glTF output |
@@ -43,8 +43,8 @@ use clap::Args;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use motion_core::bspline::Ends;
 use motion_core::design::{
-    ControlOptions, FitOptions, KnotPlacement, Parametrization, default_degree, max_degree,
-    parse_weights,
+    ControlOptions, FitOptions, KnotPlacement, Parametrization, Smoothing, default_degree,
+    max_degree, parse_weights,
 };
 use motion_core::io::UpAxis;
 use motion_core::{KnotProblem, Method, MotionError};
@@ -86,6 +86,11 @@ pub struct FitDesignArgs {
     /// Let the ends of an approximation move too (default: pinned to the first and last pose).
     #[arg(long)]
     pub free_ends: bool,
+    /// Smooth: penalised least squares with weight LAMBDA >= 0 on the integral of |C''|^2
+    /// (0 is the plain fit), or `auto` for the LAMBDA that minimises generalized
+    /// cross-validation. Any --ctrl up to the number of poses; degree 2 or more.
+    #[arg(long, value_name = "LAMBDA|auto", allow_hyphen_values = true)]
+    pub smooth: Option<Smoothing>,
 }
 
 /// Options of the motion with the poses as control points.
@@ -193,7 +198,7 @@ impl CurveArgs {
 ///
 /// Defaults: [`resolve`](CurveArgs::degree_for)d degree, interpolation, dual
 /// quaternions, time parameters with timestamps and chord otherwise, average knots,
-/// pinned ends, alignment on, the automatic radius.
+/// pinned ends, alignment on, the automatic radius, no smoothing.
 ///
 /// # Errors
 /// None today: every value is checked by the fit itself, which places its error at
@@ -222,6 +227,7 @@ pub fn resolve_fit(
             },
             align: !curve.no_align,
             radius: curve.radius,
+            smoothing: fit.smooth,
         },
         notes: note.into_iter().collect(),
     })
@@ -316,6 +322,8 @@ mod tests {
             "12.5",
             "--weights",
             "1,2,3,4",
+            "--smooth",
+            "auto",
         ]);
         let fit = d.resolve_fit(8, true).unwrap().options;
         assert_eq!(
@@ -329,7 +337,12 @@ mod tests {
                 ends: Ends::Free,
                 align: false,
                 radius: Some(12.5),
+                smoothing: Some(Smoothing::Auto),
             }
+        );
+        assert_eq!(
+            parse(&["--smooth", "1e-3"]).fit.smooth,
+            Some(Smoothing::Fixed(1e-3))
         );
         let control = d.resolve_control(4).unwrap().options;
         assert_eq!(
@@ -381,6 +394,8 @@ mod tests {
         assert!(e.to_string().contains("w1"), "{e}");
         let e = Viewer::try_parse_from(["test", "--knots", "0,x"]).unwrap_err();
         assert!(e.to_string().contains("knot 1 is `x`"), "{e}");
+        let e = Viewer::try_parse_from(["test", "--smooth", "lots"]).unwrap_err();
+        assert!(e.to_string().contains("`lots` is not a number"), "{e}");
     }
 
     #[test]
@@ -392,6 +407,8 @@ mod tests {
             "0,0,0,1,1,1",
             "--weights",
             "1,2",
+            "--smooth",
+            "0.5",
         ]);
         let json = serde_json::to_string(&d).unwrap();
         assert_eq!(serde_json::from_str::<DesignArgs>(&json).unwrap(), d);

@@ -25,7 +25,10 @@ Examples:
   motion-cli fit --ctrl 200 --method polar --format tum -o smooth.tum groundtruth.txt
 
   # the fewest control points within 1 cm and 0.5 degrees, with the residual table
-  motion-cli fit --tolerance 0.01,0.5 --report -o motion.json groundtruth.txt";
+  motion-cli fit --tolerance 0.01,0.5 --report -o motion.json groundtruth.txt
+
+  # smooth out noise, a control point per pose, the weight chosen by cross-validation
+  motion-cli fit --smooth auto --report -o motion.json groundtruth.txt";
 
 const BSPLINE_EXAMPLES: &str = "\
 Examples:

@@ -164,6 +164,10 @@ pub fn locate(e: &MotionError, name: &str, trajectory: Option<&Trajectory>) -> S
         MotionError::InvalidResolution { .. } => format!("--resolution: {e}"),
         MotionError::InvalidDuration { .. } => format!("--duration: {e}"),
         MotionError::InsertKnot { .. } => format!("--insert: {e}"),
+        MotionError::SmoothingDegree { .. }
+        | MotionError::InvalidSmoothing { .. }
+        | MotionError::SmoothingSingular { .. } => format!("--smooth: {e}"),
+        MotionError::ToleranceWithSmoothing => format!("--tolerance with --smooth: {e}"),
         MotionError::MissingTimestamps => format!("--params time: {name}: {e}"),
         _ => format!("{name}: {e}"),
     }

@@ -1,5 +1,5 @@
 //! Criterion benchmarks of motion-core: control-point motions, interpolation,
-//! approximation and sampling from 10^3 poses (frames) up, for both methods, plus the
+//! approximation, smoothing and sampling from 10^3 poses (frames) up, for both methods, plus the
 //! text formats' throughput, glTF export of 10^6 frames, and saved motions (reading
 //! back, knot insertion).
 //!
@@ -12,7 +12,9 @@ mod walk;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use motion_core::design::{ControlOptions, FitOptions, Parametrization, control_motion, fit};
+use motion_core::design::{
+    ControlOptions, FitOptions, Parametrization, Smoothing, control_motion, fit,
+};
 use motion_core::imu::{ImuOptions, simulate};
 use motion_core::io::{
     AnimatedBody, Export, GltfContainer, GltfScene, InputFormat, OutputFormat, Timestamps, UpAxis,
@@ -88,6 +90,34 @@ fn fits(c: &mut Criterion) {
                 BenchmarkId::new(method_name("lsq", method), label(n)),
                 |b| b.iter(|| fit(&poses, None, &lsq).expect("approximation")),
             );
+        }
+    }
+    group.finish();
+}
+
+/// Smoothing (`fit --smooth`) from poses with as many control points as poses: a fixed
+/// `lambda` from 10^4 to 10^6 poses (linear), and `auto` (GCV search, about 30 fixed
+/// fits' worth of solves) at 10^4 and 10^5.
+fn smoothing(c: &mut Criterion) {
+    let mut group = configure(c, "smooth");
+    for n in [10_000, 100_000, 1_000_000] {
+        let poses = walk::smooth_walk(n, 5);
+        group.throughput(Throughput::Elements(n as u64));
+        let fixed = FitOptions {
+            smoothing: Some(Smoothing::Fixed(1e-6)),
+            ..Default::default()
+        };
+        group.bench_function(BenchmarkId::new("fixed", label(n)), |b| {
+            b.iter(|| fit(&poses, None, &fixed).expect("smoothing"))
+        });
+        if n <= 100_000 {
+            let auto = FitOptions {
+                smoothing: Some(Smoothing::Auto),
+                ..Default::default()
+            };
+            group.bench_function(BenchmarkId::new("auto", label(n)), |b| {
+                b.iter(|| fit(&poses, None, &auto).expect("smoothing"))
+            });
         }
     }
     group.finish();
@@ -324,5 +354,7 @@ fn saved(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, control, fits, sample, timed, text, gltf, saved);
+criterion_group!(
+    benches, control, fits, smoothing, sample, timed, text, gltf, saved
+);
 criterion_main!(benches);

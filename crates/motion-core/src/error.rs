@@ -243,6 +243,13 @@ pub enum MotionError {
         /// The weight given.
         lambda: f64,
     },
+    /// A residual tolerance and smoothing were both asked for.
+    #[error(
+        "a tolerance and smoothing do not combine: the tolerance picks the control-point count \
+         of a plain fit from its residuals, while smoothing trades residuals for smoothness at a \
+         given count; drop one of them"
+    )]
+    ToleranceWithSmoothing,
     /// The smoothing system cannot be solved in double precision.
     #[error(
         "the smoothing system with lambda {lambda} is singular at control point {control_point} \

@@ -2,7 +2,9 @@
 //! each returns `Ok` or `Err` and never panics; where it returns `Ok`, a cheap
 //! invariant of the result holds. Integration test: it sees only the public API.
 
-use motion_core::bspline::{BSplineCurve, Ends, KnotVector, interpolate, least_squares};
+use motion_core::bspline::{
+    BSplineCurve, Ends, KnotVector, Smoothing, interpolate, least_squares, smooth,
+};
 use motion_core::design::{
     ControlOptions, FitOptions, KnotPlacement, Parametrization, Residuals, Tolerance,
     chord_lengths, control_motion, fit, fit_within, max_degree, parameters, place_knots,
@@ -141,6 +143,11 @@ fn fit_options() -> impl Strategy<Value = FitOptions> {
         any::<bool>(),
         any::<bool>(),
         Just(None),
+        prop_oneof![
+            2 => Just(None),
+            1 => Just(Some(Smoothing::Auto)),
+            1 => (0.0..1.0f64).prop_map(|l| Some(Smoothing::Fixed(l))),
+        ],
     );
     let any = (
         degree(),
@@ -151,17 +158,24 @@ fn fit_options() -> impl Strategy<Value = FitOptions> {
         any::<bool>(),
         any::<bool>(),
         prop::option::of(wild()),
+        prop::option::of(prop_oneof![
+            Just(Smoothing::Auto),
+            wild().prop_map(Smoothing::Fixed)
+        ]),
     );
     prop_oneof![2 => likely, 1 => any].prop_map(
-        |(degree, control_points, method, params, knots, free, align, radius)| FitOptions {
-            degree,
-            control_points,
-            method,
-            params,
-            knots,
-            ends: if free { Ends::Free } else { Ends::Pinned },
-            align,
-            radius,
+        |(degree, control_points, method, params, knots, free, align, radius, smoothing)| {
+            FitOptions {
+                degree,
+                control_points,
+                method,
+                params,
+                knots,
+                ends: if free { Ends::Free } else { Ends::Pinned },
+                align,
+                radius,
+                smoothing,
+            }
         },
     )
 }
@@ -397,7 +411,8 @@ proptest! {
     }
 
     #[test]
-    fn solves_return(params in params(), degree in degree(), control_points in count(), free in any::<bool>()) {
+    fn solves_return(params in params(), degree in degree(), control_points in count(), free in any::<bool>(),
+                     lambda in wild()) {
         let Ok(knots) = KnotVector::clamped_uniform(degree, control_points) else { return Ok(()) };
         let data = |k: usize| Point8::repeat(k as f64);
         if let Ok(points) = interpolate(&params, data, &knots) {
@@ -406,6 +421,13 @@ proptest! {
         let ends = if free { Ends::Free } else { Ends::Pinned };
         if let Ok(points) = least_squares(&params, data, &knots, ends) {
             prop_assert_eq!(points.len(), control_points);
+        }
+        for smoothing in [Smoothing::Fixed(lambda), Smoothing::Auto] {
+            if let Ok(fit) = smooth(&params, data, &knots, ends, smoothing) {
+                prop_assert_eq!(fit.points.len(), control_points);
+                prop_assert!(fit.points.iter().all(|p| p.iter().all(|v| v.is_finite())));
+                prop_assert!(fit.score.gcv.is_none_or(|g| g.is_finite() && g >= 0.0));
+            }
         }
     }
 

@@ -1,6 +1,6 @@
 //! `motion-cli fit`: interpolation or approximation.
 
-use motion_core::design::{Parametrization, Residuals, fit, fit_within};
+use motion_core::design::{Parametrization, Residuals, Smoothing, SmoothingScore, fit, fit_within};
 use motion_core::io::OutputFormat;
 
 use super::{notes, warn_flips, write};
@@ -42,6 +42,9 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         }
         None => {
             let design = fit(&t.poses, timestamps, &options).map_err(|e| input.error(e))?;
+            if let (Some(smoothing), Some(score)) = (options.smoothing, design.smoothing) {
+                note_smoothing(smoothing, &score);
+            }
             // residuals cost an evaluation per pose: only for the table and JSON
             let needs_residuals = args.report || args.output.format() == OutputFormat::Json;
             let residuals: Option<Residuals> = match needs_residuals {
@@ -71,4 +74,22 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         &input.source(),
         &args.output,
     )
+}
+
+/// The weight used and its score: `GCV = m' RSS / (m' - tr H)^2` (docs/math.md §11).
+fn note_smoothing(smoothing: Smoothing, score: &SmoothingScore) {
+    let gcv = match score.gcv {
+        Some(gcv) => format!(
+            "GCV {gcv:.6e}, tr H {:.2} of {} data terms",
+            score.trace, score.data_terms
+        ),
+        None => "no GCV score: the fit interpolates".to_string(),
+    };
+    match smoothing {
+        Smoothing::Auto => note(&format!(
+            "--smooth auto chose lambda {:.6e} ({gcv})",
+            score.lambda
+        )),
+        Smoothing::Fixed(_) => note(&format!("--smooth lambda {:e} ({gcv})", score.lambda)),
+    }
 }

@@ -16,8 +16,10 @@ use super::{BasisPieces, Ends, KnotVector, SpanFinder, interpolate, least_square
 use crate::{MotionError, Point8};
 
 /// How much a fit is smoothed: the weight `lambda` of the roughness penalty
-/// `integral_0^1 |C''(u)|^2 du` against the squared distances to the data.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// `integral_0^1 |C''(u)|^2 du` against the squared distances to the data. Serialised
+/// as `"auto"` or `{"fixed": lambda}`.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Smoothing {
     /// A given `lambda >= 0`, in the unit of `u` (which runs over `[0, 1]`); 0 is the plain
     /// fit.
@@ -32,28 +34,26 @@ pub const AUTO_LOG10_RANGE: (f64, f64) = (-12.0, 6.0);
 impl FromStr for Smoothing {
     type Err = String;
 
-    /// `auto` or a number `>= 0`.
+    /// `auto` or a number. Only the syntax is checked here: a negative or non-finite
+    /// weight is [`MotionError::InvalidSmoothing`] where it is used ([`smooth`],
+    /// [`fit`](crate::design::fit)), so that a command line can say which option it was.
     ///
     /// ```
     /// use motion_core::bspline::Smoothing;
     /// assert_eq!("auto".parse(), Ok(Smoothing::Auto));
     /// assert_eq!("1e-3".parse(), Ok(Smoothing::Fixed(1e-3)));
-    /// assert!("-1".parse::<Smoothing>().unwrap_err().contains(">= 0"));
+    /// assert!("x".parse::<Smoothing>().unwrap_err().contains("not a number"));
     /// ```
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let s = s.trim();
         if s.eq_ignore_ascii_case("auto") {
             return Ok(Smoothing::Auto);
         }
-        match s.parse::<f64>() {
-            Ok(v) if v.is_finite() && v >= 0.0 => Ok(Smoothing::Fixed(v)),
-            Ok(v) => Err(format!(
-                "`{v}` is not a smoothing weight: give a finite LAMBDA >= 0 or `auto`"
-            )),
-            Err(_) => Err(format!(
+        s.parse::<f64>().map(Smoothing::Fixed).map_err(|_| {
+            format!(
                 "`{s}` is not a number: give a smoothing weight LAMBDA >= 0 (0 is the plain fit) or `auto`"
-            )),
-        }
+            )
+        })
     }
 }
 

@@ -1,5 +1,5 @@
 //! The three jobs of docs/math.md §4: the poses as control points, interpolation and
-//! approximation; and the residuals of a fit.
+//! approximation (smoothed or not, §11); and the residuals of a fit.
 
 mod knots;
 mod params;
@@ -14,6 +14,7 @@ pub use residuals::{Residual, Residuals, Tolerance};
 
 use crate::bspline::basis::MAX_DEGREE;
 use crate::bspline::{self, BSplineCurve, Ends, KnotVector};
+pub use crate::bspline::{Smoothing, SmoothingScore};
 use crate::io::Timestamps;
 use crate::space::{ImageSpace, Method, alignment_flips, auto_radius, check_radius};
 use crate::{KnotProblem, Motion, MotionError, Point8, Pose};
@@ -27,7 +28,8 @@ pub enum Mode {
     ControlPoints,
     /// As many control points as poses: the motion passes through every pose.
     Interpolation,
-    /// Fewer control points than poses: least squares.
+    /// Least squares: fewer control points than poses, or smoothing (`lambda > 0`) with
+    /// any number.
     Approximation,
 }
 
@@ -59,6 +61,9 @@ pub struct Design {
     pub params: Option<Vec<f64>>,
     /// Indices of the poses whose quaternion sign hemisphere alignment flipped.
     pub flipped: Vec<usize>,
+    /// The smoothing weight and its generalized cross-validation score (smoothed fits
+    /// only).
+    pub smoothing: Option<SmoothingScore>,
 }
 
 impl Design {
@@ -110,6 +115,10 @@ pub struct FitOptions {
     pub align: bool,
     /// A hyperspherical radius replacing the automatic one.
     pub radius: Option<f64>,
+    /// Penalised least squares (docs/math.md §11) instead of the plain fit: a weight
+    /// `lambda >= 0` on `integral |C''|^2` (0 is the plain fit), or one chosen by
+    /// generalized cross-validation. Needs degree 2 or more.
+    pub smoothing: Option<Smoothing>,
 }
 
 impl Default for FitOptions {
@@ -123,6 +132,7 @@ impl Default for FitOptions {
             ends: Ends::Pinned,
             align: true,
             radius: None,
+            smoothing: None,
         }
     }
 }
@@ -286,9 +296,13 @@ pub fn fit(
             max: count,
         });
     }
+    check_smoothing(p, options.smoothing)?;
     let radius = radius(poses, options.radius)?;
     let params = parameters(poses, options.params, radius, timestamps)?;
-    let interpolating = ctrl == count;
+    // smoothing with lambda > 0 is a least-squares fit whatever the count: repeated
+    // parameters are fine there
+    let smoothed = options.smoothing.filter(|s| *s != Smoothing::Fixed(0.0));
+    let interpolating = ctrl == count && smoothed.is_none();
     if interpolating && let Some(k) = (1..count).find(|&k| params[k] <= params[k - 1]) {
         if let Some(tau) = timestamps.filter(|_| options.params == Parametrization::Time)
             && tau.get(k) == tau.get(k - 1)
@@ -309,10 +323,16 @@ pub fn fit(
     let space = options.method.space(radius)?;
     let flips = flips(poses, options.align);
     let data = image(space.as_ref(), poses, &flips);
-    let points = if interpolating {
-        bspline::interpolate(&params, data, &knots)?
-    } else {
-        bspline::least_squares(&params, data, &knots, options.ends)?
+    let (points, smoothing) = match options.smoothing {
+        Some(smoothing) => {
+            let fit = bspline::smooth(&params, data, &knots, options.ends, smoothing)?;
+            (fit.points, Some(fit.score))
+        }
+        None if interpolating => (bspline::interpolate(&params, data, &knots)?, None),
+        None => (
+            bspline::least_squares(&params, data, &knots, options.ends)?,
+            None,
+        ),
     };
     let curve = BSplineCurve::new(knots, points, None)?;
     Ok(Design {
@@ -324,7 +344,19 @@ pub fn fit(
         },
         params: Some(params),
         flipped: flipped(&flips),
+        smoothing,
     })
+}
+
+/// Smoothing needs a second derivative and a weight `>= 0`.
+fn check_smoothing(degree: usize, smoothing: Option<Smoothing>) -> Result<(), MotionError> {
+    match smoothing {
+        Some(_) if degree < 2 => Err(MotionError::SmoothingDegree { degree }),
+        Some(Smoothing::Fixed(lambda)) if !(lambda.is_finite() && lambda >= 0.0) => {
+            Err(MotionError::InvalidSmoothing { lambda })
+        }
+        _ => Ok(()),
+    }
 }
 
 /// The B-spline motion with the (aligned) poses as control points (docs/math.md §4).
@@ -364,6 +396,7 @@ pub fn control_motion(poses: &[Pose], options: &ControlOptions) -> Result<Design
         mode: Mode::ControlPoints,
         params: None,
         flipped: flipped(&flips),
+        smoothing: None,
     })
 }
 
@@ -375,13 +408,17 @@ pub fn control_motion(poses: &[Pose], options: &ControlOptions) -> Result<Design
 ///
 /// # Errors
 /// As [`fit`] with as many control points as poses: counts below that which fail
-/// only count as not within `tolerance`.
+/// only count as not within `tolerance`. [`MotionError::ToleranceWithSmoothing`] when
+/// `options` ask for smoothing, which a tolerance cannot be combined with.
 pub fn fit_within(
     poses: &[Pose],
     timestamps: Option<&Timestamps>,
     options: &FitOptions,
     tolerance: Tolerance,
 ) -> Result<(Design, Residuals), MotionError> {
+    if options.smoothing.is_some() {
+        return Err(MotionError::ToleranceWithSmoothing);
+    }
     check_degree(poses.len(), options.degree, "to fit a motion")?;
     let attempt = |ctrl: usize| -> Result<(Design, Residuals), MotionError> {
         let design = fit(

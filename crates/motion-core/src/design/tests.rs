@@ -487,6 +487,133 @@ fn tolerance_search_finds_a_small_count_within_tolerance() {
     assert!(!fewer.residuals(&poses).unwrap().unwrap().within(tolerance));
 }
 
+/// A noisy helix: smoothing has something to remove.
+fn noisy_helix(count: usize) -> Vec<Pose> {
+    (0..count)
+        .map(|k| {
+            let a = 0.05 * k as f64;
+            let wobble = 0.01 * ((k * 7919 % 101) as f64 / 50.0 - 1.0);
+            pose(
+                [0.0, 0.0, (a / 2.).sin(), (a / 2.).cos()],
+                [a.cos() + wobble, a.sin() - wobble, 0.2 * a],
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn smoothing_zero_is_the_plain_fit_and_auto_smooths() {
+    let poses = noisy_helix(120);
+    for ctrl in [40, 120] {
+        for ends in [Ends::Pinned, Ends::Free] {
+            let plain = FitOptions {
+                control_points: Some(ctrl),
+                params: Parametrization::Uniform,
+                ends,
+                ..Default::default()
+            };
+            let base = fit(&poses, None, &plain).unwrap();
+            let zero = fit(
+                &poses,
+                None,
+                &FitOptions {
+                    smoothing: Some(Smoothing::Fixed(0.0)),
+                    ..plain.clone()
+                },
+            )
+            .unwrap();
+            assert_eq!(
+                base.motion.curve().control_points(),
+                zero.motion.curve().control_points()
+            );
+            assert_eq!(base.mode, zero.mode);
+            assert_eq!(zero.smoothing.unwrap().lambda, 0.0);
+            assert!(base.smoothing.is_none());
+            let auto = fit(
+                &poses,
+                None,
+                &FitOptions {
+                    smoothing: Some(Smoothing::Auto),
+                    ..plain.clone()
+                },
+            )
+            .unwrap();
+            assert_eq!(auto.mode, Mode::Approximation);
+            let score = auto.smoothing.unwrap();
+            assert!(score.lambda > 0.0 && score.gcv.unwrap() > 0.0);
+            assert!(score.trace < ctrl as f64, "{ctrl} {ends:?}: {score:?}");
+            // the smoothed motion bends less than the plain one: second differences of
+            // its control points
+            let bending = |d: &Design| -> f64 {
+                d.motion
+                    .curve()
+                    .control_points()
+                    .windows(3)
+                    .map(|w| (w[0] - w[1] * 2.0 + w[2]).norm_squared())
+                    .sum()
+            };
+            assert!(bending(&auto) < bending(&base), "{ctrl} {ends:?}");
+            if ends == Ends::Pinned {
+                let last = auto.motion.pose_at(1.0).unwrap();
+                assert!(last.approx_eq(&poses[119], 1e-9));
+            }
+        }
+    }
+}
+
+#[test]
+fn smoothing_checks_its_options() {
+    let poses = noisy_helix(30);
+    let with = |degree: usize, smoothing: Smoothing| FitOptions {
+        degree,
+        smoothing: Some(smoothing),
+        ..Default::default()
+    };
+    let err = fit(&poses, None, &with(1, Smoothing::Auto)).unwrap_err();
+    assert!(
+        matches!(err, MotionError::SmoothingDegree { degree: 1 }),
+        "{err}"
+    );
+    assert!(err.to_string().contains("degree 2 or more"), "{err}");
+    for lambda in [-1e-3, f64::NAN] {
+        let err = fit(&poses, None, &with(3, Smoothing::Fixed(lambda))).unwrap_err();
+        assert!(matches!(err, MotionError::InvalidSmoothing { .. }), "{err}");
+    }
+    let err = fit_within(
+        &poses,
+        None,
+        &with(3, Smoothing::Auto),
+        Tolerance {
+            translation: 0.1,
+            rotation_deg: None,
+        },
+    )
+    .unwrap_err();
+    assert!(matches!(err, MotionError::ToleranceWithSmoothing), "{err}");
+}
+
+#[test]
+fn smoothing_takes_repeated_timestamps_with_as_many_control_points() {
+    let poses = noisy_helix(40);
+    let mut times: Vec<f64> = (0..40).map(|k| k as f64 * 0.1).collect();
+    times[20] = times[19];
+    let stamps = crate::io::Timestamps::from_seconds(times).unwrap();
+    let options = FitOptions {
+        params: Parametrization::Time,
+        ..Default::default()
+    };
+    assert!(matches!(
+        fit(&poses, Some(&stamps), &options),
+        Err(MotionError::RepeatedTimestamp { .. })
+    ));
+    let smoothed = FitOptions {
+        smoothing: Some(Smoothing::Fixed(1e-6)),
+        ..options
+    };
+    let design = fit(&poses, Some(&stamps), &smoothed).unwrap();
+    assert_eq!(design.motion.curve().control_points().len(), 40);
+}
+
 #[test]
 fn nurbs_book_example_2_3_basis_and_span() {
     let knots = [0., 0., 0., 1., 2., 3., 4., 4., 5., 5., 5.];

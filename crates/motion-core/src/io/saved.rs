@@ -330,6 +330,7 @@ impl Fields {
                 mode,
                 params: self.params,
                 flipped: Vec::new(),
+                smoothing: None,
             },
             time_span,
             residuals,

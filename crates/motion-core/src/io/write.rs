@@ -445,6 +445,17 @@ fn write_json<W: Write + ?Sized>(rows: &Rows, out: &mut W) -> Result<(), MotionE
         head.extend_from_slice(b",\"params\":");
         num.array(&mut head, params);
     }
+    if let Some(score) = &design.smoothing {
+        // the weight used and its GCV score (null where undefined: an interpolation)
+        head.extend_from_slice(b",\"smoothing\":{\"lambda\":");
+        num.put(&mut head, score.lambda);
+        head.extend_from_slice(b",\"gcv\":");
+        match score.gcv {
+            Some(gcv) => num.put(&mut head, gcv),
+            None => head.extend_from_slice(b"null"),
+        }
+        head.push(b'}');
+    }
     if let Some(span) = export.time_span {
         // in the input's unit, nanoseconds as exact integers
         head.extend_from_slice(b",\"time_span\":[");
@@ -896,6 +907,48 @@ mod tests {
         assert!(v["frames"][3]["velocity"]["angular"].is_array());
         assert!(v["residuals"]["max_translation"].as_f64().unwrap() < 1e-12);
         assert_eq!(v["residuals"]["per_pose"].as_array().unwrap().len(), 5);
+    }
+
+    #[test]
+    fn json_carries_the_smoothing_weight_and_score() {
+        let poses: Vec<Pose> = (0..12)
+            .map(|k| {
+                let a = 0.3 * k as f64 + 0.01 * (k % 3) as f64;
+                Pose::try_from_xyzw([0., 0., (a / 2.).sin(), (a / 2.).cos()], [a, a * a, 0.])
+                    .unwrap()
+            })
+            .collect();
+        let json = |smoothing| {
+            let options = FitOptions {
+                smoothing,
+                ..FitOptions::default()
+            };
+            let design = fit(&poses, None, &options).unwrap();
+            let export = Export {
+                design: &design,
+                resolution: 2,
+                velocities: false,
+                time_span: None,
+                residuals: None,
+                gltf: GltfOptions::default(),
+            };
+            let mut out = Vec::new();
+            write_motion(OutputFormat::Json, &export, &mut out).unwrap();
+            let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+            (v, design.smoothing)
+        };
+        let (v, score) = json(Some(crate::design::Smoothing::Auto));
+        let score = score.unwrap();
+        assert_eq!(v["smoothing"]["lambda"].as_f64(), Some(score.lambda));
+        assert_eq!(v["smoothing"]["gcv"].as_f64(), score.gcv);
+        // lambda = 0 with as many control points interpolates: no score
+        let (v, _) = json(Some(crate::design::Smoothing::Fixed(0.0)));
+        assert_eq!(
+            v["smoothing"],
+            serde_json::json!({"lambda": 0.0, "gcv": null})
+        );
+        let (v, _) = json(None);
+        assert!(v.get("smoothing").is_none());
     }
 
     #[test]

@@ -154,6 +154,7 @@ impl Settings {
                 ctrl: self.ctrl,
                 params: self.params,
                 free_ends: self.free_ends,
+                smooth: None,
             },
             control: ControlDesignArgs {
                 weights: self.weights.clone().map(Weights),

@@ -383,7 +383,11 @@ fn bad_smoothing_is_an_error() {
         "x".parse::<Smoothing>().unwrap_err(),
         "`x` is not a number: give a smoothing weight LAMBDA >= 0 (0 is the plain fit) or `auto`"
     );
-    assert!("NaN".parse::<Smoothing>().is_err());
+    // the syntax only: the weight itself is checked where it is used
+    assert!(matches!(
+        "-1".parse::<Smoothing>(),
+        Ok(Smoothing::Fixed(-1.0))
+    ));
     assert_eq!(Smoothing::Fixed(0.5).to_string(), "0.5");
     assert_eq!("AUTO".parse::<Smoothing>().unwrap().to_string(), "auto");
 }
