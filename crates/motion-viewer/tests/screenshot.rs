@@ -120,7 +120,11 @@ fn bad_input_and_bad_options_are_errors_with_exit_status_1() {
     // clap's own errors for values that do not parse
     let out = viewer(&["--screenshot", png.to_str().unwrap(), "--method", "slerp"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("dq or polar"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("[possible values: dq, polar]"),
+        "the CLI's message: {}",
+        stderr(&out)
+    );
 }
 
 #[test]
