@@ -508,3 +508,53 @@ fn keys_at_given_parameters_match_the_grid() {
         Err(MotionError::InvalidDuration { .. })
     ));
 }
+
+/// Sampling at given times: the keys sit at `tau - tau_0`, the poses are the motion's
+/// there; times that repeat cannot key an animation.
+#[test]
+fn keys_at_sample_times() {
+    use motion_core::io::{SampleTimes, Sampling, TimeUnit, Timestamps, write_motion_with};
+    let data = poses(5);
+    let texts = ["100.0", "100.5", "101.5", "102.0", "104.0"];
+    let stamps = Timestamps::parse_texts(texts, TimeUnit::Seconds).unwrap();
+    let options = FitOptions {
+        params: Parametrization::Time,
+        ..FitOptions::default()
+    };
+    let design = fit(&data, Some(&stamps), &options).unwrap();
+    let span = stamps.span().unwrap();
+    let export = Export {
+        design: &design,
+        resolution: 3,
+        velocities: false,
+        time_span: Some(span),
+        residuals: None,
+        gltf: GltfOptions::default(),
+    };
+    let rate = SampleTimes::rate(span, 4.0).unwrap();
+    let sampling = Sampling {
+        times: Some(&rate),
+        ..Default::default()
+    };
+    let mut bytes = Vec::new();
+    write_motion_with(OutputFormat::Glb, &export, &sampling, &mut bytes).unwrap();
+    let anims = animations(&read(&bytes));
+    let (_, times, matrices) = &anims[0];
+    assert_eq!(times.len(), 17, "4 Hz over 4 s");
+    for (k, (t, m)) in times.iter().zip(matrices).enumerate() {
+        assert!((*t as f64 - 0.25 * k as f64).abs() < 1e-6);
+        let expected = design.motion.matrix_at(k as f64 / 16.0).unwrap();
+        assert_close(m, &conjugate(&expected, &g(UpAxis::PlusZ)), 10.0, "rate");
+    }
+    let repeated = Timestamps::parse_texts(["101", "101"], TimeUnit::Seconds).unwrap();
+    let at = SampleTimes::at(&repeated, span, false).unwrap();
+    let sampling = Sampling {
+        times: Some(&at),
+        ..Default::default()
+    };
+    let err = write_motion_with(OutputFormat::Gltf, &export, &sampling, &mut Vec::new());
+    assert!(
+        matches!(err, Err(MotionError::InvalidKeyTime { index: 1, .. })),
+        "{err:?}"
+    );
+}

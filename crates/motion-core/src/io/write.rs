@@ -197,7 +197,8 @@ pub struct Sampling<'a> {
     pub axes: Axes,
     /// Sample at these times instead of `u = z / resolution`: rows carry their times
     /// (CSV's first column `t`, seconds; TUM seconds and EuRoC nanoseconds as written
-    /// in the times' texts). Needs [`Export::time_span`]. glTF keeps the grid.
+    /// in the times' texts; glTF keys at `tau - tau_0`, which must then increase). Needs
+    /// [`Export::time_span`].
     pub times: Option<&'a SampleTimes>,
 }
 
@@ -242,8 +243,8 @@ pub fn write_motion_with<W: Write + ?Sized>(
         OutputFormat::Tum => write_tum(&rows, out)?,
         OutputFormat::Euroc => write_euroc(&rows, out)?,
         OutputFormat::Json => write_json(&rows, out)?,
-        OutputFormat::Glb => write_gltf_motion(export, GltfContainer::Glb, out)?,
-        OutputFormat::Gltf => write_gltf_motion(export, GltfContainer::Gltf, out)?,
+        OutputFormat::Glb => write_gltf_motion(export, sampling, GltfContainer::Glb, out)?,
+        OutputFormat::Gltf => write_gltf_motion(export, sampling, GltfContainer::Gltf, out)?,
     }
     out.flush()?;
     Ok(())
@@ -555,6 +556,7 @@ fn write_json<W: Write + ?Sized>(rows: &Rows, out: &mut W) -> Result<(), MotionE
 
 fn write_gltf_motion<W: Write + ?Sized>(
     export: &Export,
+    sampling: &Sampling,
     container: GltfContainer,
     out: &mut W,
 ) -> Result<(), MotionError> {
@@ -570,7 +572,15 @@ fn write_gltf_motion<W: Write + ?Sized>(
     if !(span > 0.0 && span.is_finite()) {
         return Err(MotionError::InvalidTimeSpan { seconds: span });
     }
-    let keys = AnimationKeys::sample(&export.design.motion, export.resolution, span)?;
+    let motion = &export.design.motion;
+    let keys = match sampling.times {
+        // u = (tau - tau_0) / T, so the key is at u T seconds
+        Some(times) => {
+            let us = times.parameters();
+            AnimationKeys::at(motion, us, us.iter().map(|u| u * span).collect())?
+        }
+        None => AnimationKeys::sample(motion, export.resolution, span)?,
+    };
     let (mode, method) = (export.design.mode, export.design.motion.method());
     let name = format!("{mode} {method}");
     let body = keys.body(&name, motion_colour(mode, method));
