@@ -39,6 +39,7 @@ const CASES: &[Case] = &[
     Case { what: "EuRoC negative stamp", file: Some(("neg.csv", b"#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z []\n-5,0,0,0,1,0,0,0\n")), args: &["fit"], expected: "neg.csv:2:1: `-5` is not a time in nanoseconds" },
     Case { what: "EuRoC zero quaternion", file: Some(("zq.csv", b"#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z []\n1403636579758555392,0,0,0,1,0,0,0\n1403636579763555584, 1, 0, 0, 0, 0, 0, 0\n")), args: &["fit"], expected: "zq.csv:3:31: the rotation quaternion has norm 0e0, below 1e-9" },
     Case { what: "velocities in EuRoC", file: None, args: &["fit", "--velocities", "--format", "euroc"], expected: "--velocities: EuRoC output has no velocity columns" },
+    Case { what: "accelerations in EuRoC", file: None, args: &["fit", "--accelerations", "--format", "euroc"], expected: "--accelerations: EuRoC output has no acceleration columns" },
     Case { what: "time parameters without timestamps", file: None, args: &["fit", "--params", "time"], expected: "--params time: poses.txt: time parameters need timestamps" },
     Case { what: "duplicate consecutive poses, chord", file: Some(("d.txt", b"0 0 0 1\n0 0 0 1\n0 0 0 1\n0 0 0 0\n1 0 0 0\n1 0 0 0\n")), args: &["fit", "--degree", "1"], expected: "d.txt:3: poses 1 and 2 coincide, so chord parameters repeat" },
     Case { what: "all poses equal, chord", file: Some(("same.txt", b"0 0 0 1\n0 0 0 1\n1 0 0 0\n1 0 0 0\n")), args: &["fit"], expected: "same.txt: all poses coincide, so chord parameters are undefined" },
@@ -123,6 +124,170 @@ fn every_bad_input_is_one_clear_error_and_touches_nothing() {
     }
 }
 
+/// A timestamped trajectory (TUM, 10 s to 12 s) for the sampling errors.
+const TIMED: &str = "# t x y z qx qy qz qw\n10 0 0 0 0 0 0 1\n10.5 1 0 0 0 0 0 1\n11 2 0.5 0 0 0 0 1\n11.5 3 1 0 0 0 0 1\n12 4 1 0.5 0 0 0 1\n";
+
+#[test]
+fn bad_times_and_imu_options_are_one_clear_error() {
+    let s = Scratch::new();
+    s.file("out.csv", "precious\n");
+    s.file("t.tum", TIMED);
+    // (what, the --at file's contents, arguments before the input, input, expected)
+    type TimedCase<'a> = (&'a str, Option<&'a str>, &'a [&'a str], &'a str, &'a str);
+    let cases: &[TimedCase] = &[
+        (
+            "--at not a number",
+            Some("10.5\nabc\n"),
+            &["fit", "--at", "at.txt"],
+            "t.tum",
+            "at.txt:2:1: expected a number, found `abc`",
+        ),
+        (
+            "--at NaN",
+            Some("10.5\n NaN\n"),
+            &["fit", "--at", "at.txt"],
+            "t.tum",
+            "at.txt:2:2: `NaN` is not a finite number",
+        ),
+        (
+            "--at two per line",
+            Some("10.5\n10.6 11\n"),
+            &["fit", "--at", "at.txt"],
+            "t.tum",
+            "at.txt:2:6: found 2 values on this line: a times file holds one time per line",
+        ),
+        (
+            "--at no times",
+            Some("# nothing\n\n"),
+            &["fit", "--at", "at.txt"],
+            "t.tum",
+            "at.txt: the input holds no",
+        ),
+        (
+            "--at outside",
+            Some("10.5\n12.5\n11\n9\n"),
+            &["fit", "--at", "at.txt"],
+            "t.tum",
+            "--at at.txt: time 12.5 is outside the trajectory's times [10.0, 12.0] (2 of 4 times are): sampling does not extrapolate",
+        ),
+        (
+            "--at all outside, clipped",
+            Some("13\n"),
+            &["fit", "--at", "at.txt", "--clip"],
+            "t.tum",
+            "--at at.txt: time 13 is outside",
+        ),
+        (
+            "--at missing",
+            None,
+            &["fit", "--at", "nowhere.txt"],
+            "t.tum",
+            "--at nowhere.txt: cannot read it",
+        ),
+        (
+            "--at without timestamps",
+            Some("10.5\n"),
+            &["fit", "--at", "at.txt"],
+            "poses.txt",
+            "--at: poses.txt: time parameters need timestamps",
+        ),
+        (
+            "--at without time parameters",
+            Some("10.5\n"),
+            &["fit", "--params", "chord", "--at", "at.txt"],
+            "t.tum",
+            "--at: t.tum: --at needs time parameters",
+        ),
+        (
+            "--rate 0",
+            None,
+            &["fit", "--rate", "0"],
+            "t.tum",
+            "--rate: rate 0 Hz: give a positive finite number of samples per second",
+        ),
+        (
+            "--rate negative",
+            None,
+            &["fit", "--rate", "-5"],
+            "t.tum",
+            "--rate: rate -5 Hz",
+        ),
+        (
+            "--rate NaN",
+            None,
+            &["fit", "--rate", "NaN"],
+            "t.tum",
+            "--rate: rate NaN Hz",
+        ),
+        (
+            "--rate on a control-point motion",
+            None,
+            &["bspline", "--rate", "10"],
+            "t.tum",
+            "--rate: t.tum: --rate needs time parameters",
+        ),
+        (
+            "accelerations in TUM",
+            None,
+            &["fit", "--accelerations", "--format", "tum"],
+            "t.tum",
+            "--accelerations: TUM output has no acceleration columns",
+        ),
+        (
+            "--at on glTF",
+            Some("10.5\n"),
+            &["fit", "--at", "at.txt", "--format", "glb"],
+            "t.tum",
+            "--at/--rate: glTF output is keyed at --resolution steps",
+        ),
+        (
+            "imu without timestamps",
+            None,
+            &["imu"],
+            "poses.txt",
+            "--params time: poses.txt: time parameters need timestamps",
+        ),
+        (
+            "imu with chord parameters",
+            None,
+            &["imu", "--params", "chord"],
+            "t.tum",
+            "--params chord: the IMU needs time parameters",
+        ),
+        (
+            "imu rate 0",
+            None,
+            &["imu", "--rate", "0"],
+            "t.tum",
+            "--rate: rate 0 Hz",
+        ),
+        (
+            "imu noise at repeated times",
+            Some("10.5\n10.5\n"),
+            &["imu", "--at", "at.txt", "--noise", "1e-3,1e-2,1e-4,1e-3"],
+            "t.tum",
+            "t.tum: IMU sample 1: it is not later than the sample before it",
+        ),
+    ];
+    for (what, at, args, input, expected) in cases {
+        if let Some(text) = at {
+            s.file("at.txt", text);
+        }
+        let mut args: Vec<&str> = args.to_vec();
+        args.extend(["-o", "out.csv", input]);
+        let before = s.listing();
+        let run = motion_cli(s.path(), &args, b"");
+        eprintln!("{what}: {:?}", run.error_lines());
+        assert_error!(run, expected);
+        assert_eq!(
+            s.read("out.csv"),
+            "precious\n",
+            "{what}: the old output stays"
+        );
+        assert_eq!(s.listing(), before, "{what}: no file left behind");
+    }
+}
+
 #[test]
 fn usage_errors_exit_with_status_2() {
     let s = Scratch::new();
@@ -138,6 +303,14 @@ fn usage_errors_exit_with_status_2() {
         &["refine", "poses.txt"],
         &["refine", "--insert", "x", "poses.txt"],
         &["refine", "--insert", "", "poses.txt"],
+        &["imu", "--gravity", "0,0", "poses.txt"],
+        &["imu", "--gravity", "0,0,nan", "poses.txt"],
+        &["imu", "--noise", "1,2,3", "poses.txt"],
+        &["imu", "--noise", "1e-3,1e-2,inf,1e-3", "poses.txt"],
+        &["imu", "--noise", "1e-3,-1e-2,1e-4,1e-3", "poses.txt"],
+        &["imu", "--seed", "3", "poses.txt"],
+        &["fit", "--clip", "poses.txt"],
+        &["fit", "--at", "a.txt", "--rate", "5", "poses.txt"],
     ] {
         let run = motion_cli(s.path(), args, b"");
         assert_eq!(run.code, Some(2), "{args:?}: {}", run.stderr);

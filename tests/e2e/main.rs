@@ -9,6 +9,7 @@ mod fuzz_corpus;
 mod gltf;
 mod golden;
 mod saved;
+mod timed;
 
 use std::path::{Path, PathBuf};
 

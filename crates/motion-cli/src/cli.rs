@@ -7,7 +7,8 @@ use clap::{Args, Parser, Subcommand};
 use motion_args::{ControlDesignArgs, CurveArgs, FitDesignArgs, UpArgs};
 use motion_core::DEFAULT_RESOLUTION;
 use motion_core::design::Tolerance;
-use motion_core::io::{DEFAULT_DURATION, InputFormat, OutputFormat};
+use motion_core::imu::ImuNoise;
+use motion_core::io::{Axes, DEFAULT_DURATION, InputFormat, OutputFormat};
 
 const EXAMPLES: &str = "\
 Examples:
@@ -55,6 +56,14 @@ Examples:
   # a knot of multiplicity 2 at the middle, and the refined motion sampled as CSV
   motion-cli refine --insert 0.5,0.5 --format csv motion.json";
 
+const IMU_EXAMPLES: &str = "\
+Examples:
+  # 200 Hz readings of a sensor on the ground truth, exact
+  motion-cli imu --ctrl 2000 -o imu0.csv groundtruth.csv
+
+  # with the noise of a typical MEMS IMU (Kalibr's imu.yaml), reproducible
+  motion-cli imu --ctrl 2000 --noise 1.7e-4,2.0e-3,1.9e-5,3.0e-3 --seed 7 -o imu0.csv groundtruth.csv";
+
 const INFO_EXAMPLES: &str = "\
 Examples:
   motion-cli info assets/poses.txt
@@ -87,6 +96,10 @@ pub enum Command {
     /// (written as JSON unless --format or -o say otherwise).
     #[command(after_help = REFINE_EXAMPLES)]
     Refine(RefineArgs),
+    /// Simulate an IMU riding on the fitted motion: gyroscope and accelerometer readings
+    /// as EuRoC's imu0/data.csv.
+    #[command(after_help = IMU_EXAMPLES)]
+    Imu(ImuArgs),
     /// Show what a pose file holds: format, pose count, radius, chord lengths.
     #[command(after_help = INFO_EXAMPLES)]
     Info(InfoArgs),
@@ -135,6 +148,30 @@ pub struct OutputArgs {
     /// glTF: which way is up in the poses (the file is written in glTF's y-up axes).
     #[command(flatten)]
     pub up: UpArgs,
+    /// Append accelerations ax,ay,az (body origin) and alphax,alphay,alphaz (angular),
+    /// after the velocities; per unit u squared (per second squared with --params time).
+    #[arg(long)]
+    pub accelerations: bool,
+    /// The axes of velocities and accelerations: world, or body (R^T applied).
+    #[arg(long, value_name = "AXES", default_value = "world", value_parser = names(&["world", "body"]).map(|s| if s == "body" { Axes::Body } else { Axes::World }))]
+    pub frame: Axes,
+    #[command(flatten)]
+    pub times: TimesArgs,
+}
+
+/// Sampling at given times instead of the resolution's grid.
+#[derive(Debug, Args)]
+pub struct TimesArgs {
+    /// Sample at the times of FILE (any timestamped pose file, or one time per line in
+    /// the input's unit), in its order; needs time parameters.
+    #[arg(long, value_name = "FILE", conflicts_with = "rate")]
+    pub at: Option<PathBuf>,
+    /// Sample at t0 + k/HZ while <= the last time; needs time parameters.
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
+    pub rate: Option<f64>,
+    /// Drop --at times outside the trajectory (with one warning) instead of failing.
+    #[arg(long, requires = "at")]
+    pub clip: bool,
 }
 
 impl OutputArgs {
@@ -209,6 +246,45 @@ pub struct RefineArgs {
     pub output: OutputArgs,
 }
 
+/// `motion-cli imu`.
+#[derive(Debug, Args)]
+pub struct ImuArgs {
+    #[command(flatten)]
+    pub input: InputArgs,
+    #[command(flatten)]
+    pub curve: CurveArgs,
+    #[command(flatten)]
+    pub design: FitDesignArgs,
+    /// Sample at the times of FILE (any timestamped pose file, or one time per line in
+    /// the input's unit) instead of at a rate.
+    #[arg(long, value_name = "FILE", conflicts_with = "rate")]
+    pub at: Option<PathBuf>,
+    /// Samples per second, from the first time while <= the last.
+    #[arg(
+        long,
+        value_name = "HZ",
+        allow_negative_numbers = true,
+        default_value_t = 200.0
+    )]
+    pub rate: f64,
+    /// Drop --at times outside the trajectory (with one warning) instead of failing.
+    #[arg(long, requires = "at")]
+    pub clip: bool,
+    /// Gravity in the world frame, m/s^2.
+    #[arg(long, value_name = "GX,GY,GZ", allow_hyphen_values = true, value_parser = parse_gravity, default_value = "0,0,-9.81")]
+    pub gravity: [f64; 3],
+    /// Noise of Kalibr's imu.yaml: gyro and accelerometer noise densities, gyro and
+    /// accelerometer bias random walks.
+    #[arg(long, value_name = "SG,SA,SBG,SBA", value_parser = parse_noise)]
+    pub noise: Option<ImuNoise>,
+    /// Seed of the noise: one seed, one sequence of readings.
+    #[arg(long, value_name = "N", default_value_t = 0, requires = "noise")]
+    pub seed: u64,
+    /// Write to FILE (atomically) instead of standard output.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+}
+
 /// `motion-cli info`.
 #[derive(Debug, Args)]
 pub struct InfoArgs {
@@ -239,6 +315,39 @@ fn parse_knots(s: &str) -> Result<Knots, String> {
 
 fn names(values: &'static [&'static str]) -> PossibleValuesParser {
     PossibleValuesParser::new(values)
+}
+
+/// `n` comma-separated finite numbers.
+fn numbers<const N: usize>(s: &str, what: &str) -> Result<[f64; N], String> {
+    let values: Vec<&str> = s.split(',').map(str::trim).collect();
+    if values.len() != N {
+        return Err(format!(
+            "found {} value{}, expected {N}: give {what}",
+            values.len(),
+            if values.len() == 1 { "" } else { "s" }
+        ));
+    }
+    let mut out = [0.0; N];
+    for (o, v) in out.iter_mut().zip(&values) {
+        *o = v
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| format!("`{v}` is not a finite number: give {what}"))?;
+    }
+    Ok(out)
+}
+
+fn parse_gravity(s: &str) -> Result<[f64; 3], String> {
+    numbers::<3>(s, "gx,gy,gz in m/s^2, e.g. 0,0,-9.81")
+}
+
+fn parse_noise(s: &str) -> Result<ImuNoise, String> {
+    let sigmas = numbers::<4>(
+        s,
+        "sigma_g,sigma_a,sigma_bg,sigma_ba, e.g. 1.7e-4,2e-3,1.9e-5,3e-3",
+    )?;
+    ImuNoise::try_new(sigmas).map_err(|e| e.to_string())
 }
 
 fn parse_tolerance(s: &str) -> Result<Tolerance, String> {

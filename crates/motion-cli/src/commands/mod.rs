@@ -2,6 +2,7 @@
 
 mod bspline;
 mod fit;
+mod imu;
 mod info;
 mod refine;
 mod sample;
@@ -9,10 +10,18 @@ mod sample;
 use std::io::{IsTerminal, Write};
 
 use motion_core::design::{Design, Residuals};
-use motion_core::io::{Export, GltfOptions, OutputFormat, TimeSpan, write_motion};
+use std::fs::File;
+use std::path::Path;
+
+use anyhow::{Context, anyhow};
+use motion_core::MotionError;
+use motion_core::io::{
+    Export, GltfOptions, OutputFormat, SampleTimes, Sampling, TimeSpan, read_times,
+    write_motion_with,
+};
 
 use crate::cli::{Cli, Command, OutputArgs};
-use crate::input::{Input, Source, note, warn};
+use crate::input::{Input, Source, locate, note, warn};
 use crate::output::write_to;
 
 /// Runs the command.
@@ -22,6 +31,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Bspline(args) => bspline::run(&args),
         Command::Sample(args) => sample::run(&args),
         Command::Refine(args) => refine::run(&args),
+        Command::Imu(args) => imu::run(&args),
         Command::Info(args) => info::run(&args),
         Command::Completions { shell } => {
             // generated into memory: clap_complete panics on a closed pipe
@@ -76,8 +86,53 @@ fn warn_flips(design: &Design, input: &Input) {
     ));
 }
 
-/// Samples the design and writes it in `format` where the output options say: the one
-/// way every command writes a motion. `source` places errors and is never overwritten.
+/// The times to sample at: those of the `--at` file (`clip` drops the ones outside
+/// the trajectory, with one warning), or `t0 + k / rate`; `None` without either.
+/// Both need time parameters (`span`); the file is read in the span's unit.
+fn sample_times(
+    at: Option<&Path>,
+    rate: Option<f64>,
+    clip: bool,
+    span: Option<TimeSpan>,
+    source: &Source,
+) -> anyhow::Result<Option<SampleTimes>> {
+    let option = match (at, rate) {
+        (Some(_), _) => "--at",
+        (None, Some(_)) => "--rate",
+        (None, None) => return Ok(None),
+    };
+    let Some(span) = span else {
+        let untimed = source.trajectory.is_some_and(|t| t.timestamps.is_none());
+        let e = match untimed {
+            true => MotionError::MissingTimestamps,
+            false => MotionError::NeedsTimeParameters { what: option },
+        };
+        return Err(anyhow!("{option}: {}: {e}", source.name));
+    };
+    let times = match (at, rate) {
+        (Some(path), _) => {
+            let name = path.display().to_string();
+            let file = File::open(path).with_context(|| format!("--at {name}: cannot read it"))?;
+            let times =
+                read_times(file, span.unit()).map_err(|e| anyhow!(locate(&e, &name, None)))?;
+            let sampled =
+                SampleTimes::at(&times, span, clip).map_err(|e| anyhow!("--at {name}: {e}"))?;
+            if sampled.dropped() > 0 {
+                warn(&format!(
+                    "--clip: dropped {} of the {} times of {name}, outside the trajectory's times",
+                    sampled.dropped(),
+                    times.len()
+                ));
+            }
+            sampled
+        }
+        (None, Some(hz)) => SampleTimes::rate(span, hz).map_err(|e| anyhow!("--rate: {e}"))?,
+        (None, None) => return Ok(None),
+    };
+    Ok(Some(times))
+}
+
+/// Samples the design and writes it where the output options say.
 fn write(
     format: OutputFormat,
     design: &Design,
@@ -86,19 +141,30 @@ fn write(
     source: &Source,
     out: &OutputArgs,
 ) -> anyhow::Result<()> {
-    if out.velocities && matches!(format, OutputFormat::Tum | OutputFormat::Euroc) {
-        anyhow::bail!(
-            "--velocities: {} output has no velocity columns; use --format csv or json",
-            if format == OutputFormat::Tum {
-                "TUM"
-            } else {
-                "EuRoC"
-            }
-        );
+    for (asked, option, what) in [
+        (out.velocities, "--velocities", "velocity"),
+        (out.accelerations, "--accelerations", "acceleration"),
+    ] {
+        if asked && matches!(format, OutputFormat::Tum | OutputFormat::Euroc) {
+            anyhow::bail!(
+                "{option}: {} output has no {what} columns; use --format csv or json",
+                if format == OutputFormat::Tum {
+                    "TUM"
+                } else {
+                    "EuRoC"
+                }
+            );
+        }
+        if asked && matches!(format, OutputFormat::Glb | OutputFormat::Gltf) {
+            anyhow::bail!(
+                "{option}: glTF output animates poses only; use --format csv or json for derivatives"
+            );
+        }
     }
-    if out.velocities && matches!(format, OutputFormat::Glb | OutputFormat::Gltf) {
+    let timed = out.times.at.is_some() || out.times.rate.is_some();
+    if timed && matches!(format, OutputFormat::Glb | OutputFormat::Gltf) {
         anyhow::bail!(
-            "--velocities: glTF output animates poses only; use --format csv or json for velocities"
+            "--at/--rate: glTF output is keyed at --resolution steps; use --format csv, json, tum or euroc"
         );
     }
     let to_stdout = out.output.as_deref().is_none_or(|p| p.as_os_str() == "-");
@@ -109,6 +175,21 @@ fn write(
         }));
     }
     motion_core::check_resolution(out.resolution).map_err(|e| source.error(e))?;
+    let times = sample_times(
+        out.times.at.as_deref(),
+        out.times.rate,
+        out.times.clip,
+        time_span,
+        source,
+    )?;
+    let degree = design.motion.degree();
+    if out.accelerations && degree <= 2 {
+        note(&format!(
+            "degree {degree}: accelerations jump at the knots (the motion is C^{} there); \
+             a sample on a knot takes the right-hand limit",
+            degree - 1
+        ));
+    }
     let export = Export {
         design,
         resolution: out.resolution,
@@ -120,8 +201,13 @@ fn write(
             up: out.up.axis(),
         },
     };
+    let sampling = Sampling {
+        accelerations: out.accelerations,
+        axes: out.frame,
+        times: times.as_ref(),
+    };
     write_to(out.output.as_deref(), source.path, |w| {
-        write_motion(format, &export, w).map_err(|e| source.error(e))
+        write_motion_with(format, &export, &sampling, w).map_err(|e| source.error(e))
     })
 }
 

@@ -1,0 +1,52 @@
+//! `motion-cli imu`: the readings of a synthetic IMU riding on the fitted motion.
+
+use anyhow::anyhow;
+use motion_core::MotionError;
+use motion_core::design::{Parametrization, fit};
+use motion_core::imu::{ImuOptions, simulate};
+use motion_core::io::{TimeUnit, write_imu};
+use motion_core::nalgebra::Vector3;
+
+use super::{notes, sample_times, warn_flips};
+use crate::cli::ImuArgs;
+use crate::input::Input;
+use crate::output::write_to;
+
+pub fn run(args: &ImuArgs) -> anyhow::Result<()> {
+    let input = Input::read(&args.input)?;
+    let t = &input.trajectory;
+    let source = input.source();
+    let Some(span) = t.time_span() else {
+        return Err(input.error(MotionError::MissingTimestamps));
+    };
+    let resolved = motion_args::resolve_fit(&args.curve, &args.design, t.poses.len(), true)
+        .map_err(|e| input.error(e))?;
+    notes(&resolved.notes);
+    let options = resolved.options;
+    if options.params != Parametrization::Time {
+        return Err(anyhow!(
+            "--params {}: {}",
+            options.params,
+            MotionError::NeedsTimeParameters { what: "the IMU" }
+        ));
+    }
+    let design = fit(&t.poses, t.timestamps.as_ref(), &options).map_err(|e| input.error(e))?;
+    warn_flips(&design, &input);
+    let rate = args.at.is_none().then_some(args.rate);
+    let times = sample_times(args.at.as_deref(), rate, args.clip, Some(span), &source)?
+        .ok_or_else(|| anyhow!("--rate: give a rate or --at FILE"))?;
+    let imu = ImuOptions {
+        gravity: Vector3::from(args.gravity),
+        noise: args.noise,
+        seed: args.seed,
+    };
+    let readings = simulate(&design.motion, times.parameters(), span.seconds(), &imu)
+        .map_err(|e| input.error(e))?;
+    let stamps = times
+        .times_in(TimeUnit::Nanoseconds)
+        .map_err(|e| input.error(e))?;
+    let ns = stamps.nanoseconds().unwrap_or_default();
+    write_to(args.output.as_deref(), source.path, |w| {
+        write_imu(ns, &readings, w).map_err(|e| input.error(e))
+    })
+}
