@@ -234,13 +234,6 @@ fn bad_times_and_imu_options_are_one_clear_error() {
             "--accelerations: TUM output has no acceleration columns",
         ),
         (
-            "--at on glTF",
-            Some("10.5\n"),
-            &["fit", "--at", "at.txt", "--format", "glb"],
-            "t.tum",
-            "--at/--rate: glTF output is keyed at --resolution steps",
-        ),
-        (
             "imu without timestamps",
             None,
             &["imu"],

@@ -161,12 +161,6 @@ fn write(
             );
         }
     }
-    let timed = out.times.at.is_some() || out.times.rate.is_some();
-    if timed && matches!(format, OutputFormat::Glb | OutputFormat::Gltf) {
-        anyhow::bail!(
-            "--at/--rate: glTF output is keyed at --resolution steps; use --format csv, json, tum or euroc"
-        );
-    }
     let to_stdout = out.output.as_deref().is_none_or(|p| p.as_os_str() == "-");
     refuse_binary_on_terminal(format, to_stdout && std::io::stdout().is_terminal())?;
     if !(out.duration > 0.0 && out.duration.is_finite()) {
