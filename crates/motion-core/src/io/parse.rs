@@ -70,6 +70,9 @@ pub fn read_poses<R: Read>(
 ) -> Result<Trajectory, MotionError> {
     let mut parser = Parser::new(format);
     let mut buf: Vec<u8> = Vec::new();
+    // the block being read while `buf` is parsed; the two swap, so their pages are
+    // touched once
+    let mut next: Vec<u8> = Vec::new();
     let mut eof = read_block(&mut reader, &mut buf, 0)?;
     if wants_json(format, &buf) {
         reader.read_to_end(&mut buf)?;
@@ -84,7 +87,7 @@ pub fn read_poses<R: Read>(
         match memchr::memrchr(b'\n', &buf) {
             Some(last) => {
                 let (whole, tail) = buf.split_at(last + 1);
-                let mut next = Vec::with_capacity(BLOCK + tail.len());
+                next.clear();
                 next.extend_from_slice(tail);
                 let offset = parser.consumed + whole.len();
                 let mut fed = Ok(());
@@ -94,7 +97,7 @@ pub fn read_poses<R: Read>(
                 });
                 fed?;
                 eof = read?;
-                buf = next;
+                std::mem::swap(&mut buf, &mut next);
             }
             None if buf.len() > MAX_LINE => {
                 return Err(parse_error(
@@ -285,6 +288,22 @@ struct Output {
 }
 
 impl Output {
+    /// Room for `lines` more rows of `format`, so that pushing never reallocates.
+    fn reserve(&mut self, format: InputFormat, lines: usize) {
+        if format == InputFormat::Seed {
+            self.seed.reserve(lines);
+            return;
+        }
+        self.poses.reserve(lines);
+        self.lines.reserve(lines);
+        if let Some(unit) = format.time_unit() {
+            if self.times.is_empty() {
+                self.times = TimestampsBuilder::new(unit);
+            }
+            self.times.reserve(lines);
+        }
+    }
+
     fn append(&mut self, other: Output) {
         let offset = self.poses.len();
         Renormalised::merge(&mut self.renormalised, other.renormalised, offset);
@@ -376,7 +395,7 @@ impl Parser {
         let mut line = self.line;
         for result in checked {
             let (t, lines) = result?;
-            texts.push((t, line + 1));
+            texts.push((t, line + 1, lines + 1));
             line += lines;
         }
         if rest.last().is_some_and(|&b| b != b'\n') {
@@ -384,8 +403,10 @@ impl Parser {
         }
         let results: Vec<Result<Output, MotionError>> = texts
             .into_par_iter()
-            .map(|(piece, first)| parse_piece(format, piece, first))
+            .map(|(piece, first, lines)| parse_piece(format, piece, first, lines))
             .collect();
+        // at most a pose per line: room for all, so appending never reallocates
+        self.out.reserve(format, line - self.line);
         for result in results {
             self.out.append(result?);
         }
@@ -501,12 +522,24 @@ fn text(bytes: &[u8], offset: usize) -> Result<&str, MotionError> {
     })
 }
 
-fn parse_piece(format: InputFormat, piece: &str, first_line: usize) -> Result<Output, MotionError> {
+fn parse_piece(
+    format: InputFormat,
+    piece: &str,
+    first_line: usize,
+    lines: usize,
+) -> Result<Output, MotionError> {
     let mut out = Output::default();
-    for (line_no, line) in (first_line..).zip(piece.split_inclusive('\n')) {
+    out.reserve(format, lines);
+    let mut start = 0;
+    // line ends by the memchr crate's vector search
+    let ends = memchr::memchr_iter(b'\n', piece.as_bytes()).map(|i| i + 1);
+    let last = (!piece.ends_with('\n') && !piece.is_empty()).then_some(piece.len());
+    for (line_no, end) in (first_line..).zip(ends.chain(last)) {
+        let line = &piece[start..end];
         if let Some(row) = parse_row(line, line_no)? {
             add_row(format, &row, line, line_no, &mut out)?;
         }
+        start = end;
     }
     Ok(out)
 }

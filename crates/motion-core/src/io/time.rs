@@ -442,6 +442,22 @@ impl TimestampsBuilder {
         }
     }
 
+    /// Whether no time was pushed.
+    pub(crate) fn is_empty(&self) -> bool {
+        self.ends.is_empty()
+    }
+
+    /// Room for `count` more times, of about 20 bytes of text each.
+    pub(crate) fn reserve(&mut self, count: usize) {
+        if self.nanos {
+            self.nanoseconds.reserve(count);
+        } else {
+            self.seconds.reserve(count);
+        }
+        self.ends.reserve(count);
+        self.text.reserve(20 * count);
+    }
+
     fn push_text(&mut self, text: &str) {
         self.text.push_str(text);
         self.ends.push(self.text.len());
