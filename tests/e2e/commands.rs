@@ -266,11 +266,11 @@ fn tolerance_picks_a_count_and_report_prints_the_table() {
 }
 
 /// A TUM helix with a deterministic wobble on the positions: something to smooth.
-fn wobbly_helix(count: usize) -> String {
+fn wobbly_helix(count: usize, amplitude: f64) -> String {
     let mut text = String::from("# t x y z qx qy qz qw\n");
     for k in 0..count {
         let a = k as f64 * 0.02;
-        let wobble = 0.01 * ((k * 7919 % 101) as f64 / 50.0 - 1.0);
+        let wobble = amplitude * ((k * 7919 % 101) as f64 / 50.0 - 1.0);
         text.push_str(&format!(
             "{} {} {} {} 0 0 {} {}\n",
             k as f64 * 0.1,
@@ -287,7 +287,7 @@ fn wobbly_helix(count: usize) -> String {
 #[test]
 fn smooth_auto_notes_and_writes_lambda_and_gcv() {
     let s = Scratch::new();
-    let helix = s.file("helix.tum", wobbly_helix(300));
+    let helix = s.file("helix.tum", wobbly_helix(300, 0.01));
     let run = cli!(s; "fit", "--smooth", "auto", "--report", "--format", "json", &helix);
     assert_ok!(run);
     let note = run
@@ -335,7 +335,7 @@ fn smooth_auto_notes_and_writes_lambda_and_gcv() {
 #[test]
 fn smooth_zero_is_the_plain_fit() {
     let s = Scratch::new();
-    let helix = s.file("helix.tum", wobbly_helix(120));
+    let helix = s.file("helix.tum", wobbly_helix(120, 0.01));
     for ctrl in ["40", "120"] {
         let plain = cli!(s; "fit", "--ctrl", ctrl, "--params", "chord", &helix);
         let zero = cli!(s; "fit", "--ctrl", ctrl, "--params", "chord", "--smooth", "0", &helix);
@@ -344,7 +344,7 @@ fn smooth_zero_is_the_plain_fit() {
         assert_eq!(plain.stdout, zero.stdout, "--ctrl {ctrl}");
     }
     // and smoothing takes the repeated timestamp that stops interpolation
-    let mut text = wobbly_helix(60);
+    let mut text = wobbly_helix(60, 0.01);
     text = text.replacen("\n0.1 ", "\n0 ", 1);
     let repeated = s.file("repeated.tum", text);
     assert_eq!(cli!(s; "fit", &repeated).code, Some(1));

@@ -1,11 +1,12 @@
 //! `motion-cli fit`: interpolation or approximation.
 
+use motion_core::bspline::AUTO_LOG10_RANGE;
 use motion_core::design::{Parametrization, Residuals, Smoothing, SmoothingScore, fit, fit_within};
 use motion_core::io::OutputFormat;
 
 use super::{notes, warn_flips, write};
 use crate::cli::FitArgs;
-use crate::input::{Input, note};
+use crate::input::{Input, note, warn};
 use crate::report;
 
 pub fn run(args: &FitArgs) -> anyhow::Result<()> {
@@ -86,10 +87,26 @@ fn note_smoothing(smoothing: Smoothing, score: &SmoothingScore) {
         None => "no GCV score: the fit interpolates".to_string(),
     };
     match smoothing {
-        Smoothing::Auto => note(&format!(
-            "--smooth auto chose lambda {:.6e} ({gcv})",
-            score.lambda
-        )),
+        Smoothing::Auto => {
+            note(&format!(
+                "--smooth auto chose lambda {:.6e} ({gcv})",
+                score.lambda
+            ));
+            // a choice at the edge of the search is where GCV was still falling
+            let (lo, hi) = AUTO_LOG10_RANGE;
+            let at = score.lambda.log10();
+            if at - lo < 0.01 {
+                warn(&format!(
+                    "--smooth auto: GCV still falls at the smallest lambda searched (1e{lo}): \
+                     the data asks for less smoothing; try --smooth with a smaller LAMBDA"
+                ));
+            } else if hi - at < 0.01 {
+                warn(&format!(
+                    "--smooth auto: GCV still falls at the largest lambda searched (1e{hi}): \
+                     the data asks for more smoothing; try --smooth with a larger LAMBDA or fewer --ctrl"
+                ));
+            }
+        }
         Smoothing::Fixed(_) => note(&format!("--smooth lambda {:e} ({gcv})", score.lambda)),
     }
 }
