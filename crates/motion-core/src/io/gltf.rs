@@ -262,16 +262,24 @@ impl Track {
             }
             times.push(t);
         }
+        let converted: Vec<([f32; 3], [f64; 4])> = body
+            .poses
+            .par_iter()
+            .with_min_len(4096)
+            .map(|pose| {
+                let (t, q) = gltf_pose(pose, up);
+                (t.map(|c| c as f32), q)
+            })
+            .collect();
         let mut translations = Vec::with_capacity(body.poses.len());
         let mut rotations = Vec::with_capacity(body.poses.len());
         let mut previous = [0.0f64, 0.0, 0.0, 1.0];
-        for pose in body.poses {
-            let (t, q) = gltf_pose(pose, up);
+        for (t, q) in converted {
             // hemisphere continuity: LINEAR keys then turn the short way
             let dot: f64 = q.iter().zip(&previous).map(|(a, b)| a * b).sum();
             let q = if dot < 0.0 { q.map(|c| -c) } else { q };
             previous = q;
-            translations.push(t.map(|c| c as f32));
+            translations.push(t);
             rotations.push(unit_f32(q));
         }
         Ok(Self {
@@ -308,6 +316,9 @@ fn build(scene: &GltfScene) -> Result<(Document, Vec<u8>), MotionError> {
         .map(|b| Track::new(b, up))
         .collect::<Result<Vec<_>, _>>()?;
     let mut bin = Bin::default();
+    // times, translations, rotations and the path: 44 bytes a key, plus the meshes
+    let keys: usize = tracks.iter().map(|t| t.times.len()).sum();
+    bin.data.reserve(44 * keys + 16 * 1024);
 
     let size = axes_length(scene);
     let g = up.gltf_from_world();
@@ -327,13 +338,13 @@ fn build(scene: &GltfScene) -> Result<(Document, Vec<u8>), MotionError> {
         "NORMAL": bin.vec3(&hub.normals, Some(ARRAY_BUFFER), false),
     });
 
-    let mut materials = vec![material("axes", [1.0; 3], false)];
+    let mut materials = vec![material("axes", [1.0; 3])];
     let mut meshes = Vec::new();
     let mut nodes = Vec::new();
     let mut roots = Vec::new();
     let mut animations = Vec::new();
     let mut body_mesh = |name: &str, colour: [f32; 3], meshes: &mut Vec<Value>| {
-        materials.push(material(name, colour, true));
+        materials.push(material(name, colour));
         meshes.push(json!({
             "name": format!("{name} body"),
             "primitives": [
@@ -447,10 +458,11 @@ const FLOAT: u32 = 5126;
 const LINE_STRIP: u32 = 3;
 const TRIANGLES: u32 = 4;
 
-fn material(name: &str, colour: [f32; 3], tinted: bool) -> Value {
+/// A matte material of one gamma-space colour.
+fn material(name: &str, colour: [f32; 3]) -> Value {
     let [r, g, b] = colour.map(linear);
     json!({
-        "name": if tinted { name.to_string() } else { "axes".to_string() },
+        "name": name,
         "pbrMetallicRoughness": {
             "baseColorFactor": [r, g, b, 1.0],
             "metallicFactor": 0.0,
