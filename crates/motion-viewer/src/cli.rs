@@ -4,10 +4,11 @@
 use std::path::PathBuf;
 
 use clap::Parser;
-use motion_args::DesignArgs;
+use motion_args::{ControlDesignArgs, CurveArgs, DesignArgs, FitDesignArgs};
+use motion_core::Method;
 
 use crate::app::state::Settings;
-use crate::layers::{Layer, Layers};
+use crate::layers::{Layer, Layers, MotionKind};
 use crate::render::UpAxis;
 
 /// Design and inspect rational B-spline motions interactively.
@@ -71,18 +72,59 @@ impl Args {
         if let Some(up) = self.up {
             settings.up = up;
         }
-        settings.apply_design(&self.design);
+        take_given(&mut settings.design, &self.design);
+        if let Some(m) = self.design.curve.method {
+            settings.playback = match m {
+                Method::DualQuat => MotionKind::DualQuat,
+                Method::Polar => MotionKind::Polar,
+            };
+        }
         if let Some(r) = self.resolution {
             settings.resolution = r;
         }
     }
 }
 
+/// Sets in `design` the options `given` on the command line, leaving the others (the
+/// saved ones) as they are. The destructuring is exhaustive: an option added to
+/// motion-args must be decided on here.
+fn take_given(design: &mut DesignArgs, given: &DesignArgs) {
+    let DesignArgs {
+        curve:
+            CurveArgs {
+                degree,
+                method,
+                no_align,
+                radius,
+                knots,
+            },
+        fit:
+            FitDesignArgs {
+                ctrl,
+                params,
+                free_ends,
+                smooth,
+            },
+        control: ControlDesignArgs { weights },
+    } = given.clone();
+    let (curve, fit, control) = (&mut design.curve, &mut design.fit, &mut design.control);
+    curve.degree = degree.or(curve.degree);
+    curve.method = method.or(curve.method);
+    curve.no_align |= no_align;
+    curve.radius = radius.or(curve.radius);
+    curve.knots = knots.or(curve.knots.take());
+    fit.ctrl = ctrl.or(fit.ctrl);
+    fit.params = params.or(fit.params);
+    fit.free_ends |= free_ends;
+    fit.smooth = smooth.or(fit.smooth);
+    control.weights = weights.or(control.weights.take());
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use motion_core::Method;
-    use motion_core::design::Parametrization;
+    use motion_args::Weights;
+    use motion_core::design::{KnotPlacement, Parametrization};
 
     #[test]
     fn cli_spellings_parse_into_settings() {
@@ -117,14 +159,27 @@ mod tests {
         .unwrap();
         let mut s = Settings::default();
         args.apply(&mut s);
-        assert_eq!(s.degree, Some(2));
-        assert_eq!(s.ctrl, Some(3));
-        assert_eq!(s.bspline_method, Method::Polar);
-        assert_eq!(s.params, Some(Parametrization::Centripetal));
-        assert_eq!(s.knots, "uniform");
-        assert!(s.free_ends && !s.align && s.manual_radius);
-        assert_eq!(s.radius, 12.5);
-        assert_eq!(s.weights, Some(vec![1.0, 2.0, 3.0, 4.0]));
+        let d = &s.design;
+        assert_eq!(d.curve.degree, Some(2));
+        assert_eq!(d.fit.ctrl, Some(3));
+        assert_eq!(s.bspline_method(), Method::Polar);
+        assert_eq!(s.playback, MotionKind::Polar);
+        assert_eq!(d.fit.params, Some(Parametrization::Centripetal));
+        assert_eq!(d.curve.knots, Some(KnotPlacement::Uniform));
+        assert!(d.fit.free_ends && d.curve.no_align);
+        assert_eq!(d.curve.radius, Some(12.5));
+        assert_eq!(d.control.weights, Some(Weights(vec![1.0, 2.0, 3.0, 4.0])));
+        // what is given replaces the saved options; the rest stay
+        let mut saved = Settings::default();
+        saved.design.curve.degree = Some(4);
+        saved.design.fit.ctrl = Some(7);
+        Args::try_parse_from(["motion-viewer", "--degree", "2"])
+            .unwrap()
+            .apply(&mut saved);
+        assert_eq!(
+            (saved.design.curve.degree, saved.design.fit.ctrl),
+            (Some(2), Some(7))
+        );
         assert_eq!(s.resolution, 500);
         assert_eq!(s.layers, Layers::only(&[Layer::Data, Layer::Polar]));
         assert_eq!(args.size, Some([640, 480]));
@@ -137,7 +192,10 @@ mod tests {
         let args = Args::try_parse_from(["motion-viewer", "--knots", "0,0,0,0,1,1,1,1"]).unwrap();
         let mut s = Settings::default();
         args.apply(&mut s);
-        assert_eq!(s.knots, "0,0,0,0,1,1,1,1");
+        assert_eq!(
+            s.design.curve.knots,
+            Some(KnotPlacement::Given(vec![0., 0., 0., 0., 1., 1., 1., 1.]))
+        );
         let e = Args::try_parse_from(["motion-viewer", "--method", "euler"]).unwrap_err();
         assert!(e.to_string().contains("dq, polar"), "{e}");
         let e = Args::try_parse_from(["motion-viewer", "--show", "data,cheese"]).unwrap_err();

@@ -11,6 +11,7 @@ use crate::app::compute::{JobSpec, compute};
 use crate::app::scene::{Results, build_scene};
 use crate::app::state::{Document, Settings, Source};
 use crate::cli::Args;
+use crate::error::{GpuProblem, ViewerError};
 use crate::input::load::load_path;
 use crate::layers::MotionKind;
 use crate::render::gpu::supported_samples;
@@ -34,7 +35,10 @@ pub struct Headless {
 impl Headless {
     /// Opens the first adapter of the primary backends (Vulkan here; `WGPU_BACKEND`
     /// overrides). No adapter is an error that says what to install.
-    pub fn new() -> Result<Self, String> {
+    ///
+    /// # Errors
+    /// [`GpuProblem::NoAdapter`] or [`GpuProblem::NoDevice`].
+    pub fn new() -> Result<Self, ViewerError> {
         let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle();
         descriptor.backends = wgpu::Backends::PRIMARY;
         let instance = wgpu::Instance::new(descriptor.with_env());
@@ -42,19 +46,17 @@ impl Headless {
             power_preference: wgpu::PowerPreference::HighPerformance,
             ..Default::default()
         }))
-        .map_err(|e| {
-            format!(
-                "no graphics adapter found ({e}): a Vulkan driver is needed; \
-                 install one (on Debian: apt install mesa-vulkan-drivers libvulkan1)"
-            )
-        })?;
+        .map_err(|e| GpuProblem::NoAdapter(e.to_string()))?;
         let info = adapter.get_info();
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("motion-viewer headless"),
             required_limits: wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits()),
             ..Default::default()
         }))
-        .map_err(|e| format!("the graphics adapter {} refused a device: {e}", info.name))?;
+        .map_err(|e| GpuProblem::NoDevice {
+            adapter: info.name.clone(),
+            reason: e.to_string(),
+        })?;
         let renderer = SceneRenderer::new(&device, supported_samples(&adapter));
         let max_size = device.limits().max_texture_dimension_2d;
         Ok(Self {
@@ -72,20 +74,24 @@ impl Headless {
     }
 
     /// Renders `scene` seen by `camera` into an image of `size` pixels.
+    ///
+    /// # Errors
+    /// [`GpuProblem::TooLarge`] beyond the adapter's largest image, or the readback's
+    /// failure.
     pub fn render(
         &mut self,
         scene: &SceneData,
         camera: &OrbitCamera,
         size: [u32; 2],
         highlight: Option<(MeshInstance, MeshInstance)>,
-    ) -> Result<RgbaImage, String> {
+    ) -> Result<RgbaImage, ViewerError> {
         if size[0] > self.max_size || size[1] > self.max_size {
-            return Err(format!(
-                "{}x{} is larger than this adapter's largest image, {m}x{m}",
-                size[0],
-                size[1],
-                m = self.max_size
-            ));
+            return Err(GpuProblem::TooLarge {
+                width: size[0],
+                height: size[1],
+                max: self.max_size,
+            }
+            .into());
         }
         // one-off frames of unrelated scenes: versions say nothing here
         self.renderer.forget_upload();
@@ -95,7 +101,7 @@ impl Headless {
         self.renderer
             .render(&self.device, &self.queue, &mut encoder, camera, size);
         self.queue.submit([encoder.finish()]);
-        self.renderer.read_pixels(&self.device, &self.queue)
+        Ok(self.renderer.read_pixels(&self.device, &self.queue)?)
     }
 }
 
@@ -124,9 +130,7 @@ pub fn compute_shown(doc: &Document, settings: &Settings) -> anyhow::Result<Resu
             doc.timestamps().is_some(),
             doc.version,
         );
-        let result = compute(&spec, &doc.poses, doc.timestamps())
-            .map_err(anyhow::Error::msg)
-            .with_context(|| kind.label())?;
+        let result = compute(&spec, &doc.poses, doc.timestamps()).with_context(|| kind.label())?;
         results[kind.index()] = Some(Arc::new(result));
     }
     Ok(results)
@@ -135,11 +139,7 @@ pub fn compute_shown(doc: &Document, settings: &Settings) -> anyhow::Result<Resu
 /// `--screenshot`: loads, computes, renders and writes the PNG.
 pub fn run(args: &Args, out: &Path) -> anyhow::Result<()> {
     let doc = match &args.file {
-        Some(path) => Document::new(
-            Source::File(path.clone()),
-            load_path(path).map_err(anyhow::Error::msg)?,
-            0,
-        ),
+        Some(path) => Document::new(Source::File(path.clone()), load_path(path)?, 0),
         None => Document::bundled(),
     };
     let mut settings = Settings::default();
@@ -148,10 +148,8 @@ pub fn run(args: &Args, out: &Path) -> anyhow::Result<()> {
     let scene = build_scene(&doc.poses, &settings, &results, None, 1);
     let size = args.size.unwrap_or(DEFAULT_SIZE);
     let camera = framed_camera(&scene, settings.up, size);
-    let mut gpu = Headless::new().map_err(anyhow::Error::msg)?;
-    let image = gpu
-        .render(&scene, &camera, size, None)
-        .map_err(anyhow::Error::msg)?;
+    let mut gpu = Headless::new()?;
+    let image = gpu.render(&scene, &camera, size, None)?;
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty())
         && !dir.is_dir()
     {

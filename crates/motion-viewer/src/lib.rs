@@ -7,10 +7,12 @@
 //!
 //! Layout: [`app`] holds the state and the worker thread that computes motions,
 //! [`ui`] the panel and view, [`render`] the camera, meshes, scene data and GPU
-//! renderer, [`input`] loading, watching and dialogs, [`headless`] offscreen frames.
+//! renderer, [`input`] loading, watching and dialogs, [`headless`] offscreen frames,
+//! [`error`] the one error type.
 
 pub mod app;
 pub mod cli;
+pub mod error;
 pub mod headless;
 pub mod input;
 pub mod layers;
@@ -19,6 +21,7 @@ pub mod ui;
 
 pub use app::ViewerApp;
 pub use cli::Args;
+pub use error::ViewerError;
 
 /// The bundled default input: four poses spread through space (seed format).
 pub const DEFAULT_POSES: &[u8] = include_bytes!("../../../assets/poses.txt");

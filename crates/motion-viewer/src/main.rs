@@ -9,7 +9,7 @@ fn main() -> ExitCode {
     let args = Args::parse();
     let outcome = match args.screenshot.clone() {
         Some(out) => headless::run(&args, &out).map_err(|e| format!("{e:#}")),
-        None => app::run_window(args),
+        None => app::run_window(args).map_err(|e| e.to_string()),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

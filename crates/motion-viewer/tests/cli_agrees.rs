@@ -168,7 +168,7 @@ fn average_knots_are_refused_for_control_points_by_both() {
     let mut settings = Settings::default();
     args.apply(&mut settings);
     let spec = JobSpec::new(MotionKind::BSpline, &settings, 4, false, 1);
-    let viewer = spec.job.expect_err("refused");
+    let viewer = spec.job.expect_err("refused").to_string();
     assert!(
         run.stderr.contains(&viewer),
         "same message: CLI `{}`, viewer `{viewer}`",

@@ -12,6 +12,7 @@ use egui::accesskit::Role;
 use egui::{Event, Modifiers, PointerButton, Pos2, Vec2};
 use egui_kittest::kittest::Queryable as _;
 use egui_kittest::{Harness, SnapshotOptions};
+use motion_core::design::KnotPlacement;
 use motion_viewer::app::state::Source;
 use motion_viewer::layers::{Layer, MotionKind};
 use motion_viewer::ui::panel::layer_label;
@@ -258,7 +259,7 @@ fn the_degree_slider_changes_the_motions_and_the_picture() {
     assert_eq!(h.state().settings.degree_for(4), 3);
     move_slider(&mut h, "degree", 0.0);
     let app = h.state();
-    assert_eq!(app.settings.degree, Some(1));
+    assert_eq!(app.settings.design.curve.degree, Some(1));
     let dq = app.motion(MotionKind::DualQuat).unwrap();
     assert_eq!(dq.design.motion.degree(), 1);
     let after = h.render().unwrap();
@@ -272,7 +273,12 @@ fn the_control_point_slider_turns_interpolation_into_approximation() {
     move_slider(&mut h, "degree", 0.0);
     move_slider(&mut h, "control points (interpolation)", 0.0);
     let app = h.state();
-    let ctrl = app.settings.ctrl.expect("fewer control points than poses");
+    let ctrl = app
+        .settings
+        .design
+        .fit
+        .ctrl
+        .expect("fewer control points than poses");
     assert!(ctrl < 4);
     let dq = app.motion(MotionKind::DualQuat).unwrap();
     assert_eq!(dq.design.motion.curve().control_points().len(), ctrl);
@@ -347,7 +353,7 @@ fn the_manual_radius_replaces_the_automatic_one() {
     assert_eq!(auto, expected, "R = 24 L / pi");
     h.get_by_label_contains(&format!("R = {expected:.4} (automatic)"));
     click(&mut h, Role::CheckBox, "Manual hyperspherical radius");
-    assert!(h.state().settings.manual_radius);
+    assert!(h.state().settings.design.curve.radius.is_some());
     let manual = h
         .state()
         .motion(MotionKind::Polar)
@@ -355,7 +361,7 @@ fn the_manual_radius_replaces_the_automatic_one() {
         .design
         .motion
         .radius();
-    assert_eq!(manual, h.state().settings.radius);
+    assert_eq!(Some(manual), h.state().settings.design.curve.radius);
     assert_ne!(manual, auto);
 }
 
@@ -367,7 +373,7 @@ fn a_bad_file_shows_its_line_and_column_and_keeps_the_data() {
     let mut h = harness();
     let before = h.render().unwrap();
     load_via_path_field(&mut h, bad.to_str().unwrap());
-    let message = h.state().load_error.clone().expect("an error");
+    let message = h.state().load_error.as_ref().expect("an error").to_string();
     assert!(message.contains("line 2, column 5"), "{message}");
     h.get_by_label_contains("line 2, column 5: expected a number, found `oops`");
     let app = h.state();
@@ -383,7 +389,7 @@ fn a_bad_file_shows_its_line_and_column_and_keeps_the_data() {
 
     // a missing file too
     load_via_path_field(&mut h, &format!("{}-missing", bad.display()));
-    let message = h.state().load_error.clone().unwrap();
+    let message = h.state().load_error.as_ref().unwrap().to_string();
     assert!(message.contains("bad.txt-missing"), "{message}");
     assert_eq!(h.state().doc.poses.len(), 4);
 }
@@ -423,7 +429,14 @@ fn a_good_file_loads_and_reloads_when_it_changes_on_disk() {
         h.step();
         settle(&mut h);
     }
-    assert!(h.state().load_error.as_ref().unwrap().contains("line 2"));
+    assert!(
+        h.state()
+            .load_error
+            .as_ref()
+            .unwrap()
+            .to_string()
+            .contains("line 2")
+    );
     assert_eq!(h.state().doc.poses.len(), 20);
 }
 
@@ -790,19 +803,23 @@ fn the_parameter_knot_and_alignment_controls_reach_the_fits() {
     // a given knot vector: valid ones are used, bad ones are reported
     click(&mut h, Role::ComboBox, "knots");
     click_label(&mut h, "given vector");
-    assert_eq!(h.state().settings.knots, "0,0,0,0,1,1,1,1");
+    assert_eq!(
+        h.state().settings.design.curve.knots,
+        Some(KnotPlacement::Given(vec![0., 0., 0., 0., 1., 1., 1., 1.]))
+    );
     let dq = h.state().motion(MotionKind::DualQuat).unwrap();
     assert_eq!(
         dq.design.motion.curve().knots().as_slice(),
         &[0., 0., 0., 0., 1., 1., 1., 1.]
     );
-    h.state_mut().settings.knots = "0,0,0,1,1,1".to_owned();
+    h.state_mut().settings.design.curve.knots =
+        Some(KnotPlacement::Given(vec![0., 0., 0., 1., 1., 1.]));
     settle(&mut h);
     let e = h
         .state()
         .motion_error(MotionKind::DualQuat)
         .unwrap()
-        .to_owned();
+        .to_string();
     assert!(e.contains("knots"), "{e}");
     h.get_all_by_label_contains("knots given")
         .next()
@@ -837,7 +854,15 @@ fn free_ends_space_weights_and_body_size_controls_work() {
         .center();
     drag(&mut h, field, field + Vec2::new(80.0, 0.0));
     settle(&mut h);
-    let weights = h.state().settings.weights.clone().expect("edited weights");
+    let weights = h
+        .state()
+        .settings
+        .design
+        .control
+        .weights
+        .clone()
+        .expect("edited weights")
+        .0;
     assert!(weights[1] > 1.0, "{weights:?}");
     let b = h.state().motion(MotionKind::BSpline).unwrap();
     assert_eq!(b.design.motion.curve().weights(), weights.as_slice());

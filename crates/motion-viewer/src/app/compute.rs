@@ -12,12 +12,15 @@ use motion_core::Pose;
 use motion_core::design::{ControlOptions, Design, FitOptions, Residuals, control_motion, fit};
 use motion_core::io::Timestamps;
 
+use motion_core::MotionError;
+
 use super::state::Settings;
+use crate::error::ViewerError;
 use crate::layers::MotionKind;
 
 /// Everything one motion depends on. Two equal specs give the same motion, so the app
 /// recomputes only when the spec of a shown motion changes.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct JobSpec {
     /// Which motion.
     pub kind: MotionKind,
@@ -25,9 +28,25 @@ pub struct JobSpec {
     pub poses_version: u64,
     /// Frames minus one.
     pub resolution: usize,
-    /// The job with core's options, resolved from the settings as the command line
-    /// resolves its options; or why the settings do not make one (a mistyped knot).
-    pub job: Result<DesignJob, String>,
+    /// The job with core's options, resolved from the settings' design options as the
+    /// command line resolves them; or why they do not make one (average knots for the
+    /// control-point motion).
+    pub job: Result<DesignJob, Arc<MotionError>>,
+}
+
+impl PartialEq for JobSpec {
+    fn eq(&self, other: &Self) -> bool {
+        let same_job = match (&self.job, &other.job) {
+            (Ok(a), Ok(b)) => a == b,
+            // the same refusal of the same options: its message says everything
+            (Err(a), Err(b)) => Arc::ptr_eq(a, b) || a.to_string() == b.to_string(),
+            _ => false,
+        };
+        self.kind == other.kind
+            && self.poses_version == other.poses_version
+            && self.resolution == other.resolution
+            && same_job
+    }
 }
 
 impl JobSpec {
@@ -67,25 +86,22 @@ impl JobSpec {
         has_timestamps: bool,
         poses_version: u64,
     ) -> Self {
-        let job = settings.design().and_then(|design| {
-            let job = match kind {
-                MotionKind::BSpline => design.resolve_control(count).map(|r| {
-                    DesignJob::Control(ControlOptions {
-                        method: settings.bspline_method,
+        let design = &settings.design;
+        let job = match kind {
+            MotionKind::BSpline => design
+                .resolve_control(count)
+                .map(|r| DesignJob::Control(r.options)),
+            MotionKind::DualQuat | MotionKind::Polar => {
+                design.resolve_fit(count, has_timestamps).map(|r| {
+                    DesignJob::Fit(FitOptions {
+                        // the fits are shown in both image spaces
+                        method: kind.method(settings.bspline_method()),
                         ..r.options
                     })
-                }),
-                MotionKind::DualQuat | MotionKind::Polar => {
-                    design.resolve_fit(count, has_timestamps).map(|r| {
-                        DesignJob::Fit(FitOptions {
-                            method: kind.method(settings.bspline_method),
-                            ..r.options
-                        })
-                    })
-                }
-            };
-            job.map_err(|e| e.to_string())
-        });
+                })
+            }
+        }
+        .map_err(Arc::new);
         Self {
             kind,
             poses_version,
@@ -114,32 +130,31 @@ pub struct MotionResult {
     pub elapsed: Duration,
 }
 
-/// What a job produced: the motion, or the message to show.
-pub type Outcome = Result<Arc<MotionResult>, String>;
+/// What a job produced: the motion, or the error to show (shared: results are
+/// cloned into the UI's state).
+pub type Outcome = Result<Arc<MotionResult>, Arc<ViewerError>>;
 
 /// Computes one motion: the design, its frames, control poses and residuals.
+///
+/// # Errors
+/// The spec's refusal of its options, or core's error designing or sampling.
 pub fn compute(
     spec: &JobSpec,
     poses: &[Pose],
     timestamps: Option<&Timestamps>,
-) -> Result<MotionResult, String> {
+) -> Result<MotionResult, ViewerError> {
     let start = Instant::now();
     let design = match spec.job.clone()? {
         DesignJob::Control(options) => control_motion(poses, &options),
         DesignJob::Fit(options) => fit(poses, timestamps, &options),
-    }
-    .map_err(|e| e.to_string())?;
+    }?;
     let frames = design
         .motion
-        .sample(spec.resolution)
-        .map_err(|e| e.to_string())?
+        .sample(spec.resolution)?
         .iter()
         .map(to_mat4)
         .collect();
-    let residuals = design
-        .residuals(poses)
-        .transpose()
-        .map_err(|e| e.to_string())?;
+    let residuals = design.residuals(poses).transpose()?;
     let control_poses = control_poses(&design);
     let residual_series = residuals.as_ref().map_or_else(Default::default, |r| {
         [
@@ -248,8 +263,9 @@ impl Worker {
                         latest[i] = Some(next);
                     }
                     for job in latest.into_iter().flatten() {
-                        let outcome =
-                            compute(&job.spec, &job.poses, job.timestamps.as_deref()).map(Arc::new);
+                        let outcome = compute(&job.spec, &job.poses, job.timestamps.as_deref())
+                            .map(Arc::new)
+                            .map_err(Arc::new);
                         if done_tx
                             .send(Done {
                                 spec: job.spec,
@@ -291,6 +307,7 @@ impl Worker {
 mod tests {
     use super::*;
     use crate::app::state::Document;
+    use motion_core::design::KnotPlacement;
 
     fn spec(kind: MotionKind, settings: &Settings) -> JobSpec {
         JobSpec::new(kind, settings, 4, false, 0)
@@ -328,20 +345,22 @@ mod tests {
     }
 
     #[test]
-    fn errors_are_messages_and_bad_knots_name_the_knot() {
+    fn errors_say_what_to_change() {
         let doc = Document::bundled();
-        let settings = Settings {
-            degree: Some(7),
-            ..Default::default()
-        };
+        let mut settings = Settings::default();
+        settings.design.curve.degree = Some(7);
         let e = compute(&spec(MotionKind::DualQuat, &settings), &doc.poses, None).unwrap_err();
-        assert!(e.contains("degree 7"), "{e}");
-        let settings = Settings {
-            knots: "0,0,x".to_owned(),
-            ..Default::default()
-        };
-        let e = compute(&spec(MotionKind::Polar, &settings), &doc.poses, None).unwrap_err();
-        assert!(e.contains("knot 2"), "{e}");
+        assert!(e.to_string().contains("degree 7"), "{e}");
+        let mut settings = Settings::default();
+        settings.design.curve.knots = Some(KnotPlacement::Average);
+        let e = compute(&spec(MotionKind::BSpline, &settings), &doc.poses, None).unwrap_err();
+        assert!(matches!(e, ViewerError::Options(_)), "{e:?}");
+        assert!(e.to_string().contains("only fit has"), "{e}");
+        // the same refusal twice is the same spec: no recompute
+        assert_eq!(
+            spec(MotionKind::BSpline, &settings),
+            spec(MotionKind::BSpline, &settings)
+        );
     }
 
     #[test]
@@ -360,20 +379,16 @@ mod tests {
     #[test]
     fn unused_fields_do_not_change_the_spec() {
         let a = Settings::default();
-        let b = Settings {
-            ctrl: Some(3),
-            free_ends: true,
-            ..Default::default()
-        };
+        let mut b = Settings::default();
+        b.design.fit.ctrl = Some(3);
+        b.design.fit.free_ends = true;
         assert_eq!(spec(MotionKind::BSpline, &a), spec(MotionKind::BSpline, &b));
         assert_ne!(
             spec(MotionKind::DualQuat, &a),
             spec(MotionKind::DualQuat, &b)
         );
-        let w = Settings {
-            weights: Some(vec![1.0, 2.0, 1.0, 1.0]),
-            ..Default::default()
-        };
+        let mut w = Settings::default();
+        w.design.control.weights = Some(motion_args::Weights(vec![1.0, 2.0, 1.0, 1.0]));
         assert_eq!(spec(MotionKind::Polar, &a), spec(MotionKind::Polar, &w));
     }
 

@@ -2,24 +2,23 @@
 //! watching files, and the eframe glue.
 
 pub mod compute;
+pub mod export;
 pub mod scene;
 pub mod state;
 
-use std::fs::File;
-use std::io::{BufWriter, Write as _};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use glam::{DQuat, EulerRot};
 use motion_core::Pose;
-use motion_core::design::Parametrization;
-use motion_core::io::{Export, InputFormat, OutputFormat, write_motion, write_poses};
+use motion_core::io::OutputFormat;
 
 use self::compute::{Done, Job, JobSpec, MotionResult, Worker};
 use self::scene::{Results, build_scene};
 use self::state::{Document, Persisted, Settings};
 use crate::cli::Args;
+use crate::error::ViewerError;
 use crate::input::dialog::{self, Purpose};
 use crate::input::load::{Loaded, Loader, Request};
 use crate::input::watch::FileWatcher;
@@ -65,7 +64,7 @@ pub struct MotionSlot {
     /// The last motion computed.
     pub result: Option<Arc<MotionResult>>,
     /// The last error, with the spec that caused it.
-    pub error: Option<(JobSpec, String)>,
+    pub error: Option<(JobSpec, Arc<ViewerError>)>,
     /// The spec being computed.
     pub pending: Option<JobSpec>,
 }
@@ -82,12 +81,15 @@ pub struct ViewerApp {
     pub selected: Option<usize>,
     /// Playback.
     pub playback: Playback,
-    /// The message of the last failed load (the data shown stays the last good one).
-    pub load_error: Option<String>,
+    /// The last failed load (the data shown stays the last good one).
+    pub load_error: Option<ViewerError>,
     /// A note for the user (saved, exported, watching failed...).
     pub status: Option<String>,
     /// The path field's text.
     pub path_text: String,
+    /// A knot vector being typed that differs from the design's (it may not parse
+    /// yet); `None` when the field shows the design's knots.
+    pub knots_draft: Option<String>,
     /// The three motions.
     pub motions: [MotionSlot; 3],
     /// Export settings.
@@ -189,6 +191,7 @@ impl ViewerApp {
             load_error: None,
             status: None,
             path_text: String::new(),
+            knots_draft: None,
             motions: Default::default(),
             export: ExportChoice {
                 kind: MotionKind::DualQuat,
@@ -229,7 +232,7 @@ impl ViewerApp {
         app
     }
 
-    fn waker(&self) -> impl Fn() + Send + 'static {
+    pub(crate) fn waker(&self) -> impl Fn() + Send + 'static {
         let wake = self.wake.clone();
         move || wake()
     }
@@ -330,7 +333,7 @@ impl ViewerApp {
                     self.watcher = None;
                 }
             }
-            Err(message) => self.load_error = Some(message),
+            Err(error) => self.load_error = Some(error),
         }
     }
 
@@ -344,9 +347,9 @@ impl ViewerApp {
                 slot.result = Some(result);
                 slot.error = None;
             }
-            Err(message) => {
+            Err(error) => {
                 slot.result = None;
-                slot.error = Some((done.spec, message));
+                slot.error = Some((done.spec, error));
             }
         }
         self.results_version += 1;
@@ -386,7 +389,7 @@ impl ViewerApp {
                 self.motions[kind.index()].pending = Some(spec);
             } else {
                 self.motions[kind.index()].error =
-                    Some((spec, "the worker thread has stopped".to_owned()));
+                    Some((spec, Arc::new(ViewerError::WorkerStopped)));
             }
         }
     }
@@ -406,10 +409,10 @@ impl ViewerApp {
     }
 
     /// The error of motion `kind` for the current inputs.
-    pub fn motion_error(&self, kind: MotionKind) -> Option<&str> {
+    pub fn motion_error(&self, kind: MotionKind) -> Option<&ViewerError> {
         let slot = &self.motions[kind.index()];
-        let (spec, message) = slot.error.as_ref()?;
-        (self.settings.layers.motion(kind) && *spec == self.spec(kind)).then_some(message.as_str())
+        let (spec, error) = slot.error.as_ref()?;
+        (self.settings.layers.motion(kind) && *spec == self.spec(kind)).then_some(error.as_ref())
     }
 
     /// Whether nothing is loading or computing.
@@ -447,13 +450,13 @@ impl ViewerApp {
                 match purpose {
                     Purpose::Open => self.open_path(path),
                     Purpose::Export => {
-                        self.status = Some(
-                            self.export_motion(self.export.kind, self.export.format, &path)
-                                .unwrap_or_else(|e| e),
-                        )
+                        let written =
+                            self.export_motion(self.export.kind, self.export.format, &path);
+                        self.status = Some(written.unwrap_or_else(|e| e.to_string()));
                     }
                     Purpose::SavePoses => {
-                        self.status = Some(self.save_poses(&path).unwrap_or_else(|e| e))
+                        let saved = self.save_poses(&path);
+                        self.status = Some(saved.unwrap_or_else(|e| e.to_string()));
                     }
                 }
             }
@@ -607,74 +610,6 @@ impl ViewerApp {
         Some(e)
     }
 
-    /// Writes motion `kind` (shown and computed) to `path` with the CLI's writer.
-    pub fn export_motion(
-        &self,
-        kind: MotionKind,
-        format: OutputFormat,
-        path: &Path,
-    ) -> Result<String, String> {
-        let result = self
-            .motion(kind)
-            .ok_or_else(|| format!("the {} motion is not shown or not computed", kind.label()))?;
-        let time_span =
-            if result.spec.fit_options().map(|o| o.params) == Some(Parametrization::Time) {
-                self.doc.trajectory.time_span()
-            } else {
-                None
-            };
-        let export = Export {
-            design: &result.design,
-            resolution: result.spec.resolution,
-            velocities: false,
-            time_span,
-            residuals: result.residuals.as_ref(),
-            gltf: Default::default(),
-        };
-        let fail = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
-        let file = File::create(path).map_err(|e| fail(&e))?;
-        let mut out = BufWriter::new(file);
-        write_motion(format, &export, &mut out).map_err(|e| fail(&e))?;
-        out.flush().map_err(|e| fail(&e))?;
-        Ok(format!(
-            "wrote {} frames of the {} motion to {}",
-            result.spec.resolution + 1,
-            kind.label(),
-            path.display()
-        ))
-    }
-
-    /// Writes the (edited) poses to `path`: the format its extension names (`.json`,
-    /// `.tum`, `.kitti`), else the format they were read in. Then shows that file.
-    pub fn save_poses(&mut self, path: &Path) -> Result<String, String> {
-        let format = match path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase)
-            .as_deref()
-        {
-            Some("json") => InputFormat::Json,
-            Some("tum") => InputFormat::Tum,
-            Some("kitti") => InputFormat::Kitti,
-            _ => self.doc.format(),
-        };
-        let fail = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
-        let file = File::create(path).map_err(|e| fail(&e))?;
-        let mut out = BufWriter::new(file);
-        write_poses(&self.doc.poses, self.doc.timestamps(), format, &mut out)
-            .map_err(|e| fail(&e))?;
-        drop(out);
-        // What was saved becomes what is shown, edits included, without a new framing.
-        self.doc.edited = false;
-        self.loader
-            .start(Request::Path(path.to_path_buf()), true, self.waker());
-        Ok(format!(
-            "saved {} poses ({format}) to {}",
-            self.doc.poses.len(),
-            path.display()
-        ))
-    }
-
     /// What is saved between runs.
     pub fn persisted(&self) -> Persisted {
         Persisted {
@@ -702,7 +637,7 @@ impl ViewerApp {
                 );
                 match file.bytes() {
                     Ok(bytes) => self.open_bytes(name, bytes),
-                    Err(e) => self.load_error = Some(format!("{name}: {e}")),
+                    Err(reason) => self.load_error = Some(ViewerError::Dropped { name, reason }),
                 }
             }
         }
@@ -776,7 +711,10 @@ impl eframe::App for ViewerApp {
 }
 
 /// Opens the window.
-pub fn run_window(args: Args) -> Result<(), String> {
+///
+/// # Errors
+/// [`ViewerError::Window`] when no window can be opened.
+pub fn run_window(args: Args) -> Result<(), ViewerError> {
     let size = args.size.unwrap_or([1400, 900]);
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
@@ -797,7 +735,5 @@ pub fn run_window(args: Args) -> Result<(), String> {
         options,
         Box::new(move |cc| Ok(Box::new(ViewerApp::new(cc, &args)))),
     )
-    .map_err(|e| {
-        format!("cannot open the window: {e} (to render without one, use --screenshot OUT.png)")
-    })
+    .map_err(ViewerError::Window)
 }

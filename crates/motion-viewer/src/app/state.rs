@@ -4,8 +4,8 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use motion_args::{ControlDesignArgs, CurveArgs, DesignArgs, FitDesignArgs, Weights};
-use motion_core::design::{KnotPlacement, Parametrization, default_degree, max_degree};
+use motion_args::{DesignArgs, Weights};
+use motion_core::design::{ControlOptions, Parametrization, max_degree};
 use motion_core::io::{InputFormat, Timestamps, Trajectory};
 use motion_core::{Method, Pose};
 use serde::{Deserialize, Serialize};
@@ -20,35 +20,22 @@ pub const DEFAULT_MAX_BODIES: usize = 20_000;
 pub const RESOLUTION_SLIDER_MAX: usize = 200;
 
 /// Everything the user sets that shapes the motions and the view; persisted.
+///
+/// The design options are [`DesignArgs`], exactly as the command line takes them
+/// (`--degree`, `--ctrl`, `--knots`, ...); the rest is the viewer's own.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Settings {
     /// What is shown.
     pub layers: Layers,
-    /// The degree; `None`: 3, or the highest the poses allow.
-    pub degree: Option<usize>,
-    /// Number of control points of the fits; `None`: one per pose (interpolation).
-    pub ctrl: Option<usize>,
+    /// The design options, as motion-cli takes them. `curve.method` is the image
+    /// space of the control-point motion (the fits are shown in both).
+    pub design: DesignArgs,
     /// Frames per motion minus one.
     pub resolution: usize,
-    /// Whether the hyperspherical radius is set by hand.
-    pub manual_radius: bool,
-    /// The hand-set radius (used when `manual_radius`).
-    pub radius: f64,
-    /// Data parameters; `None`: chord, or time when the input has timestamps.
-    pub params: Option<Parametrization>,
-    /// Knots as typed, as on the command line: `average`, `uniform` or `v0,v1,...`;
-    /// empty for each job's default (average for fits, uniform for control points).
-    #[serde(rename = "knot_text")]
-    pub knots: String,
-    /// Approximation ends free instead of pinned to the first and last pose.
-    pub free_ends: bool,
-    /// Weights of the control-point motion, one per pose; `None`: all 1.
-    pub weights: Option<Vec<f64>>,
-    /// Hemisphere alignment of the quaternions.
-    pub align: bool,
-    /// The image space of the control-point motion.
-    pub bspline_method: Method,
+    /// The hand-set radius to restore when the manual radius is ticked again (the
+    /// radius in effect is `design.curve.radius`).
+    pub remembered_radius: f64,
     /// Factor on the automatic body size.
     pub body_scale: f32,
     /// Most data poses, and most samples per motion, drawn with a body; beyond it every
@@ -66,17 +53,9 @@ impl Default for Settings {
     fn default() -> Self {
         Self {
             layers: Layers::default(),
-            degree: None,
-            ctrl: None,
+            design: DesignArgs::default(),
             resolution: DEFAULT_RESOLUTION,
-            manual_radius: false,
-            radius: 10.0,
-            params: None,
-            knots: String::new(),
-            free_ends: false,
-            weights: None,
-            align: true,
-            bspline_method: Method::DualQuat,
+            remembered_radius: DEFAULT_MANUAL_RADIUS,
             body_scale: 1.0,
             max_bodies: DEFAULT_MAX_BODIES,
             up: UpAxis::PlusZ,
@@ -86,120 +65,53 @@ impl Default for Settings {
     }
 }
 
+/// The radius the manual radius starts from.
+pub const DEFAULT_MANUAL_RADIUS: f64 = 10.0;
+
 impl Settings {
     /// The degree in effect for `count` poses: the one set, or the default clamped to
     /// what the poses allow.
     pub fn degree_for(&self, count: usize) -> usize {
-        self.degree.unwrap_or_else(|| default_degree(count))
+        self.design.curve.degree_for(count).0
     }
 
     /// The number of control points in effect for `count` poses.
     pub fn ctrl_for(&self, count: usize) -> usize {
-        self.ctrl.unwrap_or(count)
+        self.design.fit.ctrl.unwrap_or(count)
     }
 
     /// The data parameters in effect.
     pub fn params_for(&self, has_timestamps: bool) -> Parametrization {
-        self.params
+        self.design
+            .fit
+            .params
             .unwrap_or_else(|| Parametrization::default_for(has_timestamps))
     }
 
-    /// The hand-set radius, when it is in effect.
-    pub fn radius_override(&self) -> Option<f64> {
-        self.manual_radius.then_some(self.radius)
+    /// The image space of the control-point motion.
+    pub fn bspline_method(&self) -> Method {
+        self.design
+            .curve
+            .method
+            .unwrap_or(ControlOptions::default().method)
     }
 
     /// Brings degree, control points and weights into the ranges `count` poses allow,
     /// after loading a file of another size.
     pub fn fit_to(&mut self, count: usize) {
         let max = max_degree(count).max(1);
-        if let Some(d) = &mut self.degree {
+        if let Some(d) = &mut self.design.curve.degree {
             *d = (*d).clamp(1, max);
         }
         let degree = self.degree_for(count);
-        if let Some(c) = self.ctrl {
-            self.ctrl = (c < count).then(|| c.max(degree + 1).min(count));
+        let fit = &mut self.design.fit;
+        if let Some(c) = fit.ctrl {
+            fit.ctrl = (c < count).then(|| c.max(degree + 1).min(count));
         }
-        if let Some(w) = &mut self.weights
+        if let Some(Weights(w)) = &mut self.design.control.weights
             && w.len() != count
         {
             w.resize(count, 1.0);
-        }
-    }
-
-    /// The knots as core reads them (`None`: each job's default), or the reason they
-    /// do not parse.
-    pub fn knot_placement(&self) -> Result<Option<KnotPlacement>, String> {
-        match self.knots.trim() {
-            "" => Ok(None),
-            text => text.parse::<KnotPlacement>().map(Some),
-        }
-    }
-
-    /// The design options these settings hold, as the command line spells them; the
-    /// control-point motion's method is [`Self::bspline_method`].
-    ///
-    /// # Errors
-    /// The knots' parse error, when the typed knots are not a placement.
-    pub fn design(&self) -> Result<DesignArgs, String> {
-        Ok(DesignArgs {
-            curve: CurveArgs {
-                degree: self.degree,
-                method: Some(self.bspline_method),
-                no_align: !self.align,
-                radius: self.radius_override(),
-                knots: self.knot_placement()?,
-            },
-            fit: FitDesignArgs {
-                ctrl: self.ctrl,
-                params: self.params,
-                free_ends: self.free_ends,
-                smooth: None,
-            },
-            control: ControlDesignArgs {
-                weights: self.weights.clone().map(Weights),
-            },
-        })
-    }
-
-    /// Takes the options given in `design`, leaving the others as they are.
-    pub fn apply_design(&mut self, design: &DesignArgs) {
-        let DesignArgs {
-            curve,
-            fit,
-            control,
-        } = design;
-        if let Some(d) = curve.degree {
-            self.degree = Some(d);
-        }
-        if let Some(m) = curve.method {
-            self.bspline_method = m;
-            self.playback = match m {
-                Method::DualQuat => MotionKind::DualQuat,
-                Method::Polar => MotionKind::Polar,
-            };
-        }
-        if curve.no_align {
-            self.align = false;
-        }
-        if let Some(r) = curve.radius {
-            self.manual_radius = true;
-            self.radius = r;
-        }
-        if let Some(k) = &curve.knots {
-            self.knots = k.to_string();
-        }
-        if let Some(c) = fit.ctrl {
-            self.ctrl = Some(c);
-        }
-        if let Some(p) = fit.params {
-            self.params = Some(p);
-        }
-        if fit.free_ends {
-            self.free_ends = true;
-        }
-        if let Some(w) = &control.weights {
-            self.weights = Some(w.0.clone());
         }
     }
 }
@@ -349,28 +261,43 @@ mod tests {
         assert_eq!(s.params_for(false), Parametrization::Chord);
         assert_eq!(s.params_for(true), Parametrization::Time);
         assert_eq!(s.resolution, 100);
-        assert_eq!(s.knot_placement(), Ok(None));
+        assert_eq!(s.bspline_method(), Method::DualQuat);
+        assert_eq!(s.design, DesignArgs::default());
     }
 
     #[test]
     fn fit_to_clamps_into_the_new_ranges() {
-        let mut s = Settings {
-            degree: Some(5),
-            ctrl: Some(8),
-            weights: Some(vec![2.0; 9]),
-            ..Default::default()
-        };
+        let mut s = Settings::default();
+        s.design.curve.degree = Some(5);
+        s.design.fit.ctrl = Some(8);
+        s.design.control.weights = Some(Weights(vec![2.0; 9]));
         s.fit_to(4);
-        assert_eq!(s.degree, Some(3));
-        assert_eq!(s.ctrl, None, "8 of 4 poses: back to interpolation");
-        assert_eq!(s.weights.as_ref().map(Vec::len), Some(4));
-        let mut s = Settings {
-            degree: Some(3),
-            ctrl: Some(2),
-            ..Default::default()
-        };
+        assert_eq!(s.design.curve.degree, Some(3));
+        assert_eq!(
+            s.design.fit.ctrl, None,
+            "8 of 4 poses: back to interpolation"
+        );
+        assert_eq!(
+            s.design.control.weights.as_ref().map(|w| w.0.len()),
+            Some(4)
+        );
+        let mut s = Settings::default();
+        s.design.curve.degree = Some(3);
+        s.design.fit.ctrl = Some(2);
         s.fit_to(10);
-        assert_eq!(s.ctrl, Some(4), "at least degree + 1");
+        assert_eq!(s.design.fit.ctrl, Some(4), "at least degree + 1");
+    }
+
+    #[test]
+    fn settings_persisted_before_the_design_options_still_load() {
+        let old = r#"{"degree": 2, "knot_text": "uniform", "resolution": 7, "body_scale": 2.0}"#;
+        let s: Settings = serde_json::from_str(old).unwrap();
+        assert_eq!((s.resolution, s.body_scale), (7, 2.0));
+        assert_eq!(s.design, DesignArgs::default());
+        let mut s = Settings::default();
+        s.design.curve.knots = Some("0,0,1,1".parse().unwrap());
+        let json = serde_json::to_string(&s).unwrap();
+        assert_eq!(serde_json::from_str::<Settings>(&json).unwrap(), s);
     }
 
     #[test]

@@ -9,17 +9,35 @@ use std::thread;
 use motion_core::io::{Trajectory, parse_poses, read_poses};
 
 use crate::app::state::Source;
+use crate::error::ViewerError;
 
 /// Reads poses from `path`; the message names the file and, for bad content, the
 /// line and column.
-pub fn load_path(path: &Path) -> Result<Trajectory, String> {
-    let file = File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    read_poses(BufReader::new(file), None).map_err(|e| format!("{}: {e}", path.display()))
+///
+/// # Errors
+/// [`ViewerError::Open`] when the file cannot be opened, [`ViewerError::Read`] when
+/// its content is not poses.
+pub fn load_path(path: &Path) -> Result<Trajectory, ViewerError> {
+    let name = || path.display().to_string();
+    let file = File::open(path).map_err(|error| ViewerError::Open {
+        name: name(),
+        error,
+    })?;
+    read_poses(BufReader::new(file), None).map_err(|error| ViewerError::Read {
+        name: name(),
+        error,
+    })
 }
 
 /// Reads poses from bytes named `name`.
-pub fn load_bytes(name: &str, bytes: &[u8]) -> Result<Trajectory, String> {
-    parse_poses(bytes, None).map_err(|e| format!("{name}: {e}"))
+///
+/// # Errors
+/// [`ViewerError::Read`] when the bytes are not poses.
+pub fn load_bytes(name: &str, bytes: &[u8]) -> Result<Trajectory, ViewerError> {
+    parse_poses(bytes, None).map_err(|error| ViewerError::Read {
+        name: name.to_owned(),
+        error,
+    })
 }
 
 /// What to read.
@@ -40,8 +58,8 @@ pub struct Loaded {
     pub source: Source,
     /// Whether this was a reload of the file already shown.
     pub reload: bool,
-    /// The poses, or the message to show.
-    pub result: Result<Trajectory, String>,
+    /// The poses, or why not.
+    pub result: Result<Trajectory, ViewerError>,
 }
 
 /// Reads files on short-lived threads and hands the results back through a channel.
@@ -100,7 +118,7 @@ impl Loader {
                 id,
                 source: Source::Bundled,
                 reload,
-                result: Err(format!("cannot start reading: {e}")),
+                result: Err(ViewerError::LoadThread(e)),
             });
         }
     }
@@ -145,10 +163,11 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("bad.txt");
         std::fs::write(&path, "0 0 0 1\n0 0 x 1\n").unwrap();
-        let e = load_path(&path).unwrap_err();
+        let e = load_path(&path).unwrap_err().to_string();
         assert!(e.contains("bad.txt: line 2, column 5"), "{e}");
         let e = load_path(&dir.path().join("missing.txt")).unwrap_err();
-        assert!(e.contains("missing.txt"), "{e}");
+        assert!(matches!(e, ViewerError::Open { .. }), "{e:?}");
+        assert!(e.to_string().contains("missing.txt"), "{e}");
     }
 
     #[test]

@@ -5,6 +5,8 @@ use std::sync::mpsc::{self, Receiver};
 
 use notify::{EventKind, RecommendedWatcher, RecursiveMode, Watcher as _};
 
+use crate::error::ViewerError;
+
 /// Watches one file. Its directory is watched, not the file, because editors save by
 /// writing a new file and renaming it over the old one.
 #[derive(Debug)]
@@ -16,12 +18,23 @@ pub struct FileWatcher {
 
 impl FileWatcher {
     /// Starts watching `path`; `wake` is called on every change (to repaint the UI).
-    pub fn new(path: &Path, wake: impl Fn() + Send + 'static) -> Result<Self, String> {
-        let path = std::path::absolute(path).map_err(|e| e.to_string())?;
+    ///
+    /// # Errors
+    /// [`ViewerError::NoDirectory`] for a path without one, [`ViewerError::Watch`]
+    /// when the system refuses to watch it.
+    pub fn new(path: &Path, wake: impl Fn() + Send + 'static) -> Result<Self, ViewerError> {
+        let path = std::path::absolute(path).map_err(|error| ViewerError::Open {
+            name: path.display().to_string(),
+            error,
+        })?;
         let dir = path
             .parent()
-            .ok_or_else(|| format!("{} has no directory to watch", path.display()))?
+            .ok_or_else(|| ViewerError::NoDirectory(path.clone()))?
             .to_path_buf();
+        let refused = |error| ViewerError::Watch {
+            dir: dir.clone(),
+            error,
+        };
         let name = path.file_name().map(|n| n.to_owned());
         let (send, changes) = mpsc::channel();
         let mut watcher =
@@ -35,10 +48,10 @@ impl FileWatcher {
                     wake();
                 }
             })
-            .map_err(|e| format!("cannot watch {}: {e}", dir.display()))?;
+            .map_err(refused)?;
         watcher
             .watch(&dir, RecursiveMode::NonRecursive)
-            .map_err(|e| format!("cannot watch {}: {e}", dir.display()))?;
+            .map_err(refused)?;
         Ok(Self {
             path,
             changes,

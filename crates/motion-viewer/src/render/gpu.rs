@@ -10,6 +10,7 @@ use wgpu::util::DeviceExt as _;
 use super::camera::OrbitCamera;
 use super::mesh::{Mesh, Vertex};
 use super::scene::{BACKGROUND, MeshInstance, SceneData, SegmentInstance};
+use crate::error::GpuProblem;
 
 /// Colour format of the offscreen scene: plain 8-bit RGBA, so the colours written are
 /// the colours read back (and composited into egui's gamma-space target unchanged).
@@ -646,15 +647,15 @@ impl SceneRenderer {
     }
 
     /// Reads the last rendered frame back as RGBA rows, top row first.
+    ///
+    /// # Errors
+    /// [`GpuProblem`]: nothing rendered yet, or the GPU failed to hand the frame back.
     pub fn read_pixels(
         &self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-    ) -> Result<image::RgbaImage, String> {
-        let targets = self
-            .targets
-            .as_ref()
-            .ok_or("nothing has been rendered yet")?;
+    ) -> Result<image::RgbaImage, GpuProblem> {
+        let targets = self.targets.as_ref().ok_or(GpuProblem::NothingRendered)?;
         let [width, height] = targets.size;
         let unpadded = width as usize * 4;
         let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT as usize;
@@ -692,23 +693,22 @@ impl SceneRenderer {
                 submission_index: Some(submission),
                 timeout: Some(READBACK_TIMEOUT),
             })
-            .map_err(|e| format!("waiting for the GPU failed: {e}"))?;
+            .map_err(|e| GpuProblem::Wait(e.to_string()))?;
         receive
             .recv()
-            .map_err(|e| e.to_string())?
-            .map_err(|e| format!("reading the frame back failed: {e}"))?;
+            .map_err(|e| GpuProblem::Readback(e.to_string()))?
+            .map_err(|e| GpuProblem::Readback(e.to_string()))?;
         let data = {
             let view = buffer
                 .slice(..)
                 .get_mapped_range()
-                .map_err(|e| format!("reading the frame back failed: {e}"))?;
+                .map_err(|e| GpuProblem::Readback(e.to_string()))?;
             view.chunks_exact(padded)
                 .flat_map(|row| &row[..unpadded])
                 .copied()
                 .collect::<Vec<u8>>()
         };
         buffer.unmap();
-        image::RgbaImage::from_raw(width, height, data)
-            .ok_or_else(|| "the frame read back has the wrong size".to_owned())
+        image::RgbaImage::from_raw(width, height, data).ok_or(GpuProblem::WrongSize)
     }
 }

@@ -2,8 +2,9 @@
 //! controls, residuals, playback, pose editing and export.
 
 use egui::{Color32, RichText, Slider, SliderClamping, Ui};
+use motion_args::Weights;
 use motion_core::Method;
-use motion_core::design::{Parametrization, max_degree};
+use motion_core::design::{KnotPlacement, Parametrization, max_degree};
 use motion_core::io::OutputFormat;
 
 use super::plot::{self, colour32};
@@ -119,7 +120,7 @@ fn input(app: &mut ViewerApp, ui: &mut Ui) {
         );
     }
     if let Some(e) = &app.load_error {
-        ui.colored_label(ERROR, e);
+        ui.colored_label(ERROR, e.to_string());
         ui.label(RichText::new("(showing the last poses that loaded)").small());
     }
     if let Some(s) = &app.status {
@@ -165,7 +166,7 @@ fn layers(app: &mut ViewerApp, ui: &mut Ui) {
             _ => continue,
         };
         if let Some(e) = app.motion_error(kind) {
-            ui.colored_label(ERROR, e.to_owned());
+            ui.colored_label(ERROR, e.to_string());
         } else if let Some(r) = app.motion(kind) {
             ui.label(
                 RichText::new(format!(
@@ -183,6 +184,8 @@ fn layers(app: &mut ViewerApp, ui: &mut Ui) {
 
 fn design(app: &mut ViewerApp, ui: &mut Ui) {
     let count = app.doc.poses.len();
+    let has_time = app.doc.timestamps().is_some();
+    let auto_radius = app.doc.auto_radius;
     let s = &mut app.settings;
     let max = max_degree(count).max(1);
     let mut degree = s.degree_for(count);
@@ -190,7 +193,7 @@ fn design(app: &mut ViewerApp, ui: &mut Ui) {
         .add_enabled(count >= 2, Slider::new(&mut degree, 1..=max).text("degree"))
         .changed()
     {
-        s.degree = Some(degree);
+        s.design.curve.degree = Some(degree);
     }
     let degree = s.degree_for(count);
     let mut ctrl = s.ctrl_for(count);
@@ -207,7 +210,7 @@ fn design(app: &mut ViewerApp, ui: &mut Ui) {
         )
         .changed()
     {
-        s.ctrl = (ctrl < count).then_some(ctrl);
+        s.design.fit.ctrl = (ctrl < count).then_some(ctrl);
     }
     let mut resolution = s.resolution;
     if ui
@@ -222,98 +225,64 @@ fn design(app: &mut ViewerApp, ui: &mut Ui) {
         s.resolution = resolution.clamp(1, RESOLUTION_MAX);
     }
     ui.horizontal(|ui| {
-        let check = ui.checkbox(&mut s.manual_radius, "Manual hyperspherical radius");
-        if s.manual_radius {
-            let speed = s.radius.abs().max(1e-3) * 0.01;
-            ui.add(
-                egui::DragValue::new(&mut s.radius)
-                    .range(1e-6..=1e12)
-                    .speed(speed),
-            )
-            .labelled_by(check.id);
+        let mut manual = s.design.curve.radius.is_some();
+        let check = ui.checkbox(&mut manual, "Manual hyperspherical radius");
+        if check.changed() {
+            s.design.curve.radius = manual.then_some(s.remembered_radius);
+        }
+        if let Some(radius) = &mut s.design.curve.radius {
+            let speed = radius.abs().max(1e-3) * 0.01;
+            if ui
+                .add(egui::DragValue::new(radius).range(1e-6..=1e12).speed(speed))
+                .labelled_by(check.id)
+                .changed()
+            {
+                s.remembered_radius = *radius;
+            }
         } else {
-            ui.label(format!("R = {:.4} (automatic)", app.doc.auto_radius));
+            ui.label(format!("R = {auto_radius:.4} (automatic)"));
         }
     });
-    let has_time = app.doc.timestamps().is_some();
     ui.horizontal(|ui| {
         let label = ui.label("parameters");
-        let current = s.params.map_or_else(
-            || format!("auto ({})", s.params_for(has_time)),
-            |p| p.to_string(),
-        );
+        let params = &mut s.design.fit.params;
+        let auto = format!("auto ({})", Parametrization::default_for(has_time).name());
+        let current = params.map_or_else(|| auto.clone(), |p| p.to_string());
         egui::ComboBox::from_id_salt("params")
             .selected_text(current)
             .show_ui(ui, |ui| {
-                ui.selectable_value(
-                    &mut s.params,
-                    None,
-                    format!("auto ({})", if has_time { "time" } else { "chord" }),
-                );
+                ui.selectable_value(params, None, auto);
                 for p in Parametrization::ALL {
-                    ui.selectable_value(&mut s.params, Some(p), p.name());
+                    ui.selectable_value(params, Some(p), p.name());
                 }
             })
             .response
             .labelled_by(label.id);
     });
-    ui.horizontal(|ui| {
-        let label = ui.label("knots");
-        // "" is each job's default: average for the fits, uniform for control points
-        let presets = [
-            ("", "default"),
-            ("average", "average"),
-            ("uniform", "uniform"),
-        ];
-        let preset = presets.iter().find(|(text, _)| s.knots.trim() == *text);
-        let shown = preset.map_or("given vector", |(_, name)| name);
-        egui::ComboBox::from_id_salt("knots")
-            .selected_text(shown)
-            .show_ui(ui, |ui| {
-                for (text, name) in presets {
-                    if ui.selectable_label(s.knots.trim() == text, name).clicked() {
-                        s.knots = text.to_owned();
-                    }
-                }
-                if ui
-                    .selectable_label(preset.is_none(), "given vector")
-                    .clicked()
-                    && preset.is_some()
-                {
-                    s.knots = "0,0,0,0,1,1,1,1".to_owned();
-                }
-            })
-            .response
-            .on_hover_text("default: average knots for the fits, uniform for the control points")
-            .labelled_by(label.id);
-        if preset.is_none() {
-            ui.add(
-                egui::TextEdit::singleline(&mut s.knots)
-                    .hint_text("v0,v1,...")
-                    .desired_width(150.0),
-            )
-            .labelled_by(label.id);
-        }
-    });
-    if let Err(e) = s.knot_placement() {
-        ui.colored_label(ERROR, e);
-    }
+    knots(&mut s.design.curve.knots, &mut app.knots_draft, ui);
+    let s = &mut app.settings;
     ui.horizontal(|ui| {
         let approximating = s.ctrl_for(count) < count;
         ui.add_enabled(
             approximating,
-            egui::Checkbox::new(&mut s.free_ends, "Free ends"),
+            egui::Checkbox::new(&mut s.design.fit.free_ends, "Free ends"),
         )
         .on_hover_text("approximations: let the ends move off the first and last pose");
-        ui.checkbox(&mut s.align, "Hemisphere alignment");
+        let mut align = !s.design.curve.no_align;
+        if ui.checkbox(&mut align, "Hemisphere alignment").changed() {
+            s.design.curve.no_align = !align;
+        }
     });
     ui.horizontal(|ui| {
         let label = ui.label("B-spline motion space");
+        let mut method = s.bspline_method();
         egui::ComboBox::from_id_salt("bspline method")
-            .selected_text(s.bspline_method.name())
+            .selected_text(method.name())
             .show_ui(ui, |ui| {
                 for m in Method::ALL {
-                    ui.selectable_value(&mut s.bspline_method, m, m.name());
+                    if ui.selectable_value(&mut method, m, m.name()).changed() {
+                        s.design.curve.method = Some(method);
+                    }
                 }
             })
             .response
@@ -322,17 +291,80 @@ fn design(app: &mut ViewerApp, ui: &mut Ui) {
     weights(app, ui);
 }
 
+/// The knots: a preset, or a vector typed into `draft` (kept while it does not parse,
+/// so typing is not interrupted; the design keeps the last vector that did).
+fn knots(knots: &mut Option<KnotPlacement>, draft: &mut Option<String>, ui: &mut Ui) {
+    ui.horizontal(|ui| {
+        let label = ui.label("knots");
+        // `None` is each job's default: average for the fits, uniform for control points
+        let presets = [
+            (None, "default"),
+            (Some(KnotPlacement::Average), "average"),
+            (Some(KnotPlacement::Uniform), "uniform"),
+        ];
+        let given = draft.is_some() || matches!(knots, Some(KnotPlacement::Given(_)));
+        let shown = if given {
+            "given vector"
+        } else {
+            presets
+                .iter()
+                .find(|(k, _)| k == knots)
+                .map_or("default", |(_, name)| name)
+        };
+        egui::ComboBox::from_id_salt("knots")
+            .selected_text(shown)
+            .show_ui(ui, |ui| {
+                for (k, name) in presets {
+                    if ui.selectable_label(!given && *knots == k, name).clicked() {
+                        *knots = k;
+                        *draft = None;
+                    }
+                }
+                if ui.selectable_label(given, "given vector").clicked() && !given {
+                    *knots = Some(KnotPlacement::Given(vec![0., 0., 0., 0., 1., 1., 1., 1.]));
+                }
+            })
+            .response
+            .on_hover_text("default: average knots for the fits, uniform for the control points")
+            .labelled_by(label.id);
+        if given {
+            let mut text = draft
+                .clone()
+                .unwrap_or_else(|| knots.as_ref().map(ToString::to_string).unwrap_or_default());
+            if ui
+                .add(
+                    egui::TextEdit::singleline(&mut text)
+                        .hint_text("v0,v1,...")
+                        .desired_width(150.0),
+                )
+                .labelled_by(label.id)
+                .changed()
+            {
+                if let Ok(k @ KnotPlacement::Given(_)) = text.parse() {
+                    *knots = Some(k);
+                }
+                *draft = Some(text);
+            }
+        }
+    });
+    if let Some(text) = draft
+        && let Err(e) = text.parse::<KnotPlacement>()
+    {
+        ui.colored_label(ERROR, e);
+    }
+}
+
 fn weights(app: &mut ViewerApp, ui: &mut Ui) {
     let count = app.doc.poses.len();
     egui::CollapsingHeader::new("Weights (control-point motion)")
         .id_salt("weights")
         .show(ui, |ui| {
-            let s = &mut app.settings;
+            let weights = &mut app.settings.design.control.weights;
             ui.horizontal(|ui| {
                 if ui.button("All 1").clicked() {
-                    s.weights = None;
+                    *weights = None;
                 }
-                if let Some(w) = &s.weights
+                if let Some(Weights(w)) = weights
                     && w.len() != count
                 {
                     ui.colored_label(ERROR, format!("{} weights for {count} poses", w.len()));
@@ -345,10 +377,9 @@ fn weights(app: &mut ViewerApp, ui: &mut Ui) {
                 .show_rows(ui, row, count, |ui, rows| {
                     for i in rows {
                         ui.horizontal(|ui| {
-                            let mut w = s
-                                .weights
+                            let mut w = weights
                                 .as_ref()
-                                .and_then(|w| w.get(i).copied())
+                                .and_then(|w| w.0.get(i).copied())
                                 .unwrap_or(1.0);
                             let label = ui.label(format!("w{i}"));
                             if ui
@@ -356,7 +387,8 @@ fn weights(app: &mut ViewerApp, ui: &mut Ui) {
                                 .labelled_by(label.id)
                                 .changed()
                             {
-                                let list = s.weights.get_or_insert_with(|| vec![1.0; count]);
+                                let list =
+                                    &mut weights.get_or_insert_with(|| Weights(vec![1.0; count])).0;
                                 list.resize(count, 1.0);
                                 list[i] = w;
                             }
