@@ -1,0 +1,161 @@
+"""Type stubs of rational_motion (the native module is rational_motion._rational_motion)."""
+
+from os import PathLike
+from typing import Literal, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+_Array = npt.NDArray[np.float64]
+_ArrayLike = npt.ArrayLike
+_Path = Union[str, "PathLike[str]"]
+_Poses = Union["Trajectory", _ArrayLike, Tuple[_ArrayLike, _ArrayLike]]
+_Knots = Union[Literal["uniform", "average"], str, Sequence[float], _ArrayLike]
+
+DEFAULT_DEGREE: int
+DEFAULT_RESOLUTION: int
+
+class MotionError(ValueError):
+    """Bad input or options: the message says where and what to change."""
+
+class Trajectory:
+    """Poses with optional timestamps (seconds)."""
+
+    def __init__(self, poses: _Poses, times: Optional[_ArrayLike] = None) -> None: ...
+    def __len__(self) -> int: ...
+    @property
+    def times(self) -> Optional[_Array]:
+        """Timestamps in seconds, (N,), or None."""
+    @property
+    def quaternions(self) -> _Array:
+        """Unit quaternions x y z w, (N, 4)."""
+    @property
+    def translations(self) -> _Array:
+        """Translations, (N, 3)."""
+    @property
+    def format(self) -> str:
+        """The format read: seed, tum, euroc, kitti or json."""
+    def matrices(self) -> _Array:
+        """The poses as 4x4 matrices, (N, 4, 4)."""
+
+def read_poses(
+    path: _Path, format: Optional[Literal["seed", "tum", "euroc", "kitti", "json"]] = None
+) -> Trajectory:
+    """Reads a pose file (format detected unless given)."""
+
+def write_poses(
+    path: _Path,
+    poses: _Poses,
+    times: Optional[_ArrayLike] = None,
+    *,
+    format: Optional[Literal["seed", "tum", "euroc", "kitti", "json"]] = None,
+) -> None:
+    """Writes poses to a pose file, atomically."""
+
+def fit(
+    poses: _Poses,
+    times: Optional[_ArrayLike] = None,
+    *,
+    degree: Optional[int] = None,
+    ctrl: Optional[int] = None,
+    method: Optional[Literal["dq", "polar"]] = None,
+    params: Optional[Literal["uniform", "chord", "centripetal", "time"]] = None,
+    knots: Optional[_Knots] = None,
+    free_ends: bool = False,
+    align: bool = True,
+    radius: Optional[float] = None,
+    tolerance: Optional[Union[float, Tuple[float, float]]] = None,
+) -> Motion:
+    """Interpolates (ctrl = number of poses, the default) or approximates the poses."""
+
+def bspline(
+    poses: _Poses,
+    *,
+    degree: Optional[int] = None,
+    method: Optional[Literal["dq", "polar"]] = None,
+    knots: Optional[_Knots] = None,
+    weights: Optional[Union[str, Sequence[float], _ArrayLike]] = None,
+    align: bool = True,
+    radius: Optional[float] = None,
+) -> Motion:
+    """The motion with the poses as its control points."""
+
+class Motion:
+    """A rational B-spline rigid-body motion; u runs over [0, 1]."""
+
+    def sample(self, resolution: int = 100) -> _Array:
+        """(resolution + 1, 4, 4) matrices at u = 0, 1/resolution, .., 1."""
+    def at(self, u: Union[float, _ArrayLike]) -> _Array:
+        """(4, 4) at a number u, (k, 4, 4) at an array of them."""
+    def at_times(self, times: _ArrayLike) -> _Array:
+        """(k, 4, 4) at times in seconds (time parameters only)."""
+    def velocities(
+        self,
+        resolution: int = 100,
+        *,
+        u: Optional[_ArrayLike] = None,
+        times: Optional[_ArrayLike] = None,
+        frame: Literal["world", "body"] = "world",
+    ) -> _Array:
+        """(k, 6): vx vy vz wx wy wz, per second with time parameters."""
+    def accelerations(
+        self,
+        resolution: int = 100,
+        *,
+        u: Optional[_ArrayLike] = None,
+        times: Optional[_ArrayLike] = None,
+        frame: Literal["world", "body"] = "world",
+    ) -> _Array:
+        """(k, 6): t'' and the angular acceleration."""
+    def imu(
+        self,
+        times: _ArrayLike,
+        *,
+        gravity: Optional[_ArrayLike] = None,
+        noise: Optional[_ArrayLike] = None,
+        seed: int = 0,
+        duration: Optional[float] = None,
+    ) -> _Array:
+        """(k, 6): gyroscope then accelerometer, body frame (EuRoC imu0 columns)."""
+    def refine(self, insert: Union[float, _ArrayLike]) -> Motion:
+        """The same motion with the knots `insert` inserted."""
+    @property
+    def degree(self) -> int: ...
+    @property
+    def method(self) -> Literal["dq", "polar"]: ...
+    @property
+    def mode(self) -> Literal["interpolation", "approximation", "control"]: ...
+    @property
+    def radius(self) -> float: ...
+    @property
+    def knots(self) -> _Array: ...
+    @property
+    def control_points(self) -> _Array:
+        """(n, 8) in image-space coordinates."""
+    @property
+    def weights(self) -> _Array: ...
+    @property
+    def params(self) -> Optional[_Array]: ...
+    @property
+    def residuals(self) -> Optional[_Array]:
+        """(N, 2): translation error, rotation error in degrees."""
+    @property
+    def flipped(self) -> list[int]: ...
+    @property
+    def notes(self) -> list[str]: ...
+    @property
+    def time_span(self) -> Optional[Tuple[float, float]]: ...
+    def to_json(self, resolution: int = 100, *, velocities: bool = False) -> str:
+        """The CLI's motion JSON."""
+    @staticmethod
+    def from_json(text: str) -> Motion:
+        """A motion from the CLI's motion JSON."""
+    def write(
+        self,
+        path: _Path,
+        *,
+        format: Optional[Literal["csv", "json", "tum", "euroc", "glb", "gltf"]] = None,
+        resolution: int = 100,
+        velocities: bool = False,
+    ) -> None:
+        """Writes the sampled motion as the CLI's -o does, atomically."""

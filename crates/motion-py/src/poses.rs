@@ -1,0 +1,258 @@
+//! Poses in and out: `Trajectory`, `read_poses`, `write_poses`, and the three forms a
+//! `poses` argument takes.
+
+use std::fs::File;
+use std::io::BufReader;
+use std::path::PathBuf;
+
+use motion_core::io::{InputFormat, Timestamps, Trajectory as CoreTrajectory};
+use motion_core::nalgebra::{Matrix3, Vector3};
+use motion_core::{MotionError as CoreError, ParseProblem, Pose, PoseProblem, ROTATION_TOLERANCE};
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+
+use crate::array::{self, rows};
+use crate::error::{at, core, error, in_file};
+
+/// Poses with optional timestamps: what `read_poses` returns and what `fit` and
+/// `bspline` take.
+///
+/// `Trajectory(poses, times=None)` builds one from an `(N, 4, 4)` array of matrices
+/// or a pair `(quaternions (N, 4) x y z w, translations (N, 3))`.
+///
+/// >>> import numpy as np, rational_motion as rm
+/// >>> t = rm.Trajectory((np.array([[0, 0, 0, 1.0]] * 2), np.array([[0, 0, 0], [1.0, 0, 0]])))
+/// >>> len(t), t.matrices().shape, t.times is None
+/// (2, (2, 4, 4), True)
+#[derive(Debug)]
+#[pyclass(frozen, module = "rational_motion")]
+pub struct Trajectory {
+    pub(crate) inner: CoreTrajectory,
+}
+
+#[pymethods]
+impl Trajectory {
+    #[new]
+    #[pyo3(signature = (poses, times=None))]
+    fn new(poses: &Bound<'_, PyAny>, times: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        let (poses, timestamps) = poses_arg(poses, times)?;
+        Ok(Self {
+            inner: CoreTrajectory::from_poses(poses, timestamps),
+        })
+    }
+
+    fn __len__(&self) -> usize {
+        self.inner.poses.len()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Trajectory({} poses, format={:?}, times={})",
+            self.inner.poses.len(),
+            self.inner.format.name(),
+            if self.inner.timestamps.is_some() {
+                "yes"
+            } else {
+                "None"
+            }
+        )
+    }
+
+    /// The timestamps in seconds, `(N,)`, or `None` when the poses have none.
+    #[getter]
+    fn times<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.inner
+            .timestamps
+            .as_ref()
+            .map(|t| {
+                let s = t.to_seconds();
+                let n = s.len();
+                array::array(py, s, &[n])
+            })
+            .transpose()
+    }
+
+    /// The rotations as unit quaternions `x y z w`, `(N, 4)`, signs as given.
+    #[getter]
+    fn quaternions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let values = self
+            .inner
+            .poses
+            .iter()
+            .flat_map(|p| p.rotation_xyzw())
+            .collect();
+        array::table(py, values, 4)
+    }
+
+    /// The translations, `(N, 3)`.
+    #[getter]
+    fn translations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let values = self
+            .inner
+            .poses
+            .iter()
+            .flat_map(|p| p.translation().iter().copied().collect::<Vec<_>>())
+            .collect();
+        array::table(py, values, 3)
+    }
+
+    /// The format the poses were read in (`"seed"`, `"tum"`, `"euroc"`, `"kitti"`,
+    /// `"json"`; `"json"` for poses built in Python).
+    #[getter]
+    fn format(&self) -> &'static str {
+        self.inner.format.name()
+    }
+
+    /// The poses as 4x4 matrices `[[R, t], [0, 0, 0, 1]]`, `(N, 4, 4)`.
+    fn matrices<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let ms: Vec<_> = self.inner.poses.iter().map(Pose::to_matrix).collect();
+        array::matrices(py, &ms)
+    }
+}
+
+/// Reads a pose file: seed, TUM, EuRoC, KITTI or JSON, detected unless `format` names
+/// one (the CLI's `--input-format`).
+///
+/// >>> import rational_motion as rm
+/// >>> t = rm.read_poses("assets/poses.txt")  # doctest: +SKIP
+/// >>> t.quaternions.shape  # doctest: +SKIP
+/// (4, 4)
+///
+/// Raises `MotionError` with `file:line:column` for a bad value.
+#[pyfunction]
+#[pyo3(signature = (path, format=None))]
+pub fn read_poses(py: Python<'_>, path: PathBuf, format: Option<&str>) -> PyResult<Trajectory> {
+    let format = format
+        .map(|f| f.parse::<InputFormat>().map_err(|e| at("format", e)))
+        .transpose()?;
+    let name = path.display().to_string();
+    let file = File::open(&path).map_err(|e| error(format!("{name}: cannot open: {e}")))?;
+    let inner = py
+        .detach(|| motion_core::io::read_poses(BufReader::new(file), format))
+        .map_err(|e| in_file(e, &name))?;
+    Ok(Trajectory { inner })
+}
+
+/// Writes poses to a pose file in `format` (`"seed"`, `"tum"`, `"euroc"`, `"kitti"`,
+/// `"json"`; default TUM with times, seed without), atomically (a temporary file
+/// beside it, then a rename). `poses` as `fit` takes them; `times` in seconds.
+#[pyfunction]
+#[pyo3(signature = (path, poses, times=None, *, format=None))]
+pub fn write_poses(
+    py: Python<'_>,
+    path: PathBuf,
+    poses: &Bound<'_, PyAny>,
+    times: Option<&Bound<'_, PyAny>>,
+    format: Option<&str>,
+) -> PyResult<()> {
+    let (poses, timestamps) = poses_arg(poses, times)?;
+    let format = match format {
+        Some(f) => f.parse::<InputFormat>().map_err(|e| at("format", e))?,
+        None if timestamps.is_some() => InputFormat::Tum,
+        None => InputFormat::Seed,
+    };
+    let name = path.display().to_string();
+    crate::motion::write_atomically(py, &path, |w| {
+        motion_core::io::write_poses(&poses, timestamps.as_ref(), format, w)
+            .map_err(|e| in_file(e, &name))
+    })
+}
+
+/// The poses of a `poses` argument, with the timestamps `times` gives (seconds) or,
+/// for a `Trajectory`, its own.
+pub fn poses_arg(
+    poses: &Bound<'_, PyAny>,
+    times: Option<&Bound<'_, PyAny>>,
+) -> PyResult<(Vec<Pose>, Option<Timestamps>)> {
+    let (list, own_times) = if let Ok(t) = poses.cast::<Trajectory>() {
+        let t = t.get();
+        (t.inner.poses.clone(), t.inner.timestamps.clone())
+    } else if let Ok(pair) = poses.cast::<PyTuple>() {
+        if pair.len() != 2 {
+            return Err(error(format!(
+                "poses: a tuple must be (quaternions, translations), got {} items",
+                pair.len()
+            )));
+        }
+        (from_pair(&pair.get_item(0)?, &pair.get_item(1)?)?, None)
+    } else {
+        (from_matrices(poses)?, None)
+    };
+    let timestamps = match times {
+        Some(t) => Some(times_arg(t, list.len())?),
+        None => own_times,
+    };
+    Ok((list, timestamps))
+}
+
+/// Timestamps in seconds, one per pose.
+fn times_arg(times: &Bound<'_, PyAny>, count: usize) -> PyResult<Timestamps> {
+    let (values, n) = rows(times, &[], "times")?;
+    if n != count {
+        return Err(at(
+            "times",
+            CoreError::TimestampCount {
+                found: n,
+                poses: count,
+            },
+        ));
+    }
+    Timestamps::from_seconds(values).map_err(|e| at("times", e))
+}
+
+/// Poses from an `(N, 4, 4)` array of matrices (row-major, translation in the last
+/// column, bottom row `0 0 0 1`), checked as KITTI rotations are.
+fn from_matrices(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Pose>> {
+    let (values, _) = rows(obj, &[4, 4], "poses")?;
+    values
+        .chunks_exact(16)
+        .enumerate()
+        .map(|(index, m)| {
+            let invalid = |problem: String| error(format!("poses[{index}]: {problem}"));
+            if !m.iter().all(|x| x.is_finite()) {
+                return Err(invalid(
+                    PoseProblem::NonFinite { part: "matrix" }.to_string(),
+                ));
+            }
+            if m[12..] != [0.0, 0.0, 0.0, 1.0] {
+                return Err(invalid(format!(
+                    "the bottom row is {:?}: a rigid transform's is [0, 0, 0, 1]",
+                    &m[12..]
+                )));
+            }
+            let r = Matrix3::new(m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]);
+            let t = Vector3::new(m[3], m[7], m[11]);
+            Pose::try_from_rotation_matrix(&r, t, ROTATION_TOLERANCE).map_err(
+                |(deviation, determinant)| {
+                    invalid(
+                        ParseProblem::NotARotation {
+                            deviation,
+                            determinant,
+                        }
+                        .to_string(),
+                    )
+                },
+            )
+        })
+        .collect()
+}
+
+/// Poses from quaternions `(N, 4)` `x y z w` (normalised, as files are read) and
+/// translations `(N, 3)`.
+fn from_pair(q: &Bound<'_, PyAny>, t: &Bound<'_, PyAny>) -> PyResult<Vec<Pose>> {
+    let (qs, n) = rows(q, &[4], "quaternions")?;
+    let (ts, m) = rows(t, &[3], "translations")?;
+    if n != m {
+        return Err(error(format!(
+            "poses: {n} quaternions but {m} translations: give one of each per pose"
+        )));
+    }
+    qs.chunks_exact(4)
+        .zip(ts.chunks_exact(3))
+        .enumerate()
+        .map(|(index, (q, t))| {
+            Pose::try_from_xyzw([q[0], q[1], q[2], q[3]], [t[0], t[1], t[2]])
+                .map_err(|problem| core(CoreError::InvalidPose { index, problem }))
+        })
+        .collect()
+}
