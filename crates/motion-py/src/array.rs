@@ -15,26 +15,38 @@ pub fn floats<'py>(obj: &Bound<'py, PyAny>, what: &str) -> PyResult<PyReadonlyAr
     let array = match obj.cast::<PyArrayDyn<f64>>() {
         Ok(a) => a.clone(),
         Err(_) => {
-            let converted = py
-                .import("numpy")?
-                .call_method1("asarray", (obj, "float64"))
-                .map_err(|e| {
-                    at(
-                        what,
-                        format!("expected an array of numbers ({})", e.value(py)),
-                    )
-                })?;
-            converted
+            let numpy = py.import("numpy")?;
+            let bad = |e: String| at(what, format!("expected an array of numbers ({e})"));
+            let any = numpy
+                .call_method1("asarray", (obj,))
+                .map_err(|e| bad(e.value(py).to_string()))?;
+            let kind: String = any
+                .getattr("dtype")
+                .and_then(|d| d.getattr("kind"))
+                .and_then(|k| k.extract())
+                .map_err(|e| bad(e.value(py).to_string()))?;
+            if !matches!(kind.as_str(), "b" | "i" | "u" | "f") {
+                let dtype = any.getattr("dtype")?.str()?.to_string();
+                return Err(bad(format!("got dtype {dtype}")));
+            }
+            any.call_method1("astype", ("float64",))
+                .map_err(|e| bad(e.value(py).to_string()))?
                 .cast_into::<PyArrayDyn<f64>>()
-                .map_err(|_| at(what, "expected an array of numbers"))?
+                .map_err(|_| bad("not float64 after conversion".into()))?
         }
     };
     array.try_readonly().map_err(|e| at(what, e))
 }
 
-/// `obj` as an array of shape `(n, tail...)`, `n` any: its values in row-major order
-/// (one copy, only when the array is not C-contiguous) and `n`.
-pub fn rows(obj: &Bound<'_, PyAny>, tail: &[usize], what: &str) -> PyResult<(Vec<f64>, usize)> {
+/// `obj` as an array of shape `(n, tail...)`, `n` any, handed to `f` as its values in
+/// row-major order and `n`: borrowed from a C-contiguous float64 array, copied once
+/// otherwise.
+pub fn with_rows<T>(
+    obj: &Bound<'_, PyAny>,
+    tail: &[usize],
+    what: &str,
+    f: impl FnOnce(&[f64], usize) -> PyResult<T>,
+) -> PyResult<T> {
     let a = floats(obj, what)?;
     let shape = a.shape();
     if shape.len() != tail.len() + 1 || shape[1..] != *tail {
@@ -42,19 +54,22 @@ pub fn rows(obj: &Bound<'_, PyAny>, tail: &[usize], what: &str) -> PyResult<(Vec
         return Err(at(
             what,
             format!(
-                "expected an array of shape (N, {}), got shape {}",
-                want.join(", "),
+                "expected an array of shape (N{}), got shape {}",
+                if want.is_empty() {
+                    ",".to_string()
+                } else {
+                    want.iter().map(|w| format!(", {w}")).collect::<String>()
+                },
                 shape_text(shape)
             ),
         ));
     }
     let n = shape[0];
     let view = a.as_array();
-    let values = match view.as_slice() {
-        Some(s) => s.to_vec(),
-        None => view.iter().copied().collect(),
-    };
-    Ok((values, n))
+    match view.as_slice() {
+        Some(values) => f(values, n),
+        None => f(&view.iter().copied().collect::<Vec<_>>(), n),
+    }
 }
 
 /// A 1-D array of numbers, or one number (as a single value, with `true`).

@@ -422,7 +422,7 @@ impl Motion {
         self.design.motion.method().name()
     }
 
-    /// The job that made it: `"interpolation"`, `"approximation"` or `"control"`.
+    /// The job that made it: `"interpolation"`, `"approximation"` or `"bspline"`.
     #[getter]
     fn mode(&self) -> &'static str {
         self.design.mode.name()

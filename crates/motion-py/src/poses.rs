@@ -11,7 +11,7 @@ use motion_core::{MotionError as CoreError, ParseProblem, Pose, PoseProblem, ROT
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
-use crate::array::{self, rows};
+use crate::array::{self, with_rows};
 use crate::error::{at, core, error, in_file};
 
 /// Poses with optional timestamps: what `read_poses` returns and what `fit` and
@@ -187,7 +187,8 @@ pub fn poses_arg(
 
 /// Timestamps in seconds, one per pose.
 fn times_arg(times: &Bound<'_, PyAny>, count: usize) -> PyResult<Timestamps> {
-    let (values, n) = rows(times, &[], "times")?;
+    let values = with_rows(times, &[], "times", |v, _| Ok(v.to_vec()))?;
+    let n = values.len();
     if n != count {
         return Err(at(
             "times",
@@ -203,56 +204,59 @@ fn times_arg(times: &Bound<'_, PyAny>, count: usize) -> PyResult<Timestamps> {
 /// Poses from an `(N, 4, 4)` array of matrices (row-major, translation in the last
 /// column, bottom row `0 0 0 1`), checked as KITTI rotations are.
 fn from_matrices(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Pose>> {
-    let (values, _) = rows(obj, &[4, 4], "poses")?;
-    values
-        .chunks_exact(16)
-        .enumerate()
-        .map(|(index, m)| {
-            let invalid = |problem: String| error(format!("poses[{index}]: {problem}"));
-            if !m.iter().all(|x| x.is_finite()) {
-                return Err(invalid(
-                    PoseProblem::NonFinite { part: "matrix" }.to_string(),
-                ));
-            }
-            if m[12..] != [0.0, 0.0, 0.0, 1.0] {
-                return Err(invalid(format!(
-                    "the bottom row is {:?}: a rigid transform's is [0, 0, 0, 1]",
-                    &m[12..]
-                )));
-            }
-            let r = Matrix3::new(m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]);
-            let t = Vector3::new(m[3], m[7], m[11]);
-            Pose::try_from_rotation_matrix(&r, t, ROTATION_TOLERANCE).map_err(
-                |(deviation, determinant)| {
-                    invalid(
-                        ParseProblem::NotARotation {
-                            deviation,
-                            determinant,
-                        }
-                        .to_string(),
-                    )
-                },
-            )
-        })
-        .collect()
+    with_rows(obj, &[4, 4], "poses", |values, _| {
+        values
+            .chunks_exact(16)
+            .enumerate()
+            .map(|(index, m)| {
+                let invalid = |problem: String| error(format!("poses[{index}]: {problem}"));
+                if !m.iter().all(|x| x.is_finite()) {
+                    return Err(invalid(
+                        PoseProblem::NonFinite { part: "matrix" }.to_string(),
+                    ));
+                }
+                if m[12..] != [0.0, 0.0, 0.0, 1.0] {
+                    return Err(invalid(format!(
+                        "the bottom row is {:?}: a rigid transform's is [0, 0, 0, 1]",
+                        &m[12..]
+                    )));
+                }
+                let r = Matrix3::new(m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]);
+                let t = Vector3::new(m[3], m[7], m[11]);
+                Pose::try_from_rotation_matrix(&r, t, ROTATION_TOLERANCE).map_err(
+                    |(deviation, determinant)| {
+                        invalid(
+                            ParseProblem::NotARotation {
+                                deviation,
+                                determinant,
+                            }
+                            .to_string(),
+                        )
+                    },
+                )
+            })
+            .collect()
+    })
 }
 
 /// Poses from quaternions `(N, 4)` `x y z w` (normalised, as files are read) and
 /// translations `(N, 3)`.
 fn from_pair(q: &Bound<'_, PyAny>, t: &Bound<'_, PyAny>) -> PyResult<Vec<Pose>> {
-    let (qs, n) = rows(q, &[4], "quaternions")?;
-    let (ts, m) = rows(t, &[3], "translations")?;
-    if n != m {
-        return Err(error(format!(
-            "poses: {n} quaternions but {m} translations: give one of each per pose"
-        )));
-    }
-    qs.chunks_exact(4)
-        .zip(ts.chunks_exact(3))
-        .enumerate()
-        .map(|(index, (q, t))| {
-            Pose::try_from_xyzw([q[0], q[1], q[2], q[3]], [t[0], t[1], t[2]])
-                .map_err(|problem| core(CoreError::InvalidPose { index, problem }))
+    with_rows(q, &[4], "quaternions", |qs, n| {
+        with_rows(t, &[3], "translations", |ts, m| {
+            if n != m {
+                return Err(error(format!(
+                    "poses: {n} quaternions but {m} translations: give one of each per pose"
+                )));
+            }
+            qs.chunks_exact(4)
+                .zip(ts.chunks_exact(3))
+                .enumerate()
+                .map(|(index, (q, t))| {
+                    Pose::try_from_xyzw([q[0], q[1], q[2], q[3]], [t[0], t[1], t[2]])
+                        .map_err(|problem| core(CoreError::InvalidPose { index, problem }))
+                })
+                .collect()
         })
-        .collect()
+    })
 }
