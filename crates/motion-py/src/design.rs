@@ -4,6 +4,7 @@ use motion_args::{
     ControlDesignArgs, CurveArgs, FitDesignArgs, Weights, resolve_control, resolve_fit,
 };
 use motion_core::Method;
+use motion_core::bspline::Smoothing;
 use motion_core::design::{
     KnotPlacement, Parametrization, Tolerance, control_motion, fit as core_fit, fit_within,
     parse_weights,
@@ -27,7 +28,8 @@ use crate::poses::poses_arg;
 /// time with timestamps, else chord), `knots` (`"uniform"`, `"average"` (default) or
 /// the whole clamped vector), `free_ends`, `align` (the CLI's `--no-align` is
 /// `align=False`), `radius`, `tolerance` (`T` or `(T, DEG)`: the fewest control
-/// points whose residuals stay within).
+/// points whose residuals stay within), `smooth` (a weight `lambda >= 0` on the
+/// bending energy, or `"auto"` for the one generalized cross-validation chooses).
 ///
 /// >>> import numpy as np, rational_motion as rm
 /// >>> q = np.array([[0, 0, 0, 1], [0, 0, 0.38, 0.92], [0, 0, 0.71, 0.71]])
@@ -40,7 +42,7 @@ use crate::poses::poses_arg;
 ///
 /// Raises `MotionError` (a `ValueError`) for bad poses or options.
 #[pyfunction]
-#[pyo3(signature = (poses, times=None, *, degree=None, ctrl=None, method=None, params=None, knots=None, free_ends=false, align=true, radius=None, tolerance=None))]
+#[pyo3(signature = (poses, times=None, *, degree=None, ctrl=None, method=None, params=None, knots=None, free_ends=false, align=true, radius=None, smooth=None, tolerance=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn fit(
     py: Python<'_>,
@@ -54,6 +56,7 @@ pub fn fit(
     free_ends: bool,
     align: bool,
     radius: Option<f64>,
+    smooth: Option<&Bound<'_, PyAny>>,
     tolerance: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Motion> {
     let (poses, timestamps) = poses_arg(poses, times)?;
@@ -64,6 +67,7 @@ pub fn fit(
             .map(|p| p.parse::<Parametrization>().map_err(|e| at("params", e)))
             .transpose()?,
         free_ends,
+        smooth: smooth.map(smooth_arg).transpose()?,
     };
     let tolerance = tolerance.map(tolerance_arg).transpose()?;
     if tolerance.is_some() && ctrl.is_some() {
@@ -153,6 +157,20 @@ fn curve_args(
         radius,
         knots: knots.map(knots_arg).transpose()?,
     })
+}
+
+/// `"auto"` or a number `lambda >= 0` (the CLI's `--smooth LAMBDA|auto`).
+fn smooth_arg(smooth: &Bound<'_, PyAny>) -> PyResult<Smoothing> {
+    if let Ok(s) = smooth.cast::<PyString>() {
+        return s
+            .to_cow()?
+            .parse::<Smoothing>()
+            .map_err(|e| at("smooth", e));
+    }
+    let lambda: f64 = smooth
+        .extract()
+        .map_err(|_| at("smooth", "give a number lambda >= 0 or \"auto\""))?;
+    Ok(Smoothing::Fixed(lambda))
 }
 
 /// `"uniform"`, `"average"`, `"v0,v1,..."` or a sequence of numbers.

@@ -32,6 +32,12 @@ pub fn core(e: CoreError) -> PyErr {
         CoreError::ControlCountOutOfRange { .. } => Some("ctrl"),
         CoreError::InvalidRadius { .. } => Some("radius"),
         CoreError::InvalidResolution { .. } => Some("resolution"),
+        CoreError::InvalidDuration { .. } => Some("duration"),
+        CoreError::InsertKnot { .. } => Some("insert"),
+        CoreError::SmoothingDegree { .. }
+        | CoreError::InvalidSmoothing { .. }
+        | CoreError::SmoothingSingular { .. } => Some("smooth"),
+        CoreError::ToleranceWithSmoothing => Some("tolerance with smooth"),
         CoreError::MissingTimestamps => Some("params=\"time\""),
         _ => None,
     };

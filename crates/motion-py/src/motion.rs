@@ -6,10 +6,13 @@ use std::sync::OnceLock;
 
 use motion_core::design::{Design, Residuals};
 use motion_core::imu::{DEFAULT_GRAVITY, ImuNoise, ImuOptions, simulate};
-use motion_core::io::{Export, OutputFormat, Time, TimeSpan, parse_motion, write_motion};
+use motion_core::io::{
+    Export, OutputFormat, SampleTimes, TimeSpan, Timestamps, parse_motion, write_motion,
+};
 use motion_core::nalgebra::Vector3;
 use motion_core::{DEFAULT_RESOLUTION, DerivativeOrder, Frame, Pose};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 use crate::array::{self, vector};
 use crate::error::{at, core, error};
@@ -135,24 +138,10 @@ impl Motion {
             )
         })?;
         let (seconds, _) = vector(times, what)?;
-        seconds
-            .iter()
-            .enumerate()
-            .map(|(k, &s)| {
-                let tau = Time::Seconds(s);
-                if !span.contains(tau) {
-                    return Err(at(
-                        what,
-                        format!(
-                            "time {k} ({s} s) lies outside the motion's span [{}, {}] s",
-                            span.first.as_seconds(),
-                            span.last.as_seconds()
-                        ),
-                    ));
-                }
-                Ok(span.parameter(tau))
-            })
-            .collect()
+        let times = Timestamps::from_seconds(seconds).map_err(|e| at(what, e))?;
+        // the CLI's --at: the data parameters' own formula, times outside refused
+        let sampled = SampleTimes::at(&times, span, false).map_err(|e| at(what, e))?;
+        Ok(sampled.parameters().to_vec())
     }
 
     /// Frames at `us` with the derivatives `order` asks for, without the GIL.
@@ -487,6 +476,23 @@ impl Motion {
             .flat_map(|r| [r.translation, r.rotation_deg])
             .collect();
         array::table(py, values, 2).map(Some)
+    }
+
+    /// The smoothing of a smoothed fit (`smooth=`): a dict with `lambda`, `gcv`
+    /// (`None` where undefined), `rss`, `trace` (`tr H`) and `data_terms`; `None` for
+    /// fits without smoothing and the control-point motion.
+    #[getter]
+    fn smoothing<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(s) = &self.design.smoothing else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        d.set_item("lambda", s.lambda)?;
+        d.set_item("gcv", s.gcv)?;
+        d.set_item("rss", s.rss)?;
+        d.set_item("trace", s.trace)?;
+        d.set_item("data_terms", s.data_terms)?;
+        Ok(Some(d))
     }
 
     /// Indices of the poses whose quaternion sign hemisphere alignment flipped.

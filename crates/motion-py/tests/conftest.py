@@ -15,7 +15,8 @@ POSES = ROOT / "assets" / "poses.txt"
 
 
 def _cli_path():
-    """motion-cli: $MOTION_CLI, else the debug build in $CARGO_TARGET_DIR (or target/), built if missing."""
+    """motion-cli: $MOTION_CLI, else the debug build in $CARGO_TARGET_DIR (or target/),
+    brought up to date by cargo (a no-op when it is) so that a stale binary never answers."""
     given = os.environ.get("MOTION_CLI")
     if given:
         return pathlib.Path(given)
@@ -23,11 +24,11 @@ def _cli_path():
     if not target.is_absolute():
         target = ROOT / target
     exe = target / "debug" / ("motion-cli.exe" if os.name == "nt" else "motion-cli")
-    if not exe.exists():
-        cargo = shutil.which("cargo")
-        if cargo is None:
-            pytest.skip("motion-cli is not built and cargo is not on PATH")
-        subprocess.run([cargo, "build", "-p", "motion-cli"], cwd=ROOT, check=True)
+    cargo = shutil.which("cargo")
+    if cargo is not None:
+        subprocess.run([cargo, "build", "--quiet", "-p", "motion-cli"], cwd=ROOT, check=True)
+    elif not exe.exists():
+        pytest.skip("motion-cli is not built and cargo is not on PATH")
     return exe
 
 

@@ -102,6 +102,11 @@ BAD_OPTIONS = [
     ({"tolerance": (0.1, float("nan"))}, "tolerance: angle tolerance"),
     ({"tolerance": (1, 2, 3)}, "tolerance: give T or"),
     ({"tolerance": 0.1, "ctrl": 3}, "tolerance: the tolerance chooses the number of control points"),
+    ({"tolerance": 0.1, "smooth": 1.0}, "tolerance with smooth: "),
+    ({"smooth": -1.0}, "smooth: "),
+    ({"smooth": "lots"}, "smooth: "),
+    ({"smooth": [1.0]}, "smooth: give a number"),
+    ({"smooth": 1.0, "degree": 1}, "smooth: "),
     ({"params": "time"}, "params=\"time\": "),
     ({"times": [0, 1, 2]}, "times: 3 timestamps"),
     ({"times": [0, 1, float("nan"), 3]}, "times: pose 2: the timestamp holds a NaN"),
@@ -160,8 +165,9 @@ def test_bad_sampling():
 
 def test_timed_sampling_errors():
     m = rm.fit((Q, T), [10.0, 11, 12, 13])
-    raises(m.at_times, [9.0], match=r"times: time 0 \(9 s\) lies outside the motion's span \[10, 13\] s")
-    raises(m.at_times, [10.0, float("nan")], match="time 1")
+    message = raises(m.at_times, [9.0, 10.5, 14.0], match=r"^times: ")
+    assert "9" in message and "2 of 3" in message, message
+    raises(m.at_times, [10.0, float("nan")], match="times: pose 1: the timestamp holds a NaN")
     raises(m.imu, [10.0, 11.0], duration=3.0, match="duration: ")
     raises(m.imu, [12.0, 11.0], noise=[1e-4, 1e-3, 0, 0])  # noise needs increasing times
 

@@ -129,3 +129,48 @@ def test_parse_errors_are_placed_as_the_cli_places_them(cli, tmp_path):
         rm.read_poses(bad)
     assert str(e.value) == p.stderr.strip().removeprefix("error: ")
     assert f"{bad}:2:" in str(e.value)
+
+
+@pytest.mark.parametrize(
+    "args,kwargs",
+    [
+        (["--smooth", "1e-3"], {"smooth": 1e-3}),
+        (["--smooth", "auto", "--ctrl", "50"], {"smooth": "auto", "ctrl": 50}),
+        (["--smooth", "0.5", "--free-ends", "--method", "polar"], {"smooth": 0.5, "free_ends": True, "method": "polar"}),
+    ],
+)
+def test_smoothed_fits_equal_the_clis(cli, tum_file, args, kwargs):
+    import json
+
+    out = cli("fit", *args, "--format", "json", tum_file).stdout
+    motion = rm.fit(rm.read_poses(tum_file), **kwargs)
+    assert motion.to_json() == out
+    saved = json.loads(out)
+    s = motion.smoothing
+    assert s is not None and s["lambda"] > 0
+    assert saved["smoothing"]["lambda"] == s["lambda"]
+    assert saved["smoothing"]["gcv"] == s["gcv"]
+    assert saved["mode"] == motion.mode == "approximation"
+    assert rm.fit(rm.read_poses(tum_file)).smoothing is None
+
+
+def test_refine_and_sample_of_a_saved_motion_equal_the_clis(cli, tum_file, tmp_path):
+    saved = tmp_path / "m.json"
+    cli("fit", "--ctrl", "30", "-o", saved, tum_file)
+    motion = rm.Motion.from_json(saved.read_text())
+    out = cli("refine", "--insert", "0.25,0.5,0.5", "--format", "json", saved).stdout
+    assert motion.refine(insert=[0.25, 0.5, 0.5]).to_json() == out
+    cli("sample", "--resolution", "23", "--velocities", "-o", tmp_path / "cli.csv", saved)
+    motion.write(tmp_path / "py.csv", resolution=23, velocities=True)
+    assert (tmp_path / "py.csv").read_bytes() == (tmp_path / "cli.csv").read_bytes()
+    cli("sample", "--resolution", "9", "-o", tmp_path / "cli.glb", saved)
+    motion.write(tmp_path / "py.glb", resolution=9)
+    assert (tmp_path / "py.glb").read_bytes() == (tmp_path / "cli.glb").read_bytes()
+
+
+def test_smooth_errors_carry_the_clis_message(cli, poses_file):
+    p = cli("fit", "--smooth", "-1", poses_file, check=False)
+    assert p.returncode == 1
+    with pytest.raises(rm.MotionError) as e:
+        rm.fit(rm.read_poses(poses_file), smooth=-1.0)
+    assert str(e.value) == "smooth: " + p.stderr.strip().removeprefix("error: --smooth: ")

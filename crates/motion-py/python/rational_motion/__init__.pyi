@@ -64,6 +64,7 @@ def fit(
     free_ends: bool = False,
     align: bool = True,
     radius: Optional[float] = None,
+    smooth: Optional[Union[float, Literal["auto"]]] = None,
     tolerance: Optional[Union[float, Tuple[float, float]]] = None,
 ) -> Motion:
     """Interpolates (ctrl = number of poses, the default) or approximates the poses."""
@@ -139,6 +140,9 @@ class Motion:
     @property
     def residuals(self) -> Optional[_Array]:
         """(N, 2): translation error, rotation error in degrees."""
+    @property
+    def smoothing(self) -> Optional[dict[str, Optional[float]]]:
+        """lambda, gcv, rss, trace, data_terms of a smoothed fit."""
     @property
     def flipped(self) -> list[int]: ...
     @property
