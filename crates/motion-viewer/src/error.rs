@@ -61,6 +61,9 @@ pub enum ViewerError {
     /// The motion to export is hidden or not computed.
     #[error("the {0} motion is not shown or not computed")]
     NotComputed(&'static str),
+    /// A scene export with no motion shown and computed.
+    #[error("no motion is shown and computed: nothing to export")]
+    NothingToExport,
     /// The shown file cannot be watched for changes.
     #[error("cannot watch {}: {error}", dir.display())]
     Watch {

@@ -873,3 +873,56 @@ fn free_ends_space_weights_and_body_size_controls_work() {
     let after = h.state_mut().scene().body_size;
     assert!(after > before * 3.0, "{before} -> {after}");
 }
+
+#[test]
+fn the_gltf_export_holds_every_shown_motion_and_the_data_poses() {
+    let dir = temp_dir();
+    let mut h = harness();
+    // the scene checkbox appears with a glTF format
+    click(&mut h, Role::ComboBox, "as");
+    click_label(&mut h, "glb");
+    assert_eq!(h.state().export.format, motion_core::io::OutputFormat::Glb);
+    reveal(
+        &mut h,
+        Role::CheckBox,
+        "Every shown motion in one file, with the data poses",
+    );
+    assert!(h.state().export.is_scene());
+    let shown: Vec<MotionKind> = MotionKind::ALL
+        .into_iter()
+        .filter(|k| h.state().motion(*k).is_some())
+        .collect();
+    assert_eq!(shown.len(), 2, "the default view shows the two fits");
+    for name in ["all.glb", "all.gltf"] {
+        let path = dir.path().join(name);
+        let note = h.state().export_scene(&path).unwrap();
+        assert!(
+            note.contains("2 motions") && note.contains("4 data poses"),
+            "{note}"
+        );
+        let gltf = gltf::Gltf::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+        let names: Vec<_> = gltf
+            .animations()
+            .map(|a| a.name().unwrap().to_owned())
+            .collect();
+        let want: Vec<_> = shown.iter().map(|k| k.label().to_owned()).collect();
+        assert_eq!(
+            names, want,
+            "one animation per shown motion, named after it"
+        );
+        let markers = gltf
+            .nodes()
+            .filter(|n| n.name().is_some_and(|s| s.starts_with("data poses ")))
+            .count();
+        assert_eq!(markers, 4);
+    }
+    // nothing but the two files: no temporary left behind
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 2);
+    // with every motion hidden there is nothing to write, and nothing is written
+    for kind in shown {
+        *h.state_mut().settings.layers.get_mut(kind.layer()) = false;
+    }
+    let path = dir.path().join("none.glb");
+    assert!(h.state().export_scene(&path).is_err());
+    assert!(!path.exists());
+}

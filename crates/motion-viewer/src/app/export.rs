@@ -78,7 +78,7 @@ impl ViewerApp {
             velocities: false,
             time_span,
             residuals: result.residuals.as_ref(),
-            gltf: Default::default(),
+            gltf: self.gltf_options(),
         };
         write_atomically(path, |out| Ok(write_motion(format, &export, out)?))?;
         Ok(format!(

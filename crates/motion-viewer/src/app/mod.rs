@@ -3,6 +3,7 @@
 
 pub mod compute;
 pub mod export;
+pub mod gltf_export;
 pub mod scene;
 pub mod state;
 
@@ -54,8 +55,17 @@ pub enum GizmoDrag {
 pub struct ExportChoice {
     /// Which motion.
     pub kind: MotionKind,
-    /// CSV, JSON or TUM.
+    /// CSV, JSON, TUM, EuRoC or glTF.
     pub format: OutputFormat,
+    /// For glTF: every shown motion and the data poses in one file.
+    pub scene: bool,
+}
+
+impl ExportChoice {
+    /// Whether the export is one glTF file of every shown motion.
+    pub fn is_scene(&self) -> bool {
+        self.scene && matches!(self.format, OutputFormat::Glb | OutputFormat::Gltf)
+    }
 }
 
 /// Per-motion state: the last result or error, and the job in flight.
@@ -196,6 +206,7 @@ impl ViewerApp {
             export: ExportChoice {
                 kind: MotionKind::DualQuat,
                 format: OutputFormat::Csv,
+                scene: true,
             },
             gizmo: None,
             frame_request: persisted.camera.is_none(),
@@ -277,6 +288,9 @@ impl ViewerApp {
             .map(Path::to_path_buf);
         let name = match purpose {
             Purpose::Open => String::new(),
+            Purpose::Export if self.export.is_scene() => {
+                format!("motions.{}", self.export.format.name())
+            }
             Purpose::Export => format!(
                 "motion-{}.{}",
                 self.export.kind.name(),
@@ -449,6 +463,10 @@ impl ViewerApp {
             if let (Some(purpose), Some(path)) = (purpose, answer) {
                 match purpose {
                     Purpose::Open => self.open_path(path),
+                    Purpose::Export if self.export.is_scene() => {
+                        self.status =
+                            Some(self.export_scene(&path).unwrap_or_else(|e| e.to_string()))
+                    }
                     Purpose::Export => {
                         let written =
                             self.export_motion(self.export.kind, self.export.format, &path);

@@ -62,6 +62,9 @@ pub fn open(
                     .add_filter("CSV", &["csv"])
                     .add_filter("JSON", &["json"])
                     .add_filter("TUM", &["tum", "txt"])
+                    .add_filter("EuRoC", &["csv"])
+                    .add_filter("glTF binary", &["glb"])
+                    .add_filter("glTF", &["gltf"])
                     .save_file(),
                 Purpose::SavePoses => dialog.set_file_name(&name).save_file(),
             };

@@ -629,7 +629,11 @@ fn export(app: &mut ViewerApp, ui: &mut Ui) {
             })
             .response
             .labelled_by(label.id);
-        let ready = app.motion(app.export.kind).is_some();
+        let ready = if app.export.is_scene() {
+            shown.iter().any(|k| app.motion(*k).is_some())
+        } else {
+            app.motion(app.export.kind).is_some()
+        };
         if ui
             .add_enabled(ready, egui::Button::new("Export…"))
             .clicked()
@@ -637,6 +641,16 @@ fn export(app: &mut ViewerApp, ui: &mut Ui) {
             app.open_dialog(Purpose::Export);
         }
     });
+    if matches!(app.export.format, OutputFormat::Glb | OutputFormat::Gltf) {
+        ui.checkbox(
+            &mut app.export.scene,
+            "Every shown motion in one file, with the data poses",
+        )
+        .on_hover_text(
+            "each motion its own node and animation, named and coloured as here; \
+             the data poses as static markers",
+        );
+    }
 }
 
 fn view(app: &mut ViewerApp, ui: &mut Ui) {

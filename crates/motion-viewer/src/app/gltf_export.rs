@@ -1,0 +1,262 @@
+//! Every shown motion in one glTF file: each its own node and animation, named and
+//! coloured as in the view, with the data poses as static markers (docs/math.md §13),
+//! written through core's [`write_gltf`] and put in place atomically.
+
+use std::path::Path;
+
+use motion_core::design::Parametrization;
+use motion_core::io::{
+    AnimatedBody, AnimationKeys, GltfContainer, GltfScene, Markers, TimeSpan, write_gltf,
+};
+use motion_core::{MotionError, Pose};
+
+use super::compute::MotionResult;
+use super::export::write_atomically;
+use crate::error::ViewerError;
+use crate::layers::{Layer, MotionKind};
+use crate::render::UpAxis;
+
+/// What goes into a scene file besides the motions.
+#[derive(Debug, Clone, Copy)]
+pub struct SceneExport<'a> {
+    /// The data poses, written as static markers (empty: none).
+    pub data: &'a [Pose],
+    /// `(tau_0, tau_m)` of the input, for motions fitted with time parameters: their key
+    /// times are `tau - tau_0`.
+    pub time_span: Option<TimeSpan>,
+    /// Seconds from `u = 0` to `u = 1` for the other motions.
+    pub duration: f64,
+    /// The world's up axis.
+    pub up: UpAxis,
+}
+
+/// glTF's container for an output path: `.gltf` is JSON, anything else binary `.glb`.
+pub fn container_for(path: &Path) -> GltfContainer {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("gltf") => GltfContainer::Gltf,
+        _ => GltfContainer::Glb,
+    }
+}
+
+/// The glTF file of `motions` (each at its own resolution), in `container`.
+///
+/// # Errors
+/// A motion whose frames cannot be sampled, an invalid `duration`
+/// ([`MotionError::InvalidDuration`]), and the errors of [`write_gltf`].
+pub fn scene_bytes(
+    motions: &[&MotionResult],
+    scene: &SceneExport,
+    container: GltfContainer,
+) -> Result<Vec<u8>, MotionError> {
+    let duration = scene.duration;
+    if !(duration > 0.0 && duration.is_finite()) {
+        return Err(MotionError::InvalidDuration { value: duration });
+    }
+    let mut keys = Vec::with_capacity(motions.len());
+    for result in motions {
+        let timed = result.spec.fit_options().map(|o| o.params) == Some(Parametrization::Time);
+        let seconds = match scene.time_span.filter(|_| timed) {
+            Some(s) => s.seconds(),
+            None => duration,
+        };
+        let sampled =
+            AnimationKeys::sample(&result.design.motion, result.spec.resolution, seconds)?;
+        keys.push((result.spec.kind, sampled));
+    }
+    let bodies: Vec<AnimatedBody> = keys
+        .iter()
+        .map(|(kind, sampled)| AnimatedBody {
+            name: body_name(*kind),
+            colour: kind.colour(),
+            times: &sampled.times,
+            poses: &sampled.poses,
+        })
+        .collect();
+    let markers = [Markers {
+        name: "data poses",
+        colour: Layer::Data.colour(),
+        poses: scene.data,
+    }];
+    let markers: &[Markers] = if scene.data.is_empty() { &[] } else { &markers };
+    let mut out = Vec::new();
+    write_gltf(
+        &GltfScene {
+            bodies: &bodies,
+            markers,
+            up: core_up(scene.up),
+        },
+        container,
+        &mut out,
+    )?;
+    Ok(out)
+}
+
+/// The name of a motion's node and animation: the panel's name of its layer.
+pub fn body_name(kind: MotionKind) -> &'static str {
+    kind.label()
+}
+
+/// The viewer's up axis as core's.
+fn core_up(up: UpAxis) -> motion_core::io::UpAxis {
+    match up {
+        UpAxis::PlusZ => motion_core::io::UpAxis::PlusZ,
+        UpAxis::PlusY => motion_core::io::UpAxis::PlusY,
+        UpAxis::MinusY => motion_core::io::UpAxis::MinusY,
+    }
+}
+
+impl super::ViewerApp {
+    /// How a glTF export of this view is timed and oriented: playback's seconds per
+    /// pass for motions without time parameters, the view's up axis.
+    pub fn gltf_options(&self) -> motion_core::io::GltfOptions {
+        motion_core::io::GltfOptions {
+            duration: f64::from(self.settings.play_seconds),
+            up: core_up(self.settings.up),
+        }
+    }
+
+    /// Writes every shown, computed motion and the data poses (when shown) to `path`
+    /// as one glTF file (`.gltf`: JSON, else binary), atomically.
+    ///
+    /// # Errors
+    /// [`ViewerError::NothingToExport`] without a shown, computed motion,
+    /// [`ViewerError::Write`] when the file cannot be written (the old one stays).
+    pub fn export_scene(&self, path: &Path) -> Result<String, ViewerError> {
+        let motions: Vec<&MotionResult> = MotionKind::ALL
+            .into_iter()
+            .filter_map(|k| self.motion(k).map(|r| r.as_ref()))
+            .collect();
+        if motions.is_empty() {
+            return Err(ViewerError::NothingToExport);
+        }
+        let data: &[Pose] = if self.settings.layers.get(Layer::Data) {
+            &self.doc.poses
+        } else {
+            &[]
+        };
+        let options = self.gltf_options();
+        let scene = SceneExport {
+            data,
+            time_span: self.doc.trajectory.time_span(),
+            duration: options.duration,
+            up: self.settings.up,
+        };
+        write_atomically(path, |out| {
+            let bytes = scene_bytes(&motions, &scene, container_for(path))?;
+            Ok(out.write_all(&bytes)?)
+        })?;
+        let names: Vec<&str> = motions.iter().map(|r| r.spec.kind.label()).collect();
+        Ok(format!(
+            "wrote {} motions ({}) and {} data poses to {}",
+            motions.len(),
+            names.join(", "),
+            data.len(),
+            path.display()
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::app::compute::{JobSpec, compute};
+    use crate::app::state::{Document, Settings};
+
+    fn results() -> (Document, Vec<MotionResult>) {
+        let doc = Document::bundled();
+        let settings = Settings {
+            resolution: 20,
+            ..Default::default()
+        };
+        let results = MotionKind::ALL
+            .into_iter()
+            .map(|kind| {
+                let spec = JobSpec::new(kind, &settings, doc.poses.len(), false, 0);
+                compute(&spec, &doc.poses, None).unwrap()
+            })
+            .collect();
+        (doc, results)
+    }
+
+    #[test]
+    fn containers_follow_the_extension() {
+        assert_eq!(container_for(Path::new("a.gltf")), GltfContainer::Gltf);
+        assert_eq!(container_for(Path::new("a.GLTF")), GltfContainer::Gltf);
+        assert_eq!(container_for(Path::new("a.glb")), GltfContainer::Glb);
+        assert_eq!(container_for(Path::new("a")), GltfContainer::Glb);
+    }
+
+    #[test]
+    fn a_bad_duration_is_refused_before_anything_is_written() {
+        let (doc, results) = results();
+        let refs: Vec<_> = results.iter().collect();
+        for duration in [0.0, -1.0, f64::NAN] {
+            let scene = SceneExport {
+                data: &doc.poses,
+                time_span: None,
+                duration,
+                up: UpAxis::PlusZ,
+            };
+            let e = scene_bytes(&refs, &scene, GltfContainer::Glb).unwrap_err();
+            assert!(matches!(e, MotionError::InvalidDuration { .. }), "{e}");
+        }
+    }
+
+    #[test]
+    fn every_motion_is_its_own_animation_and_the_keys_are_its_frames() {
+        let (doc, results) = results();
+        let refs: Vec<_> = results.iter().collect();
+        // +y: glTF's axes are the world's, so the keys are the motion's own numbers
+        let scene = SceneExport {
+            data: &doc.poses,
+            time_span: None,
+            duration: 3.0,
+            up: UpAxis::PlusY,
+        };
+        for container in [GltfContainer::Glb, GltfContainer::Gltf] {
+            let bytes = scene_bytes(&refs, &scene, container).unwrap();
+            let gltf = gltf::Gltf::from_slice(&bytes).unwrap();
+            let animations: Vec<_> = gltf.animations().collect();
+            assert_eq!(animations.len(), 3);
+            let markers = gltf
+                .nodes()
+                .filter(|n| n.name().is_some_and(|s| s.starts_with("data poses ")))
+                .count();
+            assert_eq!(markers, doc.poses.len());
+            // the keys themselves from the binary chunk (the JSON form embeds the same
+            // buffer as base64)
+            let Some(buffer) = gltf.blob.clone() else {
+                assert_eq!(container, GltfContainer::Gltf);
+                continue;
+            };
+            for (animation, result) in animations.iter().zip(&results) {
+                assert_eq!(animation.name(), Some(result.spec.kind.label()));
+                let node = gltf
+                    .nodes()
+                    .find(|n| n.name() == Some(result.spec.kind.label()))
+                    .expect("a node named after the motion");
+                let translation = animation
+                    .channels()
+                    .find(|c| c.target().property() == gltf::animation::Property::Translation)
+                    .unwrap();
+                assert_eq!(translation.target().node().index(), node.index());
+                let reader = translation.reader(|_| Some(&buffer));
+                let times: Vec<f32> = reader.read_inputs().unwrap().collect();
+                assert_eq!(times.len(), 21);
+                assert_eq!(times[20], 3.0);
+                let Some(gltf::animation::util::ReadOutputs::Translations(t)) =
+                    reader.read_outputs()
+                else {
+                    panic!("translations");
+                };
+                for (z, key) in t.enumerate() {
+                    let want = result.design.motion.pose_at(z as f64 / 20.0).unwrap();
+                    let want = want.translation();
+                    for c in 0..3 {
+                        assert!((f64::from(key[c]) - want[c]).abs() < 1e-5, "{z} {c}");
+                    }
+                }
+            }
+        }
+    }
+}
