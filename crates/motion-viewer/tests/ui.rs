@@ -926,3 +926,109 @@ fn the_gltf_export_holds_every_shown_motion_and_the_data_poses() {
     assert!(h.state().export_scene(&path).is_err());
     assert!(!path.exists());
 }
+
+/// Every matrix of `motion` at `resolution`, as rows of 16.
+fn matrices(motion: &motion_core::Motion, resolution: usize) -> Vec<[f64; 16]> {
+    motion
+        .sample(resolution)
+        .unwrap()
+        .iter()
+        .map(|m| m.as_slice().try_into().unwrap())
+        .collect()
+}
+
+#[test]
+fn inserting_a_knot_adds_a_control_pose_keeps_the_motion_and_the_pose_drags() {
+    for method in ["dq", "polar"] {
+        let args = Args::try_parse_from_cli(&[
+            "--show",
+            "data,polygon,bspline",
+            "--method",
+            method,
+            "--weights",
+            "1,2,1,0.5",
+        ]);
+        let mut h = harness_with(args);
+        h.state_mut().playback.u = 0.37;
+        settle(&mut h);
+        let before = h.state().motion(MotionKind::BSpline).unwrap().clone();
+        let count = before.control_poses.len();
+        click(&mut h, Role::Button, "Insert knot at playback position");
+        let app = h.state();
+        let after = app.motion(MotionKind::BSpline).unwrap().clone();
+        assert_eq!(
+            after.control_poses.len(),
+            count + 1,
+            "{method}: one more pose"
+        );
+        let knots = after.design.motion.curve().knots().as_slice();
+        assert_eq!(knots.iter().filter(|&&k| k == 0.37).count(), 1);
+        for (a, b) in matrices(&before.design.motion, 400)
+            .iter()
+            .zip(&matrices(&after.design.motion, 400))
+        {
+            for (x, y) in a.iter().zip(b) {
+                assert!((x - y).abs() < 1e-9, "{method}: the same motion");
+            }
+        }
+        let index = app
+            .selected_control
+            .expect("the new control pose is selected");
+        assert_eq!(app.selected, None);
+        assert!(app.status.as_deref().unwrap().contains("the same motion"));
+
+        // drag the selected control pose's gizmo arrow: the motion changes
+        let rect = app.view_rect.unwrap();
+        let moved_from = h.state().control_pose(index).unwrap();
+        let app = h.state_mut();
+        let scene = app.scene();
+        let g = motion_viewer::ui::view::gizmo(app, rect, scene.radius(), scene.body_size)
+            .expect("a gizmo on the control pose");
+        let axis = (0..3)
+            .find(|&i| {
+                g.tips[i].is_some_and(|tip| {
+                    let far = tip + (tip - g.centre).normalized() * 60.0;
+                    (tip - g.centre).length() > 20.0 && rect.shrink(5.0).contains(far)
+                })
+            })
+            .expect("an arrow with room to drag");
+        let tip = g.tips[axis].unwrap();
+        let dir = (tip - g.centre).normalized();
+        drag(&mut h, tip - dir * 3.0, tip + dir * 60.0);
+        settle(&mut h);
+        let app = h.state();
+        let moved_to = app.control_pose(index).unwrap();
+        let (a, b) = (moved_from.translation(), moved_to.translation());
+        assert!(
+            b[axis] - a[axis] > 0.1,
+            "{method}: moved along {axis}: {a:?} -> {b:?}"
+        );
+        assert!(
+            moved_to.angle_to(&moved_from) < 1e-9,
+            "a move does not turn it"
+        );
+        let dragged = app.motion(MotionKind::BSpline).unwrap();
+        assert_eq!(dragged.control_poses.len(), count + 1);
+        let changed = matrices(&after.design.motion, 400)
+            .iter()
+            .zip(&matrices(&dragged.design.motion, 400))
+            .map(|(x, y)| {
+                (x[12] - y[12])
+                    .abs()
+                    .max((x[13] - y[13]).abs())
+                    .max((x[14] - y[14]).abs())
+            })
+            .fold(0.0, f64::max);
+        assert!(
+            changed > 1e-3,
+            "{method}: the motion follows the moved pose ({changed})"
+        );
+        assert!(!app.doc.edited, "the data poses stay as they were");
+
+        // back to the poses as control points
+        click(&mut h, Role::Button, "Poses as control points");
+        let back = h.state().motion(MotionKind::BSpline).unwrap();
+        assert_eq!(back.control_poses.len(), count);
+        assert_eq!(h.state().selected_control, None);
+    }
+}

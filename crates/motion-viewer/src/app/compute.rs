@@ -9,11 +9,14 @@ use std::time::{Duration, Instant};
 
 use glam::Mat4;
 use motion_core::Pose;
-use motion_core::design::{ControlOptions, Design, FitOptions, Residuals, control_motion, fit};
+use motion_core::design::{
+    ControlOptions, Design, FitOptions, Mode, Residuals, control_motion, fit,
+};
 use motion_core::io::Timestamps;
 
 use motion_core::MotionError;
 
+use super::refine::RefinedCurve;
 use super::state::Settings;
 use crate::error::ViewerError;
 use crate::layers::MotionKind;
@@ -74,6 +77,8 @@ pub enum DesignJob {
     Fit(FitOptions),
     /// The poses as control points.
     Control(ControlOptions),
+    /// The control-point motion refined by knot insertion: a stored curve.
+    Refined(Arc<RefinedCurve>),
 }
 
 impl JobSpec {
@@ -147,6 +152,13 @@ pub fn compute(
     let design = match spec.job.clone()? {
         DesignJob::Control(options) => control_motion(poses, &options),
         DesignJob::Fit(options) => fit(poses, timestamps, &options),
+        DesignJob::Refined(curve) => curve.motion().map(|motion| Design {
+            motion,
+            mode: Mode::ControlPoints,
+            params: None,
+            flipped: Vec::new(),
+            smoothing: None,
+        }),
     }?;
     let frames = design
         .motion

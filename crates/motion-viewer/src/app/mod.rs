@@ -4,6 +4,7 @@
 pub mod compute;
 pub mod export;
 pub mod gltf_export;
+pub mod refine;
 pub mod scene;
 pub mod state;
 
@@ -16,7 +17,7 @@ use motion_core::Pose;
 use motion_core::io::OutputFormat;
 
 use self::compute::{Done, Job, JobSpec, MotionResult, Worker};
-use self::scene::{Results, build_scene};
+use self::scene::{Results, build_scene_selecting};
 use self::state::{Document, Persisted, Settings};
 use crate::cli::Args;
 use crate::error::ViewerError;
@@ -89,6 +90,12 @@ pub struct ViewerApp {
     pub camera: OrbitCamera,
     /// The selected data pose.
     pub selected: Option<usize>,
+    /// The selected control pose of the refined control-point motion (then no data
+    /// pose is selected).
+    pub selected_control: Option<usize>,
+    /// The control-point motion refined by knot insertion, while it refines the
+    /// current one.
+    pub net: Option<refine::ControlNet>,
     /// Playback.
     pub playback: Playback,
     /// The last failed load (the data shown stays the last good one).
@@ -150,6 +157,7 @@ struct SceneKey {
     results: u64,
     layers: crate::layers::Layers,
     selected: Option<usize>,
+    selected_control: Option<usize>,
     body_scale: f32,
     max_bodies: usize,
     up: crate::render::UpAxis,
@@ -197,6 +205,8 @@ impl ViewerApp {
             doc: Document::bundled(),
             camera: persisted.camera.unwrap_or_default(),
             selected: None,
+            selected_control: None,
+            net: None,
             playback: Playback::default(),
             load_error: None,
             status: None,
@@ -371,17 +381,24 @@ impl ViewerApp {
 
     /// The spec motion `kind` needs now.
     pub fn spec(&self, kind: MotionKind) -> JobSpec {
-        JobSpec::new(
+        let mut spec = JobSpec::new(
             kind,
             &self.settings,
             self.doc.poses.len(),
             self.doc.timestamps().is_some(),
             self.doc.version,
-        )
+        );
+        if kind == MotionKind::BSpline
+            && let Some(job) = self.refined_job()
+        {
+            spec.job = Ok(job);
+        }
+        spec
     }
 
     /// Queues the shown motions whose inputs changed.
     pub fn request_jobs(&mut self) {
+        self.drop_stale_net();
         for kind in MotionKind::ALL {
             if !self.settings.layers.motion(kind) {
                 continue;
@@ -515,6 +532,7 @@ impl ViewerApp {
             results: self.results_version,
             layers: self.settings.layers,
             selected: self.selected,
+            selected_control: self.selected_control,
             body_scale: self.settings.body_scale,
             max_bodies: self.settings.max_bodies,
             up: self.settings.up,
@@ -522,11 +540,12 @@ impl ViewerApp {
         if self.scene_key.as_ref() != Some(&key) {
             let results: Results = std::array::from_fn(|i| self.motions[i].result.clone());
             let version = self.scene.version + 1;
-            self.scene = Arc::new(build_scene(
+            self.scene = Arc::new(build_scene_selecting(
                 &self.doc.poses,
                 &self.settings,
                 &results,
                 self.selected,
+                self.selected_control,
                 version,
             ));
             self.scene_key = Some(key);

@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use motion_core::Pose;
 
-use super::compute::MotionResult;
+use super::compute::{DesignJob, MotionResult};
 use super::state::Settings;
 use crate::layers::MotionKind;
 use crate::render::scene::{MotionDraw, SceneData, SceneInput, build};
@@ -21,6 +21,18 @@ pub fn build_scene(
     selected: Option<usize>,
     version: u64,
 ) -> SceneData {
+    build_scene_selecting(poses, settings, results, selected, None, version)
+}
+
+/// [`build_scene`] with a selected control pose of the refined control-point motion.
+pub fn build_scene_selecting(
+    poses: &[Pose],
+    settings: &Settings,
+    results: &Results,
+    selected: Option<usize>,
+    selected_control: Option<usize>,
+    version: u64,
+) -> SceneData {
     let motions = MotionKind::ALL
         .into_iter()
         .filter(|k| settings.layers.motion(*k))
@@ -29,12 +41,14 @@ pub fn build_scene(
             kind: r.spec.kind,
             frames: &r.frames,
             control_poses: &r.control_poses,
+            own_controls: matches!(r.spec.job, Ok(DesignJob::Refined(_))),
         })
         .collect();
     build(
         &SceneInput {
             poses,
             selected,
+            selected_control,
             layers: settings.layers,
             motions,
             body_scale: settings.body_scale,

@@ -84,6 +84,9 @@ pub struct MotionDraw<'a> {
     pub frames: &'a [Mat4],
     /// The control points mapped to poses (the control polygon's corners).
     pub control_poses: &'a [Mat4],
+    /// Whether its control poses are its own, editable ones (the control-point
+    /// motion after knot insertion): drawn as bodies with their polygon.
+    pub own_controls: bool,
 }
 
 /// Everything the scene is built from.
@@ -93,6 +96,8 @@ pub struct SceneInput<'a> {
     pub poses: &'a [Pose],
     /// The selected data pose.
     pub selected: Option<usize>,
+    /// The selected control pose of the motion with its own controls.
+    pub selected_control: Option<usize>,
     /// What is shown.
     pub layers: Layers,
     /// The shown motions that were computed.
@@ -286,8 +291,23 @@ pub fn build(input: &SceneInput, version: u64) -> SceneData {
                     .push(mesh_instance(*frame, size * SAMPLE_BODY, colour));
             }
         }
-        // The data polygon already is the control polygon of the control-point motion.
-        if layers.polygon && motion.kind != MotionKind::BSpline {
+        if motion.own_controls {
+            // the refined control-point motion: its control poses, editable
+            for (i, frame) in motion.control_poses.iter().enumerate() {
+                let (colour, scale) = if input.selected_control == Some(i) {
+                    (SELECTED_COLOUR, 1.25)
+                } else {
+                    (colour, 0.8)
+                };
+                data.triads
+                    .push(mesh_instance(*frame, size * TRIAD * 0.8, [1.0; 3]));
+                data.bodies
+                    .push(mesh_instance(*frame, size * scale, colour));
+            }
+        }
+        // The data polygon already is the control polygon of the control-point motion,
+        // unless knots were inserted into it.
+        if (layers.polygon && motion.kind != MotionKind::BSpline) || motion.own_controls {
             let dim = darker(colour, 0.6);
             for w in motion.control_poses.windows(2) {
                 data.segments
@@ -395,6 +415,7 @@ mod tests {
         let input = SceneInput {
             poses: &poses,
             selected: Some(2),
+            selected_control: None,
             layers: Layers::only(&[Layer::Data]),
             motions: vec![],
             body_scale: 1.0,
@@ -422,6 +443,7 @@ mod tests {
         let base = SceneInput {
             poses: &poses,
             selected: None,
+            selected_control: None,
             layers: Layers::NONE,
             motions: vec![],
             body_scale: 1.0,
@@ -436,6 +458,7 @@ mod tests {
                     kind: MotionKind::DualQuat,
                     frames: &frames,
                     control_poses: &frames,
+                    own_controls: false,
                 }],
                 ..base.clone()
             },
@@ -457,6 +480,7 @@ mod tests {
         let input = SceneInput {
             poses: &poses,
             selected: Some(7),
+            selected_control: None,
             layers: Layers::only(&[Layer::Data]),
             motions: vec![],
             body_scale: 1.0,

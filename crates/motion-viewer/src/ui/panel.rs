@@ -289,6 +289,7 @@ fn design(app: &mut ViewerApp, ui: &mut Ui) {
             .labelled_by(label.id);
     });
     weights(app, ui);
+    super::knots::show(app, ui);
 }
 
 /// The knots: a preset, or a vector typed into `draft` (kept while it does not parse,
@@ -524,6 +525,7 @@ fn editing(app: &mut ViewerApp, ui: &mut Ui) {
         let check = ui.checkbox(&mut selected, "Selected pose");
         if check.changed() {
             app.selected = selected.then_some(index.min(count.saturating_sub(1)));
+            app.selected_control = None;
         }
         if selected
             && ui
@@ -591,6 +593,7 @@ fn editing(app: &mut ViewerApp, ui: &mut Ui) {
                 .weak(),
         );
     }
+    super::knots::edit_control(app, ui);
     ui.horizontal(|ui| {
         if ui
             .add_enabled(app.doc.edited, egui::Button::new("Revert edits"))

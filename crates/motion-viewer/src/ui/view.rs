@@ -6,6 +6,7 @@ use super::gizmo::Gizmo;
 use crate::app::{GizmoDrag, ViewerApp};
 use crate::render::callback::SceneCallback;
 use crate::render::scene::{highlight, pose_origin};
+use motion_core::Pose;
 
 /// Points within which a click selects a pose.
 const PICK_RADIUS: f32 = 12.0;
@@ -19,11 +20,29 @@ fn glam2(v: Vec2) -> glam::Vec2 {
 
 /// The data pose nearest to `pointer` on screen, within 12 points.
 pub fn pick(app: &ViewerApp, rect: Rect, pointer: Pos2, scene_radius: f32) -> Option<usize> {
+    nearest(
+        app,
+        rect,
+        pointer,
+        scene_radius,
+        app.doc.poses.iter().copied(),
+    )
+    .map(|(_, i)| i)
+}
+
+/// The pose nearest to `pointer` on screen, within 12 points, with its distance.
+fn nearest(
+    app: &ViewerApp,
+    rect: Rect,
+    pointer: Pos2,
+    scene_radius: f32,
+    poses: impl Iterator<Item = Pose>,
+) -> Option<(f32, usize)> {
     let size = glam2(rect.size());
     let vp = app.camera.view_proj(size.x / size.y.max(1.0), scene_radius);
     let mut best: Option<(f32, usize)> = None;
-    for (i, pose) in app.doc.poses.iter().enumerate() {
-        let clip = vp * pose_origin(pose).extend(1.0);
+    for (i, pose) in poses.enumerate() {
+        let clip = vp * pose_origin(&pose).extend(1.0);
         if clip.w <= 1e-6 {
             continue;
         }
@@ -34,19 +53,91 @@ pub fn pick(app: &ViewerApp, rect: Rect, pointer: Pos2, scene_radius: f32) -> Op
             best = Some((d, i));
         }
     }
-    best.map(|(_, i)| i)
+    best
 }
 
-/// The gizmo of the selected pose, if one is selected and data is shown.
-pub fn gizmo(app: &ViewerApp, rect: Rect, scene_radius: f32, body_size: f32) -> Option<Gizmo> {
-    let index = app.selected?;
-    if !app.settings.layers.data {
-        return None;
+/// The pose a click selects: a data pose (when shown) or a control pose of the
+/// refined control-point motion, whichever is nearer.
+pub fn pick_any(app: &ViewerApp, rect: Rect, pointer: Pos2, scene_radius: f32) -> Option<Target> {
+    let data = nearest(
+        app,
+        rect,
+        pointer,
+        scene_radius,
+        app.doc.poses.iter().copied(),
+    )
+    .map(|(d, i)| (d, Target::Data(i)));
+    let controls = app.refined_control_poses();
+    let control = nearest(app, rect, pointer, scene_radius, controls.into_iter())
+        .map(|(d, i)| (d, Target::Control(i)));
+    match (data, control) {
+        (Some(a), Some(b)) => Some(if b.0 < a.0 { b.1 } else { a.1 }),
+        (a, b) => a.or(b).map(|(_, t)| t),
     }
-    let pose = app.doc.poses.get(index)?;
+}
+
+/// What is selected: a data pose, or a control pose of the refined control-point motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Target {
+    /// Data pose `i`.
+    Data(usize),
+    /// Control pose `i` of the refined control-point motion.
+    Control(usize),
+}
+
+impl Target {
+    /// The selection of `app`.
+    pub fn of(app: &ViewerApp) -> Option<Self> {
+        app.selected_control
+            .map(Target::Control)
+            .or(app.selected.map(Target::Data))
+    }
+
+    /// Makes it the selection of `app` (`None`: nothing selected).
+    pub fn select(target: Option<Self>, app: &mut ViewerApp) {
+        app.selected = None;
+        app.selected_control = None;
+        match target {
+            Some(Target::Data(i)) => app.selected = Some(i),
+            Some(Target::Control(i)) => app.selected_control = Some(i),
+            None => {}
+        }
+    }
+
+    /// Its pose now, if it is shown.
+    pub fn pose(self, app: &ViewerApp) -> Option<Pose> {
+        match self {
+            Target::Data(i) => app
+                .settings
+                .layers
+                .data
+                .then(|| app.doc.poses.get(i).copied())
+                .flatten(),
+            Target::Control(i) => app.control_pose(i),
+        }
+    }
+
+    fn translate(self, app: &mut ViewerApp, delta: [f64; 3]) {
+        match self {
+            Target::Data(i) => app.translate_pose(i, delta),
+            Target::Control(i) => app.translate_control(i, delta),
+        }
+    }
+
+    fn rotate(self, app: &mut ViewerApp, axis: usize, angle: f64) {
+        match self {
+            Target::Data(i) => app.rotate_pose(i, axis, angle),
+            Target::Control(i) => app.rotate_control(i, axis, angle),
+        }
+    }
+}
+
+/// The gizmo of the selected pose, if one is selected and shown.
+pub fn gizmo(app: &ViewerApp, rect: Rect, scene_radius: f32, body_size: f32) -> Option<Gizmo> {
+    let pose = Target::of(app)?.pose(app)?;
     Gizmo::new(
         &app.camera,
-        pose_origin(pose),
+        pose_origin(&pose),
         body_size * GIZMO_LENGTH,
         rect.min,
         rect.size(),
@@ -82,17 +173,17 @@ pub fn show(app: &mut ViewerApp, ui: &mut egui::Ui) {
     }
     let delta = response.drag_delta();
     if response.dragged_by(PointerButton::Primary) {
-        match (app.gizmo, &gizmo_now, app.selected) {
-            (Some(GizmoDrag::Translate(axis)), Some(g), Some(index)) => {
+        match (app.gizmo, &gizmo_now, Target::of(app)) {
+            (Some(GizmoDrag::Translate(axis)), Some(g), Some(target)) => {
                 let amount = f64::from(g.translation(axis, delta));
                 let mut d = [0.0; 3];
                 d[axis] = amount;
-                app.translate_pose(index, d);
+                target.translate(app, d);
             }
-            (Some(GizmoDrag::Rotate(axis)), Some(g), Some(index)) => {
+            (Some(GizmoDrag::Rotate(axis)), Some(g), Some(target)) => {
                 if let Some(to) = response.interact_pointer_pos() {
                     let angle = g.rotation(axis, to - delta, to);
-                    app.rotate_pose(index, axis, f64::from(angle));
+                    target.rotate(app, axis, f64::from(angle));
                 }
             }
             _ => app.camera.orbit(glam2(delta)),
@@ -119,7 +210,8 @@ pub fn show(app: &mut ViewerApp, ui: &mut egui::Ui) {
     } else if response.clicked_by(PointerButton::Primary)
         && let Some(p) = response.interact_pointer_pos()
     {
-        app.selected = pick(app, rect, p, radius);
+        let target = pick_any(app, rect, p, radius);
+        Target::select(target, app);
     }
 
     let playback = app.playback_frame().map(|f| highlight(f, scene.body_size));
@@ -149,15 +241,19 @@ pub fn show(app: &mut ViewerApp, ui: &mut egui::Ui) {
     if let Some(g) = gizmo(app, rect, radius, scene.body_size) {
         g.paint(&painter, app.gizmo);
     }
-    if let Some(index) = app.selected
-        && let Some(pose) = app.doc.poses.get(index)
+    if let Some(target) = Target::of(app)
+        && let Some(pose) = target.pose(app)
     {
         let size = glam2(rect.size());
-        if let Some(p) = app.camera.project(pose_origin(pose), size, radius) {
+        if let Some(p) = app.camera.project(pose_origin(&pose), size, radius) {
+            let name = match target {
+                Target::Data(i) => format!("pose {i}"),
+                Target::Control(i) => format!("control pose {i}"),
+            };
             painter.text(
                 rect.min + Vec2::new(p.x + 10.0, p.y - 18.0),
                 Align2::LEFT_BOTTOM,
-                format!("pose {index}"),
+                name,
                 egui::FontId::proportional(13.0),
                 Color32::from_rgb(255, 160, 60),
             );

@@ -1,0 +1,83 @@
+//! The panel's knot insertion in the control-point motion (docs/math.md §12), and the
+//! fields of a selected control pose.
+
+use egui::{RichText, Ui};
+
+use crate::app::ViewerApp;
+
+/// Why insertion keeps the curve, for the button's tooltip.
+const WHY_EXACT: &str = "Adds a knot at the playback parameter u (Boehm's insertion): one more \
+control pose, the same motion until you move it. The control points insertion makes are \
+blends of their neighbours and in general not weighted poses (off the Study quadric, for dq \
+and polar alike), so the refined motion is kept exactly as its curve; editing the poses or \
+the control-point options goes back to the poses as control points.";
+
+/// The button, and what has been inserted.
+pub fn show(app: &mut ViewerApp, ui: &mut Ui) {
+    let blocked = app.knot_insertion_blocked();
+    ui.horizontal(|ui| {
+        let button = ui
+            .add_enabled(
+                blocked.is_none(),
+                egui::Button::new("Insert knot at playback position"),
+            )
+            .on_hover_text(WHY_EXACT);
+        let button = match &blocked {
+            Some(why) => button.on_disabled_hover_text(why.as_str()),
+            None => button,
+        };
+        if button.clicked() {
+            app.status = Some(app.insert_knot_at_playback().unwrap_or_else(|e| e));
+        }
+        if app.control_net().is_some() && ui.button("Poses as control points").clicked() {
+            app.reset_control_net();
+        }
+    });
+    if let Some(net) = app.control_net() {
+        let knots: Vec<String> = net.inserted.iter().map(|u| format!("{u:.3}")).collect();
+        ui.label(
+            RichText::new(format!(
+                "knots inserted at u = {}: {} control poses (click one in the view to move it)",
+                knots.join(", "),
+                net.curve.curve.control_points().len()
+            ))
+            .small(),
+        );
+    }
+}
+
+/// The translation of the selected control pose, when one is selected.
+pub fn edit_control(app: &mut ViewerApp, ui: &mut Ui) {
+    let Some(index) = app.selected_control else {
+        return;
+    };
+    let Some(pose) = app.control_pose(index) else {
+        return;
+    };
+    ui.label(format!(
+        "Selected: control pose {index} of the control-point motion"
+    ));
+    let t = pose.translation();
+    let speed = f64::from(app.doc.body_size) * 0.02;
+    let mut moved = [t[0], t[1], t[2]];
+    ui.horizontal(|ui| {
+        let label = ui.label("translation");
+        let mut changed = false;
+        for (v, name) in moved.iter_mut().zip(["x", "y", "z"]) {
+            changed |= ui
+                .add(
+                    egui::DragValue::new(v)
+                        .speed(speed)
+                        .prefix(format!("{name} ")),
+                )
+                .labelled_by(label.id)
+                .changed();
+        }
+        if changed {
+            app.translate_control(index, [moved[0] - t[0], moved[1] - t[1], moved[2] - t[2]]);
+        }
+    });
+    if ui.button("Deselect control pose").clicked() {
+        app.selected_control = None;
+    }
+}
