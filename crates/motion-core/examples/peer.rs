@@ -70,7 +70,11 @@ fn main() {
         .unwrap_or(5);
     // the robotics case alone, for quick runs
     if std::env::var("PEER_ONLY_TIMED").is_ok() {
-        println!("{{{}}}", timed(&out, repeats));
+        println!(
+            "{{\"threads\": {}, {}}}",
+            rayon::current_num_threads(),
+            timed(&out, repeats)
+        );
         return;
     }
     let cases = [
