@@ -1032,3 +1032,70 @@ fn inserting_a_knot_adds_a_control_pose_keeps_the_motion_and_the_pose_drags() {
         assert_eq!(h.state().selected_control, None);
     }
 }
+
+#[test]
+fn the_smoothing_control_changes_the_fits_and_auto_shows_its_choice() {
+    use motion_core::bspline::Smoothing;
+    let dir = temp_dir();
+    let path = dir.path().join("helix.tum");
+    std::fs::write(&path, helix_tum(40)).unwrap();
+    let mut h = harness_with(Args::try_parse_from_cli(&[path.to_str().unwrap()]));
+    let plain = h.state().motion(MotionKind::DualQuat).unwrap().clone();
+    assert!(plain.design.smoothing.is_none());
+    assert!(plain.residuals.as_ref().unwrap().max_translation() < 1e-9);
+
+    click(&mut h, Role::ComboBox, "smoothing");
+    click_label(&mut h, "lambda");
+    let Some(Smoothing::Fixed(start)) = h.state().settings.design.fit.smooth else {
+        panic!("a fixed weight");
+    };
+    let light = h.state().motion(MotionKind::DualQuat).unwrap().clone();
+    assert_eq!(light.design.smoothing.unwrap().lambda, start);
+    // drag the log-scale slider far right: a heavy weight, a much smoother, farther fit
+    move_slider(&mut h, "lambda (smoothing)", 0.95);
+    let Some(Smoothing::Fixed(heavy_lambda)) = h.state().settings.design.fit.smooth else {
+        panic!("a fixed weight");
+    };
+    assert!(heavy_lambda > 1e3, "{heavy_lambda}");
+    for kind in [MotionKind::DualQuat, MotionKind::Polar] {
+        let heavy = h.state().motion(kind).unwrap();
+        assert_eq!(heavy.design.smoothing.unwrap().lambda, heavy_lambda);
+        let far = heavy.residuals.as_ref().unwrap().max_translation();
+        assert!(far > 1e-2, "{kind:?}: {far}");
+    }
+    let heavy = h.state().motion(MotionKind::DualQuat).unwrap();
+    assert!(
+        heavy.residuals.as_ref().unwrap().max_translation()
+            > 10.0 * light.residuals.as_ref().unwrap().max_translation()
+    );
+    assert!(h.get_all_by_label_contains("GCV = ").count() >= 2);
+
+    // auto: GCV's choice, shown in the panel
+    click(&mut h, Role::ComboBox, "smoothing");
+    click_label(&mut h, "auto (GCV)");
+    assert_eq!(h.state().settings.design.fit.smooth, Some(Smoothing::Auto));
+    let auto = h.state().motion(MotionKind::DualQuat).unwrap().clone();
+    let score = auto.design.smoothing.unwrap();
+    assert!(score.lambda > 0.0 && score.lambda <= 1e6, "{score:?}");
+    let gcv = score.gcv.expect("a GCV score");
+    let shown = format!("dq: lambda = {:.3e}, GCV = {gcv:.3e}", score.lambda);
+    // the panel shows exactly that choice (panics if not)
+    h.get_by_label(&shown);
+
+    // off again: the plain interpolation
+    click(&mut h, Role::ComboBox, "smoothing");
+    click_label(&mut h, "off");
+    let off = h.state().motion(MotionKind::DualQuat).unwrap();
+    assert!(off.design.smoothing.is_none());
+    assert_eq!(off.frames, plain.frames);
+
+    // the command line's spelling opens the window smoothing
+    let h = harness_with(Args::try_parse_from_cli(&[
+        "--smooth",
+        "auto",
+        path.to_str().unwrap(),
+    ]));
+    assert_eq!(h.state().settings.design.fit.smooth, Some(Smoothing::Auto));
+    let cli = h.state().motion(MotionKind::DualQuat).unwrap();
+    assert_eq!(cli.design.smoothing.unwrap().lambda, score.lambda);
+}

@@ -4,4 +4,5 @@ pub mod gizmo;
 pub mod knots;
 pub mod panel;
 pub mod plot;
+pub mod smoothing;
 pub mod view;

@@ -212,6 +212,8 @@ fn design(app: &mut ViewerApp, ui: &mut Ui) {
     {
         s.design.fit.ctrl = (ctrl < count).then_some(ctrl);
     }
+    super::smoothing::show(app, ui, degree);
+    let s = &mut app.settings;
     let mut resolution = s.resolution;
     if ui
         .add(
