@@ -1069,6 +1069,10 @@ fn the_smoothing_control_changes_the_fits_and_auto_shows_its_choice() {
             > 10.0 * light.residuals.as_ref().unwrap().max_translation()
     );
     assert!(h.get_all_by_label_contains("GCV = ").count() >= 2);
+    assert!(
+        h.get_all_by_label_contains("smoothing").count() >= 3,
+        "the fits say so"
+    );
 
     // auto: GCV's choice, shown in the panel
     click(&mut h, Role::ComboBox, "smoothing");

@@ -131,7 +131,9 @@ fn input(app: &mut ViewerApp, ui: &mut Ui) {
 fn layers(app: &mut ViewerApp, ui: &mut Ui) {
     let count = app.doc.poses.len();
     let ctrl = app.settings.ctrl_for(count);
-    let mode = if ctrl >= count {
+    let mode = if super::smoothing::is_on(app.settings.design.fit.smooth) {
+        "smoothing"
+    } else if ctrl >= count {
         "interpolation"
     } else {
         "approximation"
@@ -198,7 +200,9 @@ fn design(app: &mut ViewerApp, ui: &mut Ui) {
     let degree = s.degree_for(count);
     let mut ctrl = s.ctrl_for(count);
     let low = (degree + 1).min(count);
-    let ctrl_text = if ctrl >= count {
+    let ctrl_text = if super::smoothing::is_on(s.design.fit.smooth) {
+        "control points (smoothing)"
+    } else if ctrl >= count {
         "control points (interpolation)"
     } else {
         "control points (approximation)"

@@ -10,6 +10,16 @@ use crate::layers::MotionKind;
 /// The weight a fresh `lambda` slider starts at, when no automatic choice is known.
 const START_LAMBDA: f64 = 1e-4;
 
+/// Whether `smoothing` changes the fits: a weight above 0 or the automatic one (a
+/// weight of 0 is the plain fit).
+pub fn is_on(smoothing: Option<Smoothing>) -> bool {
+    match smoothing {
+        None => false,
+        Some(Smoothing::Fixed(lambda)) => lambda > 0.0,
+        Some(Smoothing::Auto) => true,
+    }
+}
+
 /// The three settings of the control, as the combo box names them.
 fn name(smoothing: Option<Smoothing>) -> &'static str {
     match smoothing {
