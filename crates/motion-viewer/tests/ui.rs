@@ -108,6 +108,29 @@ fn move_slider(h: &mut Harness<'static, ViewerApp>, label: &str, fraction: f32) 
     settle(h);
 }
 
+/// Drags an arrow of the selected pose's gizmo outwards along its screen direction (one
+/// with room to drag); returns its world axis.
+fn drag_gizmo_arrow(h: &mut Harness<'static, ViewerApp>) -> usize {
+    let rect = h.state().view_rect.expect("the view was laid out");
+    let app = h.state_mut();
+    let scene = app.scene();
+    let g = motion_viewer::ui::view::gizmo(app, rect, scene.radius(), scene.body_size)
+        .expect("a gizmo on the selected pose");
+    let axis = (0..3)
+        .find(|&i| {
+            g.tips[i].is_some_and(|tip| {
+                let far = tip + (tip - g.centre).normalized() * 60.0;
+                (tip - g.centre).length() > 20.0 && rect.shrink(5.0).contains(far)
+            })
+        })
+        .expect("an arrow with room to drag");
+    let tip = g.tips[axis].unwrap();
+    let dir = (tip - g.centre).normalized();
+    drag(h, tip - dir * 3.0, tip + dir * 60.0);
+    settle(h);
+    axis
+}
+
 /// Scrolls the panel with the mouse wheel until the node is in the window.
 fn reveal(h: &mut Harness<'static, ViewerApp>, role: Role, label: &str) {
     if !scroll_to(h, |h| h.get_by_role_and_label(role, label).rect()) {
@@ -505,20 +528,7 @@ fn clicking_a_pose_selects_it_and_the_gizmo_moves_it_and_the_motions_follow() {
 
     // drag a gizmo arrow outwards along its screen direction
     let before = h.state().doc.poses[index];
-    let app = h.state_mut();
-    let scene = app.scene();
-    let g = motion_viewer::ui::view::gizmo(app, rect, scene.radius(), scene.body_size).unwrap();
-    let axis = (0..3)
-        .find(|&i| {
-            let tip = g.tips[i].unwrap();
-            let far = tip + (tip - g.centre).normalized() * 60.0;
-            (tip - g.centre).length() > 20.0 && rect.shrink(5.0).contains(far)
-        })
-        .expect("an arrow with room to drag");
-    let tip = g.tips[axis].unwrap();
-    let dir = (tip - g.centre).normalized();
-    drag(&mut h, tip - dir * 3.0, tip + dir * 60.0);
-    settle(&mut h);
+    let axis = drag_gizmo_arrow(&mut h);
     let after = h.state().doc.poses[index];
     let (tb, ta) = (before.translation(), after.translation());
     assert!(
@@ -978,24 +988,8 @@ fn inserting_a_knot_adds_a_control_pose_keeps_the_motion_and_the_pose_drags() {
         assert!(app.status.as_deref().unwrap().contains("the same motion"));
 
         // drag the selected control pose's gizmo arrow: the motion changes
-        let rect = app.view_rect.unwrap();
         let moved_from = h.state().control_pose(index).unwrap();
-        let app = h.state_mut();
-        let scene = app.scene();
-        let g = motion_viewer::ui::view::gizmo(app, rect, scene.radius(), scene.body_size)
-            .expect("a gizmo on the control pose");
-        let axis = (0..3)
-            .find(|&i| {
-                g.tips[i].is_some_and(|tip| {
-                    let far = tip + (tip - g.centre).normalized() * 60.0;
-                    (tip - g.centre).length() > 20.0 && rect.shrink(5.0).contains(far)
-                })
-            })
-            .expect("an arrow with room to drag");
-        let tip = g.tips[axis].unwrap();
-        let dir = (tip - g.centre).normalized();
-        drag(&mut h, tip - dir * 3.0, tip + dir * 60.0);
-        settle(&mut h);
+        let axis = drag_gizmo_arrow(&mut h);
         let app = h.state();
         let moved_to = app.control_pose(index).unwrap();
         let (a, b) = (moved_from.translation(), moved_to.translation());

@@ -57,26 +57,9 @@ pub fn edit_control(app: &mut ViewerApp, ui: &mut Ui) {
     ui.label(format!(
         "Selected: control pose {index} of the control-point motion"
     ));
-    let t = pose.translation();
-    let speed = f64::from(app.doc.body_size) * 0.02;
-    let mut moved = [t[0], t[1], t[2]];
-    ui.horizontal(|ui| {
-        let label = ui.label("translation");
-        let mut changed = false;
-        for (v, name) in moved.iter_mut().zip(["x", "y", "z"]) {
-            changed |= ui
-                .add(
-                    egui::DragValue::new(v)
-                        .speed(speed)
-                        .prefix(format!("{name} ")),
-                )
-                .labelled_by(label.id)
-                .changed();
-        }
-        if changed {
-            app.translate_control(index, [moved[0] - t[0], moved[1] - t[1], moved[2] - t[2]]);
-        }
-    });
+    if let Some(d) = super::panel::translation_fields(ui, &pose, app.doc.body_size) {
+        app.translate_control(index, d);
+    }
     if ui.button("Deselect control pose").clicked() {
         app.selected_control = None;
     }

@@ -551,28 +551,9 @@ fn editing(app: &mut ViewerApp, ui: &mut Ui) {
             );
         }
         let pose = app.doc.poses[index];
-        let t = pose.translation();
-        let scale = app.doc.body_size;
-        let speed = f64::from(scale) * 0.02;
-        let mut moved = [t[0], t[1], t[2]];
-        ui.horizontal(|ui| {
-            let label = ui.label("translation");
-            let mut changed = false;
-            for (v, name) in moved.iter_mut().zip(["x", "y", "z"]) {
-                changed |= ui
-                    .add(
-                        egui::DragValue::new(v)
-                            .speed(speed)
-                            .prefix(format!("{name} ")),
-                    )
-                    .labelled_by(label.id)
-                    .changed();
-            }
-            if changed {
-                let d = [moved[0] - t[0], moved[1] - t[1], moved[2] - t[2]];
-                app.translate_pose(index, d);
-            }
-        });
+        if let Some(d) = translation_fields(ui, &pose, app.doc.body_size) {
+            app.translate_pose(index, d);
+        }
         if let Some(mut e) = app.euler_of(index) {
             ui.horizontal(|ui| {
                 let label = ui.label("rotation °");
@@ -614,6 +595,34 @@ fn editing(app: &mut ViewerApp, ui: &mut Ui) {
             ui.label(RichText::new("edited").italics());
         }
     });
+}
+
+/// The x, y and z fields of `pose`'s translation (dragged in steps of a fiftieth of
+/// `body_size`); the change, when one was made.
+pub(super) fn translation_fields(
+    ui: &mut Ui,
+    pose: &motion_core::Pose,
+    body_size: f32,
+) -> Option<[f64; 3]> {
+    let t = pose.translation();
+    let speed = f64::from(body_size) * 0.02;
+    let mut moved = [t[0], t[1], t[2]];
+    ui.horizontal(|ui| {
+        let label = ui.label("translation");
+        let mut changed = false;
+        for (v, name) in moved.iter_mut().zip(["x", "y", "z"]) {
+            changed |= ui
+                .add(
+                    egui::DragValue::new(v)
+                        .speed(speed)
+                        .prefix(format!("{name} ")),
+                )
+                .labelled_by(label.id)
+                .changed();
+        }
+        changed.then(|| [moved[0] - t[0], moved[1] - t[1], moved[2] - t[2]])
+    })
+    .inner
 }
 
 fn export(app: &mut ViewerApp, ui: &mut Ui) {
