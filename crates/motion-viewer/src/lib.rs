@@ -5,10 +5,13 @@
 //! 3D view is rendered with wgpu through an `egui_wgpu` paint callback, the same
 //! renderer that writes headless screenshots (`--screenshot`).
 //!
-//! Layout: [`app`] holds the state and the worker thread that computes motions,
-//! [`ui`] the panel and view, [`render`] the camera, meshes, scene data and GPU
-//! renderer, [`input`] loading, watching and dialogs, [`headless`] offscreen frames,
-//! [`error`] the one error type.
+//! Layout: [`app`] holds the state, its frame loop and everything that changes it
+//! (the [`app::Action`]s a user can take and their application, loading and
+//! watching files, the motions and the worker that computes them, export); [`ui`]
+//! draws the panel and the view from that state, read only, and pushes actions;
+//! [`render`] the camera, meshes, scene data and GPU renderer; [`input`] reading,
+//! watching and dialogs; [`headless`] offscreen frames; [`window`] the frame loop
+//! that ties app and interface together; [`error`] the one error type.
 
 pub mod app;
 pub mod cli;
@@ -18,6 +21,7 @@ pub mod input;
 pub mod layers;
 pub mod render;
 pub mod ui;
+pub mod window;
 
 pub use app::ViewerApp;
 pub use cli::Args;

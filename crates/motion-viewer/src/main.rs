@@ -3,13 +3,13 @@
 use std::process::ExitCode;
 
 use clap::Parser as _;
-use motion_viewer::{Args, app, headless};
+use motion_viewer::{Args, headless, window};
 
 fn main() -> ExitCode {
     let args = Args::parse();
     let outcome = match args.screenshot.clone() {
         Some(out) => headless::run(&args, &out).map_err(|e| format!("{e:#}")),
-        None => app::run_window(args).map_err(|e| e.to_string()),
+        None => window::run_window(args).map_err(|e| e.to_string()),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

@@ -13,6 +13,7 @@ use egui::{Event, Modifiers, PointerButton, Pos2, Vec2};
 use egui_kittest::kittest::Queryable as _;
 use egui_kittest::{Harness, SnapshotOptions};
 use motion_core::design::KnotPlacement;
+use motion_viewer::app::Action;
 use motion_viewer::app::state::Source;
 use motion_viewer::layers::{Layer, MotionKind};
 use motion_viewer::ui::panel::layer_label;
@@ -589,11 +590,14 @@ fn clicking_a_pose_selects_it_and_the_gizmo_moves_it_and_the_motions_follow() {
     let after = turned;
 
     // the rotation fields turn it, the motions follow, and Revert undoes it all
-    h.state_mut().set_euler(index, [10.0, 20.0, 30.0]);
+    h.state_mut().apply(Action::SetEuler {
+        index,
+        degrees: [10.0, 20.0, 30.0],
+    });
     settle(&mut h);
     let turned = h.state().doc.poses[index];
     assert!(turned.angle_to(&after) > 0.1);
-    assert_eq!(h.state_mut().euler_of(index), Some([10.0, 20.0, 30.0]));
+    assert_eq!(h.state().euler_of(index), Some([10.0, 20.0, 30.0]));
     click(&mut h, Role::Button, "Revert edits");
     assert_eq!(h.state().doc.poses[index], before);
     assert!(!h.state().doc.edited);
@@ -822,8 +826,31 @@ fn the_parameter_knot_and_alignment_controls_reach_the_fits() {
         dq.design.motion.curve().knots().as_slice(),
         &[0., 0., 0., 0., 1., 1., 1., 1.]
     );
-    h.state_mut().settings.design.curve.knots =
-        Some(KnotPlacement::Given(vec![0., 0., 0., 1., 1., 1.]));
+    // a vector being typed that does not parse yet: the field keeps it and says why,
+    // the motions keep the last vector that did
+    h.get_by_role_and_label(Role::TextInput, "knots").click();
+    h.step();
+    h.get_by_role_and_label(Role::TextInput, "knots")
+        .type_text("x");
+    settle(&mut h);
+    let draft = h
+        .state()
+        .knots_draft
+        .clone()
+        .expect("the typed text is kept");
+    assert!(draft.contains('x'), "{draft}");
+    h.get_all_by_label_contains("give uniform, average, or numbers")
+        .next()
+        .expect("the parse error is shown");
+    let dq = h.state().motion(MotionKind::DualQuat).unwrap();
+    assert_eq!(
+        dq.design.motion.curve().knots().as_slice(),
+        &[0., 0., 0., 0., 1., 1., 1., 1.]
+    );
+    h.state_mut()
+        .apply(Action::SetKnots(Some(KnotPlacement::Given(vec![
+            0., 0., 0., 1., 1., 1.,
+        ]))));
     settle(&mut h);
     let e = h
         .state()

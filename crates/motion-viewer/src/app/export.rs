@@ -10,7 +10,6 @@ use motion_core::io::{Export, InputFormat, OutputFormat, write_motion, write_pos
 
 use super::ViewerApp;
 use crate::error::{ViewerError, WriteProblem};
-use crate::input::load::Request;
 use crate::layers::MotionKind;
 
 /// Writes `path` through `write`, atomically: the bytes go to a temporary file in the
@@ -116,8 +115,7 @@ impl ViewerApp {
         })?;
         // What was saved becomes what is shown, edits included, without a new framing.
         self.doc.edited = false;
-        self.loader
-            .start(Request::Path(path.to_path_buf()), true, self.waker());
+        self.show_saved(path);
         Ok(format!(
             "saved {} poses ({format}) to {}",
             self.doc.poses.len(),

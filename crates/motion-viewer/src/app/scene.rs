@@ -5,9 +5,11 @@ use std::sync::Arc;
 
 use motion_core::Pose;
 
+use super::ViewerApp;
 use super::compute::{DesignJob, MotionResult};
 use super::state::Settings;
-use crate::layers::MotionKind;
+use crate::layers::{Layers, MotionKind};
+use crate::render::UpAxis;
 use crate::render::scene::{MotionDraw, SceneData, SceneInput, build};
 
 /// The computed motions, one slot per [`MotionKind`].
@@ -57,4 +59,52 @@ pub fn build_scene_selecting(
         },
         version,
     )
+}
+
+/// What the window's scene was built from; a change rebuilds it.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct SceneKey {
+    poses: u64,
+    results: u64,
+    layers: Layers,
+    selected: Option<usize>,
+    selected_control: Option<usize>,
+    body_scale: f32,
+    max_bodies: usize,
+    up: UpAxis,
+}
+
+impl ViewerApp {
+    /// The scene for the current state, rebuilt only when its inputs changed.
+    pub fn scene(&mut self) -> Arc<SceneData> {
+        let key = SceneKey {
+            poses: self.doc.version,
+            results: self.results_version,
+            layers: self.settings.layers,
+            selected: self.selected,
+            selected_control: self.selected_control,
+            body_scale: self.settings.body_scale,
+            max_bodies: self.settings.max_bodies,
+            up: self.settings.up,
+        };
+        if self.scene_key.as_ref() != Some(&key) {
+            let results: Results = std::array::from_fn(|i| self.motions[i].result.clone());
+            let version = self.scene.version + 1;
+            self.scene = Arc::new(build_scene_selecting(
+                &self.doc.poses,
+                &self.settings,
+                &results,
+                self.selected,
+                self.selected_control,
+                version,
+            ));
+            self.scene_key = Some(key);
+        }
+        self.scene.clone()
+    }
+
+    /// The scene as last built (at the start of this frame, for the interface).
+    pub fn current_scene(&self) -> &Arc<SceneData> {
+        &self.scene
+    }
 }

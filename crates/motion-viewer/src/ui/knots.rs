@@ -3,7 +3,7 @@
 
 use egui::{RichText, Ui};
 
-use crate::app::ViewerApp;
+use crate::app::{Action, Actions, ViewerApp};
 
 /// Why insertion keeps the curve, for the button's tooltip.
 const WHY_EXACT: &str = "Adds a knot at the playback parameter u (Boehm's insertion): one more \
@@ -13,7 +13,7 @@ and polar alike), so the refined motion is kept exactly as its curve; editing th
 the control-point options goes back to the poses as control points.";
 
 /// The button, and what has been inserted.
-pub fn show(app: &mut ViewerApp, ui: &mut Ui) {
+pub fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     let blocked = app.knot_insertion_blocked();
     ui.horizontal(|ui| {
         let button = ui
@@ -27,10 +27,10 @@ pub fn show(app: &mut ViewerApp, ui: &mut Ui) {
             None => button,
         };
         if button.clicked() {
-            app.status = Some(app.insert_knot_at_playback().unwrap_or_else(|e| e));
+            actions.push(Action::InsertKnot);
         }
         if app.control_net().is_some() && ui.button("Poses as control points").clicked() {
-            app.reset_control_net();
+            actions.push(Action::ResetControlNet);
         }
     });
     if let Some(net) = app.control_net() {
@@ -47,7 +47,7 @@ pub fn show(app: &mut ViewerApp, ui: &mut Ui) {
 }
 
 /// The translation of the selected control pose, when one is selected.
-pub fn edit_control(app: &mut ViewerApp, ui: &mut Ui) {
+pub fn edit_control(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     let Some(index) = app.selected_control else {
         return;
     };
@@ -57,10 +57,10 @@ pub fn edit_control(app: &mut ViewerApp, ui: &mut Ui) {
     ui.label(format!(
         "Selected: control pose {index} of the control-point motion"
     ));
-    if let Some(d) = super::panel::translation_fields(ui, &pose, app.doc.body_size) {
-        app.translate_control(index, d);
+    if let Some(delta) = super::panel::translation_fields(ui, &pose, app.doc.body_size) {
+        actions.push(Action::MoveControl { index, delta });
     }
     if ui.button("Deselect control pose").clicked() {
-        app.selected_control = None;
+        actions.push(Action::SelectControl(None));
     }
 }

@@ -1,4 +1,6 @@
 //! The interface: the side panel, the 3D view with its gizmo, and the residual plot.
+//! It reads the app immutably and pushes [`Action`](crate::app::Action)s, which the
+//! app applies after the frame.
 
 pub mod gizmo;
 pub mod knots;

@@ -2,18 +2,19 @@
 //! controls, residuals, playback, pose editing and export.
 
 use egui::{Color32, RichText, Slider, SliderClamping, Ui};
-use motion_args::Weights;
+use motion_args::{DesignArgs, Weights};
 use motion_core::Method;
 use motion_core::design::{KnotPlacement, Parametrization, max_degree};
 use motion_core::io::OutputFormat;
 
 use super::plot::{self, colour32};
-use crate::app::ViewerApp;
 use crate::app::state::{RESOLUTION_SLIDER_MAX, Source};
+use crate::app::{Action, Actions, CameraMove, ExportChoice, ViewerApp};
 
 /// The largest resolution the panel takes: a body is drawn per frame, and a million
 /// per motion is already more than a view can show.
 const RESOLUTION_MAX: usize = 1_000_000;
+use crate::app::edit;
 use crate::input::dialog::Purpose;
 use crate::layers::{Layer, MotionKind};
 use crate::render::UpAxis;
@@ -37,54 +38,57 @@ fn swatch(ui: &mut Ui, colour: Color32) {
     ui.painter().rect_filled(rect, 3.0, colour);
 }
 
-/// Shows the panel.
-pub fn show(app: &mut ViewerApp, ui: &mut Ui) {
+/// Shows the panel; what the user changes is pushed to `actions`.
+pub fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     egui::ScrollArea::vertical().show(ui, |ui| {
         ui.heading("Rational B-spline Motion");
         ui.add_space(4.0);
-        input(app, ui);
+        input(app, ui, actions);
         ui.separator();
-        layers(app, ui);
+        layers(app, ui, actions);
         ui.separator();
-        design(app, ui);
+        design(app, ui, actions);
         ui.separator();
-        residuals(app, ui);
+        residuals(app, ui, actions);
         ui.separator();
-        playback(app, ui);
+        playback(app, ui, actions);
         ui.separator();
-        editing(app, ui);
+        editing(app, ui, actions);
         ui.separator();
-        export(app, ui);
+        export(app, ui, actions);
         ui.separator();
-        view(app, ui);
+        view(app, ui, actions);
     });
 }
 
-fn input(app: &mut ViewerApp, ui: &mut Ui) {
+fn input(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     // Widths are fixed, not taken from the available width: a resizable panel grows to
     // its content, and content sized from the panel would grow it every frame.
     ui.label("Input file:");
     ui.horizontal(|ui| {
+        let mut text = app.path_text.clone();
         let field = ui.add(
-            egui::TextEdit::singleline(&mut app.path_text)
+            egui::TextEdit::singleline(&mut text)
                 .hint_text("path of a pose file")
                 .desired_width(250.0),
         );
+        if field.changed() {
+            actions.push(Action::SetPathText(text.clone()));
+        }
         let enter = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
-        if (ui.button("Load").clicked() || enter) && !app.path_text.trim().is_empty() {
-            let path = std::path::PathBuf::from(app.path_text.trim());
-            app.open_path(path);
+        if (ui.button("Load").clicked() || enter) && !text.trim().is_empty() {
+            actions.push(Action::Open(std::path::PathBuf::from(text.trim())));
         }
     });
     ui.horizontal(|ui| {
         if ui.button("Open…").clicked() {
-            app.open_dialog(Purpose::Open);
+            actions.push(Action::OpenDialog(Purpose::Open));
         }
         if ui
             .add_enabled(app.doc.source.path().is_some(), egui::Button::new("Reload"))
             .clicked()
         {
-            app.reload();
+            actions.push(Action::Reload);
         }
         if ui
             .add_enabled(
@@ -93,7 +97,7 @@ fn input(app: &mut ViewerApp, ui: &mut Ui) {
             )
             .clicked()
         {
-            app.open_bundled();
+            actions.push(Action::OpenBundled);
         }
         if !app.is_idle() {
             ui.spinner();
@@ -128,7 +132,7 @@ fn input(app: &mut ViewerApp, ui: &mut Ui) {
     }
 }
 
-fn layers(app: &mut ViewerApp, ui: &mut Ui) {
+fn layers(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     let count = app.doc.poses.len();
     let ctrl = app.settings.ctrl_for(count);
     let mode = if super::smoothing::is_on(app.settings.design.fit.smooth) {
@@ -143,7 +147,7 @@ fn layers(app: &mut ViewerApp, ui: &mut Ui) {
             swatch(ui, colour32(layer.colour()));
             let mut on = app.settings.layers.get(layer);
             if ui.checkbox(&mut on, layer_label(layer)).changed() {
-                *app.settings.layers.get_mut(layer) = on;
+                actions.push(Action::SetLayer(layer, on));
             }
             if matches!(layer, Layer::DualQuat | Layer::Polar) {
                 ui.label(RichText::new(mode).weak());
@@ -184,20 +188,21 @@ fn layers(app: &mut ViewerApp, ui: &mut Ui) {
     }
 }
 
-fn design(app: &mut ViewerApp, ui: &mut Ui) {
+fn design(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     let count = app.doc.poses.len();
     let has_time = app.doc.timestamps().is_some();
-    let auto_radius = app.doc.auto_radius;
-    let s = &mut app.settings;
+    let s = &app.settings;
+    // each control edits a copy of the options; a change is one action
+    let mut d = s.design.clone();
     let max = max_degree(count).max(1);
     let mut degree = s.degree_for(count);
     if ui
         .add_enabled(count >= 2, Slider::new(&mut degree, 1..=max).text("degree"))
         .changed()
     {
-        s.design.curve.degree = Some(degree);
+        d.curve.degree = Some(degree);
     }
-    let degree = s.degree_for(count);
+    let degree = d.curve.degree_for(count).0;
     let mut ctrl = s.ctrl_for(count);
     let low = (degree + 1).min(count);
     let ctrl_text = if super::smoothing::is_on(s.design.fit.smooth) {
@@ -214,10 +219,9 @@ fn design(app: &mut ViewerApp, ui: &mut Ui) {
         )
         .changed()
     {
-        s.design.fit.ctrl = (ctrl < count).then_some(ctrl);
+        d.fit.ctrl = (ctrl < count).then_some(ctrl);
     }
-    super::smoothing::show(app, ui, degree);
-    let s = &mut app.settings;
+    super::smoothing::show(app, ui, degree, &mut d.fit.smooth);
     let mut resolution = s.resolution;
     if ui
         .add(
@@ -228,55 +232,63 @@ fn design(app: &mut ViewerApp, ui: &mut Ui) {
         .on_hover_text("1 to 200 by dragging; type a larger number into the field")
         .changed()
     {
-        s.resolution = resolution.clamp(1, RESOLUTION_MAX);
+        actions.push(Action::SetResolution(resolution.clamp(1, RESOLUTION_MAX)));
     }
     ui.horizontal(|ui| {
         let mut manual = s.design.curve.radius.is_some();
         let check = ui.checkbox(&mut manual, "Manual hyperspherical radius");
         if check.changed() {
-            s.design.curve.radius = manual.then_some(s.remembered_radius);
+            actions.push(Action::SetRadius(manual.then_some(s.remembered_radius)));
         }
-        if let Some(radius) = &mut s.design.curve.radius {
+        if let Some(mut radius) = s.design.curve.radius {
             let speed = radius.abs().max(1e-3) * 0.01;
             if ui
-                .add(egui::DragValue::new(radius).range(1e-6..=1e12).speed(speed))
+                .add(
+                    egui::DragValue::new(&mut radius)
+                        .range(1e-6..=1e12)
+                        .speed(speed),
+                )
                 .labelled_by(check.id)
                 .changed()
             {
-                s.remembered_radius = *radius;
+                actions.push(Action::SetRadius(Some(radius)));
             }
         } else {
-            ui.label(format!("R = {auto_radius:.4} (automatic)"));
+            ui.label(format!("R = {:.4} (automatic)", app.doc.auto_radius));
         }
     });
     ui.horizontal(|ui| {
         let label = ui.label("parameters");
-        let params = &mut s.design.fit.params;
-        let auto = format!("auto ({})", Parametrization::default_for(has_time).name());
-        let current = params.map_or_else(|| auto.clone(), |p| p.to_string());
+        let current = d.fit.params.map_or_else(
+            || format!("auto ({})", s.params_for(has_time)),
+            |p| p.to_string(),
+        );
         egui::ComboBox::from_id_salt("params")
             .selected_text(current)
             .show_ui(ui, |ui| {
-                ui.selectable_value(params, None, auto);
+                ui.selectable_value(
+                    &mut d.fit.params,
+                    None,
+                    format!("auto ({})", if has_time { "time" } else { "chord" }),
+                );
                 for p in Parametrization::ALL {
-                    ui.selectable_value(params, Some(p), p.name());
+                    ui.selectable_value(&mut d.fit.params, Some(p), p.name());
                 }
             })
             .response
             .labelled_by(label.id);
     });
-    knots(&mut s.design.curve.knots, &mut app.knots_draft, ui);
-    let s = &mut app.settings;
+    knots(app, ui, actions);
     ui.horizontal(|ui| {
         let approximating = s.ctrl_for(count) < count;
         ui.add_enabled(
             approximating,
-            egui::Checkbox::new(&mut s.design.fit.free_ends, "Free ends"),
+            egui::Checkbox::new(&mut d.fit.free_ends, "Free ends"),
         )
         .on_hover_text("approximations: let the ends move off the first and last pose");
-        let mut align = !s.design.curve.no_align;
+        let mut align = !d.curve.no_align;
         if ui.checkbox(&mut align, "Hemisphere alignment").changed() {
-            s.design.curve.no_align = !align;
+            d.curve.no_align = !align;
         }
     });
     ui.horizontal(|ui| {
@@ -287,20 +299,26 @@ fn design(app: &mut ViewerApp, ui: &mut Ui) {
             .show_ui(ui, |ui| {
                 for m in Method::ALL {
                     if ui.selectable_value(&mut method, m, m.name()).changed() {
-                        s.design.curve.method = Some(method);
+                        d.curve.method = Some(method);
                     }
                 }
             })
             .response
             .labelled_by(label.id);
     });
-    weights(app, ui);
-    super::knots::show(app, ui);
+    weights(app, ui, &mut d);
+    if d != s.design {
+        actions.push(Action::SetDesign(d));
+    }
+    super::knots::show(app, ui, actions);
 }
 
-/// The knots: a preset, or a vector typed into `draft` (kept while it does not parse,
-/// so typing is not interrupted; the design keeps the last vector that did).
-fn knots(knots: &mut Option<KnotPlacement>, draft: &mut Option<String>, ui: &mut Ui) {
+/// The knots: a preset, or a vector typed into a field (kept as typed while it does
+/// not parse, so typing is not interrupted; the design keeps the last vector that
+/// did).
+fn knots(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
+    let knots = &app.settings.design.curve.knots;
+    let draft = &app.knots_draft;
     ui.horizontal(|ui| {
         let label = ui.label("knots");
         // `None` is each job's default: average for the fits, uniform for control points
@@ -323,12 +341,12 @@ fn knots(knots: &mut Option<KnotPlacement>, draft: &mut Option<String>, ui: &mut
             .show_ui(ui, |ui| {
                 for (k, name) in presets {
                     if ui.selectable_label(!given && *knots == k, name).clicked() {
-                        *knots = k;
-                        *draft = None;
+                        actions.push(Action::SetKnots(k));
                     }
                 }
                 if ui.selectable_label(given, "given vector").clicked() && !given {
-                    *knots = Some(KnotPlacement::Given(vec![0., 0., 0., 0., 1., 1., 1., 1.]));
+                    let vector = KnotPlacement::Given(vec![0., 0., 0., 0., 1., 1., 1., 1.]);
+                    actions.push(Action::SetKnots(Some(vector)));
                 }
             })
             .response
@@ -347,10 +365,7 @@ fn knots(knots: &mut Option<KnotPlacement>, draft: &mut Option<String>, ui: &mut
                 .labelled_by(label.id)
                 .changed()
             {
-                if let Ok(k @ KnotPlacement::Given(_)) = text.parse() {
-                    *knots = Some(k);
-                }
-                *draft = Some(text);
+                actions.push(Action::TypeKnots(text));
             }
         }
     });
@@ -361,12 +376,13 @@ fn knots(knots: &mut Option<KnotPlacement>, draft: &mut Option<String>, ui: &mut
     }
 }
 
-fn weights(app: &mut ViewerApp, ui: &mut Ui) {
+/// The weights of the control-point motion, edited in `design`.
+fn weights(app: &ViewerApp, ui: &mut Ui, design: &mut DesignArgs) {
     let count = app.doc.poses.len();
     egui::CollapsingHeader::new("Weights (control-point motion)")
         .id_salt("weights")
         .show(ui, |ui| {
-            let weights = &mut app.settings.design.control.weights;
+            let weights = &mut design.control.weights;
             ui.horizontal(|ui| {
                 if ui.button("All 1").clicked() {
                     *weights = None;
@@ -405,7 +421,7 @@ fn weights(app: &mut ViewerApp, ui: &mut Ui) {
         });
 }
 
-fn residuals(app: &mut ViewerApp, ui: &mut Ui) {
+fn residuals(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     // shared, not copied: residuals of large inputs are long
     let fits: Vec<_> = [MotionKind::DualQuat, MotionKind::Polar]
         .into_iter()
@@ -443,8 +459,12 @@ fn residuals(app: &mut ViewerApp, ui: &mut Ui) {
             }
         });
     ui.horizontal(|ui| {
-        ui.selectable_value(&mut app.plot_rotation, false, "translation");
-        ui.selectable_value(&mut app.plot_rotation, true, "rotation");
+        let mut rotation = app.plot_rotation;
+        ui.selectable_value(&mut rotation, false, "translation");
+        ui.selectable_value(&mut rotation, true, "rotation");
+        if rotation != app.plot_rotation {
+            actions.push(Action::SetPlotRotation(rotation));
+        }
     });
     let lines: Vec<_> = fits
         .iter()
@@ -468,35 +488,48 @@ fn shown_motions(app: &ViewerApp) -> Vec<MotionKind> {
         .collect()
 }
 
+/// A combo box of `choices`; the one picked, when the user picks one.
 fn motion_combo(
     ui: &mut Ui,
     label: &str,
     id: &str,
-    value: &mut MotionKind,
+    value: MotionKind,
     choices: &[MotionKind],
-) {
+) -> Option<MotionKind> {
     let label = ui.label(label);
+    let mut picked = None;
     egui::ComboBox::from_id_salt(id)
         .selected_text(value.label())
         .show_ui(ui, |ui| {
             for k in choices {
-                ui.selectable_value(value, *k, k.label());
+                if ui.selectable_label(value == *k, k.label()).clicked() {
+                    picked = Some(*k);
+                }
             }
         })
         .response
         .labelled_by(label.id);
+    picked
 }
 
-fn playback(app: &mut ViewerApp, ui: &mut Ui) {
+/// `current` if it is among `shown`, else the first shown (what the app switches to
+/// before the next frame).
+fn among(current: MotionKind, shown: &[MotionKind]) -> MotionKind {
+    if shown.contains(&current) {
+        current
+    } else {
+        shown[0]
+    }
+}
+
+fn playback(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     let shown = shown_motions(app);
     ui.label(RichText::new("Playback").strong());
     if shown.is_empty() {
         ui.label(RichText::new("show a motion to play it").weak());
         return;
     }
-    if !shown.contains(&app.settings.playback) {
-        app.settings.playback = shown[0];
-    }
+    let along = among(app.settings.playback, &shown);
     ui.horizontal(|ui| {
         let label = if app.playback.playing {
             "Pause"
@@ -504,25 +537,30 @@ fn playback(app: &mut ViewerApp, ui: &mut Ui) {
             "Play"
         };
         if ui.button(label).clicked() {
-            app.playback.playing = !app.playback.playing;
+            actions.push(Action::TogglePlay);
         }
-        motion_combo(
-            ui,
-            "along",
-            "playback motion",
-            &mut app.settings.playback,
-            &shown,
-        );
+        if let Some(k) = motion_combo(ui, "along", "playback motion", along, &shown) {
+            actions.push(Action::SetPlaybackMotion(k));
+        }
     });
-    ui.add(Slider::new(&mut app.playback.u, 0.0..=1.0).text("u"));
-    ui.add(
-        Slider::new(&mut app.settings.play_seconds, 0.5..=60.0)
-            .logarithmic(true)
-            .text("seconds per pass"),
-    );
+    let mut u = app.playback.u;
+    if ui.add(Slider::new(&mut u, 0.0..=1.0).text("u")).changed() {
+        actions.push(Action::SetPlaybackU(u));
+    }
+    let mut seconds = app.settings.play_seconds;
+    if ui
+        .add(
+            Slider::new(&mut seconds, 0.5..=60.0)
+                .logarithmic(true)
+                .text("seconds per pass"),
+        )
+        .changed()
+    {
+        actions.push(Action::SetPlaySeconds(seconds));
+    }
 }
 
-fn editing(app: &mut ViewerApp, ui: &mut Ui) {
+fn editing(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     ui.label(RichText::new("Edit poses").strong());
     let count = app.doc.poses.len();
     ui.horizontal(|ui| {
@@ -530,8 +568,9 @@ fn editing(app: &mut ViewerApp, ui: &mut Ui) {
         let mut selected = app.selected.is_some();
         let check = ui.checkbox(&mut selected, "Selected pose");
         if check.changed() {
-            app.selected = selected.then_some(index.min(count.saturating_sub(1)));
-            app.selected_control = None;
+            actions.push(Action::Select(
+                selected.then_some(index.min(count.saturating_sub(1))),
+            ));
         }
         if selected
             && ui
@@ -539,7 +578,7 @@ fn editing(app: &mut ViewerApp, ui: &mut Ui) {
                 .labelled_by(check.id)
                 .changed()
         {
-            app.selected = Some(index);
+            actions.push(Action::Select(Some(index)));
         }
     });
     if let Some(index) = app.selected.filter(|&i| i < count) {
@@ -551,8 +590,10 @@ fn editing(app: &mut ViewerApp, ui: &mut Ui) {
             );
         }
         let pose = app.doc.poses[index];
-        if let Some(d) = translation_fields(ui, &pose, app.doc.body_size) {
-            app.translate_pose(index, d);
+        if let Some(d) = translation_fields(ui, &pose, app.doc.body_size)
+            && let Some(pose) = edit::translated(&pose, d)
+        {
+            actions.push(Action::MovePose { index, pose });
         }
         if let Some(mut e) = app.euler_of(index) {
             ui.horizontal(|ui| {
@@ -570,7 +611,7 @@ fn editing(app: &mut ViewerApp, ui: &mut Ui) {
                         .changed();
                 }
                 if changed {
-                    app.set_euler(index, e);
+                    actions.push(Action::SetEuler { index, degrees: e });
                 }
             });
         }
@@ -580,16 +621,16 @@ fn editing(app: &mut ViewerApp, ui: &mut Ui) {
                 .weak(),
         );
     }
-    super::knots::edit_control(app, ui);
+    super::knots::edit_control(app, ui, actions);
     ui.horizontal(|ui| {
         if ui
             .add_enabled(app.doc.edited, egui::Button::new("Revert edits"))
             .clicked()
         {
-            app.doc.revert();
+            actions.push(Action::RevertEdits);
         }
         if ui.button("Save poses…").clicked() {
-            app.open_dialog(Purpose::SavePoses);
+            actions.push(Action::OpenDialog(Purpose::SavePoses));
         }
         if app.doc.edited {
             ui.label(RichText::new("edited").italics());
@@ -597,89 +638,79 @@ fn editing(app: &mut ViewerApp, ui: &mut Ui) {
     });
 }
 
-/// The x, y and z fields of `pose`'s translation (dragged in steps of a fiftieth of
-/// `body_size`); the change, when one was made.
-pub(super) fn translation_fields(
-    ui: &mut Ui,
-    pose: &motion_core::Pose,
-    body_size: f32,
-) -> Option<[f64; 3]> {
-    let t = pose.translation();
-    let speed = f64::from(body_size) * 0.02;
-    let mut moved = [t[0], t[1], t[2]];
-    ui.horizontal(|ui| {
-        let label = ui.label("translation");
-        let mut changed = false;
-        for (v, name) in moved.iter_mut().zip(["x", "y", "z"]) {
-            changed |= ui
-                .add(
-                    egui::DragValue::new(v)
-                        .speed(speed)
-                        .prefix(format!("{name} ")),
-                )
-                .labelled_by(label.id)
-                .changed();
-        }
-        changed.then(|| [moved[0] - t[0], moved[1] - t[1], moved[2] - t[2]])
-    })
-    .inner
-}
-
-fn export(app: &mut ViewerApp, ui: &mut Ui) {
+fn export(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     ui.label(RichText::new("Export").strong());
     let shown = shown_motions(app);
     if shown.is_empty() {
         ui.label(RichText::new("show a motion to export it").weak());
         return;
     }
-    if !shown.contains(&app.export.kind) {
-        app.export.kind = shown[0];
-    }
+    let mut choice = ExportChoice {
+        kind: among(app.export.kind, &shown),
+        ..app.export
+    };
     ui.horizontal(|ui| {
-        motion_combo(ui, "motion", "export motion", &mut app.export.kind, &shown);
+        if let Some(k) = motion_combo(ui, "motion", "export motion", choice.kind, &shown) {
+            choice.kind = k;
+        }
         let label = ui.label("as");
         egui::ComboBox::from_id_salt("export format")
-            .selected_text(app.export.format.name())
+            .selected_text(choice.format.name())
             .show_ui(ui, |ui| {
                 for f in OutputFormat::ALL {
-                    ui.selectable_value(&mut app.export.format, f, f.name());
+                    ui.selectable_value(&mut choice.format, f, f.name());
                 }
             })
             .response
             .labelled_by(label.id);
-        let ready = if app.export.is_scene() {
+        if choice != app.export {
+            actions.push(Action::SetExport(choice));
+        }
+        let ready = if choice.is_scene() {
             shown.iter().any(|k| app.motion(*k).is_some())
         } else {
-            app.motion(app.export.kind).is_some()
+            app.motion(choice.kind).is_some()
         };
         if ui
             .add_enabled(ready, egui::Button::new("Export…"))
             .clicked()
         {
-            app.open_dialog(Purpose::Export);
+            actions.push(Action::OpenDialog(Purpose::Export));
         }
     });
-    if matches!(app.export.format, OutputFormat::Glb | OutputFormat::Gltf) {
-        ui.checkbox(
-            &mut app.export.scene,
-            "Every shown motion in one file, with the data poses",
-        )
-        .on_hover_text(
-            "each motion its own node and animation, named and coloured as here; \
-             the data poses as static markers",
-        );
+    if matches!(choice.format, OutputFormat::Glb | OutputFormat::Gltf) {
+        let mut scene = choice.scene;
+        if ui
+            .checkbox(
+                &mut scene,
+                "Every shown motion in one file, with the data poses",
+            )
+            .on_hover_text(
+                "each motion its own node and animation, named and coloured as here; \
+                 the data poses as static markers",
+            )
+            .changed()
+        {
+            actions.push(Action::SetExport(ExportChoice { scene, ..choice }));
+        }
     }
 }
 
-fn view(app: &mut ViewerApp, ui: &mut Ui) {
+fn view(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     egui::CollapsingHeader::new("View")
         .id_salt("view")
         .show(ui, |ui| {
-            ui.add(
-                Slider::new(&mut app.settings.body_scale, 0.05..=10.0)
-                    .logarithmic(true)
-                    .text("body size"),
-            );
+            let mut scale = app.settings.body_scale;
+            if ui
+                .add(
+                    Slider::new(&mut scale, 0.05..=10.0)
+                        .logarithmic(true)
+                        .text("body size"),
+                )
+                .changed()
+            {
+                actions.push(Action::SetBodyScale(scale));
+            }
             ui.horizontal(|ui| {
                 ui.label("up axis");
                 for up in UpAxis::ALL {
@@ -687,27 +718,28 @@ fn view(app: &mut ViewerApp, ui: &mut Ui) {
                         .selectable_label(app.settings.up == up, up.label())
                         .clicked()
                     {
-                        app.settings.up = up;
-                        app.frame_request = true;
+                        actions.push(Action::SetUp(up));
                     }
                 }
             });
             if ui.button("Reset camera").clicked() {
-                app.camera = crate::render::OrbitCamera {
-                    up: app.settings.up,
-                    ..Default::default()
-                };
-                app.frame_request = true;
+                actions.push(Action::Camera(CameraMove::Reset));
             }
-            ui.add(
-                Slider::new(&mut app.settings.max_bodies, 100..=1_000_000)
-                    .logarithmic(true)
-                    .text("most bodies per layer"),
-            )
-            .on_hover_text(
-                "beyond this many poses or samples, every k-th is drawn; paths stay whole",
-            );
-            let scene = app.scene();
+            let mut most = app.settings.max_bodies;
+            if ui
+                .add(
+                    Slider::new(&mut most, 100..=1_000_000)
+                        .logarithmic(true)
+                        .text("most bodies per layer"),
+                )
+                .on_hover_text(
+                    "beyond this many poses or samples, every k-th is drawn; paths stay whole",
+                )
+                .changed()
+            {
+                actions.push(Action::SetMaxBodies(most));
+            }
+            let scene = app.current_scene();
             ui.label(
                 RichText::new(format!(
                     "{} triads, {} bodies, {} segments",
@@ -744,4 +776,32 @@ fn every(n: usize, what: &str) -> String {
         _ => "th",
     };
     format!("every {n}{suffix} {what}")
+}
+
+/// The x, y and z fields of `pose`'s translation (dragged in steps of a fiftieth of
+/// `body_size`); the change, when one was made.
+pub(super) fn translation_fields(
+    ui: &mut Ui,
+    pose: &motion_core::Pose,
+    body_size: f32,
+) -> Option<[f64; 3]> {
+    let t = pose.translation();
+    let speed = f64::from(body_size) * 0.02;
+    let mut moved = [t[0], t[1], t[2]];
+    ui.horizontal(|ui| {
+        let label = ui.label("translation");
+        let mut changed = false;
+        for (v, name) in moved.iter_mut().zip(["x", "y", "z"]) {
+            changed |= ui
+                .add(
+                    egui::DragValue::new(v)
+                        .speed(speed)
+                        .prefix(format!("{name} ")),
+                )
+                .labelled_by(label.id)
+                .changed();
+        }
+        changed.then(|| [moved[0] - t[0], moved[1] - t[1], moved[2] - t[2]])
+    })
+    .inner
 }

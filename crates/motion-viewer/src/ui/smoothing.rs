@@ -29,14 +29,14 @@ fn name(smoothing: Option<Smoothing>) -> &'static str {
     }
 }
 
-/// Shows the control; `degree` is the degree in effect (smoothing needs 2 or more).
-pub fn show(app: &mut ViewerApp, ui: &mut Ui, degree: usize) {
+/// Shows the control, editing `smooth` (a copy of the design's); `degree` is the
+/// degree in effect (smoothing needs 2 or more).
+pub fn show(app: &ViewerApp, ui: &mut Ui, degree: usize, smooth: &mut Option<Smoothing>) {
     // the automatic choice of a shown fit, to start the slider from
     let chosen = [MotionKind::DualQuat, MotionKind::Polar]
         .into_iter()
         .find_map(|k| app.motion(k)?.design.smoothing.map(|s| s.lambda))
         .filter(|l| *l > 0.0);
-    let smooth = &mut app.settings.design.fit.smooth;
     ui.horizontal(|ui| {
         let label = ui.label("smoothing");
         ui.add_enabled_ui(degree >= 2, |ui| {

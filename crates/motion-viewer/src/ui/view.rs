@@ -3,7 +3,7 @@
 use egui::{Align2, Color32, PointerButton, Pos2, Rect, Sense, Vec2};
 
 use super::gizmo::Gizmo;
-use crate::app::{GizmoDrag, ViewerApp};
+use crate::app::{Action, Actions, CameraMove, GizmoDrag, ViewerApp, edit};
 use crate::render::callback::SceneCallback;
 use crate::render::scene::{highlight, pose_origin};
 use motion_core::Pose;
@@ -93,14 +93,12 @@ impl Target {
             .or(app.selected.map(Target::Data))
     }
 
-    /// Makes it the selection of `app` (`None`: nothing selected).
-    pub fn select(target: Option<Self>, app: &mut ViewerApp) {
-        app.selected = None;
-        app.selected_control = None;
+    /// The action that makes it the selection (`None`: nothing selected).
+    pub fn select(target: Option<Self>) -> Action {
         match target {
-            Some(Target::Data(i)) => app.selected = Some(i),
-            Some(Target::Control(i)) => app.selected_control = Some(i),
-            None => {}
+            Some(Target::Control(i)) => Action::SelectControl(Some(i)),
+            Some(Target::Data(i)) => Action::Select(Some(i)),
+            None => Action::Select(None),
         }
     }
 
@@ -117,17 +115,23 @@ impl Target {
         }
     }
 
-    fn translate(self, app: &mut ViewerApp, delta: [f64; 3]) {
+    /// The action that moves it by `delta` (world).
+    fn translate(self, pose: &Pose, delta: [f64; 3]) -> Option<Action> {
         match self {
-            Target::Data(i) => app.translate_pose(i, delta),
-            Target::Control(i) => app.translate_control(i, delta),
+            Target::Data(index) => {
+                edit::translated(pose, delta).map(|pose| Action::MovePose { index, pose })
+            }
+            Target::Control(index) => Some(Action::MoveControl { index, delta }),
         }
     }
 
-    fn rotate(self, app: &mut ViewerApp, axis: usize, angle: f64) {
+    /// The action that turns it by `angle` about world axis `axis`.
+    fn rotate(self, pose: &Pose, axis: usize, angle: f64) -> Option<Action> {
         match self {
-            Target::Data(i) => app.rotate_pose(i, axis, angle),
-            Target::Control(i) => app.rotate_control(i, axis, angle),
+            Target::Data(index) => {
+                edit::rotated(pose, axis, angle).map(|pose| Action::MovePose { index, pose })
+            }
+            Target::Control(index) => Some(Action::RotateControl { index, axis, angle }),
         }
     }
 }
@@ -145,73 +149,69 @@ pub fn gizmo(app: &ViewerApp, rect: Rect, scene_radius: f32, body_size: f32) -> 
     )
 }
 
-/// Frames everything shown in a view of `rect`.
-pub fn frame_all(app: &mut ViewerApp, rect: Rect) {
-    let scene = app.scene();
-    scene.frame(&mut app.camera, rect.width() / rect.height().max(1.0));
-}
-
-/// Shows the view in the remaining space.
-pub fn show(app: &mut ViewerApp, ui: &mut egui::Ui) {
+/// Shows the view in the remaining space; camera moves, picks and gizmo drags are
+/// pushed to `actions`.
+pub fn show(app: &ViewerApp, ui: &mut egui::Ui, actions: &mut Actions) {
     let rect = ui.available_rect_before_wrap();
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
-    app.view_rect = Some(rect);
-    app.camera.up = app.settings.up;
-    let scene = app.scene();
+    actions.push(Action::ViewLaidOut(rect));
+    let scene = app.current_scene().clone();
     let radius = scene.radius();
-    if app.frame_request && rect.width() > 1.0 && rect.height() > 1.0 {
-        // keep framing while motions compute, so what they add is in view too
-        frame_all(app, rect);
-        app.frame_request = !app.is_idle();
-    }
 
     // Camera and gizmo input.
     let gizmo_now = gizmo(app, rect, radius, scene.body_size);
+    // the drag as this frame sees it (the action takes effect after it)
+    let mut drag = app.gizmo;
     if response.drag_started_by(PointerButton::Primary) {
         let origin = ui.input(|i| i.pointer.press_origin());
-        app.gizmo = origin.zip(gizmo_now.as_ref()).and_then(|(p, g)| g.hit(p));
+        drag = origin.zip(gizmo_now.as_ref()).and_then(|(p, g)| g.hit(p));
+        actions.push(Action::SetGizmo(drag));
     }
     let delta = response.drag_delta();
     if response.dragged_by(PointerButton::Primary) {
-        match (app.gizmo, &gizmo_now, Target::of(app)) {
-            (Some(GizmoDrag::Translate(axis)), Some(g), Some(target)) => {
-                let amount = f64::from(g.translation(axis, delta));
+        let target = Target::of(app).and_then(|t| Some((t, t.pose(app)?)));
+        let action = match (drag, &gizmo_now, target) {
+            (Some(GizmoDrag::Translate(axis)), Some(g), Some((target, pose))) => {
                 let mut d = [0.0; 3];
-                d[axis] = amount;
-                target.translate(app, d);
+                d[axis] = f64::from(g.translation(axis, delta));
+                target.translate(&pose, d)
             }
-            (Some(GizmoDrag::Rotate(axis)), Some(g), Some(target)) => {
-                if let Some(to) = response.interact_pointer_pos() {
+            (Some(GizmoDrag::Rotate(axis)), Some(g), Some((target, pose))) => {
+                response.interact_pointer_pos().and_then(|to| {
                     let angle = g.rotation(axis, to - delta, to);
-                    target.rotate(app, axis, f64::from(angle));
-                }
+                    target.rotate(&pose, axis, f64::from(angle))
+                })
             }
-            _ => app.camera.orbit(glam2(delta)),
-        }
+            _ => Some(Action::Camera(CameraMove::Orbit(glam2(delta)))),
+        };
+        actions.push_some(action);
     } else if response.dragged_by(PointerButton::Secondary)
         || response.dragged_by(PointerButton::Middle)
     {
-        app.camera.pan(glam2(delta), rect.height());
+        actions.push(Action::Camera(CameraMove::Pan {
+            delta: glam2(delta),
+            height: rect.height(),
+        }));
     }
     if response.drag_stopped() {
-        app.gizmo = None;
+        drag = None;
+        actions.push(Action::SetGizmo(None));
     }
     if response.hovered() {
         let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
         if scroll != 0.0 {
-            app.camera.zoom(scroll);
+            actions.push(Action::Camera(CameraMove::Zoom(scroll)));
         }
         if zoom != 1.0 {
-            app.camera.zoom(zoom.ln() * 500.0);
+            actions.push(Action::Camera(CameraMove::Zoom(zoom.ln() * 500.0)));
         }
     }
     if response.double_clicked() {
-        frame_all(app, rect);
+        actions.push(Action::Camera(CameraMove::FrameAll));
     } else if response.clicked_by(PointerButton::Primary)
         && let Some(p) = response.interact_pointer_pos()
     {
-        let target = pick_any(app, rect, p, radius);
-        Target::select(target, app);
+        actions.push(Target::select(pick_any(app, rect, p, radius)));
     }
 
     let playback = app.playback_frame().map(|f| highlight(f, scene.body_size));
@@ -239,7 +239,7 @@ pub fn show(app: &mut ViewerApp, ui: &mut egui::Ui) {
     // Overlays: the gizmo, labels, and the frame-all button.
     let painter = ui.painter_at(rect);
     if let Some(g) = gizmo(app, rect, radius, scene.body_size) {
-        g.paint(&painter, app.gizmo);
+        g.paint(&painter, drag);
     }
     if let Some(target) = Target::of(app)
         && let Some(pose) = target.pose(app)
@@ -285,7 +285,7 @@ pub fn show(app: &mut ViewerApp, ui: &mut egui::Ui) {
         Vec2::new(84.0, 22.0),
     );
     if ui.put(button, egui::Button::new("Frame all")).clicked() {
-        frame_all(app, rect);
+        actions.push(Action::Camera(CameraMove::FrameAll));
     }
 }
 

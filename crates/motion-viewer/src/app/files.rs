@@ -1,0 +1,207 @@
+//! Loading pose files (paths, dropped bytes, the bundled poses), reloading the shown
+//! file when it changes on disk, and the native dialogs.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use super::ViewerApp;
+use super::action::{Action, Actions};
+use super::state::Document;
+use crate::error::ViewerError;
+use crate::input::dialog::{self, Purpose};
+use crate::input::load::{Loaded, Request};
+use crate::input::watch::FileWatcher;
+
+/// How long after a change on disk the file is read (editors write in steps).
+const RELOAD_DELAY: Duration = Duration::from_millis(150);
+
+/// The actions of a file dropped onto the window: open its path, or its bytes when
+/// it has no path (or, failing those, the error to show).
+pub fn dropped_files(ctx: &egui::Context, actions: &mut Actions) {
+    let dropped = ctx.input(|i| i.raw.dropped_files.first().cloned());
+    let Some(file) = dropped else { return };
+    let path = file.path().to_path_buf();
+    if path.is_file() {
+        actions.push(Action::Open(path));
+        return;
+    }
+    let name = path.file_name().map_or_else(
+        || "dropped file".to_owned(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    match file.bytes() {
+        Ok(bytes) => actions.push(Action::OpenBytes(name, bytes.into())),
+        Err(reason) => actions.push(Action::DropFailed { name, reason }),
+    }
+}
+
+impl ViewerApp {
+    /// Starts reading `path` (the shown data stays until it has been read).
+    pub fn open_path(&mut self, path: PathBuf) {
+        self.path_text = path.display().to_string();
+        self.loader.start(Request::Path(path), false, self.waker());
+    }
+
+    /// Starts reading dropped bytes.
+    pub fn open_bytes(&mut self, name: String, bytes: std::sync::Arc<[u8]>) {
+        self.loader
+            .start(Request::Bytes(name, bytes), false, self.waker());
+    }
+
+    /// Reads the shown file again.
+    pub fn reload(&mut self) {
+        if let Some(path) = self.doc.source.path().cloned() {
+            self.loader.start(Request::Path(path), true, self.waker());
+        }
+    }
+
+    /// Reads a file just written by the viewer, to show it without a new framing.
+    pub(crate) fn show_saved(&mut self, path: &Path) {
+        self.loader
+            .start(Request::Path(path.to_path_buf()), true, self.waker());
+    }
+
+    /// Shows the bundled default poses.
+    pub fn open_bundled(&mut self) {
+        self.loader.pending = None;
+        self.apply_document(Document::bundled(), false);
+        self.watcher = None;
+        self.path_text.clear();
+    }
+
+    /// Opens the native dialog for `purpose`.
+    pub fn open_dialog(&mut self, purpose: Purpose) {
+        if self.dialog.is_some() {
+            return;
+        }
+        let dir = self
+            .doc
+            .source
+            .path()
+            .and_then(|p| p.parent())
+            .map(Path::to_path_buf);
+        let name = match purpose {
+            Purpose::Open => String::new(),
+            Purpose::Export if self.export.is_scene() => {
+                format!("motions.{}", self.export.format.name())
+            }
+            Purpose::Export => format!(
+                "motion-{}.{}",
+                self.export.kind.name(),
+                self.export.format.name()
+            ),
+            Purpose::SavePoses => self
+                .doc
+                .source
+                .path()
+                .and_then(|p| p.file_name())
+                .map_or_else(
+                    || "poses.txt".to_owned(),
+                    |n| n.to_string_lossy().into_owned(),
+                ),
+        };
+        self.dialog = Some(dialog::open(purpose, &name, dir, self.waker()));
+    }
+
+    fn apply_document(&mut self, doc: Document, reload: bool) {
+        let count = doc.poses.len();
+        let version = self.doc.version + 1;
+        self.doc = Document { version, ..doc };
+        self.settings.fit_to(count);
+        if self.selected.is_some_and(|s| s >= count) {
+            self.selected = None;
+        }
+        self.euler = None;
+        self.load_error = None;
+        if !reload {
+            self.frame_request = !std::mem::take(&mut self.keep_camera);
+            self.playback.u = 0.0;
+        }
+    }
+
+    fn handle_loaded(&mut self, loaded: Loaded) {
+        match loaded.result {
+            Ok(trajectory) => {
+                let path = loaded.source.path().cloned();
+                self.apply_document(Document::new(loaded.source, trajectory, 0), loaded.reload);
+                if let Some(path) = path {
+                    self.path_text = path.display().to_string();
+                    if self.watcher.as_ref().map(FileWatcher::path)
+                        != std::path::absolute(&path).ok().as_deref()
+                    {
+                        self.watcher = match FileWatcher::new(&path, self.waker()) {
+                            Ok(w) => Some(w),
+                            Err(e) => {
+                                self.status = Some(format!("not reloading on change: {e}"));
+                                None
+                            }
+                        };
+                    }
+                } else {
+                    self.watcher = None;
+                }
+            }
+            Err(error) => self.load_error = Some(error),
+        }
+    }
+
+    /// Handles finished reads, changes on disk and answered dialogs.
+    pub(crate) fn poll_files(&mut self) {
+        if let Some(loaded) = self.loader.poll() {
+            self.handle_loaded(loaded);
+        }
+        if self.watcher.as_ref().is_some_and(FileWatcher::changed) {
+            self.reload_at = Some(Instant::now() + RELOAD_DELAY);
+        }
+        if let Some(at) = self.reload_at
+            && Instant::now() >= at
+        {
+            self.reload_at = None;
+            if self.doc.edited {
+                self.status = Some(
+                    "the file changed on disk; Reload to read it (your edits will be lost)"
+                        .to_owned(),
+                );
+            } else {
+                self.reload();
+            }
+        }
+        if let Some(answer) = self.dialog.as_ref().and_then(|d| d.poll()) {
+            let purpose = self.dialog.take().map(|d| d.purpose);
+            if let (Some(purpose), Some(path)) = (purpose, answer) {
+                match purpose {
+                    Purpose::Open => self.open_path(path),
+                    Purpose::Export if self.export.is_scene() => {
+                        let written = self.export_scene(&path);
+                        self.status = Some(written.unwrap_or_else(|e| e.to_string()));
+                    }
+                    Purpose::Export => {
+                        let written =
+                            self.export_motion(self.export.kind, self.export.format, &path);
+                        self.status = Some(written.unwrap_or_else(|e| e.to_string()));
+                    }
+                    Purpose::SavePoses => {
+                        let saved = self.save_poses(&path);
+                        self.status = Some(saved.unwrap_or_else(|e| e.to_string()));
+                    }
+                }
+            }
+        }
+    }
+
+    /// Waits up to `timeout` for the pending read; true when one arrived.
+    pub(crate) fn wait_loaded(&mut self, timeout: Duration) -> bool {
+        if self.loader.pending.is_none() {
+            return false;
+        }
+        if let Some(loaded) = self.loader.wait(timeout) {
+            self.handle_loaded(loaded);
+        }
+        true
+    }
+
+    /// Shows why a dropped file could not be read.
+    pub(crate) fn drop_failed(&mut self, name: String, reason: String) {
+        self.load_error = Some(ViewerError::Dropped { name, reason });
+    }
+}

@@ -1,0 +1,57 @@
+//! The window: eframe's frame loop. Each frame the app gets ready, the interface
+//! draws it (reading the app, pushing actions) and the app applies the actions.
+
+use std::time::Instant;
+
+use crate::app::{Actions, ViewerApp};
+use crate::cli::Args;
+use crate::error::ViewerError;
+
+impl eframe::App for ViewerApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let start = Instant::now();
+        let ctx = ui.ctx().clone();
+        self.begin_frame(&ctx);
+        let mut actions = Actions::default();
+        let app: &ViewerApp = self;
+        egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(340.0)
+            .show(ui, |ui| crate::ui::panel::show(app, ui, &mut actions));
+        egui::CentralPanel::no_frame().show(ui, |ui| crate::ui::view::show(app, ui, &mut actions));
+        crate::ui::view::drop_overlay(&ctx);
+        self.end_frame(&ctx, actions, start.elapsed());
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, eframe::APP_KEY, &self.persisted());
+    }
+}
+
+/// Opens the window.
+///
+/// # Errors
+/// [`ViewerError::Window`] when no window can be opened.
+pub fn run_window(args: Args) -> Result<(), ViewerError> {
+    let size = args.size.unwrap_or([1400, 900]);
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("motion-viewer")
+            .with_inner_size([size[0] as f32, size[1] as f32])
+            .with_min_inner_size([480.0, 320.0])
+            .with_drag_and_drop(true),
+        renderer: eframe::Renderer::Wgpu,
+        // the 3D view has its own depth buffer and MSAA; egui's pass needs neither
+        depth_buffer: 0,
+        multisampling: 0,
+        // an explicit --size wins over the saved window geometry
+        persist_window: args.size.is_none(),
+        ..Default::default()
+    };
+    eframe::run_native(
+        "motion-viewer",
+        options,
+        Box::new(move |cc| Ok(Box::new(ViewerApp::new(cc, &args)))),
+    )
+    .map_err(ViewerError::Window)
+}
