@@ -4,12 +4,14 @@
 use std::fs::File;
 use std::io::BufReader;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use motion_core::io::{InputFormat, Timestamps, Trajectory as CoreTrajectory};
 use motion_core::nalgebra::{Matrix3, Vector3};
 use motion_core::{MotionError as CoreError, ParseProblem, Pose, PoseProblem, ROTATION_TOLERANCE};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
+use rayon::prelude::*;
 
 use crate::array::{self, with_rows};
 use crate::error::{at, core, error, in_file};
@@ -205,37 +207,38 @@ fn times_arg(times: &Bound<'_, PyAny>, count: usize) -> PyResult<Timestamps> {
 /// column, bottom row `0 0 0 1`), checked as KITTI rotations are.
 fn from_matrices(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Pose>> {
     with_rows(obj, &[4, 4], "poses", |values, _| {
-        values
-            .chunks_exact(16)
-            .enumerate()
-            .map(|(index, m)| {
-                let invalid = |problem: String| error(format!("poses[{index}]: {problem}"));
-                if !m.iter().all(|x| x.is_finite()) {
-                    return Err(invalid(
-                        PoseProblem::NonFinite { part: "matrix" }.to_string(),
-                    ));
-                }
-                if m[12..] != [0.0, 0.0, 0.0, 1.0] {
-                    return Err(invalid(format!(
-                        "the bottom row is {:?}: a rigid transform's is [0, 0, 0, 1]",
-                        &m[12..]
-                    )));
-                }
-                let r = Matrix3::new(m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]);
-                let t = Vector3::new(m[3], m[7], m[11]);
-                Pose::try_from_rotation_matrix(&r, t, ROTATION_TOLERANCE).map_err(
-                    |(deviation, determinant)| {
-                        invalid(
-                            ParseProblem::NotARotation {
-                                deviation,
-                                determinant,
-                            }
-                            .to_string(),
-                        )
-                    },
-                )
-            })
-            .collect()
+        convert(
+            values.par_chunks_exact(16),
+            values.chunks_exact(16),
+            matrix_pose,
+        )
+    })
+}
+
+/// The pose of matrix `index`, `m` its 16 values row-major.
+fn matrix_pose((index, m): (usize, &[f64])) -> PyResult<Pose> {
+    let invalid = |problem: String| error(format!("poses[{index}]: {problem}"));
+    if !m.iter().all(|x| x.is_finite()) {
+        return Err(invalid(
+            PoseProblem::NonFinite { part: "matrix" }.to_string(),
+        ));
+    }
+    if m[12..] != [0.0, 0.0, 0.0, 1.0] {
+        return Err(invalid(format!(
+            "the bottom row is {:?}: a rigid transform's is [0, 0, 0, 1]",
+            &m[12..]
+        )));
+    }
+    let r = Matrix3::new(m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]);
+    let t = Vector3::new(m[3], m[7], m[11]);
+    Pose::try_from_rotation_matrix(&r, t, ROTATION_TOLERANCE).map_err(|(deviation, determinant)| {
+        invalid(
+            ParseProblem::NotARotation {
+                deviation,
+                determinant,
+            }
+            .to_string(),
+        )
     })
 }
 
@@ -249,14 +252,48 @@ fn from_pair(q: &Bound<'_, PyAny>, t: &Bound<'_, PyAny>) -> PyResult<Vec<Pose>> 
                     "poses: {n} quaternions but {m} translations: give one of each per pose"
                 )));
             }
-            qs.chunks_exact(4)
-                .zip(ts.chunks_exact(3))
-                .enumerate()
-                .map(|(index, (q, t))| {
+            convert(
+                qs.par_chunks_exact(4).zip(ts.par_chunks_exact(3)),
+                qs.chunks_exact(4).zip(ts.chunks_exact(3)),
+                |(index, (q, t)): (usize, (&[f64], &[f64]))| {
                     Pose::try_from_xyzw([q[0], q[1], q[2], q[3]], [t[0], t[1], t[2]])
                         .map_err(|problem| core(CoreError::InvalidPose { index, problem }))
-                })
-                .collect()
+                },
+            )
         })
     })
+}
+
+/// The poses of `items` by `pose`, converted on all cores straight into one vector (the
+/// one copy into core's layout); on failure the error of the first bad item, as a
+/// sequential read reports it.
+fn convert<I, P>(
+    items: P,
+    mut sequential: impl Iterator<Item = I>,
+    pose: impl Fn((usize, I)) -> PyResult<Pose> + Sync + Send,
+) -> PyResult<Vec<Pose>>
+where
+    P: IndexedParallelIterator<Item = I>,
+    I: Send,
+{
+    let failed = AtomicUsize::new(usize::MAX);
+    let mut poses = Vec::new();
+    items
+        .enumerate()
+        .map(|(index, item)| {
+            pose((index, item)).unwrap_or_else(|_| {
+                failed.fetch_min(index, Ordering::Relaxed);
+                Pose::default()
+            })
+        })
+        .collect_into_vec(&mut poses);
+    match failed.into_inner() {
+        usize::MAX => Ok(poses),
+        index => match sequential.nth(index) {
+            Some(item) => {
+                pose((index, item)).and(Err(error(format!("poses[{index}]: could not be read"))))
+            }
+            None => Err(error(format!("poses[{index}]: could not be read"))),
+        },
+    }
 }
