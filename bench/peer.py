@@ -8,6 +8,7 @@ those very arrays, and prints one table with the ratios. Not part of `cargo test
     bench/setup            # once: a virtual environment with numpy and scipy from PyPI
     bench/.venv/bin/python bench/peer.py
     bench/.venv/bin/python bench/peer.py --timed   # the robotics case alone
+    bench/.venv/bin/python bench/peer.py --python  # the Python API against Rust alone
 """
 
 import json
@@ -88,7 +89,35 @@ def timed_case():
     return elapsed, agreement
 
 
+def python_case(ours):
+    """The Python API (rational_motion, a release build in the bench venv) fitting the
+    lsq case's 10^6 poses from numpy arrays, against motion-core's fit of the same poses
+    (`fit_from_poses`): what the binding adds is reading the arrays into core's poses."""
+    import rational_motion as rm
+
+    d = OUT / "lsq"
+    q = np.fromfile(d / "q.f64", dtype="<f8").reshape(-1, 4)
+    p = np.fromfile(d / "p.f64", dtype="<f8").reshape(-1, 3)
+    # each motion is dropped before the clock stops, as the Rust loop drops its design
+    elapsed = best(lambda: rm.fit((q, p), ctrl=10_000))
+    m = rm.fit((q, p), ctrl=10_000)
+    assert m.control_points.shape == (10_000, 8), m.control_points.shape
+    return elapsed, len(q)
+
+
 def main():
+    if "--python" in sys.argv[1:]:
+        print("building and timing motion-core ...", file=sys.stderr)
+        cargo = subprocess.run(
+            ["cargo", "run", "--quiet", "--release", "-p", "motion-core", "--example", "peer", "--", str(OUT)],
+            cwd=ROOT, check=True, capture_output=True, text=True,
+        )
+        ours = json.loads(cargo.stdout)
+        elapsed, n = python_case(ours)
+        rust = ours["fit_from_poses"]
+        print(f"fit of {n:.0e} poses -> 1e4 ctrl from numpy arrays: rational_motion {elapsed * 1e3:.1f} ms, "
+              f"motion-core {rust * 1e3:.1f} ms ({elapsed / rust:.2f}x)")
+        return
     only_timed = "--timed" in sys.argv[1:]
     print("building and timing motion-core ...", file=sys.stderr)
     env = dict(os.environ, **({"PEER_ONLY_TIMED": "1"} if only_timed else {}))
@@ -158,6 +187,13 @@ def main():
           f"smoothed values agree with scipy's (knots at every x) to {smooth_agreement:.1e} (relative)")
     print("timed case, median |ours - scipy| / rms(scipy) at 1000 instants: " +
           ", ".join(f"{k} {v:.1e}" for k, v in agreement_timed.items()))
+    try:
+        elapsed, _ = python_case(ours)
+    except ImportError:
+        print("rational_motion is not installed in this environment (bench/setup installs it)")
+    else:
+        print(f"{'Python API fit from 1e6 poses (numpy arrays), / motion-core':<60} {elapsed * 1e3:.1f}ms "
+              f"= {elapsed / ours['fit_from_poses']:.2f}x")
 
 
 if __name__ == "__main__":

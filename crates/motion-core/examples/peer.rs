@@ -130,6 +130,17 @@ fn main() {
         let data = |k: usize| points[k];
         match case.name {
             "lsq" => {
+                // the poses themselves, for the Python API's fit from numpy arrays
+                write_f64(
+                    &dir.join("q.f64"),
+                    poses.iter().flat_map(|p| p.rotation_xyzw()),
+                );
+                write_f64(
+                    &dir.join("p.f64"),
+                    poses
+                        .iter()
+                        .flat_map(|p| p.translation().iter().copied().collect::<Vec<_>>()),
+                );
                 let free = best(repeats, || {
                     least_squares(&params, data, &knots, Ends::Free).expect("lsq")
                 });
