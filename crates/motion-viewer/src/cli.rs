@@ -4,12 +4,11 @@
 use std::path::PathBuf;
 
 use clap::Parser;
-use motion_args::{ControlDesignArgs, CurveArgs, DesignArgs, FitDesignArgs};
+use motion_args::{ControlDesignArgs, CurveArgs, DesignArgs, FitDesignArgs, UpArgs};
 use motion_core::Method;
 
 use crate::app::state::Settings;
 use crate::layers::{Layer, Layers, MotionKind};
-use crate::render::UpAxis;
 
 /// Design and inspect rational B-spline motions interactively.
 ///
@@ -33,10 +32,9 @@ pub struct Args {
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     pub show: Option<Vec<Layer>>,
 
-    /// Which world axis points up in the view: z, y, or -y (camera frames such as
-    /// KITTI's) [default: z].
-    #[arg(long, value_name = "z|y|-y", allow_hyphen_values = true)]
-    pub up: Option<UpAxis>,
+    /// Which world axis points up in the view, as in motion-cli's glTF output.
+    #[command(flatten)]
+    pub up: UpArgs,
 
     /// The design options, as motion-cli spells them. `--method` chooses the image
     /// space of the control-point motion and the one played back (the fits are shown
@@ -69,8 +67,8 @@ impl Args {
         if let Some(show) = &self.show {
             settings.layers = Layers::only(show);
         }
-        if let Some(up) = self.up {
-            settings.up = up;
+        if let Some(up) = self.up.up {
+            settings.up = up.into();
         }
         take_given(&mut settings.design, &self.design);
         if let Some(m) = self.design.curve.method {
@@ -123,6 +121,7 @@ fn take_given(design: &mut DesignArgs, given: &DesignArgs) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::render::UpAxis;
     use motion_args::Weights;
     use motion_core::design::{KnotPlacement, Parametrization};
 

@@ -43,6 +43,9 @@ pub enum ViewerError {
         #[source]
         error: MotionError,
     },
+    /// No knot can be inserted into the control-point motion now; says why.
+    #[error("{0}")]
+    KnotInsertion(String),
     /// The thread that reads files could not be started.
     #[error("cannot start reading: {0}")]
     LoadThread(std::io::Error),

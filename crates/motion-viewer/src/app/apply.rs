@@ -55,7 +55,7 @@ impl ViewerApp {
             }
             Action::InsertKnot => {
                 let note = self.insert_knot_at_playback();
-                self.status = Some(note.unwrap_or_else(|e| e));
+                self.status = Some(note.unwrap_or_else(|e| e.to_string()));
             }
             Action::ResetControlNet => self.reset_control_net(),
             Action::MoveControl { index, delta } => self.translate_control(index, delta),

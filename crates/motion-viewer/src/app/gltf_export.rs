@@ -83,7 +83,7 @@ pub fn scene_bytes(
         &GltfScene {
             bodies: &bodies,
             markers,
-            up: core_up(scene.up),
+            up: scene.up.into(),
         },
         container,
         &mut out,
@@ -96,22 +96,13 @@ pub fn body_name(kind: MotionKind) -> &'static str {
     kind.label()
 }
 
-/// The viewer's up axis as core's.
-fn core_up(up: UpAxis) -> motion_core::io::UpAxis {
-    match up {
-        UpAxis::PlusZ => motion_core::io::UpAxis::PlusZ,
-        UpAxis::PlusY => motion_core::io::UpAxis::PlusY,
-        UpAxis::MinusY => motion_core::io::UpAxis::MinusY,
-    }
-}
-
 impl super::ViewerApp {
     /// How a glTF export of this view is timed and oriented: playback's seconds per
     /// pass for motions without time parameters, the view's up axis.
     pub fn gltf_options(&self) -> motion_core::io::GltfOptions {
         motion_core::io::GltfOptions {
             duration: f64::from(self.settings.play_seconds),
-            up: core_up(self.settings.up),
+            up: self.settings.up.into(),
         }
     }
 

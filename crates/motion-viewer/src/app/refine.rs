@@ -25,6 +25,7 @@ use motion_core::{Method, Motion, MotionError, Point8, Pose};
 
 use super::ViewerApp;
 use super::compute::{DesignJob, JobSpec};
+use crate::error::ViewerError;
 use crate::layers::MotionKind;
 
 /// A refined control-point motion: its curve, in the method's image space.
@@ -190,22 +191,23 @@ impl ViewerApp {
     ///
     /// # Errors
     /// The message to show: why no knot can be inserted there.
-    pub fn insert_knot_at_playback(&mut self) -> Result<String, String> {
+    pub fn insert_knot_at_playback(&mut self) -> Result<String, ViewerError> {
+        let blocked = |why: &str| ViewerError::KnotInsertion(why.to_owned());
         if let Some(why) = self.knot_insertion_blocked() {
-            return Err(why);
+            return Err(ViewerError::KnotInsertion(why));
         }
         let base = self
             .base_control()
-            .ok_or("the control-point motion has no valid options")?;
+            .ok_or_else(|| blocked("the control-point motion has no valid options"))?;
         let result = self
             .motion(MotionKind::BSpline)
-            .ok_or("the control-point motion is not computed")?;
+            .ok_or_else(|| blocked("the control-point motion is not computed"))?;
         if result.spec != self.spec(MotionKind::BSpline) {
-            return Err("the control-point motion is still being computed".to_owned());
+            return Err(blocked("the control-point motion is still being computed"));
         }
         let u = self.playback.u;
         let motion = &result.design.motion;
-        let refined = motion.insert_knots(&[u]).map_err(|e| e.to_string())?;
+        let refined = motion.insert_knots(&[u])?;
         let curve = RefinedCurve {
             curve: refined.curve().clone(),
             method: motion.method(),

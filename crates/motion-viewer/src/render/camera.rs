@@ -46,6 +46,26 @@ impl UpAxis {
     }
 }
 
+impl From<motion_core::io::UpAxis> for UpAxis {
+    fn from(up: motion_core::io::UpAxis) -> Self {
+        match up {
+            motion_core::io::UpAxis::PlusZ => UpAxis::PlusZ,
+            motion_core::io::UpAxis::PlusY => UpAxis::PlusY,
+            motion_core::io::UpAxis::MinusY => UpAxis::MinusY,
+        }
+    }
+}
+
+impl From<UpAxis> for motion_core::io::UpAxis {
+    fn from(up: UpAxis) -> Self {
+        match up {
+            UpAxis::PlusZ => motion_core::io::UpAxis::PlusZ,
+            UpAxis::PlusY => motion_core::io::UpAxis::PlusY,
+            UpAxis::MinusY => motion_core::io::UpAxis::MinusY,
+        }
+    }
+}
+
 impl std::str::FromStr for UpAxis {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
