@@ -12,8 +12,9 @@ fn sections(math: &str) -> BTreeSet<u32> {
         .collect()
 }
 
-/// Every `docs/math.md §N` (and `§N-§M`) cited in the files under `dir`, with where.
-fn citations(dir: &Path, found: &mut Vec<(String, u32)>) {
+/// Calls `visit` with the path and text of every text file under `dir` (build output,
+/// hidden folders and fuzz corpora left out).
+fn each_file(dir: &Path, visit: &mut dyn FnMut(&Path, &str)) {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
     };
@@ -24,28 +25,35 @@ fn citations(dir: &Path, found: &mut Vec<(String, u32)>) {
             continue;
         }
         if path.is_dir() {
-            citations(&path, found);
-            continue;
+            each_file(&path, visit);
+        } else if let Ok(text) = std::fs::read_to_string(&path) {
+            visit(&path, &text);
         }
-        let Ok(text) = std::fs::read_to_string(&path) else {
-            continue;
-        };
-        for (line, l) in text.lines().enumerate() {
-            for (at, _) in l.match_indices("docs/math.md §") {
-                let rest = &l[at + "docs/math.md ".len()..];
-                for part in rest.split(['-', '–']).take(2) {
-                    let Some(digits) = part.strip_prefix('§') else {
-                        break;
-                    };
-                    let n: String = digits.chars().take_while(char::is_ascii_digit).collect();
-                    if let Ok(n) = n.parse() {
-                        found.push((format!("{}:{}", path.display(), line + 1), n));
-                    }
+    }
+}
+
+/// Every `docs/math.md §N` (and `§N-§M`) cited in `text`, with its line.
+fn citations(text: &str) -> Vec<(usize, u32)> {
+    let mut found = Vec::new();
+    for (line, l) in text.lines().enumerate() {
+        for (at, _) in l.match_indices("docs/math.md §") {
+            let rest = &l[at + "docs/math.md ".len()..];
+            for part in rest.split(['-', '–']).take(2) {
+                let Some(digits) = part.strip_prefix('§') else {
+                    break;
+                };
+                let n: String = digits.chars().take_while(char::is_ascii_digit).collect();
+                if let Ok(n) = n.parse() {
+                    found.push((line + 1, n));
                 }
             }
         }
     }
+    found
 }
+
+/// The folders whose files may cite the math.
+const CITING: [&str; 5] = ["crates", "tests", "fuzz", "bench", "docs"];
 
 #[test]
 fn every_math_reference_resolves_to_a_section() {
@@ -58,8 +66,12 @@ fn every_math_reference_resolves_to_a_section() {
         "docs/math.md has sections 1 to 13"
     );
     let mut found = Vec::new();
-    for dir in ["crates", "tests", "fuzz", "bench", "docs"] {
-        citations(&root.join(dir), &mut found);
+    for dir in CITING {
+        each_file(&root.join(dir), &mut |path, text| {
+            for (line, n) in citations(text) {
+                found.push((format!("{}:{line}", path.display()), n));
+            }
+        });
     }
     assert!(found.len() > 20, "the code cites the math: {found:?}");
     let broken: Vec<_> = found
@@ -76,38 +88,21 @@ fn every_math_reference_resolves_to_a_section() {
 fn nothing_cites_a_document_outside_the_repository() {
     let root = motion_tests::root();
     let mut outside = Vec::new();
-    for dir in ["crates", "tests", "fuzz", "bench", "docs"] {
-        scan(&root.join(dir), &mut outside);
+    let mut scan = |path: &Path, text: &str| {
+        if path.ends_with("e2e/docs.rs") {
+            return; // the patterns below
+        }
+        for (line, l) in text.lines().enumerate() {
+            if l.contains("MOTION.md") || l.contains("spec section") || l.contains("../shared") {
+                outside.push(format!("{}:{}: {}", path.display(), line + 1, l.trim()));
+            }
+        }
+    };
+    for dir in CITING {
+        each_file(&root.join(dir), &mut scan);
     }
-    scan_file(&root.join("README.md"), &mut outside);
+    if let Ok(readme) = std::fs::read_to_string(root.join("README.md")) {
+        scan(&root.join("README.md"), &readme);
+    }
     assert!(outside.is_empty(), "cite docs/math.md instead: {outside:?}");
-}
-
-fn scan(dir: &Path, out: &mut Vec<String>) {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return;
-    };
-    for entry in entries.flatten() {
-        let path = entry.path();
-        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
-        if name == "target" || name.starts_with('.') || name == "corpus" {
-            continue;
-        }
-        if path.is_dir() {
-            scan(&path, out);
-        } else if path != Path::new(file!()) && !path.ends_with("e2e/docs.rs") {
-            scan_file(&path, out);
-        }
-    }
-}
-
-fn scan_file(path: &Path, out: &mut Vec<String>) {
-    let Ok(text) = std::fs::read_to_string(path) else {
-        return;
-    };
-    for (line, l) in text.lines().enumerate() {
-        if l.contains("MOTION.md") || l.contains("spec section") || l.contains("../shared") {
-            out.push(format!("{}:{}: {}", path.display(), line + 1, l.trim()));
-        }
-    }
 }

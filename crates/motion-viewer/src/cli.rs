@@ -123,26 +123,17 @@ mod tests {
     use super::*;
     use crate::render::UpAxis;
     use motion_args::Weights;
-    use motion_core::design::{KnotPlacement, Parametrization};
+    use motion_core::design::KnotPlacement;
 
     #[test]
     fn cli_spellings_parse_into_settings() {
+        // every design option reaching the motions is tests/cli_agrees.rs's job
         let args = Args::try_parse_from([
             "motion-viewer",
             "--degree",
             "2",
-            "--ctrl",
-            "3",
             "--method",
             "polar",
-            "--params",
-            "centripetal",
-            "--knots",
-            "uniform",
-            "--free-ends",
-            "--no-align",
-            "--radius",
-            "12.5",
             "--weights",
             "1,2,3,4",
             "--resolution",
@@ -160,13 +151,8 @@ mod tests {
         args.apply(&mut s);
         let d = &s.design;
         assert_eq!(d.curve.degree, Some(2));
-        assert_eq!(d.fit.ctrl, Some(3));
         assert_eq!(s.bspline_method(), Method::Polar);
         assert_eq!(s.playback, MotionKind::Polar);
-        assert_eq!(d.fit.params, Some(Parametrization::Centripetal));
-        assert_eq!(d.curve.knots, Some(KnotPlacement::Uniform));
-        assert!(d.fit.free_ends && d.curve.no_align);
-        assert_eq!(d.curve.radius, Some(12.5));
         assert_eq!(d.control.weights, Some(Weights(vec![1.0, 2.0, 3.0, 4.0])));
         // what is given replaces the saved options; the rest stay
         let mut saved = Settings::default();

@@ -66,18 +66,6 @@ impl From<UpAxis> for motion_core::io::UpAxis {
     }
 }
 
-impl std::str::FromStr for UpAxis {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "z" | "+z" => Ok(UpAxis::PlusZ),
-            "y" | "+y" => Ok(UpAxis::PlusY),
-            "-y" => Ok(UpAxis::MinusY),
-            _ => Err(format!("unknown up axis `{s}`: choose z, y or -y")),
-        }
-    }
-}
-
 /// An orbit camera: a target point, a distance, and two angles about the up axis.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
