@@ -181,12 +181,9 @@ mod tests {
             s.design.curve.knots,
             Some(KnotPlacement::Given(vec![0., 0., 0., 0., 1., 1., 1., 1.]))
         );
-        let e = Args::try_parse_from(["motion-viewer", "--method", "euler"]).unwrap_err();
-        assert!(e.to_string().contains("dq, polar"), "{e}");
+        // the design options' own errors are motion-args' tests
         let e = Args::try_parse_from(["motion-viewer", "--show", "data,cheese"]).unwrap_err();
         assert!(e.to_string().contains("unknown layer"), "{e}");
-        let e = Args::try_parse_from(["motion-viewer", "--weights", "1,a"]).unwrap_err();
-        assert!(e.to_string().contains("w1"), "{e}");
         let e = Args::try_parse_from(["motion-viewer", "--size", "640"]).unwrap_err();
         assert!(e.to_string().contains("WxH"), "{e}");
     }
