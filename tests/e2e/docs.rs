@@ -52,6 +52,15 @@ fn citations(text: &str) -> Vec<(usize, u32)> {
     found
 }
 
+/// What citing a document outside the repository looks like: the contract's file
+/// name, its section form, the folder beside the checkout (spelled in pieces, so that
+/// this file does not cite them itself).
+const OUTSIDE: [&str; 3] = [
+    concat!("MOTION", ".md"),
+    concat!("spec ", "section"),
+    concat!("../", "shared"),
+];
+
 /// The folders whose files may cite the math.
 const CITING: [&str; 5] = ["crates", "tests", "fuzz", "bench", "docs"];
 
@@ -89,11 +98,8 @@ fn nothing_cites_a_document_outside_the_repository() {
     let root = motion_tests::root();
     let mut outside = Vec::new();
     let mut scan = |path: &Path, text: &str| {
-        if path.ends_with("e2e/docs.rs") {
-            return; // the patterns below
-        }
         for (line, l) in text.lines().enumerate() {
-            if l.contains("MOTION.md") || l.contains("spec section") || l.contains("../shared") {
+            if OUTSIDE.iter().any(|pattern| l.contains(pattern)) {
                 outside.push(format!("{}:{}: {}", path.display(), line + 1, l.trim()));
             }
         }
