@@ -4,7 +4,7 @@ use motion_core::bspline::AUTO_LOG10_RANGE;
 use motion_core::design::{Parametrization, Residuals, Smoothing, SmoothingScore, fit, fit_within};
 use motion_core::io::OutputFormat;
 
-use super::{notes, warn_flips, write};
+use super::{resolved, warn_flips, write};
 use crate::cli::FitArgs;
 use crate::input::{Input, note, warn};
 use crate::report;
@@ -12,15 +12,15 @@ use crate::report;
 pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     let input = Input::read(&args.input)?;
     let t = &input.trajectory;
-    let resolved = motion_args::resolve_fit(
-        &args.curve,
-        &args.design,
-        t.poses.len(),
-        t.timestamps.is_some(),
-    )
-    .map_err(|e| input.error(e))?;
-    notes(&resolved.notes);
-    let options = resolved.options;
+    let options = resolved(
+        motion_args::resolve_fit(
+            &args.curve,
+            &args.design,
+            t.poses.len(),
+            t.timestamps.is_some(),
+        ),
+        &input,
+    )?;
     let params = options.params;
     let timestamps = t.timestamps.as_ref();
     let (design, residuals) = match args.tolerance {

@@ -7,7 +7,7 @@ use motion_core::imu::{ImuOptions, simulate};
 use motion_core::io::{TimeUnit, write_imu};
 use motion_core::nalgebra::Vector3;
 
-use super::{notes, sample_times, warn_flips};
+use super::{resolved, sample_times, warn_flips};
 use crate::cli::ImuArgs;
 use crate::input::Input;
 use crate::output::write_to;
@@ -19,10 +19,10 @@ pub fn run(args: &ImuArgs) -> anyhow::Result<()> {
     let Some(span) = t.time_span() else {
         return Err(input.error(MotionError::MissingTimestamps));
     };
-    let resolved = motion_args::resolve_fit(&args.curve, &args.design, t.poses.len(), true)
-        .map_err(|e| input.error(e))?;
-    notes(&resolved.notes);
-    let options = resolved.options;
+    let options = resolved(
+        motion_args::resolve_fit(&args.curve, &args.design, t.poses.len(), true),
+        &input,
+    )?;
     if options.params != Parametrization::Time {
         return Err(anyhow!(
             "--params {}: {}",

@@ -50,11 +50,17 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     }
 }
 
-/// Shows the notes of resolving the options.
-fn notes(notes: &[String]) {
-    for n in notes {
+/// The options resolved against `input`'s poses: their error placed at the file or
+/// option, their notes shown.
+fn resolved<T>(
+    resolved: Result<motion_args::Resolved<T>, MotionError>,
+    input: &Input,
+) -> anyhow::Result<T> {
+    let resolved = resolved.map_err(|e| input.error(e))?;
+    for n in &resolved.notes {
         note(n);
     }
+    Ok(resolved.options)
 }
 
 /// Warns about quaternions whose sign alignment flipped.
