@@ -352,6 +352,23 @@ mod tests {
         var.map(f64::sqrt)
     }
 
+    /// Each coordinate's standard deviation within 1 % of the expected `eg` (gyroscope)
+    /// and `ea` (accelerometer).
+    fn assert_stds(sg: Vector3<f64>, sa: Vector3<f64>, eg: f64, ea: f64) {
+        for i in 0..3 {
+            assert!(
+                (sg[i] / eg - 1.0).abs() < 0.01,
+                "gyro {i}: {} vs {eg}",
+                sg[i]
+            );
+            assert!(
+                (sa[i] / ea - 1.0).abs() < 0.01,
+                "accel {i}: {} vs {ea}",
+                sa[i]
+            );
+        }
+    }
+
     /// `count` noisy readings of a sensor whose clean readings are all zero, over
     /// `span` seconds (the noise model alone: sampling is tested above).
     fn noise_alone(count: usize, span: f64, sigmas: [f64; 4], seed: u64) -> Vec<ImuReading> {
@@ -376,19 +393,7 @@ mod tests {
             std(r.iter().map(|x| x.accel)),
         );
         // the sample std of 10^5 normals is within 0.7 % of sigma (3 standard errors)
-        for i in 0..3 {
-            let (eg, ea) = (1.7e-4 / dt.sqrt(), 2.0e-3 / dt.sqrt());
-            assert!(
-                (sg[i] / eg - 1.0).abs() < 0.01,
-                "gyro {i}: {} vs {eg}",
-                sg[i]
-            );
-            assert!(
-                (sa[i] / ea - 1.0).abs() < 0.01,
-                "accel {i}: {} vs {ea}",
-                sa[i]
-            );
-        }
+        assert_stds(sg, sa, 1.7e-4 / dt.sqrt(), 2.0e-3 / dt.sqrt());
         // zero mean
         let mean = r.iter().fold(Vector3::zeros(), |s, x| s + x.accel) / count as f64;
         assert!(mean.amax() < 4.0 * 2.0e-3 / dt.sqrt() / (count as f64).sqrt());
@@ -408,19 +413,7 @@ mod tests {
             std(r.windows(2).map(|w| w[1].gyro - w[0].gyro)),
             std(r.windows(2).map(|w| w[1].accel - w[0].accel)),
         );
-        for i in 0..3 {
-            let (eg, ea) = (1.9e-5 * dt.sqrt(), 3.0e-3 * dt.sqrt());
-            assert!(
-                (sg[i] / eg - 1.0).abs() < 0.01,
-                "gyro {i}: {} vs {eg}",
-                sg[i]
-            );
-            assert!(
-                (sa[i] / ea - 1.0).abs() < 0.01,
-                "accel {i}: {} vs {ea}",
-                sa[i]
-            );
-        }
+        assert_stds(sg, sa, 1.9e-5 * dt.sqrt(), 3.0e-3 * dt.sqrt());
         // the first reading has no bias yet
         assert_eq!(r[0].accel, Vector3::zeros());
         // a random walk: the bias after the run has spread sigma_b sqrt(span)
