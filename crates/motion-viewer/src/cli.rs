@@ -78,7 +78,7 @@ impl Args {
             };
         }
         if let Some(r) = self.resolution {
-            settings.resolution = r;
+            settings.resolution = Some(r);
         }
     }
 }
@@ -165,7 +165,7 @@ mod tests {
             (saved.design.curve.degree, saved.design.fit.ctrl),
             (Some(2), Some(7))
         );
-        assert_eq!(s.resolution, 500);
+        assert_eq!(s.resolution, Some(500));
         assert_eq!(s.layers, Layers::only(&[Layer::Data, Layer::Polar]));
         assert_eq!(args.size, Some([640, 480]));
         assert_eq!(s.up, UpAxis::MinusY);

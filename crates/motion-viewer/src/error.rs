@@ -46,6 +46,9 @@ pub enum ViewerError {
     /// No knot can be inserted into the control-point motion now; says why.
     #[error("{0}")]
     KnotInsertion(String),
+    /// No pose can be inserted or deleted now; says why.
+    #[error("{0}")]
+    PoseList(String),
     /// The thread that reads files could not be started.
     #[error("cannot start reading: {0}")]
     LoadThread(std::io::Error),

@@ -13,6 +13,7 @@ impl eframe::App for ViewerApp {
         let ctx = ui.ctx().clone();
         self.begin_frame(&ctx);
         let mut actions = Actions::default();
+        crate::ui::keys::shortcuts(&ctx, &mut actions);
         let app: &ViewerApp = self;
         egui::Panel::left("controls")
             .resizable(true)

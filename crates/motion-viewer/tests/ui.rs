@@ -320,7 +320,7 @@ fn the_control_point_slider_turns_interpolation_into_approximation() {
 fn the_resolution_slider_sets_the_number_of_bodies_and_typing_goes_past_200() {
     let mut h = harness();
     move_slider(&mut h, "resolution", 0.0);
-    assert_eq!(h.state().settings.resolution, 1);
+    assert_eq!(h.state().settings.resolution, Some(1));
     let bodies = h.state_mut().scene().bodies.len();
     assert_eq!(bodies, 4 + 2 * 2, "two frames per motion at resolution 1");
     // the number field takes values beyond the slider's 200
@@ -339,7 +339,7 @@ fn the_resolution_slider_sets_the_number_of_bodies_and_typing_goes_past_200() {
     h.key_press(egui::Key::Enter);
     h.step();
     settle(&mut h);
-    assert_eq!(h.state().settings.resolution, 500);
+    assert_eq!(h.state().settings.resolution, Some(500));
     let dq = h.state().motion(MotionKind::DualQuat).unwrap().frames.len();
     assert_eq!(dq, 501);
 }
@@ -386,7 +386,25 @@ fn the_manual_radius_replaces_the_automatic_one() {
         .motion
         .radius();
     assert_eq!(Some(manual), h.state().settings.design.curve.radius);
-    assert_ne!(manual, auto);
+    // ticking starts from the automatic radius shown, 24 L / pi for L = 10 of the
+    // bundled poses' largest translation component
+    assert_eq!(manual, auto);
+    assert!(
+        (manual - 240.0 / std::f64::consts::PI).abs() < 1e-9,
+        "{manual}"
+    );
+    // then the field changes it
+    let field = h
+        .get_all_by_role(Role::SpinButton)
+        .find(|n| n.value().is_some_and(|v| v.starts_with("76.")))
+        .expect("the radius field");
+    let r = field.rect();
+    drag(&mut h, r.center(), r.center() + Vec2::new(40.0, 0.0));
+    settle(&mut h);
+    let dragged = h.state().settings.design.curve.radius.unwrap();
+    assert!(dragged > manual, "{dragged}");
+    let polar = h.state().motion(MotionKind::Polar).unwrap();
+    assert_eq!(polar.design.motion.radius(), dragged);
 }
 
 #[test]
@@ -1123,4 +1141,371 @@ fn the_smoothing_control_changes_the_fits_and_auto_shows_its_choice() {
     assert_eq!(h.state().settings.design.fit.smooth, Some(Smoothing::Auto));
     let cli = h.state().motion(MotionKind::DualQuat).unwrap();
     assert_eq!(cli.design.smoothing.unwrap().lambda, score.lambda);
+}
+
+/// Presses `key` with `modifiers`, then lets the app apply it.
+fn press(h: &mut Harness<'static, ViewerApp>, modifiers: Modifiers, key: egui::Key) {
+    h.key_press_modifiers(modifiers, key);
+    h.step();
+    settle(h);
+}
+
+/// Whether button `label` is disabled.
+fn disabled(h: &Harness<'static, ViewerApp>, label: &str) -> bool {
+    use egui_kittest::kittest::NodeT as _;
+    h.get_by_role_and_label(Role::Button, label)
+        .accesskit_node()
+        .is_disabled()
+}
+
+fn undo_steps(h: &Harness<'static, ViewerApp>) -> (usize, usize) {
+    h.state().history().len()
+}
+
+#[test]
+fn options_given_with_a_file_hold_for_that_file_in_the_window() {
+    let dir = temp_dir();
+    let path = dir.path().join("long.tum");
+    std::fs::write(&path, helix_tum(400)).unwrap();
+    let file = path.to_str().unwrap();
+    // degree 5 and 300 control points are more than the four bundled poses allow
+    let args = Args::try_parse_from_cli(&[
+        "--ctrl",
+        "300",
+        "--degree",
+        "5",
+        "--params",
+        "chord",
+        "--free-ends",
+        "--radius",
+        "7.5",
+        "--up",
+        "-y",
+        file,
+    ]);
+    let h = harness_with(args);
+    let app = h.state();
+    assert_eq!(app.doc.poses.len(), 400);
+    let d = &app.settings.design;
+    assert_eq!((d.fit.ctrl, d.curve.degree), (Some(300), Some(5)));
+    assert!(d.fit.free_ends);
+    for kind in [MotionKind::DualQuat, MotionKind::Polar] {
+        let r = app.motion(kind).unwrap();
+        let motion = &r.design.motion;
+        assert_eq!(motion.curve().control_points().len(), 300, "{kind:?}");
+        assert_eq!(motion.degree(), 5);
+        assert_eq!(motion.radius(), 7.5);
+        assert_eq!(
+            r.spec.fit_options().unwrap().params,
+            motion_core::design::Parametrization::Chord
+        );
+        // the resolution was not set: 4 frames per knot span (300 - 5 spans)
+        assert_eq!(r.frames.len(), 4 * 295 + 1, "{kind:?}");
+    }
+    assert_eq!(app.settings.up, motion_viewer::render::UpAxis::MinusY);
+
+    // a resolution given is kept as given
+    let args = Args::try_parse_from_cli(&["--ctrl", "300", "--resolution", "50", file]);
+    let h = harness_with(args);
+    let dq = h.state().motion(MotionKind::DualQuat).unwrap();
+    assert_eq!(dq.design.motion.curve().control_points().len(), 300);
+    assert_eq!(dq.frames.len(), 51);
+    // few knot spans: the default resolution is the floor
+    let h = harness();
+    assert_eq!(
+        h.state().motion(MotionKind::DualQuat).unwrap().frames.len(),
+        101
+    );
+
+    // a file that does not load leaves the options fitted to the poses shown
+    let args = Args::try_parse_from_cli(&["--degree", "5", "missing.tum"]);
+    let h = harness_with(args);
+    assert!(h.state().load_error.is_some());
+    assert_eq!(h.state().settings.design.curve.degree, Some(3));
+    assert!(h.state().motion(MotionKind::DualQuat).is_some());
+}
+
+#[test]
+fn a_gizmo_drag_is_one_step_and_the_keys_undo_and_redo_it() {
+    let mut h = harness();
+    assert!(disabled(&h, "Undo"), "nothing to undo");
+    h.state_mut().apply(Action::Select(Some(1)));
+    settle(&mut h);
+    assert_eq!(undo_steps(&h), (0, 0), "selecting is no step");
+    let before = h.state().doc.poses.clone();
+    drag_gizmo_arrow(&mut h);
+    let after = h.state().doc.poses.clone();
+    assert_ne!(before[1], after[1]);
+    assert_eq!(undo_steps(&h), (1, 0), "one step for the whole drag");
+    assert_eq!(h.state().history().undo_label(), Some("move pose 1"));
+
+    press(&mut h, Modifiers::COMMAND, egui::Key::Z);
+    assert_eq!(h.state().doc.poses, before);
+    assert!(!h.state().doc.edited);
+    assert_eq!(undo_steps(&h), (0, 1));
+    let dq = h.state().motion(MotionKind::DualQuat).unwrap();
+    assert_eq!(
+        dq.spec.poses_version,
+        h.state().doc.version,
+        "the fit follows"
+    );
+    press(&mut h, Modifiers::COMMAND | Modifiers::SHIFT, egui::Key::Z);
+    assert_eq!(h.state().doc.poses, after);
+    press(&mut h, Modifiers::COMMAND, egui::Key::Z);
+    assert_eq!(h.state().doc.poses, before);
+    press(&mut h, Modifiers::COMMAND, egui::Key::Y);
+    assert_eq!(h.state().doc.poses, after);
+    assert_eq!(undo_steps(&h), (1, 0));
+    // the motions pass through the redone pose
+    let dq = h.state().motion(MotionKind::DualQuat).unwrap();
+    assert!(dq.residuals.as_ref().unwrap().max_translation() < 1e-9);
+    // the camera is no step
+    h.state_mut()
+        .apply(Action::Camera(motion_viewer::app::CameraMove::Zoom(10.0)));
+    assert_eq!(undo_steps(&h), (1, 0));
+}
+
+#[test]
+fn a_typed_angle_is_one_step() {
+    let mut h = harness();
+    click(&mut h, Role::CheckBox, "Selected pose");
+    let before = h.state().doc.poses[0];
+    let yaw = h
+        .get_all_by_role(Role::SpinButton)
+        .find(|n| n.value().is_some_and(|v| v.starts_with("yaw ")))
+        .expect("the yaw field");
+    yaw.focus();
+    h.run_steps(2);
+    for _ in 0..8 {
+        h.key_press(egui::Key::Backspace);
+        h.step();
+    }
+    for digit in ["4", "5"] {
+        h.get_by_role(Role::TextInput).type_text(digit);
+        h.step();
+    }
+    h.key_press(egui::Key::Enter);
+    h.step();
+    settle(&mut h);
+    let e = h.state().euler_of(0).unwrap();
+    assert!((e[2] - 45.0).abs() < 1e-9, "{e:?}");
+    assert_eq!(undo_steps(&h), (1, 0), "one step for the typing");
+    assert_eq!(h.state().history().undo_label(), Some("turn pose 0"));
+    press(&mut h, Modifiers::COMMAND, egui::Key::Z);
+    assert_eq!(h.state().doc.poses[0], before);
+    press(&mut h, Modifiers::COMMAND, egui::Key::Y);
+    let turned = h.state().doc.poses[0];
+    assert!((motion_viewer::app::edit::euler_degrees(&turned)[2] - 45.0).abs() < 1e-9);
+}
+
+#[test]
+fn design_changes_undo_and_redo_with_the_buttons() {
+    let mut h = harness();
+    move_slider(&mut h, "degree", 0.0);
+    assert_eq!(h.state().settings.design.curve.degree, Some(1));
+    assert_eq!(undo_steps(&h), (1, 0), "one step for the slider drag");
+    click(&mut h, Role::CheckBox, "Manual hyperspherical radius");
+    assert!(h.state().settings.design.curve.radius.is_some());
+    assert_eq!(undo_steps(&h), (2, 0));
+    click(&mut h, Role::Button, "Undo");
+    assert_eq!(h.state().settings.design.curve.radius, None);
+    click(&mut h, Role::Button, "Undo");
+    assert_eq!(h.state().settings.design.curve.degree, None);
+    let dq = h.state().motion(MotionKind::DualQuat).unwrap();
+    assert_eq!(dq.design.motion.degree(), 3, "the fits follow");
+    assert!(disabled(&h, "Undo"));
+    click(&mut h, Role::Button, "Redo");
+    assert_eq!(h.state().settings.design.curve.degree, Some(1));
+    let dq = h.state().motion(MotionKind::DualQuat).unwrap();
+    assert_eq!(dq.design.motion.degree(), 1);
+    // a new change drops what could be redone
+    h.state_mut().apply(Action::SetResolution(Some(30)));
+    settle(&mut h);
+    assert_eq!(undo_steps(&h), (2, 0));
+    assert!(disabled(&h, "Redo"));
+    // opening a file forgets the history
+    let dir = temp_dir();
+    let path = dir.path().join("helix.tum");
+    std::fs::write(&path, helix_tum(9)).unwrap();
+    h.state_mut().apply(Action::Open(path));
+    settle(&mut h);
+    assert_eq!(undo_steps(&h), (0, 0));
+}
+
+#[test]
+fn a_pose_inserted_lies_on_the_motion_halfway_and_delete_removes_it() {
+    let mut h = harness();
+    let original = h.state().doc.poses.clone();
+    h.state_mut().apply(Action::Select(Some(1)));
+    settle(&mut h);
+    let dq = h.state().motion(MotionKind::DualQuat).unwrap().clone();
+    let params = dq.design.params.clone().unwrap();
+    let u = 0.5 * (params[1] + params[2]);
+    let expected = dq.design.motion.pose_at(u).unwrap();
+    click(&mut h, Role::Button, "Insert pose after");
+    let app = h.state();
+    assert_eq!(app.doc.poses.len(), 5);
+    assert_eq!(app.selected, Some(2), "the new pose is selected");
+    let inserted = app.doc.poses[2];
+    assert!(inserted.approx_eq(&expected, 1e-12), "{inserted:?}");
+    // on the drawn motion: near its densely sampled path, and off the straight line
+    let dense = dq.design.motion.sample(20_000).unwrap();
+    let t = inserted.translation();
+    let nearest = dense
+        .iter()
+        .map(|m| (m.fixed_view::<3, 1>(0, 3) - t).norm())
+        .fold(f64::INFINITY, f64::min);
+    assert!(nearest < 2e-3, "{nearest}");
+    let chord = (original[1].translation() + original[2].translation()) * 0.5;
+    assert!((t - chord).norm() > 0.1, "a curve, not the chord");
+    assert!(app.status.as_deref().unwrap().contains("inserted pose 2"));
+    // the interpolations pass through all five poses
+    let dq = app.motion(MotionKind::DualQuat).unwrap();
+    assert_eq!(dq.design.motion.curve().control_points().len(), 5);
+    assert!(dq.residuals.as_ref().unwrap().max_translation() < 1e-9);
+
+    // Delete removes the selected pose: the poses of the file again
+    press(&mut h, Modifiers::NONE, egui::Key::Delete);
+    let app = h.state();
+    assert_eq!(app.doc.poses, original);
+    assert!(!app.doc.edited);
+    assert_eq!(app.selected, Some(2));
+    assert_eq!(undo_steps(&h), (2, 0));
+    press(&mut h, Modifiers::COMMAND, egui::Key::Z);
+    assert_eq!(h.state().doc.poses.len(), 5);
+    assert_eq!(h.state().doc.poses[2], inserted);
+    press(&mut h, Modifiers::COMMAND, egui::Key::Z);
+    assert_eq!(h.state().doc.poses, original);
+    press(&mut h, Modifiers::COMMAND, egui::Key::Y);
+    assert_eq!(h.state().doc.poses[2], inserted);
+
+    // delete down to what the design needs, then a clear refusal
+    for left in [4, 3, 2] {
+        press(&mut h, Modifiers::NONE, egui::Key::Delete);
+        assert_eq!(h.state().doc.poses.len(), left);
+    }
+    press(&mut h, Modifiers::NONE, egui::Key::Delete);
+    assert_eq!(h.state().doc.poses.len(), 2);
+    let status = h.state().status.clone().unwrap();
+    assert!(status.contains("at least 2 poses"), "{status}");
+    assert!(disabled(&h, "Delete pose"));
+}
+
+#[test]
+fn a_set_degree_keeps_its_poses_and_an_insertion_after_the_last_extends() {
+    let mut h = harness_with(Args::try_parse_from_cli(&["--degree", "3"]));
+    h.state_mut().apply(Action::Select(Some(0)));
+    settle(&mut h);
+    press(&mut h, Modifiers::NONE, egui::Key::Delete);
+    assert_eq!(h.state().doc.poses.len(), 4);
+    let status = h.state().status.clone().unwrap();
+    assert!(
+        status.contains("degree 3 needs at least 4 poses"),
+        "{status}"
+    );
+    assert_eq!(undo_steps(&h), (0, 0), "a refusal is no step");
+
+    // after the last pose: one more step like the last, P2 P1^-1 P2 as matrices
+    h.state_mut().apply(Action::Select(Some(3)));
+    settle(&mut h);
+    let poses = h.state().doc.poses.clone();
+    press(&mut h, Modifiers::NONE, egui::Key::Insert);
+    let app = h.state();
+    assert_eq!(app.doc.poses.len(), 5);
+    let (m2, m3) = (poses[2].to_matrix(), poses[3].to_matrix());
+    let want = m3 * m2.try_inverse().unwrap() * m3;
+    let got = app.doc.poses[4].to_matrix();
+    assert!((got - want).norm() < 1e-9, "{got} vs {want}");
+}
+
+#[test]
+fn inserted_poses_get_times_between_their_neighbours() {
+    let dir = temp_dir();
+    let path = dir.path().join("helix.tum");
+    std::fs::write(&path, helix_tum(9)).unwrap();
+    let mut h = harness_with(Args {
+        file: Some(path),
+        ..Default::default()
+    });
+    h.state_mut().apply(Action::Select(Some(3)));
+    settle(&mut h);
+    let params = h
+        .state()
+        .motion(MotionKind::DualQuat)
+        .unwrap()
+        .design
+        .params
+        .clone()
+        .unwrap();
+    click(&mut h, Role::Button, "Insert pose after");
+    let app = h.state();
+    let times = app.doc.timestamps().unwrap();
+    assert_eq!(times.len(), 10);
+    let seconds = times.to_seconds();
+    assert!((seconds[4] - 0.35).abs() < 1e-12, "{seconds:?}");
+    // time parameters: the midpoint in time is the midpoint in u
+    assert!((0.5 * (params[3] + params[4]) - 0.35 / 0.8).abs() < 1e-12);
+    assert_eq!(app.doc.line_of(4), None, "inserted, not from the file");
+    assert_eq!(app.doc.line_of(5), Some(6), "file pose 4, its line");
+    // the fit takes the new times: pose 4 sits at u = 0.35 / 0.8
+    let dq = app.motion(MotionKind::DualQuat).unwrap();
+    let u = dq.design.params.as_ref().unwrap()[4];
+    assert!((u - 0.35 / 0.8).abs() < 1e-12, "{u}");
+    // after the last: the last time step once more
+    h.state_mut().apply(Action::Select(Some(9)));
+    settle(&mut h);
+    click(&mut h, Role::Button, "Insert pose after");
+    let seconds = h.state().doc.timestamps().unwrap().to_seconds();
+    assert_eq!(seconds.len(), 11);
+    assert!((seconds[10] - 0.9).abs() < 1e-12, "{seconds:?}");
+    // saved with the times
+    let saved = dir.path().join("saved.tum");
+    h.state_mut().save_poses(&saved).unwrap();
+    let read = motion_core::io::parse_poses(&std::fs::read(&saved).unwrap(), None).unwrap();
+    assert_eq!(read.timestamps.unwrap().to_seconds(), seconds);
+}
+
+#[test]
+fn knot_insertion_and_control_pose_moves_undo() {
+    let args = Args::try_parse_from_cli(&["--show", "data,polygon,bspline"]);
+    let mut h = harness_with(args);
+    h.state_mut().playback.u = 0.4;
+    settle(&mut h);
+    click(&mut h, Role::Button, "Insert knot at playback position");
+    let index = h.state().selected_control.unwrap();
+    let refined = h.state().control_pose(index).unwrap();
+    h.state_mut().apply(Action::MoveControl {
+        index,
+        delta: [0.0, 0.0, 2.0],
+    });
+    settle(&mut h);
+    let moved = h.state().control_pose(index).unwrap();
+    assert!((moved.translation()[2] - refined.translation()[2] - 2.0).abs() < 1e-9);
+    assert_eq!(undo_steps(&h), (2, 0));
+    press(&mut h, Modifiers::COMMAND, egui::Key::Z);
+    assert!(
+        h.state()
+            .control_pose(index)
+            .unwrap()
+            .approx_eq(&refined, 1e-12)
+    );
+    press(&mut h, Modifiers::COMMAND, egui::Key::Z);
+    assert!(h.state().control_net().is_none());
+    assert_eq!(
+        h.state()
+            .motion(MotionKind::BSpline)
+            .unwrap()
+            .control_poses
+            .len(),
+        4
+    );
+    press(&mut h, Modifiers::COMMAND, egui::Key::Y);
+    press(&mut h, Modifiers::COMMAND, egui::Key::Y);
+    // the restored refinement is still the control-point motion drawn
+    let app = h.state();
+    assert!(app.control_net().is_some());
+    assert!(app.control_pose(index).unwrap().approx_eq(&moved, 1e-12));
+    let b = app.motion(MotionKind::BSpline).unwrap();
+    assert_eq!(b.control_poses.len(), 5);
+    assert_eq!(b.spec, app.spec(MotionKind::BSpline));
 }

@@ -1,7 +1,8 @@
 //! What a user can do, as values: the interface pushes [`Action`]s while it draws
 //! (reading the app immutably), and the app applies them once per frame, in one
 //! place ([`ViewerApp::apply`](super::ViewerApp::apply)). Every change a user makes
-//! goes through here, which is what undo and redo will be built on.
+//! goes through here, which is what undo and redo ([`history`](super::history)) are
+//! built on.
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -48,8 +49,8 @@ pub enum Action {
     /// Text typed into the knot vector's field: kept as typed, and used for the design
     /// once it parses as a vector.
     TypeKnots(String),
-    /// Frames per motion minus one.
-    SetResolution(usize),
+    /// Frames per motion minus one (`Some`), or automatic.
+    SetResolution(Option<usize>),
     /// Plot the rotation residuals (`true`) or the translation ones.
     SetPlotRotation(bool),
     /// Start or pause playback.
@@ -102,6 +103,15 @@ pub enum Action {
     },
     /// Undo every edit of the poses.
     RevertEdits,
+    /// Insert a pose after the selected one, halfway along the shown motion to the
+    /// next (after the last: one more step like the last).
+    InsertPose,
+    /// Delete the selected pose.
+    DeletePose,
+    /// Undo the last step.
+    Undo,
+    /// Redo the step last undone.
+    Redo,
     /// Which motion the export writes, and how.
     SetExport(ExportChoice),
     /// Factor on the automatic body size.

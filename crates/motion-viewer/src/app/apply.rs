@@ -5,12 +5,25 @@ use motion_core::Pose;
 use motion_core::design::KnotPlacement;
 
 use super::action::{Action, CameraMove};
+use super::history::Edit;
 use super::{ViewerApp, edit};
 use crate::render::OrbitCamera;
 
 impl ViewerApp {
-    /// Applies one action.
+    /// Applies one action; an undoable one that changes something is a step of the
+    /// history (or continues the gesture's step).
     pub fn apply(&mut self, action: Action) {
+        let Some(edit) = Edit::of(&action) else {
+            return self.perform(action);
+        };
+        let before = self.snapshot();
+        self.perform(action);
+        if !before.same_state(&self.snapshot()) {
+            self.history.record(edit, before);
+        }
+    }
+
+    fn perform(&mut self, action: Action) {
         match action {
             Action::SetPathText(text) => self.path_text = text,
             Action::Open(path) => self.open_path(path),
@@ -21,12 +34,7 @@ impl ViewerApp {
             Action::OpenDialog(purpose) => self.open_dialog(purpose),
             Action::SetLayer(layer, on) => *self.settings.layers.get_mut(layer) = on,
             Action::SetDesign(design) => self.settings.design = design,
-            Action::SetRadius(radius) => {
-                self.settings.design.curve.radius = radius;
-                if let Some(r) = radius {
-                    self.settings.remembered_radius = r;
-                }
-            }
+            Action::SetRadius(radius) => self.settings.design.curve.radius = radius,
             Action::SetKnots(knots) => {
                 self.settings.design.curve.knots = knots;
                 self.knots_draft = None;
@@ -75,6 +83,16 @@ impl ViewerApp {
                 }
             }
             Action::RevertEdits => self.doc.revert(),
+            Action::InsertPose => {
+                let note = self.insert_pose_after_selected();
+                self.status = Some(note.unwrap_or_else(|e| e.to_string()));
+            }
+            Action::DeletePose => {
+                let note = self.delete_selected_pose();
+                self.status = Some(note.unwrap_or_else(|e| e.to_string()));
+            }
+            Action::Undo => self.undo(),
+            Action::Redo => self.redo(),
             Action::SetExport(choice) => self.export = choice,
             Action::SetBodyScale(s) => self.settings.body_scale = s,
             Action::SetUp(up) => {
@@ -84,7 +102,11 @@ impl ViewerApp {
             }
             Action::SetMaxBodies(n) => self.settings.max_bodies = n,
             Action::Camera(motion) => self.move_camera(motion),
-            Action::SetGizmo(drag) => self.gizmo = drag,
+            Action::SetGizmo(drag) => {
+                // a drag starts or ends a step
+                self.history.close();
+                self.gizmo = drag;
+            }
             Action::ViewLaidOut(rect) => {
                 self.view_rect = Some(rect);
                 if self.frame_request && rect.width() > 1.0 && rect.height() > 1.0 {
@@ -173,15 +195,6 @@ mod tests {
             app.settings.design.curve.knots,
             Some(KnotPlacement::Uniform)
         );
-    }
-
-    #[test]
-    fn the_radius_is_remembered_while_automatic() {
-        let mut app = app();
-        app.apply(Action::SetRadius(Some(3.5)));
-        app.apply(Action::SetRadius(None));
-        assert_eq!(app.settings.design.curve.radius, None);
-        assert_eq!(app.settings.remembered_radius, 3.5);
     }
 
     #[test]

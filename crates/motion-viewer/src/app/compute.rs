@@ -17,7 +17,7 @@ use motion_core::io::Timestamps;
 use motion_core::MotionError;
 
 use super::refine::RefinedCurve;
-use super::state::Settings;
+use super::state::{Settings, auto_resolution};
 use crate::error::ViewerError;
 use crate::layers::MotionKind;
 
@@ -29,8 +29,8 @@ pub struct JobSpec {
     pub kind: MotionKind,
     /// The document's pose version.
     pub poses_version: u64,
-    /// Frames minus one.
-    pub resolution: usize,
+    /// Frames minus one as set; `None`: automatic, from the designed motion's knots.
+    pub resolution: Option<usize>,
     /// The job with core's options, resolved from the settings' design options as the
     /// command line resolves them; or why they do not make one (average knots for the
     /// control-point motion).
@@ -123,6 +123,8 @@ pub struct MotionResult {
     pub spec: JobSpec,
     /// The designed motion.
     pub design: Design,
+    /// Frames minus one, as sampled: the spec's, or the automatic one for the motion.
+    pub resolution: usize,
     /// The frames at `u = z / resolution`.
     pub frames: Vec<Mat4>,
     /// The control points mapped to poses (corners of the control polygon).
@@ -160,9 +162,12 @@ pub fn compute(
             smoothing: None,
         }),
     }?;
+    let resolution = spec
+        .resolution
+        .unwrap_or_else(|| auto_resolution(design.motion.curve().knots()));
     let frames = design
         .motion
-        .sample(spec.resolution)?
+        .sample(resolution)?
         .iter()
         .map(to_mat4)
         .collect();
@@ -177,6 +182,7 @@ pub fn compute(
     Ok(MotionResult {
         spec: spec.clone(),
         design,
+        resolution,
         frames,
         control_poses,
         residuals,
@@ -415,7 +421,7 @@ mod tests {
         let doc = Document::bundled();
         let mut settings = Settings::default();
         for resolution in [10, 20, 30] {
-            settings.resolution = resolution;
+            settings.resolution = Some(resolution);
             assert!(worker.submit(Job {
                 spec: spec(MotionKind::DualQuat, &settings),
                 poses: doc.poses.clone(),

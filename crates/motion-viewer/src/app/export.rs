@@ -67,13 +67,13 @@ impl ViewerApp {
             .ok_or(ViewerError::NotComputed(kind.label()))?;
         let time_span =
             if result.spec.fit_options().map(|o| o.params) == Some(Parametrization::Time) {
-                self.doc.trajectory.time_span()
+                self.doc.timestamps().and_then(|t| t.span())
             } else {
                 None
             };
         let export = Export {
             design: &result.design,
-            resolution: result.spec.resolution,
+            resolution: result.resolution,
             velocities: false,
             time_span,
             residuals: result.residuals.as_ref(),
@@ -82,7 +82,7 @@ impl ViewerApp {
         write_atomically(path, |out| Ok(write_motion(format, &export, out)?))?;
         Ok(format!(
             "wrote {} frames of the {} motion to {}",
-            result.spec.resolution + 1,
+            result.resolution + 1,
             kind.label(),
             path.display()
         ))

@@ -108,6 +108,8 @@ impl ViewerApp {
         let version = self.doc.version + 1;
         self.doc = Document { version, ..doc };
         self.settings.fit_to(count);
+        self.fit_pending = false;
+        self.history.clear();
         if self.selected.is_some_and(|s| s >= count) {
             self.selected = None;
         }
@@ -141,8 +143,20 @@ impl ViewerApp {
                     self.watcher = None;
                 }
             }
-            Err(error) => self.load_error = Some(error),
+            Err(error) => {
+                self.load_error = Some(error);
+                if std::mem::take(&mut self.fit_pending) {
+                    // the file given at start did not load: the options fit what is shown
+                    self.settings.fit_to(self.doc.poses.len());
+                }
+            }
         }
+    }
+
+    /// Whether the settings still wait for the file opened at start (no motion is
+    /// computed for the bundled poses with options meant for that file).
+    pub(crate) fn awaiting_first_file(&self) -> bool {
+        self.fit_pending
     }
 
     /// Handles finished reads, changes on disk and answered dialogs.

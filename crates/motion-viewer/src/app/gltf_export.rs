@@ -59,8 +59,7 @@ pub fn scene_bytes(
             Some(s) => s.seconds(),
             None => duration,
         };
-        let sampled =
-            AnimationKeys::sample(&result.design.motion, result.spec.resolution, seconds)?;
+        let sampled = AnimationKeys::sample(&result.design.motion, result.resolution, seconds)?;
         keys.push((result.spec.kind, sampled));
     }
     let bodies: Vec<AnimatedBody> = keys
@@ -128,7 +127,7 @@ impl super::ViewerApp {
         let options = self.gltf_options();
         let scene = SceneExport {
             data,
-            time_span: self.doc.trajectory.time_span(),
+            time_span: self.doc.timestamps().and_then(|t| t.span()),
             duration: options.duration,
             up: self.settings.up,
         };
@@ -156,7 +155,7 @@ mod tests {
     fn results() -> (Document, Vec<MotionResult>) {
         let doc = Document::bundled();
         let settings = Settings {
-            resolution: 20,
+            resolution: Some(20),
             ..Default::default()
         };
         let results = MotionKind::ALL

@@ -3,7 +3,8 @@
 //! [`window`](crate::window)). Each concern has its own file: [`action`] what a
 //! user can do and [`apply`] doing it,
 //! [`files`] loading, watching and dialogs, [`motions`] the motions and their
-//! worker ([`compute`]), [`export`] writing files, [`edit`] pose edits,
+//! worker ([`compute`]), [`export`] writing files, [`edit`] pose edits, [`poses`]
+//! inserting and deleting poses, [`history`] undo and redo,
 //! [`playback`], [`scene`] what the renderer draws, [`frame_log`] frame timing.
 
 pub mod action;
@@ -14,8 +15,10 @@ pub mod export;
 pub mod files;
 mod frame_log;
 pub mod gltf_export;
+pub mod history;
 pub mod motions;
 pub mod playback;
+pub mod poses;
 pub mod refine;
 pub mod scene;
 pub mod state;
@@ -113,6 +116,8 @@ pub struct ViewerApp {
     pub plot_rotation: bool,
     /// Where the 3D view was last laid out, in points.
     pub view_rect: Option<egui::Rect>,
+    /// Undo and redo.
+    history: history::History,
     worker: Worker,
     loader: Loader,
     watcher: Option<FileWatcher>,
@@ -128,6 +133,9 @@ pub struct ViewerApp {
     keep_camera: bool,
     /// The window title last set.
     title: Option<String>,
+    /// The settings wait for the file being opened at start to be clamped to it (so
+    /// options given with a FILE hold for that file, not the bundled poses).
+    fit_pending: bool,
 }
 
 impl std::fmt::Debug for ViewerApp {
@@ -189,6 +197,7 @@ impl ViewerApp {
             euler: None,
             plot_rotation: false,
             view_rect: None,
+            history: Default::default(),
             worker: Worker::spawn(move || worker_wake()),
             loader: Loader::default(),
             watcher: None,
@@ -202,13 +211,17 @@ impl ViewerApp {
             frame_log: FrameLog::from_env(),
             keep_camera: false,
             title: None,
+            fit_pending: false,
         };
-        app.settings.fit_to(app.doc.poses.len());
         app.camera.up = app.settings.up;
         app.keep_camera = args.file.is_none() && persisted.camera.is_some();
         let file = args.file.clone().or(persisted.last_file);
         if let Some(path) = file {
+            // the options are for this file: clamped once it has been read
+            app.fit_pending = true;
             app.open_path(path);
+        } else {
+            app.settings.fit_to(app.doc.poses.len());
         }
         app
     }
@@ -286,6 +299,9 @@ impl ViewerApp {
             // what the actions changed is drawn in the next frame
             ctx.request_repaint();
         }
+        let released = ctx.input(|i| i.pointer.any_released());
+        self.history
+            .end_frame(released, ctx.memory(|m| m.focused()));
         let (poses, bodies) = (self.doc.poses.len(), self.scene.bodies.len());
         if let Some(log) = &mut self.frame_log {
             log.frame(ui_time, poses, bodies);

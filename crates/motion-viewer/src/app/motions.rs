@@ -65,6 +65,9 @@ impl ViewerApp {
 
     /// Queues the shown motions whose inputs changed.
     pub fn request_jobs(&mut self) {
+        if self.awaiting_first_file() {
+            return;
+        }
         self.drop_stale_net();
         for kind in MotionKind::ALL {
             if !self.settings.layers.motion(kind) {
@@ -81,7 +84,7 @@ impl ViewerApp {
             let job = Job {
                 spec: spec.clone(),
                 poses: self.doc.poses.clone(),
-                timestamps: self.doc.trajectory.timestamps.clone().map(Arc::new),
+                timestamps: self.doc.times.clone(),
             };
             if self.worker.submit(job) {
                 self.motions[kind.index()].pending = Some(spec);

@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use motion_args::{DesignArgs, Weights};
 use motion_core::design::{ControlOptions, Parametrization, max_degree};
-use motion_core::io::{InputFormat, Timestamps, Trajectory};
+use motion_core::io::{InputFormat, Time, Timestamps, Trajectory};
 use motion_core::{Method, Pose};
 use serde::{Deserialize, Serialize};
 
@@ -14,6 +14,9 @@ use crate::layers::{Layers, MotionKind};
 use crate::render::{OrbitCamera, UpAxis};
 
 pub use motion_core::DEFAULT_RESOLUTION;
+/// Frames per knot span at least, when the resolution is automatic: a fit of many
+/// control points then still looks curved.
+pub const FRAMES_PER_SPAN: usize = 4;
 /// The default of [`Settings::max_bodies`].
 pub const DEFAULT_MAX_BODIES: usize = 20_000;
 /// The resolution slider's range; larger values can be typed.
@@ -31,11 +34,9 @@ pub struct Settings {
     /// The design options, as motion-cli takes them. `curve.method` is the image
     /// space of the control-point motion (the fits are shown in both).
     pub design: DesignArgs,
-    /// Frames per motion minus one.
-    pub resolution: usize,
-    /// The hand-set radius to restore when the manual radius is ticked again (the
-    /// radius in effect is `design.curve.radius`).
-    pub remembered_radius: f64,
+    /// Frames per motion minus one, as the user set it; `None` is automatic
+    /// ([`auto_resolution`]).
+    pub resolution: Option<usize>,
     /// Factor on the automatic body size.
     pub body_scale: f32,
     /// Most data poses, and most samples per motion, drawn with a body; beyond it every
@@ -54,8 +55,7 @@ impl Default for Settings {
         Self {
             layers: Layers::default(),
             design: DesignArgs::default(),
-            resolution: DEFAULT_RESOLUTION,
-            remembered_radius: DEFAULT_MANUAL_RADIUS,
+            resolution: None,
             body_scale: 1.0,
             max_bodies: DEFAULT_MAX_BODIES,
             up: UpAxis::PlusZ,
@@ -65,8 +65,12 @@ impl Default for Settings {
     }
 }
 
-/// The radius the manual radius starts from.
-pub const DEFAULT_MANUAL_RADIUS: f64 = 10.0;
+/// The automatic resolution of a motion on `knots`: [`DEFAULT_RESOLUTION`], or
+/// [`FRAMES_PER_SPAN`] frames per knot span where that is more.
+pub fn auto_resolution(knots: &motion_core::bspline::KnotVector) -> usize {
+    let spans = knots.as_slice().windows(2).filter(|w| w[1] > w[0]).count();
+    DEFAULT_RESOLUTION.max(FRAMES_PER_SPAN * spans)
+}
 
 impl Settings {
     /// The degree in effect for `count` poses: the one set, or the default clamped to
@@ -155,6 +159,11 @@ pub struct Document {
     pub trajectory: Arc<Trajectory>,
     /// The poses as edited (equal to the trajectory's until edited).
     pub poses: Arc<Vec<Pose>>,
+    /// The timestamps of `poses` (the file's, with those of inserted poses).
+    pub times: Option<Arc<Timestamps>>,
+    /// For each pose, the file's pose it is (`None`: inserted); `None` while no pose
+    /// was inserted or deleted.
+    pub origins: Option<Arc<Vec<Option<usize>>>>,
     /// Bumped on every change of `poses`, so motions know to recompute.
     pub version: u64,
     /// Whether any pose differs from the file.
@@ -169,10 +178,13 @@ impl Document {
     /// A document of a freshly read trajectory.
     pub fn new(source: Source, trajectory: Trajectory, version: u64) -> Self {
         let poses = Arc::new(trajectory.poses.clone());
+        let times = trajectory.timestamps.clone().map(Arc::new);
         let mut doc = Self {
             source,
             trajectory: Arc::new(trajectory),
             poses,
+            times,
+            origins: None,
             version,
             edited: false,
             auto_radius: 1.0,
@@ -200,9 +212,21 @@ impl Document {
         }
     }
 
-    /// The timestamps, when the file carries them.
+    /// The timestamps of the poses, when the file carries them.
     pub fn timestamps(&self) -> Option<&Timestamps> {
-        self.trajectory.timestamps.as_ref()
+        self.times.as_deref()
+    }
+
+    /// The line of the file pose `index` was read from (none for an inserted pose).
+    pub fn line_of(&self, index: usize) -> Option<usize> {
+        match &self.origins {
+            None => self.trajectory.line_of(index),
+            Some(o) => o
+                .get(index)
+                .copied()
+                .flatten()
+                .and_then(|j| self.trajectory.line_of(j)),
+        }
     }
 
     /// The format the poses were read in.
@@ -217,18 +241,120 @@ impl Document {
         }
         Arc::make_mut(&mut self.poses)[index] = pose;
         self.version += 1;
-        self.edited = self.poses.as_slice() != self.trajectory.poses.as_slice();
+        self.changed();
+    }
+
+    /// After a change of the poses: whether they differ from the file, and their
+    /// measures.
+    fn changed(&mut self) {
+        self.edited = self.poses.as_slice() != self.trajectory.poses.as_slice()
+            || self.times.as_deref() != self.trajectory.timestamps.as_ref();
         self.measure();
+    }
+
+    /// Inserts `pose` at `index` (0 to the count), with `time` when the poses have
+    /// times, bumping the version.
+    ///
+    /// # Errors
+    /// An index past the end, or a missing time (nothing changes then).
+    pub fn insert_pose(
+        &mut self,
+        index: usize,
+        pose: Pose,
+        time: Option<Time>,
+    ) -> Result<(), String> {
+        let count = self.poses.len();
+        if index > count {
+            return Err(format!("no place {index} among {count} poses"));
+        }
+        let times = match (&self.times, time) {
+            (None, _) => None,
+            (Some(t), Some(time)) => {
+                let text = time_text(time);
+                let mut texts: Vec<&str> = (0..t.len()).map(|k| t.text(k)).collect();
+                texts.insert(index, &text);
+                let times = Timestamps::parse_texts(texts, t.unit()).map_err(|e| e.to_string())?;
+                Some(Arc::new(times))
+            }
+            (Some(_), None) => return Err("the poses have times: the new one needs one".into()),
+        };
+        let mut origins = self.origins_or_identity();
+        origins.insert(index, None);
+        let mut poses = self.poses.as_ref().clone();
+        poses.insert(index, pose);
+        self.set_poses(Arc::new(poses), times, Some(Arc::new(origins)));
+        Ok(())
+    }
+
+    /// Removes pose `index` (and its time), bumping the version; false if there is
+    /// none.
+    pub fn remove_pose(&mut self, index: usize) -> bool {
+        if index >= self.poses.len() {
+            return false;
+        }
+        let times = match &self.times {
+            Some(t) => {
+                let texts = (0..t.len()).filter(|&k| k != index).map(|k| t.text(k));
+                match Timestamps::parse_texts(texts, t.unit()) {
+                    Ok(times) => Some(Arc::new(times)),
+                    // texts that parsed once parse again
+                    Err(_) => return false,
+                }
+            }
+            None => None,
+        };
+        let mut origins = self.origins_or_identity();
+        origins.remove(index);
+        let mut poses = self.poses.as_ref().clone();
+        poses.remove(index);
+        self.set_poses(Arc::new(poses), times, Some(Arc::new(origins)));
+        true
+    }
+
+    fn origins_or_identity(&self) -> Vec<Option<usize>> {
+        match &self.origins {
+            Some(o) => o.as_ref().clone(),
+            None => (0..self.poses.len()).map(Some).collect(),
+        }
+    }
+
+    /// Replaces the poses with their times and origins (an edit, or its undo), bumping
+    /// the version unless they are the very ones shown.
+    pub fn set_poses(
+        &mut self,
+        poses: Arc<Vec<Pose>>,
+        times: Option<Arc<Timestamps>>,
+        origins: Option<Arc<Vec<Option<usize>>>>,
+    ) {
+        let same_times = match (&self.times, &times) {
+            (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+            (a, b) => a.is_none() && b.is_none(),
+        };
+        if Arc::ptr_eq(&self.poses, &poses) && same_times {
+            return;
+        }
+        self.poses = poses;
+        self.times = times;
+        self.origins = origins;
+        self.version += 1;
+        self.changed();
     }
 
     /// Undoes every edit.
     pub fn revert(&mut self) {
         if self.edited {
-            self.poses = Arc::new(self.trajectory.poses.clone());
-            self.version += 1;
-            self.edited = false;
-            self.measure();
+            let poses = Arc::new(self.trajectory.poses.clone());
+            let times = self.trajectory.timestamps.clone().map(Arc::new);
+            self.set_poses(poses, times, None);
         }
+    }
+}
+
+/// A time as a timestamp's text: the shortest decimal that reads back the same.
+fn time_text(time: Time) -> String {
+    match time {
+        Time::Seconds(s) => format!("{s}"),
+        Time::Nanoseconds(n) => n.to_string(),
     }
 }
 
@@ -260,7 +386,7 @@ mod tests {
         assert_eq!(s.ctrl_for(10), 10);
         assert_eq!(s.params_for(false), Parametrization::Chord);
         assert_eq!(s.params_for(true), Parametrization::Time);
-        assert_eq!(s.resolution, 100);
+        assert_eq!(s.resolution, None, "automatic");
         assert_eq!(s.bspline_method(), Method::DualQuat);
         assert_eq!(s.design, DesignArgs::default());
     }
@@ -292,7 +418,7 @@ mod tests {
     fn settings_persisted_before_the_design_options_still_load() {
         let old = r#"{"degree": 2, "knot_text": "uniform", "resolution": 7, "body_scale": 2.0}"#;
         let s: Settings = serde_json::from_str(old).unwrap();
-        assert_eq!((s.resolution, s.body_scale), (7, 2.0));
+        assert_eq!((s.resolution, s.body_scale), (Some(7), 2.0));
         assert_eq!(s.design, DesignArgs::default());
         let mut s = Settings::default();
         s.design.curve.knots = Some("0,0,1,1".parse().unwrap());

@@ -1,8 +1,10 @@
-//! The interface: the side panel, the 3D view with its gizmo, and the residual plot.
+//! The interface: the side panel, the 3D view with its gizmo, the residual plot and
+//! the keyboard shortcuts.
 //! It reads the app immutably and pushes [`Action`](crate::app::Action)s, which the
 //! app applies after the frame.
 
 pub mod gizmo;
+pub mod keys;
 pub mod knots;
 pub mod panel;
 pub mod plot;

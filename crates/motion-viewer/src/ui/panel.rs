@@ -8,7 +8,7 @@ use motion_core::design::{KnotPlacement, Parametrization, max_degree};
 use motion_core::io::OutputFormat;
 
 use super::plot::{self, colour32};
-use crate::app::state::{RESOLUTION_SLIDER_MAX, Source};
+use crate::app::state::{DEFAULT_RESOLUTION, FRAMES_PER_SPAN, RESOLUTION_SLIDER_MAX, Source};
 use crate::app::{Action, Actions, CameraMove, ExportChoice, ViewerApp};
 
 /// The largest resolution the panel takes: a body is drawn per frame, and a million
@@ -222,23 +222,13 @@ fn design(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
         d.fit.ctrl = (ctrl < count).then_some(ctrl);
     }
     super::smoothing::show(app, ui, degree, &mut d.fit.smooth);
-    let mut resolution = s.resolution;
-    if ui
-        .add(
-            Slider::new(&mut resolution, 1..=RESOLUTION_SLIDER_MAX)
-                .clamping(SliderClamping::Never)
-                .text("resolution"),
-        )
-        .on_hover_text("1 to 200 by dragging; type a larger number into the field")
-        .changed()
-    {
-        actions.push(Action::SetResolution(resolution.clamp(1, RESOLUTION_MAX)));
-    }
+    resolution(app, ui, actions);
     ui.horizontal(|ui| {
         let mut manual = s.design.curve.radius.is_some();
         let check = ui.checkbox(&mut manual, "Manual hyperspherical radius");
         if check.changed() {
-            actions.push(Action::SetRadius(manual.then_some(s.remembered_radius)));
+            // the manual radius starts from the automatic one shown
+            actions.push(Action::SetRadius(manual.then_some(app.doc.auto_radius)));
         }
         if let Some(mut radius) = s.design.curve.radius {
             let speed = radius.abs().max(1e-3) * 0.01;
@@ -311,6 +301,41 @@ fn design(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
         actions.push(Action::SetDesign(d));
     }
     super::knots::show(app, ui, actions);
+}
+
+/// The resolution: as set, or automatic (the largest of the shown motions' then).
+fn resolution(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
+    let set = app.settings.resolution;
+    let mut resolution = set.unwrap_or_else(|| {
+        MotionKind::ALL
+            .into_iter()
+            .filter_map(|k| app.motion(k).map(|r| r.resolution))
+            .max()
+            .unwrap_or(DEFAULT_RESOLUTION)
+    });
+    ui.horizontal(|ui| {
+        if ui
+            .add(
+                Slider::new(&mut resolution, 1..=RESOLUTION_SLIDER_MAX)
+                    .clamping(SliderClamping::Never)
+                    .text("resolution"),
+            )
+            .on_hover_text("1 to 200 by dragging; type a larger number into the field")
+            .changed()
+        {
+            actions.push(Action::SetResolution(Some(
+                resolution.clamp(1, RESOLUTION_MAX),
+            )));
+        }
+        let auto = format!(
+            "automatic: {FRAMES_PER_SPAN} frames per knot span, at least {DEFAULT_RESOLUTION}"
+        );
+        if set.is_none() {
+            ui.label(RichText::new("auto").weak()).on_hover_text(auto);
+        } else if ui.small_button("auto").on_hover_text(auto).clicked() {
+            actions.push(Action::SetResolution(None));
+        }
+    });
 }
 
 /// The knots: a preset, or a vector typed into a field (kept as typed while it does
@@ -582,7 +607,7 @@ fn editing(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
         }
     });
     if let Some(index) = app.selected.filter(|&i| i < count) {
-        if let Some(line) = app.doc.trajectory.line_of(index) {
+        if let Some(line) = app.doc.line_of(index) {
             ui.label(
                 RichText::new(format!("line {line} of the file"))
                     .small()
@@ -621,6 +646,11 @@ fn editing(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
                 .weak(),
         );
     }
+    ui.horizontal(|ui| {
+        undo_redo(app, ui, actions);
+        ui.separator();
+        insert_delete(app, ui, actions);
+    });
     super::knots::edit_control(app, ui, actions);
     ui.horizontal(|ui| {
         if ui
@@ -636,6 +666,58 @@ fn editing(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
             ui.label(RichText::new("edited").italics());
         }
     });
+}
+
+/// The Undo and Redo buttons, named by the step they undo or redo.
+fn undo_redo(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
+    let history = app.history();
+    let (undo, redo) = (history.undo_label(), history.redo_label());
+    let button = ui
+        .add_enabled(undo.is_some(), egui::Button::new("Undo"))
+        .on_hover_text(format!("undo {} (Ctrl+Z)", undo.unwrap_or_default()))
+        .on_disabled_hover_text("nothing to undo");
+    if button.clicked() {
+        actions.push(Action::Undo);
+    }
+    let button = ui
+        .add_enabled(redo.is_some(), egui::Button::new("Redo"))
+        .on_hover_text(format!(
+            "redo {} (Ctrl+Shift+Z or Ctrl+Y)",
+            redo.unwrap_or_default()
+        ))
+        .on_disabled_hover_text("nothing to redo");
+    if button.clicked() {
+        actions.push(Action::Redo);
+    }
+}
+
+/// Insert a pose after the selected one, delete the selected one.
+fn insert_delete(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
+    let insertion = app.insertion();
+    let button = ui
+        .add_enabled(insertion.is_ok(), egui::Button::new("Insert pose after"))
+        .on_hover_text(
+            "a new pose on the shown motion halfway to the next pose (Insert); \
+             after the last pose, one more step like the last",
+        );
+    let button = match &insertion {
+        Err(why) => button.on_disabled_hover_text(why.to_string()),
+        Ok(_) => button,
+    };
+    if button.clicked() {
+        actions.push(Action::InsertPose);
+    }
+    let deletion = app.deletion_blocked();
+    let button = ui
+        .add_enabled(deletion.is_none(), egui::Button::new("Delete pose"))
+        .on_hover_text("delete the selected pose (Delete)");
+    let button = match &deletion {
+        Some(why) => button.on_disabled_hover_text(why.as_str()),
+        None => button,
+    };
+    if button.clicked() {
+        actions.push(Action::DeletePose);
+    }
 }
 
 fn export(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {

@@ -1,0 +1,278 @@
+//! Undo and redo. Before an undoable [`Action`] is applied, the state it may change is
+//! saved: the poses (with their times), the design settings and the refined control
+//! net ([`Snapshot`], shared, not copied). Consecutive actions of one gesture (a drag
+//! of the gizmo or a slider, typing into one field) make one step: a step stays open
+//! for actions of its [`Gesture`] until the pointer is released or the keyboard focus
+//! moves. Camera, selection, layers and playback are not undoable; opening a file
+//! clears the history.
+
+use std::collections::VecDeque;
+use std::sync::Arc;
+
+use motion_args::DesignArgs;
+use motion_core::Pose;
+use motion_core::io::Timestamps;
+
+use super::action::Action;
+use super::refine::ControlNet;
+
+/// Most steps kept.
+pub const MAX_STEPS: usize = 100;
+/// Most poses held by the steps together (about 60 MB); older steps go first.
+pub const MAX_POSES_HELD: usize = 1_000_000;
+
+/// What undo restores.
+#[derive(Debug, Clone)]
+pub struct Snapshot {
+    /// The poses.
+    pub poses: Arc<Vec<Pose>>,
+    /// Their times.
+    pub times: Option<Arc<Timestamps>>,
+    /// Which file pose each is.
+    pub origins: Option<Arc<Vec<Option<usize>>>>,
+    /// The pose version they had.
+    pub version: u64,
+    /// The design options.
+    pub design: DesignArgs,
+    /// The resolution as set.
+    pub resolution: Option<usize>,
+    /// The refined control-point motion, when it refined the state saved.
+    pub net: Option<ControlNet>,
+    /// The data pose selected.
+    pub selected: Option<usize>,
+    /// The control pose selected.
+    pub selected_control: Option<usize>,
+}
+
+impl Snapshot {
+    /// Whether `self` and `other` hold the same undoable state (selection aside).
+    pub fn same_state(&self, other: &Snapshot) -> bool {
+        self.version == other.version
+            && self.design == other.design
+            && self.resolution == other.resolution
+            && self.net == other.net
+    }
+}
+
+/// What makes consecutive actions one step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Gesture {
+    /// Moving or turning data pose `i` (gizmo, fields).
+    Pose(usize),
+    /// Moving or turning control pose `i` of the refined motion.
+    Control(usize),
+    /// The design controls (sliders, boxes, weights).
+    Design,
+    /// The radius field.
+    Radius,
+    /// Typing the knot vector.
+    KnotText,
+    /// The resolution slider or field.
+    Resolution,
+}
+
+/// An undoable action: how the step is named, and what it joins.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Edit {
+    /// The step's name ("move pose 2").
+    pub label: String,
+    /// The gesture it continues, if it can continue one.
+    pub gesture: Option<Gesture>,
+}
+
+impl Edit {
+    /// The edit `action` makes, if it is undoable.
+    pub fn of(action: &Action) -> Option<Self> {
+        let (label, gesture) = match action {
+            Action::SetDesign(_) => ("change the design".to_owned(), Some(Gesture::Design)),
+            Action::SetRadius(_) => ("set the radius".to_owned(), Some(Gesture::Radius)),
+            Action::SetKnots(_) => ("choose the knots".to_owned(), None),
+            Action::TypeKnots(_) => ("type the knots".to_owned(), Some(Gesture::KnotText)),
+            Action::SetResolution(_) => {
+                ("set the resolution".to_owned(), Some(Gesture::Resolution))
+            }
+            Action::InsertKnot => ("insert a knot".to_owned(), None),
+            Action::ResetControlNet => ("poses as control points".to_owned(), None),
+            Action::MoveControl { index, .. } | Action::RotateControl { index, .. } => (
+                format!("move control pose {index}"),
+                Some(Gesture::Control(*index)),
+            ),
+            Action::MovePose { index, .. } => {
+                (format!("move pose {index}"), Some(Gesture::Pose(*index)))
+            }
+            Action::SetEuler { index, .. } => {
+                (format!("turn pose {index}"), Some(Gesture::Pose(*index)))
+            }
+            Action::RevertEdits => ("revert the edits".to_owned(), None),
+            Action::InsertPose => ("insert a pose".to_owned(), None),
+            Action::DeletePose => ("delete a pose".to_owned(), None),
+            _ => return None,
+        };
+        Some(Self { label, gesture })
+    }
+}
+
+#[derive(Debug, Clone)]
+struct Step {
+    label: String,
+    state: Snapshot,
+}
+
+/// The steps to undo and to redo.
+#[derive(Debug, Default)]
+pub struct History {
+    undo: VecDeque<Step>,
+    redo: Vec<Step>,
+    /// The gesture of the newest step while it may still grow.
+    open: Option<Gesture>,
+    /// The widget with keyboard focus last frame.
+    focus: Option<egui::Id>,
+}
+
+impl History {
+    /// Records that `edit` changed the state saved in `before`: a new step, unless
+    /// it continues the open gesture.
+    pub fn record(&mut self, edit: Edit, before: Snapshot) {
+        if edit.gesture.is_some() && edit.gesture == self.open {
+            return;
+        }
+        self.undo.push_back(Step {
+            label: edit.label,
+            state: before,
+        });
+        self.redo.clear();
+        self.open = edit.gesture;
+        self.trim();
+    }
+
+    /// Drops the oldest steps beyond [`MAX_STEPS`] or [`MAX_POSES_HELD`].
+    fn trim(&mut self) {
+        let held = |h: &Self| {
+            h.undo
+                .iter()
+                .chain(&h.redo)
+                .map(|s| s.state.poses.len())
+                .sum::<usize>()
+        };
+        while self.undo.len() > 1 && (self.undo.len() > MAX_STEPS || held(self) > MAX_POSES_HELD) {
+            self.undo.pop_front();
+        }
+    }
+
+    /// Ends the open gesture: the next edit is a new step.
+    pub fn close(&mut self) {
+        self.open = None;
+    }
+
+    /// After each frame: a released pointer or moved focus ends the gesture.
+    pub fn end_frame(&mut self, released: bool, focus: Option<egui::Id>) {
+        if released || focus != self.focus {
+            self.close();
+        }
+        self.focus = focus;
+    }
+
+    /// Forgets every step (a new document).
+    pub fn clear(&mut self) {
+        self.undo.clear();
+        self.redo.clear();
+        self.open = None;
+    }
+
+    /// The name of the step undo would undo.
+    pub fn undo_label(&self) -> Option<&str> {
+        self.undo.back().map(|s| s.label.as_str())
+    }
+
+    /// The name of the step redo would redo.
+    pub fn redo_label(&self) -> Option<&str> {
+        self.redo.last().map(|s| s.label.as_str())
+    }
+
+    /// How many steps can be undone and redone.
+    pub fn len(&self) -> (usize, usize) {
+        (self.undo.len(), self.redo.len())
+    }
+
+    /// Undoes the newest step: the state to restore, with its name; `now` becomes
+    /// the redo.
+    pub fn undo(&mut self, now: Snapshot) -> Option<(Snapshot, String)> {
+        let step = self.undo.pop_back()?;
+        self.open = None;
+        self.redo.push(Step {
+            label: step.label.clone(),
+            state: now,
+        });
+        Some((step.state, step.label))
+    }
+
+    /// Redoes the step last undone: the state to restore, with its name.
+    pub fn redo(&mut self, now: Snapshot) -> Option<(Snapshot, String)> {
+        let step = self.redo.pop()?;
+        self.open = None;
+        self.undo.push_back(Step {
+            label: step.label.clone(),
+            state: now,
+        });
+        Some((step.state, step.label))
+    }
+}
+
+impl super::ViewerApp {
+    /// The undoable state now.
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            poses: self.doc.poses.clone(),
+            times: self.doc.times.clone(),
+            origins: self.doc.origins.clone(),
+            version: self.doc.version,
+            design: self.settings.design.clone(),
+            resolution: self.settings.resolution,
+            // a net that no longer refines the motion is dropped before it is drawn
+            net: self.refined_job().and(self.net.clone()),
+            selected: self.selected,
+            selected_control: self.selected_control,
+        }
+    }
+
+    /// Back to `state` (an undo or a redo).
+    fn restore(&mut self, state: Snapshot) {
+        self.doc.set_poses(state.poses, state.times, state.origins);
+        self.settings.design = state.design;
+        self.settings.resolution = state.resolution;
+        let version = self.doc.version;
+        self.net = state.net.map(|mut net| {
+            // it refines the restored poses, whose version is new
+            net.base.0 = version;
+            net
+        });
+        let count = self.doc.poses.len();
+        self.selected = state.selected.filter(|&i| i < count);
+        self.selected_control = state.selected_control.filter(|_| self.net.is_some());
+        self.knots_draft = None;
+        self.euler = None;
+    }
+
+    /// Undoes the newest step, if there is one.
+    pub fn undo(&mut self) {
+        let now = self.snapshot();
+        if let Some((state, label)) = self.history.undo(now) {
+            self.restore(state);
+            self.status = Some(format!("undid: {label}"));
+        }
+    }
+
+    /// Redoes the step last undone, if there is one.
+    pub fn redo(&mut self) {
+        let now = self.snapshot();
+        if let Some((state, label)) = self.history.redo(now) {
+            self.restore(state);
+            self.status = Some(format!("redid: {label}"));
+        }
+    }
+
+    /// The undo history.
+    pub fn history(&self) -> &History {
+        &self.history
+    }
+}
