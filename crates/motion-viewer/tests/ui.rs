@@ -97,6 +97,38 @@ fn drag(h: &mut Harness<'static, ViewerApp>, from: Pos2, to: Pos2) {
     h.step();
 }
 
+/// Drags the number field whose text starts with `start` by `dx` points to the right.
+fn drag_field(h: &mut Harness<'static, ViewerApp>, start: &str, dx: f32) {
+    let r = h
+        .get_all_by_role(Role::SpinButton)
+        .find(|n| n.value().is_some_and(|v| v.starts_with(start)))
+        .unwrap_or_else(|| panic!("no field showing {start}…"))
+        .rect();
+    drag(h, r.center(), r.center() + Vec2::new(dx, 0.0));
+    settle(h);
+}
+
+/// Focuses the number field whose text starts with `start`, clears it and types
+/// `text` one key at a time, then Enter.
+fn type_into_field(h: &mut Harness<'static, ViewerApp>, start: &str, text: &str) {
+    h.get_all_by_role(Role::SpinButton)
+        .find(|n| n.value().is_some_and(|v| v.starts_with(start)))
+        .unwrap_or_else(|| panic!("no field showing {start}…"))
+        .focus();
+    h.run_steps(2);
+    for _ in 0..8 {
+        h.key_press(egui::Key::Backspace);
+        h.step();
+    }
+    for c in text.chars() {
+        h.get_by_role(Role::TextInput).type_text(&c.to_string());
+        h.step();
+    }
+    h.key_press(egui::Key::Enter);
+    h.step();
+    settle(h);
+}
+
 /// Drags slider `label` to `fraction` of its rail.
 fn move_slider(h: &mut Harness<'static, ViewerApp>, label: &str, fraction: f32) {
     reveal(h, Role::Slider, label);
@@ -324,21 +356,7 @@ fn the_resolution_slider_sets_the_number_of_bodies_and_typing_goes_past_200() {
     let bodies = h.state_mut().scene().bodies.len();
     assert_eq!(bodies, 4 + 2 * 2, "two frames per motion at resolution 1");
     // the number field takes values beyond the slider's 200
-    let field = h
-        .get_all_by_role(Role::SpinButton)
-        .find(|n| n.value().as_deref() == Some("1"))
-        .expect("the resolution's number field");
-    field.focus();
-    h.run_steps(2);
-    for _ in 0..4 {
-        h.key_press(egui::Key::Backspace);
-        h.step();
-    }
-    h.get_by_role(Role::TextInput).type_text("500");
-    h.step();
-    h.key_press(egui::Key::Enter);
-    h.step();
-    settle(&mut h);
+    type_into_field(&mut h, "1", "500");
     assert_eq!(h.state().settings.resolution, Some(500));
     let dq = h.state().motion(MotionKind::DualQuat).unwrap().frames.len();
     assert_eq!(dq, 501);
@@ -394,13 +412,7 @@ fn the_manual_radius_replaces_the_automatic_one() {
         "{manual}"
     );
     // then the field changes it
-    let field = h
-        .get_all_by_role(Role::SpinButton)
-        .find(|n| n.value().is_some_and(|v| v.starts_with("76.")))
-        .expect("the radius field");
-    let r = field.rect();
-    drag(&mut h, r.center(), r.center() + Vec2::new(40.0, 0.0));
-    settle(&mut h);
+    drag_field(&mut h, "76.", 40.0);
     let dragged = h.state().settings.design.curve.radius.unwrap();
     assert!(dragged > manual, "{dragged}");
     let polar = h.state().motion(MotionKind::Polar).unwrap();
@@ -626,13 +638,7 @@ fn the_translation_drag_values_edit_the_selected_pose() {
     let mut h = harness();
     click(&mut h, Role::CheckBox, "Selected pose");
     assert_eq!(h.state().selected, Some(0));
-    let x = h
-        .get_all_by_role(Role::SpinButton)
-        .find(|n| n.value().is_some_and(|v| v.starts_with("x ")))
-        .expect("the x field");
-    let r = x.rect();
-    drag(&mut h, r.center(), r.center() + Vec2::new(50.0, 0.0));
-    settle(&mut h);
+    drag_field(&mut h, "x ", 50.0);
     let t = h.state().doc.poses[0].translation()[0];
     assert!(t > 0.0, "dragging the x field moves pose 0: {t}");
 }
@@ -1270,23 +1276,7 @@ fn a_typed_angle_is_one_step() {
     let mut h = harness();
     click(&mut h, Role::CheckBox, "Selected pose");
     let before = h.state().doc.poses[0];
-    let yaw = h
-        .get_all_by_role(Role::SpinButton)
-        .find(|n| n.value().is_some_and(|v| v.starts_with("yaw ")))
-        .expect("the yaw field");
-    yaw.focus();
-    h.run_steps(2);
-    for _ in 0..8 {
-        h.key_press(egui::Key::Backspace);
-        h.step();
-    }
-    for digit in ["4", "5"] {
-        h.get_by_role(Role::TextInput).type_text(digit);
-        h.step();
-    }
-    h.key_press(egui::Key::Enter);
-    h.step();
-    settle(&mut h);
+    type_into_field(&mut h, "yaw ", "45");
     let e = h.state().euler_of(0).unwrap();
     assert!((e[2] - 45.0).abs() < 1e-9, "{e:?}");
     assert_eq!(undo_steps(&h), (1, 0), "one step for the typing");

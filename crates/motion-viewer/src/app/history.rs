@@ -197,24 +197,29 @@ impl History {
     /// Undoes the newest step: the state to restore, with its name; `now` becomes
     /// the redo.
     pub fn undo(&mut self, now: Snapshot) -> Option<(Snapshot, String)> {
-        let step = self.undo.pop_back()?;
         self.open = None;
-        self.redo.push(Step {
-            label: step.label.clone(),
-            state: now,
-        });
-        Some((step.state, step.label))
+        let (back, restore) = self.undo.pop_back()?.turned(now);
+        self.redo.push(back);
+        Some(restore)
     }
 
     /// Redoes the step last undone: the state to restore, with its name.
     pub fn redo(&mut self, now: Snapshot) -> Option<(Snapshot, String)> {
-        let step = self.redo.pop()?;
         self.open = None;
-        self.undo.push_back(Step {
-            label: step.label.clone(),
+        let (back, restore) = self.redo.pop()?.turned(now);
+        self.undo.push_back(back);
+        Some(restore)
+    }
+}
+
+impl Step {
+    /// The step the other way (to `now`, named the same), and the state it saved.
+    fn turned(self, now: Snapshot) -> (Step, (Snapshot, String)) {
+        let back = Step {
+            label: self.label.clone(),
             state: now,
-        });
-        Some((step.state, step.label))
+        };
+        (back, (self.state, self.label))
     }
 }
 
@@ -274,5 +279,70 @@ impl super::ViewerApp {
     /// The undo history.
     pub fn history(&self) -> &History {
         &self.history
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::app::ViewerApp;
+
+    fn app() -> ViewerApp {
+        ViewerApp::with_wake(Default::default(), &Default::default(), Arc::new(|| {}))
+    }
+
+    fn moved(app: &ViewerApp, index: usize, dx: f64) -> Action {
+        let pose = crate::app::edit::translated(&app.doc.poses[index], [dx, 0.0, 0.0]).unwrap();
+        Action::MovePose { index, pose }
+    }
+
+    #[test]
+    fn one_gesture_is_one_step_until_it_closes() {
+        let mut app = app();
+        let start = app.doc.poses.clone();
+        for _ in 0..5 {
+            app.apply(moved(&app, 1, 0.1));
+        }
+        assert_eq!(app.history().len(), (1, 0));
+        // another pose is another gesture
+        app.apply(moved(&app, 2, 0.1));
+        assert_eq!(app.history().len(), (2, 0));
+        // the end of a drag closes the step
+        app.apply(Action::SetGizmo(None));
+        app.apply(moved(&app, 2, 0.1));
+        assert_eq!(app.history().len(), (3, 0));
+        // what changes nothing is no step
+        app.apply(Action::SetDesign(app.settings.design.clone()));
+        app.apply(Action::Select(Some(0)));
+        assert_eq!(app.history().len(), (3, 0));
+        for _ in 0..3 {
+            app.apply(Action::Undo);
+        }
+        assert_eq!(app.doc.poses, start);
+        assert_eq!(app.history().len(), (0, 3));
+        assert_eq!(app.history().redo_label(), Some("move pose 1"));
+        app.apply(Action::Undo);
+        assert_eq!(app.doc.poses, start, "nothing more to undo");
+        app.apply(Action::Redo);
+        let x = app.doc.poses[1].translation()[0];
+        assert!((x - start[1].translation()[0] - 0.5).abs() < 1e-12, "{x}");
+        assert_eq!(app.doc.poses[2], start[2], "only the first step redone");
+    }
+
+    #[test]
+    fn the_history_is_bounded_and_a_new_step_drops_the_redo() {
+        let mut app = app();
+        for r in 1..=MAX_STEPS + 20 {
+            app.apply(Action::SetResolution(Some(r)));
+            app.history.close();
+        }
+        assert_eq!(app.history().len(), (MAX_STEPS, 0));
+        for _ in 0..MAX_STEPS {
+            app.apply(Action::Undo);
+        }
+        // the oldest steps went first: back to the 20th value, not the start
+        assert_eq!(app.settings.resolution, Some(20));
+        app.apply(Action::SetResolution(Some(7)));
+        assert_eq!(app.history().len(), (1, 0));
     }
 }
