@@ -1382,6 +1382,22 @@ fn a_pose_inserted_lies_on_the_motion_halfway_and_delete_removes_it() {
 }
 
 #[test]
+fn a_pose_inserted_on_the_control_point_motion_is_at_the_greville_midpoint() {
+    let mut h = harness_with(Args::try_parse_from_cli(&["--show", "data,bspline"]));
+    h.state_mut().apply(Action::Select(Some(1)));
+    settle(&mut h);
+    // cubic on four poses, knots 0,0,0,0,1,1,1,1: Greville abscissae 0, 1/3, 2/3, 1
+    let b = h.state().motion(MotionKind::BSpline).unwrap().clone();
+    let expected = b.design.motion.pose_at(0.5).unwrap();
+    click(&mut h, Role::Button, "Insert pose after");
+    let app = h.state();
+    assert_eq!(app.doc.poses.len(), 5);
+    assert!(app.doc.poses[2].approx_eq(&expected, 1e-12));
+    let status = app.status.as_deref().unwrap();
+    assert!(status.contains("at u = 0.5000"), "{status}");
+}
+
+#[test]
 fn a_set_degree_keeps_its_poses_and_an_insertion_after_the_last_extends() {
     let mut h = harness_with(Args::try_parse_from_cli(&["--degree", "3"]));
     h.state_mut().apply(Action::Select(Some(0)));

@@ -145,12 +145,15 @@ impl History {
         self.trim();
     }
 
-    /// Drops the oldest steps beyond [`MAX_STEPS`] or [`MAX_POSES_HELD`].
+    /// Drops the oldest steps beyond [`MAX_STEPS`] or [`MAX_POSES_HELD`] (poses
+    /// shared by several steps, as after design changes, count once).
     fn trim(&mut self) {
         let held = |h: &Self| {
+            let mut seen = std::collections::HashSet::new();
             h.undo
                 .iter()
                 .chain(&h.redo)
+                .filter(|s| seen.insert(Arc::as_ptr(&s.state.poses)))
                 .map(|s| s.state.poses.len())
                 .sum::<usize>()
         };
