@@ -35,7 +35,9 @@ pub struct Settings {
     /// space of the control-point motion (the fits are shown in both).
     pub design: DesignArgs,
     /// Frames per motion minus one, as the user set it; `None` is automatic
-    /// ([`auto_resolution`]).
+    /// ([`auto_resolution`]). Saved under a new name: the `resolution` saved before
+    /// it could be automatic was the default 100 for nearly everyone, and would pin it.
+    #[serde(rename = "set_resolution")]
     pub resolution: Option<usize>,
     /// Factor on the automatic body size.
     pub body_scale: f32,
@@ -418,10 +420,11 @@ mod tests {
     fn settings_persisted_before_the_design_options_still_load() {
         let old = r#"{"degree": 2, "knot_text": "uniform", "resolution": 7, "body_scale": 2.0}"#;
         let s: Settings = serde_json::from_str(old).unwrap();
-        assert_eq!((s.resolution, s.body_scale), (Some(7), 2.0));
+        assert_eq!((s.resolution, s.body_scale), (None, 2.0), "automatic now");
         assert_eq!(s.design, DesignArgs::default());
         let mut s = Settings::default();
         s.design.curve.knots = Some("0,0,1,1".parse().unwrap());
+        s.resolution = Some(7);
         let json = serde_json::to_string(&s).unwrap();
         assert_eq!(serde_json::from_str::<Settings>(&json).unwrap(), s);
     }
