@@ -157,7 +157,8 @@ impl Source {
 pub struct Document {
     /// Where they came from.
     pub source: Source,
-    /// The trajectory as read (for its format, lines and timestamps).
+    /// The trajectory as read (its format, lines, and the poses and times that Revert
+    /// restores); the poses shown and their times are `poses` and `times`.
     pub trajectory: Arc<Trajectory>,
     /// The poses as edited (equal to the trajectory's until edited).
     pub poses: Arc<Vec<Pose>>,

@@ -110,7 +110,7 @@ fn input(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
         app.doc.poses.len(),
         t.format
     );
-    if let Some(span) = t.time_span() {
+    if let Some(span) = app.doc.timestamps().and_then(|t| t.span()) {
         info.push_str(&format!(", {:.3} s", span.seconds()));
     }
     ui.label(RichText::new(info).small());
