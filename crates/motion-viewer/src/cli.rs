@@ -28,6 +28,11 @@ pub struct Args {
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
     pub size: Option<[u32; 2]>,
 
+    /// A second trajectory to show over the first (an estimate against its ground
+    /// truth), with its error against the fits at its timestamps.
+    #[arg(long, value_name = "FILE")]
+    pub overlay: Option<PathBuf>,
+
     /// What to show: any of data, polygon, bspline, dq, polar.
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     pub show: Option<Vec<Layer>>,
@@ -144,6 +149,8 @@ mod tests {
             "640x480",
             "--up",
             "-y",
+            "--overlay",
+            "estimate.txt",
             "poses.txt",
         ])
         .unwrap();
@@ -170,6 +177,7 @@ mod tests {
         assert_eq!(args.size, Some([640, 480]));
         assert_eq!(s.up, UpAxis::MinusY);
         assert_eq!(args.file, Some(PathBuf::from("poses.txt")));
+        assert_eq!(args.overlay, Some(PathBuf::from("estimate.txt")));
     }
 
     #[test]

@@ -145,7 +145,11 @@ pub fn run(args: &Args, out: &Path) -> anyhow::Result<()> {
     let mut settings = Settings::default();
     args.apply(&mut settings);
     let results = compute_shown(&doc, &settings)?;
-    let scene = build_scene(&doc.poses, &settings, &results, None, 1);
+    let mut scene = build_scene(&doc.poses, &settings, &results, None, 1);
+    if let Some(path) = &args.overlay {
+        let overlay = load_path(path).context("--overlay")?;
+        crate::app::overlay::draw(&mut scene, &overlay, settings.max_bodies);
+    }
     let size = args.size.unwrap_or(DEFAULT_SIZE);
     let camera = framed_camera(&scene, settings.up, size);
     let mut gpu = Headless::new()?;

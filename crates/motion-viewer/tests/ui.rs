@@ -120,8 +120,9 @@ fn type_into_field(h: &mut Harness<'static, ViewerApp>, start: &str, text: &str)
         h.key_press(egui::Key::Backspace);
         h.step();
     }
+    // typed into the focused field (the panel has more text fields than this one)
     for c in text.chars() {
-        h.get_by_role(Role::TextInput).type_text(&c.to_string());
+        h.event(egui::Event::Text(c.to_string()));
         h.step();
     }
     h.key_press(egui::Key::Enter);
@@ -215,9 +216,13 @@ fn click(h: &mut Harness<'static, ViewerApp>, role: Role, label: &str) {
 fn load_via_path_field(h: &mut Harness<'static, ViewerApp>, path: &str) {
     h.state_mut().path_text.clear();
     h.step();
-    h.get_by_role(Role::TextInput).click();
+    // the input file's field is the panel's first (the overlay's is further down)
+    h.get_all_by_role(Role::TextInput).next().unwrap().click();
     h.step();
-    h.get_by_role(Role::TextInput).type_text(path);
+    h.get_all_by_role(Role::TextInput)
+        .next()
+        .unwrap()
+        .type_text(path);
     h.step();
     click(h, Role::Button, "Load");
 }

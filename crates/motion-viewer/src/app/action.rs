@@ -36,6 +36,12 @@ pub enum Action {
     Reload,
     /// Show the bundled default poses.
     OpenBundled,
+    /// Text typed into the overlay's path field.
+    SetOverlayPathText(String),
+    /// Read this pose file as the overlay (the one shown stays until it has been read).
+    OpenOverlay(PathBuf),
+    /// Remove the overlay.
+    CloseOverlay,
     /// Open the native file dialog for this purpose.
     OpenDialog(Purpose),
     /// Show or hide a layer.
@@ -61,6 +67,10 @@ pub enum Action {
     SetPlaybackMotion(MotionKind),
     /// Seconds per pass of playback.
     SetPlaySeconds(f32),
+    /// Seconds of motion per second of real-time playback.
+    SetPlaySpeed(f64),
+    /// Plot the accelerations (`true`) or the speeds along the played motion.
+    SetPlotAcceleration(bool),
     /// Select a data pose, or none.
     Select(Option<usize>),
     /// Select a control pose of the refined control-point motion, or none (a

@@ -31,6 +31,9 @@ impl ViewerApp {
             Action::DropFailed { name, reason } => self.drop_failed(name, reason),
             Action::Reload => self.reload(),
             Action::OpenBundled => self.open_bundled(),
+            Action::SetOverlayPathText(text) => self.overlay.path_text = text,
+            Action::OpenOverlay(path) => self.open_overlay(path),
+            Action::CloseOverlay => self.close_overlay(),
             Action::OpenDialog(purpose) => self.open_dialog(purpose),
             Action::SetLayer(layer, on) => *self.settings.layers.get_mut(layer) = on,
             Action::SetDesign(design) => self.settings.design = design,
@@ -51,6 +54,11 @@ impl ViewerApp {
             Action::SetPlaybackU(u) => self.playback.u = u.clamp(0.0, 1.0),
             Action::SetPlaybackMotion(kind) => self.settings.playback = kind,
             Action::SetPlaySeconds(s) => self.settings.play_seconds = s,
+            Action::SetPlaySpeed(speed) => {
+                let range = super::playback::SPEED_RANGE;
+                self.playback.speed = speed.clamp(*range.start(), *range.end());
+            }
+            Action::SetPlotAcceleration(on) => self.plot_acceleration = on,
             Action::Select(index) => {
                 self.selected = index.filter(|&i| i < self.doc.poses.len());
                 self.selected_control = None;

@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 use glam::Mat4;
 use motion_core::Pose;
 use motion_core::design::{
-    ControlOptions, Design, FitOptions, Mode, Residuals, control_motion, fit,
+    ControlOptions, Design, FitOptions, Mode, Parametrization, Residuals, control_motion, fit,
 };
 use motion_core::io::Timestamps;
 
@@ -18,6 +18,7 @@ use motion_core::MotionError;
 
 use super::refine::RefinedCurve;
 use super::state::{Settings, auto_resolution};
+use super::time::{DERIVATIVE_POINTS, Derivatives, TimeAxis};
 use crate::error::ViewerError;
 use crate::layers::MotionKind;
 
@@ -131,8 +132,13 @@ pub struct MotionResult {
     pub control_poses: Vec<Mat4>,
     /// Residuals at the data (fits).
     pub residuals: Option<Residuals>,
-    /// The residuals for plotting: translation and rotation per pose, thinned.
+    /// The residuals for plotting: translation and rotation per pose, thinned; `x` is
+    /// the pose's seconds since the first with a time axis, else its index.
     pub residual_series: [Vec<[f64; 2]>; 2],
+    /// Seconds along the motion, for a fit with time parameters.
+    pub time: Option<TimeAxis>,
+    /// Speed and acceleration magnitudes along the motion, for plotting.
+    pub derivatives: Derivatives,
     /// Time the fit, sampling and residuals took.
     pub elapsed: Duration,
 }
@@ -173,12 +179,19 @@ pub fn compute(
         .collect();
     let residuals = design.residuals(poses).transpose()?;
     let control_poses = control_poses(&design);
-    let residual_series = residuals.as_ref().map_or_else(Default::default, |r| {
+    let time = time_axis(spec, timestamps);
+    let mut residual_series = residuals.as_ref().map_or_else(Default::default, |r| {
         [
             residual_series(r.per_pose.iter().map(|p| p.translation)),
             residual_series(r.per_pose.iter().map(|p| p.rotation_deg)),
         ]
     });
+    if let (Some(_), Some(t)) = (time, timestamps) {
+        for point in residual_series.iter_mut().flatten() {
+            point[0] = t.seconds_since_first(point[0] as usize);
+        }
+    }
+    let derivatives = Derivatives::of(&design.motion, time.as_ref(), DERIVATIVE_POINTS)?;
     Ok(MotionResult {
         spec: spec.clone(),
         design,
@@ -187,8 +200,21 @@ pub fn compute(
         control_poses,
         residuals,
         residual_series,
+        time,
+        derivatives,
         elapsed: start.elapsed(),
     })
+}
+
+/// The time axis of a fit whose parameters are the timestamps' (docs/math.md §8).
+fn time_axis(spec: &JobSpec, timestamps: Option<&Timestamps>) -> Option<TimeAxis> {
+    let timed = spec
+        .fit_options()
+        .is_some_and(|o| o.params == Parametrization::Time);
+    timestamps
+        .filter(|_| timed)
+        .and_then(Timestamps::span)
+        .and_then(TimeAxis::new)
 }
 
 /// Points per plotted residual line, at most.

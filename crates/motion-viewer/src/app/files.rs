@@ -81,7 +81,7 @@ impl ViewerApp {
             .and_then(|p| p.parent())
             .map(Path::to_path_buf);
         let name = match purpose {
-            Purpose::Open => String::new(),
+            Purpose::Open | Purpose::Overlay => String::new(),
             Purpose::Export if self.export.is_scene() => {
                 format!("motions.{}", self.export.format.name())
             }
@@ -185,6 +185,7 @@ impl ViewerApp {
             if let (Some(purpose), Some(path)) = (purpose, answer) {
                 match purpose {
                     Purpose::Open => self.open_path(path),
+                    Purpose::Overlay => self.open_overlay(path),
                     Purpose::Export if self.export.is_scene() => {
                         let written = self.export_scene(&path);
                         self.status = Some(written.unwrap_or_else(|e| e.to_string()));

@@ -4,8 +4,9 @@
 //! user can do and [`apply`] doing it,
 //! [`files`] loading, watching and dialogs, [`motions`] the motions and their
 //! worker ([`compute`]), [`export`] writing files, [`edit`] pose edits, [`poses`]
-//! inserting and deleting poses, [`history`] undo and redo,
-//! [`playback`], [`scene`] what the renderer draws, [`frame_log`] frame timing.
+//! inserting and deleting poses, [`history`] undo and redo, [`overlay`] a second
+//! trajectory compared with the fits, [`playback`], [`time`] seconds along a motion
+//! and its speeds, [`scene`] what the renderer draws, [`frame_log`] frame timing.
 
 pub mod action;
 pub mod apply;
@@ -17,11 +18,13 @@ mod frame_log;
 pub mod gltf_export;
 pub mod history;
 pub mod motions;
+pub mod overlay;
 pub mod playback;
 pub mod poses;
 pub mod refine;
 pub mod scene;
 pub mod state;
+pub mod time;
 
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -114,10 +117,14 @@ pub struct ViewerApp {
     pub euler: Option<(usize, u64, [f64; 3])>,
     /// Which residual the plot shows: rotation (true) or translation.
     pub plot_rotation: bool,
+    /// What the plot along the played motion shows: accelerations (true) or speeds.
+    pub plot_acceleration: bool,
     /// Where the 3D view was last laid out, in points.
     pub view_rect: Option<egui::Rect>,
     /// Undo and redo.
     history: history::History,
+    /// A second trajectory shown over the first and compared with the fits.
+    pub overlay: overlay::OverlayState,
     worker: Worker,
     loader: Loader,
     watcher: Option<FileWatcher>,
@@ -196,8 +203,10 @@ impl ViewerApp {
             frame_request: persisted.camera.is_none(),
             euler: None,
             plot_rotation: false,
+            plot_acceleration: false,
             view_rect: None,
             history: Default::default(),
+            overlay: Default::default(),
             worker: Worker::spawn(move || worker_wake()),
             loader: Loader::default(),
             watcher: None,
@@ -223,6 +232,9 @@ impl ViewerApp {
         } else {
             app.settings.fit_to(app.doc.poses.len());
         }
+        if let Some(path) = args.overlay.clone() {
+            app.open_overlay(path);
+        }
         app
     }
 
@@ -235,13 +247,16 @@ impl ViewerApp {
     /// motions whose inputs changed.
     pub fn poll(&mut self) {
         self.poll_files();
+        self.poll_overlay();
         self.poll_motions();
         self.request_jobs();
     }
 
     /// Whether nothing is loading or computing.
     pub fn is_idle(&self) -> bool {
-        self.loader.pending.is_none() && self.motions.iter().all(|s| s.pending.is_none())
+        self.loader.pending.is_none()
+            && !self.overlay.loading()
+            && self.motions.iter().all(|s| s.pending.is_none())
     }
 
     /// What is saved between runs.
@@ -327,6 +342,7 @@ impl ViewerApp {
                 self.export.kind = first;
             }
         }
+        self.update_comparisons();
         // the scene the interface reads this frame
         self.scene();
     }

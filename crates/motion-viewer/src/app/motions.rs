@@ -131,6 +131,7 @@ impl ViewerApp {
             }
             let step = left.min(Duration::from_millis(50));
             if !self.wait_loaded(step)
+                && !self.wait_overlay(step)
                 && let Some(done) = self.worker.recv_timeout(step)
             {
                 self.handle_done(done);

@@ -72,6 +72,7 @@ pub(super) struct SceneKey {
     body_scale: f32,
     max_bodies: usize,
     up: UpAxis,
+    overlay: Option<u64>,
 }
 
 impl ViewerApp {
@@ -86,18 +87,23 @@ impl ViewerApp {
             body_scale: self.settings.body_scale,
             max_bodies: self.settings.max_bodies,
             up: self.settings.up,
+            overlay: self.overlay.shown.as_ref().map(|o| o.version),
         };
         if self.scene_key.as_ref() != Some(&key) {
             let results: Results = std::array::from_fn(|i| self.motions[i].result.clone());
             let version = self.scene.version + 1;
-            self.scene = Arc::new(build_scene_selecting(
+            let mut scene = build_scene_selecting(
                 &self.doc.poses,
                 &self.settings,
                 &results,
                 self.selected,
                 self.selected_control,
                 version,
-            ));
+            );
+            if let Some(o) = &self.overlay.shown {
+                super::overlay::draw(&mut scene, &o.trajectory, self.settings.max_bodies);
+            }
+            self.scene = Arc::new(scene);
             self.scene_key = Some(key);
         }
         self.scene.clone()

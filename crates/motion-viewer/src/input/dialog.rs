@@ -9,6 +9,8 @@ use std::thread;
 pub enum Purpose {
     /// Choosing a pose file to open.
     Open,
+    /// Choosing a pose file to show as the overlay.
+    Overlay,
     /// Choosing where to export a motion.
     Export,
     /// Choosing where to save the edited poses.
@@ -53,7 +55,7 @@ pub fn open(
                 dialog = dialog.set_directory(dir);
             }
             let path = match purpose {
-                Purpose::Open => dialog
+                Purpose::Open | Purpose::Overlay => dialog
                     .add_filter("poses", &["txt", "tum", "kitti", "json", "csv"])
                     .add_filter("all files", &["*"])
                     .pick_file(),

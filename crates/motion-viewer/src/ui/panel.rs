@@ -51,6 +51,8 @@ pub fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
         ui.separator();
         residuals(app, ui, actions);
         ui.separator();
+        super::overlay::show(app, ui, actions);
+        ui.separator();
         playback(app, ui, actions);
         ui.separator();
         editing(app, ui, actions);
@@ -476,12 +478,9 @@ fn residuals(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
                     swatch(ui, colour32(kind.colour()));
                     ui.label(kind.name());
                 });
-                ui.label(format!("{:.3e}", r.max_translation()));
-                ui.label(format!("{:.3e}", r.rms_translation()));
-                ui.label(format!("{:.3e}", r.max_rotation_deg()));
-                ui.label(format!("{:.3e}", r.rms_rotation_deg()));
-                ui.end_row();
+                residual_cells(ui, r);
             }
+            super::overlay::table_rows(app, ui);
         });
     ui.horizontal(|ui| {
         let mut rotation = app.plot_rotation;
@@ -491,19 +490,36 @@ fn residuals(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
             actions.push(Action::SetPlotRotation(rotation));
         }
     });
-    let lines: Vec<_> = fits
+    let which = usize::from(app.plot_rotation);
+    let names: Vec<_> = fits.iter().map(|r| r.spec.kind.label()).collect();
+    let mut lines: Vec<_> = fits
         .iter()
-        .map(|r| {
-            let [translation, rotation] = &r.residual_series;
-            let series = if app.plot_rotation {
-                rotation
-            } else {
-                translation
-            };
-            (r.spec.kind, series.as_slice())
+        .zip(&names)
+        .map(|(r, name)| plot::Series {
+            name,
+            colour: r.spec.kind.colour(),
+            dashed: false,
+            points: &r.residual_series[which],
         })
         .collect();
-    plot::show(ui, &lines, app.plot_rotation);
+    let overlay = super::overlay::error_series(app);
+    lines.extend(overlay.iter().map(|(kind, name, c)| plot::Series {
+        name,
+        colour: kind.colour(),
+        dashed: true,
+        points: &c.series[which],
+    }));
+    let seconds = fits.iter().any(|r| r.time.is_some());
+    plot::show(ui, &lines, app.plot_rotation, seconds);
+}
+
+/// The max and RMS cells of a residual table row, and the row's end.
+pub(super) fn residual_cells(ui: &mut Ui, r: &motion_core::design::Residuals) {
+    ui.label(format!("{:.3e}", r.max_translation()));
+    ui.label(format!("{:.3e}", r.rms_translation()));
+    ui.label(format!("{:.3e}", r.max_rotation_deg()));
+    ui.label(format!("{:.3e}", r.rms_rotation_deg()));
+    ui.end_row();
 }
 
 fn shown_motions(app: &ViewerApp) -> Vec<MotionKind> {
@@ -568,21 +584,8 @@ fn playback(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
             actions.push(Action::SetPlaybackMotion(k));
         }
     });
-    let mut u = app.playback.u;
-    if ui.add(Slider::new(&mut u, 0.0..=1.0).text("u")).changed() {
-        actions.push(Action::SetPlaybackU(u));
-    }
-    let mut seconds = app.settings.play_seconds;
-    if ui
-        .add(
-            Slider::new(&mut seconds, 0.5..=60.0)
-                .logarithmic(true)
-                .text("seconds per pass"),
-        )
-        .changed()
-    {
-        actions.push(Action::SetPlaySeconds(seconds));
-    }
+    super::timeline::position(app, ui, actions);
+    super::timeline::plot(app, ui, actions);
 }
 
 fn editing(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {

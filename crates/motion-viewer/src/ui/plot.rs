@@ -1,9 +1,9 @@
-//! The per-pose residual plot of the shown fits.
+//! The residual plot of the shown fits (and of the overlay against them).
 
 use egui::Color32;
-use egui_plot::{Legend, Line, Plot, PlotPoints};
+use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints};
 
-use crate::layers::{MotionKind, Rgb};
+use crate::layers::Rgb;
 
 /// A colour for egui.
 pub fn colour32(c: Rgb) -> Color32 {
@@ -11,13 +11,27 @@ pub fn colour32(c: Rgb) -> Color32 {
     Color32::from_rgb(r, g, b)
 }
 
-/// Plots per-pose residuals of each fit: `(pose, value)` series, translation or
-/// rotation (degrees), already thinned (see [`residual_series`](crate::app::compute::residual_series)).
-pub fn show(ui: &mut egui::Ui, fits: &[(MotionKind, &[[f64; 2]])], rotation: bool) {
+/// One plotted line.
+#[derive(Debug, Clone, Copy)]
+pub struct Series<'a> {
+    /// Its legend entry.
+    pub name: &'a str,
+    /// Its colour.
+    pub colour: Rgb,
+    /// Dashed (the overlay) or solid.
+    pub dashed: bool,
+    /// `(x, value)` points, already thinned (see
+    /// [`residual_series`](crate::app::compute::residual_series)).
+    pub points: &'a [[f64; 2]],
+}
+
+/// Plots residuals, translation or rotation (degrees), against pose index or, with
+/// `seconds`, seconds since the first pose.
+pub fn show(ui: &mut egui::Ui, lines: &[Series<'_>], rotation: bool, seconds: bool) {
     Plot::new("residuals")
         .height(130.0)
         .legend(Legend::default())
-        .x_axis_label("pose")
+        .x_axis_label(if seconds { "seconds" } else { "pose" })
         .y_axis_label(if rotation { "degrees" } else { "distance" })
         .allow_scroll(false)
         .y_axis_formatter(|mark, _| {
@@ -28,10 +42,16 @@ pub fn show(ui: &mut egui::Ui, fits: &[(MotionKind, &[[f64; 2]])], rotation: boo
             }
         })
         .show(ui, |plot| {
-            for (kind, series) in fits {
+            for s in lines {
+                let style = if s.dashed {
+                    LineStyle::dashed_loose()
+                } else {
+                    LineStyle::Solid
+                };
                 plot.line(
-                    Line::new(kind.label(), PlotPoints::from(series.to_vec()))
-                        .color(colour32(kind.colour())),
+                    Line::new(s.name, PlotPoints::from(s.points.to_vec()))
+                        .color(colour32(s.colour))
+                        .style(style),
                 );
             }
         });

@@ -271,11 +271,20 @@ pub fn show(app: &ViewerApp, ui: &mut egui::Ui, actions: &mut Actions) {
         painter.text(
             rect.left_top() + Vec2::new(8.0, 8.0),
             Align2::LEFT_TOP,
-            format!(
-                "u = {:.3} along the {} motion",
-                app.playback.u,
-                app.settings.playback.label()
-            ),
+            match app.playback_time() {
+                Some(axis) => format!(
+                    "{:.3} s (u = {:.3}) along the {} motion, {}x",
+                    axis.seconds_at(app.playback.u),
+                    app.playback.u,
+                    app.settings.playback.label(),
+                    app.playback.speed
+                ),
+                None => format!(
+                    "u = {:.3} along the {} motion",
+                    app.playback.u,
+                    app.settings.playback.label()
+                ),
+            },
             egui::FontId::proportional(13.0),
             Color32::WHITE,
         );

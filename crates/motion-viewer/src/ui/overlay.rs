@@ -1,0 +1,118 @@
+//! The overlay's part of the panel: its file, what it holds, and its error against
+//! the fits (rows of the residual table, dashed lines of the residual plot).
+
+use std::sync::Arc;
+
+use egui::{Color32, RichText, Ui};
+
+use super::plot::colour32;
+use crate::app::overlay::{Comparison, OVERLAY_COLOUR};
+use crate::app::{Action, Actions, ViewerApp};
+use crate::input::dialog::Purpose;
+use crate::layers::MotionKind;
+
+/// Colour of error messages.
+const ERROR: Color32 = Color32::from_rgb(255, 110, 100);
+
+/// The fits the overlay is compared with.
+const FITS: [MotionKind; 2] = [MotionKind::DualQuat, MotionKind::Polar];
+
+/// The overlay section: path field, Load, Open…, Close, and what was read.
+pub fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
+    let state = &app.overlay;
+    ui.horizontal(|ui| {
+        let (rect, _) = ui.allocate_exact_size(egui::vec2(14.0, 14.0), egui::Sense::hover());
+        ui.painter()
+            .rect_filled(rect, 3.0, colour32(OVERLAY_COLOUR));
+        ui.label(RichText::new("Overlay (an estimate against the fit)").strong());
+        if state.loading() {
+            ui.spinner();
+        }
+    });
+    ui.horizontal(|ui| {
+        let mut text = state.path_text.clone();
+        let field = ui.add(
+            egui::TextEdit::singleline(&mut text)
+                .hint_text("path of a second trajectory")
+                .desired_width(250.0),
+        );
+        if field.changed() {
+            actions.push(Action::SetOverlayPathText(text.clone()));
+        }
+        let enter = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+        if (ui.button("Load overlay").clicked() || enter) && !text.trim().is_empty() {
+            actions.push(Action::OpenOverlay(std::path::PathBuf::from(text.trim())));
+        }
+    });
+    ui.horizontal(|ui| {
+        if ui.button("Open overlay…").clicked() {
+            actions.push(Action::OpenDialog(Purpose::Overlay));
+        }
+        if ui
+            .add_enabled(state.shown.is_some(), egui::Button::new("Close overlay"))
+            .clicked()
+        {
+            actions.push(Action::CloseOverlay);
+        }
+    });
+    if let Some(o) = &state.shown {
+        let t = &o.trajectory;
+        let mut info = format!(
+            "{}: {} poses, {} format",
+            o.path.display(),
+            t.poses.len(),
+            t.format
+        );
+        if let Some(span) = t.time_span() {
+            info.push_str(&format!(", {:.3} s", span.seconds()));
+        }
+        ui.label(RichText::new(info).small());
+    }
+    if let Some(e) = &state.error {
+        ui.colored_label(ERROR, e.to_string());
+        if state.shown.is_some() {
+            ui.label(RichText::new("(showing the last overlay that loaded)").small());
+        }
+    }
+    // why there is no comparison, or what was dropped (as motion-cli's --clip warns)
+    let mut notes: Vec<String> = Vec::new();
+    for kind in FITS {
+        let note = match state.comparison(kind) {
+            Some(Err(e)) => e.to_string(),
+            Some(Ok(c)) if c.dropped > 0 => format!(
+                "dropped {} of the {} overlay poses, outside the fit's times",
+                c.dropped, c.total
+            ),
+            _ => continue,
+        };
+        if !notes.contains(&note) {
+            notes.push(note);
+        }
+    }
+    for note in notes {
+        ui.label(RichText::new(note).small().italics());
+    }
+}
+
+/// The overlay's rows of the residual table: its error against each fit.
+pub fn table_rows(app: &ViewerApp, ui: &mut Ui) {
+    for (kind, _, c) in error_series(app) {
+        ui.horizontal(|ui| {
+            let (rect, _) = ui.allocate_exact_size(egui::vec2(14.0, 14.0), egui::Sense::hover());
+            ui.painter()
+                .rect_filled(rect, 3.0, colour32(OVERLAY_COLOUR));
+            ui.label(format!("overlay vs {}", kind.name()));
+        });
+        super::panel::residual_cells(ui, &c.residuals);
+    }
+}
+
+/// The overlay's comparisons with the shown fits, with their plot names.
+pub fn error_series(app: &ViewerApp) -> Vec<(MotionKind, String, Arc<Comparison>)> {
+    FITS.into_iter()
+        .filter_map(|kind| match app.overlay.comparison(kind) {
+            Some(Ok(c)) => Some((kind, format!("overlay error ({})", kind.name()), c.clone())),
+            _ => None,
+        })
+        .collect()
+}

@@ -1,0 +1,489 @@
+//! Time in the window: real-time playback of a timestamped file, the plot of speed
+//! and acceleration along the played motion, and an overlay (an estimate) compared
+//! with the fit at its own timestamps, as `motion-cli fit --at FILE --clip` samples.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use clap::Parser as _;
+use egui::accesskit::Role;
+use egui::{Event, Modifiers, PointerButton, Pos2, Vec2};
+use egui_kittest::kittest::Queryable as _;
+use egui_kittest::{Harness, SnapshotOptions};
+use motion_core::design::{FitOptions, fit};
+use motion_core::io::{SampleTimes, TimeUnit, Timestamps};
+use motion_core::{DerivativeOrder, Motion, Pose};
+use motion_tests::{assert_ok, cli};
+use motion_viewer::app::Action;
+use motion_viewer::app::overlay::OVERLAY_COLOUR;
+use motion_viewer::input::load::load_path;
+use motion_viewer::layers::MotionKind;
+use motion_viewer::ui::timeline::{SECONDS_SLIDER, SPEED_SLIDER};
+use motion_viewer::{Args, ViewerApp};
+
+const SIZE: Vec2 = Vec2::new(1280.0, 800.0);
+/// The first time of the ground truth, a TUM-like absolute time in seconds.
+const T0: f64 = 1_305_031_102.0;
+
+/// A ground truth: 50 poses of a helix at 10 Hz from `T0` (4.9 s).
+fn ground_truth(k: f64) -> ([f64; 3], f64) {
+    let a = 0.25 * k;
+    ([2.0 * a.cos(), 2.0 * a.sin(), 0.2 * a], a)
+}
+
+fn tum_line(t: f64, p: [f64; 3], yaw: f64) -> String {
+    format!(
+        "{t:.4} {} {} {} 0 0 {} {}\n",
+        p[0],
+        p[1],
+        p[2],
+        (yaw / 2.0).sin(),
+        (yaw / 2.0).cos()
+    )
+}
+
+/// Writes the ground truth and an estimate of it: the same helix at 15 Hz from 0.3 s
+/// before the first pose to 0.3 s after the last (so some times are outside), off by
+/// a few centimetres of deterministic noise.
+fn write_pair(dir: &Path) -> (PathBuf, PathBuf) {
+    let mut truth = String::from("# timestamp tx ty tz qx qy qz qw\n");
+    for k in 0..50 {
+        let (p, yaw) = ground_truth(k as f64);
+        truth += &tum_line(T0 + 0.1 * k as f64, p, yaw);
+    }
+    let mut estimate = String::from("# an estimate at other times\n");
+    for j in 0..83 {
+        let s = -0.3 + j as f64 / 15.0;
+        let (p, yaw) = ground_truth(s * 10.0);
+        let noise = [
+            0.03 * (1.7 * j as f64).sin(),
+            0.02 * (2.3 * j as f64).cos(),
+            0.01 * (0.9 * j as f64).sin(),
+        ];
+        let p = [p[0] + noise[0], p[1] + noise[1], p[2] + noise[2]];
+        estimate += &tum_line(T0 + s, p, yaw + 0.01);
+    }
+    let (a, b) = (dir.join("truth.tum"), dir.join("estimate.tum"));
+    std::fs::write(&a, truth).unwrap();
+    std::fs::write(&b, estimate).unwrap();
+    (a, b)
+}
+
+fn args(argv: &[&str]) -> Args {
+    Args::try_parse_from(std::iter::once("motion-viewer").chain(argv.iter().copied()))
+        .expect("valid options")
+}
+
+fn harness_with(args: Args) -> Harness<'static, ViewerApp> {
+    let mut h = Harness::builder()
+        .with_size(SIZE)
+        .with_max_steps(50)
+        .wgpu()
+        .build_eframe(move |cc| ViewerApp::new(cc, &args));
+    settle(&mut h);
+    h
+}
+
+/// Steps until loads and fits are done and the UI stops asking for frames.
+fn settle(h: &mut Harness<'static, ViewerApp>) {
+    for _ in 0..20 {
+        assert!(h.state_mut().wait_idle(Duration::from_secs(60)));
+        h.run_ok();
+        if h.state().is_idle() {
+            break;
+        }
+    }
+    h.run_ok();
+}
+
+/// Scrolls the panel until the node labelled `label` with `role` is in the window.
+fn reveal(h: &mut Harness<'static, ViewerApp>, role: Role, label: &str) {
+    reveal_by(h, label, |h| h.get_by_role_and_label(role, label).rect());
+}
+
+/// Scrolls the panel until the rect `find` gives is in the window.
+fn reveal_by(
+    h: &mut Harness<'static, ViewerApp>,
+    label: &str,
+    find: impl Fn(&Harness<'static, ViewerApp>) -> egui::Rect,
+) {
+    for _ in 0..30 {
+        let rect = find(h);
+        if rect.top() >= 0.0 && rect.bottom() <= SIZE.y {
+            return;
+        }
+        h.event(Event::PointerMoved(Pos2::new(120.0, SIZE.y / 2.0)));
+        h.event(Event::MouseWheel {
+            unit: egui::MouseWheelUnit::Point,
+            delta: Vec2::new(
+                0.0,
+                if rect.bottom() > SIZE.y {
+                    -150.0
+                } else {
+                    150.0
+                },
+            ),
+            phase: egui::TouchPhase::Move,
+            source: egui::MouseWheelSource::Unknown,
+            modifiers: Modifiers::NONE,
+        });
+        h.step();
+        h.run_ok();
+    }
+    panic!("cannot scroll to {label}");
+}
+
+/// Presses on slider `label` near its left end and drags to `fraction` of its rail.
+fn move_slider(h: &mut Harness<'static, ViewerApp>, label: &str, fraction: f32) {
+    reveal(h, Role::Slider, label);
+    let rect = h.get_by_role_and_label(Role::Slider, label).rect();
+    let (from, to) = (
+        Pos2::new(rect.left() + 2.0, rect.center().y),
+        Pos2::new(rect.left() + rect.width() * fraction, rect.center().y),
+    );
+    h.event(Event::PointerMoved(from));
+    h.step();
+    for (pos, pressed) in [(from, true), (to, false)] {
+        if !pressed {
+            for i in 1..=8 {
+                h.event(Event::PointerMoved(from + (to - from) * (i as f32 / 8.0)));
+                h.step();
+            }
+        }
+        h.event(Event::PointerButton {
+            pos,
+            button: PointerButton::Primary,
+            pressed,
+            modifiers: Modifiers::NONE,
+        });
+        h.step();
+    }
+    settle(h);
+}
+
+/// The dual-quaternion fit of `file` as motion-cli makes it by default: time
+/// parameters from the file's timestamps.
+fn core_fit(file: &Path) -> (Motion, motion_core::io::TimeSpan) {
+    let t = load_path(file).unwrap();
+    let options = FitOptions {
+        params: motion_core::design::Parametrization::Time,
+        ..FitOptions::default()
+    };
+    let design = fit(&t.poses, t.timestamps.as_ref(), &options).unwrap();
+    (design.motion, t.time_span().unwrap())
+}
+
+/// The parameter of absolute time `text` (seconds), by core's sampling at times.
+fn u_of(text: &str, span: motion_core::io::TimeSpan) -> f64 {
+    let at = Timestamps::parse_texts([text], TimeUnit::Seconds).unwrap();
+    SampleTimes::at(&at, span, false).unwrap().parameters()[0]
+}
+
+fn translation(m: glam::Mat4) -> [f64; 3] {
+    let t = m.w_axis;
+    [f64::from(t.x), f64::from(t.y), f64::from(t.z)]
+}
+
+fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+#[test]
+fn playback_of_timestamps_runs_in_real_time_with_a_slider_in_seconds() {
+    let dir = common::temp_dir();
+    let (truth, _) = write_pair(dir.path());
+    let mut h = harness_with(args(&[truth.to_str().unwrap()]));
+    let axis = h.state().playback_time().expect("real time along the fit");
+    // times near 1.3e9 s hold differences to about 3e-7 s
+    assert!((axis.seconds() - 4.9).abs() < 1e-6);
+    assert!(
+        h.query_by_role_and_label(Role::Slider, "u").is_none(),
+        "seconds, not u"
+    );
+    h.get_by_role_and_label(Role::Slider, SPEED_SLIDER);
+
+    // the slider in seconds: halfway along its rail is about 2.45 s
+    move_slider(&mut h, SECONDS_SLIDER, 0.5);
+    let seconds = axis.seconds_at(h.state().playback.u);
+    assert!((1.5..=3.5).contains(&seconds), "{seconds} s");
+    h.get_by_label_contains("in the file's time");
+
+    // 1 s of motion per second: 0.25 s on from 1 s is the fit at T0 + 1.25 s
+    let (motion, span) = core_fit(&truth);
+    let app = h.state_mut();
+    app.apply(Action::SetPlaybackU(axis.u_at(1.0)));
+    app.apply(Action::TogglePlay);
+    app.advance(0.25);
+    let expected = motion.pose_at(u_of("1305031103.25", span)).unwrap();
+    let shown = translation(app.playback_frame().unwrap());
+    let t = expected.translation();
+    assert!(
+        distance(shown, [t.x, t.y, t.z]) < 1e-4,
+        "{shown:?} vs {t:?}"
+    );
+    assert!((axis.seconds_at(app.playback.u) - 1.25).abs() < 1e-6);
+
+    // at 4x, half a second plays 2 s of motion; past the end it starts again
+    app.apply(Action::SetPlaySpeed(4.0));
+    app.advance(0.5);
+    assert!((axis.seconds_at(app.playback.u) - 3.25).abs() < 1e-6);
+    let expected = motion.pose_at(u_of("1305031105.25", span)).unwrap();
+    let t = expected.translation();
+    let shown = translation(app.playback_frame().unwrap());
+    assert!(distance(shown, [t.x, t.y, t.z]) < 1e-4);
+    app.advance(0.5);
+    assert!((axis.seconds_at(app.playback.u) - (5.25 - axis.seconds())).abs() < 1e-6);
+    app.apply(Action::SetPlaySpeed(100.0));
+    assert_eq!(app.playback.speed, 8.0, "at most 8x");
+
+    // without time parameters, one pass in the seconds set, on a slider in u
+    let mut design = app.settings.design.clone();
+    design.fit.params = Some(motion_core::design::Parametrization::Chord);
+    app.apply(Action::SetDesign(design));
+    settle(&mut h);
+    assert!(h.state().playback_time().is_none());
+    h.get_by_role_and_label(Role::Slider, "u");
+    h.get_by_label("real time needs a fit with time parameters");
+}
+
+#[test]
+fn the_plot_shows_speeds_and_accelerations_per_second_of_the_played_fit() {
+    let dir = common::temp_dir();
+    let (truth, _) = write_pair(dir.path());
+    let mut h = harness_with(args(&[truth.to_str().unwrap()]));
+    let (motion, span) = core_fit(&truth);
+    let seconds = span.seconds();
+    let r = h.state().motion(MotionKind::DualQuat).unwrap().clone();
+    let d = &r.derivatives;
+    assert!(d.in_seconds);
+    assert!(d.speed.len() >= 1000 && d.speed.len() <= 5000, "thinned");
+    assert_eq!(
+        d.speed.last().unwrap()[0],
+        seconds,
+        "x ends at the last time"
+    );
+    let n = d.speed.len() - 1;
+    for k in [n / 7, n / 3, n / 2, 5 * n / 6] {
+        let u = k as f64 / n as f64;
+        assert!((d.speed[k][0] - u * seconds).abs() < 1e-6, "x in seconds");
+        // central differences of core's poses, per second
+        let h = 1e-5;
+        let (a, m, b) = (
+            motion.pose_at(u - h).unwrap(),
+            motion.pose_at(u).unwrap(),
+            motion.pose_at(u + h).unwrap(),
+        );
+        let speed = (b.translation() - a.translation()).norm() / (2.0 * h) / seconds;
+        let turn = a.angle_to(&b) / (2.0 * h) / seconds;
+        let accel = (b.translation() - 2.0 * m.translation() + a.translation()).norm()
+            / (h * h)
+            / (seconds * seconds);
+        let close = |x: f64, y: f64, tol: f64| (x - y).abs() <= tol * (1.0 + y.abs());
+        assert!(
+            close(d.speed[k][1], speed, 1e-6),
+            "{:?} vs {speed}",
+            d.speed[k]
+        );
+        assert!(close(d.angular_speed[k][1], turn, 1e-5), "{turn}");
+        assert!(close(d.acceleration[k][1], accel, 1e-3), "{accel}");
+        // and core's own accelerations, per second squared
+        let f = motion
+            .frame_at(u, DerivativeOrder::Acceleration)
+            .unwrap()
+            .per_time(seconds);
+        let alpha = f.acceleration.unwrap().angular.norm();
+        assert!(close(d.angular_acceleration[k][1], alpha, 1e-12));
+    }
+    // a speed of the helix: 2 units of radius at 2.5 rad/s and 0.5 units/s climbing
+    let mid = d.speed[n / 2][1];
+    assert!(
+        (mid - (5.0f64.powi(2) + 0.5f64.powi(2)).sqrt()).abs() < 0.05,
+        "{mid}"
+    );
+
+    reveal_by(&mut h, "acceleration", |h| {
+        h.get_by_label("acceleration").rect()
+    });
+    h.get_by_label("acceleration").click();
+    h.step();
+    settle(&mut h);
+    assert!(h.state().plot_acceleration);
+}
+
+/// Parses motion-cli's TUM output: `(time text, translation)` per line.
+fn tum_rows(text: &str) -> Vec<(String, [f64; 3])> {
+    text.lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .map(|l| {
+            let v: Vec<&str> = l.split_whitespace().collect();
+            let n = |i: usize| v[i].parse::<f64>().unwrap();
+            (v[0].to_owned(), [n(1), n(2), n(3)])
+        })
+        .collect()
+}
+
+#[test]
+fn an_overlay_is_drawn_and_its_error_is_what_motion_cli_samples_at_its_times() {
+    let dir = common::temp_dir();
+    let (truth, estimate) = write_pair(dir.path());
+    let mut h = harness_with(args(&[
+        "--overlay",
+        estimate.to_str().unwrap(),
+        truth.to_str().unwrap(),
+    ]));
+    let app = h.state();
+    let span_seconds = app.playback_time().unwrap().seconds();
+    let overlay = app.overlay.shown.as_ref().expect("the overlay loaded");
+    assert_eq!(overlay.trajectory.poses.len(), 83);
+    let c = match app.overlay.comparison(MotionKind::DualQuat) {
+        Some(Ok(c)) => c.clone(),
+        other => panic!("no comparison: {other:?}"),
+    };
+
+    // the same sampling by motion-cli: the fit at the estimate's times, clipped
+    let run = cli!(dir.path(); "fit", "--at", estimate.to_str().unwrap(), "--clip", "--format", "tum", truth.to_str().unwrap());
+    assert_ok!(run);
+    let rows = tum_rows(&run.stdout);
+    assert!(
+        run.stderr
+            .contains(&format!("dropped {} of the 83 times", c.dropped)),
+        "{}",
+        run.stderr
+    );
+    assert_eq!(rows.len() + c.dropped, 83);
+    assert_eq!(c.residuals.per_pose.len(), rows.len());
+    let est = load_path(&estimate).unwrap();
+    let times = est.timestamps.as_ref().unwrap();
+    let errors: Vec<f64> = rows
+        .iter()
+        .map(|(time, t)| {
+            let k = (0..times.len()).find(|&k| times.text(k) == time).unwrap();
+            let p: &Pose = &est.poses[k];
+            let e = p.translation();
+            distance(*t, [e.x, e.y, e.z])
+        })
+        .collect();
+    let max = errors.iter().copied().fold(0.0, f64::max);
+    let rms = (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt();
+    assert!((c.residuals.max_translation() - max).abs() < 1e-9, "max");
+    assert!((c.residuals.rms_translation() - rms).abs() < 1e-9, "RMS");
+    assert!(rms > 0.01 && rms < 0.05, "the noise: {rms}");
+    // the plotted error is against seconds since the ground truth's first pose
+    // (the first estimate time within the truth's is T0 + 0.0333)
+    let first = c.series[0].first().unwrap()[0];
+    assert!((first - 0.0333).abs() < 1e-6, "{first}");
+    assert!(
+        c.series[0]
+            .iter()
+            .all(|p| (0.0..=span_seconds).contains(&p[0]))
+    );
+
+    // the table and its note, as --clip warns
+    reveal_by(&mut h, "overlay vs dq", |h| {
+        h.get_by_label("overlay vs dq").rect()
+    });
+    h.get_by_label("overlay vs polar");
+    h.get_by_label_contains(&format!("dropped {} of the 83 overlay poses", c.dropped));
+
+    // drawn in its own colour
+    let image = h.render().unwrap();
+    let cyan = |p: [f32; 3]| {
+        let want = OVERLAY_COLOUR.map(|c| c * 255.0);
+        // lit or not: the colour's hue, saturated
+        let (hue, s) = common::hue_saturation(p);
+        let (want_hue, _) = common::hue_saturation(want);
+        (hue - want_hue).abs() < 8.0 && s > 0.6 && p[1] > 60.0
+    };
+    let r = h.state().view_rect.unwrap();
+    let region = [
+        r.min.x as u32,
+        r.min.y as u32,
+        r.max.x as u32,
+        r.max.y as u32,
+    ];
+    let drawn = common::count(&image, cyan, region);
+    assert!(drawn > 300, "overlay drawn");
+
+    // the window with the overlay, its table rows and the plots in view
+    reveal_by(&mut h, "Edit poses", |h| {
+        h.get_by_label("Edit poses").rect()
+    });
+    // fit timings differ from run to run, and so does the temporary directory
+    let varying: Vec<egui::Rect> = h
+        .get_all_by_label_contains(" ms")
+        .chain(h.get_all_by_label_contains("estimate.tum"))
+        .chain(h.get_all_by_role(Role::TextInput))
+        .map(|n| n.rect())
+        .collect();
+    for rect in varying {
+        h.mask(rect);
+    }
+    h.snapshot_options(
+        "overlay_and_plots",
+        &SnapshotOptions::new().threshold(1.5).max_failed_pixels(400),
+    );
+
+    // closed, it is gone from the view and the table
+    h.state_mut().apply(Action::CloseOverlay);
+    settle(&mut h);
+    assert!(h.query_by_label("overlay vs dq").is_none());
+    let image = h.render().unwrap();
+    let left = common::count(&image, cyan, region);
+    // (antialiased edges between green and blue are cyan too)
+    assert!(
+        left * 10 < drawn,
+        "{left} of {drawn} cyan pixels after closing"
+    );
+}
+
+#[test]
+fn overlay_errors_say_where_and_what_is_missing() {
+    let dir = common::temp_dir();
+    let (truth, _) = write_pair(dir.path());
+    let bad = dir.path().join("bad.tum");
+    std::fs::write(
+        &bad,
+        "1305031102.0 0 0 0 0 0 0 1\n1305031102.1 0 x 0 0 0 0 1\n",
+    )
+    .unwrap();
+    let untimed = dir.path().join("untimed.txt");
+    std::fs::write(&untimed, motion_viewer::DEFAULT_POSES).unwrap();
+    let mut h = harness_with(args(&[truth.to_str().unwrap()]));
+
+    // placed like the main file's errors, typed into the overlay's own field
+    reveal(&mut h, Role::Button, "Load overlay");
+    h.state_mut()
+        .apply(Action::SetOverlayPathText(bad.display().to_string()));
+    h.step();
+    h.get_by_role_and_label(Role::Button, "Load overlay")
+        .click();
+    h.step();
+    settle(&mut h);
+    let e = h
+        .state()
+        .overlay
+        .error
+        .as_ref()
+        .expect("an error")
+        .to_string();
+    assert!(e.contains("bad.tum: line 2, column 16"), "{e}");
+    h.get_by_label_contains("line 2, column 16");
+    assert!(h.state().overlay.shown.is_none());
+
+    h.state_mut().apply(Action::OpenOverlay(untimed));
+    settle(&mut h);
+    h.get_by_label_contains("the overlay has no timestamps");
+
+    // a fit whose parameters are not times cannot be compared at times
+    let (_, estimate) = write_pair(dir.path());
+    let app = h.state_mut();
+    app.apply(Action::OpenOverlay(estimate));
+    let mut design = app.settings.design.clone();
+    design.fit.params = Some(motion_core::design::Parametrization::Chord);
+    app.apply(Action::SetDesign(design));
+    settle(&mut h);
+    h.get_by_label_contains("the fit's parameters are not times");
+    assert!(h.query_by_label("overlay vs dq").is_none());
+}
