@@ -181,6 +181,13 @@ fn u_of(text: &str, span: motion_core::io::TimeSpan) -> f64 {
     SampleTimes::at(&at, span, false).unwrap().parameters()[0]
 }
 
+/// The overlay's cyan, lit or not: its hue, saturated.
+fn cyan(p: [f32; 3]) -> bool {
+    let (hue, s) = common::hue_saturation(p);
+    let (want, _) = common::hue_saturation(OVERLAY_COLOUR.map(|c| c * 255.0));
+    (hue - want).abs() < 8.0 && s > 0.6 && p[1] > 60.0
+}
+
 fn translation(m: glam::Mat4) -> [f64; 3] {
     let t = m.w_axis;
     [f64::from(t.x), f64::from(t.y), f64::from(t.z)]
@@ -306,6 +313,30 @@ fn the_plot_shows_speeds_and_accelerations_per_second_of_the_played_fit() {
     reveal_by(&mut h, "acceleration", |h| {
         h.get_by_label("acceleration").rect()
     });
+    // a click on the plot moves playback there: further right, later
+    let heading = h.get_by_label("Along the played motion").rect();
+    let mut clicked = Vec::new();
+    for x in [heading.left() + 120.0, heading.left() + 300.0] {
+        // below the legend, above the x axis
+        let at = Pos2::new(x, heading.bottom() + 100.0);
+        h.event(Event::PointerMoved(at));
+        h.step();
+        for pressed in [true, false] {
+            h.event(Event::PointerButton {
+                pos: at,
+                button: PointerButton::Primary,
+                pressed,
+                modifiers: Modifiers::NONE,
+            });
+            h.step();
+        }
+        settle(&mut h);
+        clicked.push(h.state().playback.u);
+    }
+    assert!(
+        0.0 < clicked[0] && clicked[0] < clicked[1] && clicked[1] <= 1.0,
+        "{clicked:?}"
+    );
     h.get_by_label("acceleration").click();
     h.step();
     settle(&mut h);
@@ -389,13 +420,6 @@ fn an_overlay_is_drawn_and_its_error_is_what_motion_cli_samples_at_its_times() {
 
     // drawn in its own colour
     let image = h.render().unwrap();
-    let cyan = |p: [f32; 3]| {
-        let want = OVERLAY_COLOUR.map(|c| c * 255.0);
-        // lit or not: the colour's hue, saturated
-        let (hue, s) = common::hue_saturation(p);
-        let (want_hue, _) = common::hue_saturation(want);
-        (hue - want_hue).abs() < 8.0 && s > 0.6 && p[1] > 60.0
-    };
     let r = h.state().view_rect.unwrap();
     let region = [
         r.min.x as u32,
@@ -486,4 +510,40 @@ fn overlay_errors_say_where_and_what_is_missing() {
     settle(&mut h);
     h.get_by_label_contains("the fit's parameters are not times");
     assert!(h.query_by_label("overlay vs dq").is_none());
+}
+
+#[test]
+fn a_screenshot_draws_the_overlay_and_names_a_bad_one() {
+    let dir = common::temp_dir();
+    let (truth, estimate) = write_pair(dir.path());
+    let (truth, estimate) = (truth.to_str().unwrap(), estimate.to_str().unwrap());
+    let out = dir.path().join("shot.png");
+    let size = ["--size", "640x400"];
+    motion_viewer::headless::run(&args(&[&size[..], &[truth]].concat()), &out).unwrap();
+    let without = image::open(&out).unwrap().to_rgba8();
+    let with_overlay = [&size[..], &["--overlay", estimate, truth]].concat();
+    motion_viewer::headless::run(&args(&with_overlay), &out).unwrap();
+    let with = image::open(&out).unwrap().to_rgba8();
+    let (before, after) = (
+        common::count(&without, cyan, common::all(&without)),
+        common::count(&with, cyan, common::all(&with)),
+    );
+    assert!(after > 200 && after > 5 * before, "{before} then {after}");
+
+    let bad = dir.path().join("bad.tum");
+    std::fs::write(
+        &bad,
+        "1305031102.0 0 0 0 0 0 0 1\n1305031102.1 0 x 0 0 0 0 1\n",
+    )
+    .unwrap();
+    let failed = dir.path().join("failed.png");
+    let e =
+        motion_viewer::headless::run(&args(&["--overlay", bad.to_str().unwrap(), truth]), &failed)
+            .unwrap_err();
+    let e = format!("{e:#}");
+    assert!(
+        e.starts_with("--overlay: ") && e.contains("bad.tum: line 2, column 16"),
+        "{e}"
+    );
+    assert!(!failed.exists(), "no image written");
 }
