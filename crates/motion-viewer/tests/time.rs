@@ -4,12 +4,13 @@
 
 mod common;
 
+use common::window::{harness_with, move_slider, scroll_to, settle};
+
 use std::path::{Path, PathBuf};
-use std::time::Duration;
 
 use clap::Parser as _;
 use egui::accesskit::Role;
-use egui::{Event, Modifiers, PointerButton, Pos2, Vec2};
+use egui::{Event, Modifiers, PointerButton, Pos2};
 use egui_kittest::kittest::Queryable as _;
 use egui_kittest::{Harness, SnapshotOptions};
 use motion_core::design::{FitOptions, fit};
@@ -23,7 +24,6 @@ use motion_viewer::layers::MotionKind;
 use motion_viewer::ui::timeline::{SECONDS_SLIDER, SPEED_SLIDER};
 use motion_viewer::{Args, ViewerApp};
 
-const SIZE: Vec2 = Vec2::new(1280.0, 800.0);
 /// The first time of the ground truth, a TUM-like absolute time in seconds.
 const T0: f64 = 1_305_031_102.0;
 
@@ -76,91 +76,12 @@ fn args(argv: &[&str]) -> Args {
         .expect("valid options")
 }
 
-fn harness_with(args: Args) -> Harness<'static, ViewerApp> {
-    let mut h = Harness::builder()
-        .with_size(SIZE)
-        .with_max_steps(50)
-        .wgpu()
-        .build_eframe(move |cc| ViewerApp::new(cc, &args));
-    settle(&mut h);
-    h
-}
-
-/// Steps until loads and fits are done and the UI stops asking for frames.
-fn settle(h: &mut Harness<'static, ViewerApp>) {
-    for _ in 0..20 {
-        assert!(h.state_mut().wait_idle(Duration::from_secs(60)));
-        h.run_ok();
-        if h.state().is_idle() {
-            break;
-        }
-    }
-    h.run_ok();
-}
-
-/// Scrolls the panel until the node labelled `label` with `role` is in the window.
-fn reveal(h: &mut Harness<'static, ViewerApp>, role: Role, label: &str) {
-    reveal_by(h, label, |h| h.get_by_role_and_label(role, label).rect());
-}
-
-/// Scrolls the panel until the rect `find` gives is in the window.
-fn reveal_by(
-    h: &mut Harness<'static, ViewerApp>,
-    label: &str,
-    find: impl Fn(&Harness<'static, ViewerApp>) -> egui::Rect,
-) {
-    for _ in 0..30 {
-        let rect = find(h);
-        if rect.top() >= 0.0 && rect.bottom() <= SIZE.y {
-            return;
-        }
-        h.event(Event::PointerMoved(Pos2::new(120.0, SIZE.y / 2.0)));
-        h.event(Event::MouseWheel {
-            unit: egui::MouseWheelUnit::Point,
-            delta: Vec2::new(
-                0.0,
-                if rect.bottom() > SIZE.y {
-                    -150.0
-                } else {
-                    150.0
-                },
-            ),
-            phase: egui::TouchPhase::Move,
-            source: egui::MouseWheelSource::Unknown,
-            modifiers: Modifiers::NONE,
-        });
-        h.step();
-        h.run_ok();
-    }
-    panic!("cannot scroll to {label}");
-}
-
-/// Presses on slider `label` near its left end and drags to `fraction` of its rail.
-fn move_slider(h: &mut Harness<'static, ViewerApp>, label: &str, fraction: f32) {
-    reveal(h, Role::Slider, label);
-    let rect = h.get_by_role_and_label(Role::Slider, label).rect();
-    let (from, to) = (
-        Pos2::new(rect.left() + 2.0, rect.center().y),
-        Pos2::new(rect.left() + rect.width() * fraction, rect.center().y),
+/// Scrolls the panel until the node labelled `label` (any role) is in the window.
+fn reveal_label(h: &mut Harness<'static, ViewerApp>, label: &str) {
+    assert!(
+        scroll_to(h, |h| h.get_by_label(label).rect()),
+        "cannot scroll to {label}"
     );
-    h.event(Event::PointerMoved(from));
-    h.step();
-    for (pos, pressed) in [(from, true), (to, false)] {
-        if !pressed {
-            for i in 1..=8 {
-                h.event(Event::PointerMoved(from + (to - from) * (i as f32 / 8.0)));
-                h.step();
-            }
-        }
-        h.event(Event::PointerButton {
-            pos,
-            button: PointerButton::Primary,
-            pressed,
-            modifiers: Modifiers::NONE,
-        });
-        h.step();
-    }
-    settle(h);
 }
 
 /// The dual-quaternion fit of `file` as motion-cli makes it by default: time
@@ -310,9 +231,7 @@ fn the_plot_shows_speeds_and_accelerations_per_second_of_the_played_fit() {
         "{mid}"
     );
 
-    reveal_by(&mut h, "acceleration", |h| {
-        h.get_by_label("acceleration").rect()
-    });
+    reveal_label(&mut h, "acceleration");
     // a click on the plot moves playback there: further right, later
     let heading = h.get_by_label("Along the played motion").rect();
     let mut clicked = Vec::new();
@@ -412,9 +331,7 @@ fn an_overlay_is_drawn_and_its_error_is_what_motion_cli_samples_at_its_times() {
     );
 
     // the table and its note, as --clip warns
-    reveal_by(&mut h, "overlay vs dq", |h| {
-        h.get_by_label("overlay vs dq").rect()
-    });
+    reveal_label(&mut h, "overlay vs dq");
     h.get_by_label("overlay vs polar");
     h.get_by_label_contains(&format!("dropped {} of the 83 overlay poses", c.dropped));
 
@@ -431,9 +348,7 @@ fn an_overlay_is_drawn_and_its_error_is_what_motion_cli_samples_at_its_times() {
     assert!(drawn > 300, "overlay drawn");
 
     // the window with the overlay, its table rows and the plots in view
-    reveal_by(&mut h, "Edit poses", |h| {
-        h.get_by_label("Edit poses").rect()
-    });
+    reveal_label(&mut h, "Edit poses");
     // fit timings differ from run to run, and so does the temporary directory
     let varying: Vec<egui::Rect> = h
         .get_all_by_label_contains(" ms")
@@ -477,7 +392,7 @@ fn overlay_errors_say_where_and_what_is_missing() {
     let mut h = harness_with(args(&[truth.to_str().unwrap()]));
 
     // placed like the main file's errors, typed into the overlay's own field
-    reveal(&mut h, Role::Button, "Load overlay");
+    reveal_label(&mut h, "Load overlay");
     h.state_mut()
         .apply(Action::SetOverlayPathText(bad.display().to_string()));
     h.step();

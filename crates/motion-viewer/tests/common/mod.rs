@@ -3,6 +3,8 @@
 
 use image::RgbaImage;
 
+pub mod window;
+
 /// An RGB pixel as 0-255 floats.
 pub fn rgb(image: &RgbaImage, x: u32, y: u32) -> [f32; 3] {
     let p = image.get_pixel(x, y).0;
