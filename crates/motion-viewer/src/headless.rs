@@ -16,7 +16,7 @@ use crate::input::load::load_path;
 use crate::layers::MotionKind;
 use crate::render::gpu::supported_samples;
 use crate::render::scene::MeshInstance;
-use crate::render::{OrbitCamera, SceneData, SceneRenderer, UpAxis};
+use crate::render::{DetailCounts, OrbitCamera, SceneData, SceneRenderer, UpAxis};
 
 /// The default screenshot size.
 pub const DEFAULT_SIZE: [u32; 2] = [1280, 800];
@@ -73,12 +73,41 @@ impl Headless {
         self.renderer.sample_count()
     }
 
+    /// Forgets the scene the GPU holds, so the next [`draw`](Self::draw) takes its
+    /// scene whatever its version.
+    pub fn forget_scene(&mut self) {
+        self.renderer.forget_upload();
+    }
+
+    /// What the last frame drew, by level of detail.
+    pub fn detail_counts(&self) -> DetailCounts {
+        self.renderer.detail_counts()
+    }
+
     /// Renders `scene` seen by `camera` into an image of `size` pixels.
     ///
     /// # Errors
     /// [`GpuProblem::TooLarge`] beyond the adapter's largest image, or the readback's
     /// failure.
     pub fn render(
+        &mut self,
+        scene: &SceneData,
+        camera: &OrbitCamera,
+        size: [u32; 2],
+        highlight: Option<(MeshInstance, MeshInstance)>,
+    ) -> Result<RgbaImage, ViewerError> {
+        // one-off frames of unrelated scenes: versions say nothing here
+        self.renderer.forget_upload();
+        self.draw(scene, camera, size, highlight)
+    }
+
+    /// Renders as the window does, keeping what the GPU holds: the scene is taken
+    /// again only when its version is new, and a frame like the last one is not
+    /// drawn again (its image is read back as it was).
+    ///
+    /// # Errors
+    /// As [`render`](Self::render).
+    pub fn draw(
         &mut self,
         scene: &SceneData,
         camera: &OrbitCamera,
@@ -93,8 +122,6 @@ impl Headless {
             }
             .into());
         }
-        // one-off frames of unrelated scenes: versions say nothing here
-        self.renderer.forget_upload();
         self.renderer.upload(&self.device, &self.queue, scene);
         self.renderer.set_highlight(&self.queue, highlight);
         let mut encoder = self.device.create_command_encoder(&Default::default());

@@ -89,6 +89,69 @@ fn moving_a_pose_moves_its_yellow_body() {
 }
 
 #[test]
+fn a_new_scene_version_is_drawn_though_the_camera_stays() {
+    let mut doc = Document::bundled();
+    let s = settings(&[Layer::Data]);
+    let scene = build_scene(&doc.poses, &s, &Default::default(), None, 1);
+    let camera = framed_camera(&scene, s.up, SIZE);
+    let old = pose_origin(&doc.poses[2]);
+    let moved = Pose::try_from_xyzw(doc.poses[2].rotation_xyzw(), [5.0, 2.0, 1.0]).unwrap();
+    doc.set_pose(2, moved);
+    let mut gpu = gpu();
+    // as the window draws: the GPU keeps the scene of a version and the last frame
+    gpu.forget_scene();
+    gpu.draw(&scene, &camera, SIZE, None).unwrap();
+    let p_old = project(&camera, &scene, old);
+    let p_new = project(&camera, &scene, pose_origin(&moved));
+    // the same version is taken to be the same scene: nothing is uploaded or drawn
+    let same_version = build_scene(&doc.poses, &s, &Default::default(), None, 1);
+    let image = gpu.draw(&same_version, &camera, SIZE, None).unwrap();
+    assert!(near(&image, p_old.x, p_old.y, 3, is_yellow));
+    assert!(!near(&image, p_new.x, p_new.y, 3, is_yellow));
+    // a new version is drawn at once, with the camera as it was
+    let next = build_scene(&doc.poses, &s, &Default::default(), None, 2);
+    let image = gpu.draw(&next, &camera, SIZE, None).unwrap();
+    assert!(near(&image, p_new.x, p_new.y, 3, is_yellow));
+    assert!(!near(&image, p_old.x, p_old.y, 3, is_yellow));
+}
+
+#[test]
+fn a_dense_trajectory_draws_its_small_bodies_as_lines_where_they_are() {
+    // 5000 poses 1.9 mm apart round a circle of radius 3: a few pixels each
+    let poses: Vec<Pose> = (0..5000)
+        .map(|k| {
+            let a = k as f64 * std::f64::consts::TAU / 5000.0;
+            let (s, c) = (a / 2.0).sin_cos();
+            Pose::try_from_xyzw([0.0, 0.0, s, c], [3.0 * a.cos(), 3.0 * a.sin(), 1.0]).unwrap()
+        })
+        .collect();
+    let s = settings(&[Layer::Data]);
+    let scene = build_scene(&poses, &s, &Default::default(), None, 1);
+    let mut camera = framed_camera(&scene, s.up, SIZE);
+    let mut gpu = gpu();
+    let image = gpu.render(&scene, &camera, SIZE, None).unwrap();
+    let drawn = gpu.detail_counts();
+    assert_eq!(drawn.body_meshes, 0, "{drawn:?}");
+    // neighbours within a pixel are drawn once: far fewer than 4 segments a pose
+    assert!(drawn.lines > 100 && drawn.lines < 2 * 5000, "{drawn:?}");
+    for k in [0, 1250, 2500, 3750] {
+        let p = project(&camera, &scene, pose_origin(&poses[k]));
+        assert!(near(&image, p.x, p.y, 3, is_yellow), "pose {k} at {p}");
+    }
+    // close up, the bodies in view are meshes again and the rest is left out
+    camera.target = pose_origin(&poses[2500]);
+    camera.distance = scene.body_size * 8.0;
+    let image = gpu.draw(&scene, &camera, SIZE, None).unwrap();
+    let close = gpu.detail_counts();
+    assert!(
+        close.body_meshes > 0 && close.body_meshes < 500,
+        "{close:?}"
+    );
+    let centre = Vec2::new(SIZE[0] as f32, SIZE[1] as f32) * 0.5;
+    assert!(near(&image, centre.x, centre.y, 3, is_yellow));
+}
+
+#[test]
 fn magenta_appears_only_with_dq_and_blue_only_with_polar() {
     let doc = Document::bundled();
     let cases: [(&[Layer], bool, bool); 4] = [

@@ -8,6 +8,7 @@ use std::time::Duration;
 use wgpu::util::DeviceExt as _;
 
 use super::camera::OrbitCamera;
+use super::lod::{Screen, Split};
 use super::mesh::{Mesh, Vertex};
 use super::scene::{BACKGROUND, MeshInstance, SceneData, SegmentInstance};
 use crate::error::GpuProblem;
@@ -140,6 +141,17 @@ pub struct DrawCounts {
     pub bodies: u32,
 }
 
+/// What the last frame drew of the triads and bodies, by level of detail.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct DetailCounts {
+    /// Triads drawn as meshes.
+    pub triad_meshes: u32,
+    /// Bodies drawn as meshes.
+    pub body_meshes: u32,
+    /// Segments drawn instead of the other triads (three each) and bodies (one each).
+    pub lines: u32,
+}
+
 /// Renders [`SceneData`] with depth into an offscreen texture.
 pub struct SceneRenderer {
     sample_count: u32,
@@ -152,8 +164,16 @@ pub struct SceneRenderer {
     segments: InstanceBuffer,
     triads: InstanceBuffer,
     bodies: InstanceBuffer,
+    /// The segments standing in for meshes small on screen (see [`super::lod`]).
+    lines: InstanceBuffer,
     counts: DrawCounts,
-    /// Highlight instances sit in the slot after the data ones.
+    /// The scene's triads and bodies, split by detail for each new view.
+    triad_data: Vec<MeshInstance>,
+    body_data: Vec<MeshInstance>,
+    split: Split,
+    /// What the last drawn frame drew: meshes and the segments standing in for them.
+    drawn_counts: DetailCounts,
+    /// The playback highlight, always drawn as meshes after the split ones.
     highlight: Option<(MeshInstance, MeshInstance)>,
     /// What the offscreen texture holds now; an unchanged frame is not drawn again.
     drawn: Option<Drawn>,
@@ -345,7 +365,12 @@ impl SceneRenderer {
             segments: InstanceBuffer::new(device, "segments", 4096),
             triads: InstanceBuffer::new(device, "triads", 4096),
             bodies: InstanceBuffer::new(device, "bodies", 4096),
+            lines: InstanceBuffer::new(device, "detail lines", 4096),
             counts: DrawCounts::default(),
+            triad_data: Vec::new(),
+            body_data: Vec::new(),
+            split: Split::default(),
+            drawn_counts: DetailCounts::default(),
             highlight: None,
             drawn: None,
             version: None,
@@ -367,13 +392,20 @@ impl SceneRenderer {
         self.counts
     }
 
+    /// What the last frame drew, by level of detail.
+    pub fn detail_counts(&self) -> DetailCounts {
+        self.drawn_counts
+    }
+
     /// Forgets which scene version is on the GPU, so the next upload writes.
     pub fn forget_upload(&mut self) {
         self.version = None;
         self.drawn = None;
     }
 
-    /// Uploads the instance arrays, unless this version is already on the GPU.
+    /// Takes the scene's instance arrays, unless this version is already held: the
+    /// segments go to the GPU now, the triads and bodies with each new view, split by
+    /// their size on screen.
     pub fn upload(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &SceneData) {
         self.scene_radius = scene.radius();
         if self.version == Some(scene.version) {
@@ -381,6 +413,13 @@ impl SceneRenderer {
         }
         self.version = Some(scene.version);
         // More than the device's largest buffer is cut off rather than failing.
+        let most = (device.limits().max_buffer_size / MESH_STRIDE).saturating_sub(1) as usize;
+        self.triad_data.clear();
+        self.triad_data
+            .extend_from_slice(&scene.triads[..scene.triads.len().min(most)]);
+        self.body_data.clear();
+        self.body_data
+            .extend_from_slice(&scene.bodies[..scene.bodies.len().min(most)]);
         self.counts = DrawCounts {
             segments: self.segments.write(
                 device,
@@ -389,43 +428,51 @@ impl SceneRenderer {
                 SEGMENT_STRIDE,
                 0,
             ),
-            triads: self.triads.write(
-                device,
-                queue,
-                bytemuck::cast_slice(&scene.triads),
-                MESH_STRIDE,
-                MESH_STRIDE,
-            ),
-            bodies: self.bodies.write(
-                device,
-                queue,
-                bytemuck::cast_slice(&scene.bodies),
-                MESH_STRIDE,
-                MESH_STRIDE,
-            ),
+            triads: self.triad_data.len() as u32,
+            bodies: self.body_data.len() as u32,
         };
     }
 
     /// Sets (or clears) the playback highlight: one triad and one body drawn after the
-    /// uploaded ones, in the spare slot of their buffers.
+    /// scene's, always as meshes.
     pub fn set_highlight(
         &mut self,
-        queue: &wgpu::Queue,
+        _queue: &wgpu::Queue,
         highlight: Option<(MeshInstance, MeshInstance)>,
     ) {
         self.highlight = highlight;
-        if let Some((triad, body)) = highlight {
-            queue.write_buffer(
-                &self.triads.buffer,
-                self.counts.triads as u64 * MESH_STRIDE,
-                bytemuck::cast_slice(&[triad]),
-            );
-            queue.write_buffer(
-                &self.bodies.buffer,
-                self.counts.bodies as u64 * MESH_STRIDE,
-                bytemuck::cast_slice(&[body]),
-            );
+    }
+
+    /// Splits the triads and bodies by their size on `screen` and writes the parts.
+    fn write_split(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, screen: &Screen) {
+        self.split.build(screen, &self.triad_data, &self.body_data);
+        if let Some((triad, body)) = self.highlight {
+            self.split.triads.push(triad);
+            self.split.bodies.push(body);
         }
+        self.drawn_counts = DetailCounts {
+            triad_meshes: self.triads.write(
+                device,
+                queue,
+                bytemuck::cast_slice(&self.split.triads),
+                MESH_STRIDE,
+                0,
+            ),
+            body_meshes: self.bodies.write(
+                device,
+                queue,
+                bytemuck::cast_slice(&self.split.bodies),
+                MESH_STRIDE,
+                0,
+            ),
+            lines: self.lines.write(
+                device,
+                queue,
+                bytemuck::cast_slice(&self.split.lines),
+                SEGMENT_STRIDE,
+                0,
+            ),
+        };
     }
 
     fn ensure_targets(&mut self, device: &wgpu::Device, size: [u32; 2]) {
@@ -510,7 +557,13 @@ impl SceneRenderer {
         }
         self.drawn = Some(drawn);
         let aspect = size[0] as f32 / size[1] as f32;
-        let view_proj = camera.view_proj(aspect, self.scene_radius);
+        let projection = camera.projection(aspect, self.scene_radius);
+        let view_proj = projection * camera.view();
+        self.write_split(
+            device,
+            queue,
+            &Screen::new(view_proj, projection.y_axis.y, size),
+        );
         // light from over the viewer's shoulder
         let light = ((camera.eye() - camera.target).normalize_or_zero() + camera.up.up() * 0.8)
             .normalize_or_zero();
@@ -551,17 +604,23 @@ impl SceneRenderer {
             multiview_mask: None,
         });
         pass.set_bind_group(0, &self.frame_bind_group, &[]);
-        let extra = u32::from(self.highlight.is_some());
-        // One draw per kind of thing: all segments, all triads, all bodies.
-        if self.counts.segments > 0 {
-            pass.set_pipeline(&self.segment_pipeline);
-            pass.set_vertex_buffer(0, self.segments.buffer.slice(..));
-            pass.draw(0..6, 0..self.counts.segments);
+        // One draw per kind of thing: the scene's segments, those standing in for small
+        // meshes, the triad meshes, the body meshes.
+        let counts = self.drawn_counts;
+        pass.set_pipeline(&self.segment_pipeline);
+        for (instances, count) in [
+            (&self.segments, self.counts.segments),
+            (&self.lines, counts.lines),
+        ] {
+            if count > 0 {
+                pass.set_vertex_buffer(0, instances.buffer.slice(..));
+                pass.draw(0..6, 0..count);
+            }
         }
         pass.set_pipeline(&self.mesh_pipeline);
         for (mesh, instances, count) in [
-            (&self.triad_mesh, &self.triads, self.counts.triads + extra),
-            (&self.body_mesh, &self.bodies, self.counts.bodies + extra),
+            (&self.triad_mesh, &self.triads, counts.triad_meshes),
+            (&self.body_mesh, &self.bodies, counts.body_meshes),
         ] {
             if count == 0 {
                 continue;

@@ -17,6 +17,15 @@ pub struct Mesh {
     pub indices: Vec<u32>,
 }
 
+/// Where the body starts along its `x` axis (its tail), in body lengths of the mesh.
+pub const BODY_TAIL: f32 = -0.42;
+/// Length of the body along `x`, tail to nose.
+pub const BODY_LENGTH: f32 = 0.97;
+/// Width of the body across `y`.
+pub const BODY_WIDTH: f32 = 0.52;
+/// Width of a triad arrow's shaft.
+pub const ARROW_WIDTH: f32 = 0.07;
+
 /// Colours of the triad's axes: x red, y green, z blue, kept clear of the motion colours.
 pub const AXIS_COLOURS: [[f32; 3]; 3] = [[0.92, 0.22, 0.2], [0.3, 0.82, 0.25], [0.3, 0.52, 0.95]];
 
@@ -91,7 +100,7 @@ impl Mesh {
 
     /// An arrow along `axis` from the origin to 1: a square shaft and a pyramid head.
     pub fn push_arrow(&mut self, axis: usize, colour: [f32; 3]) {
-        let shaft = 0.035;
+        let shaft = ARROW_WIDTH * 0.5;
         let mut min = Vec3::splat(-shaft);
         let mut max = Vec3::splat(shaft);
         min[axis] = 0.0;
@@ -114,12 +123,14 @@ impl Mesh {
     pub fn body() -> Self {
         let mut mesh = Self::default();
         let white = [1.0; 3];
+        let half = BODY_WIDTH * 0.5;
+        let nose = BODY_TAIL + BODY_LENGTH;
         mesh.push_box(
-            Vec3::new(-0.42, -0.26, -0.11),
-            Vec3::new(0.32, 0.26, 0.11),
+            Vec3::new(BODY_TAIL, -half, -0.11),
+            Vec3::new(0.32, half, 0.11),
             white,
         );
-        mesh.push_pyramid(0, 0.32, 0.55, 0.15, white);
+        mesh.push_pyramid(0, 0.32, nose, 0.15, white);
         mesh
     }
 }

@@ -3,9 +3,10 @@
 pub mod callback;
 pub mod camera;
 pub mod gpu;
+pub mod lod;
 pub mod mesh;
 pub mod scene;
 
 pub use camera::{OrbitCamera, UpAxis};
-pub use gpu::{DrawCounts, SceneRenderer};
+pub use gpu::{DetailCounts, DrawCounts, SceneRenderer};
 pub use scene::{SceneData, SceneInput};

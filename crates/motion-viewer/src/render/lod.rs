@@ -1,0 +1,320 @@
+//! Level of detail: a body or triad only a few pixels long on screen is drawn as line
+//! segments (two triangles each) instead of its mesh (18 and 54 triangles). At 10^4
+//! poses the meshes are most of what a software rasteriser (lavapipe) spends a frame
+//! on, and at that size the segments look the same. Anything wholly outside the view
+//! is left out.
+
+use glam::{Mat4, Vec2, Vec3, Vec4Swizzles as _};
+
+use super::mesh::{AXIS_COLOURS, BODY_LENGTH, BODY_TAIL, BODY_WIDTH};
+use super::scene::{MeshInstance, SegmentInstance, segment};
+
+/// Length on screen, in pixels, below which a mesh is drawn as segments.
+pub const LINES_BELOW: f32 = 6.0;
+
+/// Pixels on screen within which a small instance of the same shape and tint as the
+/// one drawn before it is left out: a dense trajectory's neighbours (100 Hz motion
+/// capture) overlap almost exactly, and drawing them all again only costs time.
+pub const MERGE_WITHIN: f32 = 0.75;
+
+/// The shade of a mesh's lit side (the shader's `0.5 + 0.5 n·l` at about 40°): the
+/// segments standing in for it take that colour.
+const LINE_SHADE: f32 = 0.88;
+
+/// How one mesh instance is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Detail {
+    /// Its triangle mesh.
+    Mesh,
+    /// Line segments: a body one along its length, a triad its three axes.
+    Lines,
+    /// Not at all: wholly outside the view.
+    Hidden,
+}
+
+/// The detail of a mesh `pixels` long on screen.
+pub fn detail_for(pixels: f32) -> Detail {
+    if pixels < LINES_BELOW {
+        Detail::Lines
+    } else {
+        Detail::Mesh
+    }
+}
+
+/// Which mesh an instance is of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shape {
+    /// The body ([`Mesh::body`](super::mesh::Mesh::body)).
+    Body,
+    /// The axis triad ([`Mesh::triad`](super::mesh::Mesh::triad)).
+    Triad,
+}
+
+impl Shape {
+    /// Radius of a sphere about the origin holding the unit mesh.
+    fn radius(self) -> f32 {
+        match self {
+            Shape::Body => 0.6,
+            Shape::Triad => 1.01,
+        }
+    }
+
+    /// Longest extent of the unit mesh: what [`detail_for`] is asked about.
+    fn length(self) -> f32 {
+        match self {
+            Shape::Body => BODY_LENGTH,
+            Shape::Triad => 1.0,
+        }
+    }
+}
+
+/// A camera's view of a viewport, for sizes on screen.
+#[derive(Debug, Clone, Copy)]
+pub struct Screen {
+    view_proj: Mat4,
+    /// Pixels per world unit at clip `w = 1`.
+    focal: f32,
+    /// Half the viewport, pixels.
+    half: Vec2,
+}
+
+impl Screen {
+    /// The view of `view_proj` (from a projection whose `y` scale is `y_scale`) on a
+    /// viewport of `size` pixels.
+    pub fn new(view_proj: Mat4, y_scale: f32, size: [u32; 2]) -> Self {
+        let half = Vec2::new(size[0] as f32, size[1] as f32) * 0.5;
+        Self {
+            view_proj,
+            focal: y_scale * half.y,
+            half,
+        }
+    }
+
+    /// How many pixels `length` world units at `point` span on screen (across the
+    /// view; `None` behind the eye).
+    pub fn pixels(&self, point: Vec3, length: f32) -> Option<f32> {
+        let w = (self.view_proj * point.extend(1.0)).w;
+        (w > 0.0).then(|| length * self.focal / w)
+    }
+
+    /// The detail of `shape` drawn with model matrix `model` (a rotation, a uniform
+    /// scale and a translation).
+    pub fn detail(&self, model: &Mat4, shape: Shape) -> Detail {
+        self.place(model, shape).0
+    }
+
+    /// [`detail`](Self::detail), and where the origin lands on screen (pixels from
+    /// the viewport's centre, `y` up) when it is drawn as lines.
+    fn place(&self, model: &Mat4, shape: Shape) -> (Detail, Vec2) {
+        let scale = model.x_axis.xyz().length();
+        let clip = self.view_proj * model.w_axis;
+        let radius_world = scale * shape.radius();
+        // in front of the eye by less than its size: the GPU clips it
+        if clip.w <= radius_world {
+            let detail = if clip.w < -radius_world {
+                Detail::Hidden
+            } else {
+                Detail::Mesh
+            };
+            return (detail, Vec2::ZERO);
+        }
+        let radius = radius_world * self.focal / clip.w;
+        let centre = clip.xy() / clip.w * self.half;
+        if centre.x.abs() > self.half.x + radius || centre.y.abs() > self.half.y + radius {
+            return (Detail::Hidden, centre);
+        }
+        (
+            detail_for(scale * shape.length() * self.focal / clip.w),
+            centre,
+        )
+    }
+}
+
+/// Instances split by detail, rebuilt when the camera or the scene changes.
+#[derive(Debug, Clone, Default)]
+pub struct Split {
+    /// Triads drawn as meshes.
+    pub triads: Vec<MeshInstance>,
+    /// Bodies drawn as meshes.
+    pub bodies: Vec<MeshInstance>,
+    /// The segments standing in for the rest.
+    pub lines: Vec<SegmentInstance>,
+}
+
+impl Split {
+    /// Splits `triads` and `bodies` (replacing what this held, keeping its memory).
+    /// A small instance within [`MERGE_WITHIN`] pixels of the last one drawn as lines,
+    /// of the same tint, is left out.
+    pub fn build(&mut self, screen: &Screen, triads: &[MeshInstance], bodies: &[MeshInstance]) {
+        self.triads.clear();
+        self.bodies.clear();
+        self.lines.clear();
+        for (shape, instances) in [(Shape::Triad, triads), (Shape::Body, bodies)] {
+            let mut last: Option<(Vec2, &[f32])> = None;
+            for instance in instances {
+                let model = Mat4::from_cols_slice(&instance[..16]);
+                match screen.place(&model, shape) {
+                    (Detail::Mesh, _) => match shape {
+                        Shape::Triad => self.triads.push(*instance),
+                        Shape::Body => self.bodies.push(*instance),
+                    },
+                    (Detail::Lines, at) => {
+                        let tint = &instance[16..20];
+                        if last.is_some_and(|(p, t)| t == tint && p.distance(at) < MERGE_WITHIN) {
+                            continue;
+                        }
+                        last = Some((at, tint));
+                        self.push_lines(screen, &model, instance, shape);
+                    }
+                    (Detail::Hidden, _) => {}
+                }
+            }
+        }
+    }
+
+    fn push_lines(&mut self, screen: &Screen, model: &Mat4, instance: &MeshInstance, shape: Shape) {
+        let origin = model.w_axis.xyz();
+        let tint = Vec3::from_slice(&instance[16..19]) * LINE_SHADE;
+        let px = |length: f32| screen.pixels(origin, length).unwrap_or(1.0).max(1.0);
+        match shape {
+            Shape::Body => {
+                let axis = model.x_axis.xyz();
+                let width = px(axis.length() * BODY_WIDTH);
+                self.lines.push(segment(
+                    origin + axis * BODY_TAIL,
+                    origin + axis * (BODY_TAIL + BODY_LENGTH),
+                    width,
+                    tint.to_array(),
+                ));
+            }
+            Shape::Triad => {
+                let width = px(model.x_axis.xyz().length() * super::mesh::ARROW_WIDTH);
+                for (k, colour) in AXIS_COLOURS.iter().enumerate() {
+                    let colour = (Vec3::from_array(*colour) * tint).to_array();
+                    let tip = origin + model.col(k).xyz();
+                    self.lines.push(segment(origin, tip, width, colour));
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::OrbitCamera;
+    use crate::render::scene::mesh_instance;
+
+    const SIZE: [u32; 2] = [800, 600];
+
+    fn screen(camera: &OrbitCamera) -> Screen {
+        let aspect = SIZE[0] as f32 / SIZE[1] as f32;
+        let projection = camera.projection(aspect, 1.0);
+        Screen::new(projection * camera.view(), projection.y_axis.y, SIZE)
+    }
+
+    fn camera() -> OrbitCamera {
+        OrbitCamera {
+            target: Vec3::ZERO,
+            distance: 10.0,
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn small_on_screen_is_lines_and_large_is_mesh() {
+        assert_eq!(detail_for(0.0), Detail::Lines);
+        assert_eq!(detail_for(LINES_BELOW - 0.01), Detail::Lines);
+        assert_eq!(detail_for(LINES_BELOW), Detail::Mesh);
+        assert_eq!(detail_for(500.0), Detail::Mesh);
+    }
+
+    #[test]
+    fn pixels_agree_with_the_cameras_projection() {
+        let camera = camera();
+        let screen = screen(&camera);
+        let size = Vec2::new(SIZE[0] as f32, SIZE[1] as f32);
+        // a short length across the view, at points near and far
+        let back = (camera.eye() - camera.target).normalize();
+        let right = camera.up.up().cross(back).normalize();
+        for point in [Vec3::ZERO, back * 6.0, -back * 30.0 + right * 3.0] {
+            let length = 0.05;
+            let a = camera.project(point, size, 1.0).unwrap();
+            let b = camera.project(point + right * length, size, 1.0).unwrap();
+            let pixels = screen.pixels(point, length).unwrap();
+            assert!(
+                (pixels - a.distance(b)).abs() < 1e-3 * pixels + 1e-3,
+                "{pixels} vs {}",
+                a.distance(b)
+            );
+        }
+        assert_eq!(screen.pixels(camera.eye() + back, 1.0), None);
+    }
+
+    #[test]
+    fn each_instance_gets_the_detail_of_its_size_and_place() {
+        let camera = camera();
+        let screen = screen(&camera);
+        let at = |p: Vec3, size: f32| mesh_instance(Mat4::from_translation(p), size, [1.0; 3]);
+        let back = (camera.eye() - camera.target).normalize();
+        let right = camera.up.up().cross(back).normalize();
+        let big = at(Vec3::ZERO, 1.0);
+        let small = at(Vec3::ZERO, 0.01);
+        let behind = at(camera.eye() + back * 5.0, 0.01);
+        let aside = at(right * 1000.0, 0.01);
+        let model = |i: &MeshInstance| Mat4::from_cols_slice(&i[..16]);
+        assert_eq!(screen.detail(&model(&big), Shape::Body), Detail::Mesh);
+        assert_eq!(screen.detail(&model(&small), Shape::Body), Detail::Lines);
+        assert_eq!(screen.detail(&model(&behind), Shape::Body), Detail::Hidden);
+        assert_eq!(screen.detail(&model(&aside), Shape::Triad), Detail::Hidden);
+        // straddling the eye: left to the GPU's clipping
+        let around_eye = at(camera.eye(), 1.0);
+        assert_eq!(
+            screen.detail(&model(&around_eye), Shape::Body),
+            Detail::Mesh
+        );
+
+        let mut split = Split::default();
+        split.build(&screen, &[big, small], &[big, small, behind, aside]);
+        assert_eq!((split.triads.len(), split.bodies.len()), (1, 1));
+        // three axes of the small triad, one segment for the small body
+        assert_eq!(split.lines.len(), 4);
+        // the body's segment runs tail to nose along its x axis, at least a pixel wide
+        let body = split.lines[3];
+        assert!((body[0] - BODY_TAIL * 0.01).abs() < 1e-6);
+        assert!((body[4] - (BODY_TAIL + BODY_LENGTH) * 0.01).abs() < 1e-6);
+        assert!(body[3] >= 1.0);
+    }
+
+    #[test]
+    fn coincident_small_instances_are_drawn_once_unless_their_tint_differs() {
+        let camera = camera();
+        let screen = screen(&camera);
+        let dense: Vec<MeshInstance> = (0..100)
+            .map(|i| {
+                let p = Vec3::new(i as f32 * 1e-5, 0.0, 0.0);
+                mesh_instance(Mat4::from_translation(p), 0.01, [1.0, 0.86, 0.1])
+            })
+            .collect();
+        let mut split = Split::default();
+        split.build(&screen, &[], &dense);
+        assert_eq!(split.lines.len(), 1);
+        let mut selected = dense.clone();
+        selected[50][16..19].copy_from_slice(&[1.0, 0.5, 0.12]);
+        split.build(&screen, &[], &selected);
+        // the selected one, and the next plain one after it
+        assert_eq!(split.lines.len(), 3);
+        // spread out, every one is drawn
+        let spread: Vec<MeshInstance> = (0..100)
+            .map(|i| {
+                mesh_instance(
+                    Mat4::from_translation(Vec3::new(i as f32 * 0.05, 0.0, 0.0)),
+                    0.01,
+                    [1.0; 3],
+                )
+            })
+            .collect();
+        split.build(&screen, &spread, &spread);
+        assert_eq!(split.lines.len(), 100 * 3 + 100);
+    }
+}
