@@ -462,3 +462,45 @@ fn a_screenshot_draws_the_overlay_and_names_a_bad_one() {
     );
     assert!(!failed.exists(), "no image written");
 }
+
+#[test]
+fn the_overlay_is_read_again_when_its_file_changes() {
+    let dir = common::temp_dir();
+    let (truth, estimate) = write_pair(dir.path());
+    let mut h = harness_with(args(&[
+        "--overlay",
+        estimate.to_str().unwrap(),
+        truth.to_str().unwrap(),
+    ]));
+    let rms = |h: &Harness<'static, ViewerApp>| match h
+        .state()
+        .overlay
+        .comparison(MotionKind::DualQuat)
+    {
+        Some(Ok(c)) => c.residuals.rms_translation(),
+        other => panic!("no comparison: {other:?}"),
+    };
+    let before = rms(&h);
+    // the estimate, every pose 0.5 further along x
+    let text = std::fs::read_to_string(&estimate).unwrap();
+    let moved: String = text
+        .lines()
+        .map(
+            |l| match l.split_whitespace().collect::<Vec<_>>().as_slice() {
+                [t, x, rest @ ..] if !t.starts_with('#') => {
+                    let x: f64 = x.parse().unwrap();
+                    format!("{t} {} {}\n", x + 0.5, rest.join(" "))
+                }
+                _ => format!("{l}\n"),
+            },
+        )
+        .collect();
+    std::fs::write(&estimate, moved).unwrap();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(10);
+    while (rms(&h) - before).abs() < 0.1 {
+        assert!(std::time::Instant::now() < deadline, "not read again");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        settle(&mut h);
+    }
+    assert!(rms(&h) > 0.45, "{}", rms(&h));
+}

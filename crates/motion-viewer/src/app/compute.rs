@@ -137,7 +137,8 @@ pub struct MotionResult {
     pub residual_series: [Vec<[f64; 2]>; 2],
     /// Seconds along the motion, for a fit with time parameters.
     pub time: Option<TimeAxis>,
-    /// Speed and acceleration magnitudes along the motion, for plotting.
+    /// Speed and acceleration magnitudes along the motion, for plotting (empty where
+    /// core could not sample them).
     pub derivatives: Derivatives,
     /// Time the fit, sampling and residuals took.
     pub elapsed: Duration,
@@ -191,7 +192,9 @@ pub fn compute(
             point[0] = t.seconds_since_first(point[0] as usize);
         }
     }
-    let derivatives = Derivatives::of(&design.motion, time.as_ref(), DERIVATIVE_POINTS)?;
+    // a rotation vanishing at one plotted parameter costs the plot, not the motion
+    let derivatives =
+        Derivatives::of(&design.motion, time.as_ref(), DERIVATIVE_POINTS).unwrap_or_default();
     Ok(MotionResult {
         spec: spec.clone(),
         design,

@@ -13,7 +13,7 @@ use crate::input::load::{Loaded, Request};
 use crate::input::watch::FileWatcher;
 
 /// How long after a change on disk the file is read (editors write in steps).
-const RELOAD_DELAY: Duration = Duration::from_millis(150);
+pub(crate) const RELOAD_DELAY: Duration = Duration::from_millis(150);
 
 /// The actions of a file dropped onto the window: open its path, or its bytes when
 /// it has no path (or, failing those, the error to show).

@@ -282,7 +282,10 @@ impl ViewerApp {
             self.apply(action);
         }
         self.poll();
-        if let Some(at) = self.reload_at {
+        for at in [self.reload_at, self.overlay_reload_at()]
+            .into_iter()
+            .flatten()
+        {
             ctx.request_repaint_after(at.saturating_duration_since(Instant::now()));
         }
         let dt = ctx.input(|i| i.stable_dt).min(0.1);

@@ -1,5 +1,6 @@
 //! A second trajectory over the first: an estimate shown against its ground truth.
-//! It is read like the main file (errors placed at file:line:col), drawn in its own
+//! It is read like the main file (errors placed at file:line:col; read again when the
+//! file changes on disk), drawn in its own
 //! colour, and compared with each shown fit at its own timestamps: the fit is
 //! sampled at the overlay's times by core's [`SampleTimes`] (the path of
 //! `motion-cli fit --at FILE --clip`: times outside the fit's span are dropped), and
@@ -7,6 +8,7 @@
 
 use std::path::PathBuf;
 use std::sync::Arc;
+use std::time::Instant;
 
 use motion_core::design::Residuals;
 use motion_core::io::{SampleTimes, Trajectory};
@@ -17,6 +19,7 @@ use super::compute::{MotionResult, residual_series};
 use super::time::TimeAxis;
 use crate::error::ViewerError;
 use crate::input::load::{Loaded, Loader, Request};
+use crate::input::watch::FileWatcher;
 use crate::layers::{MotionKind, Rgb};
 use crate::render::SceneData;
 use crate::render::scene::{Bounds, mesh_instance, pose_matrix, pose_origin, segment};
@@ -139,6 +142,9 @@ pub struct OverlayState {
     pub compared: [Option<Compared>; 3],
     loader: Loader,
     versions: u64,
+    /// Reads the overlay again when its file changes on disk.
+    watcher: Option<FileWatcher>,
+    reload_at: Option<Instant>,
 }
 
 impl OverlayState {
@@ -152,9 +158,14 @@ impl OverlayState {
         self.compared[kind.index()].as_ref().map(|c| &c.outcome)
     }
 
-    fn handle(&mut self, loaded: Loaded) {
+    fn handle(&mut self, loaded: Loaded, wake: impl Fn() + Send + 'static) {
         match (loaded.result, loaded.source.path()) {
             (Ok(trajectory), Some(path)) => {
+                let watched = self.watcher.as_ref().map(FileWatcher::path);
+                if watched != std::path::absolute(path).ok().as_deref() {
+                    // not watched, the overlay still shows; the main file's note says why
+                    self.watcher = FileWatcher::new(path, wake).ok();
+                }
                 self.versions += 1;
                 self.path_text = path.display().to_string();
                 self.shown = Some(Overlay {
@@ -182,16 +193,38 @@ impl ViewerApp {
     /// Removes the overlay.
     pub fn close_overlay(&mut self) {
         self.overlay.loader.pending = None;
+        self.overlay.watcher = None;
+        self.overlay.reload_at = None;
         self.overlay.shown = None;
         self.overlay.error = None;
         self.overlay.compared = Default::default();
     }
 
-    /// Takes a finished read of the overlay.
+    /// Takes a finished read of the overlay, and reads it again a moment after its
+    /// file changed on disk.
     pub(crate) fn poll_overlay(&mut self) {
         if let Some(loaded) = self.overlay.loader.poll() {
-            self.overlay.handle(loaded);
+            let wake = self.waker();
+            self.overlay.handle(loaded, wake);
         }
+        let state = &mut self.overlay;
+        if state.watcher.as_ref().is_some_and(FileWatcher::changed) {
+            state.reload_at = Some(Instant::now() + super::files::RELOAD_DELAY);
+        }
+        if let Some(at) = state.reload_at
+            && Instant::now() >= at
+        {
+            state.reload_at = None;
+            if let Some(path) = state.shown.as_ref().map(|o| o.path.clone()) {
+                let wake = self.waker();
+                self.overlay.loader.start(Request::Path(path), true, wake);
+            }
+        }
+    }
+
+    /// When the overlay's file is to be read again, if it changed.
+    pub(crate) fn overlay_reload_at(&self) -> Option<Instant> {
+        self.overlay.reload_at
     }
 
     /// Waits up to `timeout` for the overlay's pending read; true when one was pending.
@@ -200,7 +233,8 @@ impl ViewerApp {
             return false;
         }
         if let Some(loaded) = self.overlay.loader.wait(timeout) {
-            self.overlay.handle(loaded);
+            let wake = self.waker();
+            self.overlay.handle(loaded, wake);
         }
         true
     }

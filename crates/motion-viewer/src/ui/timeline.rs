@@ -96,6 +96,10 @@ pub fn plot(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
         return;
     };
     let d = &result.derivatives;
+    if d.speed.is_empty() {
+        ui.label(RichText::new("no speeds: the rotation vanishes along the motion").weak());
+        return;
+    }
     ui.horizontal(|ui| {
         ui.label(RichText::new("Along the played motion").strong());
         let mut acceleration = app.plot_acceleration;
