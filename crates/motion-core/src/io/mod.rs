@@ -15,6 +15,7 @@
 //! Text formats separate numbers by whitespace or commas and allow `#` comments and
 //! blank lines.
 
+mod decimal;
 mod gltf;
 mod imu_csv;
 mod instants;

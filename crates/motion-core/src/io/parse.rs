@@ -6,6 +6,7 @@ use std::io::Read;
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
+use super::decimal::parse_decimal;
 use super::time::{TimestampsBuilder, parse_nanoseconds};
 use super::{InputFormat, Renormalised, TimeProblem, TimeUnit, Timestamps, Trajectory, json};
 use crate::error::ParseProblem;
@@ -188,14 +189,14 @@ pub fn read_times<R: Read>(mut reader: R, unit: TimeUnit) -> Result<Timestamps, 
             continue;
         };
         if row.width > 1 {
-            let column = char_column(line, row.starts[1] as usize);
+            let column = char_column(line.as_bytes(), row.starts[1] as usize);
             return Err(parse_error(
                 line_no,
                 column,
                 ParseProblem::OneTimePerLine { found: row.width },
             ));
         }
-        let field = row.first(line);
+        let field = row.first_str(line);
         let pushed = match unit {
             TimeUnit::Seconds => {
                 times.push_seconds(row.values[0], field);
@@ -206,7 +207,7 @@ pub fn read_times<R: Read>(mut reader: R, unit: TimeUnit) -> Result<Timestamps, 
         pushed.map_err(|problem| {
             parse_error(
                 line_no,
-                char_column(line, row.starts[0] as usize),
+                char_column(line.as_bytes(), row.starts[0] as usize),
                 ParseProblem::Time(problem),
             )
         })?;
@@ -263,14 +264,28 @@ struct Row {
 }
 
 impl Row {
+    fn new() -> Self {
+        Self {
+            values: [0.0; 12],
+            starts: [0; 13],
+            first_end: 0,
+            width: 0,
+        }
+    }
+
     /// The text of the first value (a timestamp).
-    fn first<'a>(&self, line: &'a str) -> &'a str {
+    fn first<'a>(&self, line: &'a [u8]) -> &'a [u8] {
+        &line[self.starts[0] as usize..self.first_end as usize]
+    }
+
+    /// The text of the first value of a line that is text.
+    fn first_str<'a>(&self, line: &'a str) -> &'a str {
         &line[self.starts[0] as usize..self.first_end as usize]
     }
 }
 
 /// A seed row kept until the file's end tells rotations from translations.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Default)]
 struct SeedRow {
     values: [f64; 4],
     line: u32,
@@ -278,40 +293,130 @@ struct SeedRow {
     w_column: u32,
 }
 
+/// The rows read so far, in the vectors the trajectory keeps: poses, their lines, and
+/// times as values, texts back to back and text ends (the vectors of other formats
+/// stay empty).
 #[derive(Default)]
 struct Output {
     poses: Vec<Pose>,
-    times: TimestampsBuilder,
     lines: Vec<u32>,
+    seconds: Vec<f64>,
+    nanoseconds: Vec<i64>,
+    text: String,
+    ends: Vec<usize>,
     seed: Vec<SeedRow>,
     renormalised: Option<Renormalised>,
 }
 
 impl Output {
-    /// Room for `lines` more rows of `format`, so that pushing never reallocates.
-    fn reserve(&mut self, format: InputFormat, lines: usize) {
-        if format == InputFormat::Seed {
-            self.seed.reserve(lines);
-            return;
-        }
-        self.poses.reserve(lines);
-        self.lines.reserve(lines);
-        if let Some(unit) = format.time_unit() {
-            if self.times.is_empty() {
-                self.times = TimestampsBuilder::new(unit);
-            }
-            self.times.reserve(lines);
+    /// Rows so far.
+    fn rows(&self, format: InputFormat) -> usize {
+        match format {
+            InputFormat::Seed => self.seed.len(),
+            _ => self.poses.len(),
         }
     }
 
-    fn append(&mut self, other: Output) {
-        let offset = self.poses.len();
-        Renormalised::merge(&mut self.renormalised, other.renormalised, offset);
-        self.poses.extend(other.poses);
-        self.times.append(other.times);
-        self.lines.extend(other.lines);
-        self.seed.extend(other.seed);
+    /// `count` more slots for rows of `format`, filled on all cores, for pieces parsed in
+    /// parallel to write their rows in place (no copy of a piece's rows afterwards).
+    fn grow(&mut self, format: InputFormat, count: usize) {
+        fn fill<T: Clone + Send>(v: &mut Vec<T>, value: T, count: usize) {
+            v.par_extend(rayon::iter::repeat_n(value, count));
+        }
+        if format == InputFormat::Seed {
+            return fill(&mut self.seed, SeedRow::default(), count);
+        }
+        fill(&mut self.poses, Pose::identity(), count);
+        fill(&mut self.lines, 0, count);
+        match format.time_unit() {
+            Some(TimeUnit::Seconds) => fill(&mut self.seconds, 0.0, count),
+            Some(TimeUnit::Nanoseconds) => fill(&mut self.nanoseconds, 0, count),
+            None => return,
+        }
+        fill(&mut self.ends, 0, count);
     }
+
+    /// The slots from row `from` on.
+    fn slots_from(&mut self, from: usize) -> Slots<'_> {
+        fn tail<T>(v: &mut [T], from: usize) -> &mut [T] {
+            v.get_mut(from..).unwrap_or_default()
+        }
+        Slots {
+            poses: tail(&mut self.poses, from),
+            lines: tail(&mut self.lines, from),
+            seconds: tail(&mut self.seconds, from),
+            nanoseconds: tail(&mut self.nanoseconds, from),
+            ends: tail(&mut self.ends, from),
+            seed: tail(&mut self.seed, from),
+        }
+    }
+
+    /// Moves `count` rows from slot `from` back to slot `to`, over the slots that blank
+    /// and comment lines left unused.
+    fn shift(&mut self, from: usize, to: usize, count: usize) {
+        fn shift<T: Copy>(v: &mut [T], from: usize, to: usize, count: usize) {
+            if from + count <= v.len() {
+                v.copy_within(from..from + count, to);
+            }
+        }
+        shift(&mut self.poses, from, to, count);
+        shift(&mut self.lines, from, to, count);
+        shift(&mut self.seconds, from, to, count);
+        shift(&mut self.nanoseconds, from, to, count);
+        shift(&mut self.ends, from, to, count);
+        shift(&mut self.seed, from, to, count);
+    }
+
+    /// Drops the slots from row `rows` on.
+    fn truncate(&mut self, rows: usize) {
+        self.poses.truncate(rows);
+        self.lines.truncate(rows);
+        self.seconds.truncate(rows);
+        self.nanoseconds.truncate(rows);
+        self.ends.truncate(rows);
+        self.seed.truncate(rows);
+    }
+}
+
+/// A piece's share of the output slots: one per line, in the vectors its format uses.
+#[derive(Default)]
+struct Slots<'a> {
+    poses: &'a mut [Pose],
+    lines: &'a mut [u32],
+    seconds: &'a mut [f64],
+    nanoseconds: &'a mut [i64],
+    ends: &'a mut [usize],
+    seed: &'a mut [SeedRow],
+}
+
+impl<'a> Slots<'a> {
+    /// The first `count` slots; `self` keeps the rest.
+    fn split_off(&mut self, count: usize) -> Slots<'a> {
+        fn take<'a, T>(slots: &mut &'a mut [T], count: usize) -> &'a mut [T] {
+            let all = std::mem::take(slots);
+            let (head, rest) = all.split_at_mut(count.min(all.len()));
+            *slots = rest;
+            head
+        }
+        Slots {
+            poses: take(&mut self.poses, count),
+            lines: take(&mut self.lines, count),
+            seconds: take(&mut self.seconds, count),
+            nanoseconds: take(&mut self.nanoseconds, count),
+            ends: take(&mut self.ends, count),
+            seed: take(&mut self.seed, count),
+        }
+    }
+}
+
+/// What a piece wrote into its slots.
+#[derive(Default)]
+struct Written {
+    rows: usize,
+    /// The rows' time texts, back to back; the ends in the slots count from its start.
+    text: String,
+    /// Indexed by row in the piece.
+    renormalised: Option<Renormalised>,
 }
 
 struct Parser {
@@ -339,8 +444,8 @@ impl Parser {
     }
 
     /// Parses a block of whole lines (the last may lack its newline at the end of input):
-    /// the lines up to the first data line one by one (they decide the format), the rest
-    /// in pieces on all cores, first checked as text and counted, then parsed.
+    /// the lines up to the first data line one by one (they decide the format), that
+    /// line, then the rest in pieces on all cores.
     fn feed(&mut self, mut block: &[u8]) -> Result<(), MotionError> {
         if self.consumed == 0 && block.starts_with(b"\xEF\xBB\xBF") {
             block = &block[3..];
@@ -351,10 +456,8 @@ impl Parser {
             let end = memchr::memchr(b'\n', rest).map_or(rest.len(), |i| i + 1);
             let at = self.consumed + (block.len() - rest.len());
             let line = text(&rest[..end], at)?;
-            rest = &rest[end..];
-            self.line += 1;
             self.euroc_header |= is_euroc_header(line);
-            if let Some(row) = parse_row(line, self.line)? {
+            if let Some(row) = parse_row(line, self.line + 1)? {
                 let format = match (self.forced, row.width) {
                     (Some(f), _) => f,
                     _ if self.euroc_header || looks_euroc(line, &row) => InputFormat::Euroc,
@@ -363,55 +466,96 @@ impl Parser {
                     (None, 12) => InputFormat::Kitti,
                     (None, found) => {
                         return Err(parse_error(
-                            self.line,
+                            self.line + 1,
                             1,
                             ParseProblem::UnknownWidth { found },
                         ));
                     }
                 };
                 self.format = Some(format);
-                add_row(format, &row, line, self.line, &mut self.out)?;
+                // its errors come before anything later in the block
+                self.parse_lines(format, &rest[..end], at)?;
+            } else {
+                self.line += 1;
+            }
+            rest = &rest[end..];
+        }
+        if let Some(format) = self.format {
+            let start = self.consumed + (block.len() - rest.len());
+            self.parse_lines(format, rest, start)?;
+        }
+        self.consumed += block.len();
+        Ok(())
+    }
+
+    /// Parses whole lines of a known format (`start`: their offset in the input) in
+    /// pieces on all cores. The lines are counted first, so that each piece knows its
+    /// first line and owns a slot a line in the output, where it writes its rows; the
+    /// slots of blank and comment lines are closed up after. Pieces check only what
+    /// they parse: numbers and separators are ASCII, comments are checked as text,
+    /// and anything else fails as a number; after any error the lines are checked as
+    /// text, so that a byte that is not text is reported first, as such.
+    fn parse_lines(
+        &mut self,
+        format: InputFormat,
+        lines: &[u8],
+        start: usize,
+    ) -> Result<(), MotionError> {
+        let pieces = split_lines(
+            lines,
+            PIECE.max(lines.len() / (4 * rayon::current_num_threads()).max(1)),
+        );
+        let newlines: Vec<usize> = pieces
+            .par_iter()
+            .map(|&(_, piece)| memchr::memchr_iter(b'\n', piece).count())
+            .collect();
+        let mut counts: Vec<usize> = newlines.clone();
+        if lines.last().is_some_and(|&b| b != b'\n') {
+            // the input's last line, without its newline
+            if let Some(last) = counts.last_mut() {
+                *last += 1;
             }
         }
-        let Some(format) = self.format else {
-            self.consumed += block.len();
-            return Ok(());
-        };
-        let start = self.consumed + (block.len() - rest.len());
-        let pieces = split_lines(
-            rest,
-            PIECE.max(rest.len() / (4 * rayon::current_num_threads()).max(1)),
-        );
-        // text and line counts first, so that a binary byte anywhere in the block is
-        // reported as such, and each piece knows its first line
-        let checked: Vec<Result<(&str, usize), MotionError>> = pieces
-            .par_iter()
-            .map(|&(offset, piece)| {
-                let t = text(piece, start + offset)?;
-                Ok((t, memchr::memchr_iter(b'\n', piece).count()))
-            })
-            .collect();
-        let mut texts = Vec::with_capacity(pieces.len());
-        let mut line = self.line;
-        for result in checked {
-            let (t, lines) = result?;
-            texts.push((t, line + 1, lines + 1));
-            line += lines;
+        let base = self.out.rows(format);
+        self.out.grow(format, counts.iter().sum());
+        let mut slots = self.out.slots_from(base);
+        let mut jobs = Vec::with_capacity(pieces.len());
+        for (&(_, piece), &count) in pieces.iter().zip(&counts) {
+            jobs.push((piece, self.line + 1, slots.split_off(count)));
+            self.line += count;
         }
-        if rest.last().is_some_and(|&b| b != b'\n') {
-            line += 1;
-        }
-        let results: Vec<Result<Output, MotionError>> = texts
+        let results: Vec<Result<Written, MotionError>> = jobs
             .into_par_iter()
-            .map(|(piece, first, lines)| parse_piece(format, piece, first, lines))
+            .map(|(piece, first, slots)| parse_piece(format, piece, first, slots))
             .collect();
-        // at most a pose per line: room for all, so appending never reallocates
-        self.out.reserve(format, line - self.line);
+        let mut written = Vec::with_capacity(results.len());
         for result in results {
-            self.out.append(result?);
+            match result {
+                Ok(w) => written.push(w),
+                Err(e) => {
+                    text(lines, start)?;
+                    return Err(e);
+                }
+            }
         }
-        self.line = line;
-        self.consumed += block.len();
+        let mut row = base;
+        let mut slot = base;
+        for (w, count) in written.into_iter().zip(counts) {
+            if row != slot {
+                self.out.shift(slot, row, w.rows);
+            }
+            Renormalised::merge(&mut self.out.renormalised, w.renormalised, row);
+            if !w.text.is_empty() {
+                let offset = self.out.text.len();
+                self.out.text.push_str(&w.text);
+                for end in &mut self.out.ends[row..row + w.rows] {
+                    *end += offset;
+                }
+            }
+            row += w.rows;
+            slot += count;
+        }
+        self.out.truncate(row);
         Ok(())
     }
 
@@ -443,7 +587,9 @@ impl Parser {
             });
         }
         Ok(Trajectory {
-            timestamps: format.time_unit().map(|_| out.times.finish()),
+            timestamps: format.time_unit().map(|unit| {
+                Timestamps::from_parsed(unit, out.seconds, out.nanoseconds, out.text, out.ends)
+            }),
             poses: out.poses,
             format,
             lines: out.lines,
@@ -476,7 +622,7 @@ impl Parser {
                     r.values,
                     [t.values[0], t.values[1], t.values[2]],
                     r.line as usize,
-                    "",
+                    b"",
                     0,
                 )?;
                 Ok((pose, norm4(&r.values)))
@@ -524,33 +670,58 @@ fn text(bytes: &[u8], offset: usize) -> Result<&str, MotionError> {
 
 fn parse_piece(
     format: InputFormat,
-    piece: &str,
+    piece: &[u8],
     first_line: usize,
-    lines: usize,
-) -> Result<Output, MotionError> {
-    let mut out = Output::default();
-    out.reserve(format, lines);
-    let mut start = 0;
-    // line ends by the memchr crate's vector search
-    let ends = memchr::memchr_iter(b'\n', piece.as_bytes()).map(|i| i + 1);
-    let last = (!piece.ends_with('\n') && !piece.is_empty()).then_some(piece.len());
-    for (line_no, end) in (first_line..).zip(ends.chain(last)) {
-        let line = &piece[start..end];
-        if let Some(row) = parse_row(line, line_no)? {
-            add_row(format, &row, line, line_no, &mut out)?;
+    mut slots: Slots<'_>,
+) -> Result<Written, MotionError> {
+    let mut written = Written::default();
+    // time texts: the numbers' ASCII bytes, made a string once
+    let mut times = Vec::with_capacity(if slots.ends.is_empty() {
+        0
+    } else {
+        24 * slots.ends.len()
+    });
+    let mut at = 0;
+    let mut line_no = first_line;
+    // one row, reused: only its first `width` values are read
+    let mut row = Row::new();
+    while at < piece.len() {
+        let len = scan_row(&piece[at..], line_no, &mut row)?;
+        if row.width > 0 {
+            let line = &piece[at..at + len];
+            add_row(
+                format,
+                &row,
+                line,
+                line_no,
+                &mut slots,
+                &mut written,
+                &mut times,
+            )?;
         }
-        start = end;
+        at += len;
+        line_no += 1;
     }
-    Ok(out)
+    written.text = String::from_utf8(times).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        MotionError::Binary {
+            offset: at,
+            byte: e.as_bytes()[at],
+        }
+    })?;
+    Ok(written)
 }
 
-/// Turns one row of the right width into a pose (or a seed row).
+/// Turns one row of the right width into a pose (or a seed row), written to the
+/// piece's next slot; its time text goes to `times`.
 fn add_row(
     format: InputFormat,
     row: &Row,
-    line: &str,
+    line: &[u8],
     line_no: usize,
-    out: &mut Output,
+    slots: &mut Slots<'_>,
+    out: &mut Written,
+    times: &mut Vec<u8>,
 ) -> Result<(), MotionError> {
     let v = &row.values;
     let expected = format.width().unwrap_or(0);
@@ -564,7 +735,7 @@ fn add_row(
         let column = if row.width > expected {
             row.starts[expected] as usize
         } else {
-            line.trim_end().len()
+            std::str::from_utf8(line).map_or(line.len(), |l| l.trim_end().len())
         };
         let problem = match format {
             InputFormat::Euroc => ParseProblem::TooFewColumns {
@@ -580,35 +751,45 @@ fn add_row(
         return Err(parse_error(line_no, char_column(line, column), problem));
     }
     let lno = u32::try_from(line_no).unwrap_or(u32::MAX);
+    let k = out.rows;
     match format {
-        InputFormat::Seed => out.seed.push(SeedRow {
-            values: [v[0], v[1], v[2], v[3]],
-            line: lno,
-            w_column: char_column(line, row.starts[3] as usize) as u32,
-        }),
+        InputFormat::Seed => {
+            slots.seed[k] = SeedRow {
+                values: [v[0], v[1], v[2], v[3]],
+                line: lno,
+                w_column: char_column(line, row.starts[3] as usize) as u32,
+            };
+        }
         InputFormat::Tum => {
             let q = [v[4], v[5], v[6], v[7]];
             let pose = make_pose(q, [v[1], v[2], v[3]], line_no, line, row.starts[4])?;
-            Renormalised::note(&mut out.renormalised, out.poses.len(), norm4(&q));
-            out.poses.push(pose);
-            out.times.push_seconds(v[0], row.first(line));
-            out.lines.push(lno);
+            Renormalised::note(&mut out.renormalised, k, norm4(&q));
+            slots.poses[k] = pose;
+            slots.seconds[k] = v[0];
+            times.extend_from_slice(row.first(line));
+            slots.ends[k] = times.len();
+            slots.lines[k] = lno;
         }
         InputFormat::Euroc => {
             let text = row.first(line);
-            let ns = parse_nanoseconds(text).ok_or_else(|| {
-                let problem = ParseProblem::Time(TimeProblem::NotNanoseconds {
-                    found: shorten(text),
-                });
-                parse_error(line_no, char_column(line, row.starts[0] as usize), problem)
-            })?;
+            let ns = std::str::from_utf8(text)
+                .ok()
+                .and_then(parse_nanoseconds)
+                .ok_or_else(|| {
+                    let problem = ParseProblem::Time(TimeProblem::NotNanoseconds {
+                        found: shorten(&String::from_utf8_lossy(text)),
+                    });
+                    parse_error(line_no, char_column(line, row.starts[0] as usize), problem)
+                })?;
             // scalar first in the file, scalar last here
             let q = [v[5], v[6], v[7], v[4]];
             let pose = make_pose(q, [v[1], v[2], v[3]], line_no, line, row.starts[4])?;
-            Renormalised::note(&mut out.renormalised, out.poses.len(), norm4(&q));
-            out.poses.push(pose);
-            out.times.push_nanoseconds_text(ns, text);
-            out.lines.push(lno);
+            Renormalised::note(&mut out.renormalised, k, norm4(&q));
+            slots.poses[k] = pose;
+            slots.nanoseconds[k] = ns;
+            times.extend_from_slice(text);
+            slots.ends[k] = times.len();
+            slots.lines[k] = lno;
         }
         InputFormat::Kitti => {
             let r = Matrix3::new(v[0], v[1], v[2], v[4], v[5], v[6], v[8], v[9], v[10]);
@@ -625,11 +806,12 @@ fn add_row(
                     )
                 },
             )?;
-            out.poses.push(pose);
-            out.lines.push(lno);
+            slots.poses[k] = pose;
+            slots.lines[k] = lno;
         }
         InputFormat::Json => unreachable!("JSON is not parsed by lines"),
     }
+    out.rows += 1;
     Ok(())
 }
 
@@ -637,54 +819,73 @@ fn norm4(q: &[f64; 4]) -> f64 {
     q.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
 
-/// The pose of a row; a bad pose is reported at byte `offset` of `text` (the column
+/// The pose of a row; a bad pose is reported at byte `offset` of `line` (the column
 /// is counted only then).
 fn make_pose(
     q: [f64; 4],
     t: [f64; 3],
-    line: usize,
-    text: &str,
+    line_no: usize,
+    line: &[u8],
     offset: u32,
 ) -> Result<Pose, MotionError> {
     Pose::try_from_xyzw(q, t)
-        .map_err(|problem| parse_error(line, char_column(text, offset as usize), problem.into()))
+        .map_err(|problem| parse_error(line_no, char_column(line, offset as usize), problem.into()))
 }
 
-/// The values of a line, or `None` for a blank or comment line. Each number is found
-/// and parsed in one pass (`fast_float2::parse_partial`); only a bad field is scanned
-/// again, to say what is wrong with it.
+/// The values of a line of text, or `None` for a blank or comment line.
 fn parse_row(line: &str, line_no: usize) -> Result<Option<Row>, MotionError> {
-    let bytes = line.as_bytes();
-    let mut row = Row {
-        values: [0.0; 12],
-        starts: [0; 13],
-        first_end: 0,
-        width: 0,
-    };
+    let mut row = Row::new();
+    scan_row(line.as_bytes(), line_no, &mut row)?;
+    Ok((row.width > 0).then_some(row))
+}
+
+/// Reads the values of the line that `bytes` starts with into `row` (none for a
+/// blank or comment line); the line's length with its newline. A plain decimal is found and
+/// parsed in one pass ([`parse_decimal`]); anything else is handed to
+/// `fast_float2::parse_partial`, and only a bad field is scanned again, to say what
+/// is wrong with it. Comments are checked as text; a byte that is not fails the
+/// line (and is then reported by the caller, which checks its lines as text).
+#[inline]
+fn scan_row(bytes: &[u8], line_no: usize, row: &mut Row) -> Result<usize, MotionError> {
+    row.width = 0;
     let ends_field = |i: usize| bytes.get(i).is_none_or(|&b| is_separator(b) || b == b'#');
     let mut i = 0;
     while i < bytes.len() {
         let b = bytes[i];
+        if b == b'\n' {
+            i += 1;
+            break;
+        }
         if is_separator(b) {
             i += 1;
             continue;
         }
         if b == b'#' {
-            break;
+            let end = memchr::memchr(b'\n', &bytes[i..]).map_or(bytes.len(), |n| i + n);
+            text(&bytes[i..end], i)?;
+            i = end;
+            continue;
         }
         let start = i;
-        let value = match fast_float2::parse_partial::<f64, _>(&bytes[i..]) {
-            Ok((v, n)) if v.is_finite() && ends_field(i + n) => {
+        let value = match parse_decimal(&bytes[i..]) {
+            Some((v, n)) if v.is_finite() && ends_field(i + n) => {
                 i += n;
                 v
             }
-            _ => {
-                while !ends_field(i) {
-                    i += 1;
+            _ => match fast_float2::parse_partial::<f64, _>(&bytes[i..]) {
+                Ok((v, n)) if v.is_finite() && ends_field(i + n) => {
+                    i += n;
+                    v
                 }
-                parse_number(&line[start..i])
-                    .map_err(|p| parse_error(line_no, char_column(line, start), p))?
-            }
+                _ => {
+                    while !ends_field(i) {
+                        i += 1;
+                    }
+                    let field = String::from_utf8_lossy(&bytes[start..i]);
+                    parse_number(&field)
+                        .map_err(|p| parse_error(line_no, char_column(bytes, start), p))?
+                }
+            },
         };
         if row.width == 0 {
             row.first_end = i as u32;
@@ -697,7 +898,7 @@ fn parse_row(line: &str, line_no: usize) -> Result<Option<Row>, MotionError> {
         }
         row.width += 1;
     }
-    Ok((row.width > 0).then_some(row))
+    Ok(i)
 }
 
 /// `#timestamp,...` or `#timestamp [ns],...`: EuRoC's header (TUM's `# timestamp tx ..`
@@ -712,7 +913,7 @@ fn is_euroc_header(line: &str) -> bool {
 /// fits no other format, or when the integer has the 16 or more digits of nanoseconds
 /// since 1970.
 fn looks_euroc(line: &str, row: &Row) -> bool {
-    let first = row.first(line);
+    let first = row.first_str(line);
     line.contains(',')
         && first.bytes().all(|b| b.is_ascii_digit())
         && row.width >= 8
@@ -750,11 +951,11 @@ fn shorten(field: &str) -> String {
 }
 
 /// The 1-based character column of byte offset `offset` in `line`.
-fn char_column(line: &str, offset: usize) -> usize {
+fn char_column(line: &[u8], offset: usize) -> usize {
     let offset = offset.min(line.len());
-    match line.get(..offset) {
-        Some(prefix) => prefix.chars().count() + 1,
-        None => offset + 1,
+    match std::str::from_utf8(&line[..offset]) {
+        Ok(prefix) => prefix.chars().count() + 1,
+        Err(_) => offset + 1,
     }
 }
 

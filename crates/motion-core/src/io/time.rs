@@ -233,6 +233,25 @@ impl Timestamps {
         })
     }
 
+    /// Times the pose parser assembled: the values in `unit` (the other unit's vector
+    /// is empty), their texts back to back in `text`, text `k` ending at `ends[k]`.
+    pub(super) fn from_parsed(
+        unit: TimeUnit,
+        seconds: Vec<f64>,
+        nanoseconds: Vec<i64>,
+        text: String,
+        ends: Vec<usize>,
+    ) -> Self {
+        Self {
+            values: match unit {
+                TimeUnit::Seconds => Values::Seconds(seconds),
+                TimeUnit::Nanoseconds => Values::Nanoseconds(nanoseconds),
+            },
+            text,
+            ends,
+        }
+    }
+
     /// Times in integer nanoseconds, their texts the decimal integers.
     pub fn from_nanoseconds(values: Vec<i64>) -> Self {
         let mut builder = TimestampsBuilder::default();
@@ -442,22 +461,6 @@ impl TimestampsBuilder {
         }
     }
 
-    /// Whether no time was pushed.
-    pub(crate) fn is_empty(&self) -> bool {
-        self.ends.is_empty()
-    }
-
-    /// Room for `count` more times, of about 20 bytes of text each.
-    pub(crate) fn reserve(&mut self, count: usize) {
-        if self.nanos {
-            self.nanoseconds.reserve(count);
-        } else {
-            self.seconds.reserve(count);
-        }
-        self.ends.reserve(count);
-        self.text.reserve(20 * count);
-    }
-
     fn push_text(&mut self, text: &str) {
         self.text.push_str(text);
         self.ends.push(self.text.len());
@@ -494,14 +497,6 @@ impl TimestampsBuilder {
             self.push_seconds(s, text);
         }
         Ok(())
-    }
-
-    pub(crate) fn append(&mut self, other: TimestampsBuilder) {
-        let offset = self.text.len();
-        self.seconds.extend(other.seconds);
-        self.nanoseconds.extend(other.nanoseconds);
-        self.text.push_str(&other.text);
-        self.ends.extend(other.ends.iter().map(|e| e + offset));
     }
 
     /// The times, in the unit of what was pushed (the builder's own when empty).
