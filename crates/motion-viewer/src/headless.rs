@@ -79,6 +79,11 @@ impl Headless {
         self.renderer.forget_upload();
     }
 
+    /// The MSAA sample count of the scene last drawn (1 for dense ones).
+    pub fn samples(&self) -> u32 {
+        self.renderer.samples()
+    }
+
     /// What the last frame drew, by level of detail.
     pub fn detail_counts(&self) -> DetailCounts {
         self.renderer.detail_counts()

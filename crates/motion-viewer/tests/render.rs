@@ -132,6 +132,8 @@ fn a_dense_trajectory_draws_its_small_bodies_as_lines_where_they_are() {
     let image = gpu.render(&scene, &camera, SIZE, None).unwrap();
     let drawn = gpu.detail_counts();
     assert_eq!(drawn.body_meshes, 0, "{drawn:?}");
+    // 10^4 triads and bodies: one sample a pixel
+    assert_eq!(gpu.samples(), 1);
     // neighbours within a pixel are drawn once: far fewer than 4 segments a pose
     assert!(drawn.lines > 100 && drawn.lines < 2 * 5000, "{drawn:?}");
     for k in [0, 1250, 2500, 3750] {
@@ -250,7 +252,14 @@ fn the_playback_body_is_drawn_at_pose_u() {
 #[test]
 fn rendering_uses_msaa_when_the_adapter_has_it() {
     // lavapipe supports 4x; edges then have blended pixels between path and background
-    assert_eq!(gpu().sample_count(), 4, "{}", gpu().adapter);
+    let mut gpu = gpu();
+    assert_eq!(gpu.sample_count(), 4, "{}", gpu.adapter);
+    let doc = Document::bundled();
+    let s = settings(&[Layer::Data, Layer::DualQuat]);
+    let scene = scene_of(&doc, &s);
+    let camera = framed_camera(&scene, s.up, SIZE);
+    gpu.render(&scene, &camera, SIZE, None).unwrap();
+    assert_eq!(gpu.samples(), 4);
 }
 
 fn snapshot(name: &str, image: &image::RgbaImage) {

@@ -105,9 +105,10 @@ impl InstanceBuffer {
     }
 }
 
-/// Offscreen targets of one viewport size.
+/// Offscreen targets of one viewport size and sample count.
 struct Targets {
     size: [u32; 2],
+    samples: u32,
     msaa: Option<wgpu::TextureView>,
     colour: wgpu::Texture,
     colour_view: wgpu::TextureView,
@@ -152,13 +153,116 @@ pub struct DetailCounts {
     pub lines: u32,
 }
 
+/// The scene's pipelines for one MSAA sample count.
+struct ScenePipelines {
+    samples: u32,
+    mesh: wgpu::RenderPipeline,
+    segment: wgpu::RenderPipeline,
+}
+
+impl ScenePipelines {
+    fn new(
+        device: &wgpu::Device,
+        shader: &wgpu::ShaderModule,
+        layout: &wgpu::PipelineLayout,
+        samples: u32,
+    ) -> Self {
+        let depth = Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::LessEqual),
+            stencil: wgpu::StencilState::default(),
+            bias: wgpu::DepthBiasState::default(),
+        });
+        let multisample = wgpu::MultisampleState {
+            count: samples,
+            ..Default::default()
+        };
+        let target = [Some(wgpu::ColorTargetState::from(SCENE_FORMAT))];
+        let mesh_attributes =
+            wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3];
+        let mesh_instance_attributes = wgpu::vertex_attr_array![
+            3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4
+        ];
+        let mesh_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("meshes"),
+            layout: Some(layout),
+            vertex: wgpu::VertexState {
+                module: shader,
+                entry_point: Some("vs_mesh"),
+                compilation_options: Default::default(),
+                buffers: &[
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<Vertex>() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &mesh_attributes,
+                    }),
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: MESH_STRIDE,
+                        step_mode: wgpu::VertexStepMode::Instance,
+                        attributes: &mesh_instance_attributes,
+                    }),
+                ],
+            },
+            primitive: wgpu::PrimitiveState {
+                cull_mode: Some(wgpu::Face::Back),
+                ..Default::default()
+            },
+            depth_stencil: depth.clone(),
+            multisample,
+            fragment: Some(wgpu::FragmentState {
+                module: shader,
+                entry_point: Some("fs_mesh"),
+                compilation_options: Default::default(),
+                targets: &target,
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let segment_attributes =
+            wgpu::vertex_attr_array![0 => Float32x4, 1 => Float32x4, 2 => Float32x4];
+        let segment_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("segments"),
+            layout: Some(layout),
+            vertex: wgpu::VertexState {
+                module: shader,
+                entry_point: Some("vs_segment"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: SEGMENT_STRIDE,
+                    step_mode: wgpu::VertexStepMode::Instance,
+                    attributes: &segment_attributes,
+                })],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: depth,
+            multisample,
+            fragment: Some(wgpu::FragmentState {
+                module: shader,
+                entry_point: Some("fs_segment"),
+                compilation_options: Default::default(),
+                targets: &target,
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Self {
+            samples,
+            mesh: mesh_pipeline,
+            segment: segment_pipeline,
+        }
+    }
+}
+
 /// Renders [`SceneData`] with depth into an offscreen texture.
 pub struct SceneRenderer {
     sample_count: u32,
     frame_buffer: wgpu::Buffer,
     frame_bind_group: wgpu::BindGroup,
-    mesh_pipeline: wgpu::RenderPipeline,
-    segment_pipeline: wgpu::RenderPipeline,
+    /// One set per sample count: the supported one, and 1.
+    pipelines: Vec<ScenePipelines>,
+    /// The sample count of the scene held (see [`samples_for`]).
+    samples: u32,
     triad_mesh: GpuMesh,
     body_mesh: GpuMesh,
     segments: InstanceBuffer,
@@ -193,6 +297,17 @@ impl std::fmt::Debug for SceneRenderer {
             .field("version", &self.version)
             .finish_non_exhaustive()
     }
+}
+
+/// Triads and bodies beyond which a scene is drawn with one sample a pixel: its meshes
+/// are then mostly lines a pixel wide (see [`super::lod`]), where 4x MSAA costs a
+/// software rasteriser a third of the frame and shows little.
+pub const DENSE: usize = 5000;
+
+/// The MSAA sample count for a scene of `instances` triads and bodies on an adapter
+/// that supports `supported`: that, or 1 beyond [`DENSE`].
+pub fn samples_for(instances: usize, supported: u32) -> u32 {
+    if instances > DENSE { 1 } else { supported }
 }
 
 /// The MSAA sample count the adapter supports for the scene's formats: 4, or 1.
@@ -249,85 +364,12 @@ impl SceneRenderer {
             bind_group_layouts: &[Some(&frame_layout)],
             immediate_size: 0,
         });
-        let depth = Some(wgpu::DepthStencilState {
-            format: DEPTH_FORMAT,
-            depth_write_enabled: Some(true),
-            depth_compare: Some(wgpu::CompareFunction::LessEqual),
-            stencil: wgpu::StencilState::default(),
-            bias: wgpu::DepthBiasState::default(),
-        });
-        let multisample = wgpu::MultisampleState {
-            count: sample_count,
-            ..Default::default()
-        };
-        let target = [Some(wgpu::ColorTargetState::from(SCENE_FORMAT))];
-        let mesh_attributes =
-            wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3];
-        let mesh_instance_attributes = wgpu::vertex_attr_array![
-            3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4
-        ];
-        let mesh_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("meshes"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_mesh"),
-                compilation_options: Default::default(),
-                buffers: &[
-                    Some(wgpu::VertexBufferLayout {
-                        array_stride: std::mem::size_of::<Vertex>() as u64,
-                        step_mode: wgpu::VertexStepMode::Vertex,
-                        attributes: &mesh_attributes,
-                    }),
-                    Some(wgpu::VertexBufferLayout {
-                        array_stride: MESH_STRIDE,
-                        step_mode: wgpu::VertexStepMode::Instance,
-                        attributes: &mesh_instance_attributes,
-                    }),
-                ],
-            },
-            primitive: wgpu::PrimitiveState {
-                cull_mode: Some(wgpu::Face::Back),
-                ..Default::default()
-            },
-            depth_stencil: depth.clone(),
-            multisample,
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_mesh"),
-                compilation_options: Default::default(),
-                targets: &target,
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        let segment_attributes =
-            wgpu::vertex_attr_array![0 => Float32x4, 1 => Float32x4, 2 => Float32x4];
-        let segment_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("segments"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_segment"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: SEGMENT_STRIDE,
-                    step_mode: wgpu::VertexStepMode::Instance,
-                    attributes: &segment_attributes,
-                })],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: depth,
-            multisample,
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_segment"),
-                compilation_options: Default::default(),
-                targets: &target,
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        // the supported count, and one sample for dense scenes
+        let pipelines = [sample_count, 1]
+            .into_iter()
+            .filter(|&n| n == sample_count || sample_count > 1)
+            .map(|n| ScenePipelines::new(device, &shader, &layout, n))
+            .collect();
         let texture_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("composite"),
             entries: &[
@@ -358,8 +400,8 @@ impl SceneRenderer {
             sample_count,
             frame_buffer,
             frame_bind_group,
-            mesh_pipeline,
-            segment_pipeline,
+            pipelines,
+            samples: sample_count,
             triad_mesh: GpuMesh::new(device, &Mesh::triad(), "triad"),
             body_mesh: GpuMesh::new(device, &Mesh::body(), "body"),
             segments: InstanceBuffer::new(device, "segments", 4096),
@@ -382,9 +424,15 @@ impl SceneRenderer {
         }
     }
 
-    /// The MSAA sample count in use.
+    /// The MSAA sample count of sparse scenes (the adapter's, see
+    /// [`supported_samples`]).
     pub fn sample_count(&self) -> u32 {
         self.sample_count
+    }
+
+    /// The MSAA sample count the scene held is drawn with (see [`samples_for`]).
+    pub fn samples(&self) -> u32 {
+        self.samples
     }
 
     /// What the last upload holds.
@@ -420,6 +468,10 @@ impl SceneRenderer {
         self.body_data.clear();
         self.body_data
             .extend_from_slice(&scene.bodies[..scene.bodies.len().min(most)]);
+        self.samples = samples_for(
+            self.triad_data.len() + self.body_data.len(),
+            self.sample_count,
+        );
         self.counts = DrawCounts {
             segments: self.segments.write(
                 device,
@@ -476,7 +528,12 @@ impl SceneRenderer {
     }
 
     fn ensure_targets(&mut self, device: &wgpu::Device, size: [u32; 2]) {
-        if self.targets.as_ref().is_some_and(|t| t.size == size) {
+        let samples = self.samples;
+        if self
+            .targets
+            .as_ref()
+            .is_some_and(|t| t.size == size && t.samples == samples)
+        {
             return;
         }
         let extent = wgpu::Extent3d {
@@ -504,11 +561,11 @@ impl SceneRenderer {
                 | wgpu::TextureUsages::TEXTURE_BINDING
                 | wgpu::TextureUsages::COPY_SRC,
         );
-        let msaa = (self.sample_count > 1).then(|| {
+        let msaa = (samples > 1).then(|| {
             texture(
                 "scene msaa",
                 SCENE_FORMAT,
-                self.sample_count,
+                samples,
                 wgpu::TextureUsages::RENDER_ATTACHMENT,
             )
             .create_view(&Default::default())
@@ -516,7 +573,7 @@ impl SceneRenderer {
         let depth = texture(
             "scene depth",
             DEPTH_FORMAT,
-            self.sample_count,
+            samples,
             wgpu::TextureUsages::RENDER_ATTACHMENT,
         )
         .create_view(&Default::default());
@@ -524,6 +581,7 @@ impl SceneRenderer {
         self.drawn = None;
         self.targets = Some(Targets {
             size,
+            samples,
             msaa,
             colour,
             colour_view,
@@ -607,7 +665,11 @@ impl SceneRenderer {
         // One draw per kind of thing: the scene's segments, those standing in for small
         // meshes, the triad meshes, the body meshes.
         let counts = self.drawn_counts;
-        pass.set_pipeline(&self.segment_pipeline);
+        let samples = targets.samples;
+        let Some(pipelines) = self.pipelines.iter().find(|p| p.samples == samples) else {
+            return;
+        };
+        pass.set_pipeline(&pipelines.segment);
         for (instances, count) in [
             (&self.segments, self.counts.segments),
             (&self.lines, counts.lines),
@@ -617,7 +679,7 @@ impl SceneRenderer {
                 pass.draw(0..6, 0..count);
             }
         }
-        pass.set_pipeline(&self.mesh_pipeline);
+        pass.set_pipeline(&pipelines.mesh);
         for (mesh, instances, count) in [
             (&self.triad_mesh, &self.triads, counts.triad_meshes),
             (&self.body_mesh, &self.bodies, counts.body_meshes),
@@ -769,5 +831,18 @@ impl SceneRenderer {
         };
         buffer.unmap();
         image::RgbaImage::from_raw(width, height, data).ok_or(GpuProblem::WrongSize)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dense_scenes_are_drawn_with_one_sample() {
+        assert_eq!(samples_for(0, 4), 4);
+        assert_eq!(samples_for(DENSE, 4), 4);
+        assert_eq!(samples_for(DENSE + 1, 4), 1);
+        assert_eq!(samples_for(10, 1), 1);
     }
 }
