@@ -3,16 +3,14 @@
 
 use std::sync::Arc;
 
-use egui::{Color32, RichText, Ui};
+use egui::{RichText, Ui};
 
+use super::panel::{ERROR, path_field};
 use super::plot::colour32;
 use crate::app::overlay::{Comparison, OVERLAY_COLOUR};
 use crate::app::{Action, Actions, ViewerApp};
 use crate::input::dialog::Purpose;
 use crate::layers::MotionKind;
-
-/// Colour of error messages.
-const ERROR: Color32 = Color32::from_rgb(255, 110, 100);
 
 /// The fits the overlay is compared with.
 const FITS: [MotionKind; 2] = [MotionKind::DualQuat, MotionKind::Polar];
@@ -29,21 +27,14 @@ pub fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
             ui.spinner();
         }
     });
-    ui.horizontal(|ui| {
-        let mut text = state.path_text.clone();
-        let field = ui.add(
-            egui::TextEdit::singleline(&mut text)
-                .hint_text("path of a second trajectory")
-                .desired_width(250.0),
-        );
-        if field.changed() {
-            actions.push(Action::SetOverlayPathText(text.clone()));
-        }
-        let enter = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
-        if (ui.button("Load overlay").clicked() || enter) && !text.trim().is_empty() {
-            actions.push(Action::OpenOverlay(std::path::PathBuf::from(text.trim())));
-        }
-    });
+    let field = path_field(
+        ui,
+        &state.path_text,
+        "path of a second trajectory",
+        "Load overlay",
+    );
+    actions.push_some(field.typed.map(Action::SetOverlayPathText));
+    actions.push_some(field.load.map(Action::OpenOverlay));
     ui.horizontal(|ui| {
         if ui.button("Open overlay…").clicked() {
             actions.push(Action::OpenDialog(Purpose::Overlay));

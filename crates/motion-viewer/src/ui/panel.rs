@@ -20,7 +20,7 @@ use crate::layers::{Layer, MotionKind};
 use crate::render::UpAxis;
 
 /// Colour of error messages.
-const ERROR: Color32 = Color32::from_rgb(255, 110, 100);
+pub(super) const ERROR: Color32 = Color32::from_rgb(255, 110, 100);
 
 /// The checkbox label of each layer.
 pub fn layer_label(layer: Layer) -> &'static str {
@@ -63,25 +63,42 @@ pub fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     });
 }
 
+/// What the user did with a path field.
+pub(super) struct PathField {
+    /// The text, when it was edited this frame.
+    pub typed: Option<String>,
+    /// The path to read, when the button was clicked or Enter pressed on a non-blank text.
+    pub load: Option<std::path::PathBuf>,
+}
+
+/// A one-line path field holding `text`, with a `button` that loads what it says
+/// (Enter in the field does too).
+pub(super) fn path_field(ui: &mut Ui, text: &str, hint: &str, button: &str) -> PathField {
+    ui.horizontal(|ui| {
+        let mut text = text.to_owned();
+        let field = ui.add(
+            egui::TextEdit::singleline(&mut text)
+                .hint_text(hint)
+                .desired_width(250.0),
+        );
+        let enter = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+        let load = ((ui.button(button).clicked() || enter) && !text.trim().is_empty())
+            .then(|| std::path::PathBuf::from(text.trim()));
+        PathField {
+            typed: field.changed().then_some(text),
+            load,
+        }
+    })
+    .inner
+}
+
 fn input(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     // Widths are fixed, not taken from the available width: a resizable panel grows to
     // its content, and content sized from the panel would grow it every frame.
     ui.label("Input file:");
-    ui.horizontal(|ui| {
-        let mut text = app.path_text.clone();
-        let field = ui.add(
-            egui::TextEdit::singleline(&mut text)
-                .hint_text("path of a pose file")
-                .desired_width(250.0),
-        );
-        if field.changed() {
-            actions.push(Action::SetPathText(text.clone()));
-        }
-        let enter = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
-        if (ui.button("Load").clicked() || enter) && !text.trim().is_empty() {
-            actions.push(Action::Open(std::path::PathBuf::from(text.trim())));
-        }
-    });
+    let field = path_field(ui, &app.path_text, "path of a pose file", "Load");
+    actions.push_some(field.typed.map(Action::SetPathText));
+    actions.push_some(field.load.map(Action::Open));
     ui.horizontal(|ui| {
         if ui.button("Open…").clicked() {
             actions.push(Action::OpenDialog(Purpose::Open));
