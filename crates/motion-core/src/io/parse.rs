@@ -505,11 +505,10 @@ impl Parser {
             lines,
             PIECE.max(lines.len() / (4 * rayon::current_num_threads()).max(1)),
         );
-        let newlines: Vec<usize> = pieces
+        let mut counts: Vec<usize> = pieces
             .par_iter()
-            .map(|&(_, piece)| memchr::memchr_iter(b'\n', piece).count())
+            .map(|piece| memchr::memchr_iter(b'\n', piece).count())
             .collect();
-        let mut counts: Vec<usize> = newlines.clone();
         if lines.last().is_some_and(|&b| b != b'\n') {
             // the input's last line, without its newline
             if let Some(last) = counts.last_mut() {
@@ -520,7 +519,7 @@ impl Parser {
         self.out.grow(format, counts.iter().sum());
         let mut slots = self.out.slots_from(base);
         let mut jobs = Vec::with_capacity(pieces.len());
-        for (&(_, piece), &count) in pieces.iter().zip(&counts) {
+        for (&piece, &count) in pieces.iter().zip(&counts) {
             jobs.push((piece, self.line + 1, slots.split_off(count)));
             self.line += count;
         }
@@ -639,23 +638,22 @@ impl Parser {
     }
 }
 
-/// Splits bytes into pieces of about `size` bytes that end at line ends, each with its
-/// offset.
-fn split_lines(bytes: &[u8], size: usize) -> Vec<(usize, &[u8])> {
+/// Splits bytes into pieces of about `size` bytes that end at line ends.
+fn split_lines(bytes: &[u8], size: usize) -> Vec<&[u8]> {
     let mut pieces = Vec::new();
     let mut offset = 0;
     while bytes.len() - offset > size {
         match memchr::memchr(b'\n', &bytes[offset + size..]) {
             Some(i) => {
                 let end = offset + size + i + 1;
-                pieces.push((offset, &bytes[offset..end]));
+                pieces.push(&bytes[offset..end]);
                 offset = end;
             }
             None => break,
         }
     }
     if offset < bytes.len() {
-        pieces.push((offset, &bytes[offset..]));
+        pieces.push(&bytes[offset..]);
     }
     pieces
 }
