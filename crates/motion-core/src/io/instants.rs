@@ -25,6 +25,8 @@ pub struct SampleTimes {
     times: Timestamps,
     us: Vec<f64>,
     dropped: usize,
+    /// The index in the given times of each time kept, when some were dropped.
+    kept: Option<Vec<usize>>,
 }
 
 impl SampleTimes {
@@ -50,26 +52,29 @@ impl SampleTimes {
         if !outside.is_empty() && (!clip || outside.len() == times.len()) {
             return Err(error());
         }
-        let kept = if outside.is_empty() {
-            times.clone()
+        let (kept_times, kept) = if outside.is_empty() {
+            (times.clone(), None)
         } else {
             let mut skip = outside.iter().peekable();
-            let texts = (0..times.len()).filter(|&k| {
-                if skip.peek() == Some(&&k) {
-                    skip.next();
-                    false
-                } else {
-                    true
-                }
-            });
-            let texts: Vec<&str> = texts.map(|k| times.text(k)).collect();
-            Timestamps::parse_texts(texts, times.unit())?
+            let kept: Vec<usize> = (0..times.len())
+                .filter(|&k| {
+                    if skip.peek() == Some(&&k) {
+                        skip.next();
+                        false
+                    } else {
+                        true
+                    }
+                })
+                .collect();
+            let texts: Vec<&str> = kept.iter().map(|&k| times.text(k)).collect();
+            (Timestamps::parse_texts(texts, times.unit())?, Some(kept))
         };
-        let us = kept.iter().map(|t| span.parameter(t)).collect();
+        let us = kept_times.iter().map(|t| span.parameter(t)).collect();
         Ok(Self {
-            times: kept,
+            times: kept_times,
             us,
             dropped: outside.len(),
+            kept,
         })
     }
 
@@ -118,6 +123,7 @@ impl SampleTimes {
             times,
             us,
             dropped: 0,
+            kept: None,
         })
     }
 
@@ -134,6 +140,28 @@ impl SampleTimes {
     /// How many times were outside the span and dropped.
     pub fn dropped(&self) -> usize {
         self.dropped
+    }
+
+    /// The index in the times given to [`at`](Self::at) of each time kept, in order
+    /// (`0..len` when none was dropped, and for [`rate`](Self::rate)): what pairs
+    /// other per-time data, such as an estimate's poses, with the samples.
+    ///
+    /// ```
+    /// use motion_core::io::{SampleTimes, Time, TimeSpan, TimeUnit, Timestamps};
+    /// let span = TimeSpan { first: Time::Seconds(1.0), last: Time::Seconds(3.0) };
+    /// let at = Timestamps::parse_texts(["0.5", "1.5", "9", "2"], TimeUnit::Seconds).unwrap();
+    /// let kept: Vec<usize> = SampleTimes::at(&at, span, true).unwrap().kept_indices().collect();
+    /// assert_eq!(kept, [1, 3]);
+    /// let every: Vec<usize> = SampleTimes::rate(span, 1.0).unwrap().kept_indices().collect();
+    /// assert_eq!(every, [0, 1, 2]);
+    /// ```
+    pub fn kept_indices(&self) -> impl Iterator<Item = usize> + '_ {
+        let all = self.kept.is_none().then_some(0..self.len());
+        self.kept
+            .iter()
+            .flatten()
+            .copied()
+            .chain(all.into_iter().flatten())
     }
 
     /// How many times there are.

@@ -92,12 +92,7 @@ pub fn compare(
         .ok_or(OverlayProblem::NoOverlayTimes)?;
     let span = time.ok_or(OverlayProblem::NoFitTimes)?.span();
     let sampled = SampleTimes::at(times, span, true)?;
-    // the poses whose times SampleTimes kept: the same test, in the same order
-    let kept: Vec<_> = (0..times.len())
-        .filter(|&k| times.get(k).is_some_and(|t| span.contains(t)))
-        .map(|k| overlay.poses[k])
-        .collect();
-    debug_assert_eq!(kept.len(), sampled.len());
+    let kept: Vec<_> = sampled.kept_indices().map(|k| overlay.poses[k]).collect();
     let residuals = Residuals::compute(motion, &kept, sampled.parameters())?;
     let seconds = |i: f64| {
         sampled
