@@ -6,7 +6,7 @@ use std::io::Read;
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
-use super::decimal::parse_decimal;
+use super::decimal::{parse_decimal, parse_digits};
 use super::time::{TimestampsBuilder, parse_nanoseconds};
 use super::{InputFormat, Renormalised, TimeProblem, TimeUnit, Timestamps, Trajectory, json};
 use crate::error::ParseProblem;
@@ -47,8 +47,8 @@ const TRANSLATION_W_TOLERANCE: f64 = 1e-12;
 /// # Errors
 /// As [`read_poses`].
 pub fn parse_poses(bytes: &[u8], format: Option<InputFormat>) -> Result<Trajectory, MotionError> {
-    check_no_nul(bytes, 0)?;
     if wants_json(format, bytes) {
+        check_no_nul(bytes, 0)?;
         return json::parse(bytes);
     }
     // one block: the text is in memory already
@@ -74,7 +74,7 @@ pub fn read_poses<R: Read>(
     // the block being read while `buf` is parsed; the two swap, so their pages are
     // touched once
     let mut next: Vec<u8> = Vec::new();
-    let mut eof = read_block(&mut reader, &mut buf, 0)?;
+    let mut eof = read_block(&mut reader, &mut buf)?;
     if wants_json(format, &buf) {
         reader.read_to_end(&mut buf)?;
         check_no_nul(&buf, 0)?;
@@ -90,38 +90,37 @@ pub fn read_poses<R: Read>(
                 let (whole, tail) = buf.split_at(last + 1);
                 next.clear();
                 next.extend_from_slice(tail);
-                let offset = parser.consumed + whole.len();
+                let offset = parser.consumed;
                 let mut fed = Ok(());
                 let read = rayon::in_place_scope(|s| {
                     s.spawn(|_| fed = parser.feed(whole));
-                    read_block(&mut reader, &mut next, offset)
+                    read_block(&mut reader, &mut next)
                 });
-                fed?;
+                if let Err(e) = fed {
+                    // a NUL in the unfinished line after them counts too
+                    check_no_nul(&buf, offset)?;
+                    return Err(e);
+                }
                 eof = read?;
                 std::mem::swap(&mut buf, &mut next);
             }
             None if buf.len() > MAX_LINE => {
+                check_no_nul(&buf, parser.consumed)?;
                 return Err(parse_error(
                     parser.line + 1,
                     1,
                     ParseProblem::LineTooLong { limit: MAX_LINE },
                 ));
             }
-            None => eof = read_block(&mut reader, &mut buf, parser.consumed)?,
+            None => eof = read_block(&mut reader, &mut buf)?,
         }
     }
 }
 
-/// Appends up to a block to `buf` (which starts at byte `offset` of the input), checked
-/// for NUL bytes; whether the input has ended.
-fn read_block<R: Read>(
-    reader: &mut R,
-    buf: &mut Vec<u8>,
-    offset: usize,
-) -> Result<bool, MotionError> {
-    let before = buf.len();
+/// Appends up to a block to `buf`; whether the input has ended. NUL bytes are found
+/// by the parser ([`Parser::feed`]).
+fn read_block<R: Read>(reader: &mut R, buf: &mut Vec<u8>) -> Result<bool, MotionError> {
     let n = reader.by_ref().take(BLOCK as u64).read_to_end(buf)?;
-    check_no_nul(&buf[before..], offset + before)?;
     Ok(n == 0)
 }
 
@@ -446,11 +445,24 @@ impl Parser {
     /// Parses a block of whole lines (the last may lack its newline at the end of input):
     /// the lines up to the first data line one by one (they decide the format), that
     /// line, then the rest in pieces on all cores.
+    ///
+    /// A NUL byte fails any line it is on (it is no separator and no part of a number,
+    /// and comments are checked for it), so the block is searched for one only after
+    /// an error, which it then replaces: no pass over the bytes for the common case.
     fn feed(&mut self, mut block: &[u8]) -> Result<(), MotionError> {
         if self.consumed == 0 && block.starts_with(b"\xEF\xBB\xBF") {
             block = &block[3..];
             self.consumed = 3;
         }
+        let start = self.consumed;
+        self.feed_lines(block).or_else(|e| {
+            check_no_nul(block, start)?;
+            Err(e)
+        })
+    }
+
+    /// [`Parser::feed`] after the byte order mark.
+    fn feed_lines(&mut self, block: &[u8]) -> Result<(), MotionError> {
         let mut rest = block;
         while !rest.is_empty() && self.format.is_none() {
             let end = memchr::memchr(b'\n', rest).map_or(rest.len(), |i| i + 1);
@@ -770,9 +782,11 @@ fn add_row(
         }
         InputFormat::Euroc => {
             let text = row.first(line);
-            let ns = std::str::from_utf8(text)
-                .ok()
-                .and_then(parse_nanoseconds)
+            // the common stamp (up to 19 digits) read eight digits a word
+            let fast = parse_digits(&line[row.starts[0] as usize..], text.len())
+                .and_then(|ns| i64::try_from(ns).ok());
+            let ns = fast
+                .or_else(|| std::str::from_utf8(text).ok().and_then(parse_nanoseconds))
                 .ok_or_else(|| {
                     let problem = ParseProblem::Time(TimeProblem::NotNanoseconds {
                         found: shorten(&String::from_utf8_lossy(text)),
@@ -860,6 +874,8 @@ fn scan_row(bytes: &[u8], line_no: usize, row: &mut Row) -> Result<usize, Motion
         }
         if b == b'#' {
             let end = memchr::memchr(b'\n', &bytes[i..]).map_or(bytes.len(), |n| i + n);
+            // text without NUL bytes (the caller then finds where the NUL is)
+            check_no_nul(&bytes[i..end], i)?;
             text(&bytes[i..end], i)?;
             i = end;
             continue;
@@ -1053,6 +1069,25 @@ mod tests {
             matches!(e, MotionError::Binary { offset: 8, byte: 0 }),
             "{e}"
         );
+        // found without a pass of their own: in a comment, after a bad line, in the
+        // header lines, in a stream, in a long line without newline, first of all
+        let nul_at = |text: &[u8]| {
+            let streamed = read_poses(std::io::BufReader::with_capacity(3, text), None);
+            let offsets = [parse_poses(text, None), streamed].map(|read| match read {
+                Err(MotionError::Binary { offset, byte: 0 }) => offset,
+                other => panic!("{:?}", other.map(|t| t.poses.len())),
+            });
+            assert_eq!(offsets[0], offsets[1]);
+            offsets[0]
+        };
+        assert_eq!(nul_at(b"0 0 0 1 # a\0b\n0 0 0 1\n"), 11);
+        assert_eq!(nul_at(b"0 0 0 1\n0 0 x 1\n0 0 0 1\n0 0\x000 1\n"), 27);
+        assert_eq!(nul_at(b"# a\0\n0 0 0 1\n"), 3);
+        assert_eq!(nul_at(b"\xEF\xBB\xBF\x000 0 0 1\n"), 3);
+        assert_eq!(nul_at(b"1 2 3\n\xff\0"), 7);
+        let mut long = vec![b'1'; MAX_LINE + BLOCK];
+        long[MAX_LINE + 7] = 0;
+        assert_eq!(nul_at(&long), MAX_LINE + 7);
         let e = parse_poses(b"0 0 0 1\n\xff\xfe", None).unwrap_err();
         assert!(
             matches!(
