@@ -125,10 +125,79 @@ struct Drawn {
     highlight: Option<(MeshInstance, MeshInstance)>,
 }
 
-/// The pipeline that draws the offscreen scene into egui's render pass.
+/// The pipeline that draws the offscreen scene into egui's render pass, for one target
+/// format and scene sample count.
 struct Composite {
     format: wgpu::TextureFormat,
+    samples: u32,
+    layout: wgpu::BindGroupLayout,
     pipeline: wgpu::RenderPipeline,
+}
+
+impl Composite {
+    fn new(device: &wgpu::Device, format: wgpu::TextureFormat, samples: u32) -> Self {
+        let multisampled = samples > 1;
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("composite"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                // composite.wgsl: `scene` at 0, `scene_msaa` at 1
+                binding: u32::from(multisampled),
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float {
+                        filterable: !multisampled,
+                    },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled,
+                },
+                count: None,
+            }],
+        });
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("composite"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("shaders/composite.wgsl").into()),
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("composite"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let constants = [("SAMPLES", f64::from(samples))];
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("composite"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_composite"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: None,
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some(if multisampled {
+                    "fs_composite_msaa"
+                } else {
+                    "fs_composite"
+                }),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: if multisampled { &constants } else { &[] },
+                    ..Default::default()
+                },
+                targets: &[Some(wgpu::ColorTargetState::from(format))],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Self {
+            format,
+            samples,
+            layout,
+            pipeline,
+        }
+    }
 }
 
 /// Counts of what the last upload holds (for tests and the status line).
@@ -284,8 +353,6 @@ pub struct SceneRenderer {
     version: Option<u64>,
     scene_radius: f32,
     targets: Option<Targets>,
-    texture_layout: wgpu::BindGroupLayout,
-    sampler: wgpu::Sampler,
     composite: Option<Composite>,
 }
 
@@ -370,32 +437,6 @@ impl SceneRenderer {
             .filter(|&n| n == sample_count || sample_count > 1)
             .map(|n| ScenePipelines::new(device, &shader, &layout, n))
             .collect();
-        let texture_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("composite"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-            ],
-        });
-        // The texture is as large as the viewport: nearest sampling copies pixels 1:1.
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("composite"),
-            ..Default::default()
-        });
         Self {
             sample_count,
             frame_buffer,
@@ -418,8 +459,6 @@ impl SceneRenderer {
             version: None,
             scene_radius: 1.0,
             targets: None,
-            texture_layout,
-            sampler,
             composite: None,
         }
     }
@@ -566,7 +605,7 @@ impl SceneRenderer {
                 "scene msaa",
                 SCENE_FORMAT,
                 samples,
-                wgpu::TextureUsages::RENDER_ATTACHMENT,
+                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
             )
             .create_view(&Default::default())
         });
@@ -634,16 +673,15 @@ impl SceneRenderer {
 
         let Some(targets) = &self.targets else { return };
         let [r, g, b, a] = BACKGROUND;
-        let (view, resolve) = match &targets.msaa {
-            Some(msaa) => (msaa, Some(&targets.colour_view)),
-            None => (&targets.colour_view, None),
-        };
+        // An MSAA frame stays unresolved: the composite averages its samples, and
+        // [`read_pixels`](Self::read_pixels) resolves it when asked.
+        let view = targets.msaa.as_ref().unwrap_or(&targets.colour_view);
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("scene"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                 view,
                 depth_slice: None,
-                resolve_target: resolve,
+                resolve_target: None,
                 ops: wgpu::Operations {
                     load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
                     store: wgpu::StoreOp::Store,
@@ -696,55 +734,34 @@ impl SceneRenderer {
 
     /// Prepares drawing the rendered scene into a pass of `format` (egui's target).
     pub fn prepare_composite(&mut self, device: &wgpu::Device, format: wgpu::TextureFormat) {
-        if self.composite.as_ref().is_none_or(|c| c.format != format) {
-            let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some("composite"),
-                source: wgpu::ShaderSource::Wgsl(include_str!("shaders/composite.wgsl").into()),
-            });
-            let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("composite"),
-                bind_group_layouts: &[Some(&self.texture_layout)],
-                immediate_size: 0,
-            });
-            let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("composite"),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
-                    module: &shader,
-                    entry_point: Some("vs_composite"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                primitive: wgpu::PrimitiveState::default(),
-                depth_stencil: None,
-                multisample: wgpu::MultisampleState::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &shader,
-                    entry_point: Some("fs_composite"),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState::from(format))],
-                }),
-                multiview_mask: None,
-                cache: None,
-            });
-            self.composite = Some(Composite { format, pipeline });
-        }
-        if let Some(targets) = &mut self.targets
-            && targets.composite.is_none()
+        let Some(targets) = &mut self.targets else {
+            return;
+        };
+        let samples = targets.samples;
+        if self
+            .composite
+            .as_ref()
+            .is_none_or(|c| c.format != format || c.samples != samples)
         {
+            self.composite = Some(Composite::new(device, format, samples));
+            targets.composite = None;
+        }
+        let Some(composite) = &self.composite else {
+            return;
+        };
+        if targets.composite.is_none() {
+            // the MSAA texture itself when there is one: the composite resolves it
+            let (binding, view) = match &targets.msaa {
+                Some(msaa) => (1, msaa),
+                None => (0, &targets.colour_view),
+            };
             targets.composite = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("composite"),
-                layout: &self.texture_layout,
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: wgpu::BindingResource::TextureView(&targets.colour_view),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: wgpu::BindingResource::Sampler(&self.sampler),
-                    },
-                ],
+                layout: &composite.layout,
+                entries: &[wgpu::BindGroupEntry {
+                    binding,
+                    resource: wgpu::BindingResource::TextureView(view),
+                }],
             }));
         }
     }
@@ -788,6 +805,25 @@ impl SceneRenderer {
             mapped_at_creation: false,
         });
         let mut encoder = device.create_command_encoder(&Default::default());
+        if let Some(msaa) = &targets.msaa {
+            // an empty pass that resolves the samples into the single-sample texture
+            encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("resolve"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: msaa,
+                    depth_slice: None,
+                    resolve_target: Some(&targets.colour_view),
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Load,
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+        }
         encoder.copy_texture_to_buffer(
             targets.colour.as_image_copy(),
             wgpu::TexelCopyBufferInfo {
