@@ -84,6 +84,11 @@ impl Headless {
         self.renderer.samples()
     }
 
+    /// The sample count the last frame was drawn with (1 while the camera moves).
+    pub fn drawn_samples(&self) -> Option<u32> {
+        self.renderer.drawn_samples()
+    }
+
     /// What the last frame drew, by level of detail.
     pub fn detail_counts(&self) -> DetailCounts {
         self.renderer.detail_counts()
@@ -106,6 +111,21 @@ impl Headless {
         self.draw(scene, camera, size, highlight)
     }
 
+    /// [`draw`](Self::draw) as the window draws while its camera is `moving` (orbited,
+    /// panned, zoomed): with one sample a pixel (see [`SceneRenderer::render`]).
+    ///
+    /// # Errors
+    /// As [`render`](Self::render).
+    pub fn draw_moving(
+        &mut self,
+        scene: &SceneData,
+        camera: &OrbitCamera,
+        size: [u32; 2],
+        highlight: Option<(MeshInstance, MeshInstance)>,
+    ) -> Result<RgbaImage, ViewerError> {
+        self.draw_as(scene, camera, size, highlight, true)
+    }
+
     /// Renders as the window does, keeping what the GPU holds: the scene is taken
     /// again only when its version is new, and a frame like the last one is not
     /// drawn again (its image is read back as it was).
@@ -119,6 +139,17 @@ impl Headless {
         size: [u32; 2],
         highlight: Option<(MeshInstance, MeshInstance)>,
     ) -> Result<RgbaImage, ViewerError> {
+        self.draw_as(scene, camera, size, highlight, false)
+    }
+
+    fn draw_as(
+        &mut self,
+        scene: &SceneData,
+        camera: &OrbitCamera,
+        size: [u32; 2],
+        highlight: Option<(MeshInstance, MeshInstance)>,
+        moving: bool,
+    ) -> Result<RgbaImage, ViewerError> {
         if size[0] > self.max_size || size[1] > self.max_size {
             return Err(GpuProblem::TooLarge {
                 width: size[0],
@@ -130,8 +161,14 @@ impl Headless {
         self.renderer.upload(&self.device, &self.queue, scene);
         self.renderer.set_highlight(&self.queue, highlight);
         let mut encoder = self.device.create_command_encoder(&Default::default());
-        self.renderer
-            .render(&self.device, &self.queue, &mut encoder, camera, size);
+        self.renderer.render(
+            &self.device,
+            &self.queue,
+            &mut encoder,
+            camera,
+            size,
+            moving,
+        );
         self.queue.submit([encoder.finish()]);
         Ok(self.renderer.read_pixels(&self.device, &self.queue)?)
     }

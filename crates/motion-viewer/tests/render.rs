@@ -262,6 +262,48 @@ fn rendering_uses_msaa_when_the_adapter_has_it() {
     assert_eq!(gpu.samples(), 4);
 }
 
+/// How many different colours `image` holds.
+fn colours(image: &image::RgbaImage) -> usize {
+    image
+        .pixels()
+        .map(|p| p.0)
+        .collect::<std::collections::HashSet<_>>()
+        .len()
+}
+
+#[test]
+fn a_moving_camera_draws_one_sample_and_the_next_still_frame_four_again() {
+    let mut gpu = gpu();
+    let doc = Document::bundled();
+    let s = settings(&[Layer::Data, Layer::Polygon, Layer::DualQuat]);
+    let scene = scene_of(&doc, &s);
+    let camera = framed_camera(&scene, s.up, SIZE);
+    gpu.forget_scene();
+    let still = gpu.draw(&scene, &camera, SIZE, None).unwrap();
+    assert_eq!(gpu.drawn_samples(), Some(4));
+    let moving = gpu.draw_moving(&scene, &camera, SIZE, None).unwrap();
+    assert_eq!(gpu.drawn_samples(), Some(1));
+    // the same picture, without the blends of the edges' samples
+    let (aliased, smooth) = (colours(&moving), colours(&still));
+    assert!(
+        aliased * 2 < smooth,
+        "{aliased} colours moving, {smooth} still"
+    );
+    let changed = moving
+        .pixels()
+        .zip(still.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(
+        changed < (SIZE[0] * SIZE[1] / 10) as usize,
+        "{changed} pixels differ"
+    );
+    // stopping draws the antialiased frame again, the very same
+    let stopped = gpu.draw(&scene, &camera, SIZE, None).unwrap();
+    assert_eq!(gpu.drawn_samples(), Some(4));
+    assert!(stopped == still, "the still frame after moving differs");
+}
+
 fn snapshot(name: &str, image: &image::RgbaImage) {
     image_snapshot_options(
         image,

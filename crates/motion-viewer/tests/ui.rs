@@ -1308,3 +1308,36 @@ fn knot_insertion_and_control_pose_moves_undo() {
     assert_eq!(b.control_poses.len(), 5);
     assert_eq!(b.spec, app.spec(MotionKind::BSpline));
 }
+
+#[test]
+fn the_view_moves_with_one_sample_and_is_antialiased_again_once_the_camera_stops() {
+    use egui::{Event, PointerButton, Pos2};
+    let mut h = harness();
+    assert!(!h.state().camera_moving());
+    // an orbit from the view's top left corner, where nothing is drawn
+    let [x0, y0, ..] = view_region(&h);
+    let from = Pos2::new(x0 as f32 + 30.0, y0 as f32 + 30.0);
+    let button = |pos, pressed| Event::PointerButton {
+        pos,
+        button: PointerButton::Primary,
+        pressed,
+        modifiers: Modifiers::NONE,
+    };
+    h.event(Event::PointerMoved(from));
+    h.step();
+    h.event(button(from, true));
+    h.step();
+    let camera = h.state().camera;
+    let to = from + Vec2::new(40.0, 10.0);
+    h.event(Event::PointerMoved(to));
+    h.step();
+    assert_ne!(h.state().camera, camera, "the drag orbits");
+    assert!(h.state().camera_moving());
+    h.event(button(to, false));
+    h.step();
+    assert!(!h.state().camera_moving());
+    // the frame with antialiasing again is asked for, and then nothing more
+    settle(&mut h);
+    assert!(!h.state().camera_moving());
+    assert!(h.state().is_idle());
+}

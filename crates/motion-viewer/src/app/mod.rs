@@ -135,6 +135,8 @@ pub struct ViewerApp {
     results_version: u64,
     wake: Wake,
     has_gpu: bool,
+    /// The camera differs from the one the last frame drew: the view is moving.
+    camera_moving: bool,
     frame_log: Option<FrameLog>,
     /// The next load keeps the camera (the saved view of the saved last file).
     keep_camera: bool,
@@ -217,6 +219,7 @@ impl ViewerApp {
             results_version: 0,
             wake,
             has_gpu: false,
+            camera_moving: false,
             frame_log: FrameLog::from_env(),
             keep_camera: false,
             title: None,
@@ -266,6 +269,13 @@ impl ViewerApp {
             camera: Some(self.camera),
             last_file: self.doc.source.path().cloned(),
         }
+    }
+
+    /// Whether the camera moved since the last frame drew the view (it is orbited,
+    /// panned or zoomed): the view is then drawn with one sample a pixel, and with its
+    /// antialiasing again in the frame after the camera stops.
+    pub fn camera_moving(&self) -> bool {
+        self.camera_moving
     }
 
     /// Whether the 3D view has its GPU resources.
@@ -326,6 +336,12 @@ impl ViewerApp {
             if log.orbit {
                 self.camera.yaw += 0.01;
             }
+            ctx.request_repaint();
+        }
+        let was_moving = self.camera_moving;
+        self.camera_moving = self.camera != camera;
+        if was_moving && !self.camera_moving {
+            // one more frame, with antialiasing, once the camera has stopped
             ctx.request_repaint();
         }
     }

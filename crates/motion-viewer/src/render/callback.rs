@@ -59,6 +59,9 @@ pub struct SceneCallback {
     pub scene: Arc<SceneData>,
     /// The playback highlight's triad and body.
     pub highlight: Option<(MeshInstance, MeshInstance)>,
+    /// The camera is moving: draw with one sample a pixel (see
+    /// [`SceneRenderer::render`]).
+    pub moving: bool,
 }
 
 impl CallbackTrait for SceneCallback {
@@ -85,7 +88,7 @@ impl CallbackTrait for SceneCallback {
         view.renderer.upload(device, queue, &self.scene);
         view.renderer.set_highlight(queue, self.highlight);
         view.renderer
-            .render(device, queue, encoder, &self.camera, size);
+            .render(device, queue, encoder, &self.camera, size, self.moving);
         view.renderer.prepare_composite(device, view.target_format);
         Vec::new()
     }

@@ -122,6 +122,7 @@ struct Drawn {
     version: Option<u64>,
     camera: OrbitCamera,
     size: [u32; 2],
+    samples: u32,
     highlight: Option<(MeshInstance, MeshInstance)>,
 }
 
@@ -352,8 +353,14 @@ pub struct SceneRenderer {
     drawn: Option<Drawn>,
     version: Option<u64>,
     scene_radius: f32,
+    /// The targets drawn into now, and the other sample count's of the same size, kept
+    /// for when the camera starts or stops moving.
     targets: Option<Targets>,
-    composite: Option<Composite>,
+    spare_targets: Option<Targets>,
+    /// Composite pipelines by target format and sample count, and which one the
+    /// current targets use.
+    composites: Vec<Composite>,
+    composite: Option<usize>,
 }
 
 impl std::fmt::Debug for SceneRenderer {
@@ -459,6 +466,8 @@ impl SceneRenderer {
             version: None,
             scene_radius: 1.0,
             targets: None,
+            spare_targets: None,
+            composites: Vec::new(),
             composite: None,
         }
     }
@@ -472,6 +481,12 @@ impl SceneRenderer {
     /// The MSAA sample count the scene held is drawn with (see [`samples_for`]).
     pub fn samples(&self) -> u32 {
         self.samples
+    }
+
+    /// The sample count the last frame was drawn with: [`samples`](Self::samples), or 1
+    /// while the camera moves.
+    pub fn drawn_samples(&self) -> Option<u32> {
+        self.drawn.as_ref().map(|d| d.samples)
     }
 
     /// What the last upload holds.
@@ -566,13 +581,17 @@ impl SceneRenderer {
         };
     }
 
-    fn ensure_targets(&mut self, device: &wgpu::Device, size: [u32; 2]) {
-        let samples = self.samples;
-        if self
-            .targets
-            .as_ref()
-            .is_some_and(|t| t.size == size && t.samples == samples)
-        {
+    fn ensure_targets(&mut self, device: &wgpu::Device, size: [u32; 2], samples: u32) {
+        let fits = |t: &Option<Targets>| {
+            t.as_ref()
+                .is_some_and(|t| t.size == size && t.samples == samples)
+        };
+        if fits(&self.targets) {
+            return;
+        }
+        self.drawn = None;
+        if fits(&self.spare_targets) {
+            std::mem::swap(&mut self.targets, &mut self.spare_targets);
             return;
         }
         let extent = wgpu::Extent3d {
@@ -617,7 +636,7 @@ impl SceneRenderer {
         )
         .create_view(&Default::default());
         let colour_view = colour.create_view(&Default::default());
-        self.drawn = None;
+        self.spare_targets = self.targets.take().filter(|t| t.size == size);
         self.targets = Some(Targets {
             size,
             samples,
@@ -633,6 +652,10 @@ impl SceneRenderer {
     /// `size` pixels seen by `camera`. Call [`upload`](Self::upload) first. A frame
     /// like the last one is not drawn again: egui repaints for every hover in the
     /// panel, and a large scene on a software rasteriser takes long to draw.
+    ///
+    /// While the camera is `moving` the scene is drawn with one sample a pixel: 4x
+    /// MSAA halves a software rasteriser's frame rate, and the frame after the camera
+    /// stops is drawn with it again.
     pub fn render(
         &mut self,
         device: &wgpu::Device,
@@ -640,13 +663,16 @@ impl SceneRenderer {
         encoder: &mut wgpu::CommandEncoder,
         camera: &OrbitCamera,
         size: [u32; 2],
+        moving: bool,
     ) {
         let size = [size[0].max(1), size[1].max(1)];
-        self.ensure_targets(device, size);
+        let samples = if moving { 1 } else { self.samples };
+        self.ensure_targets(device, size, samples);
         let drawn = Drawn {
             version: self.version,
             camera: *camera,
             size,
+            samples,
             highlight: self.highlight,
         };
         if self.drawn.as_ref() == Some(&drawn) {
@@ -738,17 +764,22 @@ impl SceneRenderer {
             return;
         };
         let samples = targets.samples;
-        if self
-            .composite
-            .as_ref()
-            .is_none_or(|c| c.format != format || c.samples != samples)
+        let index = match self
+            .composites
+            .iter()
+            .position(|c| c.format == format && c.samples == samples)
         {
-            self.composite = Some(Composite::new(device, format, samples));
+            Some(index) => index,
+            None => {
+                self.composites
+                    .push(Composite::new(device, format, samples));
+                self.composites.len() - 1
+            }
+        };
+        if self.composite != Some(index) {
+            self.composite = Some(index);
             targets.composite = None;
         }
-        let Some(composite) = &self.composite else {
-            return;
-        };
         if targets.composite.is_none() {
             // the MSAA texture itself when there is one: the composite resolves it
             let (binding, view) = match &targets.msaa {
@@ -757,7 +788,7 @@ impl SceneRenderer {
             };
             targets.composite = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("composite"),
-                layout: &composite.layout,
+                layout: &self.composites[index].layout,
                 entries: &[wgpu::BindGroupEntry {
                     binding,
                     resource: wgpu::BindingResource::TextureView(view),
@@ -775,7 +806,10 @@ impl SceneRenderer {
                 composite: Some(bind_group),
                 ..
             }),
-        ) = (&self.composite, &self.targets)
+        ) = (
+            self.composite.and_then(|i| self.composites.get(i)),
+            &self.targets,
+        )
         else {
             return;
         };

@@ -223,6 +223,7 @@ pub fn show(app: &ViewerApp, ui: &mut egui::Ui, actions: &mut Actions) {
                 camera: app.camera,
                 scene: scene.clone(),
                 highlight: playback,
+                moving: app.camera_moving(),
             },
         ));
     } else {
