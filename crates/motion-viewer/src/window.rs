@@ -15,13 +15,26 @@ impl eframe::App for ViewerApp {
         let mut actions = Actions::default();
         crate::ui::keys::shortcuts(&ctx, &mut actions);
         let app: &ViewerApp = self;
+        let mut frame = egui::Frame::side_top_panel(ui.style());
+        if self.panel_on_clear {
+            // the window's clear colour is the panel's (see `clear_color`)
+            frame = frame.fill(egui::Color32::TRANSPARENT);
+        }
         egui::Panel::left("controls")
+            .frame(frame)
             .resizable(true)
             .default_size(340.0)
             .show(ui, |ui| crate::ui::panel::show(app, ui, &mut actions));
         egui::CentralPanel::no_frame().show(ui, |ui| crate::ui::view::show(app, ui, &mut actions));
         crate::ui::view::drop_overlay(&ctx);
         self.end_frame(&ctx, actions, start.elapsed());
+    }
+
+    /// The panel's colour: the panel is drawn on it without a background of its own,
+    /// which a software rasteriser would shade pixel by pixel (a quarter of the window)
+    /// every frame. The 3D view covers the rest.
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
@@ -52,7 +65,13 @@ pub fn run_window(args: Args) -> Result<(), ViewerError> {
     eframe::run_native(
         "motion-viewer",
         options,
-        Box::new(move |cc| Ok(Box::new(ViewerApp::new(cc, &args)))),
+        Box::new(move |cc| {
+            let mut app = ViewerApp::new(cc, &args);
+            // eframe clears the window to the panel's colour (egui_kittest clears to
+            // transparent, so its harness keeps the panel's own background)
+            app.panel_on_clear = true;
+            Ok(Box::new(app))
+        }),
     )
     .map_err(ViewerError::Window)
 }
