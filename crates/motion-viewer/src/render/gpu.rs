@@ -55,29 +55,75 @@ impl GpuMesh {
     }
 }
 
-/// A vertex buffer of instances that grows by doubling, never per frame.
+/// A buffer of instances that grows by doubling, never per frame: a vertex buffer of
+/// mesh instances, or a storage buffer of segments with its bind group (the segment
+/// shader reads its segment by vertex index, see [`SceneRenderer::render`]).
 struct InstanceBuffer {
     buffer: wgpu::Buffer,
     capacity: u64,
     label: &'static str,
+    /// The storage buffer's layout, and its bind group for the current buffer.
+    storage: Option<(wgpu::BindGroupLayout, wgpu::BindGroup)>,
 }
 
 impl InstanceBuffer {
     fn new(device: &wgpu::Device, label: &'static str, capacity: u64) -> Self {
         Self {
-            buffer: Self::create(device, label, capacity),
+            buffer: Self::create(device, label, capacity, wgpu::BufferUsages::VERTEX),
             capacity,
             label,
+            storage: None,
         }
     }
 
-    fn create(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
+    fn new_storage(
+        device: &wgpu::Device,
+        label: &'static str,
+        capacity: u64,
+        layout: &wgpu::BindGroupLayout,
+    ) -> Self {
+        let buffer = Self::create(device, label, capacity, wgpu::BufferUsages::STORAGE);
+        let bind_group = Self::bind(device, layout, &buffer);
+        Self {
+            buffer,
+            capacity,
+            label,
+            storage: Some((layout.clone(), bind_group)),
+        }
+    }
+
+    fn create(
+        device: &wgpu::Device,
+        label: &str,
+        size: u64,
+        usage: wgpu::BufferUsages,
+    ) -> wgpu::Buffer {
         device.create_buffer(&wgpu::BufferDescriptor {
             label: Some(label),
             size,
-            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            usage: usage | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         })
+    }
+
+    fn bind(
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        buffer: &wgpu::Buffer,
+    ) -> wgpu::BindGroup {
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("segments"),
+            layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: buffer.as_entire_binding(),
+            }],
+        })
+    }
+
+    /// The bind group of a storage buffer.
+    fn bind_group(&self) -> Option<&wgpu::BindGroup> {
+        self.storage.as_ref().map(|(_, group)| group)
     }
 
     /// Writes as many whole `stride`-byte instances of `bytes` as the device's largest
@@ -90,13 +136,26 @@ impl InstanceBuffer {
         stride: u64,
         spare: u64,
     ) -> u32 {
-        let limit = device.limits().max_buffer_size;
+        let limits = device.limits();
+        let limit = match self.storage {
+            Some(_) => limits
+                .max_buffer_size
+                .min(limits.max_storage_buffer_binding_size),
+            None => limits.max_buffer_size,
+        };
         let fit = ((limit.saturating_sub(spare)) / stride * stride).min(bytes.len() as u64);
         let bytes = &bytes[..fit as usize];
         let needed = fit + spare;
         if needed > self.capacity {
             self.capacity = needed.next_power_of_two().clamp(256, limit);
-            self.buffer = Self::create(device, self.label, self.capacity);
+            let usage = match self.storage {
+                Some(_) => wgpu::BufferUsages::STORAGE,
+                None => wgpu::BufferUsages::VERTEX,
+            };
+            self.buffer = Self::create(device, self.label, self.capacity, usage);
+            if let Some((layout, group)) = &mut self.storage {
+                *group = Self::bind(device, layout, &self.buffer);
+            }
         }
         if !bytes.is_empty() {
             queue.write_buffer(&self.buffer, 0, bytes);
@@ -235,6 +294,7 @@ impl ScenePipelines {
         device: &wgpu::Device,
         shader: &wgpu::ShaderModule,
         layout: &wgpu::PipelineLayout,
+        segment_layout: &wgpu::PipelineLayout,
         samples: u32,
     ) -> Self {
         let depth = Some(wgpu::DepthStencilState {
@@ -289,20 +349,14 @@ impl ScenePipelines {
             multiview_mask: None,
             cache: None,
         });
-        let segment_attributes =
-            wgpu::vertex_attr_array![0 => Float32x4, 1 => Float32x4, 2 => Float32x4];
         let segment_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("segments"),
-            layout: Some(layout),
+            layout: Some(segment_layout),
             vertex: wgpu::VertexState {
                 module: shader,
                 entry_point: Some("vs_segment"),
                 compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: SEGMENT_STRIDE,
-                    step_mode: wgpu::VertexStepMode::Instance,
-                    attributes: &segment_attributes,
-                })],
+                buffers: &[],
             },
             primitive: wgpu::PrimitiveState::default(),
             depth_stencil: depth,
@@ -438,11 +492,29 @@ impl SceneRenderer {
             bind_group_layouts: &[Some(&frame_layout)],
             immediate_size: 0,
         });
+        let segments_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("segments"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Storage { read_only: true },
+                    has_dynamic_offset: false,
+                    min_binding_size: wgpu::BufferSize::new(SEGMENT_STRIDE),
+                },
+                count: None,
+            }],
+        });
+        let segment_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("scene segments"),
+            bind_group_layouts: &[Some(&frame_layout), Some(&segments_layout)],
+            immediate_size: 0,
+        });
         // the supported count, and one sample for dense scenes
         let pipelines = [sample_count, 1]
             .into_iter()
             .filter(|&n| n == sample_count || sample_count > 1)
-            .map(|n| ScenePipelines::new(device, &shader, &layout, n))
+            .map(|n| ScenePipelines::new(device, &shader, &layout, &segment_layout, n))
             .collect();
         Self {
             sample_count,
@@ -452,10 +524,10 @@ impl SceneRenderer {
             samples: sample_count,
             triad_mesh: GpuMesh::new(device, &Mesh::triad(), "triad"),
             body_mesh: GpuMesh::new(device, &Mesh::body(), "body"),
-            segments: InstanceBuffer::new(device, "segments", 4096),
+            segments: InstanceBuffer::new_storage(device, "segments", 4096, &segments_layout),
             triads: InstanceBuffer::new(device, "triads", 4096),
             bodies: InstanceBuffer::new(device, "bodies", 4096),
-            lines: InstanceBuffer::new(device, "detail lines", 4096),
+            lines: InstanceBuffer::new_storage(device, "detail lines", 4096, &segments_layout),
             counts: DrawCounts::default(),
             triad_data: Vec::new(),
             body_data: Vec::new(),
@@ -733,14 +805,19 @@ impl SceneRenderer {
         let Some(pipelines) = self.pipelines.iter().find(|p| p.samples == samples) else {
             return;
         };
+        // Segments are not instanced: each is six vertices of one draw, its data read
+        // by vertex index. lavapipe runs its vertex pipeline once per instance, with a
+        // call and an allocation each (a third of the main thread's malloc at 10^4).
         pass.set_pipeline(&pipelines.segment);
         for (instances, count) in [
             (&self.segments, self.counts.segments),
             (&self.lines, counts.lines),
         ] {
-            if count > 0 {
-                pass.set_vertex_buffer(0, instances.buffer.slice(..));
-                pass.draw(0..6, 0..count);
+            if count > 0
+                && let Some(group) = instances.bind_group()
+            {
+                pass.set_bind_group(1, group, &[]);
+                pass.draw(0..6 * count, 0..1);
             }
         }
         pass.set_pipeline(&pipelines.mesh);

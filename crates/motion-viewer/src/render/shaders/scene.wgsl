@@ -1,5 +1,5 @@
-// The 3D scene: instanced meshes (triads, bodies) and instanced screen-space line
-// segments (grid, axes, paths, control polygons), drawn with depth.
+// The 3D scene: instanced meshes (triads, bodies) and screen-space line segments (grid,
+// axes, paths, control polygons), drawn with depth.
 
 struct Frame {
     view_proj: mat4x4<f32>,
@@ -52,15 +52,25 @@ struct SegmentOut {
 // Clip-space w below which a point counts as behind the eye.
 const NEAR_W: f32 = 1e-5;
 
+// A segment: xyz of its ends, w of `start` its width in pixels; its colour.
+struct Segment {
+    start: vec4<f32>,
+    end: vec4<f32>,
+    colour: vec4<f32>,
+};
+
+@group(1) @binding(0) var<storage, read> segments: array<Segment>;
+
+// Six vertices a segment, in one draw (not instanced): segment `index / 6`, corner
+// `index % 6`.
 @vertex
-fn vs_segment(
-    @builtin(vertex_index) corner: u32,
-    @location(0) start: vec4<f32>,
-    @location(1) end: vec4<f32>,
-    @location(2) colour: vec4<f32>,
-) -> SegmentOut {
+fn vs_segment(@builtin(vertex_index) index: u32) -> SegmentOut {
+    let segment = segments[index / 6u];
+    let corner = index % 6u;
+    let start = segment.start;
+    let end = segment.end;
     var out: SegmentOut;
-    out.colour = colour;
+    out.colour = segment.colour;
     var a = frame.view_proj * vec4<f32>(start.xyz, 1.0);
     var b = frame.view_proj * vec4<f32>(end.xyz, 1.0);
     if (a.w < NEAR_W && b.w < NEAR_W) {
