@@ -9,8 +9,13 @@ use glam::{Mat4, Vec2, Vec3, Vec4Swizzles as _};
 use super::mesh::{AXIS_COLOURS, BODY_LENGTH, BODY_TAIL, BODY_WIDTH};
 use super::scene::{MeshInstance, SegmentInstance, segment};
 
-/// Length on screen, in pixels, below which a mesh is drawn as segments.
+/// Length on screen, in pixels, below which a body is drawn as a segment.
 pub const LINES_BELOW: f32 = 6.0;
+
+/// Length on screen, in pixels, below which a triad is drawn as three segments. Its
+/// arrow heads are a fifth of its length: below this they are under 3 pixels, and a
+/// dense trajectory's triads of this size were two thirds of all its triangles.
+pub const TRIAD_LINES_BELOW: f32 = 12.0;
 
 /// Pixels on screen within which a small instance of the same shape and tint as the
 /// one drawn before it is left out: a dense trajectory's neighbours (100 Hz motion
@@ -32,9 +37,9 @@ pub enum Detail {
     Hidden,
 }
 
-/// The detail of a mesh `pixels` long on screen.
-pub fn detail_for(pixels: f32) -> Detail {
-    if pixels < LINES_BELOW {
+/// The detail of a mesh of `shape` `pixels` long on screen.
+pub fn detail_for(shape: Shape, pixels: f32) -> Detail {
+    if pixels < shape.lines_below() {
         Detail::Lines
     } else {
         Detail::Mesh
@@ -56,6 +61,14 @@ impl Shape {
         match self {
             Shape::Body => 0.6,
             Shape::Triad => 1.01,
+        }
+    }
+
+    /// Length on screen below which it is drawn as segments.
+    fn lines_below(self) -> f32 {
+        match self {
+            Shape::Body => LINES_BELOW,
+            Shape::Triad => TRIAD_LINES_BELOW,
         }
     }
 
@@ -124,7 +137,7 @@ impl Screen {
             return (Detail::Hidden, centre);
         }
         (
-            detail_for(scale * shape.length() * self.focal / clip.w),
+            detail_for(shape, scale * shape.length() * self.focal / clip.w),
             centre,
         )
     }
@@ -223,10 +236,17 @@ mod tests {
 
     #[test]
     fn small_on_screen_is_lines_and_large_is_mesh() {
-        assert_eq!(detail_for(0.0), Detail::Lines);
-        assert_eq!(detail_for(LINES_BELOW - 0.01), Detail::Lines);
-        assert_eq!(detail_for(LINES_BELOW), Detail::Mesh);
-        assert_eq!(detail_for(500.0), Detail::Mesh);
+        for (shape, below) in [
+            (Shape::Body, LINES_BELOW),
+            (Shape::Triad, TRIAD_LINES_BELOW),
+        ] {
+            assert_eq!(detail_for(shape, 0.0), Detail::Lines);
+            assert_eq!(detail_for(shape, below - 0.01), Detail::Lines);
+            assert_eq!(detail_for(shape, below), Detail::Mesh);
+            assert_eq!(detail_for(shape, 500.0), Detail::Mesh);
+        }
+        assert_eq!(detail_for(Shape::Body, 8.0), Detail::Mesh);
+        assert_eq!(detail_for(Shape::Triad, 8.0), Detail::Lines);
     }
 
     #[test]
