@@ -58,6 +58,24 @@ impl Pose {
     /// [`PoseProblem::ZeroQuaternion`] for a quaternion of norm below
     /// [`MIN_QUATERNION_NORM`](crate::MIN_QUATERNION_NORM).
     pub fn try_from_xyzw(q: [f64; 4], t: [f64; 3]) -> Result<Self, PoseProblem> {
+        Self::unchecked_xyzw(q, t).checked()
+    }
+
+    /// A pose holding `q` as it is, neither checked nor normalised: for parsers, which
+    /// check a batch of rows at once with [`Pose::checked`], so that the divisions and
+    /// square roots of many rows overlap.
+    pub(crate) fn unchecked_xyzw(q: [f64; 4], t: [f64; 3]) -> Self {
+        Self {
+            rotation: UnitQuaternion::new_unchecked(Quaternion::new(q[3], q[0], q[1], q[2])),
+            translation: Vector3::from(t),
+        }
+    }
+
+    /// The pose of [`Pose::try_from_xyzw`] for the quaternion and translation this one
+    /// holds (as made by [`Pose::unchecked_xyzw`]).
+    pub(crate) fn checked(&self) -> Result<Self, PoseProblem> {
+        let q = self.rotation_xyzw();
+        let t = [self.translation.x, self.translation.y, self.translation.z];
         if !q.iter().all(|v| v.is_finite()) {
             return Err(PoseProblem::NonFinite { part: "rotation" });
         }

@@ -695,22 +695,44 @@ fn parse_piece(
     let mut line_no = first_line;
     // one row, reused: only its first `width` values are read
     let mut row = Row::new();
+    // rows before this one have checked poses
+    let mut checked = 0;
+    let quaternions = matches!(format, InputFormat::Tum | InputFormat::Euroc);
     while at < piece.len() {
-        let len = scan_row(&piece[at..], line_no, &mut row)?;
-        if row.width > 0 {
-            let line = &piece[at..at + len];
-            add_row(
-                format,
-                &row,
-                line,
-                line_no,
-                &mut slots,
-                &mut written,
-                &mut times,
-            )?;
+        let added = scan_row(&piece[at..], line_no, &mut row).and_then(|len| {
+            if row.width > 0 {
+                let line = &piece[at..at + len];
+                add_row(
+                    format,
+                    &row,
+                    line,
+                    line_no,
+                    &mut slots,
+                    &mut written,
+                    &mut times,
+                )?;
+            }
+            Ok(len)
+        });
+        let len = match added {
+            Ok(len) => len,
+            Err(e) => {
+                // a bad pose on an earlier line comes first
+                if quaternions {
+                    check_poses(piece, first_line, &mut slots, &mut written, checked)?;
+                }
+                return Err(e);
+            }
+        };
+        if quaternions && written.rows - checked == CHECK_BATCH {
+            check_poses(piece, first_line, &mut slots, &mut written, checked)?;
+            checked = written.rows;
         }
         at += len;
         line_no += 1;
+    }
+    if quaternions {
+        check_poses(piece, first_line, &mut slots, &mut written, checked)?;
     }
     written.text = String::from_utf8(times).map_err(|e| {
         let at = e.utf8_error().valid_up_to();
@@ -720,6 +742,48 @@ fn parse_piece(
         }
     })?;
     Ok(written)
+}
+
+/// Rows whose quaternions are checked and normalised at once: many rows' divisions
+/// and square roots overlap, and their poses are still in the cache.
+const CHECK_BATCH: usize = 64;
+
+/// Checks and normalises the quaternions of a piece's rows from `from` on (made by
+/// [`add_row`] with [`Pose::unchecked_xyzw`]), noting their norms; a bad one is
+/// reported at its line, which is found again in `piece` (starting at line
+/// `first_line`) to give the column.
+fn check_poses(
+    piece: &[u8],
+    first_line: usize,
+    slots: &mut Slots<'_>,
+    written: &mut Written,
+    from: usize,
+) -> Result<(), MotionError> {
+    for k in from..written.rows {
+        let raw = slots.poses[k];
+        match raw.checked() {
+            Ok(pose) => {
+                Renormalised::note(&mut written.renormalised, k, norm4(&raw.rotation_xyzw()));
+                slots.poses[k] = pose;
+            }
+            Err(problem) => {
+                let line_no = slots.lines[k] as usize;
+                let start = match line_no.checked_sub(first_line + 1) {
+                    Some(before) => memchr::memchr_iter(b'\n', piece)
+                        .nth(before)
+                        .map_or(piece.len(), |i| i + 1),
+                    None => 0,
+                };
+                let line = &piece[start..];
+                let line = &line[..memchr::memchr(b'\n', line).map_or(line.len(), |i| i + 1)];
+                let mut row = Row::new();
+                scan_row(line, line_no, &mut row)?;
+                let column = char_column(line, row.starts[4] as usize);
+                return Err(parse_error(line_no, column, problem.into()));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Turns one row of the right width into a pose (or a seed row), written to the
@@ -771,12 +835,10 @@ fn add_row(
             };
         }
         InputFormat::Tum => {
-            let q = [v[4], v[5], v[6], v[7]];
-            let pose = make_pose(q, [v[1], v[2], v[3]], line_no, line, row.starts[4])?;
-            Renormalised::note(&mut out.renormalised, k, norm4(&q));
-            slots.poses[k] = pose;
+            // checked by `check_poses`
+            slots.poses[k] = Pose::unchecked_xyzw([v[4], v[5], v[6], v[7]], [v[1], v[2], v[3]]);
             slots.seconds[k] = v[0];
-            times.extend_from_slice(row.first(line));
+            push_time(times, line, row);
             slots.ends[k] = times.len();
             slots.lines[k] = lno;
         }
@@ -793,13 +855,10 @@ fn add_row(
                     });
                     parse_error(line_no, char_column(line, row.starts[0] as usize), problem)
                 })?;
-            // scalar first in the file, scalar last here
-            let q = [v[5], v[6], v[7], v[4]];
-            let pose = make_pose(q, [v[1], v[2], v[3]], line_no, line, row.starts[4])?;
-            Renormalised::note(&mut out.renormalised, k, norm4(&q));
-            slots.poses[k] = pose;
+            // scalar first in the file, scalar last here; checked by `check_poses`
+            slots.poses[k] = Pose::unchecked_xyzw([v[5], v[6], v[7], v[4]], [v[1], v[2], v[3]]);
             slots.nanoseconds[k] = ns;
-            times.extend_from_slice(text);
+            push_time(times, line, row);
             slots.ends[k] = times.len();
             slots.lines[k] = lno;
         }
@@ -825,6 +884,23 @@ fn add_row(
     }
     out.rows += 1;
     Ok(())
+}
+
+/// Appends the text of the row's first value (its time) to `times`: a fixed 32-byte
+/// window of the line then cut back, when the line has one (a copy of known size,
+/// where a copy of the text's own length calls memcpy).
+#[inline]
+fn push_time(times: &mut Vec<u8>, line: &[u8], row: &Row) {
+    let text = row.first(line);
+    let start = row.starts[0] as usize;
+    match line.get(start..).and_then(<[u8]>::first_chunk::<32>) {
+        Some(window) if text.len() <= window.len() => {
+            let len = times.len();
+            times.extend_from_slice(window);
+            times.truncate(len + text.len());
+        }
+        _ => times.extend_from_slice(text),
+    }
 }
 
 fn norm4(q: &[f64; 4]) -> f64 {
@@ -1246,6 +1322,44 @@ mod tests {
         assert!(
             bad(b"-1.5 0 0 0 0 0 0 1\n", TimeUnit::Nanoseconds)
                 .starts_with("line 1, column 1: `-1.5` is not a time in nanoseconds")
+        );
+    }
+
+    #[test]
+    fn bad_quaternions_are_found_in_order_in_batches() {
+        // quaternions are checked a batch of rows at a time, after the rows are read
+        let lines = |bad: &[(usize, &str)]| {
+            let mut text = String::from("# t x y z qx qy qz qw\n");
+            for k in 0..300 {
+                match bad.iter().find(|(at, _)| *at == k) {
+                    Some((_, line)) => text.push_str(line),
+                    None => text.push_str(&format!("{k} 1 2 3 0 0 0 1")),
+                }
+                text.push('\n');
+            }
+            text
+        };
+        let zero = "7.5 1 2 3  0 0 0 0";
+        assert!(
+            err(&lines(&[(150, zero)]))
+                .starts_with("line 152, column 12: the rotation quaternion has norm 0e0")
+        );
+        // before a bad number later in the same batch, or a wrong width
+        assert!(
+            err(&lines(&[(129, zero), (130, "1 2 3 x 0 0 0 1")]))
+                .starts_with("line 131, column 12")
+        );
+        assert!(err(&lines(&[(10, zero), (70, "1 2 3")])).starts_with("line 12, column 12"));
+        assert!(
+            err(&lines(&[(70, zero), (10, "1 2 3")]))
+                .starts_with("line 12, column 6: found 3 values")
+        );
+        // the last rows of a piece
+        assert!(err(&lines(&[(299, zero)])).starts_with("line 301, column 12"));
+        let e = err(&lines(&[(200, "1 2 3 4 0 NaN 0 1")]));
+        assert!(
+            e.starts_with("line 202, column 11: `NaN` is not a finite number"),
+            "{e}"
         );
     }
 
