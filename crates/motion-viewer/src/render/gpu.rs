@@ -280,6 +280,8 @@ pub struct DetailCounts {
     pub body_meshes: u32,
     /// Segments drawn instead of the other triads (three each) and bodies (one each).
     pub lines: u32,
+    /// The scene's segments drawn, their paths' short runs joined.
+    pub segments: u32,
 }
 
 /// The scene's pipelines for one MSAA sample count.
@@ -396,6 +398,7 @@ pub struct SceneRenderer {
     lines: InstanceBuffer,
     counts: DrawCounts,
     /// The scene's triads and bodies, split by detail for each new view.
+    segment_data: Vec<SegmentInstance>,
     triad_data: Vec<MeshInstance>,
     body_data: Vec<MeshInstance>,
     split: Split,
@@ -529,6 +532,7 @@ impl SceneRenderer {
             bodies: InstanceBuffer::new(device, "bodies", 4096),
             lines: InstanceBuffer::new_storage(device, "detail lines", 4096, &segments_layout),
             counts: DrawCounts::default(),
+            segment_data: Vec::new(),
             triad_data: Vec::new(),
             body_data: Vec::new(),
             split: Split::default(),
@@ -577,10 +581,10 @@ impl SceneRenderer {
         self.drawn = None;
     }
 
-    /// Takes the scene's instance arrays, unless this version is already held: the
-    /// segments go to the GPU now, the triads and bodies with each new view, split by
-    /// their size on screen.
-    pub fn upload(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &SceneData) {
+    /// Takes the scene's instance arrays, unless this version is already held; they go
+    /// to the GPU with each new view: the triads and bodies split by their size on
+    /// screen, the segments with their paths' short runs joined.
+    pub fn upload(&mut self, device: &wgpu::Device, _queue: &wgpu::Queue, scene: &SceneData) {
         self.scene_radius = scene.radius();
         if self.version == Some(scene.version) {
             return;
@@ -594,18 +598,16 @@ impl SceneRenderer {
         self.body_data.clear();
         self.body_data
             .extend_from_slice(&scene.bodies[..scene.bodies.len().min(most)]);
+        let most = (device.limits().max_storage_buffer_binding_size / SEGMENT_STRIDE) as usize;
+        self.segment_data.clear();
+        self.segment_data
+            .extend_from_slice(&scene.segments[..scene.segments.len().min(most)]);
         self.samples = samples_for(
             self.triad_data.len() + self.body_data.len(),
             self.sample_count,
         );
         self.counts = DrawCounts {
-            segments: self.segments.write(
-                device,
-                queue,
-                bytemuck::cast_slice(&scene.segments),
-                SEGMENT_STRIDE,
-                0,
-            ),
+            segments: self.segment_data.len() as u32,
             triads: self.triad_data.len() as u32,
             bodies: self.body_data.len() as u32,
         };
@@ -624,6 +626,7 @@ impl SceneRenderer {
     /// Splits the triads and bodies by their size on `screen` and writes the parts.
     fn write_split(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, screen: &Screen) {
         self.split.build(screen, &self.triad_data, &self.body_data);
+        self.split.join(screen, &self.segment_data);
         if let Some((triad, body)) = self.highlight {
             self.split.triads.push(triad);
             self.split.bodies.push(body);
@@ -647,6 +650,13 @@ impl SceneRenderer {
                 device,
                 queue,
                 bytemuck::cast_slice(&self.split.lines),
+                SEGMENT_STRIDE,
+                0,
+            ),
+            segments: self.segments.write(
+                device,
+                queue,
+                bytemuck::cast_slice(&self.split.segments),
                 SEGMENT_STRIDE,
                 0,
             ),
@@ -810,7 +820,7 @@ impl SceneRenderer {
         // call and an allocation each (a third of the main thread's malloc at 10^4).
         pass.set_pipeline(&pipelines.segment);
         for (instances, count) in [
-            (&self.segments, self.counts.segments),
+            (&self.segments, counts.segments),
             (&self.lines, counts.lines),
         ] {
             if count > 0

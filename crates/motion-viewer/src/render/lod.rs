@@ -2,7 +2,7 @@
 //! segments (two triangles each) instead of its mesh (18 and 54 triangles). At 10^4
 //! poses the meshes are most of what a software rasteriser (lavapipe) spends a frame
 //! on, and at that size the segments look the same. Anything wholly outside the view
-//! is left out.
+//! is left out. A path's segments shorter on screen than a pixel are joined.
 
 use glam::{Mat4, Vec2, Vec3, Vec4Swizzles as _};
 
@@ -21,6 +21,11 @@ pub const TRIAD_LINES_BELOW: f32 = 12.0;
 /// one drawn before it is left out: a dense trajectory's neighbours (100 Hz motion
 /// capture) overlap almost exactly, and drawing them all again only costs time.
 pub const MERGE_WITHIN: f32 = 0.75;
+
+/// Pixels on screen within which the points of a path (segments each starting where
+/// the last ended, of one width and colour) are joined into one segment: a fitted
+/// motion of 10^4 frames has segments a fraction of a pixel long, each two triangles.
+pub const JOIN_WITHIN: f32 = 1.0;
 
 /// The shade of a mesh's lit side (the shader's `0.5 + 0.5 n·l` at about 40°): the
 /// segments standing in for it take that colour.
@@ -103,6 +108,13 @@ impl Screen {
         }
     }
 
+    /// Where `point` lands on screen, in pixels from the viewport's centre (`y` up);
+    /// `None` behind the eye.
+    pub fn project(&self, point: Vec3) -> Option<Vec2> {
+        let clip = self.view_proj * point.extend(1.0);
+        (clip.w > 0.0).then(|| clip.xy() / clip.w * self.half)
+    }
+
     /// How many pixels `length` world units at `point` span on screen (across the
     /// view; `None` behind the eye).
     pub fn pixels(&self, point: Vec3, length: f32) -> Option<f32> {
@@ -152,6 +164,8 @@ pub struct Split {
     pub bodies: Vec<MeshInstance>,
     /// The segments standing in for the rest.
     pub lines: Vec<SegmentInstance>,
+    /// The scene's segments, their paths' short runs joined (see [`Split::join`]).
+    pub segments: Vec<SegmentInstance>,
 }
 
 impl Split {
@@ -182,6 +196,35 @@ impl Split {
                     (Detail::Hidden, _) => {}
                 }
             }
+        }
+    }
+
+    /// Takes `segments` (replacing those held), joining each run of a path whose points
+    /// after its first lie within [`JOIN_WITHIN`] pixels of that first one on screen
+    /// into one segment, from the run's first point to its last. The skipped points
+    /// then lie within that distance of what is drawn; a point behind the eye is never
+    /// skipped.
+    pub fn join(&mut self, screen: &Screen, segments: &[SegmentInstance]) {
+        self.segments.clear();
+        // the next segment continues `s`'s path: it starts where `s` ends, same style
+        let continues = |s: &SegmentInstance, next: &SegmentInstance| {
+            next[..3] == s[4..7] && next[3] == s[3] && next[8..] == s[8..]
+        };
+        let mut i = 0;
+        while i < segments.len() {
+            let first = screen.project(Vec3::from_slice(&segments[i][..3]));
+            let mut last = i;
+            while let Some(next) = segments.get(last + 1)
+                && continues(&segments[last], next)
+                && let (Some(a), Some(b)) = (first, screen.project(Vec3::from_slice(&next[..3])))
+                && a.distance(b) < JOIN_WITHIN
+            {
+                last += 1;
+            }
+            let mut joined = segments[i];
+            joined[4..7].copy_from_slice(&segments[last][4..7]);
+            self.segments.push(joined);
+            i = last + 1;
         }
     }
 
@@ -336,5 +379,88 @@ mod tests {
             .collect();
         split.build(&screen, &spread, &spread);
         assert_eq!(split.lines.len(), 100 * 3 + 100);
+    }
+
+    /// The distance on screen from `p` to the drawn segment `s`, in pixels.
+    fn off(screen: &Screen, s: &SegmentInstance, p: Vec3) -> f32 {
+        let [a, b, p] = [&s[..3], &s[4..7], &p.to_array()[..]]
+            .map(|q| screen.project(Vec3::from_slice(q)).unwrap());
+        let t = ((p - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+        p.distance(a + (b - a) * t)
+    }
+
+    #[test]
+    fn a_paths_runs_shorter_than_a_pixel_are_joined_within_a_pixel_of_the_path() {
+        let camera = camera();
+        let screen = screen(&camera);
+        let colour = [0.9, 0.2, 0.9];
+        // a wiggly path of 2001 points over a few hundred pixels: 0.2 px a step
+        let points: Vec<Vec3> = (0..=2000)
+            .map(|i| {
+                let t = i as f32 / 2000.0;
+                Vec3::new(8.0 * t - 4.0, (t * 40.0).sin() * 0.3, (t * 7.0).cos())
+            })
+            .collect();
+        let path: Vec<SegmentInstance> = points
+            .windows(2)
+            .map(|w| segment(w[0], w[1], 2.5, colour))
+            .collect();
+        // and after it, a path of a few long segments, and one of another colour
+        let long: Vec<SegmentInstance> = (0..4)
+            .map(|i| {
+                segment(
+                    Vec3::new(i as f32, 2.0, 0.0),
+                    Vec3::new(i as f32 + 1.0, 2.0, 0.0),
+                    2.5,
+                    colour,
+                )
+            })
+            .collect();
+        let other = segment(
+            long[3][4..7].try_into().map(Vec3::from_array).unwrap(),
+            Vec3::new(5.0, 2.1, 0.0),
+            2.5,
+            [0.2; 3],
+        );
+        let mut all = path.clone();
+        all.extend(&long);
+        all.push(other);
+        let mut split = Split::default();
+        split.join(&screen, &all);
+        let joined = &split.segments;
+        // the long ones and the other colour stay as they are, at the end
+        assert_eq!(
+            joined[joined.len() - 5..],
+            [long.as_slice(), &[other]].concat()[..]
+        );
+        let path_joined = &joined[..joined.len() - 5];
+        assert!(
+            path_joined.len() * 3 < path.len(),
+            "{} of {} segments",
+            path_joined.len(),
+            path.len()
+        );
+        // still one path from the first point to the last, each joined segment
+        // starting where the one before ended
+        assert_eq!(path_joined[0][..3], path[0][..3]);
+        assert_eq!(
+            path_joined[path_joined.len() - 1][4..7],
+            path[path.len() - 1][4..7]
+        );
+        for w in path_joined.windows(2) {
+            assert_eq!(w[1][..3], w[0][4..7]);
+            assert_eq!(w[1][3], 2.5);
+        }
+        // and every point left out lies within a pixel of what is drawn
+        let worst = points
+            .iter()
+            .map(|p| {
+                path_joined
+                    .iter()
+                    .map(|s| off(&screen, s, *p))
+                    .fold(f32::INFINITY, f32::min)
+            })
+            .fold(0.0, f32::max);
+        assert!(worst <= JOIN_WITHIN, "a point {worst} px off the path");
     }
 }
