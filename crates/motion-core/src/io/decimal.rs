@@ -104,17 +104,14 @@ pub(super) fn parse_decimal(bytes: &[u8]) -> Option<(f64, usize)> {
     Some((if negative { -magnitude } else { magnitude }, i))
 }
 
-/// The value of the first `len` bytes of `bytes` when they are ASCII digits, at most
-/// 19 of them (below 10^19: exact in a u64), read eight a word; `None` otherwise,
-/// for the caller's general path. The bytes after the first `len` are only looked at.
+/// The ASCII digits `bytes` starts with, when there are 1 to 19 of them (below
+/// 10^19: exact in a u64), read eight a word, and how many there are; `None`
+/// otherwise, for the caller's general path.
 #[inline]
-pub(super) fn parse_digits(bytes: &[u8], len: usize) -> Option<u64> {
-    if len == 0 || len > MAX_DIGITS {
-        return None;
-    }
-    let (mut i, mut value) = (0, 0);
-    take_digits(bytes, &mut i, &mut value);
-    (i == len).then_some(value)
+pub(super) fn parse_integer(bytes: &[u8]) -> Option<(u64, usize)> {
+    let (mut len, mut value) = (0, 0);
+    take_digits(bytes, &mut len, &mut value);
+    (1..=MAX_DIGITS).contains(&len).then_some((value, len))
 }
 
 /// Appends the digits from `bytes[*i]` on to `mantissa` (wrapping past 19), eight
@@ -442,24 +439,19 @@ mod tests {
     #[test]
     fn digit_runs_are_integers() {
         assert_eq!(
-            parse_digits(b"1403636579758555392,1", 19),
-            Some(1_403_636_579_758_555_392)
+            parse_integer(b"1403636579758555392,1"),
+            Some((1_403_636_579_758_555_392, 19))
         );
         assert_eq!(
-            parse_digits(b"9999999999999999999", 19),
-            Some(9_999_999_999_999_999_999)
+            parse_integer(b"9999999999999999999"),
+            Some((9_999_999_999_999_999_999, 19))
         );
-        assert_eq!(parse_digits(b"007 ", 3), Some(7));
-        assert_eq!(parse_digits(b"12345678", 8), Some(12_345_678));
-        // not all digits, more digits than said, too many, none
-        for (text, len) in [
-            ("12.5", 4),
-            ("123", 2),
-            ("+12", 3),
-            ("10000000000000000000", 20),
-            ("", 0),
-        ] {
-            assert_eq!(parse_digits(text.as_bytes(), len), None, "{text}");
+        assert_eq!(parse_integer(b"007 "), Some((7, 3)));
+        assert_eq!(parse_integer(b"12345678"), Some((12_345_678, 8)));
+        assert_eq!(parse_integer(b"12.5"), Some((12, 2)));
+        // no digits, too many
+        for text in ["", "+12", "x", "10000000000000000000"] {
+            assert_eq!(parse_integer(text.as_bytes()), None, "{text}");
         }
     }
 
@@ -467,11 +459,15 @@ mod tests {
         #![proptest_config(ProptestConfig::with_cases(20_000))]
 
         #[test]
-        fn random_digit_runs_match_std(text in "[0-9]{1,19}", tail in "[ ,\n.e0-9]{0,9}") {
+        fn random_digit_runs_match_std(text in "[0-9]{1,19}", tail in "[ ,\n.e]?[ ,\n.e0-9]{0,8}") {
             let bytes = format!("{text}{tail}");
-            let all = bytes.bytes().take_while(u8::is_ascii_digit).count();
-            let expected = (all == text.len()).then(|| text.parse::<u64>().unwrap());
-            prop_assert_eq!(parse_digits(bytes.as_bytes(), text.len()), expected);
+            let len = bytes.bytes().take_while(u8::is_ascii_digit).count();
+            let expected = (len <= 19).then(|| (bytes[..len].parse::<u64>().unwrap(), len));
+            prop_assert_eq!(parse_integer(bytes.as_bytes()), expected);
+            // the same value as the decimal path
+            if let Some((value, len)) = expected {
+                prop_assert_eq!(parse_decimal(&bytes.as_bytes()[..len]), Some((value as f64, len)));
+            }
         }
 
         #[test]

@@ -6,7 +6,7 @@ use std::io::Read;
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
-use super::decimal::{parse_decimal, parse_digits};
+use super::decimal::{parse_decimal, parse_integer};
 use super::time::{TimestampsBuilder, parse_nanoseconds};
 use super::{InputFormat, Renormalised, TimeProblem, TimeUnit, Timestamps, Trajectory, json};
 use crate::error::ParseProblem;
@@ -259,6 +259,9 @@ struct Row {
     starts: [u32; 13],
     /// Byte offset in the line where the first value ends.
     first_end: u32,
+    /// The first value as an integer, when it is one of at most 19 digits and the
+    /// scan was asked for it (EuRoC's nanosecond stamps).
+    stamp: Option<u64>,
     width: usize,
 }
 
@@ -268,6 +271,7 @@ impl Row {
             values: [0.0; 12],
             starts: [0; 13],
             first_end: 0,
+            stamp: None,
             width: 0,
         }
     }
@@ -698,8 +702,9 @@ fn parse_piece(
     // rows before this one have checked poses
     let mut checked = 0;
     let quaternions = matches!(format, InputFormat::Tum | InputFormat::Euroc);
+    let stamps = format == InputFormat::Euroc;
     while at < piece.len() {
-        let added = scan_row(&piece[at..], line_no, &mut row).and_then(|len| {
+        let added = scan_row(&piece[at..], line_no, &mut row, stamps).and_then(|len| {
             if row.width > 0 {
                 let line = &piece[at..at + len];
                 add_row(
@@ -777,7 +782,7 @@ fn check_poses(
                 let line = &piece[start..];
                 let line = &line[..memchr::memchr(b'\n', line).map_or(line.len(), |i| i + 1)];
                 let mut row = Row::new();
-                scan_row(line, line_no, &mut row)?;
+                scan_row(line, line_no, &mut row, false)?;
                 let column = char_column(line, row.starts[4] as usize);
                 return Err(parse_error(line_no, column, problem.into()));
             }
@@ -844,9 +849,8 @@ fn add_row(
         }
         InputFormat::Euroc => {
             let text = row.first(line);
-            // the common stamp (up to 19 digits) read eight digits a word
-            let fast = parse_digits(&line[row.starts[0] as usize..], text.len())
-                .and_then(|ns| i64::try_from(ns).ok());
+            // the common stamp (up to 19 digits), read by the scan
+            let fast = row.stamp.and_then(|ns| i64::try_from(ns).ok());
             let ns = fast
                 .or_else(|| std::str::from_utf8(text).ok().and_then(parse_nanoseconds))
                 .ok_or_else(|| {
@@ -923,7 +927,7 @@ fn make_pose(
 /// The values of a line of text, or `None` for a blank or comment line.
 fn parse_row(line: &str, line_no: usize) -> Result<Option<Row>, MotionError> {
     let mut row = Row::new();
-    scan_row(line.as_bytes(), line_no, &mut row)?;
+    scan_row(line.as_bytes(), line_no, &mut row, false)?;
     Ok((row.width > 0).then_some(row))
 }
 
@@ -933,9 +937,17 @@ fn parse_row(line: &str, line_no: usize) -> Result<Option<Row>, MotionError> {
 /// `fast_float2::parse_partial`, and only a bad field is scanned again, to say what
 /// is wrong with it. Comments are checked as text; a byte that is not fails the
 /// line (and is then reported by the caller, which checks its lines as text).
+/// With `stamp`, a first value of at most 19 digits is read as an integer too
+/// ([`Row::stamp`]), its value the same.
 #[inline]
-fn scan_row(bytes: &[u8], line_no: usize, row: &mut Row) -> Result<usize, MotionError> {
+fn scan_row(
+    bytes: &[u8],
+    line_no: usize,
+    row: &mut Row,
+    stamp: bool,
+) -> Result<usize, MotionError> {
     row.width = 0;
+    row.stamp = None;
     let ends_field = |i: usize| bytes.get(i).is_none_or(|&b| is_separator(b) || b == b'#');
     let mut i = 0;
     while i < bytes.len() {
@@ -957,6 +969,20 @@ fn scan_row(bytes: &[u8], line_no: usize, row: &mut Row) -> Result<usize, Motion
             continue;
         }
         let start = i;
+        let integer = (stamp && row.width == 0)
+            .then(|| parse_integer(&bytes[i..]))
+            .flatten()
+            .filter(|&(_, n)| ends_field(i + n));
+        if let Some((ns, n)) = integer {
+            // what parse_decimal gives an integer below 10^19: one rounding
+            row.values[0] = ns as f64;
+            row.starts[0] = start as u32;
+            i += n;
+            row.first_end = i as u32;
+            row.stamp = Some(ns);
+            row.width = 1;
+            continue;
+        }
         let value = match parse_decimal(&bytes[i..]) {
             Some((v, n)) if v.is_finite() && ends_field(i + n) => {
                 i += n;
