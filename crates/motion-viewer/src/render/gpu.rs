@@ -289,6 +289,8 @@ struct ScenePipelines {
     samples: u32,
     mesh: wgpu::RenderPipeline,
     segment: wgpu::RenderPipeline,
+    /// Segments a pixel wide, as lines.
+    thin: wgpu::RenderPipeline,
 }
 
 impl ScenePipelines {
@@ -361,6 +363,30 @@ impl ScenePipelines {
                 buffers: &[],
             },
             primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: depth.clone(),
+            multisample,
+            fragment: Some(wgpu::FragmentState {
+                module: shader,
+                entry_point: Some("fs_segment"),
+                compilation_options: Default::default(),
+                targets: &target,
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let thin = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("thin segments"),
+            layout: Some(segment_layout),
+            vertex: wgpu::VertexState {
+                module: shader,
+                entry_point: Some("vs_thin"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::LineList,
+                ..Default::default()
+            },
             depth_stencil: depth,
             multisample,
             fragment: Some(wgpu::FragmentState {
@@ -376,6 +402,7 @@ impl ScenePipelines {
             samples,
             mesh: mesh_pipeline,
             segment: segment_pipeline,
+            thin,
         }
     }
 }
@@ -399,6 +426,12 @@ pub struct SceneRenderer {
     counts: DrawCounts,
     /// The scene's triads and bodies, split by detail for each new view.
     segment_data: Vec<SegmentInstance>,
+    /// The split's lines wider than a pixel (drawn as quads) and a pixel wide (drawn
+    /// as lines).
+    wide: Vec<SegmentInstance>,
+    thin_data: Vec<SegmentInstance>,
+    thin: InstanceBuffer,
+    thin_count: u32,
     triad_data: Vec<MeshInstance>,
     body_data: Vec<MeshInstance>,
     split: Split,
@@ -533,6 +566,10 @@ impl SceneRenderer {
             lines: InstanceBuffer::new_storage(device, "detail lines", 4096, &segments_layout),
             counts: DrawCounts::default(),
             segment_data: Vec::new(),
+            wide: Vec::new(),
+            thin_data: Vec::new(),
+            thin: InstanceBuffer::new_storage(device, "thin lines", 4096, &segments_layout),
+            thin_count: 0,
             triad_data: Vec::new(),
             body_data: Vec::new(),
             split: Split::default(),
@@ -627,10 +664,28 @@ impl SceneRenderer {
     fn write_split(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, screen: &Screen) {
         self.split.build(screen, &self.triad_data, &self.body_data);
         self.split.join(screen, &self.segment_data);
+        // lines a pixel wide are drawn as lines: two vertices and one primitive each
+        self.wide.clear();
+        self.thin_data.clear();
+        for line in &self.split.lines {
+            if line[3] <= 1.0 {
+                self.thin_data.push(*line);
+            } else {
+                self.wide.push(*line);
+            }
+        }
         if let Some((triad, body)) = self.highlight {
             self.split.triads.push(triad);
             self.split.bodies.push(body);
         }
+        let thin = self.thin.write(
+            device,
+            queue,
+            bytemuck::cast_slice(&self.thin_data),
+            SEGMENT_STRIDE,
+            0,
+        );
+        self.thin_count = thin;
         self.drawn_counts = DetailCounts {
             triad_meshes: self.triads.write(
                 device,
@@ -649,10 +704,10 @@ impl SceneRenderer {
             lines: self.lines.write(
                 device,
                 queue,
-                bytemuck::cast_slice(&self.split.lines),
+                bytemuck::cast_slice(&self.wide),
                 SEGMENT_STRIDE,
                 0,
-            ),
+            ) + thin,
             segments: self.segments.write(
                 device,
                 queue,
@@ -821,7 +876,7 @@ impl SceneRenderer {
         pass.set_pipeline(&pipelines.segment);
         for (instances, count) in [
             (&self.segments, counts.segments),
-            (&self.lines, counts.lines),
+            (&self.lines, counts.lines - self.thin_count),
         ] {
             if count > 0
                 && let Some(group) = instances.bind_group()
@@ -829,6 +884,14 @@ impl SceneRenderer {
                 pass.set_bind_group(1, group, &[]);
                 pass.draw(0..6 * count, 0..1);
             }
+        }
+        let thin = self.thin_count;
+        if thin > 0
+            && let Some(group) = self.thin.bind_group()
+        {
+            pass.set_pipeline(&pipelines.thin);
+            pass.set_bind_group(1, group, &[]);
+            pass.draw(0..2 * thin, 0..1);
         }
         pass.set_pipeline(&pipelines.mesh);
         for (mesh, instances, count) in [

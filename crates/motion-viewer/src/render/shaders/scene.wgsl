@@ -108,6 +108,17 @@ fn vs_segment(@builtin(vertex_index) index: u32) -> SegmentOut {
     return out;
 }
 
+// A segment a pixel wide as a line primitive: two vertices, segment `index / 2`.
+@vertex
+fn vs_thin(@builtin(vertex_index) index: u32) -> SegmentOut {
+    let segment = segments[index / 2u];
+    var out: SegmentOut;
+    out.colour = segment.colour;
+    let p = select(segment.start.xyz, segment.end.xyz, (index & 1u) == 1u);
+    out.position = frame.view_proj * vec4<f32>(p, 1.0);
+    return out;
+}
+
 @fragment
 fn fs_segment(in: SegmentOut) -> @location(0) vec4<f32> {
     return in.colour;
