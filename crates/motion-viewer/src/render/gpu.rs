@@ -127,14 +127,13 @@ impl InstanceBuffer {
     }
 
     /// Writes as many whole `stride`-byte instances of `bytes` as the device's largest
-    /// buffer holds, with room for `spare` more bytes after them; returns how many.
+    /// buffer holds; returns how many.
     fn write(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         bytes: &[u8],
         stride: u64,
-        spare: u64,
     ) -> u32 {
         let limits = device.limits();
         let limit = match self.storage {
@@ -143,11 +142,10 @@ impl InstanceBuffer {
                 .min(limits.max_storage_buffer_binding_size),
             None => limits.max_buffer_size,
         };
-        let fit = ((limit.saturating_sub(spare)) / stride * stride).min(bytes.len() as u64);
+        let fit = (limit / stride * stride).min(bytes.len() as u64);
         let bytes = &bytes[..fit as usize];
-        let needed = fit + spare;
-        if needed > self.capacity {
-            self.capacity = needed.next_power_of_two().clamp(256, limit);
+        if fit > self.capacity {
+            self.capacity = fit.next_power_of_two().clamp(256, limit);
             let usage = match self.storage {
                 Some(_) => wgpu::BufferUsages::STORAGE,
                 None => wgpu::BufferUsages::VERTEX,
@@ -353,51 +351,43 @@ impl ScenePipelines {
             multiview_mask: None,
             cache: None,
         });
-        let segment_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("segments"),
-            layout: Some(segment_layout),
-            vertex: wgpu::VertexState {
-                module: shader,
-                entry_point: Some("vs_segment"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: depth.clone(),
-            multisample,
-            fragment: Some(wgpu::FragmentState {
-                module: shader,
-                entry_point: Some("fs_segment"),
-                compilation_options: Default::default(),
-                targets: &target,
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        let thin = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("thin segments"),
-            layout: Some(segment_layout),
-            vertex: wgpu::VertexState {
-                module: shader,
-                entry_point: Some("vs_thin"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::LineList,
-                ..Default::default()
-            },
-            depth_stencil: depth,
-            multisample,
-            fragment: Some(wgpu::FragmentState {
-                module: shader,
-                entry_point: Some("fs_segment"),
-                compilation_options: Default::default(),
-                targets: &target,
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        // the segments' two pipelines differ only in how the vertices make primitives
+        let segments = |label, entry_point, topology| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(segment_layout),
+                vertex: wgpu::VertexState {
+                    module: shader,
+                    entry_point: Some(entry_point),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology,
+                    ..Default::default()
+                },
+                depth_stencil: depth.clone(),
+                multisample,
+                fragment: Some(wgpu::FragmentState {
+                    module: shader,
+                    entry_point: Some("fs_segment"),
+                    compilation_options: Default::default(),
+                    targets: &target,
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let segment_pipeline = segments(
+            "segments",
+            "vs_segment",
+            wgpu::PrimitiveTopology::TriangleList,
+        );
+        let thin = segments(
+            "thin segments",
+            "vs_thin",
+            wgpu::PrimitiveTopology::LineList,
+        );
         Self {
             samples,
             mesh: mesh_pipeline,
@@ -683,7 +673,6 @@ impl SceneRenderer {
             queue,
             bytemuck::cast_slice(&self.thin_data),
             SEGMENT_STRIDE,
-            0,
         );
         self.thin_count = thin;
         self.drawn_counts = DetailCounts {
@@ -692,28 +681,24 @@ impl SceneRenderer {
                 queue,
                 bytemuck::cast_slice(&self.split.triads),
                 MESH_STRIDE,
-                0,
             ),
             body_meshes: self.bodies.write(
                 device,
                 queue,
                 bytemuck::cast_slice(&self.split.bodies),
                 MESH_STRIDE,
-                0,
             ),
             lines: self.lines.write(
                 device,
                 queue,
                 bytemuck::cast_slice(&self.wide),
                 SEGMENT_STRIDE,
-                0,
             ) + thin,
             segments: self.segments.write(
                 device,
                 queue,
                 bytemuck::cast_slice(&self.split.segments),
                 SEGMENT_STRIDE,
-                0,
             ),
         };
     }
