@@ -81,29 +81,117 @@ pub(super) fn parse_decimal(bytes: &[u8]) -> Option<(f64, usize)> {
         if j == exponent_start {
             return None;
         }
-        scale += if exponent_negative {
-            -exponent
-        } else {
-            exponent
-        };
+        scale += signed(exponent, exponent_negative);
         i = j;
     }
-    let magnitude = if significant > MAX_DIGITS {
+    let Some(magnitude) = fast_magnitude(mantissa, scale, significant) else {
         return hard(bytes, i);
-    } else if mantissa == 0 {
-        0.0
-    } else if scale == 0 {
-        // one rounding of an integer below 10^19 < 2^64
-        mantissa as f64
-    } else {
-        match eisel_lemire(mantissa, scale) {
-            Some(v) => v,
-            None => return hard(bytes, i),
-        }
     };
-    Some((if negative { -magnitude } else { magnitude }, i))
+    Some((signed(magnitude, negative), i))
 }
 
+/// Bytes from a number's start that [`parse_window`] reads at most.
+const WINDOW: usize = 64;
+
+/// [`parse_decimal`] for the common number, in a window of the 64 bytes from its
+/// start: the same steps with every index known to lie in the window, so that no read
+/// is checked against the input's end, and no path ends in a call whose result goes
+/// through memory (a loop of numbers keeps its position in a register). `None` for
+/// anything it does not decide, which [`parse_decimal`] then reads: where this returns
+/// a number, it is the one [`parse_decimal`] gives, length included.
+#[inline(always)]
+pub(super) fn parse_fast(bytes: &[u8]) -> Option<(f64, usize)> {
+    parse_window(bytes.first_chunk::<WINDOW>()?)
+}
+
+/// [`parse_fast`] in its window, for a number that ends (exponent included) before the
+/// window's last 16 bytes.
+#[inline(always)]
+fn parse_window(w: &[u8; WINDOW]) -> Option<(f64, usize)> {
+    /// Reads stay below this, a word short of the window's end.
+    const LIMIT: usize = WINDOW - 16;
+    let negative = w[0] == b'-';
+    let mut i = usize::from(negative || w[0] == b'+');
+    let mut mantissa: u64 = 0;
+    let integer_start = i;
+    while i < LIMIT && w[i] == b'0' {
+        i += 1;
+    }
+    let mut significant = window_digits(w, &mut i, &mut mantissa)?;
+    let mut digits = i - integer_start;
+    let mut scale: i64 = 0;
+    if w[i] == b'.' {
+        i += 1;
+        let fraction_start = i;
+        if mantissa == 0 {
+            while i < LIMIT && w[i] == b'0' {
+                i += 1;
+            }
+        }
+        significant += window_digits(w, &mut i, &mut mantissa)?;
+        scale = -((i - fraction_start) as i64);
+        digits += i - fraction_start;
+    }
+    if digits == 0 || i >= LIMIT {
+        return None;
+    }
+    if matches!(w[i], b'e' | b'E') {
+        let mut j = i + 1;
+        let exponent_negative = w[j] == b'-';
+        j += usize::from(exponent_negative || w[j] == b'+');
+        let exponent_start = j;
+        let mut exponent: i64 = 0;
+        while j < LIMIT && w[j].is_ascii_digit() {
+            // more digits than any finite double needs: the general path saturates
+            if j - exponent_start == 6 {
+                return None;
+            }
+            exponent = exponent * 10 + i64::from(w[j] - b'0');
+            j += 1;
+        }
+        if j == exponent_start || j >= LIMIT {
+            return None;
+        }
+        scale += signed(exponent, exponent_negative);
+        i = j;
+    }
+    let magnitude = fast_magnitude(mantissa, scale, significant)?;
+    Some((signed(magnitude, negative), i))
+}
+/// [`take_digits`] in a window: `None` when the digits reach its last 16 bytes.
+#[inline(always)]
+fn window_digits(w: &[u8; WINDOW], i: &mut usize, mantissa: &mut u64) -> Option<usize> {
+    let start = *i;
+    loop {
+        if *i >= WINDOW - 16 {
+            return None;
+        }
+        let mut word = [0; 8];
+        word.copy_from_slice(&w[*i..*i + 8]);
+        let n = word_digits(u64::from_le_bytes(word), mantissa);
+        *i += n;
+        if n < 8 {
+            return Some(*i - start);
+        }
+    }
+}
+/// `mantissa` x 10^`scale`, correctly rounded, when the mantissa holds all of the
+/// number's `significant` digits (at most 19) and the fast steps decide it: an
+/// integer by one rounding, anything else by Eisel and Lemire's product. `None` for
+/// the general algorithm.
+#[inline(always)]
+fn fast_magnitude(mantissa: u64, scale: i64, significant: usize) -> Option<f64> {
+    if significant > MAX_DIGITS {
+        None
+    } else if mantissa == 0 {
+        Some(0.0)
+    } else if scale == 0 {
+        // one rounding of an integer below 10^19 < 2^64
+        Some(mantissa as f64)
+    } else {
+        eisel_lemire(mantissa, scale)
+    }
+}
 /// The ASCII digits `bytes` starts with, when there are 1 to 19 of them (below
 /// 10^19: exact in a u64), read eight a word, and how many there are; `None`
 /// otherwise, for the caller's general path.
@@ -119,30 +207,13 @@ pub(super) fn parse_integer(bytes: &[u8]) -> Option<(u64, usize)> {
 /// non-digit of a word in one step too (no branch per digit); how many there were.
 #[inline]
 fn take_digits(bytes: &[u8], i: &mut usize, mantissa: &mut u64) -> usize {
-    /// Powers of ten below 10^8.
-    const SCALE: [u64; 8] = [1, 10, 100, 1_000, 10_000, 100_000, 1_000_000, 10_000_000];
     let start = *i;
     while let Some(chunk) = bytes.get(*i..).and_then(<[u8]>::first_chunk::<8>) {
-        let v = u64::from_le_bytes(*chunk);
-        let others = non_digits(v);
-        if others == 0 {
-            *mantissa = mantissa
-                .wrapping_mul(100_000_000)
-                .wrapping_add(eight_digits(v));
-            *i += 8;
-            continue;
+        let n = word_digits(u64::from_le_bytes(*chunk), mantissa);
+        *i += n;
+        if n < 8 {
+            return *i - start;
         }
-        // the bytes below the lowest non-digit are its digits
-        let n = (others.trailing_zeros() / 8) as usize;
-        if n > 0 {
-            // those digits at the top of a word of '0's
-            let padded = (v << (64 - 8 * n)) | (0x3030_3030_3030_3030 >> (8 * n));
-            *mantissa = mantissa
-                .wrapping_mul(SCALE[n])
-                .wrapping_add(eight_digits(padded));
-            *i += n;
-        }
-        return *i - start;
     }
     // the input's last few bytes
     while let Some(d) = digit(bytes, *i) {
@@ -150,6 +221,32 @@ fn take_digits(bytes: &[u8], i: &mut usize, mantissa: &mut u64) -> usize {
         *i += 1;
     }
     *i - start
+}
+
+/// Appends the digits word `v` starts with (its first byte lowest) to `mantissa`
+/// (wrapping): all eight in one step, or those before its first non-digit in one
+/// step too; how many.
+#[inline(always)]
+fn word_digits(v: u64, mantissa: &mut u64) -> usize {
+    /// Powers of ten below 10^8.
+    const SCALE: [u64; 8] = [1, 10, 100, 1_000, 10_000, 100_000, 1_000_000, 10_000_000];
+    let others = non_digits(v);
+    if others == 0 {
+        *mantissa = mantissa
+            .wrapping_mul(100_000_000)
+            .wrapping_add(eight_digits(v));
+        return 8;
+    }
+    // the bytes below the lowest non-digit are its digits
+    let n = (others.trailing_zeros() / 8) as usize;
+    if n > 0 {
+        // those digits at the top of a word of '0's
+        let padded = (v << (64 - 8 * n)) | (0x3030_3030_3030_3030 >> (8 * n));
+        *mantissa = mantissa
+            .wrapping_mul(SCALE[n])
+            .wrapping_add(eight_digits(padded));
+    }
+    n
 }
 
 /// The top bit of each byte of `v` that is not an ASCII digit, exact up to and
@@ -268,6 +365,12 @@ fn eisel_lemire(mantissa: u64, scale: i64) -> Option<f64> {
     Some(f64::from_bits(m | (power2 as u64) << 52))
 }
 
+/// `v`, negated when `negative`.
+#[inline(always)]
+fn signed<T: std::ops::Neg<Output = T>>(v: T, negative: bool) -> T {
+    if negative { -v } else { v }
+}
+
 /// The decimal digit at `bytes[i]`, if there is one.
 #[inline]
 fn digit(bytes: &[u8], i: usize) -> Option<u8> {
@@ -289,12 +392,41 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    /// Bit-identical to the standard library, length included.
+    /// Bit-identical to the standard library, length included, on its own and followed
+    /// by more of a line (where the words read run past the number's end); and so is
+    /// the fast path, where it reads the number.
     fn agrees(text: &str) {
-        let (value, len) = parse_decimal(text.as_bytes()).unwrap_or_else(|| panic!("{text}"));
-        assert_eq!(len, text.len(), "{text}");
         let expected: f64 = text.parse().unwrap_or_else(|e| panic!("{text}: {e}"));
-        assert_eq!(value.to_bits(), expected.to_bits(), "{text}");
+        let long = " 0.25 1 2 3 4 5 6 7 8 9 0 1 2 3 4 5 6 7 8 9 0 1 2 3 4 5 6 7 8 9\n";
+        for tail in ["", " 0.25 1 2 3 4 5 6 7\n", ",7\r\n", "\t#x\n", long] {
+            let line = format!("{text}{tail}");
+            let (value, len) = parse_decimal(line.as_bytes()).unwrap_or_else(|| panic!("{line:?}"));
+            assert_eq!(len, text.len(), "{line:?}");
+            assert_eq!(value.to_bits(), expected.to_bits(), "{line:?}");
+            if let Some((value, len)) = parse_fast(line.as_bytes()) {
+                assert_eq!(len, text.len(), "{line:?}");
+                assert_eq!(value.to_bits(), expected.to_bits(), "{line:?}");
+            }
+        }
+    }
+
+    /// What the fast path reads, it reads as [`parse_decimal`] (which the tests above
+    /// hold to the standard library), for the text at the start of a window.
+    fn same_as_decimal(text: &str) -> Result<(), TestCaseError> {
+        let mut window = [b' '; WINDOW];
+        let n = text.len().min(WINDOW);
+        window[..n].copy_from_slice(&text.as_bytes()[..n]);
+        if let Some((value, len)) = parse_fast(&window) {
+            let general = parse_decimal(&window);
+            prop_assert_eq!(Some(len), general.map(|g| g.1), "{:?}", text);
+            prop_assert_eq!(
+                value.to_bits(),
+                general.map_or(0, |g| g.0.to_bits()),
+                "{:?}",
+                text
+            );
+        }
+        Ok(())
     }
 
     #[test]
@@ -344,9 +476,76 @@ mod tests {
             "1e+5",
             "1e-5",
             "7e0000000000000000000000000000001",
+            "1e123456789012345678901234567890",
+            "1e-123456789012345678901234567890",
+            "2.5e999999",
+            "2.5e-999999",
+            // 19 and 20 significant digits, with and without leading zeros, in the
+            // integer, the fraction or across the point
+            "1234567890.123456789",
+            "1234567890.1234567891",
+            "0.1234567890123456789",
+            "0.12345678901234567891",
+            "0.0000000012345678901234567",
+            "0.00000000123456789012345678",
+            "-0.000048321170547184394",
+            "00000000000000001.5",
+            "12345678901234567890.5",
+            "99999999.99999999",
+            "12345678.",
+            // signs and exponents of every shape, the mantissa around 2^53 and 10^22
+            "+.5E+3",
+            "-1.6586058440029662e-6",
+            "1.5e0010",
+            "1.5e-0010",
+            "1.5e+9999",
+            "-9.5e-9999",
+            "9007199254740992e-22",
+            "9007199254740993e-22",
+            "9007199254740992e-23",
+            "4.9406564584124654e-324",
+            "1311868229.5760",
+            "1300000000.001",
+            "0000000000000000.0000000000000000",
         ] {
             agrees(text);
         }
+    }
+
+    #[test]
+    fn common_shapes_take_the_fast_path() {
+        let window = |text: &str| {
+            let mut w = [b' '; WINDOW];
+            w[..text.len()].copy_from_slice(text.as_bytes());
+            w
+        };
+        for (text, value) in [
+            ("0.000987982974839127", 0.000987982974839127),
+            ("-0.000048321170547184394", -0.000048321170547184394),
+            ("1.6586058440029662e-6", 1.6586058440029662e-6),
+            ("1311868229.5760", 1311868229.576),
+            ("-12", -12.0),
+            ("+.5E+3", 500.0),
+        ] {
+            assert_eq!(
+                parse_fast(&window(text)),
+                Some((value, text.len())),
+                "{text}"
+            );
+        }
+        // the rest is left to parse_decimal: more than 19 significant digits, long
+        // exponents, no exponent digits, numbers that reach the window's last 16 bytes,
+        // fewer than 64 bytes
+        for text in [
+            "0.123456789012345678901234",
+            "1e1234567",
+            "1e123456789012345678901234567890",
+            "1e",
+            "0.00000000000000000000000000000000000000000000000001",
+        ] {
+            assert_eq!(parse_fast(&window(text)), None, "{text}");
+        }
+        assert_eq!(parse_fast(b"0.5 1 2 3\n"), None);
     }
 
     #[test]
@@ -395,8 +594,12 @@ mod tests {
 
     #[test]
     fn non_plain_text_is_left_to_the_caller() {
-        for text in ["", "-", "+", ".", "-.", "e5", ".e5", "inf", "NaN", "x1"] {
+        for text in [
+            "", "-", "+", ".", "-.", "e5", ".e5", "inf", "NaN", "x1", "1e", "1e+",
+        ] {
             assert_eq!(parse_decimal(text.as_bytes()), None, "{text}");
+            let line = format!("{text} 1 2 3 4 5 6 7\n");
+            assert_eq!(parse_decimal(line.as_bytes()), None, "{line:?}");
         }
         // a number ends where the plain decimal does
         assert_eq!(parse_decimal(b"1e"), None);
@@ -473,6 +676,13 @@ mod tests {
         #[test]
         fn random_decimals_match_std(text in decimal()) {
             agrees(&text);
+        }
+
+        #[test]
+        fn fast_path_reads_as_parse_decimal(
+            text in "[-+]?[0-9]{0,17}[.]?[0-9]{0,40}([eE][-+]?[0-9]{0,8})?[-+.eE0-9 ,\n\r#x]{0,8}"
+        ) {
+            same_as_decimal(&text)?;
         }
 
         #[test]

@@ -6,7 +6,7 @@ use std::io::Read;
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
-use super::decimal::{parse_decimal, parse_integer};
+use super::decimal::{parse_decimal, parse_fast, parse_integer};
 use super::time::{TimestampsBuilder, parse_nanoseconds};
 use super::{InputFormat, Renormalised, TimeProblem, TimeUnit, Timestamps, Trajectory, json};
 use crate::error::ParseProblem;
@@ -933,9 +933,10 @@ fn parse_row(line: &str, line_no: usize) -> Result<Option<Row>, MotionError> {
 
 /// Reads the values of the line that `bytes` starts with into `row` (none for a
 /// blank or comment line); the line's length with its newline. A plain decimal is found and
-/// parsed in one pass ([`parse_decimal`]); anything else is handed to
-/// `fast_float2::parse_partial`, and only a bad field is scanned again, to say what
-/// is wrong with it. Comments are checked as text; a byte that is not fails the
+/// parsed in one pass, the common one in the loop itself ([`parse_fast`]), any other
+/// by [`other_number`] ([`parse_decimal`], then `fast_float2::parse_partial`; only a
+/// bad field is scanned again, to say what is wrong with it), so that the loop keeps
+/// its position and count in registers. Comments are checked as text; a byte that is not fails the
 /// line (and is then reported by the caller, which checks its lines as text).
 /// With `stamp`, a first value of at most 19 digits is read as an integer too
 /// ([`Row::stamp`]), its value the same.
@@ -946,12 +947,11 @@ fn scan_row(
     row: &mut Row,
     stamp: bool,
 ) -> Result<usize, MotionError> {
-    row.width = 0;
     row.stamp = None;
-    let ends_field = |i: usize| bytes.get(i).is_none_or(|&b| is_separator(b) || b == b'#');
+    // the count and the position stay in registers; the row is only written
+    let mut width = 0;
     let mut i = 0;
-    while i < bytes.len() {
-        let b = bytes[i];
+    while let Some(&b) = bytes.get(i) {
         if b == b'\n' {
             i += 1;
             break;
@@ -961,60 +961,88 @@ fn scan_row(
             continue;
         }
         if b == b'#' {
-            let end = memchr::memchr(b'\n', &bytes[i..]).map_or(bytes.len(), |n| i + n);
-            // text without NUL bytes (the caller then finds where the NUL is)
-            check_no_nul(&bytes[i..end], i)?;
-            text(&bytes[i..end], i)?;
-            i = end;
+            i = skip_comment(bytes, i)?;
             continue;
         }
         let start = i;
-        let integer = (stamp && row.width == 0)
-            .then(|| parse_integer(&bytes[i..]))
-            .flatten()
-            .filter(|&(_, n)| ends_field(i + n));
-        if let Some((ns, n)) = integer {
+        if stamp
+            && width == 0
+            && let Some((ns, n)) =
+                parse_integer(&bytes[i..]).filter(|&(_, n)| ends_field(bytes, i + n))
+        {
             // what parse_decimal gives an integer below 10^19: one rounding
             row.values[0] = ns as f64;
             row.starts[0] = start as u32;
             i += n;
             row.first_end = i as u32;
             row.stamp = Some(ns);
-            row.width = 1;
+            width = 1;
             continue;
         }
-        let value = match parse_decimal(&bytes[i..]) {
-            Some((v, n)) if v.is_finite() && ends_field(i + n) => {
-                i += n;
-                v
-            }
-            _ => match fast_float2::parse_partial::<f64, _>(&bytes[i..]) {
-                Ok((v, n)) if v.is_finite() && ends_field(i + n) => {
-                    i += n;
-                    v
-                }
-                _ => {
-                    while !ends_field(i) {
-                        i += 1;
-                    }
-                    let field = String::from_utf8_lossy(&bytes[start..i]);
-                    parse_number(&field)
-                        .map_err(|p| parse_error(line_no, char_column(bytes, start), p))?
-                }
-            },
+        // the common number in the loop itself, anything else in a function of its own
+        let value;
+        (value, i) = match parse_fast(&bytes[i..]) {
+            Some((v, n)) if v.is_finite() && ends_field(bytes, i + n) => (v, i + n),
+            _ => other_number(bytes, i, line_no)?,
         };
-        if row.width == 0 {
+        if width == 0 {
             row.first_end = i as u32;
         }
-        if row.width < 13 {
-            row.starts[row.width] = start as u32;
+        if width < 13 {
+            row.starts[width] = start as u32;
         }
-        if row.width < 12 {
-            row.values[row.width] = value;
+        if width < 12 {
+            row.values[width] = value;
         }
-        row.width += 1;
+        width += 1;
     }
+    row.width = width;
     Ok(i)
+}
+
+/// Whether a field ending at `bytes[i]` ends there: at a separator, a comment or the
+/// input's end.
+#[inline]
+fn ends_field(bytes: &[u8], i: usize) -> bool {
+    bytes.get(i).is_none_or(|&b| is_separator(b) || b == b'#')
+}
+
+/// The end of the comment at `bytes[i]` (its newline, or the input's end), checked to be
+/// text without NUL bytes (the caller then finds where the NUL is).
+#[cold]
+fn skip_comment(bytes: &[u8], i: usize) -> Result<usize, MotionError> {
+    let end = memchr::memchr(b'\n', &bytes[i..]).map_or(bytes.len(), |n| i + n);
+    check_no_nul(&bytes[i..end], i)?;
+    text(&bytes[i..end], i)?;
+    Ok(end)
+}
+
+/// The value and end of the field at `bytes[i]` that [`parse_fast`] does not read: a
+/// plain decimal that [`parse_decimal`] reads (more than 19 digits, a long exponent,
+/// near the input's end), else a number that fast_float2 reads whole, else what is
+/// wrong with it, at its line and column.
+#[cold]
+#[inline(never)]
+fn other_number(bytes: &[u8], i: usize, line_no: usize) -> Result<(f64, usize), MotionError> {
+    if let Some((v, n)) = parse_decimal(&bytes[i..])
+        && v.is_finite()
+        && ends_field(bytes, i + n)
+    {
+        return Ok((v, i + n));
+    }
+    match fast_float2::parse_partial::<f64, _>(&bytes[i..]) {
+        Ok((v, n)) if v.is_finite() && ends_field(bytes, i + n) => Ok((v, i + n)),
+        _ => {
+            let mut end = i;
+            while !ends_field(bytes, end) {
+                end += 1;
+            }
+            let field = String::from_utf8_lossy(&bytes[i..end]);
+            let value =
+                parse_number(&field).map_err(|p| parse_error(line_no, char_column(bytes, i), p))?;
+            Ok((value, end))
+        }
+    }
 }
 
 /// `#timestamp,...` or `#timestamp [ns],...`: EuRoC's header (TUM's `# timestamp tx ..`
@@ -1236,6 +1264,52 @@ mod tests {
             e.starts_with(&format!("line {}, column ", k - 5 + 2)),
             "{e}"
         );
+    }
+
+    #[test]
+    fn pieces_join_their_rows_and_time_texts_in_order() {
+        // many pieces, comment and blank lines closed up between them, some lines
+        // ending in CRLF: every row keeps its own time text, line and values
+        let mut text = String::new();
+        let mut expected = Vec::new();
+        let mut line = 0;
+        while text.len() < 3 * PIECE + 1000 {
+            line += 1;
+            if line % 97 == 0 {
+                text.push_str("# a comment 1 2 3\n");
+            } else if line % 101 == 0 {
+                text.push_str(" \r\n");
+            } else {
+                let time = format!(
+                    "{}.{:0w$}",
+                    1_311_868_229 + line,
+                    line % 1000,
+                    w = 1 + line % 5
+                );
+                let end = if line % 7 == 0 { "\r\n" } else { "\n" };
+                text.push_str(&format!("{time} {line} -2.5e-3 3 0 0 0 1{end}"));
+                expected.push((time, line));
+            }
+        }
+        for read in [
+            parse_poses(text.as_bytes(), None).unwrap(),
+            read_poses(
+                std::io::BufReader::with_capacity(777, text.as_bytes()),
+                None,
+            )
+            .unwrap(),
+        ] {
+            let times = read.timestamps.as_ref().unwrap();
+            assert_eq!(times.len(), expected.len());
+            for (k, (time, line)) in expected.iter().enumerate() {
+                assert_eq!(times.text(k), time);
+                assert_eq!(read.line_of(k), Some(*line));
+                assert_eq!(
+                    read.poses[k].translation().as_slice(),
+                    &[*line as f64, -2.5e-3, 3.0]
+                );
+            }
+        }
     }
 
     const EUROC_HEAD: &str = "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], q_RS_z [], v_RS_R_x [m s^-1]\n";
