@@ -14,7 +14,7 @@ use crate::cli::Args;
 use crate::error::{GpuProblem, ViewerError};
 use crate::input::load::load_path;
 use crate::layers::MotionKind;
-use crate::render::gpu::supported_samples;
+use crate::render::gpu::{DEPTH_FORMAT, SCENE_FORMAT, read_texture, supported_samples};
 use crate::render::scene::MeshInstance;
 use crate::render::{DetailCounts, OrbitCamera, SceneData, SceneRenderer, UpAxis};
 
@@ -140,6 +140,105 @@ impl Headless {
         highlight: Option<(MeshInstance, MeshInstance)>,
     ) -> Result<RgbaImage, ViewerError> {
         self.draw_as(scene, camera, size, highlight, false)
+    }
+
+    /// Draws a frame of one sample as eframe's window does: straight into a pass with a
+    /// depth buffer, as egui's, through a viewport of `size` pixels at `offset` in a
+    /// target of `target` pixels cleared to `clear` (see
+    /// [`SceneRenderer::prepare_direct`]). Returns the whole target; within the
+    /// viewport it is [`draw_moving`](Self::draw_moving)'s frame.
+    ///
+    /// # Errors
+    /// [`ViewerError`]: the viewport does not fit the target, or the GPU failed.
+    pub fn draw_direct(
+        &mut self,
+        scene: &SceneData,
+        camera: &OrbitCamera,
+        size: [u32; 2],
+        offset: [u32; 2],
+        target: [u32; 2],
+        clear: [u8; 4],
+    ) -> Result<RgbaImage, ViewerError> {
+        if offset[0] + size[0] > target[0]
+            || offset[1] + size[1] > target[1]
+            || target[0] > self.max_size
+            || target[1] > self.max_size
+        {
+            return Err(GpuProblem::TooLarge {
+                width: target[0],
+                height: target[1],
+                max: self.max_size,
+            }
+            .into());
+        }
+        self.renderer.upload(&self.device, &self.queue, scene);
+        self.renderer.set_highlight(&self.queue, None);
+        self.renderer
+            .prepare_direct(&self.device, &self.queue, camera, size, SCENE_FORMAT);
+        let texture = |format, usage| {
+            self.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("egui's pass, as the window's"),
+                size: wgpu::Extent3d {
+                    width: target[0],
+                    height: target[1],
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let colour = texture(
+            SCENE_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        );
+        let depth = texture(DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        let (colour_view, depth_view) = (
+            colour.create_view(&Default::default()),
+            depth.create_view(&Default::default()),
+        );
+        let [r, g, b, a] = clear.map(|c| f64::from(c) / 255.0);
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("egui's pass, as the window's"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &colour_view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &depth_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            // as egui_wgpu sets them for a paint callback
+            pass.set_viewport(
+                offset[0] as f32,
+                offset[1] as f32,
+                size[0] as f32,
+                size[1] as f32,
+                0.0,
+                1.0,
+            );
+            pass.set_scissor_rect(offset[0], offset[1], size[0], size[1]);
+            self.renderer.paint(&mut pass);
+        }
+        Ok(read_texture(&self.device, &self.queue, encoder, &colour)?)
     }
 
     fn draw_as(

@@ -42,6 +42,10 @@ impl eframe::App for ViewerApp {
     }
 }
 
+/// The bits of the depth buffer of egui's pass: a `Depth32Float` one, the format of
+/// the 3D view's own (`render::gpu::DEPTH_FORMAT`).
+const EGUI_DEPTH_BITS: u8 = 32;
+
 /// Opens the window.
 ///
 /// # Errors
@@ -55,8 +59,9 @@ pub fn run_window(args: Args) -> Result<(), ViewerError> {
             .with_min_inner_size([480.0, 320.0])
             .with_drag_and_drop(true),
         renderer: eframe::Renderer::Wgpu,
-        // the 3D view has its own depth buffer and MSAA; egui's pass needs neither
-        depth_buffer: 0,
+        // A depth buffer (Depth32Float) lets the 3D view draw its frames of one sample
+        // into egui's pass (see render::callback); its MSAA frames have their own.
+        depth_buffer: EGUI_DEPTH_BITS,
         multisampling: 0,
         // an explicit --size wins over the saved window geometry
         persist_window: args.size.is_none(),
@@ -67,6 +72,12 @@ pub fn run_window(args: Args) -> Result<(), ViewerError> {
         options,
         Box::new(move |cc| {
             let mut app = ViewerApp::new(cc, &args);
+            if let Some(render_state) = &cc.wgpu_render_state {
+                crate::render::callback::set_egui_depth(
+                    render_state,
+                    egui_wgpu::depth_format_from_bits(EGUI_DEPTH_BITS, 0),
+                );
+            }
             // eframe clears the window to the panel's colour (egui_kittest clears to
             // transparent, so its harness keeps the panel's own background)
             app.panel_on_clear = true;

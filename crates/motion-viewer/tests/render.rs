@@ -304,6 +304,50 @@ fn a_moving_camera_draws_one_sample_and_the_next_still_frame_four_again() {
     assert!(stopped == still, "the still frame after moving differs");
 }
 
+#[test]
+fn a_frame_drawn_into_egui_s_pass_is_the_moving_frame_where_the_view_is() {
+    // the window draws frames of one sample straight into egui's pass, through the
+    // view's viewport; the pixels must be those of the offscreen frame it replaces
+    let mut gpu = gpu();
+    let doc = Document::bundled();
+    let s = settings(&[Layer::Data, Layer::Polygon, Layer::DualQuat]);
+    let scene = scene_of(&doc, &s);
+    let camera = framed_camera(&scene, s.up, SIZE);
+    gpu.forget_scene();
+    let moving = gpu.draw_moving(&scene, &camera, SIZE, None).unwrap();
+    let (offset, target) = ([37, 21], [SIZE[0] + 60, SIZE[1] + 40]);
+    let panel = [200, 10, 30, 255];
+    let window = gpu
+        .draw_direct(&scene, &camera, SIZE, offset, target, panel)
+        .unwrap();
+    let view = image::imageops::crop_imm(&window, offset[0], offset[1], SIZE[0], SIZE[1]);
+    // The same pixels, up to a level of rounding where the viewport's offset changes
+    // how colours are interpolated, and a few where two things meet at one depth.
+    let worst = |a: &image::Rgba<u8>, b: &image::Rgba<u8>| {
+        a.0.iter().zip(b.0).map(|(a, b)| a.abs_diff(b)).max()
+    };
+    let view = view.to_image();
+    let pairs = || view.pixels().zip(moving.pixels());
+    let rounded = pairs().filter(|(a, b)| worst(a, b) == Some(1)).count();
+    let other = pairs().filter(|(a, b)| worst(a, b) > Some(1)).count();
+    assert!(
+        rounded < (SIZE[0] * SIZE[1] / 50) as usize && other <= 10,
+        "{rounded} pixels a level apart, {other} more"
+    );
+    assert!(colours(&moving) > 20, "{} colours drawn", colours(&moving));
+    // nothing is drawn outside the view
+    let inside = |x: u32, y: u32| {
+        (offset[0]..offset[0] + SIZE[0]).contains(&x)
+            && (offset[1]..offset[1] + SIZE[1]).contains(&y)
+    };
+    let outside = window
+        .enumerate_pixels()
+        .filter(|&(x, y, p)| !inside(x, y) && p.0 != panel)
+        .count();
+    assert_eq!(outside, 0, "pixels outside the view were drawn");
+    assert_eq!(gpu.drawn_samples(), Some(1));
+}
+
 fn snapshot(name: &str, image: &image::RgbaImage) {
     image_snapshot_options(
         image,

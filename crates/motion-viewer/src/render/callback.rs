@@ -2,7 +2,8 @@
 //! `CallbackResources` ([`ViewResources`]); the callback itself only carries data:
 //! the camera, the scene (with its version) and the playback highlight. The scene is
 //! rendered with depth into an offscreen texture in `prepare` and composited into
-//! egui's pass in `paint`.
+//! egui's pass in `paint`; in eframe's window, whose pass has a depth buffer, a frame
+//! of one sample (the camera moving, or a dense scene) is drawn in `paint` itself.
 
 use std::sync::Arc;
 
@@ -10,7 +11,7 @@ use egui::epaint::ViewportInPixels;
 use egui_wgpu::{CallbackResources, CallbackTrait, ScreenDescriptor};
 
 use super::camera::OrbitCamera;
-use super::gpu::{DrawCounts, SceneRenderer, supported_samples};
+use super::gpu::{DEPTH_FORMAT, DrawCounts, SceneRenderer, supported_samples};
 use super::scene::{MeshInstance, SceneData};
 
 /// What the 3D view keeps in egui_wgpu's callback resources.
@@ -20,6 +21,10 @@ pub struct ViewResources {
     pub renderer: SceneRenderer,
     /// egui's target format, which the composite pipeline draws into.
     pub target_format: wgpu::TextureFormat,
+    /// The depth buffer of egui's pass, if any. When it is [`DEPTH_FORMAT`], frames of
+    /// one sample are drawn straight into that pass (see
+    /// [`SceneRenderer::prepare_direct`]).
+    pub egui_depth: Option<wgpu::TextureFormat>,
 }
 
 /// Creates the view's GPU objects in the render state's callback resources.
@@ -35,7 +40,22 @@ pub fn install(render_state: &egui_wgpu::RenderState) {
         .insert(ViewResources {
             renderer,
             target_format: render_state.target_format,
+            egui_depth: None,
         });
+}
+
+/// Says that egui's pass has a depth buffer of `depth`, as eframe's window is made
+/// (see `window.rs`): when it is [`DEPTH_FORMAT`], frames of one sample are drawn into
+/// that pass rather than composited. Call after [`install`].
+pub fn set_egui_depth(render_state: &egui_wgpu::RenderState, depth: Option<wgpu::TextureFormat>) {
+    if let Some(view) = render_state
+        .renderer
+        .write()
+        .callback_resources
+        .get_mut::<ViewResources>()
+    {
+        view.egui_depth = depth;
+    }
 }
 
 /// The draw counts of the last upload, when the view's resources exist.
@@ -85,11 +105,15 @@ impl CallbackTrait for SceneCallback {
             return Vec::new();
         }
         let size = [viewport.width_px as u32, viewport.height_px as u32];
-        view.renderer.upload(device, queue, &self.scene);
-        view.renderer.set_highlight(queue, self.highlight);
-        view.renderer
-            .render(device, queue, encoder, &self.camera, size, self.moving);
-        view.renderer.prepare_composite(device, view.target_format);
+        let renderer = &mut view.renderer;
+        renderer.upload(device, queue, &self.scene);
+        renderer.set_highlight(queue, self.highlight);
+        if view.egui_depth == Some(DEPTH_FORMAT) && renderer.frame_samples(self.moving) == 1 {
+            renderer.prepare_direct(device, queue, &self.camera, size, view.target_format);
+        } else {
+            renderer.render(device, queue, encoder, &self.camera, size, self.moving);
+            renderer.prepare_composite(device, view.target_format, view.egui_depth);
+        }
         Vec::new()
     }
 
@@ -100,7 +124,7 @@ impl CallbackTrait for SceneCallback {
         resources: &CallbackResources,
     ) {
         if let Some(view) = resources.get::<ViewResources>() {
-            view.renderer.composite(pass);
+            view.renderer.paint(pass);
         }
     }
 }

@@ -173,27 +173,57 @@ struct Targets {
     composite: Option<wgpu::BindGroup>,
 }
 
-/// What one offscreen frame showed.
+/// What a frame shows: the instance buffers and the frame uniform hold one view.
 #[derive(Debug, Clone, PartialEq)]
-struct Drawn {
+struct View {
     version: Option<u64>,
     camera: OrbitCamera,
     size: [u32; 2],
-    samples: u32,
     highlight: Option<(MeshInstance, MeshInstance)>,
+}
+
+/// What the offscreen texture holds.
+#[derive(Debug, Clone, PartialEq)]
+struct Drawn {
+    view: View,
+    samples: u32,
+}
+
+/// What [`SceneRenderer::paint`] draws into egui's pass.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Paint {
+    /// The offscreen texture, by the composite pipeline of this index.
+    Composite(usize),
+    /// The scene itself, by the direct pipelines of this index.
+    Direct(usize),
+}
+
+/// The scene's pipelines for drawing straight into a pass of egui's target format
+/// with a [`DEPTH_FORMAT`] depth attachment, one sample a pixel, and the fill that
+/// stands in for the offscreen texture's clear.
+struct Direct {
+    format: wgpu::TextureFormat,
+    pipelines: ScenePipelines,
+    fill: wgpu::RenderPipeline,
 }
 
 /// The pipeline that draws the offscreen scene into egui's render pass, for one target
 /// format and scene sample count.
 struct Composite {
     format: wgpu::TextureFormat,
+    depth: Option<wgpu::TextureFormat>,
     samples: u32,
     layout: wgpu::BindGroupLayout,
     pipeline: wgpu::RenderPipeline,
 }
 
 impl Composite {
-    fn new(device: &wgpu::Device, format: wgpu::TextureFormat, samples: u32) -> Self {
+    fn new(
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        depth: Option<wgpu::TextureFormat>,
+        samples: u32,
+    ) -> Self {
         let multisampled = samples > 1;
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("composite"),
@@ -231,7 +261,7 @@ impl Composite {
                 buffers: &[],
             },
             primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
+            depth_stencil: depth.map(behind_everything),
             multisample: wgpu::MultisampleState::default(),
             fragment: Some(wgpu::FragmentState {
                 module: &shader,
@@ -251,6 +281,7 @@ impl Composite {
         });
         Self {
             format,
+            depth,
             samples,
             layout,
             pipeline,
@@ -297,6 +328,7 @@ impl ScenePipelines {
         shader: &wgpu::ShaderModule,
         layout: &wgpu::PipelineLayout,
         segment_layout: &wgpu::PipelineLayout,
+        format: wgpu::TextureFormat,
         samples: u32,
     ) -> Self {
         let depth = Some(wgpu::DepthStencilState {
@@ -310,7 +342,7 @@ impl ScenePipelines {
             count: samples,
             ..Default::default()
         };
-        let target = [Some(wgpu::ColorTargetState::from(SCENE_FORMAT))];
+        let target = [Some(wgpu::ColorTargetState::from(format))];
         let mesh_attributes =
             wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3];
         let mesh_instance_attributes = wgpu::vertex_attr_array![
@@ -397,13 +429,21 @@ impl ScenePipelines {
     }
 }
 
-/// Renders [`SceneData`] with depth into an offscreen texture.
+/// Renders [`SceneData`] with depth: into an offscreen texture that egui's pass
+/// composites, or, for a frame of one sample, straight into egui's pass.
 pub struct SceneRenderer {
     sample_count: u32,
     frame_buffer: wgpu::Buffer,
     frame_bind_group: wgpu::BindGroup,
+    shader: wgpu::ShaderModule,
+    layout: wgpu::PipelineLayout,
+    segment_layout: wgpu::PipelineLayout,
     /// One set per sample count: the supported one, and 1.
     pipelines: Vec<ScenePipelines>,
+    /// Pipelines for drawing into egui's pass, by its target format.
+    direct: Vec<Direct>,
+    /// What the next [`paint`](Self::paint) draws.
+    paint: Option<Paint>,
     /// The sample count of the scene held (see [`samples_for`]).
     samples: u32,
     triad_mesh: GpuMesh,
@@ -429,8 +469,12 @@ pub struct SceneRenderer {
     drawn_counts: DetailCounts,
     /// The playback highlight, always drawn as meshes after the split ones.
     highlight: Option<(MeshInstance, MeshInstance)>,
+    /// The view the instance buffers and the frame uniform hold.
+    written: Option<View>,
     /// What the offscreen texture holds now; an unchanged frame is not drawn again.
     drawn: Option<Drawn>,
+    /// The sample count of the last frame, offscreen or direct.
+    last_samples: Option<u32>,
     version: Option<u64>,
     scene_radius: f32,
     /// The targets drawn into now, and the other sample count's of the same size, kept
@@ -438,7 +482,7 @@ pub struct SceneRenderer {
     targets: Option<Targets>,
     spare_targets: Option<Targets>,
     /// Composite pipelines by target format and sample count, and which one the
-    /// current targets use.
+    /// current targets' bind group was made for.
     composites: Vec<Composite>,
     composite: Option<usize>,
 }
@@ -457,6 +501,59 @@ impl std::fmt::Debug for SceneRenderer {
 /// are then mostly lines a pixel wide (see [`super::lod`]), where 4x MSAA costs a
 /// software rasteriser a third of the frame and shows little.
 pub const DENSE: usize = 5000;
+
+/// The depth state of a draw into a pass with a depth buffer of `format` that neither
+/// tests nor writes depth (as egui's own).
+fn behind_everything(format: wgpu::TextureFormat) -> wgpu::DepthStencilState {
+    wgpu::DepthStencilState {
+        format,
+        depth_write_enabled: Some(false),
+        depth_compare: Some(wgpu::CompareFunction::Always),
+        stencil: wgpu::StencilState::default(),
+        bias: wgpu::DepthBiasState::default(),
+    }
+}
+
+/// The pipeline of [`Direct::fill`]: the background over the viewport, behind
+/// everything (no depth test, no depth written).
+fn fill_pipeline(
+    device: &wgpu::Device,
+    shader: &wgpu::ShaderModule,
+    layout: &wgpu::PipelineLayout,
+    format: wgpu::TextureFormat,
+) -> wgpu::RenderPipeline {
+    let [r, g, b, a] = BACKGROUND;
+    let constants = [
+        ("BACKGROUND_R", r),
+        ("BACKGROUND_G", g),
+        ("BACKGROUND_B", b),
+        ("BACKGROUND_A", a),
+    ];
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("background"),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module: shader,
+            entry_point: Some("vs_fill"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: Some(behind_everything(DEPTH_FORMAT)),
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: shader,
+            entry_point: Some("fs_fill"),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants: &constants,
+                ..Default::default()
+            },
+            targets: &[Some(wgpu::ColorTargetState::from(format))],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
 
 /// The MSAA sample count for a scene of `instances` triads and bodies on an adapter
 /// that supports `supported`: that, or 1 beyond [`DENSE`].
@@ -540,13 +637,20 @@ impl SceneRenderer {
         let pipelines = [sample_count, 1]
             .into_iter()
             .filter(|&n| n == sample_count || sample_count > 1)
-            .map(|n| ScenePipelines::new(device, &shader, &layout, &segment_layout, n))
+            .map(|n| {
+                ScenePipelines::new(device, &shader, &layout, &segment_layout, SCENE_FORMAT, n)
+            })
             .collect();
         Self {
             sample_count,
             frame_buffer,
             frame_bind_group,
+            shader,
+            layout,
+            segment_layout,
             pipelines,
+            direct: Vec::new(),
+            paint: None,
             samples: sample_count,
             triad_mesh: GpuMesh::new(device, &Mesh::triad(), "triad"),
             body_mesh: GpuMesh::new(device, &Mesh::body(), "body"),
@@ -565,7 +669,9 @@ impl SceneRenderer {
             split: Split::default(),
             drawn_counts: DetailCounts::default(),
             highlight: None,
+            written: None,
             drawn: None,
+            last_samples: None,
             version: None,
             scene_radius: 1.0,
             targets: None,
@@ -589,7 +695,14 @@ impl SceneRenderer {
     /// The sample count the last frame was drawn with: [`samples`](Self::samples), or 1
     /// while the camera moves.
     pub fn drawn_samples(&self) -> Option<u32> {
-        self.drawn.as_ref().map(|d| d.samples)
+        self.last_samples
+    }
+
+    /// The sample count of a frame: [`samples`](Self::samples), or 1 while the camera
+    /// is `moving`. A frame of one sample can be drawn straight into egui's pass
+    /// ([`prepare_direct`](Self::prepare_direct)).
+    pub fn frame_samples(&self, moving: bool) -> u32 {
+        if moving { 1 } else { self.samples }
     }
 
     /// What the last upload holds.
@@ -605,6 +718,7 @@ impl SceneRenderer {
     /// Forgets which scene version is on the GPU, so the next upload writes.
     pub fn forget_upload(&mut self) {
         self.version = None;
+        self.written = None;
         self.drawn = None;
     }
 
@@ -770,37 +884,25 @@ impl SceneRenderer {
         });
     }
 
-    /// Encodes the scene pass into `encoder`, drawing into the offscreen target of
-    /// `size` pixels seen by `camera`. Call [`upload`](Self::upload) first. A frame
-    /// like the last one is not drawn again: egui repaints for every hover in the
-    /// panel, and a large scene on a software rasteriser takes long to draw.
-    ///
-    /// While the camera is `moving` the scene is drawn with one sample a pixel: 4x
-    /// MSAA halves a software rasteriser's frame rate, and the frame after the camera
-    /// stops is drawn with it again.
-    pub fn render(
+    /// Writes the instance buffers and the frame uniform for `camera` over a viewport of
+    /// `size` pixels, unless they hold that view already.
+    fn write_view(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        encoder: &mut wgpu::CommandEncoder,
         camera: &OrbitCamera,
         size: [u32; 2],
-        moving: bool,
     ) {
-        let size = [size[0].max(1), size[1].max(1)];
-        let samples = if moving { 1 } else { self.samples };
-        self.ensure_targets(device, size, samples);
-        let drawn = Drawn {
+        let view = View {
             version: self.version,
             camera: *camera,
             size,
-            samples,
             highlight: self.highlight,
         };
-        if self.drawn.as_ref() == Some(&drawn) {
+        if self.written.as_ref() == Some(&view) {
             return;
         }
-        self.drawn = Some(drawn);
+        self.written = Some(view);
         let aspect = size[0] as f32 / size[1] as f32;
         let projection = camera.projection(aspect, self.scene_radius);
         let view_proj = projection * camera.view();
@@ -818,6 +920,44 @@ impl SceneRenderer {
         uniform[20] = size[0] as f32;
         uniform[21] = size[1] as f32;
         queue.write_buffer(&self.frame_buffer, 0, bytemuck::cast_slice(&uniform));
+    }
+
+    /// Encodes the scene pass into `encoder`, drawing into the offscreen target of
+    /// `size` pixels seen by `camera`; [`paint`](Self::paint) then composites it. Call
+    /// [`upload`](Self::upload) first. A frame like the last one is not drawn again:
+    /// egui repaints for every hover in the panel, and a large scene on a software
+    /// rasteriser takes long to draw.
+    ///
+    /// While the camera is `moving` the scene is drawn with one sample a pixel: 4x
+    /// MSAA halves a software rasteriser's frame rate, and the frame after the camera
+    /// stops is drawn with it again.
+    pub fn render(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        camera: &OrbitCamera,
+        size: [u32; 2],
+        moving: bool,
+    ) {
+        let size = [size[0].max(1), size[1].max(1)];
+        let samples = self.frame_samples(moving);
+        self.last_samples = Some(samples);
+        self.ensure_targets(device, size, samples);
+        let drawn = Drawn {
+            view: View {
+                version: self.version,
+                camera: *camera,
+                size,
+                highlight: self.highlight,
+            },
+            samples,
+        };
+        if self.drawn.as_ref() == Some(&drawn) {
+            return;
+        }
+        self.write_view(device, queue, camera, size);
+        self.drawn = Some(drawn);
 
         let Some(targets) = &self.targets else { return };
         let [r, g, b, a] = BACKGROUND;
@@ -847,14 +987,16 @@ impl SceneRenderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
+        if let Some(pipelines) = self.pipelines.iter().find(|p| p.samples == samples) {
+            self.draw_scene(&mut pass, pipelines);
+        }
+    }
+
+    /// Encodes the scene's draws into `pass`: one per kind of thing, the scene's
+    /// segments, those standing in for small meshes, the triad meshes, the body meshes.
+    fn draw_scene(&self, pass: &mut wgpu::RenderPass<'_>, pipelines: &ScenePipelines) {
         pass.set_bind_group(0, &self.frame_bind_group, &[]);
-        // One draw per kind of thing: the scene's segments, those standing in for small
-        // meshes, the triad meshes, the body meshes.
         let counts = self.drawn_counts;
-        let samples = targets.samples;
-        let Some(pipelines) = self.pipelines.iter().find(|p| p.samples == samples) else {
-            return;
-        };
         // Segments are not instanced: each is six vertices of one draw, its data read
         // by vertex index. lavapipe runs its vertex pipeline once per instance, with a
         // call and an allocation each (a third of the main thread's malloc at 10^4).
@@ -893,8 +1035,58 @@ impl SceneRenderer {
         }
     }
 
-    /// Prepares drawing the rendered scene into a pass of `format` (egui's target).
-    pub fn prepare_composite(&mut self, device: &wgpu::Device, format: wgpu::TextureFormat) {
+    /// Prepares [`paint`](Self::paint) to draw the scene seen by `camera` straight into
+    /// egui's pass, over its viewport of `size` pixels: a pass of `format` with a
+    /// [`DEPTH_FORMAT`] depth attachment cleared to 1 and one sample a pixel (eframe's
+    /// window, see `window.rs`). Call [`upload`](Self::upload) first.
+    ///
+    /// This is how a frame of one sample is drawn in the window. The pixels are those
+    /// of [`render`](Self::render) and its composite, without the offscreen texture:
+    /// on a software rasteriser that saves clearing it and copying it, and the wait
+    /// between its pass and egui's, which reads it.
+    pub fn prepare_direct(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        camera: &OrbitCamera,
+        size: [u32; 2],
+        format: wgpu::TextureFormat,
+    ) {
+        let size = [size[0].max(1), size[1].max(1)];
+        self.last_samples = Some(1);
+        self.write_view(device, queue, camera, size);
+        let index = match self.direct.iter().position(|d| d.format == format) {
+            Some(index) => index,
+            None => {
+                let pipelines = ScenePipelines::new(
+                    device,
+                    &self.shader,
+                    &self.layout,
+                    &self.segment_layout,
+                    format,
+                    1,
+                );
+                let fill = fill_pipeline(device, &self.shader, &self.layout, format);
+                self.direct.push(Direct {
+                    format,
+                    pipelines,
+                    fill,
+                });
+                self.direct.len() - 1
+            }
+        };
+        self.paint = Some(Paint::Direct(index));
+    }
+
+    /// Prepares [`paint`](Self::paint) to composite the last [`render`](Self::render)
+    /// into a pass of `format` (egui's target) with a depth buffer of `depth`, if any.
+    pub fn prepare_composite(
+        &mut self,
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        depth: Option<wgpu::TextureFormat>,
+    ) {
+        self.paint = None;
         let Some(targets) = &mut self.targets else {
             return;
         };
@@ -902,12 +1094,12 @@ impl SceneRenderer {
         let index = match self
             .composites
             .iter()
-            .position(|c| c.format == format && c.samples == samples)
+            .position(|c| c.format == format && c.depth == depth && c.samples == samples)
         {
             Some(index) => index,
             None => {
                 self.composites
-                    .push(Composite::new(device, format, samples));
+                    .push(Composite::new(device, format, depth, samples));
                 self.composites.len() - 1
             }
         };
@@ -930,27 +1122,35 @@ impl SceneRenderer {
                 }],
             }));
         }
+        self.paint = Some(Paint::Composite(index));
     }
 
-    /// Draws the rendered scene over the pass's viewport (set by egui to the view's
-    /// rectangle). Call [`prepare_composite`](Self::prepare_composite) first.
-    pub fn composite(&self, pass: &mut wgpu::RenderPass<'_>) {
-        let (
-            Some(composite),
-            Some(Targets {
-                composite: Some(bind_group),
-                ..
-            }),
-        ) = (
-            self.composite.and_then(|i| self.composites.get(i)),
-            &self.targets,
-        )
-        else {
-            return;
-        };
-        pass.set_pipeline(&composite.pipeline);
-        pass.set_bind_group(0, bind_group, &[]);
-        pass.draw(0..3, 0..1);
+    /// Draws the scene over the pass's viewport (set by egui to the view's rectangle),
+    /// as the last [`prepare_composite`](Self::prepare_composite) or
+    /// [`prepare_direct`](Self::prepare_direct) made ready.
+    pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
+        match self.paint {
+            Some(Paint::Direct(index)) => {
+                let direct = &self.direct[index];
+                pass.set_pipeline(&direct.fill);
+                pass.set_bind_group(0, &self.frame_bind_group, &[]);
+                pass.draw(0..3, 0..1);
+                self.draw_scene(pass, &direct.pipelines);
+            }
+            Some(Paint::Composite(index)) => {
+                let Some(Targets {
+                    composite: Some(bind_group),
+                    ..
+                }) = &self.targets
+                else {
+                    return;
+                };
+                pass.set_pipeline(&self.composites[index].pipeline);
+                pass.set_bind_group(0, bind_group, &[]);
+                pass.draw(0..3, 0..1);
+            }
+            None => {}
+        }
     }
 
     /// Reads the last rendered frame back as RGBA rows, top row first.
@@ -963,16 +1163,6 @@ impl SceneRenderer {
         queue: &wgpu::Queue,
     ) -> Result<image::RgbaImage, GpuProblem> {
         let targets = self.targets.as_ref().ok_or(GpuProblem::NothingRendered)?;
-        let [width, height] = targets.size;
-        let unpadded = width as usize * 4;
-        let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT as usize;
-        let padded = unpadded.div_ceil(align) * align;
-        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("readback"),
-            size: (padded * height as usize) as u64,
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
         let mut encoder = device.create_command_encoder(&Default::default());
         if let Some(msaa) = &targets.msaa {
             // an empty pass that resolves the samples into the single-sample texture
@@ -993,50 +1183,74 @@ impl SceneRenderer {
                 multiview_mask: None,
             });
         }
-        encoder.copy_texture_to_buffer(
-            targets.colour.as_image_copy(),
-            wgpu::TexelCopyBufferInfo {
-                buffer: &buffer,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(padded as u32),
-                    rows_per_image: None,
-                },
-            },
-            wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
-        );
-        let submission = queue.submit([encoder.finish()]);
-        let (send, receive) = mpsc::channel();
-        buffer
-            .slice(..)
-            .map_async(wgpu::MapMode::Read, move |r| drop(send.send(r)));
-        device
-            .poll(wgpu::PollType::Wait {
-                submission_index: Some(submission),
-                timeout: Some(READBACK_TIMEOUT),
-            })
-            .map_err(|e| GpuProblem::Wait(e.to_string()))?;
-        receive
-            .recv()
-            .map_err(|e| GpuProblem::Readback(e.to_string()))?
-            .map_err(|e| GpuProblem::Readback(e.to_string()))?;
-        let data = {
-            let view = buffer
-                .slice(..)
-                .get_mapped_range()
-                .map_err(|e| GpuProblem::Readback(e.to_string()))?;
-            view.chunks_exact(padded)
-                .flat_map(|row| &row[..unpadded])
-                .copied()
-                .collect::<Vec<u8>>()
-        };
-        buffer.unmap();
-        image::RgbaImage::from_raw(width, height, data).ok_or(GpuProblem::WrongSize)
+        read_texture(device, queue, encoder, &targets.colour)
     }
+}
+
+/// Reads `texture` (8-bit RGBA, one sample) back as rows, top row first, after the
+/// commands already in `encoder`.
+///
+/// # Errors
+/// [`GpuProblem`]: the GPU failed to hand the texture back.
+pub fn read_texture(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    mut encoder: wgpu::CommandEncoder,
+    texture: &wgpu::Texture,
+) -> Result<image::RgbaImage, GpuProblem> {
+    let (width, height) = (texture.width(), texture.height());
+    let unpadded = width as usize * 4;
+    let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT as usize;
+    let padded = unpadded.div_ceil(align) * align;
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size: (padded * height as usize) as u64,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded as u32),
+                rows_per_image: None,
+            },
+        },
+        wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+    );
+    let submission = queue.submit([encoder.finish()]);
+    let (send, receive) = mpsc::channel();
+    buffer
+        .slice(..)
+        .map_async(wgpu::MapMode::Read, move |r| drop(send.send(r)));
+    device
+        .poll(wgpu::PollType::Wait {
+            submission_index: Some(submission),
+            timeout: Some(READBACK_TIMEOUT),
+        })
+        .map_err(|e| GpuProblem::Wait(e.to_string()))?;
+    receive
+        .recv()
+        .map_err(|e| GpuProblem::Readback(e.to_string()))?
+        .map_err(|e| GpuProblem::Readback(e.to_string()))?;
+    let data = {
+        let view = buffer
+            .slice(..)
+            .get_mapped_range()
+            .map_err(|e| GpuProblem::Readback(e.to_string()))?;
+        view.chunks_exact(padded)
+            .flat_map(|row| &row[..unpadded])
+            .copied()
+            .collect::<Vec<u8>>()
+    };
+    buffer.unmap();
+    image::RgbaImage::from_raw(width, height, data).ok_or(GpuProblem::WrongSize)
 }
 
 #[cfg(test)]

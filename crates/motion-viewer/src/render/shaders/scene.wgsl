@@ -123,3 +123,21 @@ fn vs_thin(@builtin(vertex_index) index: u32) -> SegmentOut {
 fn fs_segment(in: SegmentOut) -> @location(0) vec4<f32> {
     return in.colour;
 }
+
+// The view's background when the scene is drawn straight into egui's pass: one
+// triangle over the viewport, in the colour the offscreen texture is cleared to.
+override BACKGROUND_R: f32 = 0.0;
+override BACKGROUND_G: f32 = 0.0;
+override BACKGROUND_B: f32 = 0.0;
+override BACKGROUND_A: f32 = 1.0;
+
+@vertex
+fn vs_fill(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
+    let uv = vec2<f32>(f32((index << 1u) & 2u), f32(index & 2u));
+    return vec4<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, 1.0, 1.0);
+}
+
+@fragment
+fn fs_fill() -> @location(0) vec4<f32> {
+    return vec4<f32>(BACKGROUND_R, BACKGROUND_G, BACKGROUND_B, BACKGROUND_A);
+}
