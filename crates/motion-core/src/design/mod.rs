@@ -10,7 +10,7 @@ use std::fmt;
 pub use crate::parametrization::Parametrization;
 pub use knots::{KnotPlacement, place_knots};
 pub use params::{chord_lengths, parameters};
-pub use residuals::{Residual, Residuals, Tolerance};
+pub use residuals::{Residual, ResidualSummary, Residuals, Tolerance};
 
 use crate::bspline::basis::MAX_DEGREE;
 use crate::bspline::{self, BSplineCurve, Ends, KnotVector};

@@ -20,6 +20,19 @@ pub struct Tolerance {
     pub rotation_deg: Option<f64>,
 }
 
+/// The maxima and RMS of a fit's residuals: a row of a residual table.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct ResidualSummary {
+    /// Largest translation error.
+    pub max_translation: f64,
+    /// Root mean square translation error.
+    pub rms_translation: f64,
+    /// Largest rotation error in degrees.
+    pub max_rotation_deg: f64,
+    /// Root mean square rotation error in degrees.
+    pub rms_rotation_deg: f64,
+}
+
 /// Per-pose residuals of a fit, with their maxima and RMS.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Residuals {
@@ -79,6 +92,32 @@ impl Residuals {
             self.per_pose.iter().map(|r| r.rotation_deg),
             self.per_pose.len(),
         )
+    }
+
+    /// The four figures at once, for a display that shows them on every frame.
+    ///
+    /// ```
+    /// use motion_core::design::{Residual, Residuals};
+    ///
+    /// let r = Residuals {
+    ///     per_pose: vec![
+    ///         Residual { translation: 3.0, rotation_deg: 1.0 },
+    ///         Residual { translation: 4.0, rotation_deg: 0.0 },
+    ///     ],
+    /// };
+    /// let s = r.summary();
+    /// assert_eq!(s.max_translation, 4.0);
+    /// assert!((s.rms_translation - 12.5f64.sqrt()).abs() < 1e-15);
+    /// assert_eq!(s.max_rotation_deg, 1.0);
+    /// assert!((s.rms_rotation_deg - 0.5f64.sqrt()).abs() < 1e-15);
+    /// ```
+    pub fn summary(&self) -> ResidualSummary {
+        ResidualSummary {
+            max_translation: self.max_translation(),
+            rms_translation: self.rms_translation(),
+            max_rotation_deg: self.max_rotation_deg(),
+            rms_rotation_deg: self.rms_rotation_deg(),
+        }
     }
 
     /// Whether every residual stays within `tolerance`.

@@ -10,7 +10,8 @@ use std::time::{Duration, Instant};
 use glam::Mat4;
 use motion_core::Pose;
 use motion_core::design::{
-    ControlOptions, Design, FitOptions, Mode, Parametrization, Residuals, control_motion, fit,
+    ControlOptions, Design, FitOptions, Mode, Parametrization, ResidualSummary, Residuals,
+    control_motion, fit,
 };
 use motion_core::io::Timestamps;
 
@@ -132,6 +133,8 @@ pub struct MotionResult {
     pub control_poses: Vec<Mat4>,
     /// Residuals at the data (fits).
     pub residuals: Option<Residuals>,
+    /// Their maxima and RMS, for the table shown on every frame.
+    pub residual_summary: Option<ResidualSummary>,
     /// The residuals for plotting: translation and rotation per pose, thinned; `x` is
     /// the pose's seconds since the first with a time axis, else its index.
     pub residual_series: [Vec<[f64; 2]>; 2],
@@ -201,6 +204,7 @@ pub fn compute(
         resolution,
         frames,
         control_poses,
+        residual_summary: residuals.as_ref().map(Residuals::summary),
         residuals,
         residual_series,
         time,

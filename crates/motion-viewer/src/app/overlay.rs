@@ -10,7 +10,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
-use motion_core::design::Residuals;
+use motion_core::design::{ResidualSummary, Residuals};
 use motion_core::io::{SampleTimes, Trajectory};
 use motion_core::{Motion, MotionError};
 
@@ -65,6 +65,8 @@ pub enum OverlayProblem {
 pub struct Comparison {
     /// The errors of the overlay poses within the fit's times, in file order.
     pub residuals: Residuals,
+    /// Their maxima and RMS, for the table shown on every frame.
+    pub summary: ResidualSummary,
     /// Translation and rotation (degrees) error against seconds since the fit's first
     /// time, thinned for plotting.
     pub series: [Vec<[f64; 2]>; 2],
@@ -106,6 +108,7 @@ pub fn compare(
     ]
     .map(|s| s.into_iter().map(|[i, v]| [seconds(i), v]).collect());
     Ok(Comparison {
+        summary: residuals.summary(),
         residuals,
         series,
         dropped: sampled.dropped(),

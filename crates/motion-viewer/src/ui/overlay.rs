@@ -94,7 +94,7 @@ pub fn table_rows(app: &ViewerApp, ui: &mut Ui) {
                 .rect_filled(rect, 3.0, colour32(OVERLAY_COLOUR));
             ui.label(format!("overlay vs {}", kind.name()));
         });
-        super::panel::residual_cells(ui, &c.residuals);
+        super::panel::residual_cells(ui, &c.summary);
     }
 }
 

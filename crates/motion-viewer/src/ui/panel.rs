@@ -479,7 +479,7 @@ fn residuals(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     }
     let rows: Vec<_> = fits
         .iter()
-        .filter_map(|r| r.residuals.as_ref().map(|res| (r.spec.kind, res)))
+        .filter_map(|r| r.residual_summary.map(|s| (r.spec.kind, s)))
         .collect();
     egui::Grid::new("residual table")
         .striped(true)
@@ -531,11 +531,11 @@ fn residuals(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
 }
 
 /// The max and RMS cells of a residual table row, and the row's end.
-pub(super) fn residual_cells(ui: &mut Ui, r: &motion_core::design::Residuals) {
-    ui.label(format!("{:.3e}", r.max_translation()));
-    ui.label(format!("{:.3e}", r.rms_translation()));
-    ui.label(format!("{:.3e}", r.max_rotation_deg()));
-    ui.label(format!("{:.3e}", r.rms_rotation_deg()));
+pub(super) fn residual_cells(ui: &mut Ui, r: &motion_core::design::ResidualSummary) {
+    ui.label(format!("{:.3e}", r.max_translation));
+    ui.label(format!("{:.3e}", r.rms_translation));
+    ui.label(format!("{:.3e}", r.max_rotation_deg));
+    ui.label(format!("{:.3e}", r.rms_rotation_deg));
     ui.end_row();
 }
 
