@@ -456,10 +456,6 @@ pub struct SceneRenderer {
     counts: DrawCounts,
     /// The scene's triads and bodies, split by detail for each new view.
     segment_data: Vec<SegmentInstance>,
-    /// The split's lines wider than a pixel (drawn as quads) and a pixel wide (drawn
-    /// as lines).
-    wide: Vec<SegmentInstance>,
-    thin_data: Vec<SegmentInstance>,
     thin: InstanceBuffer,
     thin_count: u32,
     triad_data: Vec<MeshInstance>,
@@ -660,8 +656,6 @@ impl SceneRenderer {
             lines: InstanceBuffer::new_storage(device, "detail lines", 4096, &segments_layout),
             counts: DrawCounts::default(),
             segment_data: Vec::new(),
-            wide: Vec::new(),
-            thin_data: Vec::new(),
             thin: InstanceBuffer::new_storage(device, "thin lines", 4096, &segments_layout),
             thin_count: 0,
             triad_data: Vec::new(),
@@ -768,16 +762,6 @@ impl SceneRenderer {
     fn write_split(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, screen: &Screen) {
         self.split.build(screen, &self.triad_data, &self.body_data);
         self.split.join(screen, &self.segment_data);
-        // lines a pixel wide are drawn as lines: two vertices and one primitive each
-        self.wide.clear();
-        self.thin_data.clear();
-        for line in &self.split.lines {
-            if line[3] <= 1.0 {
-                self.thin_data.push(*line);
-            } else {
-                self.wide.push(*line);
-            }
-        }
         if let Some((triad, body)) = self.highlight {
             self.split.triads.push(triad);
             self.split.bodies.push(body);
@@ -785,7 +769,7 @@ impl SceneRenderer {
         let thin = self.thin.write(
             device,
             queue,
-            bytemuck::cast_slice(&self.thin_data),
+            bytemuck::cast_slice(&self.split.thin),
             SEGMENT_STRIDE,
         );
         self.thin_count = thin;
@@ -805,7 +789,7 @@ impl SceneRenderer {
             lines: self.lines.write(
                 device,
                 queue,
-                bytemuck::cast_slice(&self.wide),
+                bytemuck::cast_slice(&self.split.lines),
                 SEGMENT_STRIDE,
             ) + thin,
             segments: self.segments.write(

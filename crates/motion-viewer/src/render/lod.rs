@@ -27,6 +27,10 @@ pub const MERGE_WITHIN: f32 = 0.75;
 /// motion of 10^4 frames has segments a fraction of a pixel long, each two triangles.
 pub const JOIN_WITHIN: f32 = 1.0;
 
+/// Width in pixels up to which a segment standing in for a mesh is drawn as a line
+/// primitive (two vertices) rather than a quad (six).
+pub const THIN: f32 = 1.0;
+
 /// The shade of a mesh's lit side (the shader's `0.5 + 0.5 n·l` at about 40°): the
 /// segments standing in for it take that colour.
 const LINE_SHADE: f32 = 0.88;
@@ -162,8 +166,11 @@ pub struct Split {
     pub triads: Vec<MeshInstance>,
     /// Bodies drawn as meshes.
     pub bodies: Vec<MeshInstance>,
-    /// The segments standing in for the rest.
+    /// The segments standing in for the rest: those wider than a pixel (drawn as
+    /// quads), and those a pixel wide (drawn as line primitives, see [`THIN`]).
     pub lines: Vec<SegmentInstance>,
+    /// The segments standing in for the rest that are a pixel wide.
+    pub thin: Vec<SegmentInstance>,
     /// The scene's segments, their paths' short runs joined (see [`Split::join`]).
     pub segments: Vec<SegmentInstance>,
 }
@@ -176,6 +183,7 @@ impl Split {
         self.triads.clear();
         self.bodies.clear();
         self.lines.clear();
+        self.thin.clear();
         for (shape, instances) in [(Shape::Triad, triads), (Shape::Body, bodies)] {
             let mut last: Option<(Vec2, &[f32])> = None;
             for instance in instances {
@@ -228,6 +236,19 @@ impl Split {
         }
     }
 
+    /// How many segments stand in for triads and bodies.
+    pub fn line_count(&self) -> usize {
+        self.lines.len() + self.thin.len()
+    }
+
+    fn push_line(&mut self, line: SegmentInstance) {
+        if line[3] <= THIN {
+            self.thin.push(line);
+        } else {
+            self.lines.push(line);
+        }
+    }
+
     fn push_lines(&mut self, screen: &Screen, model: &Mat4, instance: &MeshInstance, shape: Shape) {
         let origin = model.w_axis.xyz();
         let tint = Vec3::from_slice(&instance[16..19]) * LINE_SHADE;
@@ -236,7 +257,7 @@ impl Split {
             Shape::Body => {
                 let axis = model.x_axis.xyz();
                 let width = px(axis.length() * BODY_WIDTH);
-                self.lines.push(segment(
+                self.push_line(segment(
                     origin + axis * BODY_TAIL,
                     origin + axis * (BODY_TAIL + BODY_LENGTH),
                     width,
@@ -248,7 +269,7 @@ impl Split {
                 for (k, colour) in AXIS_COLOURS.iter().enumerate() {
                     let colour = (Vec3::from_array(*colour) * tint).to_array();
                     let tip = origin + model.col(k).xyz();
-                    self.lines.push(segment(origin, tip, width, colour));
+                    self.push_line(segment(origin, tip, width, colour));
                 }
             }
         }
@@ -341,9 +362,13 @@ mod tests {
         split.build(&screen, &[big, small], &[big, small, behind, aside]);
         assert_eq!((split.triads.len(), split.bodies.len()), (1, 1));
         // three axes of the small triad, one segment for the small body
-        assert_eq!(split.lines.len(), 4);
-        // the body's segment runs tail to nose along its x axis, at least a pixel wide
-        let body = split.lines[3];
+        assert_eq!(split.line_count(), 4);
+        assert!(split.thin.iter().all(|s| s[3] <= THIN));
+        assert!(split.lines.iter().all(|s| s[3] > THIN));
+        // the body's segment runs tail to nose along its x axis, at least a pixel wide;
+        // the triad's start at its origin
+        let all: Vec<_> = split.lines.iter().chain(&split.thin).collect();
+        let body = **all.iter().find(|s| s[0] != 0.0).unwrap();
         assert!((body[0] - BODY_TAIL * 0.01).abs() < 1e-6);
         assert!((body[4] - (BODY_TAIL + BODY_LENGTH) * 0.01).abs() < 1e-6);
         assert!(body[3] >= 1.0);
@@ -361,12 +386,12 @@ mod tests {
             .collect();
         let mut split = Split::default();
         split.build(&screen, &[], &dense);
-        assert_eq!(split.lines.len(), 1);
+        assert_eq!(split.line_count(), 1);
         let mut selected = dense.clone();
         selected[50][16..19].copy_from_slice(&[1.0, 0.5, 0.12]);
         split.build(&screen, &[], &selected);
         // the selected one, and the next plain one after it
-        assert_eq!(split.lines.len(), 3);
+        assert_eq!(split.line_count(), 3);
         // spread out, every one is drawn
         let spread: Vec<MeshInstance> = (0..100)
             .map(|i| {
@@ -378,7 +403,7 @@ mod tests {
             })
             .collect();
         split.build(&screen, &spread, &spread);
-        assert_eq!(split.lines.len(), 100 * 3 + 100);
+        assert_eq!(split.line_count(), 100 * 3 + 100);
     }
 
     /// The distance on screen from `p` to the drawn segment `s`, in pixels.
