@@ -2,7 +2,8 @@
 //! segments (two triangles each) instead of its mesh (18 and 54 triangles). At 10^4
 //! poses the meshes are most of what a software rasteriser (lavapipe) spends a frame
 //! on, and at that size the segments look the same. Anything wholly outside the view
-//! is left out. A path's segments shorter on screen than a pixel are joined.
+//! is left out. A path's points that lie within half a pixel of a straight run on
+//! screen are left out of it.
 
 use glam::{Mat4, Vec2, Vec3, Vec4Swizzles as _};
 
@@ -23,9 +24,10 @@ pub const TRIAD_LINES_BELOW: f32 = 12.0;
 pub const MERGE_WITHIN: f32 = 0.75;
 
 /// Pixels on screen within which the points of a path (segments each starting where
-/// the last ended, of one width and colour) are joined into one segment: a fitted
-/// motion of 10^4 frames has segments a fraction of a pixel long, each two triangles.
-pub const JOIN_WITHIN: f32 = 1.0;
+/// the last ended, of one width and colour) left out lie of the segment drawn in their
+/// place: a fitted motion of 10^4 frames has segments a fraction of a pixel long, each
+/// two triangles, and its smooth stretches need few.
+pub const JOIN_WITHIN: f32 = 0.5;
 
 /// Width in pixels up to which a segment standing in for a mesh is drawn as a line
 /// primitive (two vertices) rather than a quad (six).
@@ -159,6 +161,64 @@ impl Screen {
     }
 }
 
+/// The segments from a point `from` on screen that pass within [`JOIN_WITHIN`] of
+/// every point passed so far: those whose direction lies in the intersection of each
+/// point's wedge (half-angle `asin(JOIN_WITHIN / distance)`) and that reach as far as
+/// the farthest, so that each point's nearest place on the segment lies on it.
+#[derive(Debug, Clone, Copy)]
+struct Sleeve {
+    from: Vec2,
+    /// The direction the angles are measured from: to the first point beyond
+    /// [`JOIN_WITHIN`] (points nearer than that are near `from` itself).
+    reference: Option<Vec2>,
+    /// The wedges' intersection, radians from `reference`.
+    low: f32,
+    high: f32,
+    /// The distance of the farthest point beyond [`JOIN_WITHIN`].
+    reach: f32,
+}
+
+impl Sleeve {
+    fn new(from: Vec2) -> Self {
+        Self {
+            from,
+            reference: None,
+            low: -std::f32::consts::PI,
+            high: std::f32::consts::PI,
+            reach: 0.0,
+        }
+    }
+
+    fn angle(reference: Vec2, v: Vec2) -> f32 {
+        reference.perp_dot(v).atan2(reference.dot(v))
+    }
+
+    /// Adds a point the segment must pass within [`JOIN_WITHIN`] of.
+    fn pass(&mut self, point: Vec2) {
+        let v = point - self.from;
+        let distance = v.length();
+        if distance <= JOIN_WITHIN {
+            return;
+        }
+        self.reach = self.reach.max(distance);
+        let reference = *self.reference.get_or_insert(v / distance);
+        let angle = Self::angle(reference, v);
+        let half = (JOIN_WITHIN / distance).asin();
+        self.low = self.low.max(angle - half);
+        self.high = self.high.min(angle + half);
+    }
+
+    /// Whether the segment from `from` to `to` passes every point passed.
+    fn admits(&self, to: Vec2) -> bool {
+        let Some(reference) = self.reference else {
+            return true;
+        };
+        let v = to - self.from;
+        let angle = Self::angle(reference, v);
+        v.length() >= self.reach && self.low <= angle && angle <= self.high
+    }
+}
+
 /// Instances split by detail, rebuilt when the camera or the scene changes.
 #[derive(Debug, Clone, Default)]
 pub struct Split {
@@ -207,27 +267,36 @@ impl Split {
         }
     }
 
-    /// Takes `segments` (replacing those held), joining each run of a path whose points
-    /// after its first lie within [`JOIN_WITHIN`] pixels of that first one on screen
-    /// into one segment, from the run's first point to its last. The skipped points
-    /// then lie within that distance of what is drawn; a point behind the eye is never
-    /// skipped.
+    /// Takes `segments` (replacing those held), joining each run of a path into one
+    /// segment, from the run's first point to its last, while every point between lies
+    /// within [`JOIN_WITHIN`] pixels of that segment on screen (a greedy sleeve: the
+    /// directions from the run's first point that pass that close to each point between
+    /// narrow as the run grows). A point behind the eye is never skipped.
     pub fn join(&mut self, screen: &Screen, segments: &[SegmentInstance]) {
         self.segments.clear();
         // the next segment continues `s`'s path: it starts where `s` ends, same style
         let continues = |s: &SegmentInstance, next: &SegmentInstance| {
             next[..3] == s[4..7] && next[3] == s[3] && next[8..] == s[8..]
         };
+        let end = |s: &SegmentInstance| screen.project(Vec3::from_slice(&s[4..7]));
         let mut i = 0;
         while i < segments.len() {
-            let first = screen.project(Vec3::from_slice(&segments[i][..3]));
             let mut last = i;
-            while let Some(next) = segments.get(last + 1)
-                && continues(&segments[last], next)
-                && let (Some(a), Some(b)) = (first, screen.project(Vec3::from_slice(&next[..3])))
-                && a.distance(b) < JOIN_WITHIN
-            {
-                last += 1;
+            if let Some(first) = screen.project(Vec3::from_slice(&segments[i][..3])) {
+                let mut sleeve = Sleeve::new(first);
+                let mut passed = end(&segments[i]);
+                while let Some(next) = segments.get(last + 1)
+                    && continues(&segments[last], next)
+                    && let Some(point) = passed
+                    && let Some(to) = end(next)
+                {
+                    sleeve.pass(point);
+                    if !sleeve.admits(to) {
+                        break;
+                    }
+                    last += 1;
+                    passed = Some(to);
+                }
             }
             let mut joined = segments[i];
             joined[4..7].copy_from_slice(&segments[last][4..7]);
@@ -236,7 +305,7 @@ impl Split {
         }
     }
 
-    /// How many segments stand in for triads and bodies.
+    /// How many segments stand in for triads and bodies (wide and thin).
     pub fn line_count(&self) -> usize {
         self.lines.len() + self.thin.len()
     }
@@ -415,7 +484,7 @@ mod tests {
     }
 
     #[test]
-    fn a_paths_runs_shorter_than_a_pixel_are_joined_within_a_pixel_of_the_path() {
+    fn a_paths_points_are_left_out_only_within_half_a_pixel_of_what_is_drawn() {
         let camera = camera();
         let screen = screen(&camera);
         let colour = [0.9, 0.2, 0.9];
@@ -430,16 +499,10 @@ mod tests {
             .windows(2)
             .map(|w| segment(w[0], w[1], 2.5, colour))
             .collect();
-        // and after it, a path of a few long segments, and one of another colour
+        // and after it, a zigzag of a few long segments, and one of another colour
+        let zig = |i: usize| Vec3::new(i as f32, 2.0 + 0.5 * (i % 2) as f32, 0.0);
         let long: Vec<SegmentInstance> = (0..4)
-            .map(|i| {
-                segment(
-                    Vec3::new(i as f32, 2.0, 0.0),
-                    Vec3::new(i as f32 + 1.0, 2.0, 0.0),
-                    2.5,
-                    colour,
-                )
-            })
+            .map(|i| segment(zig(i), zig(i + 1), 2.5, colour))
             .collect();
         let other = segment(
             long[3][4..7].try_into().map(Vec3::from_array).unwrap(),
@@ -460,7 +523,7 @@ mod tests {
         );
         let path_joined = &joined[..joined.len() - 5];
         assert!(
-            path_joined.len() * 3 < path.len(),
+            path_joined.len() * 10 < path.len(),
             "{} of {} segments",
             path_joined.len(),
             path.len()
@@ -486,6 +549,43 @@ mod tests {
                     .fold(f32::INFINITY, f32::min)
             })
             .fold(0.0, f32::max);
-        assert!(worst <= JOIN_WITHIN, "a point {worst} px off the path");
+        assert!(
+            worst <= JOIN_WITHIN * 1.001,
+            "a point {worst} px off the path"
+        );
+        // a straight path is one segment, however many points it has
+        let straight: Vec<SegmentInstance> = (0..50)
+            .map(|i| {
+                let at = |i: usize| Vec3::new(-2.0 + 0.08 * i as f32, 0.5, 0.0);
+                segment(at(i), at(i + 1), 2.5, colour)
+            })
+            .collect();
+        split.join(&screen, &straight);
+        assert_eq!(split.segments.len(), 1);
+        assert_eq!(split.segments[0][..3], straight[0][..3]);
+        assert_eq!(split.segments[0][4..7], straight[49][4..7]);
+    }
+
+    #[test]
+    fn a_path_turning_back_is_not_joined_past_its_turn() {
+        // out and back along one line: the far point must stay, though every point
+        // lies on the line through the first and the last
+        let camera = camera();
+        let screen = screen(&camera);
+        let at = |x: f32| Vec3::new(x, 0.0, 0.0);
+        let xs = [0.0, 0.5, 1.0, 1.5, 1.0, 0.5];
+        let path: Vec<SegmentInstance> = xs
+            .windows(2)
+            .map(|w| segment(at(w[0]), at(w[1]), 2.0, [1.0; 3]))
+            .collect();
+        let mut split = Split::default();
+        split.join(&screen, &path);
+        let far = at(1.5).to_array();
+        assert!(
+            split.segments.iter().any(|s| s[4..7] == far),
+            "{:?}",
+            split.segments
+        );
+        assert_eq!(split.segments.len(), 2);
     }
 }
