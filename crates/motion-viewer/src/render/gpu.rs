@@ -318,7 +318,7 @@ struct ScenePipelines {
     samples: u32,
     mesh: wgpu::RenderPipeline,
     segment: wgpu::RenderPipeline,
-    /// Segments a pixel wide, as lines.
+    /// Segments under `lod::THIN` pixels wide, as lines.
     thin: wgpu::RenderPipeline,
 }
 

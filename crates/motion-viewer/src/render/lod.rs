@@ -29,9 +29,11 @@ pub const MERGE_WITHIN: f32 = 0.75;
 /// two triangles, and its smooth stretches need few.
 pub const JOIN_WITHIN: f32 = 0.5;
 
-/// Width in pixels up to which a segment standing in for a mesh is drawn as a line
-/// primitive (two vertices) rather than a quad (six).
-pub const THIN: f32 = 1.0;
+/// Width in pixels below which a segment standing in for a mesh is drawn as a line
+/// primitive (two vertices, one pixel across) rather than a quad (six vertices). An
+/// unantialiased quad under two pixels wide covers one or two pixels across anyway, and
+/// at fr2_desk's size three quarters of the bodies' segments are that thin.
+pub const THIN: f32 = 2.0;
 
 /// The shade of a mesh's lit side (the shader's `0.5 + 0.5 n·l` at about 40°): the
 /// segments standing in for it take that colour.
@@ -226,10 +228,11 @@ pub struct Split {
     pub triads: Vec<MeshInstance>,
     /// Bodies drawn as meshes.
     pub bodies: Vec<MeshInstance>,
-    /// The segments standing in for the rest: those wider than a pixel (drawn as
-    /// quads), and those a pixel wide (drawn as line primitives, see [`THIN`]).
+    /// The segments standing in for the rest, [`THIN`] pixels wide or more (drawn
+    /// as quads); the thinner ones are in [`thin`](Self::thin).
     pub lines: Vec<SegmentInstance>,
-    /// The segments standing in for the rest that are a pixel wide.
+    /// The segments standing in for the rest under [`THIN`] pixels wide (drawn as line
+    /// primitives).
     pub thin: Vec<SegmentInstance>,
     /// The scene's segments, their paths' short runs joined (see [`Split::join`]).
     pub segments: Vec<SegmentInstance>,
@@ -311,7 +314,7 @@ impl Split {
     }
 
     fn push_line(&mut self, line: SegmentInstance) {
-        if line[3] <= THIN {
+        if line[3] < THIN {
             self.thin.push(line);
         } else {
             self.lines.push(line);
@@ -432,8 +435,8 @@ mod tests {
         assert_eq!((split.triads.len(), split.bodies.len()), (1, 1));
         // three axes of the small triad, one segment for the small body
         assert_eq!(split.line_count(), 4);
-        assert!(split.thin.iter().all(|s| s[3] <= THIN));
-        assert!(split.lines.iter().all(|s| s[3] > THIN));
+        assert!(split.thin.iter().all(|s| s[3] < THIN));
+        assert!(split.lines.iter().all(|s| s[3] >= THIN));
         // the body's segment runs tail to nose along its x axis, at least a pixel wide;
         // the triad's start at its origin
         let all: Vec<_> = split.lines.iter().chain(&split.thin).collect();
