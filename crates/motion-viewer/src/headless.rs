@@ -14,7 +14,9 @@ use crate::cli::Args;
 use crate::error::{GpuProblem, ViewerError};
 use crate::input::load::load_path;
 use crate::layers::MotionKind;
-use crate::render::gpu::{DEPTH_FORMAT, SCENE_FORMAT, read_texture, supported_samples};
+use crate::render::gpu::{
+    DEPTH_FORMAT, SCENE_FORMAT, clearing_pass, read_texture, supported_samples, texture,
+};
 use crate::render::scene::MeshInstance;
 use crate::render::{DetailCounts, OrbitCamera, SceneData, SceneRenderer, UpAxis};
 
@@ -175,27 +177,23 @@ impl Headless {
         self.renderer.set_highlight(&self.queue, None);
         self.renderer
             .prepare_direct(&self.device, &self.queue, camera, size, SCENE_FORMAT);
-        let texture = |format, usage| {
-            self.device.create_texture(&wgpu::TextureDescriptor {
-                label: Some("egui's pass, as the window's"),
-                size: wgpu::Extent3d {
-                    width: target[0],
-                    height: target[1],
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
-            })
-        };
+        let label = "egui's pass, as the window's";
         let colour = texture(
+            &self.device,
+            label,
+            target,
             SCENE_FORMAT,
+            1,
             wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
         );
-        let depth = texture(DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        let depth = texture(
+            &self.device,
+            label,
+            target,
+            DEPTH_FORMAT,
+            1,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        );
         let (colour_view, depth_view) = (
             colour.create_view(&Default::default()),
             depth.create_view(&Default::default()),
@@ -203,29 +201,13 @@ impl Headless {
         let [r, g, b, a] = clear.map(|c| f64::from(c) / 255.0);
         let mut encoder = self.device.create_command_encoder(&Default::default());
         {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("egui's pass, as the window's"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &colour_view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let mut pass = clearing_pass(
+                &mut encoder,
+                label,
+                &colour_view,
+                wgpu::Color { r, g, b, a },
+                &depth_view,
+            );
             // as egui_wgpu sets them for a paint callback
             pass.set_viewport(
                 offset[0] as f32,

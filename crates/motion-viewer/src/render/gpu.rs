@@ -498,6 +498,66 @@ impl std::fmt::Debug for SceneRenderer {
 /// software rasteriser a third of the frame and shows little.
 pub const DENSE: usize = 5000;
 
+/// A 2D texture of `size` pixels, one mip level.
+pub fn texture(
+    device: &wgpu::Device,
+    label: &str,
+    size: [u32; 2],
+    format: wgpu::TextureFormat,
+    samples: u32,
+    usage: wgpu::TextureUsages,
+) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width: size[0],
+            height: size[1],
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: samples,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage,
+        view_formats: &[],
+    })
+}
+
+/// A pass drawing into `colour`, cleared to `clear`, with the depth buffer `depth`
+/// cleared to 1 and not kept: the scene's offscreen pass, and (in
+/// [`Headless::draw_direct`](crate::headless::Headless::draw_direct)) egui's.
+pub fn clearing_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    label: &str,
+    colour: &wgpu::TextureView,
+    clear: wgpu::Color,
+    depth: &wgpu::TextureView,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: colour,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(clear),
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: depth,
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(1.0),
+                store: wgpu::StoreOp::Discard,
+            }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
+
 /// The depth state of a draw into a pass with a depth buffer of `format` that neither
 /// tests nor writes depth (as egui's own).
 fn behind_everything(format: wgpu::TextureFormat) -> wgpu::DepthStencilState {
@@ -814,25 +874,10 @@ impl SceneRenderer {
             std::mem::swap(&mut self.targets, &mut self.spare_targets);
             return;
         }
-        let extent = wgpu::Extent3d {
-            width: size[0],
-            height: size[1],
-            depth_or_array_layers: 1,
-        };
-        let texture = |label, format, samples, usage| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size: extent,
-                mip_level_count: 1,
-                sample_count: samples,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
-            })
-        };
         let colour = texture(
+            device,
             "scene colour",
+            size,
             SCENE_FORMAT,
             1,
             wgpu::TextureUsages::RENDER_ATTACHMENT
@@ -841,7 +886,9 @@ impl SceneRenderer {
         );
         let msaa = (samples > 1).then(|| {
             texture(
+                device,
                 "scene msaa",
+                size,
                 SCENE_FORMAT,
                 samples,
                 wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
@@ -849,7 +896,9 @@ impl SceneRenderer {
             .create_view(&Default::default())
         });
         let depth = texture(
+            device,
             "scene depth",
+            size,
             DEPTH_FORMAT,
             samples,
             wgpu::TextureUsages::RENDER_ATTACHMENT,
@@ -870,22 +919,23 @@ impl SceneRenderer {
 
     /// Writes the instance buffers and the frame uniform for `camera` over a viewport of
     /// `size` pixels, unless they hold that view already.
-    fn write_view(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        camera: &OrbitCamera,
-        size: [u32; 2],
-    ) {
-        let view = View {
+    /// The view `camera` gives of the scene held over a viewport of `size` pixels.
+    fn view(&self, camera: &OrbitCamera, size: [u32; 2]) -> View {
+        View {
             version: self.version,
             camera: *camera,
             size,
             highlight: self.highlight,
-        };
+        }
+    }
+
+    /// Writes the instance buffers and the frame uniform for `view`, unless they hold
+    /// it already.
+    fn write_view(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, view: View) {
         if self.written.as_ref() == Some(&view) {
             return;
         }
+        let (camera, size) = (view.camera, view.size);
         self.written = Some(view);
         let aspect = size[0] as f32 / size[1] as f32;
         let projection = camera.projection(aspect, self.scene_radius);
@@ -928,49 +978,29 @@ impl SceneRenderer {
         let samples = self.frame_samples(moving);
         self.last_samples = Some(samples);
         self.ensure_targets(device, size, samples);
+        let view = self.view(camera, size);
         let drawn = Drawn {
-            view: View {
-                version: self.version,
-                camera: *camera,
-                size,
-                highlight: self.highlight,
-            },
+            view: view.clone(),
             samples,
         };
         if self.drawn.as_ref() == Some(&drawn) {
             return;
         }
-        self.write_view(device, queue, camera, size);
+        self.write_view(device, queue, view);
         self.drawn = Some(drawn);
 
         let Some(targets) = &self.targets else { return };
         let [r, g, b, a] = BACKGROUND;
         // An MSAA frame stays unresolved: the composite averages its samples, and
         // [`read_pixels`](Self::read_pixels) resolves it when asked.
-        let view = targets.msaa.as_ref().unwrap_or(&targets.colour_view);
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("scene"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &targets.depth,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Discard,
-                }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let colour = targets.msaa.as_ref().unwrap_or(&targets.colour_view);
+        let mut pass = clearing_pass(
+            encoder,
+            "scene",
+            colour,
+            wgpu::Color { r, g, b, a },
+            &targets.depth,
+        );
         if let Some(pipelines) = self.pipelines.iter().find(|p| p.samples == samples) {
             self.draw_scene(&mut pass, pipelines);
         }
@@ -1038,7 +1068,7 @@ impl SceneRenderer {
     ) {
         let size = [size[0].max(1), size[1].max(1)];
         self.last_samples = Some(1);
-        self.write_view(device, queue, camera, size);
+        self.write_view(device, queue, self.view(camera, size));
         let index = match self.direct.iter().position(|d| d.format == format) {
             Some(index) => index,
             None => {

@@ -234,7 +234,8 @@ pub struct Split {
     /// The segments standing in for the rest under [`THIN`] pixels wide (drawn as line
     /// primitives).
     pub thin: Vec<SegmentInstance>,
-    /// The scene's segments, their paths' short runs joined (see [`Split::join`]).
+    /// The scene's segments, their paths thinned to the points they need (see
+    /// [`Split::join`]).
     pub segments: Vec<SegmentInstance>,
 }
 
