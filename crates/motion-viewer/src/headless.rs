@@ -15,13 +15,26 @@ use crate::error::{GpuProblem, ViewerError};
 use crate::input::load::load_path;
 use crate::layers::MotionKind;
 use crate::render::gpu::{
-    DEPTH_FORMAT, SCENE_FORMAT, clearing_pass, read_texture, supported_samples, texture,
+    DEPTH_FORMAT, SCENE_FORMAT, Underlay, clearing_pass, read_texture, supported_samples, texture,
 };
 use crate::render::scene::MeshInstance;
 use crate::render::{DetailCounts, OrbitCamera, SceneData, SceneRenderer, UpAxis};
 
 /// The default screenshot size.
 pub const DEFAULT_SIZE: [u32; 2] = [1280, 800];
+
+/// The pass [`Headless::draw_direct`] draws into, as egui's in the window.
+#[derive(Debug, Clone, Copy)]
+pub struct DirectPass {
+    /// Where the view's viewport starts in the target, in pixels.
+    pub offset: [u32; 2],
+    /// The target's size in pixels.
+    pub target: [u32; 2],
+    /// The colour the target is cleared to.
+    pub clear: [u8; 4],
+    /// What the scene is drawn over.
+    pub underlay: Underlay,
+}
 
 /// A GPU device and a scene renderer, with no window.
 #[derive(Debug)]
@@ -68,6 +81,16 @@ impl Headless {
             renderer,
             max_size,
         })
+    }
+
+    /// The device, for tests that draw with egui_wgpu's renderer too.
+    pub fn device(&self) -> &wgpu::Device {
+        &self.device
+    }
+
+    /// The device's queue.
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.queue
     }
 
     /// The MSAA sample count in use.
@@ -145,10 +168,10 @@ impl Headless {
     }
 
     /// Draws a frame of one sample as eframe's window does: straight into a pass with a
-    /// depth buffer, as egui's, through a viewport of `size` pixels at `offset` in a
-    /// target of `target` pixels cleared to `clear` (see
+    /// depth buffer, as egui's (`pass`), through a viewport of `size` pixels (see
     /// [`SceneRenderer::prepare_direct`]). Returns the whole target; within the
-    /// viewport it is [`draw_moving`](Self::draw_moving)'s frame.
+    /// viewport it is [`draw_moving`](Self::draw_moving)'s frame (with
+    /// [`Underlay::Cleared`], when the pass is cleared to the view's background).
     ///
     /// # Errors
     /// [`ViewerError`]: the viewport does not fit the target, or the GPU failed.
@@ -157,10 +180,14 @@ impl Headless {
         scene: &SceneData,
         camera: &OrbitCamera,
         size: [u32; 2],
-        offset: [u32; 2],
-        target: [u32; 2],
-        clear: [u8; 4],
+        pass: DirectPass,
     ) -> Result<RgbaImage, ViewerError> {
+        let DirectPass {
+            offset,
+            target,
+            clear,
+            underlay,
+        } = pass;
         if offset[0] + size[0] > target[0]
             || offset[1] + size[1] > target[1]
             || target[0] > self.max_size
@@ -175,8 +202,14 @@ impl Headless {
         }
         self.renderer.upload(&self.device, &self.queue, scene);
         self.renderer.set_highlight(&self.queue, None);
-        self.renderer
-            .prepare_direct(&self.device, &self.queue, camera, size, SCENE_FORMAT);
+        self.renderer.prepare_direct(
+            &self.device,
+            &self.queue,
+            camera,
+            size,
+            SCENE_FORMAT,
+            underlay,
+        );
         let label = "egui's pass, as the window's";
         let colour = texture(
             &self.device,

@@ -6,6 +6,8 @@ use std::time::Instant;
 use crate::app::{Actions, ViewerApp};
 use crate::cli::Args;
 use crate::error::ViewerError;
+use crate::render::callback::EguiPass;
+use crate::render::scene::BACKGROUND;
 
 impl eframe::App for ViewerApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
@@ -15,26 +17,25 @@ impl eframe::App for ViewerApp {
         let mut actions = Actions::default();
         crate::ui::keys::shortcuts(&ctx, &mut actions);
         let app: &ViewerApp = self;
-        let mut frame = egui::Frame::side_top_panel(ui.style());
-        if self.panel_on_clear {
-            // the window's clear colour is the panel's (see `clear_color`)
-            frame = frame.fill(egui::Color32::TRANSPARENT);
-        }
-        egui::Panel::left("controls")
-            .frame(frame)
+        let panel = egui::Panel::left("controls")
+            .frame(egui::Frame::side_top_panel(ui.style()))
             .resizable(true)
             .default_size(340.0)
             .show(ui, |ui| crate::ui::panel::show(app, ui, &mut actions));
+        // The panel rarely changes while the 3D view does (orbiting, playback): the
+        // painter keeps it in a texture and draws it again only when it changes.
+        egui_wgpu::winit::keep_region(&ctx, panel.response.rect);
         egui::CentralPanel::no_frame().show(ui, |ui| crate::ui::view::show(app, ui, &mut actions));
         crate::ui::view::drop_overlay(&ctx);
         self.end_frame(&ctx, actions, start.elapsed());
     }
 
-    /// The panel's colour: the panel is drawn on it without a background of its own,
-    /// which a software rasteriser would shade pixel by pixel (a quarter of the window)
-    /// every frame. The 3D view covers the rest.
-    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
-        visuals.panel_fill.to_normalized_gamma_f32()
+    /// The 3D view's background: a frame of the view drawn straight into egui's pass
+    /// draws no background of its own, which a software rasteriser would shade pixel
+    /// by pixel (two thirds of the window) every frame. The panel paints its own, and
+    /// the painter keeps the panel in a texture while it stays the same.
+    fn clear_color(&self, _visuals: &egui::Visuals) -> [f32; 4] {
+        BACKGROUND.map(|c| c as f32)
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
@@ -71,16 +72,15 @@ pub fn run_window(args: Args) -> Result<(), ViewerError> {
         "motion-viewer",
         options,
         Box::new(move |cc| {
-            let mut app = ViewerApp::new(cc, &args);
+            let app = ViewerApp::new(cc, &args);
             if let Some(render_state) = &cc.wgpu_render_state {
-                crate::render::callback::set_egui_depth(
-                    render_state,
-                    egui_wgpu::depth_format_from_bits(EGUI_DEPTH_BITS, 0),
-                );
+                let pass = EguiPass {
+                    depth: egui_wgpu::depth_format_from_bits(EGUI_DEPTH_BITS, 0),
+                    // see `clear_color`
+                    cleared_to_background: true,
+                };
+                crate::render::callback::set_egui_pass(render_state, pass);
             }
-            // eframe clears the window to the panel's colour (egui_kittest clears to
-            // transparent, so its harness keeps the panel's own background)
-            app.panel_on_clear = true;
             Ok(Box::new(app))
         }),
     )

@@ -11,9 +11,10 @@ use glam::{Vec2, Vec3};
 use motion_core::Pose;
 use motion_viewer::app::scene::build_scene;
 use motion_viewer::app::state::{Document, Settings};
-use motion_viewer::headless::{Headless, compute_shown, framed_camera};
+use motion_viewer::headless::{DirectPass, Headless, compute_shown, framed_camera};
 use motion_viewer::layers::{Layer, Layers, MotionKind};
-use motion_viewer::render::scene::{highlight, pose_matrix, pose_origin};
+use motion_viewer::render::gpu::{Underlay, clearing_pass, read_texture, texture};
+use motion_viewer::render::scene::{BACKGROUND, highlight, pose_matrix, pose_origin};
 use motion_viewer::render::{OrbitCamera, SceneData, UpAxis};
 
 const SIZE: [u32; 2] = [640, 400];
@@ -317,10 +318,28 @@ fn a_frame_drawn_into_egui_s_pass_is_the_moving_frame_where_the_view_is() {
     let moving = gpu.draw_moving(&scene, &camera, SIZE, None).unwrap();
     let (offset, target) = ([37, 21], [SIZE[0] + 60, SIZE[1] + 40]);
     let panel = [200, 10, 30, 255];
-    let window = gpu
-        .draw_direct(&scene, &camera, SIZE, offset, target, panel)
-        .unwrap();
+    let pass = DirectPass {
+        offset,
+        target,
+        clear: panel,
+        underlay: Underlay::Fill,
+    };
+    let window = gpu.draw_direct(&scene, &camera, SIZE, pass).unwrap();
     let view = image::imageops::crop_imm(&window, offset[0], offset[1], SIZE[0], SIZE[1]);
+    // eframe's window clears its pass to the view's background and draws none: the
+    // same pixels as drawing it
+    let cleared = DirectPass {
+        clear: BACKGROUND.map(|c| (c * 255.0).round() as u8),
+        underlay: Underlay::Cleared,
+        ..pass
+    };
+    let cleared = gpu.draw_direct(&scene, &camera, SIZE, cleared).unwrap();
+    let cleared_view =
+        image::imageops::crop_imm(&cleared, offset[0], offset[1], SIZE[0], SIZE[1]).to_image();
+    assert!(
+        cleared_view == view.to_image(),
+        "the view differs without its fill"
+    );
     // The same pixels, up to a level of rounding where the viewport's offset changes
     // how colours are interpolated, and a few where two things meet at one depth.
     let worst = |a: &image::Rgba<u8>, b: &image::Rgba<u8>| {
@@ -384,4 +403,237 @@ fn snapshots_of_the_main_views() {
         let (image, _, _) = render(&doc, &settings(layers));
         snapshot(name, &image);
     }
+}
+
+/// egui's frame drawn by egui_wgpu's renderer, as is or through a region cache (as
+/// eframe's window draws its side panel, see `window.rs`).
+struct EguiPainter {
+    renderer: egui_wgpu::Renderer,
+    cache: Option<egui_wgpu::RegionCache>,
+}
+
+impl EguiPainter {
+    const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+    const CLEAR: [f32; 4] = [0.09, 0.095, 0.11, 1.0];
+
+    fn new(gpu: &Headless, cached: bool) -> Self {
+        let options = egui_wgpu::RendererOptions {
+            msaa_samples: 1,
+            depth_stencil_format: Some(wgpu::TextureFormat::Depth32Float),
+            ..Default::default()
+        };
+        Self {
+            renderer: egui_wgpu::Renderer::new(gpu.device(), Self::FORMAT, options),
+            cache: cached.then(egui_wgpu::RegionCache::new),
+        }
+    }
+
+    /// Draws one frame; `region` is the one kept, when cached.
+    fn paint(
+        &mut self,
+        gpu: &Headless,
+        output: &EguiFrame,
+        region: egui::Rect,
+    ) -> image::RgbaImage {
+        let (device, queue) = (gpu.device(), gpu.queue());
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: SIZE,
+            pixels_per_point: output.pixels_per_point,
+        };
+        for (id, deltas) in &output.textures.set {
+            for delta in deltas {
+                self.renderer.update_texture(device, queue, *id, delta);
+            }
+        }
+        let plan = self.cache.as_mut().and_then(|cache| {
+            cache.plan(
+                device,
+                &mut self.renderer,
+                region,
+                &output.primitives,
+                &screen,
+                Self::FORMAT,
+                Self::CLEAR,
+                1,
+                !output.textures.set.is_empty(),
+            )
+        });
+        let (jobs, frame_jobs) = match &plan {
+            Some(plan) => (&plan.jobs[..], plan.frame_jobs()),
+            None => (&output.primitives[..], 0..output.primitives.len()),
+        };
+        let mut encoder = device.create_command_encoder(&Default::default());
+        let commands = self
+            .renderer
+            .update_buffers(device, queue, &mut encoder, jobs, &screen);
+        queue.submit(commands);
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
+        let colour = texture(device, "egui", SIZE, Self::FORMAT, 1, usage);
+        let depth = texture(
+            device,
+            "egui depth",
+            SIZE,
+            wgpu::TextureFormat::Depth32Float,
+            1,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        );
+        let depth_view = depth.create_view(&Default::default());
+        if let (Some(plan), Some(cache)) = (&plan, &self.cache) {
+            let depth = Some((&depth_view, wgpu::TextureFormat::Depth32Float));
+            cache.encode(
+                &mut encoder,
+                &self.renderer,
+                plan,
+                &screen,
+                Self::CLEAR,
+                depth,
+            );
+        }
+        {
+            let [r, g, b, a] = Self::CLEAR.map(f64::from);
+            let view = colour.create_view(&Default::default());
+            let pass = clearing_pass(
+                &mut encoder,
+                "egui",
+                &view,
+                wgpu::Color { r, g, b, a },
+                &depth_view,
+            );
+            self.renderer
+                .render_range(&mut pass.forget_lifetime(), jobs, frame_jobs, &screen);
+        }
+        read_texture(device, queue, encoder, &colour).unwrap()
+    }
+
+    fn stats(&self) -> egui_wgpu::RegionCacheStats {
+        self.cache.as_ref().map(|c| c.stats()).unwrap_or_default()
+    }
+}
+
+/// One frame of egui's output, tessellated.
+struct EguiFrame {
+    primitives: Vec<egui::ClippedPrimitive>,
+    textures: egui::TexturesDelta,
+    pixels_per_point: f32,
+}
+
+/// A window of a side panel (text, widgets, a plot) and a rectangle moving across the
+/// rest, at frame `frame`; `label` is one of the panel's lines, `tooltip` one shown
+/// over the panel, `under` a rectangle painted under everything first.
+fn egui_frame(
+    ctx: &egui::Context,
+    frame: usize,
+    label: &str,
+    tooltip: bool,
+    under: bool,
+) -> (EguiFrame, egui::Rect) {
+    let input = egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(
+            egui::Pos2::ZERO,
+            egui::vec2(SIZE[0] as f32, SIZE[1] as f32),
+        )),
+        ..Default::default()
+    };
+    let mut region = egui::Rect::NOTHING;
+    let output = ctx.run_ui(input, |ui| {
+        if under {
+            ui.painter()
+                .rect_filled(ui.max_rect(), 0.0, egui::Color32::from_rgb(90, 20, 20));
+        }
+        let panel = egui::Panel::left("panel")
+            .frame(egui::Frame::side_top_panel(ui.style()))
+            .default_size(220.0)
+            .show(ui, |ui| {
+                ui.heading("Residuals");
+                ui.label(label);
+                let mut on = true;
+                ui.checkbox(&mut on, "Polar decomposition");
+                let _ = ui.button("Frame all");
+                let points: egui_plot::PlotPoints = (0..200)
+                    .map(|i| [i as f64, (i as f64 / 17.0).sin()])
+                    .collect();
+                egui_plot::Plot::new("plot")
+                    .height(120.0)
+                    .show(ui, |plot| plot.line(egui_plot::Line::new("sin", points)));
+            });
+        region = panel.response.rect;
+        egui::CentralPanel::no_frame().show(ui, |ui| {
+            let x = 240.0 + 7.0 * frame as f32;
+            ui.painter().rect_filled(
+                egui::Rect::from_min_size(egui::pos2(x, 100.0), egui::vec2(60.0, 40.0)),
+                4.0,
+                egui::Color32::from_rgb(40, 200, 120),
+            );
+        });
+        if tooltip {
+            egui::Area::new(egui::Id::unique("tooltip"))
+                .fixed_pos(egui::pos2(150.0, 60.0))
+                .show(ui.ctx(), |ui| {
+                    egui::Frame::popup(ui.style()).show(ui, |ui| ui.label("Frame all"))
+                });
+        }
+    });
+    let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
+    let frame = EguiFrame {
+        primitives,
+        textures: output.textures_delta,
+        pixels_per_point: output.pixels_per_point,
+    };
+    (frame, region)
+}
+
+#[test]
+fn a_kept_region_is_drawn_from_its_texture_with_the_same_pixels() {
+    let gpu = gpu();
+    let ctx = egui::Context::default();
+    let (mut plain, mut cached) = (EguiPainter::new(&gpu, false), EguiPainter::new(&gpu, true));
+    // (label, tooltip, painted under) for each frame, and the stats after it: the
+    // region is drawn into the texture once it holds still for a frame, and from it
+    // while it stays the same
+    let frames: [(&str, bool, bool, (u64, u64)); 9] = [
+        ("max 2.589e-15", false, false, (0, 0)), // nothing to compare with yet
+        ("max 2.589e-15", false, false, (0, 1)), // still: drawn into the texture
+        ("max 2.589e-15", false, false, (1, 1)), // from the texture
+        ("max 2.589e-15", true, false, (2, 1)),  // a tooltip over it is drawn after
+        ("max 3.100e-15", false, false, (2, 1)), // changed: drawn as it is
+        ("max 3.100e-15", false, false, (2, 2)),
+        ("max 3.100e-15", false, false, (3, 2)),
+        ("max 3.100e-15", false, true, (3, 2)), // drawn under it first: as it is
+        ("max 3.100e-15", false, false, (4, 2)),
+    ];
+    // the plot's axes take a frame to settle
+    let mut settling = egui::TexturesDelta::default();
+    for _ in 0..2 {
+        let (mut frame, _) = egui_frame(&ctx, 0, frames[0].0, false, false);
+        settling.append(std::mem::take(&mut frame.textures));
+    }
+    let mut moved = 0;
+    let mut last: Option<image::RgbaImage> = None;
+    for (i, (label, tooltip, under, stats)) in frames.into_iter().enumerate() {
+        let (mut frame, region) = egui_frame(&ctx, i, label, tooltip, under);
+        if i == 0 {
+            let newer = std::mem::take(&mut frame.textures);
+            frame.textures = std::mem::take(&mut settling);
+            frame.textures.append(newer);
+        }
+        assert!(region.width() > 100.0, "{region:?}");
+        let expected = plain.paint(&gpu, &frame, region);
+        let drawn = cached.paint(&gpu, &frame, region);
+        let differ = expected
+            .pixels()
+            .zip(drawn.pixels())
+            .filter(|(a, b)| a != b)
+            .count();
+        assert_eq!(differ, 0, "frame {i}: {differ} pixels differ");
+        let s = cached.stats();
+        frame.textures.clear(); // both renderers have them
+        assert_eq!((s.hits, s.misses), stats, "frame {i}");
+        if let Some(last) = &last {
+            moved += usize::from(*last != expected);
+        }
+        last = Some(expected);
+    }
+    // the frames do change (the rectangle moves), and the panel was drawn
+    assert_eq!(moved, frames.len() - 1);
+    assert!(colours(last.as_ref().unwrap()) > 20);
 }

@@ -137,9 +137,6 @@ pub struct ViewerApp {
     has_gpu: bool,
     /// The camera differs from the one the last frame drew: the view is moving.
     camera_moving: bool,
-    /// The window is cleared to the panel's colour, so the panel paints no background
-    /// (set by the window; tests' harnesses clear to transparent).
-    pub(crate) panel_on_clear: bool,
     frame_log: Option<FrameLog>,
     /// The next load keeps the camera (the saved view of the saved last file).
     keep_camera: bool,
@@ -223,7 +220,6 @@ impl ViewerApp {
             wake,
             has_gpu: false,
             camera_moving: false,
-            panel_on_clear: false,
             frame_log: FrameLog::from_env(),
             keep_camera: false,
             title: None,

@@ -11,7 +11,7 @@ use egui::epaint::ViewportInPixels;
 use egui_wgpu::{CallbackResources, CallbackTrait, ScreenDescriptor};
 
 use super::camera::OrbitCamera;
-use super::gpu::{DEPTH_FORMAT, DrawCounts, SceneRenderer, supported_samples};
+use super::gpu::{DEPTH_FORMAT, DrawCounts, SceneRenderer, Underlay, supported_samples};
 use super::scene::{MeshInstance, SceneData};
 
 /// What the 3D view keeps in egui_wgpu's callback resources.
@@ -21,10 +21,21 @@ pub struct ViewResources {
     pub renderer: SceneRenderer,
     /// egui's target format, which the composite pipeline draws into.
     pub target_format: wgpu::TextureFormat,
-    /// The depth buffer of egui's pass, if any. When it is [`DEPTH_FORMAT`], frames of
-    /// one sample are drawn straight into that pass (see
-    /// [`SceneRenderer::prepare_direct`]).
-    pub egui_depth: Option<wgpu::TextureFormat>,
+    /// How egui's pass is made.
+    pub egui_pass: EguiPass,
+}
+
+/// How egui's pass is made: egui_kittest's has no depth buffer and is cleared to
+/// transparent; eframe's window sets its own (see `window.rs` and [`set_egui_pass`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct EguiPass {
+    /// Its depth buffer, if any. When it is [`DEPTH_FORMAT`], frames of one sample are
+    /// drawn straight into the pass (see [`SceneRenderer::prepare_direct`]).
+    pub depth: Option<wgpu::TextureFormat>,
+    /// It is cleared to the view's background and egui draws nothing under the view,
+    /// so a frame drawn straight into it draws no background of its own
+    /// ([`Underlay::Cleared`]).
+    pub cleared_to_background: bool,
 }
 
 /// Creates the view's GPU objects in the render state's callback resources.
@@ -40,21 +51,20 @@ pub fn install(render_state: &egui_wgpu::RenderState) {
         .insert(ViewResources {
             renderer,
             target_format: render_state.target_format,
-            egui_depth: None,
+            egui_pass: EguiPass::default(),
         });
 }
 
-/// Says that egui's pass has a depth buffer of `depth`, as eframe's window is made
-/// (see `window.rs`): when it is [`DEPTH_FORMAT`], frames of one sample are drawn into
-/// that pass rather than composited. Call after [`install`].
-pub fn set_egui_depth(render_state: &egui_wgpu::RenderState, depth: Option<wgpu::TextureFormat>) {
+/// Says how egui's pass is made, as eframe's window makes it (see `window.rs`). Call
+/// after [`install`].
+pub fn set_egui_pass(render_state: &egui_wgpu::RenderState, pass: EguiPass) {
     if let Some(view) = render_state
         .renderer
         .write()
         .callback_resources
         .get_mut::<ViewResources>()
     {
-        view.egui_depth = depth;
+        view.egui_pass = pass;
     }
 }
 
@@ -108,11 +118,18 @@ impl CallbackTrait for SceneCallback {
         let renderer = &mut view.renderer;
         renderer.upload(device, queue, &self.scene);
         renderer.set_highlight(queue, self.highlight);
-        if view.egui_depth == Some(DEPTH_FORMAT) && renderer.frame_samples(self.moving) == 1 {
-            renderer.prepare_direct(device, queue, &self.camera, size, view.target_format);
+        let pass = view.egui_pass;
+        if pass.depth == Some(DEPTH_FORMAT) && renderer.frame_samples(self.moving) == 1 {
+            let underlay = if pass.cleared_to_background {
+                Underlay::Cleared
+            } else {
+                Underlay::Fill
+            };
+            let format = view.target_format;
+            renderer.prepare_direct(device, queue, &self.camera, size, format, underlay);
         } else {
             renderer.render(device, queue, encoder, &self.camera, size, self.moving);
-            renderer.prepare_composite(device, view.target_format, view.egui_depth);
+            renderer.prepare_composite(device, view.target_format, pass.depth);
         }
         Vec::new()
     }

@@ -194,8 +194,21 @@ struct Drawn {
 enum Paint {
     /// The offscreen texture, by the composite pipeline of this index.
     Composite(usize),
-    /// The scene itself, by the direct pipelines of this index.
-    Direct(usize),
+    /// The scene itself, by the direct pipelines of this index, over its background
+    /// when `fill`.
+    Direct { index: usize, fill: bool },
+}
+
+/// What a frame drawn straight into egui's pass ([`SceneRenderer::prepare_direct`])
+/// draws the scene over.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Underlay {
+    /// The view's background, drawn first over whatever the pass holds there.
+    Fill,
+    /// Nothing: the pass was cleared to [`BACKGROUND`] and nothing is drawn in the
+    /// view before the scene (eframe's window, see `window.rs`). On a software
+    /// rasteriser that saves shading every pixel of the view once more.
+    Cleared,
 }
 
 /// The scene's pipelines for drawing straight into a pass of egui's target format
@@ -1065,6 +1078,7 @@ impl SceneRenderer {
         camera: &OrbitCamera,
         size: [u32; 2],
         format: wgpu::TextureFormat,
+        underlay: Underlay,
     ) {
         let size = [size[0].max(1), size[1].max(1)];
         self.last_samples = Some(1);
@@ -1089,7 +1103,10 @@ impl SceneRenderer {
                 self.direct.len() - 1
             }
         };
-        self.paint = Some(Paint::Direct(index));
+        self.paint = Some(Paint::Direct {
+            index,
+            fill: underlay == Underlay::Fill,
+        });
     }
 
     /// Prepares [`paint`](Self::paint) to composite the last [`render`](Self::render)
@@ -1144,11 +1161,13 @@ impl SceneRenderer {
     /// [`prepare_direct`](Self::prepare_direct) made ready.
     pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
         match self.paint {
-            Some(Paint::Direct(index)) => {
+            Some(Paint::Direct { index, fill }) => {
                 let direct = &self.direct[index];
-                pass.set_pipeline(&direct.fill);
-                pass.set_bind_group(0, &self.frame_bind_group, &[]);
-                pass.draw(0..3, 0..1);
+                if fill {
+                    pass.set_pipeline(&direct.fill);
+                    pass.set_bind_group(0, &self.frame_bind_group, &[]);
+                    pass.draw(0..3, 0..1);
+                }
                 self.draw_scene(pass, &direct.pipelines);
             }
             Some(Paint::Composite(index)) => {
