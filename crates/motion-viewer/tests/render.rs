@@ -445,16 +445,19 @@ impl EguiPainter {
                 self.renderer.update_texture(device, queue, *id, delta);
             }
         }
+        let target = egui_wgpu::RegionTarget {
+            format: Self::FORMAT,
+            depth: Some(wgpu::TextureFormat::Depth32Float),
+            msaa_samples: 1,
+        };
         let plan = self.cache.as_mut().and_then(|cache| {
             cache.plan(
                 device,
-                &mut self.renderer,
                 region,
                 &output.primitives,
                 &screen,
-                Self::FORMAT,
+                target,
                 Self::CLEAR,
-                1,
                 !output.textures.set.is_empty(),
             )
         });
@@ -499,8 +502,12 @@ impl EguiPainter {
                 wgpu::Color { r, g, b, a },
                 &depth_view,
             );
+            let mut pass = pass.forget_lifetime();
+            if let (Some(_), Some(cache)) = (&plan, &self.cache) {
+                cache.composite(&mut pass);
+            }
             self.renderer
-                .render_range(&mut pass.forget_lifetime(), jobs, frame_jobs, &screen);
+                .render_range(&mut pass, jobs, frame_jobs, &screen);
         }
         read_texture(device, queue, encoder, &colour).unwrap()
     }
