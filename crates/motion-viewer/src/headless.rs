@@ -188,18 +188,8 @@ impl Headless {
             clear,
             underlay,
         } = pass;
-        if offset[0] + size[0] > target[0]
-            || offset[1] + size[1] > target[1]
-            || target[0] > self.max_size
-            || target[1] > self.max_size
-        {
-            return Err(GpuProblem::TooLarge {
-                width: target[0],
-                height: target[1],
-                max: self.max_size,
-            }
-            .into());
-        }
+        let inside = offset[0] + size[0] <= target[0] && offset[1] + size[1] <= target[1];
+        self.check_size(target, inside)?;
         self.renderer.upload(&self.device, &self.queue, scene);
         self.renderer.set_highlight(&self.queue, None);
         self.renderer.prepare_direct(
@@ -256,6 +246,20 @@ impl Headless {
         Ok(read_texture(&self.device, &self.queue, encoder, &colour)?)
     }
 
+    /// [`GpuProblem::TooLarge`] unless a target of `size` pixels is within the device's
+    /// limit and `fits` (what it holds fits in it).
+    fn check_size(&self, size: [u32; 2], fits: bool) -> Result<(), ViewerError> {
+        if fits && size[0] <= self.max_size && size[1] <= self.max_size {
+            return Ok(());
+        }
+        Err(GpuProblem::TooLarge {
+            width: size[0],
+            height: size[1],
+            max: self.max_size,
+        }
+        .into())
+    }
+
     fn draw_as(
         &mut self,
         scene: &SceneData,
@@ -264,14 +268,7 @@ impl Headless {
         highlight: Option<(MeshInstance, MeshInstance)>,
         moving: bool,
     ) -> Result<RgbaImage, ViewerError> {
-        if size[0] > self.max_size || size[1] > self.max_size {
-            return Err(GpuProblem::TooLarge {
-                width: size[0],
-                height: size[1],
-                max: self.max_size,
-            }
-            .into());
-        }
+        self.check_size(size, true)?;
         self.renderer.upload(&self.device, &self.queue, scene);
         self.renderer.set_highlight(&self.queue, highlight);
         let mut encoder = self.device.create_command_encoder(&Default::default());

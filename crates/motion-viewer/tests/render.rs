@@ -39,6 +39,19 @@ fn scene_of(doc: &Document, settings: &Settings) -> SceneData {
     build_scene(&doc.poses, settings, &results, None, 0)
 }
 
+/// The bundled poses' scene with `layers`, and the camera framing it.
+fn bundled_view(layers: &[Layer]) -> (SceneData, OrbitCamera) {
+    let s = settings(layers);
+    let scene = scene_of(&Document::bundled(), &s);
+    let camera = framed_camera(&scene, s.up, SIZE);
+    (scene, camera)
+}
+
+/// How many pixels differ between two images of one size.
+fn differing(a: &image::RgbaImage, b: &image::RgbaImage) -> usize {
+    a.pixels().zip(b.pixels()).filter(|(a, b)| a != b).count()
+}
+
 fn render(doc: &Document, settings: &Settings) -> (image::RgbaImage, OrbitCamera, SceneData) {
     let scene = scene_of(doc, settings);
     let camera = framed_camera(&scene, settings.up, SIZE);
@@ -255,10 +268,7 @@ fn rendering_uses_msaa_when_the_adapter_has_it() {
     // lavapipe supports 4x; edges then have blended pixels between path and background
     let mut gpu = gpu();
     assert_eq!(gpu.sample_count(), 4, "{}", gpu.adapter);
-    let doc = Document::bundled();
-    let s = settings(&[Layer::Data, Layer::DualQuat]);
-    let scene = scene_of(&doc, &s);
-    let camera = framed_camera(&scene, s.up, SIZE);
+    let (scene, camera) = bundled_view(&[Layer::Data, Layer::DualQuat]);
     gpu.render(&scene, &camera, SIZE, None).unwrap();
     assert_eq!(gpu.samples(), 4);
 }
@@ -275,10 +285,7 @@ fn colours(image: &image::RgbaImage) -> usize {
 #[test]
 fn a_moving_camera_draws_one_sample_and_the_next_still_frame_four_again() {
     let mut gpu = gpu();
-    let doc = Document::bundled();
-    let s = settings(&[Layer::Data, Layer::Polygon, Layer::DualQuat]);
-    let scene = scene_of(&doc, &s);
-    let camera = framed_camera(&scene, s.up, SIZE);
+    let (scene, camera) = bundled_view(&[Layer::Data, Layer::Polygon, Layer::DualQuat]);
     gpu.forget_scene();
     let still = gpu.draw(&scene, &camera, SIZE, None).unwrap();
     assert_eq!(gpu.drawn_samples(), Some(4));
@@ -290,11 +297,7 @@ fn a_moving_camera_draws_one_sample_and_the_next_still_frame_four_again() {
         aliased * 2 < smooth,
         "{aliased} colours moving, {smooth} still"
     );
-    let changed = moving
-        .pixels()
-        .zip(still.pixels())
-        .filter(|(a, b)| a != b)
-        .count();
+    let changed = differing(&moving, &still);
     assert!(
         changed < (SIZE[0] * SIZE[1] / 10) as usize,
         "{changed} pixels differ"
@@ -310,10 +313,7 @@ fn a_frame_drawn_into_egui_s_pass_is_the_moving_frame_where_the_view_is() {
     // the window draws frames of one sample straight into egui's pass, through the
     // view's viewport; the pixels must be those of the offscreen frame it replaces
     let mut gpu = gpu();
-    let doc = Document::bundled();
-    let s = settings(&[Layer::Data, Layer::Polygon, Layer::DualQuat]);
-    let scene = scene_of(&doc, &s);
-    let camera = framed_camera(&scene, s.up, SIZE);
+    let (scene, camera) = bundled_view(&[Layer::Data, Layer::Polygon, Layer::DualQuat]);
     gpu.forget_scene();
     let moving = gpu.draw_moving(&scene, &camera, SIZE, None).unwrap();
     let (offset, target) = ([37, 21], [SIZE[0] + 60, SIZE[1] + 40]);
@@ -626,11 +626,7 @@ fn a_kept_region_is_drawn_from_its_texture_with_the_same_pixels() {
         assert!(region.width() > 100.0, "{region:?}");
         let expected = plain.paint(&gpu, &frame, region);
         let drawn = cached.paint(&gpu, &frame, region);
-        let differ = expected
-            .pixels()
-            .zip(drawn.pixels())
-            .filter(|(a, b)| a != b)
-            .count();
+        let differ = differing(&expected, &drawn);
         assert_eq!(differ, 0, "frame {i}: {differ} pixels differ");
         let s = cached.stats();
         frame.textures.clear(); // both renderers have them
