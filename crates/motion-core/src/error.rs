@@ -157,7 +157,7 @@ pub enum MotionError {
     )]
     UntimedPoses {
         /// The format read.
-        format: crate::io::InputFormat,
+        format: InputFormat,
     },
     /// A time given through the API (or in a list of times) is unusable.
     #[error("time {index}: {problem}")]
@@ -165,7 +165,7 @@ pub enum MotionError {
         /// 0-based index of the time.
         index: usize,
         /// What is wrong with it.
-        problem: crate::io::TimeProblem,
+        problem: crate::time::TimeProblem,
     },
     /// A knot vector is unusable.
     #[error("{kind}{0}", kind = if matches!(.0, KnotProblem::AverageWithoutData) { "" } else { "bad knot vector: " })]
@@ -587,7 +587,7 @@ pub enum ParseProblem {
     },
     /// A timestamp that is not one of its format's unit.
     #[error("{0}")]
-    Time(crate::io::TimeProblem),
+    Time(crate::time::TimeProblem),
     /// Malformed JSON, or JSON of the wrong shape.
     #[error("{message}")]
     Json {

@@ -323,7 +323,7 @@ mod tests {
         };
         let design = fit(
             &poses,
-            Some(&crate::io::Timestamps::from_seconds(taus.clone()).unwrap()),
+            Some(&crate::time::Timestamps::from_seconds(taus.clone()).unwrap()),
             &options,
         )
         .unwrap();

@@ -34,6 +34,7 @@ mod motion;
 mod parametrization;
 mod pose;
 pub mod space;
+pub mod time;
 
 /// nalgebra, whose types the API uses (matrices, quaternions), at the version it uses.
 pub use nalgebra;

@@ -17,7 +17,7 @@ pub enum Parametrization {
     /// The square root of the chord length.
     Centripetal,
     /// From the input's timestamps: `ubar_k = (tau_k - tau_0) / (tau_m - tau_0)`, the
-    /// differences exact in the timestamps' unit ([`crate::io::TimeSpan::parameter`]).
+    /// differences exact in the timestamps' unit ([`crate::time::TimeSpan::parameter`]).
     Time,
 }
 

@@ -1,6 +1,6 @@
 use rayon::prelude::*;
 
-use crate::io::Timestamps;
+use crate::time::Timestamps;
 use crate::parametrization::Parametrization;
 use crate::{MotionError, Pose};
 
@@ -91,7 +91,7 @@ fn cumulative(steps: &[f64], total: f64) -> Vec<f64> {
     out
 }
 
-/// `ubar_k = u(tau_k)` by [`crate::io::TimeSpan::parameter`], the formula samples at
+/// `ubar_k = u(tau_k)` by [`crate::time::TimeSpan::parameter`], the formula samples at
 /// given times use too. Equal consecutive times are allowed (two data terms at one
 /// parameter); decreasing ones are not.
 fn time_parameters(count: usize, timestamps: Option<&Timestamps>) -> Result<Vec<f64>, MotionError> {

@@ -416,7 +416,7 @@ fn repeated_timestamps_stop_time_interpolation_only() {
     let poses = helix(40);
     let mut seconds: Vec<f64> = (0..40).map(|k| 100.0 + 0.1 * k as f64).collect();
     seconds[21] = seconds[20];
-    let times = crate::io::Timestamps::from_seconds(seconds).unwrap();
+    let times = crate::time::Timestamps::from_seconds(seconds).unwrap();
     let options = |ctrl| FitOptions {
         params: Parametrization::Time,
         control_points: ctrl,
@@ -597,7 +597,7 @@ fn smoothing_takes_repeated_timestamps_with_as_many_control_points() {
     let poses = noisy_helix(40);
     let mut times: Vec<f64> = (0..40).map(|k| k as f64 * 0.1).collect();
     times[20] = times[19];
-    let stamps = crate::io::Timestamps::from_seconds(times).unwrap();
+    let stamps = crate::time::Timestamps::from_seconds(times).unwrap();
     let options = FitOptions {
         params: Parametrization::Time,
         ..Default::default()

@@ -22,7 +22,6 @@ mod instants;
 mod json;
 mod parse;
 mod saved;
-mod time;
 mod up;
 mod write;
 
@@ -35,7 +34,7 @@ pub use imu_csv::{IMU_HEADER, write_imu};
 pub use instants::SampleTimes;
 pub use parse::{parse_poses, read_poses, read_times};
 pub use saved::{MOTION_FILE_VERSION, SavedMotion, parse_motion, read_motion};
-pub use time::{Time, TimeProblem, TimeSpan, TimeUnit, Timestamps};
+pub use crate::time::{Time, TimeProblem, TimeSpan, TimeUnit, Timestamps};
 pub use up::UpAxis;
 pub use write::{
     Axes, Export, GltfOptions, OutputFormat, Sampling, write_motion, write_motion_with, write_poses,

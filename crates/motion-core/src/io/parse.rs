@@ -7,7 +7,7 @@ use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
 use super::decimal::{parse_decimal, parse_fast, parse_integer};
-use super::time::{TimestampsBuilder, parse_nanoseconds};
+use crate::time::{TimestampsBuilder, parse_nanoseconds};
 use super::{InputFormat, Renormalised, TimeProblem, TimeUnit, Timestamps, Trajectory, json};
 use crate::error::ParseProblem;
 use crate::{MotionError, Pose, ROTATION_TOLERANCE};

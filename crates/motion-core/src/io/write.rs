@@ -13,7 +13,7 @@ use std::str::FromStr;
 use rayon::prelude::*;
 
 use super::gltf::{AnimationKeys, DEFAULT_DURATION, GltfContainer, GltfScene, write_gltf};
-use super::time::ns_to_decimal_seconds;
+use crate::time::ns_to_decimal_seconds;
 use super::{
     InputFormat, MOTION_FILE_VERSION, SampleTimes, Time, TimeSpan, TimeUnit, Timestamps, UpAxis,
 };

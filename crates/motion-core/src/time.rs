@@ -138,7 +138,7 @@ impl TimeSpan {
     /// span of zero length gives NaN.
     ///
     /// ```
-    /// use motion_core::io::{Time, TimeSpan};
+    /// use motion_core::time::{Time, TimeSpan};
     /// let span = TimeSpan { first: Time::Nanoseconds(1_403_636_579_758_555_392), last: Time::Nanoseconds(1_403_636_579_768_555_392) };
     /// assert_eq!(span.parameter(Time::Nanoseconds(1_403_636_579_761_055_392)), 0.25);
     /// assert_eq!(span.parameter(span.last), 1.0);
@@ -186,7 +186,7 @@ impl TimeSpan {
 /// one buffer (no allocation per time).
 ///
 /// ```
-/// use motion_core::io::{Time, TimeUnit, Timestamps};
+/// use motion_core::time::{Time, TimeUnit, Timestamps};
 /// let t = Timestamps::parse_texts(["1311868229.5760", "1311868229.6"], TimeUnit::Seconds).unwrap();
 /// assert_eq!(t.text(0), "1311868229.5760");
 /// assert_eq!(t.get(1), Some(Time::Seconds(1311868229.6)));
@@ -235,7 +235,7 @@ impl Timestamps {
 
     /// Times the pose parser assembled: the values in `unit` (the other unit's vector
     /// is empty), their texts back to back in `text`, text `k` ending at `ends[k]`.
-    pub(super) fn from_parsed(
+    pub(crate) fn from_parsed(
         unit: TimeUnit,
         seconds: Vec<f64>,
         nanoseconds: Vec<i64>,
@@ -371,7 +371,7 @@ impl Timestamps {
     /// negative.
     ///
     /// ```
-    /// use motion_core::io::{TimeUnit, Timestamps};
+    /// use motion_core::time::{TimeUnit, Timestamps};
     /// let s = Timestamps::parse_texts(["1403636579.758555392", "0.5"], TimeUnit::Seconds).unwrap();
     /// let ns = s.to_unit(TimeUnit::Nanoseconds).unwrap();
     /// assert_eq!(ns.nanoseconds(), Some(&[1_403_636_579_758_555_392, 500_000_000][..]));
