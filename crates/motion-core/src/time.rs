@@ -80,7 +80,7 @@ impl Time {
     pub fn to_unit(self, unit: TimeUnit) -> Time {
         match (self, unit) {
             (Self::Seconds(s), TimeUnit::Nanoseconds) => Self::Nanoseconds(
-                decimal_seconds_to_ns(ryu::Buffer::new().format(s)).unwrap_or(if s < 0.0 {
+                decimal_seconds_to_ns(&shortest_text(s)).unwrap_or(if s < 0.0 {
                     i64::MIN
                 } else {
                     i64::MAX
@@ -222,9 +222,11 @@ impl Timestamps {
             });
         }
         let mut builder = TimestampsBuilder::default();
-        let mut buf = ryu::Buffer::new();
+        let mut text = String::new();
         for &v in &values {
-            builder.push_text(buf.format(if v == 0.0 { 0.0 } else { v }));
+            text.clear();
+            push_shortest(if v == 0.0 { 0.0 } else { v }, &mut text);
+            builder.push_text(&text);
         }
         Ok(Self {
             values: Values::Seconds(values),
@@ -256,7 +258,7 @@ impl Timestamps {
     pub fn from_nanoseconds(values: Vec<i64>) -> Self {
         let mut builder = TimestampsBuilder::default();
         for &v in &values {
-            builder.push_text(itoa::Buffer::new().format(v));
+            builder.push_integer(v);
         }
         Self {
             values: Values::Nanoseconds(values),
@@ -466,6 +468,13 @@ impl TimestampsBuilder {
         self.ends.push(self.text.len());
     }
 
+    /// Adds the decimal text of `value` (and no value).
+    fn push_integer(&mut self, value: i64) {
+        use std::fmt::Write;
+        let _ = write!(self.text, "{value}");
+        self.ends.push(self.text.len());
+    }
+
     /// Adds a time in seconds whose value was already parsed from `text`.
     pub(crate) fn push_seconds(&mut self, value: f64, text: &str) {
         self.seconds.push(value);
@@ -474,7 +483,7 @@ impl TimestampsBuilder {
 
     fn push_nanoseconds(&mut self, value: i64) {
         self.nanoseconds.push(value);
-        self.push_text(itoa::Buffer::new().format(value));
+        self.push_integer(value);
     }
 
     /// Adds a time in nanoseconds whose value was already parsed from `text`.
@@ -575,6 +584,99 @@ fn decimal_seconds_to_ns(text: &str) -> Option<i64> {
     i64::try_from(if negative { -value } else { value }).ok()
 }
 
+/// The shortest decimal that reads back as `v`, as [`push_shortest`] writes it.
+fn shortest_text(v: f64) -> String {
+    let mut text = String::new();
+    push_shortest(v, &mut text);
+    text
+}
+
+/// Appends the shortest decimal that reads back as the same f64 as `v`, laid out as
+/// the ryu crate lays it out (`2.0`, `12.34`, `0.001234`, `1e30`, `1.234e-7`): these
+/// texts are written back to pose files, so their form is part of the output. Rust's
+/// `{:e}` gives the same shortest digits; only the layout is chosen here. NaN and
+/// infinities are written as `{}` writes them.
+fn push_shortest(v: f64, out: &mut String) {
+    use std::fmt::Write;
+    if !v.is_finite() {
+        let _ = write!(out, "{v}");
+        return;
+    }
+    if v.is_sign_negative() {
+        out.push('-');
+    }
+    if v == 0.0 {
+        out.push_str("0.0");
+        return;
+    }
+    // |v| = 0.digits * 10^kk
+    let (digits, kk) = shortest_digits(v.abs());
+    let length = digits.len() as i32;
+    let zeros = |out: &mut String, n: i32| out.extend((0..n).map(|_| '0'));
+    if length <= kk && kk <= 16 {
+        out.push_str(&digits);
+        zeros(out, kk - length);
+        out.push_str(".0");
+    } else if 0 < kk && kk <= 16 {
+        let (int, frac) = digits.split_at(kk as usize);
+        let _ = write!(out, "{int}.{frac}");
+    } else if -5 < kk && kk <= 0 {
+        out.push_str("0.");
+        zeros(out, -kk);
+        out.push_str(&digits);
+    } else {
+        let (first, rest) = digits.split_at(1);
+        let point = if rest.is_empty() { "" } else { "." };
+        let _ = write!(out, "{first}{point}{rest}e{}", kk - 1);
+    }
+}
+
+/// The digits of `v` (positive, finite) in scientific notation with `precision`
+/// digits after the point (`None`: the shortest that read back as `v`), and the power
+/// `kk` with `10^(kk - 1) <= v < 10^kk` (that of the digits, after rounding).
+fn scientific_digits(v: f64, precision: Option<usize>) -> (String, i32) {
+    let text = match precision {
+        None => format!("{v:e}"),
+        Some(p) => format!("{v:.p$e}"),
+    };
+    let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
+    let digits = mantissa.chars().filter(char::is_ascii_digit).collect();
+    (digits, exponent.parse::<i32>().unwrap_or(0) + 1)
+}
+
+/// The shortest digits that read back as `v` (positive, finite), with their `kk` as
+/// [`scientific_digits`] gives it. Where two candidates are equally near `v`, ryu
+/// takes the one whose last digit is even and std's `{:e}` the upper one; this takes
+/// ryu's. Two candidates can both be nearest only when they are at most an ulp apart,
+/// so with 16 digits or more: only those are checked, cheaply first.
+fn shortest_digits(v: f64) -> (String, i32) {
+    let (digits, kk) = scientific_digits(v, None);
+    let n = digits.len();
+    if n < 16 {
+        return (digits, kk);
+    }
+    // a tie is exactly halfway: the digit after the candidates' last is 5, then zeros
+    let is_half = |more: &str| more.starts_with('5') && more[1..].bytes().all(|b| b == b'0');
+    let (near, near_kk) = scientific_digits(v, Some(n + 2));
+    if near_kk != kk || !is_half(&near[n..]) {
+        return (digits, kk);
+    }
+    // the exact decimal of an f64 has at most 767 significant digits
+    let (exact, exact_kk) = scientific_digits(v, Some(800));
+    if exact_kk != kk || !is_half(&exact[n..]) {
+        return (digits, kk);
+    }
+    let lower = &exact[..n];
+    let lower_is_even = lower
+        .bytes()
+        .last()
+        .is_some_and(|d| (d - b'0').is_multiple_of(2));
+    if lower_is_even && digits != lower {
+        return (lower.to_string(), kk);
+    }
+    (digits, kk)
+}
+
 /// `ns` as decimal seconds, trailing zeros of the fraction dropped (one digit kept).
 pub(crate) fn ns_to_decimal_seconds(ns: i64, out: &mut String) {
     use std::fmt::Write;
@@ -641,6 +743,66 @@ mod tests {
         let mut s = String::new();
         ns_to_decimal_seconds(1_500_000_000, &mut s);
         assert_eq!(s, "1.5");
+    }
+
+    #[test]
+    fn shortest_texts_are_those_of_ryu() {
+        let mut text = String::new();
+        let mut check = |v: f64| {
+            text.clear();
+            push_shortest(v, &mut text);
+            assert_eq!(text, ryu::Buffer::new().format(v), "{v:e}");
+            assert!(!v.is_finite() || text.parse::<f64>() == Ok(v), "{text}");
+        };
+        for v in [
+            0.0,
+            -0.0,
+            1.0,
+            2.0,
+            -2.5,
+            0.1,
+            12.34,
+            1311868229.576,
+            1e15,
+            1e16,
+            1.5e16,
+            123456789012345680.0,
+            1e17,
+            0.001,
+            0.0001,
+            0.00001,
+            1.234e-5,
+            1.234e-4,
+            1e-7,
+            1e30,
+            1.234e33,
+            5e-324,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            f64::INFINITY,
+            f64::NAN,
+        ] {
+            check(v);
+        }
+        // ties: two 17-digit candidates equally near (quarter steps below 2^51)
+        for k in 0..4000 {
+            check(2_233_224_387_589_640.0 + f64::from(k) * 0.25);
+            check(1e-300 * (1.0 + f64::from(k) * f64::EPSILON));
+        }
+        // every binade, and random bit patterns (a fixed xorshift)
+        let mut bits = 0x9e37_79b9_7f4a_7c15_u64;
+        for e in 0..2047u64 {
+            check(f64::from_bits(e << 52 | (bits >> 12)));
+            bits ^= bits << 13;
+            bits ^= bits >> 7;
+            bits ^= bits << 17;
+        }
+        for _ in 0..100_000 {
+            bits ^= bits << 13;
+            bits ^= bits >> 7;
+            bits ^= bits << 17;
+            check(f64::from_bits(bits));
+        }
     }
 
     #[test]
