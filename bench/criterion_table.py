@@ -2,7 +2,7 @@
 """Prints the criterion results under target/criterion as a markdown table: median time
 per benchmark and time per pose (or frame), to read linear scaling off at a glance.
 
-    cargo bench -p motion-core && python3 bench/criterion_table.py
+    cargo bench -p motion-core -p motion-io && python3 bench/criterion_table.py
 """
 
 import json
@@ -36,7 +36,7 @@ def main():
         throughput = benchmark.get("throughput") or {}
         rows.append((benchmark["full_id"], median, throughput))
     if not rows:
-        sys.exit("no criterion results: run `cargo bench -p motion-core` first")
+        sys.exit("no criterion results: run `cargo bench -p motion-core -p motion-io` first")
     print("| benchmark | median | per pose or frame, or throughput |")
     print("|---|---:|---:|")
     for name, median, throughput in rows:

@@ -9,10 +9,10 @@ use motion_core::bspline::Ends;
 use motion_core::design::{
     ControlOptions, FitOptions, KnotPlacement, Parametrization, control_motion, fit,
 };
-use motion_core::io::{
+use motion_core::{Method, Pose};
+use motion_io::{
     Export, InputFormat, OutputFormat, Timestamps, parse_motion, parse_poses, write_motion,
 };
-use motion_core::{Method, Pose};
 
 /// Bytes into every parser, detected and forced.
 pub fn parse(data: &[u8]) {

@@ -46,8 +46,8 @@ use motion_core::design::{
     ControlOptions, FitOptions, KnotPlacement, Parametrization, Smoothing, default_degree,
     max_degree, parse_weights,
 };
-use motion_core::io::UpAxis;
 use motion_core::{KnotProblem, Method, MotionError};
+use motion_io::UpAxis;
 use serde::{Deserialize, Serialize};
 
 /// Options every motion shares: degree, image space, alignment, radius, knots.

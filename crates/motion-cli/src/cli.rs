@@ -8,7 +8,7 @@ use motion_args::{ControlDesignArgs, CurveArgs, FitDesignArgs, UpArgs};
 use motion_core::DEFAULT_RESOLUTION;
 use motion_core::design::Tolerance;
 use motion_core::imu::ImuNoise;
-use motion_core::io::{Axes, DEFAULT_DURATION, InputFormat, OutputFormat};
+use motion_io::{Axes, DEFAULT_DURATION, InputFormat, OutputFormat};
 
 const EXAMPLES: &str = "\
 Examples:

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, anyhow};
 use motion_core::MotionError;
-use motion_core::io::{SavedMotion, Trajectory, read_motion, read_poses};
+use motion_io::{SavedMotion, Trajectory, read_motion, read_poses};
 
 use crate::cli::InputArgs;
 

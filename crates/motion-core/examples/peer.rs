@@ -14,8 +14,8 @@ use std::time::Instant;
 
 use motion_core::bspline::{BSplineCurve, Ends, Smoothing, interpolate, least_squares, smooth};
 use motion_core::design::{FitOptions, KnotPlacement, Parametrization, parameters, place_knots};
-use motion_core::io::{Time, Timestamps};
 use motion_core::space::{DualQuatSpace, ImageSpace, auto_radius};
+use motion_core::time::{Time, Timestamps};
 use motion_core::{DerivativeOrder, Frame, Motion, Point8};
 
 fn write_f64(path: &Path, values: impl IntoIterator<Item = f64>) {

@@ -58,8 +58,8 @@ impl InputFormat {
         }
     }
 
-    /// What a valid file looks like, for messages.
-    pub(crate) fn example(self) -> &'static str {
+    /// What a valid file looks like, for parse error messages (`expected ...`).
+    pub fn example(self) -> &'static str {
         match self {
             Self::Seed => "expected N rotation rows `x y z w` then N translation rows `x y z 0`",
             Self::Tum => "expected lines `timestamp tx ty tz qx qy qz qw`",

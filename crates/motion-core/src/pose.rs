@@ -63,8 +63,9 @@ impl Pose {
 
     /// A pose holding `q` as it is, neither checked nor normalised: for parsers, which
     /// check a batch of rows at once with [`Pose::checked`], so that the divisions and
-    /// square roots of many rows overlap.
-    pub(crate) fn unchecked_xyzw(q: [f64; 4], t: [f64; 3]) -> Self {
+    /// square roots of many rows overlap. Until then it is no rigid motion (its
+    /// quaternion need not be unit): pass it to nothing else.
+    pub fn unchecked_xyzw(q: [f64; 4], t: [f64; 3]) -> Self {
         Self {
             rotation: UnitQuaternion::new_unchecked(Quaternion::new(q[3], q[0], q[1], q[2])),
             translation: Vector3::from(t),
@@ -73,7 +74,10 @@ impl Pose {
 
     /// The pose of [`Pose::try_from_xyzw`] for the quaternion and translation this one
     /// holds (as made by [`Pose::unchecked_xyzw`]).
-    pub(crate) fn checked(&self) -> Result<Self, PoseProblem> {
+    ///
+    /// # Errors
+    /// As [`Pose::try_from_xyzw`].
+    pub fn checked(&self) -> Result<Self, PoseProblem> {
         let q = self.rotation_xyzw();
         let t = [self.translation.x, self.translation.y, self.translation.z];
         if !q.iter().all(|v| v.is_finite()) {

@@ -235,9 +235,11 @@ impl Timestamps {
         })
     }
 
-    /// Times the pose parser assembled: the values in `unit` (the other unit's vector
+    /// Times a pose parser assembled: the values in `unit` (the other unit's vector
     /// is empty), their texts back to back in `text`, text `k` ending at `ends[k]`.
-    pub(crate) fn from_parsed(
+    /// Nothing is checked: the parser has read each value from its text, and `ends`
+    /// rises to `text.len()` at char boundaries (else [`Timestamps::text`] panics).
+    pub fn from_parsed(
         unit: TimeUnit,
         seconds: Vec<f64>,
         nanoseconds: Vec<i64>,
@@ -447,7 +449,7 @@ impl fmt::Display for TimeProblem {
 
 /// Collects times and their texts (what parsers fill, piece by piece).
 #[derive(Debug, Default)]
-pub(crate) struct TimestampsBuilder {
+pub struct TimestampsBuilder {
     seconds: Vec<f64>,
     nanoseconds: Vec<i64>,
     nanos: bool,
@@ -456,7 +458,8 @@ pub(crate) struct TimestampsBuilder {
 }
 
 impl TimestampsBuilder {
-    pub(crate) fn new(unit: TimeUnit) -> Self {
+    /// An empty builder of times in `unit`.
+    pub fn new(unit: TimeUnit) -> Self {
         Self {
             nanos: unit == TimeUnit::Nanoseconds,
             ..Self::default()
@@ -476,7 +479,7 @@ impl TimestampsBuilder {
     }
 
     /// Adds a time in seconds whose value was already parsed from `text`.
-    pub(crate) fn push_seconds(&mut self, value: f64, text: &str) {
+    pub fn push_seconds(&mut self, value: f64, text: &str) {
         self.seconds.push(value);
         self.push_text(text);
     }
@@ -487,13 +490,18 @@ impl TimestampsBuilder {
     }
 
     /// Adds a time in nanoseconds whose value was already parsed from `text`.
-    pub(crate) fn push_nanoseconds_text(&mut self, value: i64, text: &str) {
+    pub fn push_nanoseconds_text(&mut self, value: i64, text: &str) {
         self.nanoseconds.push(value);
         self.push_text(text);
     }
 
     /// Parses and adds one text in the builder's unit.
-    pub(crate) fn push(&mut self, text: &str) -> Result<(), TimeProblem> {
+    ///
+    /// # Errors
+    /// [`TimeProblem::NotNanoseconds`] for a nanosecond text that is not a
+    /// non-negative integer within i64, [`TimeProblem::NotSeconds`] for a second text
+    /// that is not a finite decimal number.
+    pub fn push(&mut self, text: &str) -> Result<(), TimeProblem> {
         if self.nanos {
             let ns = parse_nanoseconds(text).ok_or_else(|| TimeProblem::NotNanoseconds {
                 found: text.to_string(),
@@ -509,7 +517,7 @@ impl TimestampsBuilder {
     }
 
     /// The times, in the unit of what was pushed (the builder's own when empty).
-    pub(crate) fn finish(self) -> Timestamps {
+    pub fn finish(self) -> Timestamps {
         let nanos = self.nanos || !self.nanoseconds.is_empty();
         Timestamps {
             values: if nanos {
@@ -528,8 +536,9 @@ fn parse_seconds(text: &str) -> Option<f64> {
     text.parse::<f64>().ok().filter(|v| v.is_finite())
 }
 
-/// A non-negative decimal integer within i64 (a leading `+` allowed).
-pub(crate) fn parse_nanoseconds(text: &str) -> Option<i64> {
+/// A non-negative decimal integer within i64 (a leading `+` allowed), as nanosecond
+/// timestamps are written.
+pub fn parse_nanoseconds(text: &str) -> Option<i64> {
     let digits = text.strip_prefix('+').unwrap_or(text);
     if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
         return None;
@@ -677,8 +686,9 @@ fn shortest_digits(v: f64) -> (String, i32) {
     (digits, kk)
 }
 
-/// `ns` as decimal seconds, trailing zeros of the fraction dropped (one digit kept).
-pub(crate) fn ns_to_decimal_seconds(ns: i64, out: &mut String) {
+/// Appends `ns` as decimal seconds to `out`, trailing zeros of the fraction dropped
+/// (one digit kept): `1500000000` is `1.5`, exactly (no f64 in between).
+pub fn ns_to_decimal_seconds(ns: i64, out: &mut String) {
     use std::fmt::Write;
     let sign = if ns < 0 { "-" } else { "" };
     let abs = ns.unsigned_abs();

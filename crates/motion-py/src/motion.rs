@@ -6,11 +6,11 @@ use std::sync::OnceLock;
 
 use motion_core::design::{Design, Residuals};
 use motion_core::imu::{DEFAULT_GRAVITY, ImuNoise, ImuOptions, simulate};
-use motion_core::io::{
-    Export, OutputFormat, SampleTimes, TimeSpan, Timestamps, parse_motion, write_motion,
-};
 use motion_core::nalgebra::Vector3;
 use motion_core::{DEFAULT_RESOLUTION, DerivativeOrder, Frame, Pose};
+use motion_io::{
+    Export, OutputFormat, SampleTimes, TimeSpan, Timestamps, parse_motion, write_motion,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 

@@ -6,9 +6,9 @@ use std::io::BufReader;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use motion_core::io::{InputFormat, Timestamps, Trajectory as CoreTrajectory};
 use motion_core::nalgebra::{Matrix3, Vector3};
 use motion_core::{MotionError as CoreError, ParseProblem, Pose, PoseProblem, ROTATION_TOLERANCE};
+use motion_io::{InputFormat, Timestamps, Trajectory as CoreTrajectory};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use rayon::prelude::*;
@@ -130,7 +130,7 @@ pub fn read_poses(py: Python<'_>, path: PathBuf, format: Option<&str>) -> PyResu
     let name = path.display().to_string();
     let file = File::open(&path).map_err(|e| error(format!("{name}: cannot open: {e}")))?;
     let inner = py
-        .detach(|| motion_core::io::read_poses(BufReader::new(file), format))
+        .detach(|| motion_io::read_poses(BufReader::new(file), format))
         .map_err(|e| in_file(e, &name))?;
     Ok(Trajectory { inner })
 }
@@ -155,7 +155,7 @@ pub fn write_poses(
     };
     let name = path.display().to_string();
     crate::motion::write_atomically(py, &path, |w| {
-        motion_core::io::write_poses(&poses, timestamps.as_ref(), format, w)
+        motion_io::write_poses(&poses, timestamps.as_ref(), format, w)
             .map_err(|e| in_file(e, &name))
     })
 }

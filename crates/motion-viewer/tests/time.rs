@@ -14,8 +14,8 @@ use egui::{Event, Modifiers, PointerButton, Pos2};
 use egui_kittest::kittest::Queryable as _;
 use egui_kittest::{Harness, SnapshotOptions};
 use motion_core::design::{FitOptions, fit};
-use motion_core::io::{SampleTimes, TimeUnit, Timestamps};
 use motion_core::{DerivativeOrder, Motion, Pose};
+use motion_io::{SampleTimes, TimeUnit, Timestamps};
 use motion_tests::{assert_ok, cli};
 use motion_viewer::app::Action;
 use motion_viewer::app::overlay::OVERLAY_COLOUR;
@@ -86,7 +86,7 @@ fn reveal_label(h: &mut Harness<'static, ViewerApp>, label: &str) {
 
 /// The dual-quaternion fit of `file` as motion-cli makes it by default: time
 /// parameters from the file's timestamps.
-fn core_fit(file: &Path) -> (Motion, motion_core::io::TimeSpan) {
+fn core_fit(file: &Path) -> (Motion, motion_io::TimeSpan) {
     let t = load_path(file).unwrap();
     let options = FitOptions {
         params: motion_core::design::Parametrization::Time,
@@ -97,7 +97,7 @@ fn core_fit(file: &Path) -> (Motion, motion_core::io::TimeSpan) {
 }
 
 /// The parameter of absolute time `text` (seconds), by core's sampling at times.
-fn u_of(text: &str, span: motion_core::io::TimeSpan) -> f64 {
+fn u_of(text: &str, span: motion_io::TimeSpan) -> f64 {
     let at = Timestamps::parse_texts([text], TimeUnit::Seconds).unwrap();
     SampleTimes::at(&at, span, false).unwrap().parameters()[0]
 }

@@ -443,32 +443,20 @@ fn exports_and_saved_poses_are_what_the_cli_writer_writes() {
     let app = h.state_mut();
     let csv = dir.path().join("dq.csv");
     let note = app
-        .export_motion(
-            MotionKind::DualQuat,
-            motion_core::io::OutputFormat::Csv,
-            &csv,
-        )
+        .export_motion(MotionKind::DualQuat, motion_io::OutputFormat::Csv, &csv)
         .unwrap();
     assert!(note.contains("101 frames"), "{note}");
     let text = std::fs::read_to_string(&csv).unwrap();
     assert!(text.starts_with("u,m00,m01"));
     assert_eq!(text.lines().count(), 102);
     let json = dir.path().join("polar.json");
-    app.export_motion(
-        MotionKind::Polar,
-        motion_core::io::OutputFormat::Json,
-        &json,
-    )
-    .unwrap();
+    app.export_motion(MotionKind::Polar, motion_io::OutputFormat::Json, &json)
+        .unwrap();
     let text = std::fs::read_to_string(&json).unwrap();
     assert!(text.contains("\"method\":\"polar\"") && text.contains("\"residuals\""));
     assert!(
-        app.export_motion(
-            MotionKind::BSpline,
-            motion_core::io::OutputFormat::Csv,
-            &csv
-        )
-        .is_err(),
+        app.export_motion(MotionKind::BSpline, motion_io::OutputFormat::Csv, &csv)
+            .is_err(),
         "a hidden motion is not exported"
     );
 
@@ -477,8 +465,8 @@ fn exports_and_saved_poses_are_what_the_cli_writer_writes() {
     let note = app.save_poses(&saved).unwrap();
     assert!(note.contains("4 poses"), "{note}");
     settle(&mut h);
-    let read = motion_core::io::parse_poses(&std::fs::read(&saved).unwrap(), None).unwrap();
-    assert_eq!(read.format, motion_core::io::InputFormat::Seed);
+    let read = motion_io::parse_poses(&std::fs::read(&saved).unwrap(), None).unwrap();
+    assert_eq!(read.format, motion_io::InputFormat::Seed);
     assert_eq!(read.poses.as_slice(), h.state().doc.poses.as_slice());
     assert_eq!(
         h.state().doc.source,
@@ -735,7 +723,7 @@ fn the_gltf_export_holds_every_shown_motion_and_the_data_poses() {
     // the scene checkbox appears with a glTF format
     click(&mut h, Role::ComboBox, "as");
     click_label(&mut h, "glb");
-    assert_eq!(h.state().export.format, motion_core::io::OutputFormat::Glb);
+    assert_eq!(h.state().export.format, motion_io::OutputFormat::Glb);
     reveal(
         &mut h,
         Role::CheckBox,
@@ -1260,7 +1248,7 @@ fn inserted_poses_get_times_between_their_neighbours() {
     // saved with the times
     let saved = dir.path().join("saved.tum");
     h.state_mut().save_poses(&saved).unwrap();
-    let read = motion_core::io::parse_poses(&std::fs::read(&saved).unwrap(), None).unwrap();
+    let read = motion_io::parse_poses(&std::fs::read(&saved).unwrap(), None).unwrap();
     assert_eq!(read.timestamps.unwrap().to_seconds(), seconds);
 }
 

@@ -2,7 +2,7 @@
 
 use motion_core::bspline::AUTO_LOG10_RANGE;
 use motion_core::design::{Parametrization, Residuals, Smoothing, SmoothingScore, fit, fit_within};
-use motion_core::io::OutputFormat;
+use motion_io::OutputFormat;
 
 use super::{resolved, warn_flips, write};
 use crate::cli::FitArgs;

@@ -4,8 +4,8 @@ use anyhow::anyhow;
 use motion_core::MotionError;
 use motion_core::design::{Parametrization, fit};
 use motion_core::imu::{ImuOptions, simulate};
-use motion_core::io::{TimeUnit, write_imu};
 use motion_core::nalgebra::Vector3;
+use motion_io::{TimeUnit, write_imu};
 
 use super::{resolved, sample_times, warn_flips};
 use crate::cli::ImuArgs;

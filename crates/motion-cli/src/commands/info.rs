@@ -4,8 +4,8 @@ use std::fmt::Write as _;
 use std::io::Write;
 
 use motion_core::design::{chord_lengths, max_degree};
-use motion_core::io::Time;
 use motion_core::space::{alignment_flips, auto_radius, check_radius};
+use motion_io::Time;
 
 use crate::cli::InfoArgs;
 use crate::input::{Input, locate};

@@ -15,7 +15,7 @@ use std::path::Path;
 
 use anyhow::{Context, anyhow};
 use motion_core::MotionError;
-use motion_core::io::{
+use motion_io::{
     Export, GltfOptions, OutputFormat, SampleTimes, Sampling, TimeSpan, read_times,
     write_motion_with,
 };

@@ -1,7 +1,7 @@
 //! `motion-cli refine`: knots inserted into a saved motion, the same motion on more
 //! control points (docs/math.md §12).
 
-use motion_core::io::OutputFormat;
+use motion_io::OutputFormat;
 
 use super::write;
 use crate::cli::RefineArgs;

@@ -1,4 +1,4 @@
-//! A seeded smooth random walk of poses, shared by the benchmarks and examples.
+//! A seeded smooth random walk of poses, shared by the benchmarks and examples (motion-io's too).
 
 use motion_core::Pose;
 use nalgebra::{UnitQuaternion, Vector3};

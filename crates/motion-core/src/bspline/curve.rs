@@ -120,8 +120,13 @@ impl BSplineCurve {
     }
 }
 
-/// Checks one positive finite weight per control point.
-pub(crate) fn check_weights(weights: &[f64], expected: usize) -> Result<(), WeightProblem> {
+/// Checks one positive finite weight per control point (what
+/// [`BSplineCurve::new`] requires).
+///
+/// # Errors
+/// [`WeightProblem::Count`] when there are not `expected` weights,
+/// [`WeightProblem::NotPositive`] for the first weight that is not positive and finite.
+pub fn check_weights(weights: &[f64], expected: usize) -> Result<(), WeightProblem> {
     if weights.len() != expected {
         return Err(WeightProblem::Count {
             found: weights.len(),

@@ -11,7 +11,7 @@ mod smooth;
 mod solve;
 
 pub use curve::BSplineCurve;
-pub(crate) use curve::check_weights;
+pub use curve::check_weights;
 pub use knots::KnotVector;
 pub(crate) use knots::SpanFinder;
 pub(crate) use pieces::{BasisPieces, Pieces};

@@ -15,8 +15,8 @@ pub use residuals::{Residual, ResidualSummary, Residuals, Tolerance};
 use crate::bspline::basis::MAX_DEGREE;
 use crate::bspline::{self, BSplineCurve, Ends, KnotVector};
 pub use crate::bspline::{Smoothing, SmoothingScore};
-use crate::time::Timestamps;
 use crate::space::{ImageSpace, Method, alignment_flips, auto_radius, check_radius};
+use crate::time::Timestamps;
 use crate::{KnotProblem, Motion, MotionError, Point8, Pose};
 
 /// Which job made a motion.

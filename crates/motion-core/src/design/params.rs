@@ -1,7 +1,7 @@
 use rayon::prelude::*;
 
-use crate::time::Timestamps;
 use crate::parametrization::Parametrization;
+use crate::time::Timestamps;
 use crate::{MotionError, Pose};
 
 /// The data parameters `ubar_0 = 0 <= .. <= ubar_m = 1` of the poses (docs/math.md §4).

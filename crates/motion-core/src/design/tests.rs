@@ -700,14 +700,4 @@ proptest! {
         prop_assert!(design.motion.pose_at(0.0).unwrap().approx_eq(&poses[0], 1e-9));
         prop_assert!(design.motion.pose_at(1.0).unwrap().approx_eq(&poses[poses.len() - 1], 1e-9));
     }
-
-    #[test]
-    fn parsing_arbitrary_bytes_never_panics(bytes in prop::collection::vec(any::<u8>(), 0..300)) {
-        let _ = crate::io::parse_poses(&bytes, None);
-    }
-
-    #[test]
-    fn parsing_number_soup_never_panics(text in "[0-9eE.+\\-, \n#a-z{}\\[\\]\"]{0,200}") {
-        let _ = crate::io::parse_poses(text.as_bytes(), None);
-    }
 }

@@ -13,7 +13,7 @@ use motion_core::design::{
     ControlOptions, Design, FitOptions, Mode, Parametrization, ResidualSummary, Residuals,
     control_motion, fit,
 };
-use motion_core::io::Timestamps;
+use motion_io::Timestamps;
 
 use motion_core::MotionError;
 

@@ -6,7 +6,7 @@ use std::io::{BufWriter, Write};
 use std::path::Path;
 
 use motion_core::design::Parametrization;
-use motion_core::io::{Export, InputFormat, OutputFormat, write_motion, write_poses};
+use motion_io::{Export, InputFormat, OutputFormat, write_motion, write_poses};
 
 use super::ViewerApp;
 use crate::error::{ViewerError, WriteProblem};

@@ -5,10 +5,10 @@
 use std::path::Path;
 
 use motion_core::design::Parametrization;
-use motion_core::io::{
+use motion_core::{MotionError, Pose};
+use motion_io::{
     AnimatedBody, AnimationKeys, GltfContainer, GltfScene, Markers, TimeSpan, write_gltf,
 };
-use motion_core::{MotionError, Pose};
 
 use super::compute::MotionResult;
 use super::export::write_atomically;
@@ -98,8 +98,8 @@ pub fn body_name(kind: MotionKind) -> &'static str {
 impl super::ViewerApp {
     /// How a glTF export of this view is timed and oriented: playback's seconds per
     /// pass for motions without time parameters, the view's up axis.
-    pub fn gltf_options(&self) -> motion_core::io::GltfOptions {
-        motion_core::io::GltfOptions {
+    pub fn gltf_options(&self) -> motion_io::GltfOptions {
+        motion_io::GltfOptions {
             duration: f64::from(self.settings.play_seconds),
             up: self.settings.up.into(),
         }

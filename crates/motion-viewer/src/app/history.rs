@@ -11,7 +11,7 @@ use std::sync::Arc;
 
 use motion_args::DesignArgs;
 use motion_core::Pose;
-use motion_core::io::Timestamps;
+use motion_io::Timestamps;
 
 use super::action::Action;
 use super::refine::ControlNet;

@@ -29,7 +29,7 @@ pub mod time;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use motion_core::io::OutputFormat;
+use motion_io::OutputFormat;
 
 pub use self::action::{Action, Actions, CameraMove};
 use self::compute::Worker;

@@ -11,8 +11,8 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use motion_core::design::{ResidualSummary, Residuals};
-use motion_core::io::{SampleTimes, Trajectory};
 use motion_core::{Motion, MotionError};
+use motion_io::{SampleTimes, Trajectory};
 
 use super::ViewerApp;
 use super::compute::{MotionResult, residual_series};
@@ -299,7 +299,7 @@ mod tests {
     use super::*;
     use motion_core::Pose;
     use motion_core::design::{ControlOptions, control_motion};
-    use motion_core::io::{Time, TimeSpan, TimeUnit, Timestamps};
+    use motion_io::{Time, TimeSpan, TimeUnit, Timestamps};
 
     fn line() -> Motion {
         let b = Pose::try_from_xyzw([0., 0., 0., 1.], [4., 0., 0.]).unwrap();

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use motion_args::Weights;
 use motion_core::Pose;
-use motion_core::io::Time;
+use motion_io::Time;
 
 use super::ViewerApp;
 use super::compute::MotionResult;

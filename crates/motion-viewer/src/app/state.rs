@@ -6,8 +6,8 @@ use std::sync::Arc;
 
 use motion_args::{DesignArgs, Weights};
 use motion_core::design::{ControlOptions, Parametrization, max_degree};
-use motion_core::io::{InputFormat, Time, Timestamps, Trajectory};
 use motion_core::{Method, Pose};
+use motion_io::{InputFormat, Time, Timestamps, Trajectory};
 use serde::{Deserialize, Serialize};
 
 use crate::layers::{Layers, MotionKind};
@@ -204,7 +204,7 @@ impl Document {
 
     /// The bundled default poses.
     pub fn bundled() -> Self {
-        match motion_core::io::parse_poses(crate::DEFAULT_POSES, None) {
+        match motion_io::parse_poses(crate::DEFAULT_POSES, None) {
             Ok(t) => Self::new(Source::Bundled, t, 0),
             // The bundled file is checked by a test; never leave the viewer without data.
             Err(_) => Self::new(

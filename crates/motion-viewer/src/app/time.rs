@@ -5,8 +5,8 @@
 //! parameters, maps a time to `u`, and [`TimeSpan::time_at`] maps back. Playback, its
 //! slider and the plots of speed and acceleration read time through [`TimeAxis`].
 
-use motion_core::io::{Time, TimeSpan};
 use motion_core::{DerivativeOrder, Frame, Motion, MotionError};
+use motion_io::{Time, TimeSpan};
 
 /// The time axis of a time-parametrised motion: seconds since the first pose.
 #[derive(Debug, Clone, Copy, PartialEq)]

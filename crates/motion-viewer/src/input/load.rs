@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc::{self, Receiver, Sender};
 use std::thread;
 
-use motion_core::io::{Trajectory, parse_poses, read_poses};
+use motion_io::{Trajectory, parse_poses, read_poses};
 
 use crate::app::state::Source;
 use crate::error::ViewerError;

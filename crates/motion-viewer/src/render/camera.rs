@@ -46,22 +46,22 @@ impl UpAxis {
     }
 }
 
-impl From<motion_core::io::UpAxis> for UpAxis {
-    fn from(up: motion_core::io::UpAxis) -> Self {
+impl From<motion_io::UpAxis> for UpAxis {
+    fn from(up: motion_io::UpAxis) -> Self {
         match up {
-            motion_core::io::UpAxis::PlusZ => UpAxis::PlusZ,
-            motion_core::io::UpAxis::PlusY => UpAxis::PlusY,
-            motion_core::io::UpAxis::MinusY => UpAxis::MinusY,
+            motion_io::UpAxis::PlusZ => UpAxis::PlusZ,
+            motion_io::UpAxis::PlusY => UpAxis::PlusY,
+            motion_io::UpAxis::MinusY => UpAxis::MinusY,
         }
     }
 }
 
-impl From<UpAxis> for motion_core::io::UpAxis {
+impl From<UpAxis> for motion_io::UpAxis {
     fn from(up: UpAxis) -> Self {
         match up {
-            UpAxis::PlusZ => motion_core::io::UpAxis::PlusZ,
-            UpAxis::PlusY => motion_core::io::UpAxis::PlusY,
-            UpAxis::MinusY => motion_core::io::UpAxis::MinusY,
+            UpAxis::PlusZ => motion_io::UpAxis::PlusZ,
+            UpAxis::PlusY => motion_io::UpAxis::PlusY,
+            UpAxis::MinusY => motion_io::UpAxis::MinusY,
         }
     }
 }

@@ -5,7 +5,7 @@ use egui::{Color32, RichText, Slider, SliderClamping, Ui};
 use motion_args::{DesignArgs, Weights};
 use motion_core::Method;
 use motion_core::design::{KnotPlacement, Parametrization, max_degree};
-use motion_core::io::OutputFormat;
+use motion_io::OutputFormat;
 
 use super::plot::{self, colour32};
 use crate::app::state::{DEFAULT_RESOLUTION, FRAMES_PER_SPAN, RESOLUTION_SLIDER_MAX, Source};

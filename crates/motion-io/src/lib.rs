@@ -1,7 +1,9 @@
-//! File formats: pose files in ([`read_poses`], [`parse_poses`]), motions out
-//! ([`write_motion`], and glTF scenes of several motions: [`write_gltf`]) and back in
-//! from their JSON ([`read_motion`], [`parse_motion`]), and poses out again
-//! ([`write_poses`]).
+//! The file formats of rational-motion: pose files in ([`read_poses`],
+//! [`parse_poses`]), motions out ([`write_motion`], and glTF scenes of several motions:
+//! [`write_gltf`]) and back in from their JSON ([`read_motion`], [`parse_motion`]),
+//! poses out again ([`write_poses`]), sample times ([`SampleTimes`], [`read_times`]),
+//! IMU readings as CSV ([`write_imu`]) and up axes ([`UpAxis`]). The math is
+//! motion-core's; the time types are [`motion_core::time`]'s, re-exported here.
 //!
 //! Inputs, detected from the first line unless forced:
 //! - `seed`: `N` rotation rows `x y z w`, then `N` translation rows `x y z 0`;
@@ -14,6 +16,32 @@
 //!
 //! Text formats separate numbers by whitespace or commas and allow `#` comments and
 //! blank lines.
+//!
+//! A TUM file in, its fit out as TUM again, sampled at 5 instants of the same times:
+//!
+//! ```
+//! use motion_core::design::{fit, FitOptions};
+//! use motion_io::{parse_poses, write_motion, Export, InputFormat, OutputFormat};
+//! let text = "10.0 0 0 0 0 0 0 1\n10.5 1 0 0 0 0 0.38 0.92\n11.0 2 1 0 0 0 0.71 0.71\n";
+//! let poses = parse_poses(text.as_bytes(), None).unwrap();
+//! assert_eq!(poses.format, InputFormat::Tum);
+//! let options = FitOptions { degree: 2, ..FitOptions::default() };
+//! let design = fit(&poses.poses, poses.timestamps.as_ref(), &options).unwrap();
+//! let export = Export {
+//!     design: &design,
+//!     resolution: 4,
+//!     velocities: false,
+//!     time_span: poses.time_span(),
+//!     residuals: None,
+//!     gltf: Default::default(),
+//! };
+//! let mut out = Vec::new();
+//! write_motion(OutputFormat::Tum, &export, &mut out).unwrap();
+//! let out = String::from_utf8(out).unwrap();
+//! let last: Vec<f64> = out.lines().last().unwrap().split(' ').map(|v| v.parse().unwrap()).collect();
+//! assert_eq!(last[..4], [11.0, 2.0, 1.0, 0.0]); // the last pose, at its own time
+//! assert_eq!(out.lines().filter(|l| !l.starts_with('#')).count(), 5);
+//! ```
 
 mod decimal;
 mod gltf;
@@ -25,22 +53,22 @@ mod saved;
 mod up;
 mod write;
 
-pub use crate::format::InputFormat;
 pub use gltf::{
     AXIS_COLOURS, AnimatedBody, AnimationKeys, DEFAULT_DURATION, GltfContainer, GltfScene,
     MAX_KEYS, Markers, write_gltf,
 };
 pub use imu_csv::{IMU_HEADER, write_imu};
 pub use instants::SampleTimes;
+pub use motion_core::InputFormat;
+pub use motion_core::time::{Time, TimeProblem, TimeSpan, TimeUnit, Timestamps};
 pub use parse::{parse_poses, read_poses, read_times};
 pub use saved::{MOTION_FILE_VERSION, SavedMotion, parse_motion, read_motion};
-pub use crate::time::{Time, TimeProblem, TimeSpan, TimeUnit, Timestamps};
 pub use up::UpAxis;
 pub use write::{
     Axes, Export, GltfOptions, OutputFormat, Sampling, write_motion, write_motion_with, write_poses,
 };
 
-use crate::Pose;
+use motion_core::Pose;
 
 /// Quaternions whose norm differs from 1 by more than this are reported as renormalised.
 pub const RENORMALISE_TOLERANCE: f64 = 1e-6;

@@ -6,11 +6,11 @@ use std::io::Read;
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
-use super::decimal::{parse_decimal, parse_fast, parse_integer};
-use crate::time::{TimestampsBuilder, parse_nanoseconds};
-use super::{InputFormat, Renormalised, TimeProblem, TimeUnit, Timestamps, Trajectory, json};
-use crate::error::ParseProblem;
-use crate::{MotionError, Pose, ROTATION_TOLERANCE};
+use crate::decimal::{parse_decimal, parse_fast, parse_integer};
+use crate::{InputFormat, Renormalised, TimeProblem, TimeUnit, Timestamps, Trajectory, json};
+use motion_core::ParseProblem;
+use motion_core::time::{TimestampsBuilder, parse_nanoseconds};
+use motion_core::{MotionError, Pose, ROTATION_TOLERANCE};
 
 /// Bytes read per block.
 const BLOCK: usize = 8 << 20;
@@ -27,7 +27,7 @@ const TRANSLATION_W_TOLERANCE: f64 = 1e-12;
 /// nanosecond stamp, the other text formats by the first line's width.
 ///
 /// ```
-/// use motion_core::io::{parse_poses, InputFormat, Time};
+/// use motion_io::{parse_poses, InputFormat, Time};
 /// let tum = b"# time x y z qx qy qz qw\n0.0 1 2 3 0 0 0 1\n0.5 1 2 4 0 0 0 1\n";
 /// let read = parse_poses(tum, None).unwrap();
 /// assert_eq!(read.format, InputFormat::Tum);
@@ -130,7 +130,7 @@ fn read_block<R: Read>(reader: &mut R, buf: &mut Vec<u8>) -> Result<bool, Motion
 /// lines. Each time keeps its text, so that outputs can carry it unchanged.
 ///
 /// ```
-/// use motion_core::io::{read_times, Time, TimeUnit};
+/// use motion_io::{read_times, Time, TimeUnit};
 /// let t = read_times(&b"# t\n1311868229.5760\n1311868229.6\n"[..], TimeUnit::Seconds).unwrap();
 /// assert_eq!(t.text(0), "1311868229.5760");
 /// let euroc = &b"#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z []\n\
@@ -588,7 +588,7 @@ impl Parser {
         if format == InputFormat::Kitti {
             // A matrix has no quaternion sign: choose signs that continue smoothly, so
             // alignment has nothing to flip in what the user never wrote.
-            let flips = crate::space::alignment_flips(&self.out.poses);
+            let flips = motion_core::space::alignment_flips(&self.out.poses);
             for (pose, flip) in self.out.poses.iter_mut().zip(flips) {
                 if flip {
                     *pose = pose.with_flipped_sign();
@@ -1138,7 +1138,11 @@ mod tests {
         for w in t.poses.windows(2) {
             assert!(w[0].rotation().coords.dot(&w[1].rotation().coords) > 0.0);
         }
-        assert!(crate::space::alignment_flips(&t.poses).iter().all(|f| !f));
+        assert!(
+            motion_core::space::alignment_flips(&t.poses)
+                .iter()
+                .all(|f| !f)
+        );
     }
 
     #[test]
@@ -1469,5 +1473,19 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("expected 8"), "{e}");
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig { cases: 64, ..Default::default() })]
+
+        #[test]
+        fn parsing_arbitrary_bytes_never_panics(bytes in proptest::collection::vec(proptest::prelude::any::<u8>(), 0..300)) {
+            let _ = parse_poses(&bytes, None);
+        }
+
+        #[test]
+        fn parsing_number_soup_never_panics(text in "[0-9eE.+\\-, \n#a-z{}\\[\\]\"]{0,200}") {
+            let _ = parse_poses(text.as_bytes(), None);
+        }
     }
 }

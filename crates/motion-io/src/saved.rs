@@ -1,5 +1,5 @@
-//! Saved motions: the JSON that [`write_motion`](super::write_motion) writes with
-//! [`OutputFormat::Json`](super::OutputFormat::Json), read back to the very motion
+//! Saved motions: the JSON that [`write_motion`](crate::write_motion) writes with
+//! [`OutputFormat::Json`](crate::OutputFormat::Json), read back to the very motion
 //! that wrote it.
 //!
 //! The document is read in one streaming pass: the curve's keys into typed values,
@@ -13,13 +13,13 @@ use std::io::Read;
 
 use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, MapAccess, SeqAccess, Visitor};
 
-use super::{Time, TimeSpan, TimeUnit};
-use crate::bspline::basis::MAX_DEGREE;
-use crate::bspline::{BSplineCurve, KnotVector, check_weights};
-use crate::design::{Design, Mode, Residual, Residuals};
-use crate::error::{KnotProblem, MotionFileProblem, ParseProblem, WeightProblem};
-use crate::space::check_radius;
-use crate::{Method, Motion, MotionError, Point8};
+use crate::{Time, TimeSpan, TimeUnit};
+use motion_core::bspline::basis::MAX_DEGREE;
+use motion_core::bspline::{BSplineCurve, KnotVector, check_weights};
+use motion_core::design::{Design, Mode, Residual, Residuals};
+use motion_core::space::check_radius;
+use motion_core::{KnotProblem, MotionFileProblem, ParseProblem, WeightProblem};
+use motion_core::{Method, Motion, MotionError, Point8};
 
 /// The schema version of saved motions that this library writes and reads.
 pub const MOTION_FILE_VERSION: u32 = 1;
@@ -56,7 +56,7 @@ pub fn read_motion<R: Read>(mut reader: R) -> Result<SavedMotion, MotionError> {
 ///
 /// ```
 /// use motion_core::{Pose, design::{control_motion, ControlOptions}};
-/// use motion_core::io::{parse_motion, write_motion, Export, OutputFormat};
+/// use motion_io::{parse_motion, write_motion, Export, OutputFormat};
 /// let poses = [Pose::identity(), Pose::try_from_xyzw([0., 0., 1., 1.], [1., 2., 0.]).unwrap()];
 /// let design = control_motion(&poses, &ControlOptions { degree: 1, ..Default::default() }).unwrap();
 /// let export = Export { design: &design, resolution: 4, velocities: false, time_span: None, residuals: None, gltf: Default::default() };
@@ -545,9 +545,9 @@ impl<'de> Visitor<'de> for Point<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Pose;
-    use crate::design::{ControlOptions, FitOptions, Parametrization, control_motion, fit};
-    use crate::io::{Export, OutputFormat, Timestamps, write_motion};
+    use crate::{Export, OutputFormat, Timestamps, write_motion};
+    use motion_core::Pose;
+    use motion_core::design::{ControlOptions, FitOptions, Parametrization, control_motion, fit};
 
     fn poses() -> Vec<Pose> {
         (0..9)

@@ -14,8 +14,8 @@ use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
-use super::UpAxis;
-use crate::{DerivativeOrder, Motion, MotionError, Pose, check_resolution};
+use crate::UpAxis;
+use motion_core::{DerivativeOrder, Motion, MotionError, Pose, check_resolution};
 
 /// The default length of an animation without time parameters, in seconds.
 pub const DEFAULT_DURATION: f64 = 5.0;
@@ -67,7 +67,8 @@ impl AnimationKeys {
     /// with time parameters, else the animation's chosen length).
     ///
     /// ```
-    /// use motion_core::{Pose, design::{control_motion, ControlOptions}, io::AnimationKeys};
+    /// use motion_core::{Pose, design::{control_motion, ControlOptions}};
+    /// use motion_io::AnimationKeys;
     /// let poses = [Pose::identity(), Pose::try_from_xyzw([0., 0., 1., 1.], [1., 0., 0.]).unwrap()];
     /// let design = control_motion(&poses, &ControlOptions { degree: 1, ..Default::default() }).unwrap();
     /// let keys = AnimationKeys::sample(&design.motion, 4, 2.0).unwrap();
@@ -131,7 +132,8 @@ impl AnimationKeys {
     /// one per parameter: `tau_k - tau_0` when the parameters come from times).
     ///
     /// ```
-    /// use motion_core::{Pose, design::{control_motion, ControlOptions}, io::AnimationKeys};
+    /// use motion_core::{Pose, design::{control_motion, ControlOptions}};
+    /// use motion_io::AnimationKeys;
     /// let poses = [Pose::identity(), Pose::try_from_xyzw([0., 0., 0., 1.], [2., 0., 0.]).unwrap()];
     /// let design = control_motion(&poses, &ControlOptions { degree: 1, ..Default::default() }).unwrap();
     /// let keys = AnimationKeys::at(&design.motion, &[0.25, 0.5], vec![1.0, 2.0]).unwrap();
@@ -190,7 +192,8 @@ pub struct GltfScene<'a> {
 /// Writes `scene` as glTF 2.0.
 ///
 /// ```
-/// use motion_core::{Pose, io::{write_gltf, AnimatedBody, GltfContainer, GltfScene, UpAxis}};
+/// use motion_core::Pose;
+/// use motion_io::{write_gltf, AnimatedBody, GltfContainer, GltfScene, UpAxis};
 /// let poses = [Pose::identity(), Pose::try_from_xyzw([0., 0., 1., 1.], [1., 0., 0.]).unwrap()];
 /// let body = AnimatedBody { name: "turn", colour: [0.9, 0.1, 0.8], times: &[0.0, 2.0], poses: &poses };
 /// let scene = GltfScene { bodies: &[body], markers: &[], up: UpAxis::PlusZ };

@@ -1,16 +1,16 @@
 //! The instants a motion is sampled at, from a list of times or a rate
 //! (docs/math.md §8).
 
-use super::{Time, TimeSpan, TimeUnit, Timestamps};
-use crate::MotionError;
-use crate::limits::MAX_RESOLUTION;
+use crate::{Time, TimeSpan, TimeUnit, Timestamps};
+use motion_core::MAX_RESOLUTION;
+use motion_core::MotionError;
 
 /// Times to sample a time-parametrised motion at, each with its curve parameter
 /// `u = (tau - tau_0) / (tau_m - tau_0)`, computed by [`TimeSpan::parameter`], the
 /// formula of the data parameters: sampling at a pose's own time returns that pose.
 ///
 /// ```
-/// use motion_core::io::{SampleTimes, Time, TimeSpan, TimeUnit, Timestamps};
+/// use motion_io::{SampleTimes, Time, TimeSpan, TimeUnit, Timestamps};
 /// let span = TimeSpan { first: Time::Seconds(10.0), last: Time::Seconds(14.0) };
 /// let at = Timestamps::parse_texts(["11.0", "9.0", "10.50", "11.0"], TimeUnit::Seconds).unwrap();
 /// assert!(SampleTimes::at(&at, span, false).is_err()); // 9.0 is before the trajectory
@@ -147,7 +147,7 @@ impl SampleTimes {
     /// other per-time data, such as an estimate's poses, with the samples.
     ///
     /// ```
-    /// use motion_core::io::{SampleTimes, Time, TimeSpan, TimeUnit, Timestamps};
+    /// use motion_io::{SampleTimes, Time, TimeSpan, TimeUnit, Timestamps};
     /// let span = TimeSpan { first: Time::Seconds(1.0), last: Time::Seconds(3.0) };
     /// let at = Timestamps::parse_texts(["0.5", "1.5", "9", "2"], TimeUnit::Seconds).unwrap();
     /// let kept: Vec<usize> = SampleTimes::at(&at, span, true).unwrap().kept_indices().collect();

@@ -1,12 +1,12 @@
 //! Writes a seeded smooth random walk of poses as a TUM (or EuRoC, KITTI...) file, for
 //! benchmarks and trying the tools on large inputs.
 //!
-//! `cargo run --release -p motion-core --example walk -- COUNT [SEED] [FORMAT] > poses.tum`
+//! `cargo run --release -p motion-io --example walk -- COUNT [SEED] [FORMAT] > poses.tum`
 
-#[path = "common/walk.rs"]
+#[path = "../../motion-core/examples/common/walk.rs"]
 mod walk;
 
-use motion_core::io::{InputFormat, Timestamps, write_poses};
+use motion_io::{InputFormat, Timestamps, write_poses};
 
 fn main() {
     let mut args = std::env::args().skip(1);

@@ -4,8 +4,8 @@ use std::io::Write;
 
 use rayon::prelude::*;
 
-use crate::MotionError;
-use crate::imu::ImuReading;
+use motion_core::MotionError;
+use motion_core::imu::ImuReading;
 
 /// The header line of EuRoC's IMU files, as the dataset writes it.
 pub const IMU_HEADER: &str = "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],\
@@ -20,7 +20,7 @@ const CHUNK: usize = 8192;
 ///
 /// ```
 /// use motion_core::imu::ImuReading;
-/// use motion_core::io::write_imu;
+/// use motion_io::write_imu;
 /// use motion_core::nalgebra::Vector3;
 /// let r = ImuReading { gyro: Vector3::new(0., 0., 0.5), accel: Vector3::new(0., 0., 9.81) };
 /// let mut out = Vec::new();

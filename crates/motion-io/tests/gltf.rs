@@ -8,12 +8,12 @@ use base64::Engine as _;
 use motion_core::design::{
     ControlOptions, Design, FitOptions, Parametrization, control_motion, fit,
 };
-use motion_core::io::{
+use motion_core::nalgebra::{Matrix3, Matrix4, Quaternion, UnitQuaternion, Vector3};
+use motion_core::{Method, MotionError, Pose};
+use motion_io::{
     AnimatedBody, Export, GltfContainer, GltfOptions, GltfScene, Markers, OutputFormat, TimeSpan,
     Timestamps, UpAxis, write_gltf, write_motion,
 };
-use motion_core::nalgebra::{Matrix3, Matrix4, Quaternion, UnitQuaternion, Vector3};
-use motion_core::{Method, MotionError, Pose};
 
 fn poses(count: usize) -> Vec<Pose> {
     (0..count)
@@ -487,7 +487,7 @@ fn bad_key_times_and_durations_are_errors() {
 
 #[test]
 fn keys_at_given_parameters_match_the_grid() {
-    use motion_core::io::AnimationKeys;
+    use motion_io::AnimationKeys;
     let design = fit(&poses(6), None, &FitOptions::default()).unwrap();
     let grid = AnimationKeys::sample(&design.motion, 10, 2.0).unwrap();
     let us: Vec<f64> = (0..=10).map(|z| z as f64 / 10.0).collect();
@@ -513,7 +513,7 @@ fn keys_at_given_parameters_match_the_grid() {
 /// there; times that repeat cannot key an animation.
 #[test]
 fn keys_at_sample_times() {
-    use motion_core::io::{SampleTimes, Sampling, TimeUnit, Timestamps, write_motion_with};
+    use motion_io::{SampleTimes, Sampling, TimeUnit, Timestamps, write_motion_with};
     let data = poses(5);
     let texts = ["100.0", "100.5", "101.5", "102.0", "104.0"];
     let stamps = Timestamps::parse_texts(texts, TimeUnit::Seconds).unwrap();

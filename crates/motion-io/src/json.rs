@@ -2,9 +2,9 @@
 
 use serde::Deserialize;
 
-use super::{InputFormat, Renormalised, Trajectory};
-use crate::error::ParseProblem;
-use crate::{MotionError, Pose};
+use crate::{InputFormat, Renormalised, Trajectory};
+use motion_core::ParseProblem;
+use motion_core::{MotionError, Pose};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -82,7 +82,7 @@ pub(super) fn parse(bytes: &[u8]) -> Result<Trajectory, MotionError> {
     Ok(Trajectory {
         poses,
         timestamps: if timed {
-            Some(super::Timestamps::from_seconds(timestamps)?)
+            Some(crate::Timestamps::from_seconds(timestamps)?)
         } else {
             None
         },
@@ -170,8 +170,8 @@ fn element_starts(bytes: &[u8]) -> Vec<(usize, usize)> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::parse_poses;
-    use crate::MotionError;
+    use crate::parse_poses;
+    use motion_core::MotionError;
 
     #[test]
     fn reads_poses_and_times() {

@@ -12,13 +12,15 @@ use std::str::FromStr;
 
 use rayon::prelude::*;
 
-use super::gltf::{AnimationKeys, DEFAULT_DURATION, GltfContainer, GltfScene, write_gltf};
-use crate::time::ns_to_decimal_seconds;
-use super::{
+use crate::gltf::{AnimationKeys, DEFAULT_DURATION, GltfContainer, GltfScene, write_gltf};
+use crate::{
     InputFormat, MOTION_FILE_VERSION, SampleTimes, Time, TimeSpan, TimeUnit, Timestamps, UpAxis,
 };
-use crate::design::{Design, Mode, Residuals};
-use crate::{DerivativeOrder, Frame, Method, MotionError, Pose, PoseProblem, check_resolution};
+use motion_core::design::{Design, Mode, Residuals};
+use motion_core::time::ns_to_decimal_seconds;
+use motion_core::{
+    DerivativeOrder, Frame, Method, MotionError, Pose, PoseProblem, check_resolution,
+};
 
 /// Frames per chunk.
 const CHUNK: usize = 2048;
@@ -29,7 +31,7 @@ pub enum OutputFormat {
     /// A header `u,m00,m01,..,m33`, then one row-major matrix per frame.
     #[default]
     Csv,
-    /// One object, the saved form of the motion ([`parse_motion`](super::parse_motion)
+    /// One object, the saved form of the motion ([`parse_motion`](crate::parse_motion)
     /// reads it back): version, the curve (knots, control points, weights), frames,
     /// residuals.
     Json,
@@ -207,7 +209,7 @@ pub struct Sampling<'a> {
 ///
 /// ```
 /// use motion_core::{Pose, design::{fit, FitOptions, Parametrization}};
-/// use motion_core::io::{write_motion_with, Export, OutputFormat, Sampling, SampleTimes, TimeUnit, Timestamps};
+/// use motion_io::{write_motion_with, Export, OutputFormat, Sampling, SampleTimes, TimeUnit, Timestamps};
 /// let poses: Vec<Pose> = (0..4).map(|k| Pose::try_from_xyzw([0., 0., 0., 1.], [k as f64, 0., 0.]).unwrap()).collect();
 /// let stamps = Timestamps::parse_texts(["10.0", "10.5", "11.0", "11.5"], TimeUnit::Seconds).unwrap();
 /// let design = fit(&poses, Some(&stamps), &FitOptions { params: Parametrization::Time, ..Default::default() }).unwrap();
@@ -327,7 +329,8 @@ impl<'a> Rows<'a> {
 /// Writes the sampled motion in `format`.
 ///
 /// ```
-/// use motion_core::{Pose, design::{control_motion, ControlOptions}, io::{write_motion, Export, OutputFormat}};
+/// use motion_core::{Pose, design::{control_motion, ControlOptions}};
+/// use motion_io::{write_motion, Export, OutputFormat};
 /// let poses = [Pose::identity(), Pose::try_from_xyzw([0., 0., 0., 1.], [1., 0., 0.]).unwrap()];
 /// let design = control_motion(&poses, &ControlOptions { degree: 1, ..Default::default() }).unwrap();
 /// let export = Export { design: &design, resolution: 2, velocities: false, time_span: None, residuals: None, gltf: Default::default() };
@@ -681,7 +684,8 @@ impl Num {
 /// carries them, in seconds, when given.
 ///
 /// ```
-/// use motion_core::{Pose, io::{parse_poses, write_poses, InputFormat, Timestamps}};
+/// use motion_core::Pose;
+/// use motion_io::{parse_poses, write_poses, InputFormat, Timestamps};
 /// let poses = vec![Pose::identity(), Pose::try_from_xyzw([0., 1., 0., 1.], [1., 2., 3.]).unwrap()];
 /// let mut out = Vec::new();
 /// write_poses(&poses, None, InputFormat::Seed, &mut out).unwrap();
@@ -820,8 +824,8 @@ fn check_writable(poses: &[Pose], timestamps: Option<&Timestamps>) -> Result<(),
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::{FitOptions, fit};
-    use crate::io::parse_poses;
+    use crate::parse_poses;
+    use motion_core::design::{FitOptions, fit};
 
     fn poses() -> Vec<Pose> {
         (0..5)
@@ -947,12 +951,12 @@ mod tests {
             let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
             (v, design.smoothing)
         };
-        let (v, score) = json(Some(crate::design::Smoothing::Auto));
+        let (v, score) = json(Some(motion_core::design::Smoothing::Auto));
         let score = score.unwrap();
         assert_eq!(v["smoothing"]["lambda"].as_f64(), Some(score.lambda));
         assert_eq!(v["smoothing"]["gcv"].as_f64(), score.gcv);
         // lambda = 0 with as many control points interpolates: no score
-        let (v, _) = json(Some(crate::design::Smoothing::Fixed(0.0)));
+        let (v, _) = json(Some(motion_core::design::Smoothing::Fixed(0.0)));
         assert_eq!(
             v["smoothing"],
             serde_json::json!({"lambda": 0.0, "gcv": null})

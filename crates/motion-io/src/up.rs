@@ -5,7 +5,7 @@ use std::str::FromStr;
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
-use crate::Pose;
+use motion_core::Pose;
 
 /// The world's up axis: `+z` (robotics, the default), `+y` (graphics) or `-y` (camera
 /// frames such as KITTI's, whose `y` points down).
@@ -17,7 +17,7 @@ use crate::Pose;
 /// becomes the importer's `+z`); a pose `M` is written as `G M G^T` (docs/math.md §13).
 ///
 /// ```
-/// use motion_core::io::UpAxis;
+/// use motion_io::UpAxis;
 /// let up: UpAxis = "-y".parse().unwrap();
 /// assert_eq!(up, UpAxis::MinusY);
 /// assert_eq!(up.to_string(), "-y");
