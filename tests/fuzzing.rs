@@ -24,6 +24,10 @@ pub fn parse(data: &[u8]) {
 
 /// Bytes into the saved-motion reader. A motion it accepts must sample without
 /// panicking, write back to JSON that reads to the same curve, and take a knot.
+///
+/// # Panics
+/// When an accepted motion does not write back to JSON that reads to the same curve
+/// and time span: the finding the fuzzer is after.
 pub fn motion(data: &[u8]) {
     let Ok(saved) = parse_motion(data) else {
         return;
@@ -72,6 +76,10 @@ pub struct Job {
 }
 
 /// Decodes a job and runs it through the library's front door.
+///
+/// # Panics
+/// When a motion of sane-sized inputs samples to a frame that is not finite or whose
+/// rotation is not orthonormal: the finding the fuzzer is after.
 pub fn design(data: &[u8]) {
     let Ok(job) = Job::arbitrary(&mut Unstructured::new(data)) else {
         return;

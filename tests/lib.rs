@@ -16,6 +16,9 @@ pub fn root() -> &'static Path {
 
 /// The path of a workspace binary, built once per test run (in the profile the tests
 /// run in), so `cargo test -p motion-tests` works on its own too.
+///
+/// # Panics
+/// When cargo cannot be run or the build fails (every test needs the binaries).
 pub fn bin(package: &str) -> PathBuf {
     static BUILT: OnceLock<Result<PathBuf, String>> = OnceLock::new();
     let dir = BUILT.get_or_init(|| {
@@ -85,6 +88,9 @@ impl From<Output> for Run {
 }
 
 /// Runs `motion-cli` with `args` in `dir`, feeding `stdin`.
+///
+/// # Panics
+/// When the binary cannot be built, started or waited for (as [`bin`]).
 pub fn motion_cli(dir: &Path, args: &[&str], stdin: &[u8]) -> Run {
     use std::io::Write;
     let mut child = Command::new(bin("motion-cli"))
@@ -106,6 +112,10 @@ pub fn motion_cli(dir: &Path, args: &[&str], stdin: &[u8]) -> Run {
 }
 
 /// Parses CSV output into rows of numbers, checking the header.
+///
+/// # Panics
+/// When the first line is not `header` or a field is not a number: the output is
+/// wrong, so the test fails there.
 pub fn csv_rows(text: &str, header: &str) -> Vec<Vec<f64>> {
     let mut lines = text.lines();
     assert_eq!(lines.next(), Some(header), "CSV header");

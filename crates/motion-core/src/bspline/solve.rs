@@ -28,6 +28,14 @@ const CHUNK: usize = 1 << 14;
 ///
 /// `params` must be increasing in `[0, 1]`, one per control point.
 ///
+/// # Errors
+/// [`MotionError::TooFewPoses`] when `params` does not hold one parameter per control
+/// point, [`MotionError::InvalidParameters`] for the first one that decreases or lies
+/// outside `[0, 1]`, [`MotionError::SchoenbergWhitney`] when a control point's basis
+/// function is zero at every parameter left for it (the system would be singular),
+/// [`MotionError::Singular`] when the collocation matrix is nevertheless singular in
+/// floating point.
+///
 /// ```
 /// use motion_core::{Point8, bspline::{KnotVector, interpolate}};
 /// let params = [0.0, 0.3, 0.7, 1.0];
@@ -154,6 +162,14 @@ where
 /// With [`Ends::Pinned`] the first and last control points are the first and last
 /// data points and the rest minimise the error over the interior data. `params` must
 /// be non-decreasing in `[0, 1]`, starting at 0 and ending at 1 when pinned.
+///
+/// # Errors
+/// [`MotionError::TooFewPoses`] for fewer than 2 parameters,
+/// [`MotionError::InvalidParameters`] for the first one that decreases or lies outside
+/// `[0, 1]`, [`MotionError::SchoenbergWhitney`] when some free control point has no
+/// parameter of its own inside its basis function's support (too few data for the
+/// knots), [`MotionError::Singular`] when the normal equations are nevertheless not
+/// positive definite in floating point.
 ///
 /// ```
 /// use motion_core::{Point8, bspline::{Ends, KnotVector, least_squares}};
