@@ -186,6 +186,19 @@ pub enum Axes {
     Body,
 }
 
+impl Axes {
+    /// Both, in the order the command line lists them.
+    pub const ALL: [Axes; 2] = [Axes::World, Axes::Body];
+
+    /// The name used on command lines: `world` or `body`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Axes::World => "world",
+            Axes::Body => "body",
+        }
+    }
+}
+
 /// Where a motion is sampled beyond its resolution's grid, and what each frame carries
 /// beyond [`Export`]'s pose and velocity.
 #[derive(Debug, Clone, Copy, Default)]
