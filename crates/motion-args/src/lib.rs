@@ -14,14 +14,20 @@
 //! | [`ControlDesignArgs`] | `--weights` | the poses as control points |
 //! | [`DesignArgs`] | all of the above | the viewer, which shows both jobs |
 //! | [`UpArgs`] | `--up` | the viewer's view, the CLI's glTF output |
+//! | [`InputFormatArgs`] | `--input-format` | reading a pose file |
+//! | [`ToleranceArgs`] | `--tolerance` | fits that choose their control points (beside [`FitDesignArgs`]) |
 //!
 //! Every default is motion-core's ([`DEFAULT_DEGREE`](motion_core::design::DEFAULT_DEGREE),
 //! [`Parametrization::default_for`], [`FitOptions::default`], ...); this crate only
 //! decides which applies.
 //!
+//! An option that picks one of a core enum's values reads it with [`choice`]: the
+//! possible values in `--help` and in clap's errors are the enum's own
+//! [`Choice::ALL`], by [`Choice::name`], so no list of names is written twice.
+//!
 //! ```
 //! use clap::Parser;
-//! use motion_args::{CurveArgs, FitDesignArgs, resolve_fit};
+//! use motion_args::{CurveArgs, FitDesignArgs, ToleranceArgs, resolve_fit};
 //!
 //! #[derive(Parser)]
 //! struct Cli {
@@ -29,6 +35,8 @@
 //!     curve: CurveArgs,
 //!     #[command(flatten)]
 //!     fit: FitDesignArgs,
+//!     #[command(flatten)]
+//!     tolerance: ToleranceArgs,
 //! }
 //!
 //! let cli = Cli::parse_from(["fit", "--ctrl", "4", "--method", "polar"]);
@@ -37,18 +45,119 @@
 //! assert_eq!(resolved.options.control_points, Some(4));
 //! assert_eq!(resolved.options.method, motion_core::Method::Polar);
 //! assert!(resolved.notes.is_empty());
+//! assert_eq!(cli.tolerance.tolerance, None);
+//!
+//! let cli = Cli::parse_from(["fit", "--tolerance", "0.01,0.5"]);
+//! assert_eq!(cli.tolerance.tolerance.unwrap().rotation_deg, Some(0.5));
 //! ```
 
-use clap::Args;
-use clap::builder::{PossibleValuesParser, TypedValueParser};
+use std::ffi::OsStr;
+use std::marker::PhantomData;
+
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+use clap::error::ErrorKind;
+use clap::{Arg, Args, Command};
 use motion_core::bspline::Ends;
 use motion_core::design::{
-    ControlOptions, FitOptions, KnotPlacement, Parametrization, Smoothing, default_degree,
-    max_degree, parse_weights,
+    ControlOptions, FitOptions, KnotPlacement, Parametrization, Smoothing, Tolerance,
+    default_degree, max_degree, parse_weights,
 };
-use motion_core::io::UpAxis;
+use motion_core::io::{Axes, InputFormat, OutputFormat, UpAxis};
 use motion_core::{KnotProblem, Method, MotionError};
 use serde::{Deserialize, Serialize};
+
+/// A value an option chooses from a fixed list, named as on the command line.
+///
+/// Implemented for motion-core's enums from their own `ALL` and `name()`; [`choice`]
+/// turns it into clap's value parser.
+pub trait Choice: Copy + Send + Sync + 'static {
+    /// Every value, in the order `--help` and clap's errors list them.
+    const ALL: &'static [Self];
+
+    /// The value's name on the command line.
+    fn name(self) -> &'static str;
+}
+
+macro_rules! choice_from_core {
+    ($($t:ty),* $(,)?) => {$(
+        impl Choice for $t {
+            const ALL: &'static [Self] = &<$t>::ALL;
+
+            fn name(self) -> &'static str {
+                <$t>::name(self)
+            }
+        }
+    )*};
+}
+
+choice_from_core!(
+    Method,
+    Parametrization,
+    InputFormat,
+    OutputFormat,
+    UpAxis,
+    Axes
+);
+
+/// clap's value parser for a [`Choice`]: exactly the names of [`Choice::ALL`], listed
+/// in that order as the possible values of `--help`, shell completions and the error
+/// for any other value.
+///
+/// ```
+/// use clap::Parser;
+/// use motion_args::choice;
+/// use motion_core::Method;
+///
+/// #[derive(Debug, Parser)]
+/// struct Cli {
+///     #[arg(long, value_parser = choice::<Method>())]
+///     method: Method,
+/// }
+///
+/// assert_eq!(Cli::parse_from(["cli", "--method", "polar"]).method, Method::Polar);
+/// let e = Cli::try_parse_from(["cli", "--method", "euler"]).unwrap_err();
+/// assert!(e.to_string().contains("[possible values: dq, polar]"));
+/// ```
+pub fn choice<T: Choice>() -> ChoiceParser<T> {
+    ChoiceParser(PhantomData)
+}
+
+/// The value parser [`choice`] returns.
+#[derive(Debug)]
+pub struct ChoiceParser<T>(PhantomData<fn() -> T>);
+
+impl<T> Clone for ChoiceParser<T> {
+    fn clone(&self) -> Self {
+        ChoiceParser(PhantomData)
+    }
+}
+
+impl<T: Choice> ChoiceParser<T> {
+    /// clap's own parser of the names, for its checks and messages.
+    fn names() -> PossibleValuesParser {
+        PossibleValuesParser::new(T::ALL.iter().map(|c| c.name()))
+    }
+}
+
+impl<T: Choice> TypedValueParser for ChoiceParser<T> {
+    type Value = T;
+
+    fn parse_ref(&self, cmd: &Command, arg: Option<&Arg>, value: &OsStr) -> Result<T, clap::Error> {
+        let name = Self::names().parse_ref(cmd, arg, value)?;
+        T::ALL
+            .iter()
+            .copied()
+            .find(|c| c.name() == name)
+            // not reached: `names` accepts exactly these
+            .ok_or_else(|| clap::Error::new(ErrorKind::InvalidValue).with_cmd(cmd))
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = PossibleValue> + '_>> {
+        Some(Box::new(
+            T::ALL.iter().map(|c| PossibleValue::new(c.name())),
+        ))
+    }
+}
 
 /// Options every motion shares: degree, image space, alignment, radius, knots.
 #[derive(Debug, Clone, PartialEq, Default, Args, Serialize, Deserialize)]
@@ -58,7 +167,7 @@ pub struct CurveArgs {
     #[arg(long, value_name = "N")]
     pub degree: Option<usize>,
     /// Image space: dual quaternions or their polar decomposition [default: dq].
-    #[arg(long, value_name = "METHOD", value_parser = names(&["dq", "polar"]).try_map(|s| s.parse::<Method>()))]
+    #[arg(long, value_name = "METHOD", value_parser = choice::<Method>())]
     pub method: Option<Method>,
     /// Keep the quaternions' signs as given (no hemisphere alignment).
     #[arg(long)]
@@ -81,7 +190,7 @@ pub struct FitDesignArgs {
     #[arg(long, value_name = "N")]
     pub ctrl: Option<usize>,
     /// Data parameters [default: chord, or time when the input has timestamps].
-    #[arg(long, value_name = "KIND", value_parser = names(&["uniform", "chord", "centripetal", "time"]).try_map(|s| s.parse::<Parametrization>()))]
+    #[arg(long, value_name = "KIND", value_parser = choice::<Parametrization>())]
     pub params: Option<Parametrization>,
     /// Let the ends of an approximation move too (default: pinned to the first and last pose).
     #[arg(long)]
@@ -146,7 +255,7 @@ impl DesignArgs {
 pub struct UpArgs {
     /// Which world axis points up in the poses: z, y, or -y (camera frames such as
     /// KITTI's) [default: z].
-    #[arg(long, value_name = "z|y|-y", allow_hyphen_values = true, value_parser = names(&["z", "y", "-y"]).try_map(|s| s.parse::<UpAxis>()))]
+    #[arg(long, value_name = "z|y|-y", allow_hyphen_values = true, value_parser = choice::<UpAxis>())]
     pub up: Option<UpAxis>,
 }
 
@@ -155,6 +264,25 @@ impl UpArgs {
     pub fn axis(self) -> UpAxis {
         self.up.unwrap_or_default()
     }
+}
+
+/// The format of a pose file, when it is not to be detected.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Args)]
+pub struct InputFormatArgs {
+    /// Read FILE in this format instead of detecting it.
+    #[arg(long, value_name = "FORMAT", value_parser = choice::<InputFormat>())]
+    pub input_format: Option<InputFormat>,
+}
+
+/// The residuals a fit must stay within, choosing its number of control points.
+///
+/// Flatten it beside [`FitDesignArgs`]: `--tolerance` conflicts with its `--ctrl`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Args)]
+pub struct ToleranceArgs {
+    /// Choose the fewest control points whose residuals stay within T length units and DEG
+    /// degrees, and report the count chosen.
+    #[arg(long, value_name = "T[,DEG]", value_parser = parse_tolerance, allow_hyphen_values = true, conflicts_with = "ctrl")]
+    pub tolerance: Option<Tolerance>,
 }
 
 /// A list of weights (a newtype: clap reads a `Vec` as repeated values).
@@ -262,12 +390,33 @@ pub fn resolve_control(
     })
 }
 
-fn names(values: &'static [&'static str]) -> PossibleValuesParser {
-    PossibleValuesParser::new(values)
-}
-
 fn parse_weight_list(s: &str) -> Result<Weights, String> {
     parse_weights(s).map(Weights)
+}
+
+/// `T` or `T,DEG`, both numbers >= 0.
+fn parse_tolerance(s: &str) -> Result<Tolerance, String> {
+    let mut parts = s.split(',');
+    let number = |v: Option<&str>, what: &str| -> Result<Option<f64>, String> {
+        match v.map(str::trim) {
+            None => Ok(None),
+            Some(v) => match v.parse::<f64>() {
+                Ok(x) if x.is_finite() && x >= 0.0 => Ok(Some(x)),
+                _ => Err(format!(
+                    "{what} `{v}` must be a number >= 0; give T or T,DEG, e.g. 0.01,0.5"
+                )),
+            },
+        }
+    };
+    let translation = number(parts.next(), "length tolerance")?.unwrap_or(0.0);
+    let rotation_deg = number(parts.next(), "angle tolerance")?;
+    if parts.next().is_some() {
+        return Err("give at most two numbers: T or T,DEG".into());
+    }
+    Ok(Tolerance {
+        translation,
+        rotation_deg,
+    })
 }
 
 #[cfg(test)]
@@ -396,6 +545,139 @@ mod tests {
         assert!(e.to_string().contains("knot 1 is `x`"), "{e}");
         let e = Viewer::try_parse_from(["test", "--smooth", "lots"]).unwrap_err();
         assert!(e.to_string().contains("`lots` is not a number"), "{e}");
+    }
+
+    /// The possible values a [`choice`] option shows, and that each parses back and
+    /// anything else is refused with that list.
+    fn check_choice<T: Choice + PartialEq + std::fmt::Debug>(expected: &[&str]) {
+        let cmd = || {
+            Command::new("test").arg(
+                Arg::new("x")
+                    .long("x")
+                    .allow_hyphen_values(true)
+                    .value_parser(choice::<T>()),
+            )
+        };
+        let cmd_once = cmd();
+        let arg = cmd_once.get_arguments().next().unwrap();
+        let shown: Vec<String> = arg
+            .get_possible_values()
+            .iter()
+            .map(|p| p.get_name().to_owned())
+            .collect();
+        let all: Vec<&str> = T::ALL.iter().map(|c| c.name()).collect();
+        assert_eq!(shown, all);
+        // as --help listed them when the lists were written by hand
+        assert_eq!(all, expected);
+        for &c in T::ALL {
+            let m = cmd()
+                .try_get_matches_from(["test", "--x", c.name()])
+                .unwrap();
+            assert_eq!(m.get_one::<T>("x"), Some(&c));
+        }
+        for bad in ["nope", "", "DQ"] {
+            let e = cmd()
+                .try_get_matches_from(["test", "--x", bad])
+                .unwrap_err();
+            assert_eq!(e.kind(), ErrorKind::InvalidValue, "{e}");
+            let list = format!("[possible values: {}]", expected.join(", "));
+            assert!(e.to_string().contains(&list), "{e}");
+        }
+    }
+
+    #[test]
+    fn choices_are_the_enums_own_names_in_order() {
+        check_choice::<Method>(&["dq", "polar"]);
+        check_choice::<Parametrization>(&["uniform", "chord", "centripetal", "time"]);
+        check_choice::<InputFormat>(&["seed", "tum", "euroc", "kitti", "json"]);
+        check_choice::<OutputFormat>(&["csv", "json", "tum", "euroc", "glb", "gltf"]);
+        check_choice::<UpAxis>(&["z", "y", "-y"]);
+        check_choice::<Axes>(&["world", "body"]);
+    }
+
+    #[test]
+    fn choices_suggest_a_near_name() {
+        let e = Viewer::try_parse_from(["test", "--params", "cord"]).unwrap_err();
+        assert!(e.to_string().contains("'chord'"), "{e}");
+    }
+
+    #[derive(Debug, Parser)]
+    struct Fit {
+        #[command(flatten)]
+        fit: FitDesignArgs,
+        #[command(flatten)]
+        tolerance: ToleranceArgs,
+        #[command(flatten)]
+        input: InputFormatArgs,
+    }
+
+    #[test]
+    fn fit_options_are_consistent() {
+        Fit::command().debug_assert();
+    }
+
+    #[test]
+    fn input_format_parses() {
+        let f = Fit::try_parse_from(["test", "--input-format", "euroc"]).unwrap();
+        assert_eq!(f.input.input_format, Some(InputFormat::Euroc));
+        let f = Fit::try_parse_from(["test"]).unwrap();
+        assert_eq!(f.input.input_format, None);
+        let e = Fit::try_parse_from(["test", "--input-format", "csv"]).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("[possible values: seed, tum, euroc, kitti, json]"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn tolerance_parses() {
+        assert_eq!(
+            parse_tolerance("0.01,0.5"),
+            Ok(Tolerance {
+                translation: 0.01,
+                rotation_deg: Some(0.5)
+            })
+        );
+        assert_eq!(
+            parse_tolerance("2"),
+            Ok(Tolerance {
+                translation: 2.0,
+                rotation_deg: None
+            })
+        );
+        assert_eq!(
+            parse_tolerance(" 0 , 1e-1 "),
+            Ok(Tolerance {
+                translation: 0.0,
+                rotation_deg: Some(0.1)
+            })
+        );
+        let e = parse_tolerance("-1").unwrap_err();
+        assert!(
+            e.contains("length tolerance `-1` must be a number >= 0"),
+            "{e}"
+        );
+        let e = parse_tolerance("1,nan").unwrap_err();
+        assert!(e.contains("angle tolerance `nan`"), "{e}");
+        assert!(parse_tolerance("1,2,3").is_err());
+        assert!(parse_tolerance("").is_err());
+    }
+
+    #[test]
+    fn tolerance_reaches_the_args_and_excludes_ctrl() {
+        let f = Fit::try_parse_from(["test", "--tolerance", "-1"]).unwrap_err();
+        assert!(f.to_string().contains("must be a number >= 0"), "{f}");
+        let f = Fit::try_parse_from(["test", "--tolerance", "0.5"]).unwrap();
+        assert_eq!(
+            f.tolerance.tolerance,
+            Some(Tolerance {
+                translation: 0.5,
+                rotation_deg: None
+            })
+        );
+        let e = Fit::try_parse_from(["test", "--tolerance", "0.5", "--ctrl", "4"]).unwrap_err();
+        assert_eq!(e.kind(), clap::error::ErrorKind::ArgumentConflict, "{e}");
     }
 
     #[test]

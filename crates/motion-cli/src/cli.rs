@@ -2,13 +2,13 @@
 
 use std::path::PathBuf;
 
-use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand};
-use motion_args::{ControlDesignArgs, CurveArgs, FitDesignArgs, UpArgs};
+use motion_args::{
+    ControlDesignArgs, CurveArgs, FitDesignArgs, InputFormatArgs, ToleranceArgs, UpArgs, choice,
+};
 use motion_core::DEFAULT_RESOLUTION;
-use motion_core::design::Tolerance;
 use motion_core::imu::ImuNoise;
-use motion_core::io::{Axes, DEFAULT_DURATION, InputFormat, OutputFormat};
+use motion_core::io::{Axes, DEFAULT_DURATION, OutputFormat};
 
 const EXAMPLES: &str = "\
 Examples:
@@ -116,12 +116,11 @@ pub enum Command {
 /// Where the poses come from.
 #[derive(Debug, Args)]
 pub struct InputArgs {
-    /// Pose file: seed, TUM, KITTI or JSON (detected); - reads standard input.
+    /// Pose file: seed, TUM, EuRoC, KITTI or JSON (detected); - reads standard input.
     #[arg(value_name = "FILE")]
     pub file: PathBuf,
-    /// Read FILE in this format instead of detecting it.
-    #[arg(long, value_name = "FORMAT", value_parser = names(&["seed", "tum", "euroc", "kitti", "json"]).try_map(|s| s.parse::<InputFormat>()))]
-    pub input_format: Option<InputFormat>,
+    #[command(flatten)]
+    pub format: InputFormatArgs,
 }
 
 /// What to write, and where.
@@ -132,7 +131,7 @@ pub struct OutputArgs {
     pub resolution: usize,
     /// Output format [default: from the -o file's extension, else csv]; glb and gltf write
     /// a glTF 2.0 animation (binary, or JSON with the buffer embedded).
-    #[arg(long, value_name = "FORMAT", value_parser = names(&["csv", "json", "tum", "euroc", "glb", "gltf"]).try_map(|s| s.parse::<OutputFormat>()))]
+    #[arg(long, value_name = "FORMAT", value_parser = choice::<OutputFormat>())]
     pub format: Option<OutputFormat>,
     /// Write to FILE (atomically: a temporary beside it, then a rename) instead of standard output.
     #[arg(short, long, value_name = "FILE")]
@@ -153,7 +152,7 @@ pub struct OutputArgs {
     #[arg(long)]
     pub accelerations: bool,
     /// The axes of velocities and accelerations: world, or body (R^T applied).
-    #[arg(long, value_name = "AXES", default_value = "world", value_parser = names(&["world", "body"]).map(|s| if s == "body" { Axes::Body } else { Axes::World }))]
+    #[arg(long, value_name = "AXES", default_value = "world", value_parser = choice::<Axes>())]
     pub frame: Axes,
     #[command(flatten)]
     pub times: TimesArgs,
@@ -198,10 +197,8 @@ pub struct FitArgs {
     pub curve: CurveArgs,
     #[command(flatten)]
     pub design: FitDesignArgs,
-    /// Choose the fewest control points whose residuals stay within T length units and DEG
-    /// degrees, and report the count chosen.
-    #[arg(long, value_name = "T[,DEG]", value_parser = parse_tolerance, allow_hyphen_values = true, conflicts_with = "ctrl")]
-    pub tolerance: Option<Tolerance>,
+    #[command(flatten)]
+    pub tolerance: ToleranceArgs,
     /// Print the residual table to standard error.
     #[arg(long)]
     pub report: bool,
@@ -313,10 +310,6 @@ fn parse_knots(s: &str) -> Result<Knots, String> {
         .map(Knots)
 }
 
-fn names(values: &'static [&'static str]) -> PossibleValuesParser {
-    PossibleValuesParser::new(values)
-}
-
 /// `n` comma-separated finite numbers.
 fn numbers<const N: usize>(s: &str, what: &str) -> Result<[f64; N], String> {
     let values: Vec<&str> = s.split(',').map(str::trim).collect();
@@ -350,30 +343,6 @@ fn parse_noise(s: &str) -> Result<ImuNoise, String> {
     ImuNoise::try_new(sigmas).map_err(|e| e.to_string())
 }
 
-fn parse_tolerance(s: &str) -> Result<Tolerance, String> {
-    let mut parts = s.split(',');
-    let number = |v: Option<&str>, what: &str| -> Result<Option<f64>, String> {
-        match v.map(str::trim) {
-            None => Ok(None),
-            Some(v) => match v.parse::<f64>() {
-                Ok(x) if x.is_finite() && x >= 0.0 => Ok(Some(x)),
-                _ => Err(format!(
-                    "{what} `{v}` must be a number >= 0; give T or T,DEG, e.g. 0.01,0.5"
-                )),
-            },
-        }
-    };
-    let translation = number(parts.next(), "length tolerance")?.unwrap_or(0.0);
-    let rotation_deg = number(parts.next(), "angle tolerance")?;
-    if parts.next().is_some() {
-        return Err("give at most two numbers: T or T,DEG".into());
-    }
-    Ok(Tolerance {
-        translation,
-        rotation_deg,
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -382,25 +351,5 @@ mod tests {
     #[test]
     fn command_line_is_consistent() {
         Cli::command().debug_assert();
-    }
-
-    #[test]
-    fn tolerance_parses() {
-        assert_eq!(
-            parse_tolerance("0.01,0.5"),
-            Ok(Tolerance {
-                translation: 0.01,
-                rotation_deg: Some(0.5)
-            })
-        );
-        assert_eq!(
-            parse_tolerance("2"),
-            Ok(Tolerance {
-                translation: 2.0,
-                rotation_deg: None
-            })
-        );
-        assert!(parse_tolerance("-1").is_err());
-        assert!(parse_tolerance("1,2,3").is_err());
     }
 }

@@ -41,8 +41,8 @@ impl Input {
     /// quaternions.
     pub fn read(args: &InputArgs) -> anyhow::Result<Self> {
         let (name, path, reader) = open(&args.file, "a pose file")?;
-        let trajectory =
-            read_poses(reader, args.input_format).map_err(|e| anyhow!(locate(&e, &name, None)))?;
+        let trajectory = read_poses(reader, args.format.input_format)
+            .map_err(|e| anyhow!(locate(&e, &name, None)))?;
         if let Some(r) = trajectory.renormalised {
             let line = trajectory
                 .line_of(r.worst_pose)

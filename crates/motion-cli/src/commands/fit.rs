@@ -23,7 +23,7 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     )?;
     let params = options.params;
     let timestamps = t.timestamps.as_ref();
-    let (design, residuals) = match args.tolerance {
+    let (design, residuals) = match args.tolerance.tolerance {
         Some(tolerance) => {
             let (design, residuals) = fit_within(&t.poses, timestamps, &options, tolerance)
                 .map_err(|e| input.error(e))?;
