@@ -4,8 +4,11 @@
 use std::path::PathBuf;
 
 use clap::Parser;
-use motion_args::{ControlDesignArgs, CurveArgs, DesignArgs, FitDesignArgs, UpArgs};
+use motion_args::{
+    ControlDesignArgs, CurveArgs, DesignArgs, FitDesignArgs, InputFormatArgs, UpArgs,
+};
 use motion_core::Method;
+use motion_core::io::InputFormat;
 
 use crate::app::state::Settings;
 use crate::layers::{Layer, Layers, MotionKind};
@@ -17,8 +20,12 @@ use crate::layers::{Layer, Layers, MotionKind};
 #[derive(Debug, Clone, Default, Parser)]
 #[command(name = "motion-viewer", version, about, long_about = None)]
 pub struct Args {
-    /// A pose file (seed, TUM, KITTI or JSON); the bundled four poses when left out.
+    /// A pose file (seed, TUM, EuRoC, KITTI or JSON); the bundled four poses when left out.
     pub file: Option<PathBuf>,
+
+    /// The format of FILE, as motion-cli takes it.
+    #[command(flatten)]
+    pub input_format: InputFormatArgs,
 
     /// Render one frame to this PNG file and exit.
     #[arg(long, value_name = "OUT.png")]
@@ -47,7 +54,8 @@ pub struct Args {
     #[command(flatten)]
     pub design: DesignArgs,
 
-    /// Frames per motion, minus one [default: 100].
+    /// Frames per motion, minus one [default: 100, or 4 per knot span where that is
+    /// more].
     #[arg(long, value_name = "N")]
     pub resolution: Option<usize>,
 }
@@ -67,6 +75,12 @@ fn parse_size(s: &str) -> Result<[u32; 2], String> {
 }
 
 impl Args {
+    /// FILE and the format `--input-format` gives it, for
+    /// [`Loader::file_format`](crate::input::load::Loader::file_format).
+    pub fn file_format(&self) -> Option<(PathBuf, InputFormat)> {
+        self.file.clone().zip(self.input_format.input_format)
+    }
+
     /// Applies the options given to `settings`, leaving the rest as they are.
     pub fn apply(&self, settings: &mut Settings) {
         if let Some(show) = &self.show {
@@ -178,6 +192,35 @@ mod tests {
         assert_eq!(s.up, UpAxis::MinusY);
         assert_eq!(args.file, Some(PathBuf::from("poses.txt")));
         assert_eq!(args.overlay, Some(PathBuf::from("estimate.txt")));
+    }
+
+    #[test]
+    fn input_format_is_for_the_file() {
+        let args =
+            Args::try_parse_from(["motion-viewer", "--input-format", "kitti", "00.txt"]).unwrap();
+        assert_eq!(
+            args.file_format(),
+            Some((PathBuf::from("00.txt"), InputFormat::Kitti))
+        );
+        let args = Args::try_parse_from(["motion-viewer", "--input-format", "tum"]).unwrap();
+        assert_eq!(args.file_format(), None);
+        let args = Args::try_parse_from(["motion-viewer", "00.txt"]).unwrap();
+        assert_eq!(args.file_format(), None);
+    }
+
+    #[test]
+    fn resolution_help_says_how_the_default_is_chosen() {
+        use crate::app::state::{DEFAULT_RESOLUTION, FRAMES_PER_SPAN};
+        use clap::CommandFactory;
+        let cmd = Args::command();
+        let help = cmd
+            .get_arguments()
+            .find(|a| a.get_id() == "resolution")
+            .and_then(|a| a.get_help())
+            .map(ToString::to_string)
+            .unwrap_or_default();
+        let says = format!("[default: {DEFAULT_RESOLUTION}, or {FRAMES_PER_SPAN} per knot span");
+        assert!(help.contains(&says), "{help}");
     }
 
     #[test]

@@ -12,7 +12,7 @@ use crate::app::scene::{Results, build_scene};
 use crate::app::state::{Document, Settings, Source};
 use crate::cli::Args;
 use crate::error::{GpuProblem, ViewerError};
-use crate::input::load::load_path;
+use crate::input::load::{load_path, load_path_as};
 use crate::layers::MotionKind;
 use crate::render::gpu::{
     DEPTH_FORMAT, SCENE_FORMAT, Underlay, clearing_pass, read_texture, supported_samples, texture,
@@ -319,7 +319,11 @@ pub fn compute_shown(doc: &Document, settings: &Settings) -> anyhow::Result<Resu
 /// `--screenshot`: loads, computes, renders and writes the PNG.
 pub fn run(args: &Args, out: &Path) -> anyhow::Result<()> {
     let doc = match &args.file {
-        Some(path) => Document::new(Source::File(path.clone()), load_path(path)?, 0),
+        Some(path) => Document::new(
+            Source::File(path.clone()),
+            load_path_as(path, args.input_format.input_format)?,
+            0,
+        ),
         None => Document::bundled(),
     };
     let mut settings = Settings::default();

@@ -6,24 +6,32 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc::{self, Receiver, Sender};
 use std::thread;
 
-use motion_core::io::{Trajectory, parse_poses, read_poses};
+use motion_core::io::{InputFormat, Trajectory, parse_poses, read_poses};
 
 use crate::app::state::Source;
 use crate::error::ViewerError;
 
-/// Reads poses from `path`; the message names the file and, for bad content, the
-/// line and column.
+/// Reads poses from `path`, their format detected; the message names the file and,
+/// for bad content, the line and column.
+///
+/// # Errors
+/// As [`load_path_as`].
+pub fn load_path(path: &Path) -> Result<Trajectory, ViewerError> {
+    load_path_as(path, None)
+}
+
+/// Reads poses from `path` in `format`, detected when `None`, as [`load_path`] does.
 ///
 /// # Errors
 /// [`ViewerError::Open`] when the file cannot be opened, [`ViewerError::Read`] when
-/// its content is not poses.
-pub fn load_path(path: &Path) -> Result<Trajectory, ViewerError> {
+/// its content is not poses (in `format`, when given).
+pub fn load_path_as(path: &Path, format: Option<InputFormat>) -> Result<Trajectory, ViewerError> {
     let name = || path.display().to_string();
     let file = File::open(path).map_err(|error| ViewerError::Open {
         name: name(),
         error,
     })?;
-    read_poses(BufReader::new(file), None).map_err(|error| ViewerError::Read {
+    read_poses(BufReader::new(file), format).map_err(|error| ViewerError::Read {
         name: name(),
         error,
     })
@@ -70,6 +78,10 @@ pub struct Loader {
     next_id: u64,
     /// The newest request not yet answered.
     pub pending: Option<u64>,
+    /// A file and the format to read it in (`--input-format` with its FILE): used
+    /// whenever that path is read, at the start and on reloads; other files are
+    /// detected.
+    pub file_format: Option<(PathBuf, InputFormat)>,
 }
 
 impl Default for Loader {
@@ -80,6 +92,7 @@ impl Default for Loader {
             receive,
             next_id: 0,
             pending: None,
+            file_format: None,
         }
     }
 }
@@ -91,10 +104,14 @@ impl Loader {
         let id = self.next_id;
         self.pending = Some(id);
         let send = self.send.clone();
+        let format = match (&request, &self.file_format) {
+            (Request::Path(path), Some((file, format))) if path == file => Some(*format),
+            _ => None,
+        };
         let work = move || {
             let (source, result) = match request {
                 Request::Path(path) => {
-                    let result = load_path(&path);
+                    let result = load_path_as(&path, format);
                     (Source::File(path), result)
                 }
                 Request::Bytes(name, bytes) => {
@@ -182,5 +199,33 @@ mod tests {
         assert_eq!(done.source, Source::File(a));
         assert_eq!(done.result.unwrap().poses.len(), 4);
         assert!(loader.pending.is_none());
+    }
+
+    #[test]
+    fn the_file_given_a_format_is_read_in_it_and_others_are_detected() {
+        let dir = tempfile::tempdir().unwrap();
+        let kitti = dir.path().join("00.txt");
+        std::fs::write(&kitti, "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 2 0 1 0 0 0 0 1 0\n").unwrap();
+        let other = dir.path().join("other.txt");
+        std::fs::write(&other, std::fs::read(&kitti).unwrap()).unwrap();
+        let detected = load_path(&kitti).unwrap();
+        assert_eq!(detected.format, InputFormat::Kitti);
+        let e = load_path_as(&kitti, Some(InputFormat::Tum))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("00.txt: line 1"), "{e}");
+
+        let mut loader = Loader {
+            file_format: Some((kitti.clone(), InputFormat::Tum)),
+            ..Loader::default()
+        };
+        for reload in [false, true] {
+            loader.start(Request::Path(kitti.clone()), reload, || {});
+            let done = loader.wait(Duration::from_secs(10)).unwrap();
+            assert!(done.result.is_err(), "{:?}", done.result);
+        }
+        loader.start(Request::Path(other), false, || {});
+        let done = loader.wait(Duration::from_secs(10)).unwrap();
+        assert_eq!(done.result.unwrap().poses[1].translation()[0], 2.0);
     }
 }
