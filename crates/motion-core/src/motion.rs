@@ -209,6 +209,39 @@ impl Motion {
         Ok(Self::new(curve, space.as_ref(), self.radius))
     }
 
+    /// The same motion with control point `index` moved by the rigid displacement `by`
+    /// (`p -> R p + tau`, world coordinates), its weight and every other control point
+    /// kept: [`ImageSpace::displaced`], the product `M h` of docs/math.md §12. The
+    /// control pose `index` becomes `by` after the old one exactly; `None` for an
+    /// `index` past the last control point.
+    ///
+    /// ```
+    /// use motion_core::{Motion, Pose, Method};
+    /// use motion_core::design::{ControlOptions, control_motion};
+    /// use motion_core::nalgebra::{UnitQuaternion, Vector3};
+    /// let b = Pose::try_from_xyzw([0., 0., 1., 1.], [2., 0., 0.]).unwrap();
+    /// let motion = control_motion(&[Pose::identity(), b], &ControlOptions { degree: 1, method: Method::Polar, radius: Some(3.0), ..Default::default() }).unwrap().motion;
+    /// let up = Pose::new(UnitQuaternion::identity(), Vector3::new(0., 0., 1.));
+    /// let moved = motion.with_control_displaced(1, &up).unwrap();
+    /// let want = Pose::new(*b.rotation(), Vector3::new(2., 0., 1.));
+    /// assert!(moved.control_poses()[1].unwrap().approx_eq(&want, 1e-12));
+    /// assert!(moved.pose_at(1.0).unwrap().approx_eq(&want, 1e-12));
+    /// assert!(motion.with_control_displaced(2, &up).is_none());
+    /// ```
+    pub fn with_control_displaced(&self, index: usize, by: &Pose) -> Option<Self> {
+        let space = self.method.space(self.radius).ok()?;
+        let mut points = self.curve.control_points().to_vec();
+        let point = points.get_mut(index)?;
+        *point = space.displaced(point, by);
+        let curve = BSplineCurve::new(
+            self.curve.knots().clone(),
+            points,
+            Some(self.curve.weights().to_vec()),
+        )
+        .ok()?;
+        Some(Self::new(curve, space.as_ref(), self.radius))
+    }
+
     /// The method of the image space.
     pub fn method(&self) -> Method {
         self.method

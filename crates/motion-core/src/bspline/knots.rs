@@ -145,6 +145,41 @@ impl KnotVector {
     }
 }
 
+impl KnotVector {
+    /// The Greville abscissa of control point `i`, `(u_(i+1) + .. + u_(i+p)) / p`: the
+    /// average of the `p` knots inside its basis function's support, where that
+    /// control point shapes the curve most. A knot vector has degree `p >= 1` (degree
+    /// 0 is refused when it is made), so the average is always defined. `None` for `i`
+    /// past the last control point.
+    ///
+    /// ```
+    /// use motion_core::bspline::KnotVector;
+    /// let knots = KnotVector::clamped_uniform(2, 4).unwrap(); // 0,0,0,.5,1,1,1
+    /// assert_eq!(knots.greville(1), Some(0.25));
+    /// assert_eq!(knots.greville(4), None);
+    /// ```
+    pub fn greville(&self, i: usize) -> Option<f64> {
+        let p = self.degree;
+        let inner = self.knots.get(i.checked_add(1)?..=i.checked_add(p)?)?;
+        (i < self.control_count()).then(|| inner.iter().sum::<f64>() / p as f64)
+    }
+
+    /// The control point whose [Greville abscissa](Self::greville) is nearest `u`
+    /// (the first of equally near ones).
+    ///
+    /// ```
+    /// use motion_core::bspline::KnotVector;
+    /// let knots = KnotVector::clamped_uniform(2, 4).unwrap(); // abscissae 0, .25, .75, 1
+    /// assert_eq!(knots.nearest_greville(0.6), 2);
+    /// ```
+    pub fn nearest_greville(&self, u: f64) -> usize {
+        let distance = |i: usize| self.greville(i).map_or(f64::INFINITY, |g| (g - u).abs());
+        (0..self.control_count())
+            .min_by(|&a, &b| distance(a).total_cmp(&distance(b)))
+            .unwrap_or(0)
+    }
+}
+
 /// Constant-time span search for many parameters: a table of the span at each cell of
 /// a uniform grid over `[0, 1]`, finer than the knots, then a short walk.
 #[derive(Debug, Clone)]
@@ -299,6 +334,60 @@ mod tests {
         }
         for &u in k.as_slice() {
             assert_eq!(finder.span(u), k.find_span(u), "u = {u}");
+        }
+    }
+
+    #[test]
+    fn greville_abscissae_of_clamped_uniform_knots() {
+        // degree p, n + 1 points, spans s = n - p + 1: the interior abscissae are
+        // (j + .. + j + p - 1) / (p s) for control point j, clamped to [0, 1]
+        for (p, count) in [(1, 5), (2, 6), (3, 7), (4, 5)] {
+            let k = KnotVector::clamped_uniform(p, count).unwrap();
+            let spans = (count - p) as f64;
+            for i in 0..count {
+                let knot = |j: usize| (j.saturating_sub(p) as f64 / spans).min(1.0);
+                let want = (i + 1..=i + p).map(knot).sum::<f64>() / p as f64;
+                let got = k.greville(i).unwrap();
+                assert!((got - want).abs() < 1e-15, "p {p} i {i}: {got} vs {want}");
+            }
+            assert_eq!(k.greville(0), Some(0.0));
+            assert_eq!(k.greville(count - 1), Some(1.0));
+            assert_eq!(k.greville(count), None);
+            assert_eq!(k.greville(usize::MAX), None);
+        }
+        // degree 1: the abscissae are the interior knots themselves
+        let k = KnotVector::clamped_uniform(1, 5).unwrap();
+        let g: Vec<f64> = (0..5).map(|i| k.greville(i).unwrap()).collect();
+        assert_eq!(g, vec![0.0, 0.25, 0.5, 0.75, 1.0]);
+    }
+
+    #[test]
+    fn degree_zero_cannot_be_made_so_greville_never_divides_by_zero() {
+        assert!(matches!(
+            KnotVector::clamped_uniform(0, 3),
+            Err(KnotProblem::Shape { degree: 0, .. })
+        ));
+        assert!(matches!(
+            KnotVector::try_new(vec![0., 0.5, 1., 1.], 0, 3),
+            Err(KnotProblem::Shape { degree: 0, .. })
+        ));
+    }
+
+    #[test]
+    fn the_nearest_greville_abscissa_wins() {
+        // degree 2 on 0,0,0,.3,.5,1,1,1: abscissae 0, .15, .4, .75, 1
+        let k = KnotVector::try_new(vec![0., 0., 0., 0.3, 0.5, 1., 1., 1.], 2, 5).unwrap();
+        let want = [
+            (0.0, 0),
+            (0.07, 0),
+            (0.2, 1),
+            (0.45, 2),
+            (0.8, 3),
+            (0.9, 4),
+            (1.0, 4),
+        ];
+        for (u, i) in want {
+            assert_eq!(k.nearest_greville(u), i, "u = {u}");
         }
     }
 

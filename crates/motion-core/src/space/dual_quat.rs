@@ -29,4 +29,9 @@ impl ImageSpace for DualQuatSpace {
     fn to_dual(&self, x: &Point8) -> Point8 {
         *x
     }
+
+    #[inline]
+    fn from_dual(&self, h: &Point8) -> Point8 {
+        *h
+    }
 }

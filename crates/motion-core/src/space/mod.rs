@@ -35,8 +35,46 @@ pub trait ImageSpace: fmt::Debug + Send + Sync {
     /// The image of a pose.
     fn to_image(&self, pose: &Pose) -> Point8;
 
-    /// The linear map from image coordinates to dual-quaternion coordinates `(A, B)`.
+    /// The linear map `L` from image coordinates to dual-quaternion coordinates `(A, B)`.
     fn to_dual(&self, x: &Point8) -> Point8;
+
+    /// The inverse `L^-1` of [`to_dual`](ImageSpace::to_dual): a point in
+    /// dual-quaternion coordinates `(A, B)` back into image coordinates
+    /// (docs/math.md §2), so that `from_dual(to_dual(x)) = x` for every point, on the
+    /// Study quadric or not.
+    ///
+    /// ```
+    /// use motion_core::{Point8, space::{ImageSpace, PolarSpace}};
+    /// let polar = PolarSpace::new(2.0).unwrap();
+    /// let x = Point8::from([1., 2., 3., 4., 5., 6., 7., 8.]);
+    /// assert!((polar.from_dual(&polar.to_dual(&x)) - x).amax() < 1e-12);
+    /// ```
+    fn from_dual(&self, h: &Point8) -> Point8;
+
+    /// The image point `x` moved by the rigid displacement `by` (`p -> R p + tau`),
+    /// applied in dual-quaternion coordinates as the product `M h` (docs/math.md §12):
+    /// with `M = (m, m0)`, `m0 = 1/2 tau m`, and `L(x) = (A, B)`, the result is
+    /// `L^-1 (m A, m B + m0 A)`. The pose of the result is `by` after the pose of `x`
+    /// exactly, whether or not `x` lies on the Study quadric, and scaling `x` scales the
+    /// result (a weight stays a weight).
+    ///
+    /// ```
+    /// use motion_core::{Pose, space::{DualQuatSpace, ImageSpace}};
+    /// use motion_core::nalgebra::{UnitQuaternion, Vector3};
+    /// let pose = Pose::try_from_xyzw([0., 0., 0., 1.], [1., 0., 0.]).unwrap();
+    /// let turn = Pose::new(UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2), Vector3::new(0., 0., 2.));
+    /// let moved = DualQuatSpace.displaced(&DualQuatSpace.to_image(&pose), &turn);
+    /// // the origin (1, 0, 0) turns to (0, 1, 0), then rises by 2
+    /// let want = Pose::new(*turn.rotation(), Vector3::new(0., 1., 2.));
+    /// assert!((moved - DualQuatSpace.to_image(&want)).amax() < 1e-12);
+    /// ```
+    fn displaced(&self, x: &Point8, by: &Pose) -> Point8 {
+        let h = self.to_dual(x);
+        let (a, b) = (quat(&h, 0), quat(&h, 1));
+        let m = by.rotation().into_inner();
+        let m0 = pure(by.translation()) * m * 0.5;
+        self.from_dual(&join(&(m * a), &(m * b + m0 * a)))
+    }
 }
 
 /// The two methods (docs/math.md §2): B-splines on dual quaternions or on their polar
@@ -199,6 +237,72 @@ mod tests {
                 .unwrap_err()
                 .contains("dq or polar")
         );
+    }
+
+    /// The pose of a homogeneous point `(A, B)` by docs/math.md §5: rotation `A / |A|`,
+    /// translation `2 vec(B A*) / (A . A)`.
+    fn pose_of(h: &Point8) -> Pose {
+        let (a, b) = (quat(h, 0), quat(h, 1));
+        let t = (b * a.conjugate()).imag() * (2.0 / a.norm_squared());
+        Pose::new(nalgebra::UnitQuaternion::from_quaternion(a), t)
+    }
+
+    /// Points of both kinds: images of poses, with weights, and blends off the quadric.
+    fn points(space: &dyn ImageSpace) -> Vec<Point8> {
+        let a = Pose::try_from_xyzw([0.1, 0.2, 0.3, 0.9], [1.0, -2.0, 0.5]).unwrap();
+        let b = Pose::try_from_xyzw([0.7, 0.0, -0.2, 0.4], [-3.0, 0.0, 2.0]).unwrap();
+        let (x, y) = (space.to_image(&a), space.to_image(&b));
+        vec![x, y * 2.5, x * 0.3 + y * 0.7]
+    }
+
+    #[test]
+    fn from_dual_inverts_to_dual_in_both_spaces() {
+        for method in Method::ALL {
+            let space = method.space(1.7).unwrap();
+            for x in points(space.as_ref()) {
+                let back = space.from_dual(&space.to_dual(&x));
+                assert!((back - x).amax() < 1e-12, "{method}: {back} vs {x}");
+                let h = space.to_dual(&x);
+                assert!((space.to_dual(&space.from_dual(&h)) - h).amax() < 1e-12);
+            }
+        }
+        // polar by hand: A = (G + H)/2, B = R (G - H)/2 with R = 2, G = 1, H = -1 (w)
+        let polar = PolarSpace::new(2.0).unwrap();
+        let h = Point8::from([0., 0., 0., 0., 0., 0., 0., 2.]);
+        assert_eq!(
+            polar.from_dual(&h),
+            Point8::from([0., 0., 0., 1., 0., 0., 0., -1.])
+        );
+    }
+
+    #[test]
+    fn a_displaced_point_has_the_displacement_after_its_pose() {
+        let by = Pose::try_from_xyzw([0.0, 0.6, 0.0, 0.8], [0.5, -1.0, 2.0]).unwrap();
+        for method in Method::ALL {
+            let space = method.space(1.7).unwrap();
+            let points = points(space.as_ref());
+            // the blend is off the Study quadric A . B = 0: the product still moves it
+            let blend = space.to_dual(&points[2]);
+            assert!(quat(&blend, 0).coords.dot(&quat(&blend, 1).coords).abs() > 1e-3);
+            for x in points {
+                let before = pose_of(&space.to_dual(&x));
+                let moved = space.displaced(&x, &by);
+                let after = pose_of(&space.to_dual(&moved));
+                let want = Pose::new(
+                    by.rotation() * before.rotation(),
+                    by.rotation() * before.translation() + by.translation(),
+                );
+                assert!(
+                    after.approx_eq(&want, 1e-12),
+                    "{method}: {after:?} vs {want:?}"
+                );
+                // linear: a weight stays a weight
+                assert!((space.displaced(&(x * 3.0), &by) - moved * 3.0).amax() < 1e-12);
+            }
+            // the identity moves nothing
+            let x = space.to_image(&by);
+            assert!((space.displaced(&x, &Pose::identity()) - x).amax() < 1e-15);
+        }
     }
 
     #[test]

@@ -7,7 +7,7 @@ use crate::{MotionError, Pose};
 /// `R`, `D = (t, 2R) / sqrt(4R^2 + |t|^2)`, `G = D q`, `H = D* q`, `X = (G, H)`.
 ///
 /// Back to dual-quaternion coordinates, exactly and linearly:
-/// `A = (G + H)/2`, `B = R (G - H)/2`; for a data pose that is `D_w (q + eps q0)`.
+/// `A = (G + H)/2`, `B = R (G - H)/2` (and back, `G = A + B/R`, `H = A - B/R`); for a data pose that is `D_w (q + eps q0)`.
 ///
 /// ```
 /// use motion_core::{Pose, space::{DualQuatSpace, ImageSpace, PolarSpace}};
@@ -58,5 +58,12 @@ impl ImageSpace for PolarSpace {
     fn to_dual(&self, x: &Point8) -> Point8 {
         let (g, h) = (quat(x, 0), quat(x, 1));
         join(&((g + h) * 0.5), &((g - h) * (0.5 * self.radius)))
+    }
+
+    /// `G = A + B / R`, `H = A - B / R`.
+    #[inline]
+    fn from_dual(&self, h: &Point8) -> Point8 {
+        let (a, b) = (quat(h, 0), quat(h, 1));
+        join(&(a + b / self.radius), &(a - b / self.radius))
     }
 }
