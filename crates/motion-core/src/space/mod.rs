@@ -49,6 +49,8 @@ pub trait ImageSpace: fmt::Debug + Send + Sync {
     /// let x = Point8::from([1., 2., 3., 4., 5., 6., 7., 8.]);
     /// assert!((polar.from_dual(&polar.to_dual(&x)) - x).amax() < 1e-12);
     /// ```
+    // the inverse of `to_dual`, named to pair with it; it needs the space (its radius)
+    #[allow(clippy::wrong_self_convention)]
     fn from_dual(&self, h: &Point8) -> Point8;
 
     /// The image point `x` moved by the rigid displacement `by` (`p -> R p + tau`),
