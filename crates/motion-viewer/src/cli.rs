@@ -73,7 +73,7 @@ impl Args {
             settings.layers = Layers::only(show);
         }
         if let Some(up) = self.up.up {
-            settings.up = up.into();
+            settings.up = up;
         }
         take_given(&mut settings.design, &self.design);
         if let Some(m) = self.design.curve.method {

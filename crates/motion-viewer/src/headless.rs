@@ -18,7 +18,8 @@ use crate::render::gpu::{
     DEPTH_FORMAT, SCENE_FORMAT, Underlay, clearing_pass, read_texture, supported_samples, texture,
 };
 use crate::render::scene::MeshInstance;
-use crate::render::{DetailCounts, OrbitCamera, SceneData, SceneRenderer, UpAxis};
+use crate::render::{DetailCounts, OrbitCamera, SceneData, SceneRenderer};
+use motion_core::io::UpAxis;
 
 /// The default screenshot size.
 pub const DEFAULT_SIZE: [u32; 2] = [1280, 800];

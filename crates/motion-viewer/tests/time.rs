@@ -134,7 +134,7 @@ fn playback_of_timestamps_runs_in_real_time_with_a_slider_in_seconds() {
 
     // the slider in seconds: halfway along its rail is about 2.45 s
     move_slider(&mut h, SECONDS_SLIDER, 0.5);
-    let seconds = axis.seconds_at(h.state().playback.u);
+    let seconds = axis.seconds_at(h.state().playback().u);
     assert!((1.5..=3.5).contains(&seconds), "{seconds} s");
     h.get_by_label_contains("in the file's time");
 
@@ -151,23 +151,23 @@ fn playback_of_timestamps_runs_in_real_time_with_a_slider_in_seconds() {
         distance(shown, [t.x, t.y, t.z]) < 1e-4,
         "{shown:?} vs {t:?}"
     );
-    assert!((axis.seconds_at(app.playback.u) - 1.25).abs() < 1e-6);
+    assert!((axis.seconds_at(app.playback().u) - 1.25).abs() < 1e-6);
 
     // at 4x, half a second plays 2 s of motion; past the end it starts again
     app.apply(Action::SetPlaySpeed(4.0));
     app.advance(0.5);
-    assert!((axis.seconds_at(app.playback.u) - 3.25).abs() < 1e-6);
+    assert!((axis.seconds_at(app.playback().u) - 3.25).abs() < 1e-6);
     let expected = motion.pose_at(u_of("1305031105.25", span)).unwrap();
     let t = expected.translation();
     let shown = translation(app.playback_frame().unwrap());
     assert!(distance(shown, [t.x, t.y, t.z]) < 1e-4);
     app.advance(0.5);
-    assert!((axis.seconds_at(app.playback.u) - (5.25 - axis.seconds())).abs() < 1e-6);
+    assert!((axis.seconds_at(app.playback().u) - (5.25 - axis.seconds())).abs() < 1e-6);
     app.apply(Action::SetPlaySpeed(100.0));
-    assert_eq!(app.playback.speed, 8.0, "at most 8x");
+    assert_eq!(app.playback().speed, 8.0, "at most 8x");
 
     // without time parameters, one pass in the seconds set, on a slider in u
-    let mut design = app.settings.design.clone();
+    let mut design = app.settings().design.clone();
     design.fit.params = Some(motion_core::design::Parametrization::Chord);
     app.apply(Action::SetDesign(design));
     settle(&mut h);
@@ -250,7 +250,7 @@ fn the_plot_shows_speeds_and_accelerations_per_second_of_the_played_fit() {
             h.step();
         }
         settle(&mut h);
-        clicked.push(h.state().playback.u);
+        clicked.push(h.state().playback().u);
     }
     assert!(
         0.0 < clicked[0] && clicked[0] < clicked[1] && clicked[1] <= 1.0,
@@ -259,7 +259,7 @@ fn the_plot_shows_speeds_and_accelerations_per_second_of_the_played_fit() {
     h.get_by_label("acceleration").click();
     h.step();
     settle(&mut h);
-    assert!(h.state().plot_acceleration);
+    assert!(h.state().plot_acceleration());
 }
 
 /// Parses motion-cli's TUM output: `(time text, translation)` per line.
@@ -285,9 +285,9 @@ fn an_overlay_is_drawn_and_its_error_is_what_motion_cli_samples_at_its_times() {
     ]));
     let app = h.state();
     let span_seconds = app.playback_time().unwrap().seconds();
-    let overlay = app.overlay.shown.as_ref().expect("the overlay loaded");
+    let overlay = app.overlay().shown.as_ref().expect("the overlay loaded");
     assert_eq!(overlay.trajectory.poses.len(), 83);
-    let c = match app.overlay.comparison(MotionKind::DualQuat) {
+    let c = match app.overlay().comparison(MotionKind::DualQuat) {
         Some(Ok(c)) => c.clone(),
         other => panic!("no comparison: {other:?}"),
     };
@@ -337,7 +337,7 @@ fn an_overlay_is_drawn_and_its_error_is_what_motion_cli_samples_at_its_times() {
 
     // drawn in its own colour
     let image = h.render().unwrap();
-    let r = h.state().view_rect.unwrap();
+    let r = h.state().view_rect().unwrap();
     let region = [
         r.min.x as u32,
         r.min.y as u32,
@@ -402,14 +402,14 @@ fn overlay_errors_say_where_and_what_is_missing() {
     settle(&mut h);
     let e = h
         .state()
-        .overlay
+        .overlay()
         .error
         .as_ref()
         .expect("an error")
         .to_string();
     assert!(e.contains("bad.tum: line 2, column 16"), "{e}");
     h.get_by_label_contains("line 2, column 16");
-    assert!(h.state().overlay.shown.is_none());
+    assert!(h.state().overlay().shown.is_none());
 
     h.state_mut().apply(Action::OpenOverlay(untimed));
     settle(&mut h);
@@ -419,7 +419,7 @@ fn overlay_errors_say_where_and_what_is_missing() {
     let (_, estimate) = write_pair(dir.path());
     let app = h.state_mut();
     app.apply(Action::OpenOverlay(estimate));
-    let mut design = app.settings.design.clone();
+    let mut design = app.settings().design.clone();
     design.fit.params = Some(motion_core::design::Parametrization::Chord);
     app.apply(Action::SetDesign(design));
     settle(&mut h);
@@ -474,7 +474,7 @@ fn the_overlay_is_read_again_when_its_file_changes() {
     ]));
     let rms = |h: &Harness<'static, ViewerApp>| match h
         .state()
-        .overlay
+        .overlay()
         .comparison(MotionKind::DualQuat)
     {
         Some(Ok(c)) => c.residuals.rms_translation(),

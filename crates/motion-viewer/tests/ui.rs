@@ -14,11 +14,11 @@ use egui::{Modifiers, Vec2};
 use egui_kittest::kittest::Queryable as _;
 use egui_kittest::{Harness, SnapshotOptions};
 use motion_core::design::KnotPlacement;
-use motion_viewer::app::Action;
 use motion_viewer::app::state::Source;
+use motion_viewer::app::{Action, ExportChoice, edit};
 use motion_viewer::layers::{Layer, MotionKind};
 use motion_viewer::ui::panel::layer_label;
-use motion_viewer::{Args, ViewerApp};
+use motion_viewer::{Args, ViewerApp, ViewerError};
 
 #[test]
 fn the_panel_shows_the_papers_controls_and_the_default_poses() {
@@ -38,8 +38,8 @@ fn the_panel_shows_the_papers_controls_and_the_default_poses() {
     h.get_by_label("Manual hyperspherical radius");
     h.get_by_label("Hemisphere alignment");
     let app = h.state();
-    assert_eq!(app.doc.source, Source::Bundled);
-    assert_eq!(app.doc.poses.len(), 4);
+    assert_eq!(app.doc().source, Source::Bundled);
+    assert_eq!(app.doc().poses.len(), 4);
     assert!(app.motion(MotionKind::DualQuat).is_some());
     assert!(app.motion(MotionKind::Polar).is_some());
 }
@@ -48,13 +48,13 @@ fn the_panel_shows_the_papers_controls_and_the_default_poses() {
 fn each_checkbox_turns_its_layer_on_and_off_in_state_and_drawing() {
     let mut h = harness();
     for layer in Layer::ALL {
-        let before = h.state().settings.layers.get(layer);
+        let before = h.state().settings().layers.get(layer);
         let scene_before = h.state_mut().scene();
         h.get_by_role_and_label(Role::CheckBox, layer_label(layer))
             .click();
         settle(&mut h);
         let app = h.state_mut();
-        assert_eq!(app.settings.layers.get(layer), !before, "{layer}");
+        assert_eq!(app.settings().layers.get(layer), !before, "{layer}");
         let scene = app.scene();
         match layer {
             Layer::Data => {
@@ -105,10 +105,10 @@ fn magenta_is_drawn_only_while_the_dq_checkbox_is_on() {
 fn the_degree_slider_changes_the_motions_and_the_picture() {
     let mut h = harness();
     let before = h.render().unwrap();
-    assert_eq!(h.state().settings.degree_for(4), 3);
+    assert_eq!(h.state().settings().degree_for(4), 3);
     move_slider(&mut h, "degree", 0.0);
     let app = h.state();
-    assert_eq!(app.settings.design.curve.degree, Some(1));
+    assert_eq!(app.settings().design.curve.degree, Some(1));
     let dq = app.motion(MotionKind::DualQuat).unwrap();
     assert_eq!(dq.design.motion.degree(), 1);
     let after = h.render().unwrap();
@@ -123,7 +123,7 @@ fn the_control_point_slider_turns_interpolation_into_approximation() {
     move_slider(&mut h, "control points (interpolation)", 0.0);
     let app = h.state();
     let ctrl = app
-        .settings
+        .settings()
         .design
         .fit
         .ctrl
@@ -145,12 +145,12 @@ fn the_control_point_slider_turns_interpolation_into_approximation() {
 fn the_resolution_slider_sets_the_number_of_bodies_and_typing_goes_past_200() {
     let mut h = harness();
     move_slider(&mut h, "resolution", 0.0);
-    assert_eq!(h.state().settings.resolution, Some(1));
+    assert_eq!(h.state().settings().resolution, Some(1));
     let bodies = h.state_mut().scene().bodies.len();
     assert_eq!(bodies, 4 + 2 * 2, "two frames per motion at resolution 1");
     // the number field takes values beyond the slider's 200
     type_into_field(&mut h, "1", "500");
-    assert_eq!(h.state().settings.resolution, Some(500));
+    assert_eq!(h.state().settings().resolution, Some(500));
     let dq = h.state().motion(MotionKind::DualQuat).unwrap().frames.len();
     assert_eq!(dq, 501);
 }
@@ -160,18 +160,18 @@ fn the_u_slider_moves_the_playback_body_and_play_advances_it() {
     let mut h = harness();
     let start = h.state().playback_frame().unwrap().w_axis;
     move_slider(&mut h, "u", 0.5);
-    let u = h.state().playback.u;
+    let u = h.state().playback().u;
     assert!((0.3..=0.7).contains(&u), "{u}");
     let middle = h.state().playback_frame().unwrap().w_axis;
     assert!((middle - start).length() > 1.0);
     click(&mut h, Role::Button, "Play");
     h.run_steps(3);
-    assert!(h.state().playback.playing);
+    assert!(h.state().playback().playing);
     h.run_steps(5);
-    assert_ne!(h.state().playback.u, u, "playing moves u");
+    assert_ne!(h.state().playback().u, u, "playing moves u");
     click(&mut h, Role::Button, "Pause");
     h.run_steps(2);
-    assert!(!h.state().playback.playing);
+    assert!(!h.state().playback().playing);
 }
 
 #[test]
@@ -184,11 +184,11 @@ fn the_manual_radius_replaces_the_automatic_one() {
         .design
         .motion
         .radius();
-    let expected = motion_core::space::auto_radius(&h.state().doc.poses);
+    let expected = motion_core::space::auto_radius(&h.state().doc().poses);
     assert_eq!(auto, expected, "R = 24 L / pi");
     h.get_by_label_contains(&format!("R = {expected:.4} (automatic)"));
     click(&mut h, Role::CheckBox, "Manual hyperspherical radius");
-    assert!(h.state().settings.design.curve.radius.is_some());
+    assert!(h.state().settings().design.curve.radius.is_some());
     let manual = h
         .state()
         .motion(MotionKind::Polar)
@@ -196,7 +196,7 @@ fn the_manual_radius_replaces_the_automatic_one() {
         .design
         .motion
         .radius();
-    assert_eq!(Some(manual), h.state().settings.design.curve.radius);
+    assert_eq!(Some(manual), h.state().settings().design.curve.radius);
     // ticking starts from the automatic radius shown, 24 L / pi for L = 10 of the
     // bundled poses' largest translation component
     assert_eq!(manual, auto);
@@ -206,7 +206,7 @@ fn the_manual_radius_replaces_the_automatic_one() {
     );
     // then the field changes it
     drag_field(&mut h, "76.", 40.0);
-    let dragged = h.state().settings.design.curve.radius.unwrap();
+    let dragged = h.state().settings().design.curve.radius.unwrap();
     assert!(dragged > manual, "{dragged}");
     let polar = h.state().motion(MotionKind::Polar).unwrap();
     assert_eq!(polar.design.motion.radius(), dragged);
@@ -220,12 +220,21 @@ fn a_bad_file_shows_its_line_and_column_and_keeps_the_data() {
     let mut h = harness();
     let before = h.render().unwrap();
     load_via_path_field(&mut h, bad.to_str().unwrap());
-    let message = h.state().load_error.as_ref().expect("an error").to_string();
+    let message = h
+        .state()
+        .load_error()
+        .as_ref()
+        .expect("an error")
+        .to_string();
     assert!(message.contains("line 2, column 5"), "{message}");
     h.get_by_label_contains("line 2, column 5: expected a number, found `oops`");
     let app = h.state();
-    assert_eq!(app.doc.source, Source::Bundled, "the last good data stays");
-    assert_eq!(app.doc.poses.len(), 4);
+    assert_eq!(
+        app.doc().source,
+        Source::Bundled,
+        "the last good data stays"
+    );
+    assert_eq!(app.doc().poses.len(), 4);
     let after = h.render().unwrap();
     assert!(count(&after, is_yellow, view_region(&h)) > 100);
     assert!(count(&after, is_magenta, view_region(&h)) > 500);
@@ -236,9 +245,9 @@ fn a_bad_file_shows_its_line_and_column_and_keeps_the_data() {
 
     // a missing file too
     load_via_path_field(&mut h, &format!("{}-missing", bad.display()));
-    let message = h.state().load_error.as_ref().unwrap().to_string();
+    let message = h.state().load_error().as_ref().unwrap().to_string();
     assert!(message.contains("bad.txt-missing"), "{message}");
-    assert_eq!(h.state().doc.poses.len(), 4);
+    assert_eq!(h.state().doc().poses.len(), 4);
 }
 
 #[test]
@@ -251,8 +260,8 @@ fn a_good_file_loads_and_reloads_when_it_changes_on_disk() {
         ..Default::default()
     });
     let app = h.state();
-    assert_eq!(app.doc.source, Source::File(path.clone()));
-    assert_eq!(app.doc.poses.len(), 12);
+    assert_eq!(app.doc().source, Source::File(path.clone()));
+    assert_eq!(app.doc().poses.len(), 12);
     let dq = app.motion(MotionKind::DualQuat).unwrap();
     assert_eq!(
         dq.spec.fit_options().unwrap().params,
@@ -261,7 +270,7 @@ fn a_good_file_loads_and_reloads_when_it_changes_on_disk() {
     );
     std::fs::write(&path, helix_tum(20)).unwrap();
     let deadline = std::time::Instant::now() + Duration::from_secs(10);
-    while h.state().doc.poses.len() != 20 {
+    while h.state().doc().poses.len() != 20 {
         assert!(std::time::Instant::now() < deadline, "no reload");
         std::thread::sleep(Duration::from_millis(50));
         h.step();
@@ -270,7 +279,7 @@ fn a_good_file_loads_and_reloads_when_it_changes_on_disk() {
     // a broken save keeps the 20 poses and says what is wrong
     std::fs::write(&path, "0 1 2 3 0 0 0 1\n0.1 1 2\n").unwrap();
     let deadline = std::time::Instant::now() + Duration::from_secs(10);
-    while h.state().load_error.is_none() {
+    while h.state().load_error().is_none() {
         assert!(std::time::Instant::now() < deadline, "no reload");
         std::thread::sleep(Duration::from_millis(50));
         h.step();
@@ -278,13 +287,12 @@ fn a_good_file_loads_and_reloads_when_it_changes_on_disk() {
     }
     assert!(
         h.state()
-            .load_error
-            .as_ref()
+            .load_error()
             .unwrap()
             .to_string()
             .contains("line 2")
     );
-    assert_eq!(h.state().doc.poses.len(), 20);
+    assert_eq!(h.state().doc().poses.len(), 20);
 }
 
 #[derive(Debug)]
@@ -310,22 +318,22 @@ fn a_file_dropped_on_the_window_opens() {
         .push(Arc::new(Dropped(path.clone())));
     h.step();
     settle(&mut h);
-    assert_eq!(h.state().doc.source, Source::File(path));
-    assert_eq!(h.state().doc.poses.len(), 7);
+    assert_eq!(h.state().doc().source, Source::File(path));
+    assert_eq!(h.state().doc().poses.len(), 7);
 }
 
 #[test]
 fn clicking_a_pose_selects_it_and_the_gizmo_moves_it_and_the_motions_follow() {
     let mut h = harness();
-    let rect = h.state().view_rect.unwrap();
+    let rect = h.state().view_rect().unwrap();
     let app = h.state_mut();
     let radius = app.scene().radius();
     let size = glam::Vec2::new(rect.width(), rect.height());
     // the pose nearest the middle of the view, so its gizmo is in view
     let screen = |app: &ViewerApp, i: usize| {
-        let t = app.doc.poses[i].translation();
+        let t = app.doc().poses[i].translation();
         let p = glam::Vec3::new(t[0] as f32, t[1] as f32, t[2] as f32);
-        let s = app.camera.project(p, size, radius).unwrap();
+        let s = app.camera().project(p, size, radius).unwrap();
         rect.min + Vec2::new(s.x, s.y)
     };
     let index = (0..4)
@@ -337,7 +345,7 @@ fn clicking_a_pose_selects_it_and_the_gizmo_moves_it_and_the_motions_follow() {
     let at = screen(app, index);
     click_at(&mut h, at);
     settle(&mut h);
-    assert_eq!(h.state().selected, Some(index));
+    assert_eq!(h.state().selected(), Some(index));
     assert_eq!(
         h.state_mut().scene().bodies[index][16..19],
         motion_viewer::render::scene::SELECTED_COLOUR
@@ -345,15 +353,15 @@ fn clicking_a_pose_selects_it_and_the_gizmo_moves_it_and_the_motions_follow() {
     // clicking empty space deselects, clicking the pose again selects it
     click_at(&mut h, rect.min + Vec2::new(5.0, 5.0));
     settle(&mut h);
-    assert_eq!(h.state().selected, None);
+    assert_eq!(h.state().selected(), None);
     click_at(&mut h, at);
     settle(&mut h);
-    assert_eq!(h.state().selected, Some(index));
+    assert_eq!(h.state().selected(), Some(index));
 
     // drag a gizmo arrow outwards along its screen direction
-    let before = h.state().doc.poses[index];
+    let before = h.state().doc().poses[index];
     let axis = drag_gizmo_arrow(&mut h);
-    let after = h.state().doc.poses[index];
+    let after = h.state().doc().poses[index];
     let (tb, ta) = (before.translation(), after.translation());
     assert!(
         ta[axis] - tb[axis] > 0.3,
@@ -363,14 +371,14 @@ fn clicking_a_pose_selects_it_and_the_gizmo_moves_it_and_the_motions_follow() {
         assert!((ta[other] - tb[other]).abs() < 1e-9, "only along the arrow");
     }
     assert_eq!(
-        h.state().selected,
+        h.state().selected(),
         Some(index),
         "dragging the gizmo keeps the selection"
     );
-    assert!(h.state().doc.edited);
+    assert!(h.state().doc().edited);
     // the interpolations pass through the moved pose
     let dq = h.state().motion(MotionKind::DualQuat).unwrap();
-    assert_eq!(dq.spec.poses_version, h.state().doc.version);
+    assert_eq!(dq.spec.poses_version, h.state().doc().version);
     assert!(dq.residuals.as_ref().unwrap().max_translation() < 1e-9);
     let u = dq.design.params.as_ref().unwrap()[index];
     let on = dq.design.motion.pose_at(u).unwrap();
@@ -393,10 +401,10 @@ fn clicking_a_pose_selects_it_and_the_gizmo_moves_it_and_the_motions_follow() {
             })
         })
         .expect("a ring with room to drag");
-    let moved = h.state().doc.poses[index];
+    let moved = h.state().doc().poses[index];
     drag(&mut h, from, to);
     settle(&mut h);
-    let turned = h.state().doc.poses[index];
+    let turned = h.state().doc().poses[index];
     assert!(
         turned.angle_to(&moved) > 0.05,
         "ring {ring} turned the pose"
@@ -418,21 +426,21 @@ fn clicking_a_pose_selects_it_and_the_gizmo_moves_it_and_the_motions_follow() {
         degrees: [10.0, 20.0, 30.0],
     });
     settle(&mut h);
-    let turned = h.state().doc.poses[index];
+    let turned = h.state().doc().poses[index];
     assert!(turned.angle_to(&after) > 0.1);
     assert_eq!(h.state().euler_of(index), Some([10.0, 20.0, 30.0]));
     click(&mut h, Role::Button, "Revert edits");
-    assert_eq!(h.state().doc.poses[index], before);
-    assert!(!h.state().doc.edited);
+    assert_eq!(h.state().doc().poses[index], before);
+    assert!(!h.state().doc().edited);
 }
 
 #[test]
 fn the_translation_drag_values_edit_the_selected_pose() {
     let mut h = harness();
     click(&mut h, Role::CheckBox, "Selected pose");
-    assert_eq!(h.state().selected, Some(0));
+    assert_eq!(h.state().selected(), Some(0));
     drag_field(&mut h, "x ", 50.0);
-    let t = h.state().doc.poses[0].translation()[0];
+    let t = h.state().doc().poses[0].translation()[0];
     assert!(t > 0.0, "dragging the x field moves pose 0: {t}");
 }
 
@@ -441,51 +449,64 @@ fn exports_and_saved_poses_are_what_the_cli_writer_writes() {
     let dir = temp_dir();
     let mut h = harness();
     let app = h.state_mut();
+    let export = |app: &mut ViewerApp, kind, format, path: &Path| {
+        app.apply(Action::SetExport(ExportChoice {
+            kind,
+            format,
+            scene: false,
+        }));
+        app.apply(Action::Export(path.to_path_buf()));
+        app.status().unwrap().to_owned()
+    };
     let csv = dir.path().join("dq.csv");
-    let note = app
-        .export_motion(
-            MotionKind::DualQuat,
-            motion_core::io::OutputFormat::Csv,
-            &csv,
-        )
-        .unwrap();
+    let note = export(
+        app,
+        MotionKind::DualQuat,
+        motion_core::io::OutputFormat::Csv,
+        &csv,
+    );
     assert!(note.contains("101 frames"), "{note}");
     let text = std::fs::read_to_string(&csv).unwrap();
     assert!(text.starts_with("u,m00,m01"));
     assert_eq!(text.lines().count(), 102);
     let json = dir.path().join("polar.json");
-    app.export_motion(
+    let note = export(
+        app,
         MotionKind::Polar,
         motion_core::io::OutputFormat::Json,
         &json,
-    )
-    .unwrap();
+    );
+    assert!(note.contains("wrote"), "{note}");
     let text = std::fs::read_to_string(&json).unwrap();
     assert!(text.contains("\"method\":\"polar\"") && text.contains("\"residuals\""));
-    assert!(
-        app.export_motion(
-            MotionKind::BSpline,
-            motion_core::io::OutputFormat::Csv,
-            &csv
-        )
-        .is_err(),
+    let note = export(
+        app,
+        MotionKind::BSpline,
+        motion_core::io::OutputFormat::Csv,
+        &csv,
+    );
+    assert_eq!(
+        note,
+        ViewerError::NotComputed(MotionKind::BSpline.label()).to_string(),
         "a hidden motion is not exported"
     );
 
-    app.translate_pose(1, [0.5, 0.0, 0.0]);
+    let pose = edit::translated(&app.doc().poses[1], [0.5, 0.0, 0.0]).unwrap();
+    app.apply(Action::MovePose { index: 1, pose });
     let saved = dir.path().join("edited.txt");
-    let note = app.save_poses(&saved).unwrap();
+    app.apply(Action::SavePoses(saved.clone()));
+    let note = app.status().unwrap();
     assert!(note.contains("4 poses"), "{note}");
     settle(&mut h);
     let read = motion_core::io::parse_poses(&std::fs::read(&saved).unwrap(), None).unwrap();
     assert_eq!(read.format, motion_core::io::InputFormat::Seed);
-    assert_eq!(read.poses.as_slice(), h.state().doc.poses.as_slice());
+    assert_eq!(read.poses.as_slice(), h.state().doc().poses.as_slice());
     assert_eq!(
-        h.state().doc.source,
+        h.state().doc().source,
         Source::File(saved),
         "the saved file is shown"
     );
-    assert!(!h.state().doc.edited);
+    assert!(!h.state().doc().edited);
 }
 
 #[test]
@@ -514,10 +535,10 @@ fn settings_and_the_last_file_persist() {
         });
     settle(&mut h);
     let app = h.state();
-    assert!(app.settings.layers.polygon);
-    assert_eq!(app.doc.source, Source::File(path));
-    assert_eq!(app.doc.poses.len(), 9);
-    assert_eq!(app.camera, saved.camera.unwrap());
+    assert!(app.settings().layers.polygon);
+    assert_eq!(app.doc().source, Source::File(path));
+    assert_eq!(app.doc().poses.len(), 9);
+    assert_eq!(*app.camera(), saved.camera.unwrap());
 }
 
 #[derive(Default)]
@@ -550,7 +571,7 @@ fn command_line_options_open_the_window_in_that_state() {
     ]);
     let h = harness_with(args);
     let app = h.state();
-    assert!(app.settings.layers.bspline && !app.settings.layers.dq);
+    assert!(app.settings().layers.bspline && !app.settings().layers.dq);
     let b = app.motion(MotionKind::BSpline).unwrap();
     assert_eq!(b.design.motion.degree(), 2);
     assert_eq!(b.design.motion.method(), motion_core::Method::Polar);
@@ -608,7 +629,7 @@ fn the_parameter_knot_and_alignment_controls_reach_the_fits() {
         motion_core::design::Parametrization::Centripetal
     );
     let chordal = motion_core::design::parameters(
-        &h.state().doc.poses,
+        &h.state().doc().poses,
         motion_core::design::Parametrization::Centripetal,
         dq.design.motion.radius(),
         None,
@@ -635,7 +656,7 @@ fn the_parameter_knot_and_alignment_controls_reach_the_fits() {
     click(&mut h, Role::ComboBox, "knots");
     click_label(&mut h, "given vector");
     assert_eq!(
-        h.state().settings.design.curve.knots,
+        h.state().settings().design.curve.knots,
         Some(KnotPlacement::Given(vec![0., 0., 0., 0., 1., 1., 1., 1.]))
     );
     let dq = h.state().motion(MotionKind::DualQuat).unwrap();
@@ -652,8 +673,8 @@ fn the_parameter_knot_and_alignment_controls_reach_the_fits() {
     settle(&mut h);
     let draft = h
         .state()
-        .knots_draft
-        .clone()
+        .knots_draft()
+        .map(str::to_owned)
         .expect("the typed text is kept");
     assert!(draft.contains('x'), "{draft}");
     h.get_all_by_label_contains("give uniform, average, or numbers")
@@ -693,7 +714,7 @@ fn free_ends_space_weights_and_body_size_controls_work() {
     );
     // free ends let the fit leave the first pose
     let first = dq.design.motion.pose_at(0.0).unwrap();
-    assert!((first.translation() - h.state().doc.poses[0].translation()).norm() > 1e-6);
+    assert!((first.translation() - h.state().doc().poses[0].translation()).norm() > 1e-6);
 
     click(&mut h, Role::CheckBox, layer_label(Layer::BSpline));
     click(&mut h, Role::ComboBox, "B-spline motion space");
@@ -710,7 +731,7 @@ fn free_ends_space_weights_and_body_size_controls_work() {
     settle(&mut h);
     let weights = h
         .state()
-        .settings
+        .settings()
         .design
         .control
         .weights
@@ -735,13 +756,16 @@ fn the_gltf_export_holds_every_shown_motion_and_the_data_poses() {
     // the scene checkbox appears with a glTF format
     click(&mut h, Role::ComboBox, "as");
     click_label(&mut h, "glb");
-    assert_eq!(h.state().export.format, motion_core::io::OutputFormat::Glb);
+    assert_eq!(
+        h.state().export_choice().format,
+        motion_core::io::OutputFormat::Glb
+    );
     reveal(
         &mut h,
         Role::CheckBox,
         "Every shown motion in one file, with the data poses",
     );
-    assert!(h.state().export.is_scene());
+    assert!(h.state().export_choice().is_scene());
     let shown: Vec<MotionKind> = MotionKind::ALL
         .into_iter()
         .filter(|k| h.state().motion(*k).is_some())
@@ -749,7 +773,8 @@ fn the_gltf_export_holds_every_shown_motion_and_the_data_poses() {
     assert_eq!(shown.len(), 2, "the default view shows the two fits");
     for name in ["all.glb", "all.gltf"] {
         let path = dir.path().join(name);
-        let note = h.state().export_scene(&path).unwrap();
+        h.state_mut().apply(Action::Export(path.clone()));
+        let note = h.state().status().unwrap();
         assert!(
             note.contains("2 motions") && note.contains("4 data poses"),
             "{note}"
@@ -774,10 +799,14 @@ fn the_gltf_export_holds_every_shown_motion_and_the_data_poses() {
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 2);
     // with every motion hidden there is nothing to write, and nothing is written
     for kind in shown {
-        *h.state_mut().settings.layers.get_mut(kind.layer()) = false;
+        h.state_mut().apply(Action::SetLayer(kind.layer(), false));
     }
     let path = dir.path().join("none.glb");
-    assert!(h.state().export_scene(&path).is_err());
+    h.state_mut().apply(Action::Export(path.clone()));
+    assert_eq!(
+        h.state().status(),
+        Some(ViewerError::NothingToExport.to_string().as_str())
+    );
     assert!(!path.exists());
 }
 
@@ -803,7 +832,7 @@ fn inserting_a_knot_adds_a_control_pose_keeps_the_motion_and_the_pose_drags() {
             "1,2,1,0.5",
         ]);
         let mut h = harness_with(args);
-        h.state_mut().playback.u = 0.37;
+        h.state_mut().apply(Action::SetPlaybackU(0.37));
         settle(&mut h);
         let before = h.state().motion(MotionKind::BSpline).unwrap().clone();
         let count = before.control_poses.len();
@@ -826,10 +855,10 @@ fn inserting_a_knot_adds_a_control_pose_keeps_the_motion_and_the_pose_drags() {
             }
         }
         let index = app
-            .selected_control
+            .selected_control()
             .expect("the new control pose is selected");
-        assert_eq!(app.selected, None);
-        assert!(app.status.as_deref().unwrap().contains("the same motion"));
+        assert_eq!(app.selected(), None);
+        assert!(app.status().unwrap().contains("the same motion"));
 
         // drag the selected control pose's gizmo arrow: the motion changes
         let moved_from = h.state().control_pose(index).unwrap();
@@ -861,13 +890,13 @@ fn inserting_a_knot_adds_a_control_pose_keeps_the_motion_and_the_pose_drags() {
             changed > 1e-3,
             "{method}: the motion follows the moved pose ({changed})"
         );
-        assert!(!app.doc.edited, "the data poses stay as they were");
+        assert!(!app.doc().edited, "the data poses stay as they were");
 
         // back to the poses as control points
         click(&mut h, Role::Button, "Poses as control points");
         let back = h.state().motion(MotionKind::BSpline).unwrap();
         assert_eq!(back.control_poses.len(), count);
-        assert_eq!(h.state().selected_control, None);
+        assert_eq!(h.state().selected_control(), None);
     }
 }
 
@@ -884,14 +913,14 @@ fn the_smoothing_control_changes_the_fits_and_auto_shows_its_choice() {
 
     click(&mut h, Role::ComboBox, "smoothing");
     click_label(&mut h, "lambda");
-    let Some(Smoothing::Fixed(start)) = h.state().settings.design.fit.smooth else {
+    let Some(Smoothing::Fixed(start)) = h.state().settings().design.fit.smooth else {
         panic!("a fixed weight");
     };
     let light = h.state().motion(MotionKind::DualQuat).unwrap().clone();
     assert_eq!(light.design.smoothing.unwrap().lambda, start);
     // drag the log-scale slider far right: a heavy weight, a much smoother, farther fit
     move_slider(&mut h, "lambda (smoothing)", 0.95);
-    let Some(Smoothing::Fixed(heavy_lambda)) = h.state().settings.design.fit.smooth else {
+    let Some(Smoothing::Fixed(heavy_lambda)) = h.state().settings().design.fit.smooth else {
         panic!("a fixed weight");
     };
     assert!(heavy_lambda > 1e3, "{heavy_lambda}");
@@ -915,7 +944,10 @@ fn the_smoothing_control_changes_the_fits_and_auto_shows_its_choice() {
     // auto: GCV's choice, shown in the panel
     click(&mut h, Role::ComboBox, "smoothing");
     click_label(&mut h, "auto (GCV)");
-    assert_eq!(h.state().settings.design.fit.smooth, Some(Smoothing::Auto));
+    assert_eq!(
+        h.state().settings().design.fit.smooth,
+        Some(Smoothing::Auto)
+    );
     let auto = h.state().motion(MotionKind::DualQuat).unwrap().clone();
     let score = auto.design.smoothing.unwrap();
     assert!(score.lambda > 0.0 && score.lambda <= 1e6, "{score:?}");
@@ -937,7 +969,10 @@ fn the_smoothing_control_changes_the_fits_and_auto_shows_its_choice() {
         "auto",
         path.to_str().unwrap(),
     ]));
-    assert_eq!(h.state().settings.design.fit.smooth, Some(Smoothing::Auto));
+    assert_eq!(
+        h.state().settings().design.fit.smooth,
+        Some(Smoothing::Auto)
+    );
     let cli = h.state().motion(MotionKind::DualQuat).unwrap();
     assert_eq!(cli.design.smoothing.unwrap().lambda, score.lambda);
 }
@@ -984,8 +1019,8 @@ fn options_given_with_a_file_hold_for_that_file_in_the_window() {
     ]);
     let h = harness_with(args);
     let app = h.state();
-    assert_eq!(app.doc.poses.len(), 400);
-    let d = &app.settings.design;
+    assert_eq!(app.doc().poses.len(), 400);
+    let d = &app.settings().design;
     assert_eq!((d.fit.ctrl, d.curve.degree), (Some(300), Some(5)));
     assert!(d.fit.free_ends);
     for kind in [MotionKind::DualQuat, MotionKind::Polar] {
@@ -1001,7 +1036,7 @@ fn options_given_with_a_file_hold_for_that_file_in_the_window() {
         // the resolution was not set: 4 frames per knot span (300 - 5 spans)
         assert_eq!(r.frames.len(), 4 * 295 + 1, "{kind:?}");
     }
-    assert_eq!(app.settings.up, motion_viewer::render::UpAxis::MinusY);
+    assert_eq!(app.settings().up, motion_core::io::UpAxis::MinusY);
 
     // a resolution given is kept as given
     let args = Args::try_parse_from_cli(&["--ctrl", "300", "--resolution", "50", file]);
@@ -1019,8 +1054,8 @@ fn options_given_with_a_file_hold_for_that_file_in_the_window() {
     // a file that does not load leaves the options fitted to the poses shown
     let args = Args::try_parse_from_cli(&["--degree", "5", "missing.tum"]);
     let h = harness_with(args);
-    assert!(h.state().load_error.is_some());
-    assert_eq!(h.state().settings.design.curve.degree, Some(3));
+    assert!(h.state().load_error().is_some());
+    assert_eq!(h.state().settings().design.curve.degree, Some(3));
     assert!(h.state().motion(MotionKind::DualQuat).is_some());
 }
 
@@ -1031,29 +1066,29 @@ fn a_gizmo_drag_is_one_step_and_the_keys_undo_and_redo_it() {
     h.state_mut().apply(Action::Select(Some(1)));
     settle(&mut h);
     assert_eq!(undo_steps(&h), (0, 0), "selecting is no step");
-    let before = h.state().doc.poses.clone();
+    let before = h.state().doc().poses.clone();
     drag_gizmo_arrow(&mut h);
-    let after = h.state().doc.poses.clone();
+    let after = h.state().doc().poses.clone();
     assert_ne!(before[1], after[1]);
     assert_eq!(undo_steps(&h), (1, 0), "one step for the whole drag");
     assert_eq!(h.state().history().undo_label(), Some("move pose 1"));
 
     press(&mut h, Modifiers::COMMAND, egui::Key::Z);
-    assert_eq!(h.state().doc.poses, before);
-    assert!(!h.state().doc.edited);
+    assert_eq!(h.state().doc().poses, before);
+    assert!(!h.state().doc().edited);
     assert_eq!(undo_steps(&h), (0, 1));
     let dq = h.state().motion(MotionKind::DualQuat).unwrap();
     assert_eq!(
         dq.spec.poses_version,
-        h.state().doc.version,
+        h.state().doc().version,
         "the fit follows"
     );
     press(&mut h, Modifiers::COMMAND | Modifiers::SHIFT, egui::Key::Z);
-    assert_eq!(h.state().doc.poses, after);
+    assert_eq!(h.state().doc().poses, after);
     press(&mut h, Modifiers::COMMAND, egui::Key::Z);
-    assert_eq!(h.state().doc.poses, before);
+    assert_eq!(h.state().doc().poses, before);
     press(&mut h, Modifiers::COMMAND, egui::Key::Y);
-    assert_eq!(h.state().doc.poses, after);
+    assert_eq!(h.state().doc().poses, after);
     assert_eq!(undo_steps(&h), (1, 0));
     // the motions pass through the redone pose
     let dq = h.state().motion(MotionKind::DualQuat).unwrap();
@@ -1068,16 +1103,16 @@ fn a_gizmo_drag_is_one_step_and_the_keys_undo_and_redo_it() {
 fn a_typed_angle_is_one_step() {
     let mut h = harness();
     click(&mut h, Role::CheckBox, "Selected pose");
-    let before = h.state().doc.poses[0];
+    let before = h.state().doc().poses[0];
     type_into_field(&mut h, "yaw ", "45");
     let e = h.state().euler_of(0).unwrap();
     assert!((e[2] - 45.0).abs() < 1e-9, "{e:?}");
     assert_eq!(undo_steps(&h), (1, 0), "one step for the typing");
     assert_eq!(h.state().history().undo_label(), Some("turn pose 0"));
     press(&mut h, Modifiers::COMMAND, egui::Key::Z);
-    assert_eq!(h.state().doc.poses[0], before);
+    assert_eq!(h.state().doc().poses[0], before);
     press(&mut h, Modifiers::COMMAND, egui::Key::Y);
-    let turned = h.state().doc.poses[0];
+    let turned = h.state().doc().poses[0];
     assert!((motion_viewer::app::edit::euler_degrees(&turned)[2] - 45.0).abs() < 1e-9);
 }
 
@@ -1085,20 +1120,20 @@ fn a_typed_angle_is_one_step() {
 fn design_changes_undo_and_redo_with_the_buttons() {
     let mut h = harness();
     move_slider(&mut h, "degree", 0.0);
-    assert_eq!(h.state().settings.design.curve.degree, Some(1));
+    assert_eq!(h.state().settings().design.curve.degree, Some(1));
     assert_eq!(undo_steps(&h), (1, 0), "one step for the slider drag");
     click(&mut h, Role::CheckBox, "Manual hyperspherical radius");
-    assert!(h.state().settings.design.curve.radius.is_some());
+    assert!(h.state().settings().design.curve.radius.is_some());
     assert_eq!(undo_steps(&h), (2, 0));
     click(&mut h, Role::Button, "Undo");
-    assert_eq!(h.state().settings.design.curve.radius, None);
+    assert_eq!(h.state().settings().design.curve.radius, None);
     click(&mut h, Role::Button, "Undo");
-    assert_eq!(h.state().settings.design.curve.degree, None);
+    assert_eq!(h.state().settings().design.curve.degree, None);
     let dq = h.state().motion(MotionKind::DualQuat).unwrap();
     assert_eq!(dq.design.motion.degree(), 3, "the fits follow");
     assert!(disabled(&h, "Undo"));
     click(&mut h, Role::Button, "Redo");
-    assert_eq!(h.state().settings.design.curve.degree, Some(1));
+    assert_eq!(h.state().settings().design.curve.degree, Some(1));
     let dq = h.state().motion(MotionKind::DualQuat).unwrap();
     assert_eq!(dq.design.motion.degree(), 1);
     // a new change drops what could be redone
@@ -1118,7 +1153,7 @@ fn design_changes_undo_and_redo_with_the_buttons() {
 #[test]
 fn a_pose_inserted_lies_on_the_motion_halfway_and_delete_removes_it() {
     let mut h = harness();
-    let original = h.state().doc.poses.clone();
+    let original = h.state().doc().poses.clone();
     h.state_mut().apply(Action::Select(Some(1)));
     settle(&mut h);
     let dq = h.state().motion(MotionKind::DualQuat).unwrap().clone();
@@ -1127,9 +1162,9 @@ fn a_pose_inserted_lies_on_the_motion_halfway_and_delete_removes_it() {
     let expected = dq.design.motion.pose_at(u).unwrap();
     click(&mut h, Role::Button, "Insert pose after");
     let app = h.state();
-    assert_eq!(app.doc.poses.len(), 5);
-    assert_eq!(app.selected, Some(2), "the new pose is selected");
-    let inserted = app.doc.poses[2];
+    assert_eq!(app.doc().poses.len(), 5);
+    assert_eq!(app.selected(), Some(2), "the new pose is selected");
+    let inserted = app.doc().poses[2];
     assert!(inserted.approx_eq(&expected, 1e-12), "{inserted:?}");
     // on the drawn motion: near its densely sampled path, and off the straight line
     let dense = dq.design.motion.sample(20_000).unwrap();
@@ -1141,7 +1176,7 @@ fn a_pose_inserted_lies_on_the_motion_halfway_and_delete_removes_it() {
     assert!(nearest < 2e-3, "{nearest}");
     let chord = (original[1].translation() + original[2].translation()) * 0.5;
     assert!((t - chord).norm() > 0.1, "a curve, not the chord");
-    assert!(app.status.as_deref().unwrap().contains("inserted pose 2"));
+    assert!(app.status().unwrap().contains("inserted pose 2"));
     // the interpolations pass through all five poses
     let dq = app.motion(MotionKind::DualQuat).unwrap();
     assert_eq!(dq.design.motion.curve().control_points().len(), 5);
@@ -1150,26 +1185,26 @@ fn a_pose_inserted_lies_on_the_motion_halfway_and_delete_removes_it() {
     // Delete removes the selected pose: the poses of the file again
     press(&mut h, Modifiers::NONE, egui::Key::Delete);
     let app = h.state();
-    assert_eq!(app.doc.poses, original);
-    assert!(!app.doc.edited);
-    assert_eq!(app.selected, Some(2));
+    assert_eq!(app.doc().poses, original);
+    assert!(!app.doc().edited);
+    assert_eq!(app.selected(), Some(2));
     assert_eq!(undo_steps(&h), (2, 0));
     press(&mut h, Modifiers::COMMAND, egui::Key::Z);
-    assert_eq!(h.state().doc.poses.len(), 5);
-    assert_eq!(h.state().doc.poses[2], inserted);
+    assert_eq!(h.state().doc().poses.len(), 5);
+    assert_eq!(h.state().doc().poses[2], inserted);
     press(&mut h, Modifiers::COMMAND, egui::Key::Z);
-    assert_eq!(h.state().doc.poses, original);
+    assert_eq!(h.state().doc().poses, original);
     press(&mut h, Modifiers::COMMAND, egui::Key::Y);
-    assert_eq!(h.state().doc.poses[2], inserted);
+    assert_eq!(h.state().doc().poses[2], inserted);
 
     // delete down to what the design needs, then a clear refusal
     for left in [4, 3, 2] {
         press(&mut h, Modifiers::NONE, egui::Key::Delete);
-        assert_eq!(h.state().doc.poses.len(), left);
+        assert_eq!(h.state().doc().poses.len(), left);
     }
     press(&mut h, Modifiers::NONE, egui::Key::Delete);
-    assert_eq!(h.state().doc.poses.len(), 2);
-    let status = h.state().status.clone().unwrap();
+    assert_eq!(h.state().doc().poses.len(), 2);
+    let status = h.state().status().unwrap();
     assert!(status.contains("at least 2 poses"), "{status}");
     assert!(disabled(&h, "Delete pose"));
 }
@@ -1184,9 +1219,9 @@ fn a_pose_inserted_on_the_control_point_motion_is_at_the_greville_midpoint() {
     let expected = b.design.motion.pose_at(0.5).unwrap();
     click(&mut h, Role::Button, "Insert pose after");
     let app = h.state();
-    assert_eq!(app.doc.poses.len(), 5);
-    assert!(app.doc.poses[2].approx_eq(&expected, 1e-12));
-    let status = app.status.as_deref().unwrap();
+    assert_eq!(app.doc().poses.len(), 5);
+    assert!(app.doc().poses[2].approx_eq(&expected, 1e-12));
+    let status = app.status().unwrap();
     assert!(status.contains("at u = 0.5000"), "{status}");
 }
 
@@ -1196,8 +1231,8 @@ fn a_set_degree_keeps_its_poses_and_an_insertion_after_the_last_extends() {
     h.state_mut().apply(Action::Select(Some(0)));
     settle(&mut h);
     press(&mut h, Modifiers::NONE, egui::Key::Delete);
-    assert_eq!(h.state().doc.poses.len(), 4);
-    let status = h.state().status.clone().unwrap();
+    assert_eq!(h.state().doc().poses.len(), 4);
+    let status = h.state().status().unwrap();
     assert!(
         status.contains("degree 3 needs at least 4 poses"),
         "{status}"
@@ -1207,13 +1242,13 @@ fn a_set_degree_keeps_its_poses_and_an_insertion_after_the_last_extends() {
     // after the last pose: one more step like the last, P2 P1^-1 P2 as matrices
     h.state_mut().apply(Action::Select(Some(3)));
     settle(&mut h);
-    let poses = h.state().doc.poses.clone();
+    let poses = h.state().doc().poses.clone();
     press(&mut h, Modifiers::NONE, egui::Key::Insert);
     let app = h.state();
-    assert_eq!(app.doc.poses.len(), 5);
+    assert_eq!(app.doc().poses.len(), 5);
     let (m2, m3) = (poses[2].to_matrix(), poses[3].to_matrix());
     let want = m3 * m2.try_inverse().unwrap() * m3;
-    let got = app.doc.poses[4].to_matrix();
+    let got = app.doc().poses[4].to_matrix();
     assert!((got - want).norm() < 1e-9, "{got} vs {want}");
 }
 
@@ -1238,14 +1273,14 @@ fn inserted_poses_get_times_between_their_neighbours() {
         .unwrap();
     click(&mut h, Role::Button, "Insert pose after");
     let app = h.state();
-    let times = app.doc.timestamps().unwrap();
+    let times = app.doc().timestamps().unwrap();
     assert_eq!(times.len(), 10);
     let seconds = times.to_seconds();
     assert!((seconds[4] - 0.35).abs() < 1e-12, "{seconds:?}");
     // time parameters: the midpoint in time is the midpoint in u
     assert!((0.5 * (params[3] + params[4]) - 0.35 / 0.8).abs() < 1e-12);
-    assert_eq!(app.doc.line_of(4), None, "inserted, not from the file");
-    assert_eq!(app.doc.line_of(5), Some(6), "file pose 4, its line");
+    assert_eq!(app.doc().line_of(4), None, "inserted, not from the file");
+    assert_eq!(app.doc().line_of(5), Some(6), "file pose 4, its line");
     // the fit takes the new times: pose 4 sits at u = 0.35 / 0.8
     let dq = app.motion(MotionKind::DualQuat).unwrap();
     let u = dq.design.params.as_ref().unwrap()[4];
@@ -1254,12 +1289,14 @@ fn inserted_poses_get_times_between_their_neighbours() {
     h.state_mut().apply(Action::Select(Some(9)));
     settle(&mut h);
     click(&mut h, Role::Button, "Insert pose after");
-    let seconds = h.state().doc.timestamps().unwrap().to_seconds();
+    let seconds = h.state().doc().timestamps().unwrap().to_seconds();
     assert_eq!(seconds.len(), 11);
     assert!((seconds[10] - 0.9).abs() < 1e-12, "{seconds:?}");
     // saved with the times
     let saved = dir.path().join("saved.tum");
-    h.state_mut().save_poses(&saved).unwrap();
+    h.state_mut().apply(Action::SavePoses(saved.clone()));
+    let note = h.state().status().unwrap();
+    assert!(note.starts_with("saved 11 poses"), "{note}");
     let read = motion_core::io::parse_poses(&std::fs::read(&saved).unwrap(), None).unwrap();
     assert_eq!(read.timestamps.unwrap().to_seconds(), seconds);
 }
@@ -1268,10 +1305,10 @@ fn inserted_poses_get_times_between_their_neighbours() {
 fn knot_insertion_and_control_pose_moves_undo() {
     let args = Args::try_parse_from_cli(&["--show", "data,polygon,bspline"]);
     let mut h = harness_with(args);
-    h.state_mut().playback.u = 0.4;
+    h.state_mut().apply(Action::SetPlaybackU(0.4));
     settle(&mut h);
     click(&mut h, Role::Button, "Insert knot at playback position");
-    let index = h.state().selected_control.unwrap();
+    let index = h.state().selected_control().unwrap();
     let refined = h.state().control_pose(index).unwrap();
     h.state_mut().apply(Action::MoveControl {
         index,
@@ -1327,11 +1364,11 @@ fn the_view_moves_with_one_sample_and_is_antialiased_again_once_the_camera_stops
     h.step();
     h.event(button(from, true));
     h.step();
-    let camera = h.state().camera;
+    let camera = *h.state().camera();
     let to = from + Vec2::new(40.0, 10.0);
     h.event(Event::PointerMoved(to));
     h.step();
-    assert_ne!(h.state().camera, camera, "the drag orbits");
+    assert_ne!(*h.state().camera(), camera, "the drag orbits");
     assert!(h.state().camera_moving());
     h.event(button(to, false));
     h.step();

@@ -10,11 +10,37 @@ use std::sync::Arc;
 use motion_args::DesignArgs;
 use motion_core::Pose;
 use motion_core::design::KnotPlacement;
+use motion_core::io::{OutputFormat, UpAxis};
 
-use super::{ExportChoice, GizmoDrag};
 use crate::input::dialog::Purpose;
 use crate::layers::{Layer, MotionKind};
-use crate::render::UpAxis;
+
+/// A drag of the transform gizmo in progress.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GizmoDrag {
+    /// Moving the selected pose along world axis 0, 1 or 2.
+    Translate(usize),
+    /// Turning it about world axis 0, 1 or 2.
+    Rotate(usize),
+}
+
+/// The file a motion or the poses can be exported to, and how.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ExportChoice {
+    /// Which motion.
+    pub kind: MotionKind,
+    /// CSV, JSON, TUM, EuRoC or glTF.
+    pub format: OutputFormat,
+    /// For glTF: every shown motion and the data poses in one file.
+    pub scene: bool,
+}
+
+impl ExportChoice {
+    /// Whether the export is one glTF file of every shown motion.
+    pub fn is_scene(&self) -> bool {
+        self.scene && matches!(self.format, OutputFormat::Glb | OutputFormat::Gltf)
+    }
+}
 
 /// One change the user asked for.
 #[derive(Debug, Clone, PartialEq)]
@@ -124,6 +150,11 @@ pub enum Action {
     Redo,
     /// Which motion the export writes, and how.
     SetExport(ExportChoice),
+    /// Write the export as chosen ([`SetExport`](Action::SetExport)) to this file; the
+    /// note (or why not) becomes the status.
+    Export(PathBuf),
+    /// Write the (edited) poses to this file and show it; the note becomes the status.
+    SavePoses(PathBuf),
     /// Factor on the automatic body size.
     SetBodyScale(f32),
     /// Which world axis points up (the view is framed again).

@@ -1,7 +1,6 @@
 //! Applying the user's actions: the one place where what the interface asked for
 //! changes the app (in the spirit of rerun's command handling).
 
-use motion_core::Pose;
 use motion_core::design::KnotPlacement;
 
 use super::action::{Action, CameraMove};
@@ -102,6 +101,18 @@ impl ViewerApp {
             Action::Undo => self.undo(),
             Action::Redo => self.redo(),
             Action::SetExport(choice) => self.export = choice,
+            Action::Export(path) => {
+                let written = if self.export.is_scene() {
+                    self.export_scene(&path)
+                } else {
+                    self.export_motion(self.export.kind, self.export.format, &path)
+                };
+                self.status = Some(written.unwrap_or_else(|e| e.to_string()));
+            }
+            Action::SavePoses(path) => {
+                let saved = self.save_poses(&path);
+                self.status = Some(saved.unwrap_or_else(|e| e.to_string()));
+            }
             Action::SetBodyScale(s) => self.settings.body_scale = s,
             Action::SetUp(up) => {
                 self.settings.up = up;
@@ -147,23 +158,6 @@ impl ViewerApp {
         let Some(rect) = self.view_rect else { return };
         let scene = self.scene();
         scene.frame(&mut self.camera, rect.width() / rect.height().max(1.0));
-    }
-
-    /// Replaces pose `index` (an edit); motions follow through the new version.
-    pub fn edit_pose(&mut self, index: usize, pose: Pose) {
-        self.apply(Action::MovePose { index, pose });
-    }
-
-    /// Moves pose `index` by `delta` in world coordinates.
-    pub fn translate_pose(&mut self, index: usize, delta: [f64; 3]) {
-        if let Some(pose) = self
-            .doc
-            .poses
-            .get(index)
-            .and_then(|p| edit::translated(p, delta))
-        {
-            self.edit_pose(index, pose);
-        }
     }
 
     /// Roll, pitch and yaw of pose `index` in degrees (as last typed, if they were).

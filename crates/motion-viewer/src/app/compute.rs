@@ -17,7 +17,7 @@ use motion_core::io::Timestamps;
 
 use motion_core::MotionError;
 
-use super::refine::RefinedCurve;
+use super::refined::RefinedCurve;
 use super::state::{Settings, auto_resolution};
 use super::time::{DERIVATIVE_POINTS, Derivatives, TimeAxis};
 use crate::error::ViewerError;

@@ -56,7 +56,7 @@ impl ViewerApp {
     /// # Errors
     /// [`ViewerError::NotComputed`] for a hidden or uncomputed motion,
     /// [`ViewerError::Write`] when the file cannot be written (the old one stays).
-    pub fn export_motion(
+    pub(super) fn export_motion(
         &self,
         kind: MotionKind,
         format: OutputFormat,
@@ -93,7 +93,7 @@ impl ViewerApp {
     ///
     /// # Errors
     /// [`ViewerError::Write`] when the file cannot be written (the old one stays).
-    pub fn save_poses(&mut self, path: &Path) -> Result<String, ViewerError> {
+    pub(super) fn save_poses(&mut self, path: &Path) -> Result<String, ViewerError> {
         let format = match path
             .extension()
             .and_then(|e| e.to_str())

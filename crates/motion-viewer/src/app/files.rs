@@ -37,19 +37,19 @@ pub fn dropped_files(ctx: &egui::Context, actions: &mut Actions) {
 
 impl ViewerApp {
     /// Starts reading `path` (the shown data stays until it has been read).
-    pub fn open_path(&mut self, path: PathBuf) {
+    pub(super) fn open_path(&mut self, path: PathBuf) {
         self.path_text = path.display().to_string();
         self.loader.start(Request::Path(path), false, self.waker());
     }
 
     /// Starts reading dropped bytes.
-    pub fn open_bytes(&mut self, name: String, bytes: std::sync::Arc<[u8]>) {
+    pub(super) fn open_bytes(&mut self, name: String, bytes: std::sync::Arc<[u8]>) {
         self.loader
             .start(Request::Bytes(name, bytes), false, self.waker());
     }
 
     /// Reads the shown file again.
-    pub fn reload(&mut self) {
+    pub(super) fn reload(&mut self) {
         if let Some(path) = self.doc.source.path().cloned() {
             self.loader.start(Request::Path(path), true, self.waker());
         }
@@ -62,7 +62,7 @@ impl ViewerApp {
     }
 
     /// Shows the bundled default poses.
-    pub fn open_bundled(&mut self) {
+    pub(super) fn open_bundled(&mut self) {
         self.loader.pending = None;
         self.apply_document(Document::bundled(), false);
         self.watcher = None;
@@ -70,7 +70,7 @@ impl ViewerApp {
     }
 
     /// Opens the native dialog for `purpose`.
-    pub fn open_dialog(&mut self, purpose: Purpose) {
+    pub(super) fn open_dialog(&mut self, purpose: Purpose) {
         if self.dialog.is_some() {
             return;
         }
@@ -183,23 +183,13 @@ impl ViewerApp {
         if let Some(answer) = self.dialog.as_ref().and_then(|d| d.poll()) {
             let purpose = self.dialog.take().map(|d| d.purpose);
             if let (Some(purpose), Some(path)) = (purpose, answer) {
-                match purpose {
-                    Purpose::Open => self.open_path(path),
-                    Purpose::Overlay => self.open_overlay(path),
-                    Purpose::Export if self.export.is_scene() => {
-                        let written = self.export_scene(&path);
-                        self.status = Some(written.unwrap_or_else(|e| e.to_string()));
-                    }
-                    Purpose::Export => {
-                        let written =
-                            self.export_motion(self.export.kind, self.export.format, &path);
-                        self.status = Some(written.unwrap_or_else(|e| e.to_string()));
-                    }
-                    Purpose::SavePoses => {
-                        let saved = self.save_poses(&path);
-                        self.status = Some(saved.unwrap_or_else(|e| e.to_string()));
-                    }
-                }
+                // the chosen file is the user's action, applied as if pushed
+                self.apply(match purpose {
+                    Purpose::Open => Action::Open(path),
+                    Purpose::Overlay => Action::OpenOverlay(path),
+                    Purpose::Export => Action::Export(path),
+                    Purpose::SavePoses => Action::SavePoses(path),
+                });
             }
         }
     }

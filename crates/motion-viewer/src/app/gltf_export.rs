@@ -6,7 +6,7 @@ use std::path::Path;
 
 use motion_core::design::Parametrization;
 use motion_core::io::{
-    AnimatedBody, AnimationKeys, GltfContainer, GltfScene, Markers, TimeSpan, write_gltf,
+    AnimatedBody, AnimationKeys, GltfContainer, GltfScene, Markers, TimeSpan, UpAxis, write_gltf,
 };
 use motion_core::{MotionError, Pose};
 
@@ -14,7 +14,6 @@ use super::compute::MotionResult;
 use super::export::write_atomically;
 use crate::error::ViewerError;
 use crate::layers::{Layer, MotionKind};
-use crate::render::UpAxis;
 
 /// What goes into a scene file besides the motions.
 #[derive(Debug, Clone, Copy)]
@@ -82,7 +81,7 @@ pub fn scene_bytes(
         &GltfScene {
             bodies: &bodies,
             markers,
-            up: scene.up.into(),
+            up: scene.up,
         },
         container,
         &mut out,
@@ -101,7 +100,7 @@ impl super::ViewerApp {
     pub fn gltf_options(&self) -> motion_core::io::GltfOptions {
         motion_core::io::GltfOptions {
             duration: f64::from(self.settings.play_seconds),
-            up: self.settings.up.into(),
+            up: self.settings.up,
         }
     }
 
@@ -111,7 +110,7 @@ impl super::ViewerApp {
     /// # Errors
     /// [`ViewerError::NothingToExport`] without a shown, computed motion,
     /// [`ViewerError::Write`] when the file cannot be written (the old one stays).
-    pub fn export_scene(&self, path: &Path) -> Result<String, ViewerError> {
+    pub(super) fn export_scene(&self, path: &Path) -> Result<String, ViewerError> {
         let motions: Vec<&MotionResult> = MotionKind::ALL
             .into_iter()
             .filter_map(|k| self.motion(k).map(|r| r.as_ref()))

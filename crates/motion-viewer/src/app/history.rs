@@ -106,7 +106,39 @@ impl Edit {
             Action::RevertEdits => ("revert the edits".to_owned(), None),
             Action::InsertPose => ("insert a pose".to_owned(), None),
             Action::DeletePose => ("delete a pose".to_owned(), None),
-            _ => return None,
+            // Not undoable: files (opening one clears the history), the view, the
+            // selection, playback, export choices, and undo and redo themselves.
+            Action::SetPathText(_)
+            | Action::Open(_)
+            | Action::OpenBytes(..)
+            | Action::DropFailed { .. }
+            | Action::Reload
+            | Action::OpenBundled
+            | Action::SetOverlayPathText(_)
+            | Action::OpenOverlay(_)
+            | Action::CloseOverlay
+            | Action::OpenDialog(_)
+            | Action::SetLayer(..)
+            | Action::SetPlotRotation(_)
+            | Action::TogglePlay
+            | Action::SetPlaybackU(_)
+            | Action::SetPlaybackMotion(_)
+            | Action::SetPlaySeconds(_)
+            | Action::SetPlaySpeed(_)
+            | Action::SetPlotAcceleration(_)
+            | Action::Select(_)
+            | Action::SelectControl(_)
+            | Action::Undo
+            | Action::Redo
+            | Action::SetExport(_)
+            | Action::Export(_)
+            | Action::SavePoses(_)
+            | Action::SetBodyScale(_)
+            | Action::SetUp(_)
+            | Action::SetMaxBodies(_)
+            | Action::Camera(_)
+            | Action::SetGizmo(_)
+            | Action::ViewLaidOut(_) => return None,
         };
         Some(Self { label, gesture })
     }
@@ -199,7 +231,7 @@ impl History {
 
     /// Undoes the newest step: the state to restore, with its name; `now` becomes
     /// the redo.
-    pub fn undo(&mut self, now: Snapshot) -> Option<(Snapshot, String)> {
+    pub(super) fn undo(&mut self, now: Snapshot) -> Option<(Snapshot, String)> {
         self.open = None;
         let (back, restore) = self.undo.pop_back()?.turned(now);
         self.redo.push(back);
@@ -207,7 +239,7 @@ impl History {
     }
 
     /// Redoes the step last undone: the state to restore, with its name.
-    pub fn redo(&mut self, now: Snapshot) -> Option<(Snapshot, String)> {
+    pub(super) fn redo(&mut self, now: Snapshot) -> Option<(Snapshot, String)> {
         self.open = None;
         let (back, restore) = self.redo.pop()?.turned(now);
         self.undo.push_back(back);
@@ -262,7 +294,7 @@ impl super::ViewerApp {
     }
 
     /// Undoes the newest step, if there is one.
-    pub fn undo(&mut self) {
+    pub(super) fn undo(&mut self) {
         let now = self.snapshot();
         if let Some((state, label)) = self.history.undo(now) {
             self.restore(state);
@@ -271,7 +303,7 @@ impl super::ViewerApp {
     }
 
     /// Redoes the step last undone, if there is one.
-    pub fn redo(&mut self) {
+    pub(super) fn redo(&mut self) {
         let now = self.snapshot();
         if let Some((state, label)) = self.history.redo(now) {
             self.restore(state);
@@ -330,6 +362,82 @@ mod tests {
         let x = app.doc.poses[1].translation()[0];
         assert!((x - start[1].translation()[0] - 0.5).abs() < 1e-12, "{x}");
         assert_eq!(app.doc.poses[2], start[2], "only the first step redone");
+    }
+
+    /// The undoable state, compared by value.
+    fn state(app: &ViewerApp) -> (Vec<Pose>, DesignArgs, Option<usize>, Option<ControlNet>) {
+        let s = app.snapshot();
+        (s.poses.to_vec(), s.design, s.resolution, s.net)
+    }
+
+    #[test]
+    fn every_undoable_action_is_undone_by_one_undo() {
+        let mut app = app();
+        app.apply(Action::SetLayer(crate::layers::Layer::BSpline, true));
+        assert!(app.wait_idle(std::time::Duration::from_secs(30)));
+        // each step builds on the last, so those that need a net or an edit have one
+        let steps: Vec<fn(&ViewerApp) -> Action> = vec![
+            |a| {
+                let mut design = a.settings.design.clone();
+                design.curve.degree = Some(2);
+                Action::SetDesign(design)
+            },
+            |_| Action::SetRadius(Some(2.5)),
+            |_| Action::SetKnots(Some(motion_core::design::KnotPlacement::Uniform)),
+            |_| Action::TypeKnots("0,0,0,0.5,1,1,1".to_owned()),
+            |_| Action::SetKnots(None),
+            |_| Action::SetResolution(Some(7)),
+            |_| Action::SetPlaybackU(0.4),
+            |_| Action::InsertKnot,
+            |_| Action::MoveControl {
+                index: 1,
+                delta: [0.5, 0.0, 0.0],
+            },
+            |_| Action::RotateControl {
+                index: 2,
+                axis: 2,
+                angle: 0.3,
+            },
+            |_| Action::ResetControlNet,
+            |a| moved(a, 1, 0.25),
+            |_| Action::SetEuler {
+                index: 2,
+                degrees: [0.0, 10.0, 20.0],
+            },
+            |_| Action::RevertEdits,
+            |_| Action::Select(Some(1)),
+            |_| Action::InsertPose,
+            |_| Action::Select(Some(2)),
+            |_| Action::DeletePose,
+        ];
+        let mut undoable = 0;
+        for step in steps {
+            let action = step(&app);
+            if matches!(action, Action::RevertEdits) {
+                // something to revert
+                app.apply(moved(&app, 1, 0.5));
+                app.history.close();
+            }
+            let Some(edit) = Edit::of(&action) else {
+                app.apply(action);
+                continue;
+            };
+            undoable += 1;
+            let before = state(&app);
+            let steps = app.history().len().0;
+            app.apply(action.clone());
+            assert!(app.wait_idle(std::time::Duration::from_secs(30)));
+            assert_ne!(state(&app), before, "{action:?} changes something");
+            assert_eq!(app.history().len().0, steps + 1, "{action:?}: one step");
+            assert_eq!(app.history().undo_label(), Some(edit.label.as_str()));
+            app.apply(Action::Undo);
+            assert_eq!(state(&app), before, "{action:?} is undone");
+            app.apply(Action::Redo);
+            assert_ne!(state(&app), before, "{action:?} is redone");
+            app.history.close();
+            assert!(app.wait_idle(std::time::Duration::from_secs(30)));
+        }
+        assert_eq!(undoable, 15);
     }
 
     #[test]

@@ -22,6 +22,7 @@ pub mod overlay;
 pub mod playback;
 pub mod poses;
 pub mod refine;
+pub mod refined;
 pub mod scene;
 pub mod state;
 pub mod time;
@@ -31,7 +32,7 @@ use std::time::{Duration, Instant};
 
 use motion_core::io::OutputFormat;
 
-pub use self::action::{Action, Actions, CameraMove};
+pub use self::action::{Action, Actions, CameraMove, ExportChoice, GizmoDrag};
 use self::compute::Worker;
 use self::frame_log::FrameLog;
 pub use self::motions::MotionSlot;
@@ -49,82 +50,56 @@ use crate::render::{OrbitCamera, SceneData};
 /// A wake-up for the UI, callable from any thread.
 type Wake = Arc<dyn Fn() + Send + Sync>;
 
-/// A drag of the transform gizmo in progress.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum GizmoDrag {
-    /// Moving the selected pose along world axis 0, 1 or 2.
-    Translate(usize),
-    /// Turning it about world axis 0, 1 or 2.
-    Rotate(usize),
-}
-
-/// The file a motion or the poses can be exported to, and how.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct ExportChoice {
-    /// Which motion.
-    pub kind: MotionKind,
-    /// CSV, JSON, TUM, EuRoC or glTF.
-    pub format: OutputFormat,
-    /// For glTF: every shown motion and the data poses in one file.
-    pub scene: bool,
-}
-
-impl ExportChoice {
-    /// Whether the export is one glTF file of every shown motion.
-    pub fn is_scene(&self) -> bool {
-        self.scene && matches!(self.format, OutputFormat::Glb | OutputFormat::Gltf)
-    }
-}
-
-/// The application. The interface reads it and pushes [`Action`]s; only
-/// [`ViewerApp::apply`] and the background results change it.
+/// The application. The interface reads it (through the read-only accessors below)
+/// and pushes [`Action`]s; only [`ViewerApp::apply`] and the background results
+/// ([`ViewerApp::poll`]) change it, so every undoable change is recorded.
 pub struct ViewerApp {
     /// Design and view settings.
-    pub settings: Settings,
+    settings: Settings,
     /// The poses.
-    pub doc: Document,
+    doc: Document,
     /// The 3D view's camera.
-    pub camera: OrbitCamera,
+    camera: OrbitCamera,
     /// The selected data pose.
-    pub selected: Option<usize>,
+    selected: Option<usize>,
     /// The selected control pose of the refined control-point motion (then no data
     /// pose is selected).
-    pub selected_control: Option<usize>,
+    selected_control: Option<usize>,
     /// The control-point motion refined by knot insertion, while it refines the
     /// current one.
-    pub net: Option<refine::ControlNet>,
+    net: Option<refine::ControlNet>,
     /// Playback.
-    pub playback: Playback,
+    playback: Playback,
     /// The last failed load (the data shown stays the last good one).
-    pub load_error: Option<ViewerError>,
+    load_error: Option<ViewerError>,
     /// A note for the user (saved, exported, watching failed...).
-    pub status: Option<String>,
+    status: Option<String>,
     /// The path field's text.
-    pub path_text: String,
+    path_text: String,
     /// A knot vector being typed that differs from the design's (it may not parse
     /// yet); `None` when the field shows the design's knots.
-    pub knots_draft: Option<String>,
+    knots_draft: Option<String>,
     /// The three motions.
-    pub motions: [MotionSlot; 3],
+    motions: [MotionSlot; 3],
     /// Export settings.
-    pub export: ExportChoice,
+    export: ExportChoice,
     /// A gizmo drag in progress.
-    pub gizmo: Option<GizmoDrag>,
+    gizmo: Option<GizmoDrag>,
     /// Frame everything at the next layout of the view.
-    pub frame_request: bool,
+    frame_request: bool,
     /// The selected pose's Euler angles as being edited (pose, version, degrees), so
     /// they do not jump while dragged.
-    pub euler: Option<(usize, u64, [f64; 3])>,
+    euler: Option<(usize, u64, [f64; 3])>,
     /// Which residual the plot shows: rotation (true) or translation.
-    pub plot_rotation: bool,
+    plot_rotation: bool,
     /// What the plot along the played motion shows: accelerations (true) or speeds.
-    pub plot_acceleration: bool,
+    plot_acceleration: bool,
     /// Where the 3D view was last laid out, in points.
-    pub view_rect: Option<egui::Rect>,
+    view_rect: Option<egui::Rect>,
     /// Undo and redo.
     history: history::History,
     /// A second trajectory shown over the first and compared with the fits.
-    pub overlay: overlay::OverlayState,
+    overlay: overlay::OverlayState,
     worker: Worker,
     loader: Loader,
     watcher: Option<FileWatcher>,
@@ -155,6 +130,90 @@ impl std::fmt::Debug for ViewerApp {
             .field("poses", &self.doc.poses.len())
             .field("selected", &self.selected)
             .finish_non_exhaustive()
+    }
+}
+
+/// Read-only views of the state, for the interface and the tests.
+impl ViewerApp {
+    /// Design and view settings.
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    /// The poses.
+    pub fn doc(&self) -> &Document {
+        &self.doc
+    }
+
+    /// The 3D view's camera.
+    pub fn camera(&self) -> &OrbitCamera {
+        &self.camera
+    }
+
+    /// The selected data pose.
+    pub fn selected(&self) -> Option<usize> {
+        self.selected
+    }
+
+    /// The selected control pose of the refined control-point motion.
+    pub fn selected_control(&self) -> Option<usize> {
+        self.selected_control
+    }
+
+    /// Playback.
+    pub fn playback(&self) -> &Playback {
+        &self.playback
+    }
+
+    /// The last failed load (the data shown stays the last good one).
+    pub fn load_error(&self) -> Option<&ViewerError> {
+        self.load_error.as_ref()
+    }
+
+    /// The note for the user (saved, exported, watching failed...).
+    pub fn status(&self) -> Option<&str> {
+        self.status.as_deref()
+    }
+
+    /// The path field's text.
+    pub fn path_text(&self) -> &str {
+        &self.path_text
+    }
+
+    /// A knot vector being typed that differs from the design's; `None` when the field
+    /// shows the design's knots.
+    pub fn knots_draft(&self) -> Option<&str> {
+        self.knots_draft.as_deref()
+    }
+
+    /// Export settings.
+    pub fn export_choice(&self) -> ExportChoice {
+        self.export
+    }
+
+    /// The gizmo drag in progress.
+    pub fn gizmo(&self) -> Option<GizmoDrag> {
+        self.gizmo
+    }
+
+    /// Whether the residual plot shows rotation (true) or translation.
+    pub fn plot_rotation(&self) -> bool {
+        self.plot_rotation
+    }
+
+    /// Whether the plot along the played motion shows accelerations (true) or speeds.
+    pub fn plot_acceleration(&self) -> bool {
+        self.plot_acceleration
+    }
+
+    /// Where the 3D view was last laid out, in points.
+    pub fn view_rect(&self) -> Option<egui::Rect> {
+        self.view_rect
+    }
+
+    /// The second trajectory shown over the first.
+    pub fn overlay(&self) -> &overlay::OverlayState {
+        &self.overlay
     }
 }
 

@@ -64,7 +64,7 @@ impl ViewerApp {
     }
 
     /// Queues the shown motions whose inputs changed.
-    pub fn request_jobs(&mut self) {
+    pub(super) fn request_jobs(&mut self) {
         if self.awaiting_first_file() {
             return;
         }

@@ -182,14 +182,14 @@ impl OverlayState {
 impl ViewerApp {
     /// Starts reading the overlay at `path` (the overlay shown stays until it has
     /// been read).
-    pub fn open_overlay(&mut self, path: PathBuf) {
+    pub(super) fn open_overlay(&mut self, path: PathBuf) {
         self.overlay.path_text = path.display().to_string();
         let wake = self.waker();
         self.overlay.loader.start(Request::Path(path), false, wake);
     }
 
     /// Removes the overlay.
-    pub fn close_overlay(&mut self) {
+    pub(super) fn close_overlay(&mut self) {
         self.overlay.loader.pending = None;
         self.overlay.watcher = None;
         self.overlay.reload_at = None;

@@ -154,7 +154,7 @@ impl ViewerApp {
     ///
     /// # Errors
     /// The message to show: why no pose can be inserted now.
-    pub fn insert_pose_after_selected(&mut self) -> Result<String, ViewerError> {
+    pub(super) fn insert_pose_after_selected(&mut self) -> Result<String, ViewerError> {
         let insertion = self.insertion()?;
         let Some(index) = self.selected else {
             return Err(ViewerError::PoseList("no pose selected".to_owned()));
@@ -221,7 +221,7 @@ impl ViewerApp {
     ///
     /// # Errors
     /// The message to show: why it cannot be deleted ([`ViewerApp::deletion_blocked`]).
-    pub fn delete_selected_pose(&mut self) -> Result<String, ViewerError> {
+    pub(super) fn delete_selected_pose(&mut self) -> Result<String, ViewerError> {
         if let Some(why) = self.deletion_blocked() {
             return Err(ViewerError::PoseList(why));
         }

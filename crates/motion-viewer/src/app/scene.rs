@@ -4,12 +4,12 @@
 use std::sync::Arc;
 
 use motion_core::Pose;
+use motion_core::io::UpAxis;
 
 use super::ViewerApp;
 use super::compute::{DesignJob, MotionResult};
 use super::state::Settings;
 use crate::layers::{Layers, MotionKind};
-use crate::render::UpAxis;
 use crate::render::scene::{MotionDraw, SceneData, SceneInput, build};
 
 /// The computed motions, one slot per [`MotionKind`].

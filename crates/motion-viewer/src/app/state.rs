@@ -6,12 +6,13 @@ use std::sync::Arc;
 
 use motion_args::{DesignArgs, Weights};
 use motion_core::design::{ControlOptions, Parametrization, max_degree};
-use motion_core::io::{InputFormat, Time, Timestamps, Trajectory};
+use motion_core::io::{InputFormat, Time, Timestamps, Trajectory, UpAxis};
 use motion_core::{Method, Pose};
 use serde::{Deserialize, Serialize};
 
 use crate::layers::{Layers, MotionKind};
-use crate::render::{OrbitCamera, UpAxis};
+use crate::render::OrbitCamera;
+use crate::render::camera::saved_up;
 
 pub use motion_core::DEFAULT_RESOLUTION;
 /// Frames per knot span at least, when the resolution is automatic: a fit of many
@@ -45,6 +46,7 @@ pub struct Settings {
     /// k-th is drawn (paths stay whole).
     pub max_bodies: usize,
     /// Which way is up in the view.
+    #[serde(with = "saved_up")]
     pub up: UpAxis,
     /// The motion the playback body follows.
     pub playback: MotionKind,
@@ -428,6 +430,26 @@ mod tests {
         s.resolution = Some(7);
         let json = serde_json::to_string(&s).unwrap();
         assert_eq!(serde_json::from_str::<Settings>(&json).unwrap(), s);
+    }
+
+    #[test]
+    fn the_up_axis_is_saved_under_the_names_it_always_had() {
+        for (up, name) in [
+            (UpAxis::PlusZ, "PlusZ"),
+            (UpAxis::PlusY, "PlusY"),
+            (UpAxis::MinusY, "MinusY"),
+        ] {
+            let s = Settings {
+                up,
+                ..Default::default()
+            };
+            let json = serde_json::to_value(&s).unwrap();
+            assert_eq!(json["up"], name);
+            assert_eq!(serde_json::from_value::<Settings>(json).unwrap().up, up);
+            // core's own names load too
+            let core = format!(r#"{{"up": "{}"}}"#, up.name());
+            assert_eq!(serde_json::from_str::<Settings>(&core).unwrap().up, up);
+        }
     }
 
     #[test]

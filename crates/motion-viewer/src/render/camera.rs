@@ -5,24 +5,25 @@ use serde::{Deserialize, Serialize};
 
 use glam::camera::rh::{proj::directx::perspective, view::look_at_mat4};
 
-/// Which world axis points up: the grid lies across it and the camera orbits about it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-pub enum UpAxis {
-    /// `+z` up (robotics, the default).
-    #[default]
-    PlusZ,
-    /// `+y` up (graphics).
-    PlusY,
-    /// `-y` up (camera frames such as KITTI's, whose `y` points down).
-    MinusY,
+use motion_core::io::UpAxis;
+
+/// What the 3D view needs of the world's up axis (core's [`UpAxis`], the one the
+/// command lines and glTF export use): the grid lies across it and the camera orbits
+/// about it.
+pub trait UpAxisView {
+    /// The label shown in the panel: `+z`, `+y` or `-y`.
+    fn label(self) -> &'static str;
+
+    /// The basis whose columns are world "east", "north" and "up": the camera's
+    /// z-up orbit coordinates map to world coordinates through it (right-handed).
+    fn basis(self) -> Mat3;
+
+    /// The world up vector, in the view's single precision.
+    fn up_vec3(self) -> Vec3;
 }
 
-impl UpAxis {
-    /// All choices, in display order.
-    pub const ALL: [UpAxis; 3] = [UpAxis::PlusZ, UpAxis::PlusY, UpAxis::MinusY];
-
-    /// The label shown in the panel.
-    pub fn label(self) -> &'static str {
+impl UpAxisView for UpAxis {
+    fn label(self) -> &'static str {
         match self {
             UpAxis::PlusZ => "+z",
             UpAxis::PlusY => "+y",
@@ -30,9 +31,7 @@ impl UpAxis {
         }
     }
 
-    /// The basis whose columns are world "east", "north" and "up": the camera's
-    /// z-up orbit coordinates map to world coordinates through it (right-handed).
-    pub fn basis(self) -> Mat3 {
+    fn basis(self) -> Mat3 {
         match self {
             UpAxis::PlusZ => Mat3::IDENTITY,
             UpAxis::PlusY => Mat3::from_cols(Vec3::X, Vec3::NEG_Z, Vec3::Y),
@@ -40,29 +39,44 @@ impl UpAxis {
         }
     }
 
-    /// The world up vector.
-    pub fn up(self) -> Vec3 {
+    fn up_vec3(self) -> Vec3 {
         self.basis().z_axis
     }
 }
 
-impl From<motion_core::io::UpAxis> for UpAxis {
-    fn from(up: motion_core::io::UpAxis) -> Self {
-        match up {
-            motion_core::io::UpAxis::PlusZ => UpAxis::PlusZ,
-            motion_core::io::UpAxis::PlusY => UpAxis::PlusY,
-            motion_core::io::UpAxis::MinusY => UpAxis::MinusY,
-        }
-    }
-}
+/// The up axis as the viewer saves it (its state and camera): the variant names
+/// `PlusZ`, `PlusY`, `MinusY` it has always written, so saved state keeps loading;
+/// core's names (`z`, `y`, `-y`) are read too.
+pub(crate) mod saved_up {
+    use motion_core::io::UpAxis;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-impl From<UpAxis> for motion_core::io::UpAxis {
-    fn from(up: UpAxis) -> Self {
+    #[derive(Serialize, Deserialize)]
+    #[serde(rename = "UpAxis")]
+    enum Saved {
+        #[serde(alias = "z")]
+        PlusZ,
+        #[serde(alias = "y")]
+        PlusY,
+        #[serde(alias = "-y")]
+        MinusY,
+    }
+
+    pub(crate) fn serialize<S: Serializer>(up: &UpAxis, s: S) -> Result<S::Ok, S::Error> {
         match up {
-            UpAxis::PlusZ => motion_core::io::UpAxis::PlusZ,
-            UpAxis::PlusY => motion_core::io::UpAxis::PlusY,
-            UpAxis::MinusY => motion_core::io::UpAxis::MinusY,
+            UpAxis::PlusZ => Saved::PlusZ,
+            UpAxis::PlusY => Saved::PlusY,
+            UpAxis::MinusY => Saved::MinusY,
         }
+        .serialize(s)
+    }
+
+    pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<UpAxis, D::Error> {
+        Ok(match Saved::deserialize(d)? {
+            Saved::PlusZ => UpAxis::PlusZ,
+            Saved::PlusY => UpAxis::PlusY,
+            Saved::MinusY => UpAxis::MinusY,
+        })
     }
 }
 
@@ -81,6 +95,7 @@ pub struct OrbitCamera {
     /// Vertical field of view, radians.
     pub fov_y: f32,
     /// Which way is up.
+    #[serde(with = "saved_up")]
     pub up: UpAxis,
 }
 
@@ -111,7 +126,7 @@ impl OrbitCamera {
 
     /// World-to-view matrix.
     pub fn view(&self) -> Mat4 {
-        look_at_mat4(self.eye(), self.target, self.up.up())
+        look_at_mat4(self.eye(), self.target, self.up.up_vec3())
     }
 
     /// View-to-clip matrix for a viewport of `aspect` = width / height; near and far
@@ -138,7 +153,7 @@ impl OrbitCamera {
     pub fn pan(&mut self, delta: Vec2, height: f32) {
         let per_pixel = 2.0 * self.distance * (self.fov_y * 0.5).tan() / height.max(1.0);
         let forward = (self.target - self.eye()).normalize_or_zero();
-        let right = forward.cross(self.up.up()).normalize_or_zero();
+        let right = forward.cross(self.up.up_vec3()).normalize_or_zero();
         let up = right.cross(forward);
         self.target += (-right * delta.x + up * delta.y) * per_pixel;
     }
@@ -179,7 +194,7 @@ impl OrbitCamera {
         self.target = (lo + hi) * 0.5;
         self.distance = radius;
         let back = (self.eye() - self.target).normalize_or(Vec3::Z);
-        let right = self.up.up().cross(back).normalize_or(Vec3::X);
+        let right = self.up.up_vec3().cross(back).normalize_or(Vec3::X);
         let up = back.cross(right);
         // Centre the points across the view, then back off until every one is inside.
         let (mut x0, mut x1, mut y0, mut y1) = (f32::MAX, f32::MIN, f32::MAX, f32::MIN);
@@ -229,7 +244,7 @@ mod tests {
             let size = Vec2::new(400.0, 300.0);
             let centre = camera.project(Vec3::ZERO, size, 1.0).unwrap();
             assert!((centre - size / 2.0).length() < 1e-3, "{up:?}");
-            let above = camera.project(up.up(), size, 1.0).unwrap();
+            let above = camera.project(up.up_vec3(), size, 1.0).unwrap();
             assert!(above.y < centre.y, "{up:?}: up must point up the screen");
         }
     }

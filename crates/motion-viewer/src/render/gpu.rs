@@ -7,7 +7,7 @@ use std::time::Duration;
 
 use wgpu::util::DeviceExt as _;
 
-use super::camera::OrbitCamera;
+use super::camera::{OrbitCamera, UpAxisView as _};
 use super::lod::{Screen, Split};
 use super::mesh::{Mesh, Vertex};
 use super::scene::{BACKGROUND, MeshInstance, SceneData, SegmentInstance};
@@ -959,7 +959,8 @@ impl SceneRenderer {
             &Screen::new(view_proj, projection.y_axis.y, size),
         );
         // light from over the viewer's shoulder
-        let light = ((camera.eye() - camera.target).normalize_or_zero() + camera.up.up() * 0.8)
+        let light = ((camera.eye() - camera.target).normalize_or_zero()
+            + camera.up.up_vec3() * 0.8)
             .normalize_or_zero();
         let mut uniform: FrameUniform = [0.0; 24];
         uniform[..16].copy_from_slice(&view_proj.to_cols_array());

@@ -352,8 +352,8 @@ impl Split {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::OrbitCamera;
     use crate::render::scene::mesh_instance;
+    use crate::render::{OrbitCamera, UpAxisView as _};
 
     const SIZE: [u32; 2] = [800, 600];
 
@@ -393,7 +393,7 @@ mod tests {
         let size = Vec2::new(SIZE[0] as f32, SIZE[1] as f32);
         // a short length across the view, at points near and far
         let back = (camera.eye() - camera.target).normalize();
-        let right = camera.up.up().cross(back).normalize();
+        let right = camera.up.up_vec3().cross(back).normalize();
         for point in [Vec3::ZERO, back * 6.0, -back * 30.0 + right * 3.0] {
             let length = 0.05;
             let a = camera.project(point, size, 1.0).unwrap();
@@ -414,7 +414,7 @@ mod tests {
         let screen = screen(&camera);
         let at = |p: Vec3, size: f32| mesh_instance(Mat4::from_translation(p), size, [1.0; 3]);
         let back = (camera.eye() - camera.target).normalize();
-        let right = camera.up.up().cross(back).normalize();
+        let right = camera.up.up_vec3().cross(back).normalize();
         let big = at(Vec3::ZERO, 1.0);
         let small = at(Vec3::ZERO, 0.01);
         let behind = at(camera.eye() + back * 5.0, 0.01);

@@ -7,6 +7,8 @@ pub mod lod;
 pub mod mesh;
 pub mod scene;
 
-pub use camera::{OrbitCamera, UpAxis};
+pub use camera::{OrbitCamera, UpAxisView};
 pub use gpu::{DetailCounts, DrawCounts, SceneRenderer};
+/// The world's up axis: core's, which the command lines and glTF export use too.
+pub use motion_core::io::UpAxis;
 pub use scene::{SceneData, SceneInput};

@@ -4,8 +4,9 @@
 
 use glam::{Mat4, Quat, Vec3};
 use motion_core::Pose;
+use motion_core::io::UpAxis;
 
-use super::camera::UpAxis;
+use super::camera::UpAxisView;
 use crate::layers::{Layer, Layers, MotionKind, Rgb};
 
 /// A mesh instance: a model matrix (column-major) and an RGBA tint.

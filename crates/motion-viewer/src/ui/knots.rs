@@ -48,7 +48,7 @@ pub fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
 
 /// The translation of the selected control pose, when one is selected.
 pub fn edit_control(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
-    let Some(index) = app.selected_control else {
+    let Some(index) = app.selected_control() else {
         return;
     };
     let Some(pose) = app.control_pose(index) else {
@@ -57,7 +57,7 @@ pub fn edit_control(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     ui.label(format!(
         "Selected: control pose {index} of the control-point motion"
     ));
-    if let Some(delta) = super::panel::translation_fields(ui, &pose, app.doc.body_size) {
+    if let Some(delta) = super::widgets::translation_fields(ui, &pose, app.doc().body_size) {
         actions.push(Action::MoveControl { index, delta });
     }
     if ui.button("Deselect control pose").clicked() {

@@ -12,3 +12,4 @@ pub mod plot;
 pub mod smoothing;
 pub mod timeline;
 pub mod view;
+pub mod widgets;

@@ -5,8 +5,8 @@ use std::sync::Arc;
 
 use egui::{RichText, Ui};
 
-use super::panel::{ERROR, path_field};
 use super::plot::colour32;
+use super::widgets::{ERROR, path_field};
 use crate::app::overlay::{Comparison, OVERLAY_COLOUR};
 use crate::app::{Action, Actions, ViewerApp};
 use crate::input::dialog::Purpose;
@@ -17,7 +17,7 @@ const FITS: [MotionKind; 2] = [MotionKind::DualQuat, MotionKind::Polar];
 
 /// The overlay section: path field, Load, Open…, Close, and what was read.
 pub fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
-    let state = &app.overlay;
+    let state = app.overlay();
     ui.horizontal(|ui| {
         let (rect, _) = ui.allocate_exact_size(egui::vec2(14.0, 14.0), egui::Sense::hover());
         ui.painter()
@@ -94,14 +94,14 @@ pub fn table_rows(app: &ViewerApp, ui: &mut Ui) {
                 .rect_filled(rect, 3.0, colour32(OVERLAY_COLOUR));
             ui.label(format!("overlay vs {}", kind.name()));
         });
-        super::panel::residual_cells(ui, &c.summary);
+        super::widgets::residual_cells(ui, &c.summary);
     }
 }
 
 /// The overlay's comparisons with the shown fits, with their plot names.
 pub fn error_series(app: &ViewerApp) -> Vec<(MotionKind, String, Arc<Comparison>)> {
     FITS.into_iter()
-        .filter_map(|kind| match app.overlay.comparison(kind) {
+        .filter_map(|kind| match app.overlay().comparison(kind) {
             Some(Ok(c)) => Some((kind, format!("overlay error ({})", kind.name()), c.clone())),
             _ => None,
         })

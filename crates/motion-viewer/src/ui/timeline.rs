@@ -22,11 +22,11 @@ pub fn position(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     match app.playback_time() {
         Some(axis) => real_time(app, &axis, ui, actions),
         None => {
-            let mut u = app.playback.u;
+            let mut u = app.playback().u;
             if ui.add(Slider::new(&mut u, 0.0..=1.0).text("u")).changed() {
                 actions.push(Action::SetPlaybackU(u));
             }
-            let mut seconds = app.settings.play_seconds;
+            let mut seconds = app.settings().play_seconds;
             if ui
                 .add(
                     Slider::new(&mut seconds, 0.5..=60.0)
@@ -37,7 +37,7 @@ pub fn position(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
             {
                 actions.push(Action::SetPlaySeconds(seconds));
             }
-            if app.doc.timestamps().is_some() {
+            if app.doc().timestamps().is_some() {
                 ui.label(
                     RichText::new("real time needs a fit with time parameters")
                         .small()
@@ -49,7 +49,7 @@ pub fn position(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
 }
 
 fn real_time(app: &ViewerApp, axis: &TimeAxis, ui: &mut Ui, actions: &mut Actions) {
-    let u = app.playback.u;
+    let u = app.playback().u;
     let mut seconds = axis.seconds_at(u);
     if ui
         .add(
@@ -70,7 +70,7 @@ fn real_time(app: &ViewerApp, axis: &TimeAxis, ui: &mut Ui, actions: &mut Action
         ))
         .small(),
     );
-    let mut speed = app.playback.speed;
+    let mut speed = app.playback().speed;
     if ui
         .add(
             Slider::new(&mut speed, SPEED_RANGE)
@@ -92,7 +92,7 @@ fn lighter(c: Rgb) -> Rgb {
 /// The plot of speed (or acceleration) along the played motion, against seconds or
 /// `u`, with the playback cursor.
 pub fn plot(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
-    let Some(result) = app.motion(app.settings.playback) else {
+    let Some(result) = app.motion(app.settings().playback) else {
         return;
     };
     let d = &result.derivatives;
@@ -102,14 +102,14 @@ pub fn plot(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     }
     ui.horizontal(|ui| {
         ui.label(RichText::new("Along the played motion").strong());
-        let mut acceleration = app.plot_acceleration;
+        let mut acceleration = app.plot_acceleration();
         ui.selectable_value(&mut acceleration, false, "speed");
         ui.selectable_value(&mut acceleration, true, "acceleration");
-        if acceleration != app.plot_acceleration {
+        if acceleration != app.plot_acceleration() {
             actions.push(Action::SetPlotAcceleration(acceleration));
         }
     });
-    let (linear, angular, names, unit) = if app.plot_acceleration {
+    let (linear, angular, names, unit) = if app.plot_acceleration() {
         (
             &d.acceleration,
             &d.angular_acceleration,
@@ -127,7 +127,7 @@ pub fn plot(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     let colour = result.spec.kind.colour();
     let cursor = result
         .time
-        .map_or(app.playback.u, |t| t.seconds_at(app.playback.u));
+        .map_or(app.playback().u, |t| t.seconds_at(app.playback().u));
     let response = Plot::new("derivatives")
         .height(130.0)
         .legend(Legend::default())

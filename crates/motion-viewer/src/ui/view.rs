@@ -25,7 +25,7 @@ pub fn pick(app: &ViewerApp, rect: Rect, pointer: Pos2, scene_radius: f32) -> Op
         rect,
         pointer,
         scene_radius,
-        app.doc.poses.iter().copied(),
+        app.doc().poses.iter().copied(),
     )
     .map(|(_, i)| i)
 }
@@ -39,7 +39,9 @@ fn nearest(
     poses: impl Iterator<Item = Pose>,
 ) -> Option<(f32, usize)> {
     let size = glam2(rect.size());
-    let vp = app.camera.view_proj(size.x / size.y.max(1.0), scene_radius);
+    let vp = app
+        .camera()
+        .view_proj(size.x / size.y.max(1.0), scene_radius);
     let mut best: Option<(f32, usize)> = None;
     for (i, pose) in poses.enumerate() {
         let clip = vp * pose_origin(&pose).extend(1.0);
@@ -64,7 +66,7 @@ pub fn pick_any(app: &ViewerApp, rect: Rect, pointer: Pos2, scene_radius: f32) -
         rect,
         pointer,
         scene_radius,
-        app.doc.poses.iter().copied(),
+        app.doc().poses.iter().copied(),
     )
     .map(|(d, i)| (d, Target::Data(i)));
     let controls = app.refined_control_poses();
@@ -88,9 +90,9 @@ pub enum Target {
 impl Target {
     /// The selection of `app`.
     pub fn of(app: &ViewerApp) -> Option<Self> {
-        app.selected_control
+        app.selected_control()
             .map(Target::Control)
-            .or(app.selected.map(Target::Data))
+            .or(app.selected().map(Target::Data))
     }
 
     /// The action that makes it the selection (`None`: nothing selected).
@@ -106,10 +108,10 @@ impl Target {
     pub fn pose(self, app: &ViewerApp) -> Option<Pose> {
         match self {
             Target::Data(i) => app
-                .settings
+                .settings()
                 .layers
                 .data
-                .then(|| app.doc.poses.get(i).copied())
+                .then(|| app.doc().poses.get(i).copied())
                 .flatten(),
             Target::Control(i) => app.control_pose(i),
         }
@@ -140,7 +142,7 @@ impl Target {
 pub fn gizmo(app: &ViewerApp, rect: Rect, scene_radius: f32, body_size: f32) -> Option<Gizmo> {
     let pose = Target::of(app)?.pose(app)?;
     Gizmo::new(
-        &app.camera,
+        app.camera(),
         pose_origin(&pose),
         body_size * GIZMO_LENGTH,
         rect.min,
@@ -161,7 +163,7 @@ pub fn show(app: &ViewerApp, ui: &mut egui::Ui, actions: &mut Actions) {
     // Camera and gizmo input.
     let gizmo_now = gizmo(app, rect, radius, scene.body_size);
     // the drag as this frame sees it (the action takes effect after it)
-    let mut drag = app.gizmo;
+    let mut drag = app.gizmo();
     if response.drag_started_by(PointerButton::Primary) {
         let origin = ui.input(|i| i.pointer.press_origin());
         drag = origin.zip(gizmo_now.as_ref()).and_then(|(p, g)| g.hit(p));
@@ -220,7 +222,7 @@ pub fn show(app: &ViewerApp, ui: &mut egui::Ui, actions: &mut Actions) {
             rect,
             SceneCallback {
                 rect,
-                camera: app.camera,
+                camera: *app.camera(),
                 scene: scene.clone(),
                 highlight: playback,
                 moving: app.camera_moving(),
@@ -246,7 +248,7 @@ pub fn show(app: &ViewerApp, ui: &mut egui::Ui, actions: &mut Actions) {
         && let Some(pose) = target.pose(app)
     {
         let size = glam2(rect.size());
-        if let Some(p) = app.camera.project(pose_origin(&pose), size, radius) {
+        if let Some(p) = app.camera().project(pose_origin(&pose), size, radius) {
             let name = match target {
                 Target::Data(i) => format!("pose {i}"),
                 Target::Control(i) => format!("control pose {i}"),
@@ -275,15 +277,15 @@ pub fn show(app: &ViewerApp, ui: &mut egui::Ui, actions: &mut Actions) {
             match app.playback_time() {
                 Some(axis) => format!(
                     "{:.3} s (u = {:.3}) along the {} motion, {}x",
-                    axis.seconds_at(app.playback.u),
-                    app.playback.u,
-                    app.settings.playback.label(),
-                    app.playback.speed
+                    axis.seconds_at(app.playback().u),
+                    app.playback().u,
+                    app.settings().playback.label(),
+                    app.playback().speed
                 ),
                 None => format!(
                     "u = {:.3} along the {} motion",
-                    app.playback.u,
-                    app.settings.playback.label()
+                    app.playback().u,
+                    app.settings().playback.label()
                 ),
             },
             egui::FontId::proportional(13.0),

@@ -7,6 +7,7 @@ use egui::accesskit::Role;
 use egui::{Event, Modifiers, PointerButton, Pos2, Vec2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
+use motion_viewer::app::Action;
 use motion_viewer::{Args, ViewerApp};
 
 use super::*;
@@ -47,7 +48,7 @@ pub fn settle(h: &mut Harness<'static, ViewerApp>) {
 
 /// The 3D view's pixels, as last laid out.
 pub fn view_region(h: &Harness<'static, ViewerApp>) -> [u32; 4] {
-    let r = h.state().view_rect.expect("the view was laid out");
+    let r = h.state().view_rect().expect("the view was laid out");
     [
         r.min.x.ceil() as u32,
         r.min.y.ceil() as u32,
@@ -143,7 +144,7 @@ pub fn move_slider(h: &mut Harness<'static, ViewerApp>, label: &str, fraction: f
 /// Drags an arrow of the selected pose's gizmo outwards along its screen direction (one
 /// with room to drag); returns its world axis.
 pub fn drag_gizmo_arrow(h: &mut Harness<'static, ViewerApp>) -> usize {
-    let rect = h.state().view_rect.expect("the view was laid out");
+    let rect = h.state().view_rect().expect("the view was laid out");
     let app = h.state_mut();
     let scene = app.scene();
     let g = motion_viewer::ui::view::gizmo(app, rect, scene.radius(), scene.body_size)
@@ -212,7 +213,7 @@ pub fn click(h: &mut Harness<'static, ViewerApp>, role: Role, label: &str) {
 
 /// Clicks into the path field, replaces its text and presses Load.
 pub fn load_via_path_field(h: &mut Harness<'static, ViewerApp>, path: &str) {
-    h.state_mut().path_text.clear();
+    h.state_mut().apply(Action::SetPathText(String::new()));
     h.step();
     // the input file's field is the panel's first (the overlay's is further down)
     h.get_all_by_role(Role::TextInput).next().unwrap().click();
