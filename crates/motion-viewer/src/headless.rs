@@ -298,6 +298,10 @@ pub fn framed_camera(scene: &SceneData, up: UpAxis, size: [u32; 2]) -> OrbitCame
 
 /// Computes every shown motion of `doc` now, on this thread. The first failure is
 /// the error, prefixed with the motion's name.
+///
+/// # Errors
+/// The first shown motion that cannot be computed: its design options refused or
+/// its fit failed, with core's reason.
 pub fn compute_shown(doc: &Document, settings: &Settings) -> anyhow::Result<Results> {
     let mut results: Results = Default::default();
     for kind in MotionKind::ALL {
@@ -318,6 +322,11 @@ pub fn compute_shown(doc: &Document, settings: &Settings) -> anyhow::Result<Resu
 }
 
 /// `--screenshot`: loads, computes, renders and writes the PNG.
+///
+/// # Errors
+/// The pose file or overlay cannot be read, a shown motion cannot be computed
+/// ([`compute_shown`]), no GPU adapter renders the frame, or the PNG cannot be
+/// written (its directory missing, the file system's reason).
 pub fn run(args: &Args, out: &Path) -> anyhow::Result<()> {
     let doc = match &args.file {
         Some(path) => Document::new(Source::File(path.clone()), load_path(path)?, 0),

@@ -1,12 +1,15 @@
 //! The window's application: the state ([`ViewerApp`]) and what happens around
 //! each frame (the frame loop itself, which draws the interface, is in
-//! [`window`](crate::window)). Each concern has its own file: [`action`] what a
-//! user can do and [`apply`] doing it,
-//! [`files`] loading, watching and dialogs, [`motions`] the motions and their
-//! worker ([`compute`]), [`export`] writing files, [`edit`] pose edits, [`poses`]
-//! inserting and deleting poses, [`history`] undo and redo, [`overlay`] a second
-//! trajectory compared with the fits, [`playback`], [`time`] seconds along a motion
-//! and its speeds, [`scene`] what the renderer draws, [`frame_log`] frame timing.
+//! [`window`](crate::window)). The state is private to this module: the interface
+//! reads it through accessors and pushes [`Action`]s, and [`apply`] is the one place
+//! that changes it. Each concern has its own file: [`action`] what a user can do and
+//! [`apply`] doing it, [`files`] loading, watching and dialogs, [`motions`] the
+//! motions and their worker ([`compute`]), [`export`] writing files, [`edit`] pose
+//! edits, [`poses`] inserting and deleting poses, [`history`] undo and redo,
+//! [`refine`] knot insertion into the control-point motion ([`refined`] its curve),
+//! [`overlay`] a second trajectory compared with the fits, [`playback`], [`time`]
+//! seconds along a motion and its speeds, [`scene`] what the renderer draws,
+//! `frame_log` frame timing.
 
 pub mod action;
 pub mod apply;

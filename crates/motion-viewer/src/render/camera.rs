@@ -62,6 +62,10 @@ pub(crate) mod saved_up {
         MinusY,
     }
 
+    /// Writes `up` under its saved name.
+    ///
+    /// # Errors
+    /// The serializer's.
     pub(crate) fn serialize<S: Serializer>(up: &UpAxis, s: S) -> Result<S::Ok, S::Error> {
         match up {
             UpAxis::PlusZ => Saved::PlusZ,
@@ -71,6 +75,10 @@ pub(crate) mod saved_up {
         .serialize(s)
     }
 
+    /// Reads a saved name or core's.
+    ///
+    /// # Errors
+    /// A name that is neither, or the deserializer's.
     pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<UpAxis, D::Error> {
         Ok(match Saved::deserialize(d)? {
             Saved::PlusZ => UpAxis::PlusZ,

@@ -88,7 +88,7 @@ pub(crate) fn among(current: MotionKind, shown: &[MotionKind]) -> MotionKind {
     if shown.contains(&current) {
         current
     } else {
-        shown[0]
+        shown.first().copied().unwrap_or(current)
     }
 }
 
