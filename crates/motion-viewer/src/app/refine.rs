@@ -12,7 +12,7 @@
 //!
 //! A control pose is edited by a rigid displacement `M` applied to its homogeneous point
 //! in dual-quaternion coordinates, `h' = M h` (the dual-quaternion product). The pose of
-//! `h'` is `M` after the pose of `h` exactly, whether or not `h` is on the quadric (§5:
+//! `h'` is `M` after the pose of `h` exactly, whether or not `h` is on the quadric (§12:
 //! `M = (m, m0)`, `h = (A, B)`, `M h = (m A, m B + m0 A)` gives rotation `m A / |A|` and
 //! translation `R(m) t + tau`), and the weight stays.
 
