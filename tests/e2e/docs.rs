@@ -32,24 +32,34 @@ fn each_file(dir: &Path, visit: &mut dyn FnMut(&Path, &str)) {
     }
 }
 
-/// Every `docs/math.md §N` (and `§N-§M`) cited in `text`, with its line.
+/// Every section cited in `text`, with its line: each `§N` (so `docs/math.md §N` and a
+/// bare `§N` alike), `§N.M` as section `N`, and both ends of a range `§N-§M` or `§N-M`.
 fn citations(text: &str) -> Vec<(usize, u32)> {
     let mut found = Vec::new();
     for (line, l) in text.lines().enumerate() {
-        for (at, _) in l.match_indices("docs/math.md §") {
-            let rest = &l[at + "docs/math.md ".len()..];
-            for part in rest.split(['-', '–']).take(2) {
-                let Some(digits) = part.strip_prefix('§') else {
-                    break;
-                };
-                let n: String = digits.chars().take_while(char::is_ascii_digit).collect();
-                if let Ok(n) = n.parse() {
-                    found.push((line + 1, n));
-                }
+        for (at, sign) in l.match_indices('§') {
+            let rest = &l[at + sign.len()..];
+            let Some((n, rest)) = leading_number(rest) else {
+                continue;
+            };
+            found.push((line + 1, n));
+            // the far end of a range written without its own sign: `§4-5`
+            if let Some(end) = rest.strip_prefix(['-', '–'])
+                && let Some((m, _)) = leading_number(end)
+            {
+                found.push((line + 1, m));
             }
         }
     }
     found
+}
+
+/// The number `text` starts with, and what follows it.
+fn leading_number(text: &str) -> Option<(u32, &str)> {
+    let end = text
+        .find(|c: char| !c.is_ascii_digit())
+        .unwrap_or(text.len());
+    Some((text[..end].parse().ok()?, &text[end..]))
 }
 
 /// What citing a document outside the repository looks like: the contract's file
@@ -64,6 +74,9 @@ const OUTSIDE: [&str; 3] = [
 /// The folders whose files may cite the math.
 const CITING: [&str; 5] = ["crates", "tests", "fuzz", "bench", "docs"];
 
+/// The files at the top that may cite it too.
+const CITING_FILES: [&str; 2] = ["README.md", "CONTRIBUTING.md"];
+
 #[test]
 fn every_math_reference_resolves_to_a_section() {
     let root = motion_tests::root();
@@ -75,12 +88,18 @@ fn every_math_reference_resolves_to_a_section() {
         "docs/math.md has sections 1 to 13"
     );
     let mut found = Vec::new();
+    let mut cite = |path: &Path, text: &str| {
+        for (line, n) in citations(text) {
+            found.push((format!("{}:{line}", path.display()), n));
+        }
+    };
     for dir in CITING {
-        each_file(&root.join(dir), &mut |path, text| {
-            for (line, n) in citations(text) {
-                found.push((format!("{}:{line}", path.display()), n));
-            }
-        });
+        each_file(&root.join(dir), &mut cite);
+    }
+    for file in CITING_FILES {
+        if let Ok(text) = std::fs::read_to_string(root.join(file)) {
+            cite(&root.join(file), &text);
+        }
     }
     assert!(found.len() > 20, "the code cites the math: {found:?}");
     let broken: Vec<_> = found
@@ -107,8 +126,32 @@ fn nothing_cites_a_document_outside_the_repository() {
     for dir in CITING {
         each_file(&root.join(dir), &mut scan);
     }
-    if let Ok(readme) = std::fs::read_to_string(root.join("README.md")) {
-        scan(&root.join("README.md"), &readme);
+    for file in CITING_FILES {
+        if let Ok(text) = std::fs::read_to_string(root.join(file)) {
+            scan(&root.join(file), &text);
+        }
     }
     assert!(outside.is_empty(), "cite docs/math.md instead: {outside:?}");
+}
+
+#[test]
+fn citations_are_found_bare_in_ranges_and_with_subsections() {
+    // built at run time, so that this file does not cite these sections itself
+    let text = format!(
+        "see docs/math.md {s}4\nas {s}2 and {s}12 show, {s}9-{s}10 and {s}5-6\n{s}11.3, not {s}x or {s}",
+        s = '\u{a7}'
+    );
+    assert_eq!(
+        citations(&text),
+        [
+            (1, 4),
+            (2, 2),
+            (2, 12),
+            (2, 9),
+            (2, 10),
+            (2, 5),
+            (2, 6),
+            (3, 11)
+        ]
+    );
 }
