@@ -3,6 +3,17 @@
 
 pub mod fuzzing;
 
+/// The Rust blocks of the user docs, compiled and run as doc tests, so that their
+/// examples keep working.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
+
+/// See [`ReadmeDoctests`].
+#[cfg(doctest)]
+#[doc = include_str!("../docs/cli.md")]
+pub struct CliDocDoctests;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::sync::OnceLock;
