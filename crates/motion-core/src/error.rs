@@ -394,6 +394,95 @@ pub enum MotionError {
     /// Reading or writing failed.
     #[error("{0}")]
     Io(#[from] std::io::Error),
+    /// Two trajectories that pair pose for pose differ in length.
+    #[error(
+        "the ground truth has {ground_truth} poses and the estimate {estimate}, but {what} pairs pose j \
+         with pose j: give equally many (associate by time when both have timestamps)"
+    )]
+    PoseCountMismatch {
+        /// Poses of the ground truth.
+        ground_truth: usize,
+        /// Poses of the estimate.
+        estimate: usize,
+        /// What pairs them: an alignment, a metric or the association.
+        what: &'static str,
+    },
+    /// The positions do not determine the alignment asked for.
+    #[error(
+        "{method} alignment is degenerate: {problem}; align on more poses that spread out \
+         in space, or choose another alignment"
+    )]
+    DegenerateAlignment {
+        /// The alignment: `se3`, `sim3` or `posyaw`.
+        method: &'static str,
+        /// What is wrong with the positions.
+        problem: &'static str,
+    },
+    /// A parameter of an evaluation is out of its range.
+    #[error("{name} is {value}: {expected}")]
+    InvalidEvalParameter {
+        /// Which parameter.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What values it takes.
+        expected: &'static str,
+    },
+    /// The relative pose error's delta forms no pair of poses.
+    #[error(
+        "the RPE delta {delta} {unit} forms no pair of poses: the trajectory's {poses} poses span \
+         {extent} {unit}{}; use a smaller delta",
+        if *all_pairs { " and none is within the tolerance of the delta, or a larger tolerance" } else { "" }
+    )]
+    NoPosePairs {
+        /// The delta asked for.
+        delta: f64,
+        /// Its unit: `frames`, `m`, `deg` or `rad`.
+        unit: &'static str,
+        /// The number of poses.
+        poses: usize,
+        /// How far the whole trajectory reaches in that unit (frames, path length, or
+        /// the rotation angle summed along it).
+        extent: f64,
+        /// Whether all pairs were asked for.
+        all_pairs: bool,
+    },
+    /// No estimate time is near a ground-truth time.
+    #[error(
+        "no estimate time is within {t_max_diff} s of a ground-truth time ({estimate} estimate \
+         and {ground_truth} ground-truth times): check the time offset and the units, or allow a \
+         larger time difference"
+    )]
+    NoAssociation {
+        /// Ground-truth times given.
+        ground_truth: usize,
+        /// Estimate times given.
+        estimate: usize,
+        /// The largest time difference allowed, in seconds.
+        t_max_diff: f64,
+    },
+    /// No KITTI segment fits in the ground truth's path.
+    #[error(
+        "no KITTI segment fits: the ground truth's path is {path_length} m long, no longer than \
+         the shortest segment length {shortest} m (measured from every {step}th frame); evaluate \
+         a longer trajectory or give shorter segment lengths"
+    )]
+    NoKittiSegment {
+        /// The ground truth's path length, in metres.
+        path_length: f64,
+        /// The shortest segment length asked for, in metres.
+        shortest: f64,
+        /// The frame step between segment starts.
+        step: usize,
+    },
+    /// A name that is no pose relation.
+    #[error("unknown pose relation `{found}`: choose one of {expected}")]
+    UnknownRelation {
+        /// The name given.
+        found: String,
+        /// The names accepted.
+        expected: &'static str,
+    },
 }
 
 /// What is wrong at one place of a saved motion.

@@ -26,6 +26,7 @@
 pub mod bspline;
 pub mod design;
 mod error;
+pub mod eval;
 mod format;
 pub mod imu;
 pub mod io;
