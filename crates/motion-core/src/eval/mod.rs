@@ -14,12 +14,49 @@
 //!
 //! All functions take the ground truth first, then the estimate. Times are seconds.
 //!
+//! ```
+//! use motion_core::Pose;
+//! use motion_core::eval::{AlignMethod, Relation, Stats, align, ape};
+//! use motion_core::nalgebra::{UnitQuaternion, Vector3};
+//! let ground_truth: Vec<Pose> = (0..10)
+//!     .map(|k| {
+//!         let k = k as f64;
+//!         Pose::new(UnitQuaternion::from_euler_angles(0.0, 0.0, 0.3 * k), Vector3::new(k.cos(), k.sin(), 0.1 * k))
+//!     })
+//!     .collect();
+//! // the estimate: the same motion seen from a frame turned and shifted
+//! let frame = Pose::new(UnitQuaternion::from_euler_angles(0.2, -0.1, 1.0), Vector3::new(5.0, 1.0, 0.0));
+//! let estimate: Vec<Pose> = ground_truth
+//!     .iter()
+//!     .map(|g| motion_core::eval::Alignment::rigid(&frame).apply(g))
+//!     .collect();
+//! let alignment = align(&AlignMethod::Se3, &ground_truth, &estimate, None).unwrap();
+//! let aligned = alignment.apply_all(&estimate);
+//! let errors = ape(&ground_truth, &aligned, Relation::Trans).unwrap();
+//! let stats = Stats::new(&errors).unwrap();
+//! assert!(stats.rmse < 1e-12 && stats.count == 10);
+//! ```
 
 mod align;
+mod metric;
 mod stats;
 
 pub use align::{AlignMethod, Alignment, align, align_origin, align_posyaw, align_se3, align_sim3};
+pub use metric::{
+    DEFAULT_REL_DELTA_TOL, Delta, DeltaUnit, PairOptions, Relation, ape, rpe, rpe_pairs,
+};
 pub use stats::Stats;
 
+use nalgebra::{Isometry3, Translation3};
+
+use crate::Pose;
+
+/// A pose as an nalgebra isometry, for composing and inverting.
+fn isometry(pose: &Pose) -> Isometry3<f64> {
+    Isometry3::from_parts(Translation3::from(*pose.translation()), *pose.rotation())
+}
+
+#[cfg(test)]
+mod evo_reference;
 #[cfg(test)]
 mod testdata;

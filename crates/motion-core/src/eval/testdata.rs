@@ -1,6 +1,9 @@
-//! Test helpers: a seeded random source and a Nelder-Mead minimiser.
+//! Test helpers: a seeded random source, a Nelder-Mead minimiser, and the trajectory
+//! whose evo numbers `evo_reference.rs` holds.
 
-use nalgebra::Vector3;
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+
+use crate::Pose;
 
 /// SplitMix64: a small seeded generator, so that tests draw the same numbers everywhere.
 #[derive(Debug, Clone)]
@@ -107,4 +110,57 @@ pub(crate) fn nelder_mead(f: &dyn Fn(&[f64]) -> f64, start: &[f64], tol: f64) ->
         step *= 0.1;
     }
     best
+}
+
+/// The pose with rotation vector `rv` and translation `t`, as an isometry.
+fn iso(rv: [f64; 3], t: [f64; 3]) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(t[0], t[1], t[2]),
+        UnitQuaternion::from_scaled_axis(Vector3::from(rv)),
+    )
+}
+
+/// The trajectory of the evo comparison: 40 ground-truth poses on a wavy path turning
+/// about z, and an estimate that is the ground truth with a small per-pose error, its
+/// positions scaled by 1.3, seen from another frame. The Python script that printed
+/// evo's numbers builds the same poses (rotation vectors through scipy's `from_rotvec`):
+///
+/// ```text
+/// g_k = [rotvec(0.1 sin 0.5k, 0.2 cos 0.3k, 0.15k) | (3 cos 0.2k + 0.4k, 2 sin 0.3k, 0.005 k^2)]
+/// d_k = [rotvec(0.02 sin(1.7k+0.3), 0.015 cos 2.3k, 0.01 sin(0.9k+1))
+///        | (0.05 sin 1.3k, 0.04 cos(1.9k+0.2), 0.03 sin 2.9k)]
+/// e_k = S (g_k d_k, translation scaled by 1.3),  S = [rotvec(0.3, -0.2, 0.5) | (1, -2, 0.5)]
+/// ```
+pub(crate) fn evo_trajectory(n: usize) -> (Vec<Pose>, Vec<Pose>) {
+    let frame = iso([0.3, -0.2, 0.5], [1.0, -2.0, 0.5]);
+    let (mut gt, mut est) = (Vec::new(), Vec::new());
+    for k in 0..n {
+        let k = k as f64;
+        let g = iso(
+            [0.1 * (0.5 * k).sin(), 0.2 * (0.3 * k).cos(), 0.15 * k],
+            [
+                3.0 * (0.2 * k).cos() + 0.4 * k,
+                2.0 * (0.3 * k).sin(),
+                0.05 * k * k / 10.0,
+            ],
+        );
+        let d = iso(
+            [
+                0.02 * (1.7 * k + 0.3).sin(),
+                0.015 * (2.3 * k).cos(),
+                0.01 * (0.9 * k + 1.0).sin(),
+            ],
+            [
+                0.05 * (1.3 * k).sin(),
+                0.04 * (1.9 * k + 0.2).cos(),
+                0.03 * (2.9 * k).sin(),
+            ],
+        );
+        let mut e = g * d;
+        e.translation.vector *= 1.3;
+        let e = frame * e;
+        gt.push(Pose::new(g.rotation, g.translation.vector));
+        est.push(Pose::new(e.rotation, e.translation.vector));
+    }
+    (gt, est)
 }
