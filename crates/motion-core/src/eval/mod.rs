@@ -38,10 +38,12 @@
 //! ```
 
 mod align;
+mod associate;
 mod metric;
 mod stats;
 
 pub use align::{AlignMethod, Alignment, align, align_origin, align_posyaw, align_se3, align_sim3};
+pub use associate::{DEFAULT_T_MAX_DIFF, associate_index, associate_nearest};
 pub use metric::{
     DEFAULT_REL_DELTA_TOL, Delta, DeltaUnit, PairOptions, Relation, ape, rpe, rpe_pairs,
 };
