@@ -39,11 +39,13 @@
 
 mod align;
 mod associate;
+mod kitti;
 mod metric;
 mod stats;
 
 pub use align::{AlignMethod, Alignment, align, align_origin, align_posyaw, align_se3, align_sim3};
 pub use associate::{DEFAULT_T_MAX_DIFF, associate_index, associate_nearest};
+pub use kitti::{KittiDrift, KittiLength, KittiOptions, KittiSegment, kitti_drift};
 pub use metric::{
     DEFAULT_REL_DELTA_TOL, Delta, DeltaUnit, PairOptions, Relation, ape, rpe, rpe_pairs,
 };
