@@ -71,8 +71,8 @@ fn every_math_reference_resolves_to_a_section() {
     let sections = sections(&math);
     assert_eq!(
         sections,
-        (1..=13).collect(),
-        "docs/math.md has sections 1 to 13"
+        (1..=14).collect(),
+        "docs/math.md has sections 1 to 14"
     );
     let mut found = Vec::new();
     for dir in CITING {
