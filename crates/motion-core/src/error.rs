@@ -483,6 +483,12 @@ pub enum MotionError {
         /// The names accepted.
         expected: &'static str,
     },
+    /// The time offset between an estimate and a ground truth cannot be estimated.
+    #[error("cannot estimate the time offset: {problem}")]
+    TimeOffset {
+        /// Why not, and what to change.
+        problem: &'static str,
+    },
 }
 
 /// What is wrong at one place of a saved motion.

@@ -6,7 +6,8 @@
 //! about an up axis, the first poses made equal), and then scored: the absolute pose
 //! error of each pose ([`ape`]), the relative pose error over pairs of poses ([`rpe`],
 //! pairs by [`rpe_pairs`]), or the KITTI odometry drift ([`kitti_drift`]). [`Stats`]
-//! sums a list of errors up.
+//! sums a list of errors up. [`estimate_time_offset`] finds the offset between the
+//! estimate's clock and a ground-truth motion's.
 //!
 //! Where this does evo's job (nearest-time or index association, the alignments
 //! `se3`, `sim3`, `origin`, APE and RPE), it gives evo 1.38's numbers: the tests
@@ -41,6 +42,7 @@ mod align;
 mod associate;
 mod kitti;
 mod metric;
+mod offset;
 mod stats;
 
 pub use align::{AlignMethod, Alignment, align, align_origin, align_posyaw, align_se3, align_sim3};
@@ -49,6 +51,7 @@ pub use kitti::{KittiDrift, KittiLength, KittiOptions, KittiSegment, kitti_drift
 pub use metric::{
     DEFAULT_REL_DELTA_TOL, Delta, DeltaUnit, PairOptions, Relation, ape, rpe, rpe_pairs,
 };
+pub use offset::{MotionTimes, OffsetOptions, TimeOffset, estimate_time_offset};
 pub use stats::Stats;
 
 use nalgebra::{Isometry3, Translation3};

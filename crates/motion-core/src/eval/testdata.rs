@@ -31,6 +31,13 @@ impl SplitMix {
             half * (2.0 * self.uniform() - 1.0),
         )
     }
+
+    /// A standard normal (Box-Muller).
+    pub(crate) fn normal(&mut self) -> f64 {
+        let u = 1.0 - self.uniform();
+        let v = self.uniform();
+        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
+    }
 }
 
 /// The minimum of `f` by Nelder-Mead from `start`, restarted from the best point until a
