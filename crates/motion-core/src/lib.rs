@@ -31,6 +31,7 @@
 pub mod bspline;
 pub mod design;
 mod error;
+pub mod eval;
 mod format;
 pub mod imu;
 mod limits;
