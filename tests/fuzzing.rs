@@ -35,6 +35,7 @@ pub fn motion(data: &[u8]) {
         resolution: 4,
         velocities: true,
         time_span: saved.time_span,
+        data_times: saved.data_times.as_ref(),
         residuals: saved.residuals.as_ref(),
         gltf: Default::default(),
     };
@@ -157,6 +158,7 @@ fn run(job: &Job) {
             resolution,
             velocities: job.format.is_multiple_of(2),
             time_span: None,
+            data_times: None,
             residuals: residuals.as_ref(),
             gltf: Default::default(),
         };

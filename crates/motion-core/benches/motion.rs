@@ -249,6 +249,7 @@ fn text(c: &mut Criterion) {
         resolution: 99_999,
         velocities: false,
         time_span: None,
+        data_times: None,
         residuals: None,
         gltf: Default::default(),
     };
@@ -284,6 +285,7 @@ fn gltf(c: &mut Criterion) {
         resolution: frames - 1,
         velocities: false,
         time_span: None,
+        data_times: None,
         residuals: None,
         gltf: Default::default(),
     };
@@ -337,6 +339,7 @@ fn saved(c: &mut Criterion) {
         resolution: 99_999,
         velocities: false,
         time_span: None,
+        data_times: None,
         residuals: None,
         gltf: Default::default(),
     };

@@ -27,6 +27,7 @@ pub mod bspline;
 pub mod design;
 mod error;
 mod format;
+pub mod gaps;
 pub mod imu;
 pub mod io;
 mod limits;

@@ -502,6 +502,7 @@ fn write_everything(
                     first: Time::Seconds(0.0),
                     last: Time::Seconds(f64::NAN),
                 }),
+                data_times: None,
                 residuals,
                 gltf: Default::default(),
             };

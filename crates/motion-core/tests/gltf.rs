@@ -262,6 +262,7 @@ fn motions_export_valid_gltf_that_reads_back_to_their_matrices() {
                     resolution,
                     velocities: false,
                     time_span: case.time_span,
+                    data_times: None,
                     residuals: None,
                     gltf: GltfOptions { duration, up },
                 };
@@ -473,6 +474,7 @@ fn bad_key_times_and_durations_are_errors() {
             resolution: 10,
             velocities: false,
             time_span: None,
+            data_times: None,
             residuals: None,
             gltf: GltfOptions {
                 duration,
@@ -528,6 +530,7 @@ fn keys_at_sample_times() {
         resolution: 3,
         velocities: false,
         time_span: Some(span),
+        data_times: None,
         residuals: None,
         gltf: GltfOptions::default(),
     };

@@ -3,6 +3,7 @@
 
 use super::{Time, TimeSpan, TimeUnit, Timestamps};
 use crate::MotionError;
+use crate::gaps::{GapHits, Gaps, Place};
 use crate::limits::MAX_RESOLUTION;
 
 /// Times to sample a time-parametrised motion at, each with its curve parameter
@@ -27,6 +28,8 @@ pub struct SampleTimes {
     dropped: usize,
     /// The index in the given times of each time kept, when some were dropped.
     kept: Option<Vec<usize>>,
+    /// The gaps that times were dropped in, by [`excluding_gaps`](Self::excluding_gaps).
+    in_gaps: Option<GapHits>,
 }
 
 impl SampleTimes {
@@ -75,6 +78,90 @@ impl SampleTimes {
             us,
             dropped: outside.len(),
             kept,
+            in_gaps: None,
+        })
+    }
+
+    /// These times without those in the gaps of the data (the gap rule of
+    /// docs/math.md §8): a time strictly inside a gap of `gaps` is an error unless
+    /// `clip` drops it ([`in_gaps`](Self::in_gaps) says how many, in how many gaps,
+    /// the longest, for the one warning a caller shows). A time equal to a data time
+    /// is never in a gap. [`dropped`](Self::dropped) and
+    /// [`kept_indices`](Self::kept_indices) still count and index the times first
+    /// given.
+    ///
+    /// ```
+    /// use motion_core::gaps::{Gaps, MaxGap};
+    /// use motion_core::io::{SampleTimes, TimeUnit, Timestamps};
+    /// let data = Timestamps::parse_texts(["0", "1", "2", "3", "15", "16"], TimeUnit::Seconds).unwrap();
+    /// let gaps = Gaps::of(&data, MaxGap::MedianSteps); // one gap, 3 to 15 s
+    /// let span = data.span().unwrap();
+    /// let at = Timestamps::parse_texts(["2.5", "4", "9", "15", "20"], TimeUnit::Seconds).unwrap();
+    /// let e = SampleTimes::at(&at, span, true).unwrap().excluding_gaps(&gaps, false).unwrap_err();
+    /// assert!(e.to_string().starts_with("time 4 is in a gap of the data: 12 s between its times 3 and 15 (poses 3 and 4)"));
+    /// let kept = SampleTimes::at(&at, span, true).unwrap().excluding_gaps(&gaps, true).unwrap();
+    /// assert_eq!(kept.kept_indices().collect::<Vec<_>>(), [0, 3]);
+    /// assert_eq!((kept.dropped(), kept.in_gaps().unwrap().times), (1, 2));
+    /// ```
+    ///
+    /// # Errors
+    /// [`MotionError::TimesInGap`] naming the first time in a gap, its gap and how many
+    /// times are in gaps (with `clip` too when no time is left).
+    pub fn excluding_gaps(self, gaps: &Gaps, clip: bool) -> Result<Self, MotionError> {
+        let places: Vec<Option<usize>> = (0..self.len())
+            .map(|k| match self.times.get(k).map(|t| gaps.classify(t)) {
+                Some(Place::InGap(g)) => Some(g),
+                _ => None,
+            })
+            .collect();
+        let in_gap: Vec<usize> = (0..places.len()).filter(|&k| places[k].is_some()).collect();
+        let Some((first, g)) = places
+            .iter()
+            .enumerate()
+            .find_map(|(k, g)| Some((k, (*g)?)))
+        else {
+            return Ok(self);
+        };
+        if !clip || in_gap.len() == self.len() {
+            // `classify` gives indices into `gaps()`
+            let gap = gaps.gaps()[g];
+            let (start, end) = gaps.texts(g).unwrap_or_default();
+            return Err(MotionError::TimesInGap {
+                first: self.times.text(first).to_string(),
+                pose: gap.pose,
+                place: None,
+                start: start.to_string(),
+                end: end.to_string(),
+                length: gap.seconds,
+                limit: gaps.limit_phrase(),
+                count: in_gap.len(),
+                total: self.len(),
+            });
+        }
+        let mut hit: Vec<usize> = places.iter().flatten().copied().collect();
+        hit.dedup(); // times in order meet each gap in a run; unordered ones may repeat
+        hit.sort_unstable();
+        hit.dedup();
+        let length = |g: usize| gaps.gaps()[g].seconds;
+        let longest = hit
+            .iter()
+            .copied()
+            .reduce(|a, b| if length(b) > length(a) { b } else { a });
+        let keep: Vec<usize> = (0..places.len()).filter(|&k| places[k].is_none()).collect();
+        let texts: Vec<&str> = keep.iter().map(|&k| self.times.text(k)).collect();
+        let times = Timestamps::parse_texts(texts, self.times.unit())?;
+        let us = keep.iter().map(|&k| self.us[k]).collect();
+        let original: Vec<usize> = self.kept_indices().collect();
+        Ok(Self {
+            times,
+            us,
+            dropped: self.dropped,
+            kept: Some(keep.iter().map(|&k| original[k]).collect()),
+            in_gaps: longest.map(|longest| GapHits {
+                times: in_gap.len(),
+                gaps: hit.len(),
+                longest,
+            }),
         })
     }
 
@@ -124,6 +211,7 @@ impl SampleTimes {
             us,
             dropped: 0,
             kept: None,
+            in_gaps: None,
         })
     }
 
@@ -140,6 +228,12 @@ impl SampleTimes {
     /// How many times were outside the span and dropped.
     pub fn dropped(&self) -> usize {
         self.dropped
+    }
+
+    /// The times dropped in gaps of the data, when
+    /// [`excluding_gaps`](Self::excluding_gaps) dropped any.
+    pub fn in_gaps(&self) -> Option<&GapHits> {
+        self.in_gaps.as_ref()
     }
 
     /// The index in the times given to [`at`](Self::at) of each time kept, in order
@@ -239,6 +333,50 @@ mod tests {
             SampleTimes::at(&at, span, false).unwrap().parameters(),
             &[0.0]
         );
+    }
+
+    #[test]
+    fn gaps_drop_after_the_span_and_keep_the_original_indices() {
+        use crate::gaps::MaxGap;
+        // data 0..3 and 15, 16: one gap (3, 15); two gaps under a 1.5 s limit
+        let data =
+            Timestamps::parse_texts(["0", "1", "2", "3", "15", "16"], TimeUnit::Seconds).unwrap();
+        let span = data.span().unwrap();
+        let at = Timestamps::parse_texts(["-1", "9", "1", "15", "4", "20", "3"], TimeUnit::Seconds)
+            .unwrap();
+        let gaps = Gaps::of(&data, MaxGap::MedianSteps);
+        let s = SampleTimes::at(&at, span, true).unwrap();
+        let s = s.excluding_gaps(&gaps, true).unwrap();
+        assert_eq!(s.kept_indices().collect::<Vec<_>>(), [2, 3, 6]);
+        assert_eq!(s.parameters(), &[1.0 / 16.0, 15.0 / 16.0, 3.0 / 16.0]);
+        assert_eq!(s.dropped(), 2);
+        let hits = s.in_gaps().unwrap();
+        assert_eq!((hits.times, hits.gaps, hits.longest), (2, 1, 0));
+        // every time in a gap: an error even with clip
+        let inside = Timestamps::parse_texts(["5", "6"], TimeUnit::Seconds).unwrap();
+        let e = SampleTimes::at(&inside, span, false)
+            .unwrap()
+            .excluding_gaps(&gaps, true)
+            .unwrap_err();
+        assert!(
+            matches!(&e, MotionError::TimesInGap { first, pose: 3, count: 2, total: 2, .. } if first == "5"),
+            "{e}"
+        );
+        // the longest of the gaps met, and how many there were
+        let tight = Gaps::of(&data, MaxGap::seconds(0.5).unwrap());
+        let at = Timestamps::parse_texts(["0.5", "9", "15.5", "2"], TimeUnit::Seconds).unwrap();
+        let s = SampleTimes::at(&at, span, false).unwrap();
+        let s = s.excluding_gaps(&tight, true).unwrap();
+        assert_eq!(s.kept_indices().collect::<Vec<_>>(), [3]);
+        let hits = s.in_gaps().unwrap();
+        assert_eq!((hits.times, hits.gaps), (3, 3));
+        assert_eq!(tight.gaps()[hits.longest].pose, 3);
+        // no gap met: unchanged
+        let none = SampleTimes::rate(span, 4.0).unwrap();
+        let same = none
+            .clone()
+            .excluding_gaps(&Gaps::of(&data, MaxGap::OFF), false);
+        assert_eq!(same.unwrap(), none);
     }
 
     #[test]

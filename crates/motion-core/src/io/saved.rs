@@ -13,7 +13,7 @@ use std::io::Read;
 
 use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, MapAccess, SeqAccess, Visitor};
 
-use super::{Time, TimeSpan, TimeUnit};
+use super::{Time, TimeSpan, TimeUnit, Timestamps};
 use crate::bspline::basis::MAX_DEGREE;
 use crate::bspline::{BSplineCurve, KnotVector, check_weights};
 use crate::design::{Design, Mode, Residual, Residuals};
@@ -32,6 +32,10 @@ pub struct SavedMotion {
     pub design: Design,
     /// `(tau_0, tau_m)` when the data parameters were times, in their unit.
     pub time_span: Option<TimeSpan>,
+    /// The data's timestamps, in the span's unit, when the file records them (key
+    /// `data_times`): what the gap rule of docs/math.md §8 needs. Files written before
+    /// it have none.
+    pub data_times: Option<Timestamps>,
     /// The fit's residuals, when the file has them.
     pub residuals: Option<Residuals>,
 }
@@ -51,7 +55,9 @@ pub fn read_motion<R: Read>(mut reader: R) -> Result<SavedMotion, MotionError> {
 ///
 /// Required keys: `version`, `mode`, `method`, `degree`, `radius`, `knots` (the whole
 /// clamped vector), `control_points` (image points `P_i`, 8 numbers each) and
-/// `weights`; optional: `params`, `time_span` and `residuals`. `frames` and any other
+/// `weights`; optional: `params`, `time_span` (with `time_unit`), `data_times` (the data's
+/// timestamps in `time_unit`, from `time_span`'s first to its last, one per data
+/// parameter) and `residuals`. `frames` and any other
 /// key (such as `smoothing`) are skipped: the motion is evaluated from its curve.
 ///
 /// ```
@@ -59,7 +65,7 @@ pub fn read_motion<R: Read>(mut reader: R) -> Result<SavedMotion, MotionError> {
 /// use motion_core::io::{parse_motion, write_motion, Export, OutputFormat};
 /// let poses = [Pose::identity(), Pose::try_from_xyzw([0., 0., 1., 1.], [1., 2., 0.]).unwrap()];
 /// let design = control_motion(&poses, &ControlOptions { degree: 1, ..Default::default() }).unwrap();
-/// let export = Export { design: &design, resolution: 4, velocities: false, time_span: None, residuals: None, gltf: Default::default() };
+/// let export = Export { design: &design, resolution: 4, velocities: false, time_span: None, data_times: None, residuals: None, gltf: Default::default() };
 /// let mut json = Vec::new();
 /// write_motion(OutputFormat::Json, &export, &mut json).unwrap();
 /// let saved = parse_motion(&json).unwrap();
@@ -160,6 +166,7 @@ struct Fields {
     params: Option<Vec<f64>>,
     time_span: Option<Vec<serde_json::Number>>,
     time_unit: Option<TimeUnit>,
+    data_times: Option<Vec<serde_json::Number>>,
     residuals: Option<Vec<Residual>>,
 }
 
@@ -310,6 +317,15 @@ impl Fields {
                 ));
             }
         };
+        let data_times = match self.data_times {
+            None => None,
+            Some(values) => Some(data_times(
+                &values,
+                unit,
+                time_span,
+                self.params.as_deref(),
+            )?),
+        };
         let residuals = match (self.residuals, &self.params) {
             (Some(r), Some(p)) if r.len() != p.len() => {
                 return Err(invalid(
@@ -333,8 +349,66 @@ impl Fields {
                 smoothing: None,
             },
             time_span,
+            data_times,
             residuals,
         })
+    }
+}
+
+/// The `data_times` array as timestamps: numbers of `unit` (integers for `ns`), not
+/// decreasing, from the span's first time to its last, one per data parameter.
+fn data_times(
+    values: &[serde_json::Number],
+    unit: TimeUnit,
+    span: Option<TimeSpan>,
+    params: Option<&[f64]>,
+) -> Result<Timestamps, MotionError> {
+    let Some(span) = span else {
+        return Err(invalid(
+            "data_times",
+            "data times need \"time_span\": give both, or neither",
+        ));
+    };
+    let mut times = Vec::with_capacity(values.len());
+    for (k, n) in values.iter().enumerate() {
+        let t = match unit {
+            TimeUnit::Seconds => n.as_f64().filter(|v| v.is_finite()).map(Time::Seconds),
+            TimeUnit::Nanoseconds => n.as_i64().filter(|v| *v >= 0).map(Time::Nanoseconds),
+        };
+        let t = t.filter(|t| times.last().is_none_or(|before| before <= t));
+        let Some(t) = t else {
+            return Err(invalid(
+                &format!("data_times[{k}]"),
+                format!(
+                    "data time {n} must be a time in {unit} (an integer for \"ns\") and not below the one before"
+                ),
+            ));
+        };
+        times.push(t);
+    }
+    if times.first() != Some(&span.first) || times.last() != Some(&span.last) {
+        return Err(invalid(
+            "data_times",
+            "the data times must run from the first time of \"time_span\" to its last",
+        ));
+    }
+    if let Some(params) = params.filter(|p| p.len() != times.len()) {
+        return Err(invalid(
+            "data_times",
+            format!(
+                "{} data times for {} data parameters: give one per pose",
+                times.len(),
+                params.len()
+            ),
+        ));
+    }
+    match unit {
+        TimeUnit::Nanoseconds => Ok(Timestamps::from_nanoseconds(
+            times.iter().map(|t| t.nanoseconds()).collect(),
+        )),
+        TimeUnit::Seconds => {
+            Timestamps::from_seconds(times.iter().map(|t| t.as_seconds()).collect())
+        }
     }
 }
 
@@ -393,6 +467,10 @@ impl<'de> Visitor<'de> for Top<'_> {
                     .is_some(),
                 "time_unit" => f
                     .time_unit
+                    .replace(map.next_value().map_err(fail)?)
+                    .is_some(),
+                "data_times" => f
+                    .data_times
                     .replace(map.next_value().map_err(fail)?)
                     .is_some(),
                 "control_points" => {
@@ -567,11 +645,21 @@ mod tests {
         time_span: Option<TimeSpan>,
         residuals: Option<&Residuals>,
     ) -> Vec<u8> {
+        saved_with(design, time_span, None, residuals)
+    }
+
+    fn saved_with(
+        design: &Design,
+        time_span: Option<TimeSpan>,
+        data_times: Option<&Timestamps>,
+        residuals: Option<&Residuals>,
+    ) -> Vec<u8> {
         let export = Export {
             design,
             resolution: 10,
             velocities: false,
             time_span,
+            data_times,
             residuals,
             gltf: Default::default(),
         };
@@ -595,7 +683,8 @@ mod tests {
         let times = Timestamps::from_seconds(times).unwrap();
         let design = fit(&poses, Some(&times), &options).unwrap();
         let residuals = design.residuals(&poses).unwrap().unwrap();
-        String::from_utf8(saved(&design, times.span(), Some(&residuals))).unwrap()
+        let json = saved_with(&design, times.span(), Some(&times), Some(&residuals));
+        String::from_utf8(json).unwrap()
     }
 
     fn error(text: &str) -> (String, String) {
@@ -713,8 +802,55 @@ mod tests {
         assert_eq!(back.residuals.as_ref().unwrap().per_pose.len(), 9);
         assert_eq!(back.design.mode, Mode::Approximation);
         // and write again to the same text
-        let again = saved(&back.design, back.time_span, back.residuals.as_ref());
+        let data = back.data_times.as_ref();
+        let again = saved_with(&back.design, back.time_span, data, back.residuals.as_ref());
         assert_eq!(String::from_utf8(again).unwrap(), text);
+    }
+
+    #[test]
+    fn data_times_come_back_exactly_and_are_checked() {
+        let text = text();
+        let back = parse_motion(text.as_bytes()).unwrap();
+        let data = back.data_times.unwrap();
+        assert_eq!(data.len(), 9);
+        assert_eq!(data.seconds().unwrap()[3], 100.0 + 0.1 * 9.0);
+        // older files have none
+        let old = parse_motion(without(&text, "data_times").as_bytes()).unwrap();
+        assert!(old.data_times.is_none());
+        // nanoseconds beyond 2^53 stay exact integers
+        let poses = poses();
+        let base = 1_403_636_579_758_555_392_i64;
+        let ns = Timestamps::from_nanoseconds((0..9).map(|k| base + k * 5_000_001).collect());
+        let options = FitOptions {
+            params: Parametrization::Time,
+            ..FitOptions::default()
+        };
+        let design = fit(&poses, Some(&ns), &options).unwrap();
+        let json = saved_with(&design, ns.span(), Some(&ns), None);
+        let back = parse_motion(&json).unwrap().data_times.unwrap();
+        assert_eq!(back.nanoseconds(), ns.nanoseconds());
+        let cases = [
+            ("[100, 100.1]", "data_times", "from the first time"),
+            (
+                "[100, 100.1, 100.4, 100.2, 101.6, 102.5, 103.6, 104.9, 106.4]",
+                "data_times[3]",
+                "not below the one before",
+            ),
+            ("[100, \"x\"]", "data_times", "invalid type"),
+            (
+                "[100, 106.4]",
+                "data_times",
+                "2 data times for 9 data parameters",
+            ),
+        ];
+        for (value, path, message) in cases {
+            let (p, m) = error(&with(&text, "data_times", value));
+            assert_eq!(p, path, "{value}: {m}");
+            assert!(m.contains(message), "{value}: {m}");
+        }
+        let (p, m) = error(&without(&text, "time_span"));
+        assert_eq!(p, "data_times");
+        assert!(m.contains("data times need \"time_span\""), "{m}");
     }
 
     #[test]

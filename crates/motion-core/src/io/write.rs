@@ -120,6 +120,10 @@ pub struct Export<'a> {
     /// `(tau_0, tau_m)` when the parameters came from timestamps: TUM and EuRoC
     /// timestamps become `tau_0 + u (tau_m - tau_0)` and velocities are per second.
     pub time_span: Option<TimeSpan>,
+    /// The data's timestamps when the parameters came from them, for JSON: saved
+    /// (`data_times`, in `time_unit`, exact) so that sampling the saved motion at times
+    /// applies the gap rule of docs/math.md §8 under any limit.
+    pub data_times: Option<&'a Timestamps>,
     /// The fit's residuals, for JSON.
     pub residuals: Option<&'a Residuals>,
     /// The animation's length and axes, for glTF.
@@ -214,7 +218,7 @@ pub struct Sampling<'a> {
 /// let span = stamps.span().unwrap();
 /// let at = Timestamps::parse_texts(["10.50", "11.25"], TimeUnit::Seconds).unwrap();
 /// let times = SampleTimes::at(&at, span, false).unwrap();
-/// let export = Export { design: &design, resolution: 1, velocities: true, time_span: Some(span), residuals: None, gltf: Default::default() };
+/// let export = Export { design: &design, resolution: 1, velocities: true, time_span: Some(span), data_times: None, residuals: None, gltf: Default::default() };
 /// let sampling = Sampling { times: Some(&times), accelerations: true, ..Default::default() };
 /// let mut out = Vec::new();
 /// write_motion_with(OutputFormat::Tum, &export, &sampling, &mut out).unwrap();
@@ -330,7 +334,7 @@ impl<'a> Rows<'a> {
 /// use motion_core::{Pose, design::{control_motion, ControlOptions}, io::{write_motion, Export, OutputFormat}};
 /// let poses = [Pose::identity(), Pose::try_from_xyzw([0., 0., 0., 1.], [1., 0., 0.]).unwrap()];
 /// let design = control_motion(&poses, &ControlOptions { degree: 1, ..Default::default() }).unwrap();
-/// let export = Export { design: &design, resolution: 2, velocities: false, time_span: None, residuals: None, gltf: Default::default() };
+/// let export = Export { design: &design, resolution: 2, velocities: false, time_span: None, data_times: None, residuals: None, gltf: Default::default() };
 /// let mut out = Vec::new();
 /// write_motion(OutputFormat::Csv, &export, &mut out).unwrap();
 /// let text = String::from_utf8(out).unwrap();
@@ -472,6 +476,21 @@ fn write_json<W: Write + ?Sized>(rows: &Rows, out: &mut W) -> Result<(), MotionE
             }
         }
         head.extend_from_slice(format!("],\"time_unit\":\"{}\"", span.unit()).as_bytes());
+        if let Some(data) = export.data_times.and_then(|d| d.to_unit(span.unit()).ok()) {
+            head.extend_from_slice(b",\"data_times\":[");
+            for (i, t) in data.iter().enumerate() {
+                if i > 0 {
+                    head.push(b',');
+                }
+                match t {
+                    Time::Seconds(s) => num.put(&mut head, s),
+                    Time::Nanoseconds(ns) => {
+                        head.extend_from_slice(itoa::Buffer::new().format(ns).as_bytes())
+                    }
+                }
+            }
+            head.push(b']');
+        }
     }
     head.extend_from_slice(b",\"control_points\":[");
     for (i, p) in curve.control_points().iter().enumerate() {
@@ -845,6 +864,7 @@ mod tests {
             resolution,
             velocities,
             time_span: None,
+            data_times: None,
             residuals: Some(&residuals),
             gltf: GltfOptions::default(),
         };
@@ -939,6 +959,7 @@ mod tests {
                 resolution: 2,
                 velocities: false,
                 time_span: None,
+                data_times: None,
                 residuals: None,
                 gltf: GltfOptions::default(),
             };

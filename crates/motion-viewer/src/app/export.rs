@@ -76,6 +76,7 @@ impl ViewerApp {
             resolution: result.resolution,
             velocities: false,
             time_span,
+            data_times: time_span.and(self.doc.timestamps()),
             residuals: result.residuals.as_ref(),
             gltf: self.gltf_options(),
         };
