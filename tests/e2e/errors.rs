@@ -178,6 +178,20 @@ fn bad_times_and_imu_options_are_one_clear_error() {
             "--at at.txt: time 13 is outside",
         ),
         (
+            "--at in a gap",
+            Some("10.5\n10.75\n11.25\n"),
+            &["fit", "--at", "at.txt", "--max-gap", "0.4"],
+            "t.tum",
+            "--at at.txt: time 10.75 is in a gap of the data: 0.5 s between its times 10.5 and 11 (poses 1 and 2; lines 3 and 4 of t.tum), longer than --max-gap 0.4 s (2 of 3 times are in gaps)",
+        ),
+        (
+            "--rate in a gap",
+            None,
+            &["fit", "--rate", "4", "--max-gap", "0.4"],
+            "t.tum",
+            "--rate: time 10.25 is in a gap of the data: 0.5 s between its times 10 and 10.5 (poses 0 and 1; lines 2 and 3 of t.tum), longer than --max-gap 0.4 s (4 of 9 times are in gaps)",
+        ),
+        (
             "--at missing",
             None,
             &["fit", "--at", "nowhere.txt"],
@@ -303,6 +317,10 @@ fn usage_errors_exit_with_status_2() {
         &["imu", "--noise", "1e-3,-1e-2,1e-4,1e-3", "poses.txt"],
         &["imu", "--seed", "3", "poses.txt"],
         &["fit", "--clip", "poses.txt"],
+        &["fit", "--rate", "2", "--max-gap", "0", "t.tum"],
+        &["fit", "--rate", "2", "--max-gap", "-1", "t.tum"],
+        &["fit", "--rate", "2", "--max-gap", "NaN", "t.tum"],
+        &["fit", "--max-gap", "1", "t.tum"],
         &["fit", "--at", "a.txt", "--rate", "5", "poses.txt"],
     ] {
         let run = motion_cli(s.path(), args, b"");

@@ -6,6 +6,7 @@ mod errors;
 mod files;
 mod formats;
 mod fuzz_corpus;
+mod gaps;
 mod gltf;
 mod golden;
 mod saved;

@@ -7,6 +7,7 @@ use clap::{Args, Parser, Subcommand};
 use motion_args::{ControlDesignArgs, CurveArgs, FitDesignArgs, UpArgs};
 use motion_core::DEFAULT_RESOLUTION;
 use motion_core::design::Tolerance;
+use motion_core::gaps::MaxGap;
 use motion_core::imu::ImuNoise;
 use motion_core::io::{Axes, DEFAULT_DURATION, InputFormat, OutputFormat};
 
@@ -161,6 +162,7 @@ pub struct OutputArgs {
 
 /// Sampling at given times instead of the resolution's grid.
 #[derive(Debug, Args)]
+#[command(group(clap::ArgGroup::new("sampled").args(["at", "rate"])))]
 pub struct TimesArgs {
     /// Sample at the times of FILE (any timestamped pose file, or one time per line in
     /// the input's unit), in its order; needs time parameters.
@@ -169,9 +171,14 @@ pub struct TimesArgs {
     /// Sample at t0 + k/HZ while <= the last time; needs time parameters.
     #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     pub rate: Option<f64>,
-    /// Drop --at times outside the trajectory (with one warning) instead of failing.
-    #[arg(long, requires = "at")]
+    /// Drop times outside the trajectory or in its gaps (with one warning each) instead
+    /// of failing.
+    #[arg(long, requires = "sampled")]
     pub clip: bool,
+    /// The longest step between two data times that --at and --rate may sample in
+    /// (seconds; inf samples across every gap) [default: 10 median steps of the data].
+    #[arg(long, value_name = "S", value_parser = parse_max_gap, allow_negative_numbers = true, requires = "sampled")]
+    pub max_gap: Option<MaxGap>,
 }
 
 impl OutputArgs {
@@ -267,9 +274,14 @@ pub struct ImuArgs {
         default_value_t = 200.0
     )]
     pub rate: f64,
-    /// Drop --at times outside the trajectory (with one warning) instead of failing.
-    #[arg(long, requires = "at")]
+    /// Drop times outside the trajectory or in its gaps (with one warning each) instead
+    /// of failing.
+    #[arg(long)]
     pub clip: bool,
+    /// The longest step between two data times that the IMU may sample in (seconds;
+    /// inf samples across every gap) [default: 10 median steps of the data].
+    #[arg(long, value_name = "S", value_parser = parse_max_gap, allow_negative_numbers = true)]
+    pub max_gap: Option<MaxGap>,
     /// Gravity in the world frame, m/s^2.
     #[arg(long, value_name = "GX,GY,GZ", allow_hyphen_values = true, value_parser = parse_gravity, default_value = "0,0,-9.81")]
     pub gravity: [f64; 3],
@@ -348,6 +360,14 @@ fn parse_noise(s: &str) -> Result<ImuNoise, String> {
         "sigma_g,sigma_a,sigma_bg,sigma_ba, e.g. 1.7e-4,2e-3,1.9e-5,3e-3",
     )?;
     ImuNoise::try_new(sigmas).map_err(|e| e.to_string())
+}
+
+/// Seconds, `inf` allowed; zero, negative and NaN refused.
+fn parse_max_gap(s: &str) -> Result<MaxGap, String> {
+    let value = s.trim().parse::<f64>().map_err(|_| {
+        format!("`{s}` is not a number: give the largest gap in seconds, e.g. 0.5, or inf")
+    })?;
+    MaxGap::seconds(value).map_err(|e| e.to_string())
 }
 
 fn parse_tolerance(s: &str) -> Result<Tolerance, String> {

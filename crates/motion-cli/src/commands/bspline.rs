@@ -20,6 +20,7 @@ pub fn run(args: &BsplineArgs) -> anyhow::Result<()> {
         &design,
         None,
         None,
+        None,
         &input.source(),
         &args.output,
     )

@@ -72,6 +72,7 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         &design,
         residuals.as_ref(),
         time_span,
+        t.timestamps.as_ref(),
         &input.source(),
         &args.output,
     )

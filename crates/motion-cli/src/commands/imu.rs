@@ -7,7 +7,7 @@ use motion_core::imu::{ImuOptions, simulate};
 use motion_core::io::{TimeUnit, write_imu};
 use motion_core::nalgebra::Vector3;
 
-use super::{resolved, sample_times, warn_flips};
+use super::{TimesRequest, resolved, sample_times, warn_flips};
 use crate::cli::ImuArgs;
 use crate::input::Input;
 use crate::output::write_to;
@@ -32,8 +32,14 @@ pub fn run(args: &ImuArgs) -> anyhow::Result<()> {
     }
     let design = fit(&t.poses, t.timestamps.as_ref(), &options).map_err(|e| input.error(e))?;
     warn_flips(&design, &input);
-    let rate = args.at.is_none().then_some(args.rate);
-    let times = sample_times(args.at.as_deref(), rate, args.clip, Some(span), &source)?
+    let request = TimesRequest {
+        at: args.at.as_deref(),
+        rate: args.at.is_none().then_some(args.rate),
+        clip: args.clip,
+        max_gap: args.max_gap,
+        data: t.timestamps.as_ref(),
+    };
+    let times = sample_times(&request, Some(span), &source)?
         .ok_or_else(|| anyhow!("--rate: give a rate or --at FILE"))?;
     let imu = ImuOptions {
         gravity: Vector3::from(args.gravity),

@@ -4,7 +4,8 @@ use std::fmt::Write as _;
 use std::io::Write;
 
 use motion_core::design::{chord_lengths, max_degree};
-use motion_core::io::Time;
+use motion_core::gaps::{Gaps, MaxGap, seconds_text};
+use motion_core::io::{Time, Timestamps, Trajectory};
 use motion_core::space::{alignment_flips, auto_radius, check_radius};
 
 use crate::cli::InfoArgs;
@@ -49,6 +50,7 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
                     " (decreasing: --params time will fail)"
                 }
             )?;
+            writeln!(s, "gaps          {}", gaps_line(tau, t))?;
         }
         Some(tau) => writeln!(s, "timestamps    {} {}", tau.text(0), tau.unit())?,
         None => writeln!(s, "timestamps    none")?,
@@ -132,4 +134,23 @@ fn min_max(values: &[f64]) -> (f64, f64) {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
             (lo.min(*v), hi.max(*v))
         })
+}
+
+/// The gaps of the timestamps under the default rule (docs/math.md §8): what `--at`
+/// and `--rate` will refuse to sample in.
+fn gaps_line(times: &Timestamps, t: &Trajectory) -> String {
+    let gaps = Gaps::of(times, MaxGap::MedianSteps);
+    let Some(longest) = gaps.longest() else {
+        return format!("none longer than {}", gaps.limit_phrase());
+    };
+    let place = match (t.line_of(longest.pose), t.line_of(longest.pose + 1)) {
+        (Some(a), Some(b)) => format!("lines {a} and {b}"),
+        _ => format!("poses {} and {}", longest.pose, longest.pose + 1),
+    };
+    format!(
+        "{} longer than {}: longest {} s between {place} (--at and --rate refuse times in them; see --max-gap)",
+        gaps.gaps().len(),
+        gaps.limit_phrase(),
+        seconds_text(longest.seconds),
+    )
 }

@@ -15,8 +15,9 @@ use std::path::Path;
 
 use anyhow::{Context, anyhow};
 use motion_core::MotionError;
+use motion_core::gaps::{Gaps, MaxGap, seconds_text};
 use motion_core::io::{
-    Export, GltfOptions, OutputFormat, SampleTimes, Sampling, TimeSpan, read_times,
+    Export, GltfOptions, OutputFormat, SampleTimes, Sampling, TimeSpan, Timestamps, read_times,
     write_motion_with,
 };
 
@@ -92,17 +93,33 @@ fn warn_flips(design: &Design, input: &Input) {
     ));
 }
 
-/// The times to sample at: those of the `--at` file (`clip` drops the ones outside
-/// the trajectory, with one warning), or `t0 + k / rate`; `None` without either.
+/// How to sample at times: the `--at` file or the `--rate`, whether `--clip` drops
+/// what cannot be sampled, and the gap rule with the data times it applies to (`None`
+/// for a saved motion without them: no rule).
+pub struct TimesRequest<'a> {
+    /// `--at FILE`.
+    pub at: Option<&'a Path>,
+    /// `--rate HZ`.
+    pub rate: Option<f64>,
+    /// `--clip`.
+    pub clip: bool,
+    /// `--max-gap`, `None` for its default.
+    pub max_gap: Option<MaxGap>,
+    /// The data's times, for the gap rule.
+    pub data: Option<&'a Timestamps>,
+}
+
+/// The times to sample at: those of the `--at` file, or `t0 + k / rate`; `None`
+/// without either. Times outside the trajectory (`--at`) or in its gaps
+/// (docs/math.md §8) are an error unless `clip` drops them, with one warning each.
 /// Both need time parameters (`span`); the file is read in the span's unit.
 fn sample_times(
-    at: Option<&Path>,
-    rate: Option<f64>,
-    clip: bool,
+    request: &TimesRequest,
     span: Option<TimeSpan>,
     source: &Source,
 ) -> anyhow::Result<Option<SampleTimes>> {
-    let option = match (at, rate) {
+    let (at, clip) = (request.at, request.clip);
+    let option = match (at, request.rate) {
         (Some(_), _) => "--at",
         (None, Some(_)) => "--rate",
         (None, None) => return Ok(None),
@@ -115,7 +132,7 @@ fn sample_times(
         };
         return Err(anyhow!("{option}: {}: {e}", source.name));
     };
-    let times = match (at, rate) {
+    let (sampled, given, (prefix, of_times)) = match (at, request.rate) {
         (Some(path), _) => {
             let name = path.display().to_string();
             let file = File::open(path).with_context(|| format!("--at {name}: cannot read it"))?;
@@ -130,20 +147,70 @@ fn sample_times(
                     times.len()
                 ));
             }
-            sampled
+            (
+                sampled,
+                times.len(),
+                (format!("--at {name}"), format!("of {name}")),
+            )
         }
-        (None, Some(hz)) => SampleTimes::rate(span, hz).map_err(|e| anyhow!("--rate: {e}"))?,
+        (None, Some(hz)) => {
+            let sampled = SampleTimes::rate(span, hz).map_err(|e| anyhow!("--rate: {e}"))?;
+            let given = sampled.len();
+            (
+                sampled,
+                given,
+                ("--rate".to_string(), format!("at {hz} Hz")),
+            )
+        }
         (None, None) => return Ok(None),
     };
-    Ok(Some(times))
+    let Some(data) = request.data else {
+        return Ok(Some(sampled));
+    };
+    let rule = request.max_gap.unwrap_or_default();
+    let gaps = Gaps::of(data, rule);
+    let lines = |pose: usize| {
+        source
+            .trajectory
+            .and_then(|t| Some((t.line_of(pose)?, t.line_of(pose + 1)?)))
+    };
+    let sampled = sampled.excluding_gaps(&gaps, clip).map_err(|mut e| {
+        if let MotionError::TimesInGap { pose, place, .. } = &mut e {
+            *place = lines(*pose).map(|(a, b)| format!("lines {a} and {b} of {}", source.name));
+        }
+        anyhow!("{prefix}: {e}")
+    })?;
+    if let Some(hits) = sampled.in_gaps() {
+        let gap = gaps.gaps()[hits.longest];
+        let between = match lines(gap.pose) {
+            Some((a, b)) => format!("between lines {a} and {b} of {}", source.name),
+            None => {
+                let (start, end) = gaps.texts(hits.longest).unwrap_or_default();
+                format!("between {start} and {end} {}", gap.unit())
+            }
+        };
+        warn(&format!(
+            "--clip: dropped {} of the {given} times {} in {} gap{} of the data longer than {}; the longest {} s, {between}",
+            hits.times,
+            of_times,
+            hits.gaps,
+            if hits.gaps == 1 { "" } else { "s" },
+            gaps.limit_phrase(),
+            seconds_text(gap.seconds),
+        ));
+    }
+    Ok(Some(sampled))
 }
 
-/// Samples the design and writes it where the output options say.
+/// Samples the design and writes it where the output options say; `data_times`, the
+/// times of the data a time-parameter fit was made from, are what the gap rule
+/// applies to and what a saved motion records.
 fn write(
     format: OutputFormat,
     design: &Design,
     residuals: Option<&Residuals>,
     time_span: Option<TimeSpan>,
+    data_times: Option<&Timestamps>,
     source: &Source,
     out: &OutputArgs,
 ) -> anyhow::Result<()> {
@@ -175,13 +242,14 @@ fn write(
         }));
     }
     motion_core::check_resolution(out.resolution).map_err(|e| source.error(e))?;
-    let times = sample_times(
-        out.times.at.as_deref(),
-        out.times.rate,
-        out.times.clip,
-        time_span,
-        source,
-    )?;
+    let request = TimesRequest {
+        at: out.times.at.as_deref(),
+        rate: out.times.rate,
+        clip: out.times.clip,
+        max_gap: out.times.max_gap,
+        data: data_times,
+    };
+    let times = sample_times(&request, time_span, source)?;
     let degree = design.motion.degree();
     if out.accelerations && degree <= 2 {
         note(&format!(
@@ -195,6 +263,7 @@ fn write(
         resolution: out.resolution,
         velocities: out.velocities,
         time_span,
+        data_times: time_span.and(data_times),
         residuals,
         gltf: GltfOptions {
             duration: out.duration,

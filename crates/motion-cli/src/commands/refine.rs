@@ -32,6 +32,7 @@ pub fn run(args: &RefineArgs) -> anyhow::Result<()> {
         &design,
         saved.residuals.as_ref(),
         saved.time_span,
+        saved.data_times.as_ref(),
         &source,
         &args.output,
     )
