@@ -80,6 +80,7 @@ pub fn fit(
     let time_span = (options.params == Parametrization::Time)
         .then(|| timestamps.as_ref().and_then(|t| t.span()))
         .flatten();
+    let data_times = time_span.and(timestamps.clone());
     let result = py.detach(|| match tolerance {
         Some(tolerance) => {
             fit_within(&poses, timestamps.as_ref(), &options, tolerance).map(|(d, r)| (d, Some(r)))
@@ -90,6 +91,7 @@ pub fn fit(
     Ok(Motion::new(
         design,
         time_span,
+        data_times,
         Fitted::new(poses, residuals),
         resolved.notes,
     ))
@@ -137,7 +139,13 @@ pub fn bspline(
     let design = py
         .detach(|| control_motion(&poses, &resolved.options))
         .map_err(core)?;
-    Ok(Motion::new(design, None, Fitted::none(), resolved.notes))
+    Ok(Motion::new(
+        design,
+        None,
+        None,
+        Fitted::none(),
+        resolved.notes,
+    ))
 }
 
 /// The options every motion shares.

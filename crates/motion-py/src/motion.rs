@@ -5,6 +5,7 @@ use std::path::Path;
 use std::sync::OnceLock;
 
 use motion_core::design::{Design, Residuals};
+use motion_core::gaps::{Gaps, MaxGap};
 use motion_core::imu::{DEFAULT_GRAVITY, ImuNoise, ImuOptions, simulate};
 use motion_core::io::{
     Export, OutputFormat, SampleTimes, TimeSpan, Timestamps, parse_motion, write_motion,
@@ -72,6 +73,9 @@ impl Fitted {
 pub struct Motion {
     design: Design,
     time_span: Option<TimeSpan>,
+    /// The data's times, for the gap rule (fits with time parameters; saved motions
+    /// that record them).
+    data_times: Option<Timestamps>,
     fitted: Fitted,
     notes: Vec<String>,
 }
@@ -81,12 +85,14 @@ impl Motion {
     pub fn new(
         design: Design,
         time_span: Option<TimeSpan>,
+        data_times: Option<Timestamps>,
         fitted: Fitted,
         notes: Vec<String>,
     ) -> Self {
         Self {
             design,
             time_span,
+            data_times,
             fitted,
             notes,
         }
@@ -109,11 +115,12 @@ impl Motion {
         resolution: usize,
         u: Option<&Bound<'_, PyAny>>,
         times: Option<&Bound<'_, PyAny>>,
+        max_gap: Option<f64>,
     ) -> PyResult<Vec<f64>> {
         match (u, times) {
             (Some(_), Some(_)) => Err(error("give u or times, not both")),
             (Some(u), None) => Ok(vector(u, "u")?.0),
-            (None, Some(t)) => self.times_to_u(t, "times"),
+            (None, Some(t)) => self.times_to_u(t, "times", max_gap),
             (None, None) => {
                 motion_core::check_resolution(resolution).map_err(core)?;
                 Ok((0..=resolution)
@@ -129,8 +136,16 @@ impl Motion {
         }
     }
 
-    /// Times in seconds to curve parameters, through the fit's time span.
-    fn times_to_u(&self, times: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<f64>> {
+    /// Times in seconds to curve parameters, through the fit's time span; times in
+    /// gaps of the data (longer than `max_gap` seconds, default ten median steps)
+    /// refused as times outside are.
+    fn times_to_u(
+        &self,
+        times: &Bound<'_, PyAny>,
+        what: &str,
+        max_gap: Option<f64>,
+    ) -> PyResult<Vec<f64>> {
+        let rule = MaxGap::from_option(max_gap).map_err(|e| at("max_gap", e))?;
         let span = self.time_span.ok_or_else(|| {
             at(
                 what,
@@ -140,7 +155,12 @@ impl Motion {
         let (seconds, _) = vector(times, what)?;
         let times = Timestamps::from_seconds(seconds).map_err(|e| at(what, e))?;
         // the CLI's --at: the data parameters' own formula, times outside refused
-        let sampled = SampleTimes::at(&times, span, false).map_err(|e| at(what, e))?;
+        let mut sampled = SampleTimes::at(&times, span, false).map_err(|e| at(what, e))?;
+        if let Some(data) = &self.data_times {
+            sampled = sampled
+                .excluding_gaps(&Gaps::of(data, rule), false)
+                .map_err(|e| at(what, e))?;
+        }
         Ok(sampled.parameters().to_vec())
     }
 
@@ -169,6 +189,7 @@ impl Motion {
         times: Option<&Bound<'py, PyAny>>,
         frame: &str,
         order: DerivativeOrder,
+        max_gap: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let body = match frame {
             "world" => false,
@@ -180,7 +201,7 @@ impl Motion {
                 ));
             }
         };
-        let us = self.parameters(resolution, u, times)?;
+        let us = self.parameters(resolution, u, times, max_gap)?;
         let frames = self.frames(py, &us, order)?;
         let scale = self.per_second();
         let mut values = Vec::with_capacity(6 * frames.len());
@@ -212,6 +233,7 @@ impl Motion {
             resolution,
             velocities,
             time_span: self.time_span,
+            data_times: self.data_times.as_ref(),
             residuals: self.residuals_value(py)?,
             gltf: Default::default(),
         })
@@ -251,13 +273,29 @@ impl Motion {
     }
 
     /// The matrices at times in seconds (`(k, 4, 4)`), for motions fitted with time
-    /// parameters.
+    /// parameters. A time in a gap of the data (a step between two data times longer
+    /// than `max_gap` seconds, default ten median steps; `math.inf` allows every gap)
+    /// is refused as a time outside the data's times is: the motion only bridges it.
+    ///
+    /// >>> import numpy as np, rational_motion as rm
+    /// >>> t = np.array([0, 1, 2, 3, 15, 16.0])
+    /// >>> m = rm.fit((np.array([[0, 0, 0, 1.0]] * 6), np.c_[t, 0 * t, 0 * t]), times=t, degree=1)
+    /// >>> float(m.at_times([2.5])[0, 0, 3].round(6))
+    /// 2.5
+    /// >>> m.at_times([9.0])
+    /// Traceback (most recent call last):
+    /// ...
+    /// rational_motion.MotionError: times: time 9.0 is in a gap of the data: 12 s between its times 3.0 and 15.0 (poses 3 and 4), longer than 10 median steps (10 s) (1 of 1 times are in gaps): the motion only bridges a gap; drop those times, clip them (--clip), or allow longer gaps (--max-gap S, or --max-gap inf)
+    /// >>> float(m.at_times([9.0], max_gap=float("inf"))[0, 0, 3].round(6))
+    /// 9.0
+    #[pyo3(signature = (times, *, max_gap=None))]
     fn at_times<'py>(
         &self,
         py: Python<'py>,
         times: &Bound<'py, PyAny>,
+        max_gap: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let us = self.times_to_u(times, "times")?;
+        let us = self.times_to_u(times, "times", max_gap)?;
         let frames = self.frames(py, &us, DerivativeOrder::Pose)?;
         let ms: Vec<_> = frames.iter().map(|f| f.pose.to_matrix()).collect();
         array::matrices(py, &ms)
@@ -266,8 +304,8 @@ impl Motion {
     /// Velocities `vx vy vz wx wy wz` (body origin, angular), `(k, 6)`, per unit `u`
     /// or per second with time parameters (the CLI's `--velocities`); at the sampling
     /// `resolution`, at parameters `u`, or at `times` (seconds); `frame="body"` gives
-    /// them in the body frame (`R^T v`, `R^T omega`).
-    #[pyo3(signature = (resolution=DEFAULT_RESOLUTION, *, u=None, times=None, frame="world"))]
+    /// them in the body frame (`R^T v`, `R^T omega`); `max_gap` as `at_times`.
+    #[pyo3(signature = (resolution=DEFAULT_RESOLUTION, *, u=None, times=None, frame="world", max_gap=None))]
     fn velocities<'py>(
         &self,
         py: Python<'py>,
@@ -275,14 +313,16 @@ impl Motion {
         u: Option<&Bound<'py, PyAny>>,
         times: Option<&Bound<'py, PyAny>>,
         frame: &str,
+        max_gap: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.derivatives(py, resolution, u, times, frame, DerivativeOrder::Velocity)
+        let order = DerivativeOrder::Velocity;
+        self.derivatives(py, resolution, u, times, frame, order, max_gap)
     }
 
     /// Accelerations `ax ay az alphax alphay alphaz` (`t''` of the body origin, angular
     /// acceleration), `(k, 6)`, per unit `u` squared or per second squared with time
     /// parameters; arguments as `velocities`.
-    #[pyo3(signature = (resolution=DEFAULT_RESOLUTION, *, u=None, times=None, frame="world"))]
+    #[pyo3(signature = (resolution=DEFAULT_RESOLUTION, *, u=None, times=None, frame="world", max_gap=None))]
     fn accelerations<'py>(
         &self,
         py: Python<'py>,
@@ -290,15 +330,10 @@ impl Motion {
         u: Option<&Bound<'py, PyAny>>,
         times: Option<&Bound<'py, PyAny>>,
         frame: &str,
+        max_gap: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.derivatives(
-            py,
-            resolution,
-            u,
-            times,
-            frame,
-            DerivativeOrder::Acceleration,
-        )
+        let order = DerivativeOrder::Acceleration;
+        self.derivatives(py, resolution, u, times, frame, order, max_gap)
     }
 
     /// Synthetic IMU readings at `times` (seconds, increasing), `(k, 6)`: gyroscope
@@ -306,8 +341,9 @@ impl Motion {
     /// EuRoC's `imu0` column order. `gravity` in the world frame (default
     /// `(0, 0, -9.81)`); `noise` Kalibr's `(sigma_g, sigma_a, sigma_bg, sigma_ba)`;
     /// `seed` the noise's. Needs time parameters, or `duration` (seconds from `u = 0`
-    /// to `u = 1`, with `times` from 0).
-    #[pyo3(signature = (times, *, gravity=None, noise=None, seed=0, duration=None))]
+    /// to `u = 1`, with `times` from 0). With time parameters, `max_gap` as
+    /// `at_times`.
+    #[pyo3(signature = (times, *, gravity=None, noise=None, seed=0, duration=None, max_gap=None))]
     fn imu<'py>(
         &self,
         py: Python<'py>,
@@ -316,6 +352,7 @@ impl Motion {
         noise: Option<&Bound<'py, PyAny>>,
         seed: u64,
         duration: Option<f64>,
+        max_gap: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let (us, span) = match (self.time_span, duration) {
             (Some(_), Some(_)) => {
@@ -324,7 +361,7 @@ impl Motion {
                     "the motion's parameters are times already: leave duration out",
                 ));
             }
-            (Some(s), None) => (self.times_to_u(times, "times")?, s.seconds()),
+            (Some(s), None) => (self.times_to_u(times, "times", max_gap)?, s.seconds()),
             (None, Some(d)) => {
                 let (seconds, _) = vector(times, "times")?;
                 (seconds.iter().map(|s| s / d).collect(), d)
@@ -394,6 +431,7 @@ impl Motion {
                 ..self.design.clone()
             },
             time_span: self.time_span,
+            data_times: self.data_times.clone(),
             fitted: Fitted::given(residuals),
             notes: Vec::new(),
         })
@@ -537,6 +575,7 @@ impl Motion {
         Ok(Motion {
             design: saved.design,
             time_span: saved.time_span,
+            data_times: saved.data_times,
             fitted: Fitted::given(saved.residuals),
             notes: Vec::new(),
         })

@@ -88,8 +88,10 @@ class Motion:
         """(resolution + 1, 4, 4) matrices at u = 0, 1/resolution, .., 1."""
     def at(self, u: Union[float, _ArrayLike]) -> _Array:
         """(4, 4) at a number u, (k, 4, 4) at an array of them."""
-    def at_times(self, times: _ArrayLike) -> _Array:
-        """(k, 4, 4) at times in seconds (time parameters only)."""
+    def at_times(self, times: _ArrayLike, *, max_gap: Optional[float] = None) -> _Array:
+        """(k, 4, 4) at times in seconds (time parameters only); a time in a gap of
+        the data (a step longer than max_gap seconds, default ten median steps,
+        math.inf for none) is refused as a time outside is."""
     def velocities(
         self,
         resolution: int = 100,
@@ -97,8 +99,9 @@ class Motion:
         u: Optional[_ArrayLike] = None,
         times: Optional[_ArrayLike] = None,
         frame: Literal["world", "body"] = "world",
+        max_gap: Optional[float] = None,
     ) -> _Array:
-        """(k, 6): vx vy vz wx wy wz, per second with time parameters."""
+        """(k, 6): vx vy vz wx wy wz, per second with time parameters; max_gap as at_times."""
     def accelerations(
         self,
         resolution: int = 100,
@@ -106,8 +109,9 @@ class Motion:
         u: Optional[_ArrayLike] = None,
         times: Optional[_ArrayLike] = None,
         frame: Literal["world", "body"] = "world",
+        max_gap: Optional[float] = None,
     ) -> _Array:
-        """(k, 6): t'' and the angular acceleration."""
+        """(k, 6): t'' and the angular acceleration; max_gap as at_times."""
     def imu(
         self,
         times: _ArrayLike,
@@ -116,8 +120,10 @@ class Motion:
         noise: Optional[_ArrayLike] = None,
         seed: int = 0,
         duration: Optional[float] = None,
+        max_gap: Optional[float] = None,
     ) -> _Array:
-        """(k, 6): gyroscope then accelerometer, body frame (EuRoC imu0 columns)."""
+        """(k, 6): gyroscope then accelerometer, body frame (EuRoC imu0 columns);
+        max_gap as at_times."""
     def refine(self, insert: Union[float, _ArrayLike]) -> Motion:
         """The same motion with the knots `insert` inserted."""
     @property
