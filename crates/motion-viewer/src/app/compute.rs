@@ -13,6 +13,7 @@ use motion_core::design::{
     ControlOptions, Design, FitOptions, Mode, Parametrization, ResidualSummary, Residuals,
     control_motion, fit,
 };
+use motion_core::gaps::{Gaps, MaxGap, Place};
 use motion_core::io::Timestamps;
 
 use motion_core::MotionError;
@@ -140,6 +141,12 @@ pub struct MotionResult {
     pub residual_series: [Vec<[f64; 2]>; 2],
     /// Seconds along the motion, for a fit with time parameters.
     pub time: Option<TimeAxis>,
+    /// The gaps of its data times under the default rule (docs/math.md §8), for a fit
+    /// with time parameters: the overlay skips them, the view dims the path there.
+    pub gaps: Option<Arc<Gaps>>,
+    /// Per path segment (frame `z` to `z + 1`), whether its middle lies in a gap
+    /// (empty when none does).
+    pub gap_segments: Vec<bool>,
     /// Speed and acceleration magnitudes along the motion, for plotting (empty where
     /// core could not sample them).
     pub derivatives: Derivatives,
@@ -184,6 +191,13 @@ pub fn compute(
     let residuals = design.residuals(poses).transpose()?;
     let control_poses = control_poses(&design);
     let time = time_axis(spec, timestamps);
+    let gaps = time
+        .and(timestamps)
+        .map(|t| Gaps::of(t, MaxGap::MedianSteps));
+    let gap_segments = match (&time, &gaps) {
+        (Some(axis), Some(g)) => segments_in_gaps(axis, g, resolution),
+        _ => Vec::new(),
+    };
     let mut residual_series = residuals.as_ref().map_or_else(Default::default, |r| {
         [
             residual_series(r.per_pose.iter().map(|p| p.translation)),
@@ -208,9 +222,25 @@ pub fn compute(
         residuals,
         residual_series,
         time,
+        gaps: gaps.map(Arc::new),
+        gap_segments,
         derivatives,
         elapsed: start.elapsed(),
     })
+}
+
+/// Whether each of the `resolution` path segments, `u` from `z / resolution` to
+/// `(z + 1) / resolution`, has its middle in a gap of `gaps`; empty without gaps.
+pub fn segments_in_gaps(axis: &TimeAxis, gaps: &Gaps, resolution: usize) -> Vec<bool> {
+    if gaps.gaps().is_empty() {
+        return Vec::new();
+    }
+    (0..resolution)
+        .map(|z| {
+            let u = (z as f64 + 0.5) / resolution as f64;
+            matches!(gaps.classify(axis.time_at(u)), Place::InGap(_))
+        })
+        .collect()
 }
 
 /// The time axis of a fit whose parameters are the timestamps' (docs/math.md §8).
@@ -376,6 +406,32 @@ mod tests {
             // every motion starts on the first pose
             assert!(r.frames[0].w_axis.truncate().length() < 1e-5);
         }
+    }
+
+    #[test]
+    fn a_time_fit_marks_the_path_segments_that_bridge_a_gap() {
+        let doc = Document::bundled();
+        let settings = Settings::default();
+        // steps of 1 s, then 28 s: the limit is 10 s, the last step a gap
+        let times =
+            Timestamps::parse_texts(["0", "1", "2", "30"], motion_core::io::TimeUnit::Seconds)
+                .unwrap();
+        let spec = JobSpec::new(MotionKind::DualQuat, &settings, 4, true, 0);
+        let r = compute(&spec, &doc.poses, Some(&times)).unwrap();
+        assert_eq!(r.gaps.as_ref().map(|g| g.gaps().len()), Some(1));
+        // 100 segments of 0.3 s: the one from 1.8 s to 2.1 s has its middle before 2 s,
+        // the next, from 2.1 s, is the first in the gap; up to 30 s all are
+        assert_eq!(r.gap_segments.len(), 100);
+        assert_eq!(r.gap_segments.iter().position(|&g| g), Some(7));
+        assert_eq!(r.gap_segments.iter().filter(|&&g| g).count(), 93);
+        // without timestamps, no gaps and nothing dimmed
+        let plain = compute(
+            &JobSpec::new(MotionKind::DualQuat, &settings, 4, false, 0),
+            &doc.poses,
+            None,
+        )
+        .unwrap();
+        assert!(plain.gaps.is_none() && plain.gap_segments.is_empty());
     }
 
     #[test]

@@ -3,14 +3,16 @@
 //! file changes on disk), drawn in its own
 //! colour, and compared with each shown fit at its own timestamps: the fit is
 //! sampled at the overlay's times by core's [`SampleTimes`] (the path of
-//! `motion-cli fit --at FILE --clip`: times outside the fit's span are dropped), and
-//! core's [`Residuals`] measure the overlay's poses against those samples.
+//! `motion-cli fit --at FILE --clip`: times outside the fit's span, and those in gaps
+//! of its data (docs/math.md §8), are dropped), and core's [`Residuals`] measure the
+//! overlay's poses against those samples.
 
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
 use motion_core::design::{ResidualSummary, Residuals};
+use motion_core::gaps::Gaps;
 use motion_core::io::{SampleTimes, Trajectory};
 use motion_core::{Motion, MotionError};
 
@@ -72,20 +74,24 @@ pub struct Comparison {
     pub series: [Vec<[f64; 2]>; 2],
     /// How many overlay poses were outside the fit's times and dropped.
     pub dropped: usize,
+    /// How many overlay poses were in gaps of the fit's data and dropped.
+    pub in_gaps: usize,
     /// How many overlay poses there are.
     pub total: usize,
 }
 
 /// Compares `overlay` with `motion`, a fit with time axis `time`: the motion sampled
-/// at the overlay's times within its span, against the overlay's poses there.
+/// at the overlay's times within its span and outside the `gaps` of its data, against
+/// the overlay's poses there.
 ///
 /// # Errors
 /// [`OverlayProblem::NoOverlayTimes`], [`OverlayProblem::NoFitTimes`], or core's
-/// refusal (every time outside, a time not expressible in the fit's unit, a
+/// refusal (every time outside or in gaps, a time not expressible in the fit's unit, a
 /// vanishing rotation).
 pub fn compare(
     motion: &Motion,
     time: Option<&TimeAxis>,
+    gaps: Option<&Gaps>,
     overlay: &Trajectory,
 ) -> Result<Comparison, OverlayProblem> {
     let times = overlay
@@ -93,7 +99,10 @@ pub fn compare(
         .as_ref()
         .ok_or(OverlayProblem::NoOverlayTimes)?;
     let span = time.ok_or(OverlayProblem::NoFitTimes)?.span();
-    let sampled = SampleTimes::at(times, span, true)?;
+    let mut sampled = SampleTimes::at(times, span, true)?;
+    if let Some(gaps) = gaps {
+        sampled = sampled.excluding_gaps(gaps, true)?;
+    }
     let kept: Vec<_> = sampled.kept_indices().map(|k| overlay.poses[k]).collect();
     let residuals = Residuals::compute(motion, &kept, sampled.parameters())?;
     let seconds = |i: f64| {
@@ -112,6 +121,7 @@ pub fn compare(
         residuals,
         series,
         dropped: sampled.dropped(),
+        in_gaps: sampled.in_gaps().map_or(0, |h| h.times),
         total: times.len(),
     })
 }
@@ -251,8 +261,14 @@ impl ViewerApp {
                 .as_ref()
                 .is_some_and(|c| Arc::ptr_eq(&c.fit, &fit) && c.version == overlay.version);
             if !current {
-                let outcome = compare(&fit.design.motion, fit.time.as_ref(), &overlay.trajectory)
-                    .map(Arc::new);
+                let gaps = fit.gaps.as_deref();
+                let outcome = compare(
+                    &fit.design.motion,
+                    fit.time.as_ref(),
+                    gaps,
+                    &overlay.trajectory,
+                )
+                .map(Arc::new);
                 *slot = Some(Compared {
                     fit,
                     version: overlay.version,
@@ -329,7 +345,7 @@ mod tests {
             Timestamps::parse_texts(["9.5", "11.0", "12.5", "15"], TimeUnit::Seconds).unwrap();
         let poses = vec![at(0., 0.), at(1., 0.3), at(2.5, -0.4), at(5., 0.)];
         let overlay = Trajectory::from_poses(poses, Some(times));
-        let c = compare(&line(), Some(&axis), &overlay).unwrap();
+        let c = compare(&line(), Some(&axis), None, &overlay).unwrap();
         assert_eq!((c.dropped, c.total), (2, 4));
         let errors: Vec<f64> = c.residuals.per_pose.iter().map(|r| r.translation).collect();
         assert!((errors[0] - 0.3).abs() < 1e-12 && (errors[1] - 0.4).abs() < 1e-12);
@@ -341,18 +357,67 @@ mod tests {
 
         let untimed = Trajectory::from_poses(vec![at(0., 0.)], None);
         assert!(matches!(
-            compare(&line(), Some(&axis), &untimed),
+            compare(&line(), Some(&axis), None, &untimed),
             Err(OverlayProblem::NoOverlayTimes)
         ));
         assert!(matches!(
-            compare(&line(), None, &overlay),
+            compare(&line(), None, None, &overlay),
             Err(OverlayProblem::NoFitTimes)
         ));
         let twenty = Timestamps::parse_texts(["20"], TimeUnit::Seconds).unwrap();
         let late = Trajectory::from_poses(vec![at(0., 0.)], Some(twenty));
-        let e = compare(&line(), Some(&axis), &late).unwrap_err();
+        let e = compare(&line(), Some(&axis), None, &late).unwrap_err();
         assert!(
             matches!(e, OverlayProblem::Motion(MotionError::TimesOutside { .. })),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn overlay_poses_in_gaps_of_the_fits_data_are_dropped() {
+        use motion_core::gaps::MaxGap;
+        let axis = TimeAxis::new(TimeSpan {
+            first: Time::Seconds(10.0),
+            last: Time::Seconds(14.0),
+        })
+        .unwrap();
+        // the fit's data: 10, 10.5, 11, then nothing until 14
+        let data = Timestamps::parse_texts(["10", "10.5", "11", "14"], TimeUnit::Seconds).unwrap();
+        let gaps = Gaps::of(&data, MaxGap::MedianSteps);
+        assert_eq!(
+            gaps.gaps().len(),
+            0,
+            "3 s is within 10 median steps of 0.5 s"
+        );
+        let gaps = Gaps::of(&data, MaxGap::seconds(1.0).unwrap());
+        let times =
+            Timestamps::parse_texts(["9", "10.5", "11", "12", "13.5", "14"], TimeUnit::Seconds)
+                .unwrap();
+        let poses = vec![
+            at(0., 0.),
+            at(0.5, 0.1),
+            at(1., 0.2),
+            at(2., 0.),
+            at(3.5, 0.),
+            at(4., 0.3),
+        ];
+        let overlay = Trajectory::from_poses(poses, Some(times));
+        let c = compare(&line(), Some(&axis), Some(&gaps), &overlay).unwrap();
+        assert_eq!((c.dropped, c.in_gaps, c.total), (1, 2, 6));
+        // the gap's ends stay: 11 and 14 are data times
+        let errors: Vec<f64> = c.residuals.per_pose.iter().map(|r| r.translation).collect();
+        assert_eq!(errors.len(), 3);
+        assert!((errors[0] - 0.1).abs() < 1e-12 && (errors[2] - 0.3).abs() < 1e-12);
+        assert_eq!(
+            c.series[0].iter().map(|p| p[0]).collect::<Vec<_>>(),
+            [0.5, 1.0, 4.0]
+        );
+        // every pose in a gap: no comparison, core's reason
+        let middle = Timestamps::parse_texts(["12"], TimeUnit::Seconds).unwrap();
+        let lone = Trajectory::from_poses(vec![at(2., 0.)], Some(middle));
+        let e = compare(&line(), Some(&axis), Some(&gaps), &lone).unwrap_err();
+        assert!(
+            matches!(e, OverlayProblem::Motion(MotionError::TimesInGap { .. })),
             "{e}"
         );
     }

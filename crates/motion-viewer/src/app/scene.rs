@@ -44,6 +44,7 @@ pub fn build_scene_selecting(
             frames: &r.frames,
             control_poses: &r.control_poses,
             own_controls: matches!(r.spec.job, Ok(DesignJob::Refined(_))),
+            gap_segments: &r.gap_segments,
         })
         .collect();
     build(

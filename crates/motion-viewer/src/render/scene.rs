@@ -87,6 +87,9 @@ pub struct MotionDraw<'a> {
     /// Whether its control poses are its own, editable ones (the control-point
     /// motion after knot insertion): drawn as bodies with their polygon.
     pub own_controls: bool,
+    /// Per path segment (frame `z` to `z + 1`), whether it bridges a gap of the data
+    /// (docs/math.md §8): drawn dimmed. Empty: none does.
+    pub gap_segments: &'a [bool],
 }
 
 /// Everything the scene is built from.
@@ -209,6 +212,9 @@ pub const SAMPLE_BODY: f32 = 0.55;
 /// Length of a data triad relative to a data body.
 pub const TRIAD: f32 = 1.3;
 
+/// Brightness of a motion's path where it bridges a gap of the data.
+pub const GAP_DIM: f32 = 0.35;
+
 fn darker(c: Rgb, f: f32) -> Rgb {
     [c[0] * f, c[1] * f, c[2] * f]
 }
@@ -279,9 +285,15 @@ pub fn build(input: &SceneInput, version: u64) -> SceneData {
     for motion in &input.motions {
         let colour = motion.kind.colour();
         let origin = |m: &Mat4| m.w_axis.truncate();
-        for w in motion.frames.windows(2) {
+        // what bridges a gap of the data is not the data's motion: dimmed
+        let bridged = darker(colour, GAP_DIM);
+        for (z, w) in motion.frames.windows(2).enumerate() {
+            let c = match motion.gap_segments.get(z) {
+                Some(true) => bridged,
+                _ => colour,
+            };
             data.segments
-                .push(segment(origin(&w[0]), origin(&w[1]), PATH_WIDTH, colour));
+                .push(segment(origin(&w[0]), origin(&w[1]), PATH_WIDTH, c));
         }
         let stride = motion.frames.len().div_ceil(max).max(1);
         data.sample_stride = data.sample_stride.max(stride);
@@ -459,6 +471,7 @@ mod tests {
                     frames: &frames,
                     control_poses: &frames,
                     own_controls: false,
+                    gap_segments: &[],
                 }],
                 ..base.clone()
             },
@@ -470,6 +483,53 @@ mod tests {
         let paths = with.segments.iter().filter(|s| s[8..11] == magenta).count();
         assert_eq!(paths, 4);
         assert!(empty.segments.iter().all(|s| s[8..11] != magenta));
+    }
+
+    #[test]
+    fn segments_bridging_a_gap_are_the_dimmed_ones() {
+        let poses = poses();
+        let frames: Vec<Mat4> = (0..6)
+            .map(|i| Mat4::from_translation(Vec3::new(i as f32, 0.0, 0.0)))
+            .collect();
+        let gaps = [false, true, true, false, false];
+        let scene = build(
+            &SceneInput {
+                poses: &poses,
+                selected: None,
+                selected_control: None,
+                layers: Layers::only(&[Layer::DualQuat]),
+                motions: vec![MotionDraw {
+                    kind: MotionKind::DualQuat,
+                    frames: &frames,
+                    control_poses: &[],
+                    own_controls: false,
+                    gap_segments: &gaps,
+                }],
+                body_scale: 1.0,
+                max_bodies: 1000,
+                up: UpAxis::PlusZ,
+            },
+            0,
+        );
+        let colour = Layer::DualQuat.colour();
+        let dim = darker(colour, GAP_DIM);
+        // the path's segments in order, each by where it starts (x) and its colour
+        let path: Vec<(f32, bool)> = scene
+            .segments
+            .iter()
+            .filter(|s| s[8..11] == colour || s[8..11] == dim)
+            .map(|s| (s[0], s[8..11] == dim))
+            .collect();
+        assert_eq!(
+            path,
+            [
+                (0.0, false),
+                (1.0, true),
+                (2.0, true),
+                (3.0, false),
+                (4.0, false)
+            ]
+        );
     }
 
     #[test]

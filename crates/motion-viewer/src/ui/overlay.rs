@@ -70,10 +70,7 @@ pub fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     for kind in FITS {
         let note = match state.comparison(kind) {
             Some(Err(e)) => e.to_string(),
-            Some(Ok(c)) if c.dropped > 0 => format!(
-                "dropped {} of the {} overlay poses, outside the fit's times",
-                c.dropped, c.total
-            ),
+            Some(Ok(c)) if c.dropped + c.in_gaps > 0 => dropped_note(c),
             _ => continue,
         };
         if !notes.contains(&note) {
@@ -106,4 +103,57 @@ pub fn error_series(app: &ViewerApp) -> Vec<(MotionKind, String, Arc<Comparison>
             _ => None,
         })
         .collect()
+}
+
+/// What a comparison left out: the overlay poses outside the fit's times and those in
+/// gaps of its data (docs/math.md §8), as motion-cli's `--clip` warns.
+pub fn dropped_note(c: &Comparison) -> String {
+    let gaps = "in gaps of the fit's data (longer than 10 median steps)";
+    match (c.dropped, c.in_gaps) {
+        (outside, 0) => format!(
+            "dropped {outside} of the {} overlay poses, outside the fit's times",
+            c.total
+        ),
+        (0, in_gaps) => format!("dropped {in_gaps} of the {} overlay poses, {gaps}", c.total),
+        (outside, in_gaps) => format!(
+            "dropped {outside} of the {} overlay poses, outside the fit's times, and {in_gaps} {gaps}",
+            c.total
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use motion_core::design::Residuals;
+
+    fn comparison(dropped: usize, in_gaps: usize) -> Comparison {
+        let residuals = Residuals {
+            per_pose: Vec::new(),
+        };
+        Comparison {
+            summary: residuals.summary(),
+            residuals,
+            series: Default::default(),
+            dropped,
+            in_gaps,
+            total: 10,
+        }
+    }
+
+    #[test]
+    fn the_note_counts_what_was_dropped_and_why() {
+        assert_eq!(
+            dropped_note(&comparison(2, 0)),
+            "dropped 2 of the 10 overlay poses, outside the fit's times"
+        );
+        assert_eq!(
+            dropped_note(&comparison(0, 3)),
+            "dropped 3 of the 10 overlay poses, in gaps of the fit's data (longer than 10 median steps)"
+        );
+        assert_eq!(
+            dropped_note(&comparison(1, 3)),
+            "dropped 1 of the 10 overlay poses, outside the fit's times, and 3 in gaps of the fit's data (longer than 10 median steps)"
+        );
+    }
 }
