@@ -349,32 +349,8 @@ pub enum MotionError {
     },
     /// Times to sample at lie in gaps of the data (docs/math.md §8): the motion bridges
     /// a gap there, what it gives is not the data's motion.
-    #[error(
-        "time {first} is in a gap of the data: {} s between its times {start} and {end} (poses {pose} and {}{}), \
-         longer than {limit} ({count} of {total} times are in gaps): the motion only bridges a gap; \
-         drop those times, clip them (--clip), or allow longer gaps (--max-gap S, or --max-gap inf)",
-        crate::gaps::seconds_text(*length), pose + 1, place_text(place.as_deref())
-    )]
-    TimesInGap {
-        /// The first time in a gap, as written.
-        first: String,
-        /// The 0-based index of the data pose before its gap.
-        pose: usize,
-        /// Where the gap's two poses are, when known: `lines 9001 and 9002 of gt.txt`.
-        place: Option<String>,
-        /// The data time before the gap.
-        start: String,
-        /// The data time after it.
-        end: String,
-        /// The gap's length, seconds.
-        length: f64,
-        /// The limit, as [`Gaps::limit_phrase`](crate::gaps::Gaps::limit_phrase) writes it.
-        limit: String,
-        /// How many times are in gaps.
-        count: usize,
-        /// How many times there are.
-        total: usize,
-    },
+    #[error("{0}")]
+    TimesInGap(Box<crate::gaps::TimesInGap>),
     /// A gap limit must be positive (infinity turns the rule off).
     #[error(
         "the largest gap {value} s is not a positive number of seconds: give a limit above 0, \
@@ -744,8 +720,3 @@ pub enum WeightProblem {
 
 /// Shorthand for results of this crate.
 pub type Result<T, E = MotionError> = std::result::Result<T, E>;
-
-/// `; lines A and B of FILE` where a gap's poses are known to be.
-fn place_text(place: Option<&str>) -> String {
-    place.map_or_else(String::new, |p| format!("; {p}"))
-}

@@ -266,6 +266,37 @@ pub struct GapHits {
     pub longest: usize,
 }
 
+/// Times to sample at in a gap of the data: the first, its gap, how many
+/// ([`MotionError::TimesInGap`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+#[error(
+    "time {first} is in a gap of the data: {} s between its times {start} and {end} (poses {pose} and {}{}), \
+     longer than {limit} ({count} of {total} times are in gaps): the motion only bridges a gap; \
+     drop those times, clip them (--clip), or allow longer gaps (--max-gap S, or --max-gap inf)",
+    seconds_text(*length), pose + 1, place.as_ref().map_or_else(String::new, |p| format!("; {p}"))
+)]
+pub struct TimesInGap {
+    /// The first time in a gap, as written.
+    pub first: String,
+    /// The 0-based index of the data pose before its gap.
+    pub pose: usize,
+    /// Where the gap's two poses are, when a caller knows: `lines 9001 and 9002 of gt.txt`.
+    pub place: Option<String>,
+    /// The data time before the gap, as the data wrote it.
+    pub start: String,
+    /// The data time after it.
+    pub end: String,
+    /// The gap's length, seconds.
+    pub length: f64,
+    /// The limit, as [`Gaps::limit_phrase`] writes it.
+    pub limit: String,
+    /// How many times are in gaps.
+    pub count: usize,
+    /// How many times there are.
+    pub total: usize,
+}
+
 /// Twice the median of the positive values, `None` without one (twice: exact in
 /// integers for an even count).
 fn median_i128(values: &[i128]) -> Option<i128> {

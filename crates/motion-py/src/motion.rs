@@ -344,6 +344,7 @@ impl Motion {
     /// to `u = 1`, with `times` from 0). With time parameters, `max_gap` as
     /// `at_times`.
     #[pyo3(signature = (times, *, gravity=None, noise=None, seed=0, duration=None, max_gap=None))]
+    #[allow(clippy::too_many_arguments)] // one per Python keyword
     fn imu<'py>(
         &self,
         py: Python<'py>,

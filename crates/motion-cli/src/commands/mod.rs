@@ -175,8 +175,8 @@ fn sample_times(
             .and_then(|t| Some((t.line_of(pose)?, t.line_of(pose + 1)?)))
     };
     let sampled = sampled.excluding_gaps(&gaps, clip).map_err(|mut e| {
-        if let MotionError::TimesInGap { pose, place, .. } = &mut e {
-            *place = lines(*pose).map(|(a, b)| format!("lines {a} and {b} of {}", source.name));
+        if let MotionError::TimesInGap(g) = &mut e {
+            g.place = lines(g.pose).map(|(a, b)| format!("lines {a} and {b} of {}", source.name));
         }
         anyhow!("{prefix}: {e}")
     })?;

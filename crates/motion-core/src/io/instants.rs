@@ -3,7 +3,7 @@
 
 use super::{Time, TimeSpan, TimeUnit, Timestamps};
 use crate::MotionError;
-use crate::gaps::{GapHits, Gaps, Place};
+use crate::gaps::{GapHits, Gaps, Place, TimesInGap};
 use crate::limits::MAX_RESOLUTION;
 
 /// Times to sample a time-parametrised motion at, each with its curve parameter
@@ -126,7 +126,7 @@ impl SampleTimes {
             // `classify` gives indices into `gaps()`
             let gap = gaps.gaps()[g];
             let (start, end) = gaps.texts(g).unwrap_or_default();
-            return Err(MotionError::TimesInGap {
+            return Err(MotionError::TimesInGap(Box::new(TimesInGap {
                 first: self.times.text(first).to_string(),
                 pose: gap.pose,
                 place: None,
@@ -136,7 +136,7 @@ impl SampleTimes {
                 limit: gaps.limit_phrase(),
                 count: in_gap.len(),
                 total: self.len(),
-            });
+            })));
         }
         let mut hit: Vec<usize> = places.iter().flatten().copied().collect();
         hit.dedup(); // times in order meet each gap in a run; unordered ones may repeat
@@ -359,7 +359,7 @@ mod tests {
             .excluding_gaps(&gaps, true)
             .unwrap_err();
         assert!(
-            matches!(&e, MotionError::TimesInGap { first, pose: 3, count: 2, total: 2, .. } if first == "5"),
+            matches!(&e, MotionError::TimesInGap(g) if g.first == "5" && (g.pose, g.count, g.total) == (3, 2, 2)),
             "{e}"
         );
         // the longest of the gaps met, and how many there were

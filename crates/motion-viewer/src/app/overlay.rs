@@ -417,7 +417,7 @@ mod tests {
         let lone = Trajectory::from_poses(vec![at(2., 0.)], Some(middle));
         let e = compare(&line(), Some(&axis), Some(&gaps), &lone).unwrap_err();
         assert!(
-            matches!(e, OverlayProblem::Motion(MotionError::TimesInGap { .. })),
+            matches!(e, OverlayProblem::Motion(MotionError::TimesInGap(_))),
             "{e}"
         );
     }
