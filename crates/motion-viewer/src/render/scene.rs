@@ -88,7 +88,8 @@ pub struct MotionDraw<'a> {
     /// motion after knot insertion): drawn as bodies with their polygon.
     pub own_controls: bool,
     /// Per path segment (frame `z` to `z + 1`), whether it bridges a gap of the data
-    /// (docs/math.md §8): drawn dimmed. Empty: none does.
+    /// (docs/math.md §8): drawn dimmed, with the samples between two such segments.
+    /// Empty: none does.
     pub gap_segments: &'a [bool],
 }
 
@@ -297,10 +298,17 @@ pub fn build(input: &SceneInput, version: u64) -> SceneData {
         }
         let stride = motion.frames.len().div_ceil(max).max(1);
         data.sample_stride = data.sample_stride.max(stride);
+        // a sample between two bridging segments lies in the gap too
+        let gap = |z: usize| motion.gap_segments.get(z) == Some(&true);
         for (z, frame) in motion.frames.iter().enumerate() {
             if z % stride == 0 || z + 1 == motion.frames.len() {
+                let c = if z > 0 && gap(z - 1) && gap(z) {
+                    bridged
+                } else {
+                    colour
+                };
                 data.bodies
-                    .push(mesh_instance(*frame, size * SAMPLE_BODY, colour));
+                    .push(mesh_instance(*frame, size * SAMPLE_BODY, c));
             }
         }
         if motion.own_controls {
@@ -528,6 +536,23 @@ mod tests {
                 (2.0, true),
                 (3.0, false),
                 (4.0, false)
+            ]
+        );
+        // the one sample between two bridging segments, at x = 2, is dimmed too
+        let bodies: Vec<(f32, bool)> = scene
+            .bodies
+            .iter()
+            .map(|b| (b[12], b[16..19] == dim))
+            .collect();
+        assert_eq!(
+            bodies,
+            [
+                (0.0, false),
+                (1.0, false),
+                (2.0, true),
+                (3.0, false),
+                (4.0, false),
+                (5.0, false)
             ]
         );
     }
