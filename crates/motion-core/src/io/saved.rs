@@ -848,6 +848,10 @@ mod tests {
             assert_eq!(p, path, "{value}: {m}");
             assert!(m.contains(message), "{value}: {m}");
         }
+        // times that would not read back are not written
+        let other = Timestamps::from_nanoseconds((0..8).map(|k| base + k).collect());
+        let json = saved_with(&design, ns.span(), Some(&other), None);
+        assert!(parse_motion(&json).unwrap().data_times.is_none());
         let (p, m) = error(&without(&text, "time_span"));
         assert_eq!(p, "data_times");
         assert!(m.contains("data times need \"time_span\""), "{m}");

@@ -122,7 +122,8 @@ pub struct Export<'a> {
     pub time_span: Option<TimeSpan>,
     /// The data's timestamps when the parameters came from them, for JSON: saved
     /// (`data_times`, in `time_unit`, exact) so that sampling the saved motion at times
-    /// applies the gap rule of docs/math.md §8 under any limit.
+    /// applies the gap rule of docs/math.md §8 under any limit. Left out unless they
+    /// are one per data parameter and span [`Export::time_span`].
     pub data_times: Option<&'a Timestamps>,
     /// The fit's residuals, for JSON.
     pub residuals: Option<&'a Residuals>,
@@ -476,7 +477,12 @@ fn write_json<W: Write + ?Sized>(rows: &Rows, out: &mut W) -> Result<(), MotionE
             }
         }
         head.extend_from_slice(format!("],\"time_unit\":\"{}\"", span.unit()).as_bytes());
-        if let Some(data) = export.data_times.and_then(|d| d.to_unit(span.unit()).ok()) {
+        // only times that read back: one per data parameter, from the span's first to last
+        let fits = |d: &Timestamps| {
+            design.params.as_ref().is_none_or(|p| p.len() == d.len()) && d.span() == Some(span)
+        };
+        let data = export.data_times.and_then(|d| d.to_unit(span.unit()).ok());
+        if let Some(data) = data.filter(fits) {
             head.extend_from_slice(b",\"data_times\":[");
             for (i, t) in data.iter().enumerate() {
                 if i > 0 {
