@@ -347,6 +347,19 @@ pub enum MotionError {
         /// Its last time.
         end: String,
     },
+    /// Times to sample at lie in gaps of the data (docs/math.md §8): the motion bridges
+    /// a gap there, what it gives is not the data's motion.
+    #[error("{0}")]
+    TimesInGap(Box<crate::gaps::TimesInGap>),
+    /// A gap limit must be positive (infinity turns the rule off).
+    #[error(
+        "the largest gap {value} s is not a positive number of seconds: give a limit above 0, \
+         e.g. 0.5, or inf to sample across every gap"
+    )]
+    InvalidMaxGap {
+        /// The limit given.
+        value: f64,
+    },
     /// A sampling rate must be positive and finite.
     #[error("rate {value} Hz: give a positive finite number of samples per second")]
     InvalidRate {

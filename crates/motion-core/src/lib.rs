@@ -33,6 +33,7 @@ pub mod design;
 mod error;
 pub mod eval;
 mod format;
+pub mod gaps;
 pub mod imu;
 mod limits;
 mod motion;

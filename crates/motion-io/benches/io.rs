@@ -70,6 +70,7 @@ fn text(c: &mut Criterion) {
         resolution: 99_999,
         velocities: false,
         time_span: None,
+        data_times: None,
         residuals: None,
         gltf: Default::default(),
     };
@@ -105,6 +106,7 @@ fn gltf(c: &mut Criterion) {
         resolution: frames - 1,
         velocities: false,
         time_span: None,
+        data_times: None,
         residuals: None,
         gltf: Default::default(),
     };
@@ -156,6 +158,7 @@ fn saved(c: &mut Criterion) {
         resolution: 99_999,
         velocities: false,
         time_span: None,
+        data_times: None,
         residuals: None,
         gltf: Default::default(),
     };
