@@ -140,9 +140,9 @@ fn take_given(design: &mut DesignArgs, given: &DesignArgs) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::UpAxis;
     use motion_args::Weights;
     use motion_core::design::KnotPlacement;
+    use motion_io::UpAxis;
 
     #[test]
     fn cli_spellings_parse_into_settings() {

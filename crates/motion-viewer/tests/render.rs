@@ -9,13 +9,14 @@ use common::*;
 use egui_kittest::{SnapshotOptions, image_snapshot_options};
 use glam::{Vec2, Vec3};
 use motion_core::Pose;
+use motion_io::UpAxis;
 use motion_viewer::app::scene::build_scene;
 use motion_viewer::app::state::{Document, Settings};
 use motion_viewer::headless::{DirectPass, Headless, compute_shown, framed_camera};
 use motion_viewer::layers::{Layer, Layers, MotionKind};
 use motion_viewer::render::gpu::{Underlay, clearing_pass, read_texture, texture};
 use motion_viewer::render::scene::{BACKGROUND, highlight, pose_matrix, pose_origin};
-use motion_viewer::render::{OrbitCamera, SceneData, UpAxis};
+use motion_viewer::render::{OrbitCamera, SceneData};
 
 const SIZE: [u32; 2] = [640, 400];
 

@@ -9,6 +9,4 @@ pub mod scene;
 
 pub use camera::{OrbitCamera, UpAxisView};
 pub use gpu::{DetailCounts, DrawCounts, SceneRenderer};
-/// The world's up axis: core's, which the command lines and glTF export use too.
-pub use motion_io::UpAxis;
 pub use scene::{SceneData, SceneInput};
