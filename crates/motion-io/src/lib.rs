@@ -32,6 +32,7 @@
 //!     resolution: 4,
 //!     velocities: false,
 //!     time_span: poses.time_span(),
+//!     data_times: poses.timestamps.as_ref(),
 //!     residuals: None,
 //!     gltf: Default::default(),
 //! };
