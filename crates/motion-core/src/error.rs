@@ -496,6 +496,22 @@ pub enum MotionError {
         /// The names accepted.
         expected: &'static str,
     },
+    /// Spline association scored no estimate time.
+    #[error(
+        "none of the {estimate} estimate times can be scored: {outside} lie outside the ground \
+         truth's times and {in_gaps} in its gaps (steps longer than {limit}); check the time \
+         offset and the units, or allow longer gaps"
+    )]
+    NoScoredTimes {
+        /// Estimate times given.
+        estimate: usize,
+        /// Those before the ground truth's first time or after its last.
+        outside: usize,
+        /// Those inside its gaps.
+        in_gaps: usize,
+        /// The gap limit, as [`crate::gaps::Gaps::limit_phrase`] writes it.
+        limit: String,
+    },
     /// The time offset between an estimate and a ground truth cannot be estimated.
     #[error("cannot estimate the time offset: {problem}")]
     TimeOffset {

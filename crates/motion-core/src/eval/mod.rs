@@ -7,7 +7,9 @@
 //! error of each pose ([`ape`]), the relative pose error over pairs of poses ([`rpe`],
 //! pairs by [`rpe_pairs`]), or the KITTI odometry drift ([`kitti_drift`]). [`Stats`]
 //! sums a list of errors up. [`estimate_time_offset`] finds the offset between the
-//! estimate's clock and a ground-truth motion's.
+//! estimate's clock and a ground-truth motion's. [`associate_spline`] pairs the
+//! estimate's times with a ground-truth motion's poses, and [`score`] aligns and scores
+//! in one call: the pipeline the command line's `eval` runs.
 //!
 //! Where this does evo's job (nearest-time or index association, the alignments
 //! `se3`, `sim3`, `origin`, APE and RPE), it gives evo 1.38's numbers: the tests
@@ -43,6 +45,7 @@ mod associate;
 mod kitti;
 mod metric;
 mod offset;
+mod pipeline;
 mod stats;
 
 pub use align::{AlignMethod, Alignment, align, align_origin, align_posyaw, align_se3, align_sim3};
@@ -52,6 +55,9 @@ pub use metric::{
     DEFAULT_REL_DELTA_TOL, Delta, DeltaUnit, PairOptions, Relation, ape, rpe, rpe_pairs,
 };
 pub use offset::{MotionTimes, OffsetOptions, TimeOffset, estimate_time_offset};
+pub use pipeline::{
+    Metric, Score, ScoreOptions, Scores, SplineAssociation, associate_spline, score, shifted,
+};
 pub use stats::Stats;
 
 use nalgebra::{Isometry3, Translation3};
