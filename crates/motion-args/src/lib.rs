@@ -62,6 +62,7 @@ use motion_core::design::{
     ControlOptions, FitOptions, KnotPlacement, Parametrization, Smoothing, Tolerance,
     default_degree, max_degree, parse_weights,
 };
+use motion_core::eval::Relation;
 use motion_core::{InputFormat, KnotProblem, Method, MotionError};
 use motion_io::{Axes, OutputFormat, UpAxis};
 use serde::{Deserialize, Serialize};
@@ -96,7 +97,8 @@ choice_from_core!(
     InputFormat,
     OutputFormat,
     UpAxis,
-    Axes
+    Axes,
+    Relation
 );
 
 /// clap's value parser for a [`Choice`]: exactly the names of [`Choice::ALL`], listed

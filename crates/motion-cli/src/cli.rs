@@ -2,11 +2,12 @@
 
 use std::path::PathBuf;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use motion_args::{
     ControlDesignArgs, CurveArgs, FitDesignArgs, InputFormatArgs, ToleranceArgs, UpArgs, choice,
 };
 use motion_core::DEFAULT_RESOLUTION;
+use motion_core::eval::{DEFAULT_T_MAX_DIFF, Relation};
 use motion_core::gaps::MaxGap;
 use motion_core::imu::ImuNoise;
 use motion_io::{Axes, DEFAULT_DURATION, OutputFormat};
@@ -65,6 +66,17 @@ Examples:
   # with the noise of a typical MEMS IMU (Kalibr's imu.yaml), reproducible
   motion-cli imu --ctrl 2000 --noise 1.7e-4,2.0e-3,1.9e-5,3.0e-3 --seed 7 -o imu0.csv groundtruth.csv";
 
+const EVAL_EXAMPLES: &str = "\
+Examples:
+  # the absolute trajectory error after a rigid alignment, as evo_ape -a
+  motion-cli eval --align se3 groundtruth.txt estimate.tum
+
+  # evo's own association (nearest time within 10 ms), RPE over 1 m of path, as JSON
+  motion-cli eval --association nearest --metric rpe --delta 1 --delta-unit m --format json gt.txt est.tum
+
+  # the clock offset estimated, two estimates scored in one table, per-pose errors to a file
+  motion-cli eval --align se3 --time-offset auto --errors errors.csv gt.txt orb.tum vins.tum";
+
 const INFO_EXAMPLES: &str = "\
 Examples:
   motion-cli info assets/poses.txt
@@ -101,6 +113,10 @@ pub enum Command {
     /// as EuRoC's imu0/data.csv.
     #[command(after_help = IMU_EXAMPLES)]
     Imu(ImuArgs),
+    /// Score estimated trajectories against a ground truth: APE, RPE or KITTI drift
+    /// after an alignment, as evo computes them.
+    #[command(after_help = EVAL_EXAMPLES)]
+    Eval(EvalArgs),
     /// Show what a pose file holds: format, pose count, radius, chord lengths.
     #[command(after_help = INFO_EXAMPLES)]
     Info(InfoArgs),
@@ -302,6 +318,167 @@ pub struct InfoArgs {
     /// Hyperspherical radius for the chord lengths [default: the automatic one].
     #[arg(long, value_name = "R", allow_negative_numbers = true)]
     pub radius: Option<f64>,
+}
+
+/// `motion-cli eval`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// The ground truth: any pose file (TUM, EuRoC, KITTI, JSON, seed).
+    #[arg(value_name = "GROUNDTRUTH")]
+    pub ground_truth: PathBuf,
+    /// One or more estimates, each scored against the ground truth.
+    #[arg(value_name = "ESTIMATE", required = true)]
+    pub estimates: Vec<PathBuf>,
+    #[command(flatten)]
+    pub input: InputFormatArgs,
+    /// The ground truth's fit for spline association and --time-offset auto.
+    #[command(flatten)]
+    pub curve: CurveArgs,
+    #[command(flatten)]
+    pub design: FitDesignArgs,
+    /// What to compute: the absolute pose error, the relative pose error, or KITTI's drift.
+    #[arg(long, value_name = "METRIC", value_enum, default_value_t = MetricKind::Ape)]
+    pub metric: MetricKind,
+    /// Which part of the error pose APE and RPE report.
+    #[arg(long, value_name = "RELATION", value_parser = choice::<Relation>(), default_value = "trans")]
+    pub relation: Relation,
+    /// RPE: the distance between the two poses of a pair, in --delta-unit.
+    #[arg(
+        long,
+        value_name = "D",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
+    pub delta: f64,
+    /// RPE: the unit of --delta: frames, metres of path, degrees or radians of rotation.
+    #[arg(long, value_name = "UNIT", value_enum, default_value_t = DeltaUnitArg::F)]
+    pub delta_unit: DeltaUnitArg,
+    /// RPE: a pair from every pose, instead of each pair starting where the last ended.
+    #[arg(long)]
+    pub all_pairs: bool,
+    /// How to align each estimate to the ground truth before scoring it (posyaw: about
+    /// --up's axis).
+    #[arg(long, value_name = "ALIGN", value_enum, default_value_t = AlignKind::None)]
+    pub align: AlignKind,
+    #[command(flatten)]
+    pub up: UpArgs,
+    /// Align on the first N associated poses only (evo's --n_to_align).
+    #[arg(long, value_name = "N")]
+    pub align_first: Option<usize>,
+    /// How estimate poses pair with ground-truth poses [default: spline when both files
+    /// have times, else index].
+    #[arg(long, value_name = "KIND", value_enum)]
+    pub association: Option<AssociationKind>,
+    /// Nearest association: the largest time difference of a pair, seconds.
+    #[arg(long, value_name = "S", default_value_t = DEFAULT_T_MAX_DIFF, allow_negative_numbers = true)]
+    pub t_max_diff: f64,
+    /// Spline association: the longest ground-truth step an estimate time may lie in
+    /// (seconds; inf scores across every gap) [default: 10 median steps of the ground truth].
+    #[arg(long, value_name = "S", value_parser = parse_max_gap, allow_negative_numbers = true)]
+    pub max_gap: Option<MaxGap>,
+    /// The estimate's clock offset d in seconds (its time s is the ground truth's s + d),
+    /// or auto to estimate it, with its standard error [default: 0].
+    #[arg(long, value_name = "S|auto", value_parser = parse_time_offset, allow_negative_numbers = true)]
+    pub time_offset: Option<TimeOffsetArg>,
+    /// --time-offset auto searches offsets from -S to S seconds.
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
+    pub offset_range: f64,
+    /// The summary's format [default: from the -o file's extension, else text].
+    #[arg(long, value_name = "FORMAT", value_enum)]
+    pub format: Option<SummaryFormat>,
+    /// Write the summary to FILE (atomically) instead of standard output.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Write one CSV row per scored pose (RPE: per pair; KITTI: per segment) to FILE.
+    #[arg(long, value_name = "FILE.csv")]
+    pub errors: Option<PathBuf>,
+}
+
+/// `--metric`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MetricKind {
+    /// Absolute pose error.
+    Ape,
+    /// Relative pose error.
+    Rpe,
+    /// KITTI odometry drift (segments of 100 to 800 m).
+    Kitti,
+}
+
+/// `--delta-unit`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DeltaUnitArg {
+    /// Frames.
+    F,
+    /// Metres of path.
+    M,
+    /// Degrees of rotation.
+    Deg,
+    /// Radians of rotation.
+    Rad,
+}
+
+/// `--align`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum AlignKind {
+    /// No alignment.
+    None,
+    /// The first poses made equal.
+    Origin,
+    /// Umeyama's rotation and translation.
+    Se3,
+    /// Umeyama's rotation, translation and scale.
+    Sim3,
+    /// A yaw about the up axis and a translation.
+    Posyaw,
+}
+
+/// `--association`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum AssociationKind {
+    /// The ground truth's fit sampled at each estimate time.
+    Spline,
+    /// The nearest ground-truth time within --t-max-diff, as evo.
+    Nearest,
+    /// Pose j with pose j.
+    Index,
+}
+
+/// `--format` of eval.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SummaryFormat {
+    /// evo's summary.
+    Text,
+    /// One object per estimate (an array for several).
+    Json,
+}
+
+/// `--time-offset`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TimeOffsetArg {
+    /// A given offset, seconds.
+    Seconds(f64),
+    /// Estimated.
+    Auto,
+}
+
+fn parse_time_offset(s: &str) -> Result<TimeOffsetArg, String> {
+    if s.trim() == "auto" {
+        return Ok(TimeOffsetArg::Auto);
+    }
+    s.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite())
+        .map(TimeOffsetArg::Seconds)
+        .ok_or_else(|| {
+            format!("`{s}` is neither a finite number of seconds nor auto: give e.g. 0.25 or auto")
+        })
 }
 
 /// Knot values to insert (a newtype: clap treats `Vec` as repeated values).

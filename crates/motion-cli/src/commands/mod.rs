@@ -1,6 +1,7 @@
 //! One module per command.
 
 mod bspline;
+mod eval;
 mod fit;
 mod imu;
 mod info;
@@ -33,6 +34,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Sample(args) => sample::run(&args),
         Command::Refine(args) => refine::run(&args),
         Command::Imu(args) => imu::run(&args),
+        Command::Eval(args) => eval::run(&args),
         Command::Info(args) => info::run(&args),
         Command::Completions { shell } => {
             // generated into memory: clap_complete panics on a closed pipe
