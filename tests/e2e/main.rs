@@ -3,6 +3,7 @@
 mod commands;
 mod docs;
 mod errors;
+mod eval;
 mod files;
 mod formats;
 mod fuzz_corpus;
