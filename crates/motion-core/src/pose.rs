@@ -125,7 +125,12 @@ impl Pose {
         if !(deviation <= tolerance && (determinant - 1.0).abs() <= tolerance && finite) {
             return Err((deviation, determinant));
         }
-        let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(*r));
+        // the quaternion of a matrix that is a rotation only to within `tolerance` is
+        // unit only to within it too (KITTI's are off by 1e-7): renormalised, or every
+        // product of such rotations drifts off the unit sphere
+        let mut rotation =
+            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(*r));
+        rotation.renormalize();
         Ok(Self {
             rotation,
             translation: t,
@@ -252,6 +257,20 @@ mod tests {
         assert!(deviation > 1e-4);
         let mirrored = -r;
         assert!(Pose::try_from_rotation_matrix(&mirrored, Vector3::zeros(), 1e-5).is_err());
+    }
+
+    #[test]
+    fn a_nearly_orthonormal_matrix_gives_a_unit_quaternion() {
+        // KITTI's matrices are rotations to about 1e-7: the quaternion must still be
+        // unit, or `q^-1 q` of a pose with itself is 1e-7 away from the identity
+        let pose = Pose::try_from_xyzw([0.1, -0.2, 0.3, 0.9], [0.0; 3]).unwrap();
+        let r: Matrix3<f64> = pose.to_matrix().fixed_view::<3, 3>(0, 0).into();
+        let off = r * (1.0 + 2e-7);
+        let near = Pose::try_from_rotation_matrix(&off, Vector3::zeros(), 1e-6).unwrap();
+        assert!((near.rotation().quaternion().norm() - 1.0).abs() < 1e-15);
+        let product = near.rotation().inverse() * near.rotation();
+        assert!(product.angle() < 1e-7);
+        assert!((product.to_rotation_matrix().matrix().trace() - 3.0).abs() < 1e-14);
     }
 
     #[test]
