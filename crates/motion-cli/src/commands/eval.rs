@@ -354,7 +354,9 @@ fn evaluate(
                     MotionError::InvalidEvalParameter { .. } => anyhow!("--t-max-diff: {e}"),
                     e => place(e, &estimate.name, options),
                 })?;
+            // a longer estimate's poses can pair twice: count each once
             let mut used: Vec<usize> = pairs.iter().map(|p| p.1).collect();
+            used.sort_unstable();
             used.dedup();
             excluded.unmatched = est.poses.len() - used.len();
             pairs.iter().map(|&(g, e)| (gt.poses[g], e)).unzip()
