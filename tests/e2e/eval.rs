@@ -601,3 +601,138 @@ fn bad_input_is_one_clear_error_and_no_output() {
     );
     assert!(e.contains("est.kitti has no timestamps"), "{e}");
 }
+
+/// A KITTI file: a 3x4 matrix a row.
+fn kitti(poses: impl Iterator<Item = Isometry3<f64>>) -> String {
+    let mut text = String::new();
+    for p in poses {
+        let m = p.to_homogeneous();
+        let row: Vec<String> = (0..3)
+            .flat_map(|i| (0..4).map(move |j| (i, j)))
+            .map(|(i, j)| format!("{:e}", m[(i, j)]))
+            .collect();
+        text += &row.join(" ");
+        text.push('\n');
+    }
+    text
+}
+
+#[test]
+fn kitti_drift_of_files_without_times_pairs_by_index() {
+    let s = Scratch::new();
+    // a drive turning slowly, 1 m a frame; the estimate 2 % too long
+    let drive = |scale: f64| {
+        (0..1200).map(move |k| {
+            let k = f64::from(k);
+            let yaw = 0.002 * k;
+            Isometry3::from_parts(
+                Translation3::new(
+                    scale * 500.0 * yaw.sin(),
+                    0.0,
+                    scale * 500.0 * (1.0 - yaw.cos()),
+                ),
+                UnitQuaternion::from_euler_angles(0.0, yaw, 0.0),
+            )
+        })
+    };
+    s.file("gt.txt", kitti(drive(1.0)));
+    s.file("est.txt", kitti(drive(1.02)));
+    let v = ok(&eval(
+        &s,
+        &[
+            "--metric", "kitti", "--errors", "seg.csv", "--format", "json", "gt.txt", "est.txt",
+        ],
+    ));
+    assert_eq!(v["association"]["kind"], "index");
+    assert_eq!(v["association"]["scored"], 1200);
+    // each segment's error is 2 % of its chord, a little under its length on this arc
+    let t = v["stats"]["translation_percent"].as_f64().unwrap();
+    assert!(t > 1.9 && t < 2.0, "{t}");
+    // the same rotations: no rotational drift
+    assert!(v["stats"]["rotation_deg_per_100m"].as_f64().unwrap() < 1e-6);
+    let segments = v["stats"]["segments"].as_u64().unwrap() as usize;
+    let csv = s.read("seg.csv");
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("estimate,first,last,length,translation_percent,rotation_deg_per_100m")
+    );
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), segments);
+    // from every 10th frame, lengths 100 to 800 m: the first ends past frame 100
+    assert!(rows[0].starts_with("est.txt,0,101,100,"), "{}", rows[0]);
+}
+
+#[test]
+fn sim3_and_posyaw_recover_scale_and_yaw() {
+    let s = Scratch::new();
+    s.file("gt.txt", ground_truth());
+    let taus = every_other_truth_time();
+    // turned about z only and shifted: posyaw undoes it
+    let yaw = Isometry3::from_parts(
+        Translation3::new(2.0, -1.0, 0.3),
+        UnitQuaternion::from_euler_angles(0.0, 0.0, 1.2),
+    );
+    s.file("yaw.tum", estimate_from(&yaw, &taus, 0.0, no_noise));
+    let v = ok(&eval(
+        &s,
+        &["--align", "posyaw", "--format", "json", "gt.txt", "yaw.tum"],
+    ));
+    assert!(v["stats"]["max"].as_f64().unwrap() < 1e-9, "{}", v["stats"]);
+    // posyaw cannot undo a roll: the error stays, where se3 removes it
+    s.file("rolled.tum", estimate(&taus, 0.0, no_noise));
+    let v = ok(&eval(
+        &s,
+        &[
+            "--align",
+            "posyaw",
+            "--format",
+            "json",
+            "gt.txt",
+            "rolled.tum",
+        ],
+    ));
+    assert!(v["stats"]["rmse"].as_f64().unwrap() > 0.1, "{}", v["stats"]);
+    let v = ok(&eval(
+        &s,
+        &["--align", "se3", "--format", "json", "gt.txt", "rolled.tum"],
+    ));
+    assert!(v["stats"]["max"].as_f64().unwrap() < 1e-9, "{}", v["stats"]);
+    // scaled by 0.7: sim3 finds 1 / 0.7
+    let mut scaled = String::new();
+    for line in estimate_from(&yaw, &taus, 0.0, no_noise).lines() {
+        let f: Vec<f64> = line.split(' ').map(|v| v.parse().unwrap()).collect();
+        scaled += &format!(
+            "{:.4} {} {} {} {} {} {} {}\n",
+            f[0],
+            0.7 * f[1],
+            0.7 * f[2],
+            0.7 * f[3],
+            f[4],
+            f[5],
+            f[6],
+            f[7]
+        );
+    }
+    s.file("scaled.tum", scaled);
+    let v = ok(&eval(
+        &s,
+        &[
+            "--align",
+            "sim3",
+            "--format",
+            "json",
+            "gt.txt",
+            "scaled.tum",
+        ],
+    ));
+    let scale = v["align"]["scale"].as_f64().unwrap();
+    assert!((scale - 1.0 / 0.7).abs() < 1e-9, "{scale}");
+    assert!(v["stats"]["max"].as_f64().unwrap() < 1e-9, "{}", v["stats"]);
+    // se3 cannot: a 30 % scale error leaves errors of decimetres
+    let v = ok(&eval(
+        &s,
+        &["--align", "se3", "--format", "json", "gt.txt", "scaled.tum"],
+    ));
+    assert!(v["stats"]["rmse"].as_f64().unwrap() > 0.1, "{}", v["stats"]);
+}
