@@ -478,7 +478,7 @@ fn text(
         );
         out += &association_text(r);
         out += "\n";
-        if let (AssociationKind::Spline, Some(fit)) = (r.association, fit) {
+        if let (true, Some(fit)) = (fitted(r), fit) {
             out += &format!("ground truth fit: {fit}\n");
         }
         let t = a.translation;
@@ -558,6 +558,12 @@ fn text(
     out
 }
 
+/// Whether the ground truth's fit scored this estimate (spline association) or found
+/// its time offset.
+fn fitted(r: &Evaluated) -> bool {
+    r.association == AssociationKind::Spline || r.offset.1.is_some()
+}
+
 /// The statistics in evo's order.
 fn stat_rows(s: &Stats) -> [(&'static str, f64); 7] {
     [
@@ -616,10 +622,7 @@ fn to_json(
             "scale": a.scale,
         },
         "time_offset": { "seconds": r.offset.0, "std": r.offset.1 },
-        "ground_truth_fit": match r.association {
-            AssociationKind::Spline => fit,
-            _ => None,
-        },
+        "ground_truth_fit": if fitted(r) { fit } else { None },
         "stats": stats,
     })
 }
