@@ -590,6 +590,51 @@ fn bad_input_is_one_clear_error_and_no_output() {
         e.starts_with("error: --params chord: the ground truth's fit"),
         "{e}"
     );
+    let e = refused(
+        &s,
+        &with(&[
+            "--association",
+            "nearest",
+            "--t-max-diff",
+            "-1",
+            "gt.txt",
+            "est.tum",
+        ]),
+    );
+    assert!(
+        e.starts_with("error: --t-max-diff: the largest time difference is -1"),
+        "{e}"
+    );
+    let e = refused(
+        &s,
+        &with(&[
+            "--time-offset",
+            "auto",
+            "--offset-range",
+            "0",
+            "gt.txt",
+            "est.tum",
+        ]),
+    );
+    assert!(
+        e.starts_with("error: --offset-range 0: give a positive"),
+        "{e}"
+    );
+    let e = refused(
+        &s,
+        &with(&[
+            "--align",
+            "se3",
+            "--align-first",
+            "500",
+            "gt.txt",
+            "est.tum",
+        ]),
+    );
+    assert!(
+        e.starts_with("error: --align-first: est.tum: the number of poses to align on is 500"),
+        "{e}"
+    );
     // KITTI files have no times: spline or nearest association is refused by name
     s.file(
         "est.kitti",
