@@ -16,6 +16,7 @@
 //! | [`UpArgs`] | `--up` | the viewer's view, the CLI's glTF output |
 //! | [`InputFormatArgs`] | `--input-format` | reading a pose file |
 //! | [`ToleranceArgs`] | `--tolerance` | fits that choose their control points (beside [`FitDesignArgs`]) |
+//! | [`EvalArgs`] | `--metric`, `--relation`, `--delta`, `--align`, `--association`, `--time-offset`, .. | scoring an estimate against a ground truth |
 //!
 //! Every default is motion-core's ([`DEFAULT_DEGREE`](motion_core::design::DEFAULT_DEGREE),
 //! [`Parametrization::default_for`], [`FitOptions::default`], ...); this crate only
@@ -51,6 +52,10 @@
 //! assert_eq!(cli.tolerance.tolerance.unwrap().rotation_deg, Some(0.5));
 //! ```
 
+mod eval;
+
+pub use eval::{AlignKind, AssociationKind, DeltaUnitArg, EvalArgs, MetricKind, TimeOffsetArg};
+
 use std::ffi::OsStr;
 use std::marker::PhantomData;
 
@@ -63,6 +68,7 @@ use motion_core::design::{
     default_degree, max_degree, parse_weights,
 };
 use motion_core::eval::Relation;
+use motion_core::gaps::MaxGap;
 use motion_core::{InputFormat, KnotProblem, Method, MotionError};
 use motion_io::{Axes, OutputFormat, UpAxis};
 use serde::{Deserialize, Serialize};
@@ -390,6 +396,17 @@ pub fn resolve_control(
         },
         notes: note.into_iter().collect(),
     })
+}
+
+/// A `--max-gap` value: seconds, `inf` allowed; zero, negative and NaN refused.
+///
+/// # Errors
+/// What is wrong and what to give, for clap to show.
+pub fn parse_max_gap(s: &str) -> Result<MaxGap, String> {
+    let value = s.trim().parse::<f64>().map_err(|_| {
+        format!("`{s}` is not a number: give the largest gap in seconds, e.g. 0.5, or inf")
+    })?;
+    MaxGap::seconds(value).map_err(|e| e.to_string())
 }
 
 fn parse_weight_list(s: &str) -> Result<Weights, String> {

@@ -5,9 +5,9 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use motion_args::{
     ControlDesignArgs, CurveArgs, FitDesignArgs, InputFormatArgs, ToleranceArgs, UpArgs, choice,
+    parse_max_gap,
 };
 use motion_core::DEFAULT_RESOLUTION;
-use motion_core::eval::{DEFAULT_T_MAX_DIFF, Relation};
 use motion_core::gaps::MaxGap;
 use motion_core::imu::ImuNoise;
 use motion_io::{Axes, DEFAULT_DURATION, OutputFormat};
@@ -336,58 +336,8 @@ pub struct EvalArgs {
     pub curve: CurveArgs,
     #[command(flatten)]
     pub design: FitDesignArgs,
-    /// What to compute: the absolute pose error, the relative pose error, or KITTI's drift.
-    #[arg(long, value_name = "METRIC", value_enum, default_value_t = MetricKind::Ape)]
-    pub metric: MetricKind,
-    /// Which part of the error pose APE and RPE report.
-    #[arg(long, value_name = "RELATION", value_parser = choice::<Relation>(), default_value = "trans")]
-    pub relation: Relation,
-    /// RPE: the distance between the two poses of a pair, in --delta-unit.
-    #[arg(
-        long,
-        value_name = "D",
-        default_value_t = 1.0,
-        allow_negative_numbers = true
-    )]
-    pub delta: f64,
-    /// RPE: the unit of --delta: frames, metres of path, degrees or radians of rotation.
-    #[arg(long, value_name = "UNIT", value_enum, default_value_t = DeltaUnitArg::F)]
-    pub delta_unit: DeltaUnitArg,
-    /// RPE: a pair from every pose, instead of each pair starting where the last ended.
-    #[arg(long)]
-    pub all_pairs: bool,
-    /// How to align each estimate to the ground truth before scoring it (posyaw: about
-    /// --up's axis).
-    #[arg(long, value_name = "ALIGN", value_enum, default_value_t = AlignKind::None)]
-    pub align: AlignKind,
     #[command(flatten)]
-    pub up: UpArgs,
-    /// Align on the first N associated poses only (evo's --n_to_align).
-    #[arg(long, value_name = "N")]
-    pub align_first: Option<usize>,
-    /// How estimate poses pair with ground-truth poses [default: spline when both files
-    /// have times, else index].
-    #[arg(long, value_name = "KIND", value_enum)]
-    pub association: Option<AssociationKind>,
-    /// Nearest association: the largest time difference of a pair, seconds.
-    #[arg(long, value_name = "S", default_value_t = DEFAULT_T_MAX_DIFF, allow_negative_numbers = true)]
-    pub t_max_diff: f64,
-    /// Spline association: the longest ground-truth step an estimate time may lie in
-    /// (seconds; inf scores across every gap) [default: 10 median steps of the ground truth].
-    #[arg(long, value_name = "S", value_parser = parse_max_gap, allow_negative_numbers = true)]
-    pub max_gap: Option<MaxGap>,
-    /// The estimate's clock offset d in seconds (its time s is the ground truth's s + d),
-    /// or auto to estimate it, with its standard error [default: 0].
-    #[arg(long, value_name = "S|auto", value_parser = parse_time_offset, allow_negative_numbers = true)]
-    pub time_offset: Option<TimeOffsetArg>,
-    /// --time-offset auto searches offsets from -S to S seconds.
-    #[arg(
-        long,
-        value_name = "S",
-        default_value_t = 1.0,
-        allow_negative_numbers = true
-    )]
-    pub offset_range: f64,
+    pub eval: motion_args::EvalArgs,
     /// The summary's format [default: from the -o file's extension, else text].
     #[arg(long, value_name = "FORMAT", value_enum)]
     pub format: Option<SummaryFormat>,
@@ -399,56 +349,6 @@ pub struct EvalArgs {
     pub errors: Option<PathBuf>,
 }
 
-/// `--metric`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum MetricKind {
-    /// Absolute pose error.
-    Ape,
-    /// Relative pose error.
-    Rpe,
-    /// KITTI odometry drift (segments of 100 to 800 m).
-    Kitti,
-}
-
-/// `--delta-unit`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum DeltaUnitArg {
-    /// Frames.
-    F,
-    /// Metres of path.
-    M,
-    /// Degrees of rotation.
-    Deg,
-    /// Radians of rotation.
-    Rad,
-}
-
-/// `--align`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum AlignKind {
-    /// No alignment.
-    None,
-    /// The first poses made equal.
-    Origin,
-    /// Umeyama's rotation and translation.
-    Se3,
-    /// Umeyama's rotation, translation and scale.
-    Sim3,
-    /// A yaw about the up axis and a translation.
-    Posyaw,
-}
-
-/// `--association`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum AssociationKind {
-    /// The ground truth's fit sampled at each estimate time.
-    Spline,
-    /// The nearest ground-truth time within --t-max-diff, as evo.
-    Nearest,
-    /// Pose j with pose j.
-    Index,
-}
-
 /// `--format` of eval.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum SummaryFormat {
@@ -456,29 +356,6 @@ pub enum SummaryFormat {
     Text,
     /// One object per estimate (an array for several).
     Json,
-}
-
-/// `--time-offset`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum TimeOffsetArg {
-    /// A given offset, seconds.
-    Seconds(f64),
-    /// Estimated.
-    Auto,
-}
-
-fn parse_time_offset(s: &str) -> Result<TimeOffsetArg, String> {
-    if s.trim() == "auto" {
-        return Ok(TimeOffsetArg::Auto);
-    }
-    s.trim()
-        .parse::<f64>()
-        .ok()
-        .filter(|x| x.is_finite())
-        .map(TimeOffsetArg::Seconds)
-        .ok_or_else(|| {
-            format!("`{s}` is neither a finite number of seconds nor auto: give e.g. 0.25 or auto")
-        })
 }
 
 /// Knot values to insert (a newtype: clap treats `Vec` as repeated values).
@@ -530,14 +407,6 @@ fn parse_noise(s: &str) -> Result<ImuNoise, String> {
         "sigma_g,sigma_a,sigma_bg,sigma_ba, e.g. 1.7e-4,2e-3,1.9e-5,3e-3",
     )?;
     ImuNoise::try_new(sigmas).map_err(|e| e.to_string())
-}
-
-/// Seconds, `inf` allowed; zero, negative and NaN refused.
-fn parse_max_gap(s: &str) -> Result<MaxGap, String> {
-    let value = s.trim().parse::<f64>().map_err(|_| {
-        format!("`{s}` is not a number: give the largest gap in seconds, e.g. 0.5, or inf")
-    })?;
-    MaxGap::seconds(value).map_err(|e| e.to_string())
 }
 
 #[cfg(test)]

@@ -3,23 +3,19 @@
 //! Everything is computed first and written last, so that an error leaves no output.
 
 use anyhow::{anyhow, bail};
+use motion_args::{AssociationKind, TimeOffsetArg};
 use motion_core::design::{Design, Parametrization, fit};
 use motion_core::eval::{
-    AlignMethod, Delta, DeltaUnit, KittiOptions, Metric, MotionTimes, OffsetOptions, PairOptions,
-    Relation, Score, ScoreOptions, Scores, Stats, associate_index, associate_nearest,
-    associate_spline, estimate_time_offset, score, shifted,
+    AlignMethod, Metric, MotionTimes, OffsetOptions, Relation, Score, ScoreOptions, Scores, Stats,
+    associate_index, associate_nearest, associate_spline, estimate_time_offset, score, shifted,
 };
 use motion_core::gaps::Gaps;
-use motion_core::nalgebra::Unit;
 use motion_core::time::{Time, TimeSpan, Timestamps};
 use motion_core::{MotionError, Pose};
 use serde_json::{Value, json};
 
 use super::resolved;
-use crate::cli::{
-    AlignKind, AssociationKind, DeltaUnitArg, EvalArgs, InputArgs, MetricKind, SummaryFormat,
-    TimeOffsetArg,
-};
+use crate::cli::{EvalArgs, InputArgs, SummaryFormat};
 use crate::input::{Input, note};
 use crate::output::write_to;
 
@@ -45,8 +41,8 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
         .iter()
         .map(|e| association_kind(args, &ground_truth, e))
         .collect::<anyhow::Result<_>>()?;
-    let needs_fit =
-        kinds.contains(&AssociationKind::Spline) || args.time_offset == Some(TimeOffsetArg::Auto);
+    let needs_fit = kinds.contains(&AssociationKind::Spline)
+        || args.eval.time_offset == Some(TimeOffsetArg::Auto);
     let gt_fit = match needs_fit {
         true => Some(ground_truth_fit(args, &ground_truth)?),
         false => None,
@@ -133,46 +129,11 @@ struct Evaluated {
     score: Score,
 }
 
+/// The metric and alignment; the one error is about `--align-first`.
 fn score_options(args: &EvalArgs) -> anyhow::Result<ScoreOptions> {
-    let metric = match args.metric {
-        MetricKind::Ape => Metric::Ape,
-        MetricKind::Kitti => Metric::Kitti(KittiOptions::default()),
-        MetricKind::Rpe => {
-            let unit = match args.delta_unit {
-                DeltaUnitArg::F => DeltaUnit::Frames,
-                DeltaUnitArg::M => DeltaUnit::Meters,
-                DeltaUnitArg::Deg => DeltaUnit::Degrees,
-                DeltaUnitArg::Rad => DeltaUnit::Radians,
-            };
-            Metric::Rpe(PairOptions {
-                delta: Delta {
-                    value: args.delta,
-                    unit,
-                },
-                all_pairs: args.all_pairs,
-                ..PairOptions::frames(1)
-            })
-        }
-    };
-    let up = Unit::new_normalize(args.up.axis().up());
-    let align = match args.align {
-        AlignKind::None => AlignMethod::None,
-        AlignKind::Origin => AlignMethod::Origin,
-        AlignKind::Se3 => AlignMethod::Se3,
-        AlignKind::Sim3 => AlignMethod::Sim3,
-        AlignKind::Posyaw => AlignMethod::PosYaw { up },
-    };
-    if args.align_first.is_some() && args.align == AlignKind::None {
-        bail!(
-            "--align-first: there is no alignment to solve; give --align se3, sim3, posyaw or origin"
-        );
-    }
-    Ok(ScoreOptions {
-        metric,
-        relation: args.relation,
-        align,
-        align_first: args.align_first,
-    })
+    args.eval
+        .score_options()
+        .map_err(|e| anyhow!("--align-first: {e}"))
 }
 
 /// The association asked for, else spline when both files have times, else index.
@@ -182,7 +143,7 @@ fn association_kind(
     estimate: &Input,
 ) -> anyhow::Result<AssociationKind> {
     let timed = |i: &Input| i.trajectory.timestamps.is_some();
-    let kind = match args.association {
+    let kind = match args.eval.association {
         Some(kind) => kind,
         None if timed(ground_truth) && timed(estimate) => AssociationKind::Spline,
         None => AssociationKind::Index,
@@ -198,7 +159,7 @@ fn association_kind(
                 );
             }
         }
-    } else if args.time_offset.is_some() {
+    } else if args.eval.time_offset.is_some() {
         bail!(
             "--time-offset: index association pairs poses by position, so there are no times to offset; give --association spline or nearest"
         );
@@ -266,7 +227,7 @@ fn ground_truth_fit(args: &EvalArgs, input: &Input) -> anyhow::Result<GroundTrut
     let span = times
         .span()
         .ok_or_else(|| anyhow!("{}: the ground truth has no time span", input.name))?;
-    let gaps = Gaps::of(times, args.max_gap.unwrap_or_default());
+    let gaps = Gaps::of(times, args.eval.max_gap.unwrap_or_default());
     Ok(GroundTruthFit {
         design,
         span,
@@ -285,11 +246,11 @@ fn evaluate(
 ) -> anyhow::Result<Evaluated> {
     let est = &estimate.trajectory;
     let gt = &ground_truth.trajectory;
-    let offset = match (args.time_offset, gt_fit, est.timestamps.as_ref()) {
+    let offset = match (args.eval.time_offset, gt_fit, est.timestamps.as_ref()) {
         (None, ..) => (0.0, None),
         (Some(TimeOffsetArg::Seconds(d)), ..) => (d, None),
         (Some(TimeOffsetArg::Auto), Some(f), Some(times)) => {
-            let r = args.offset_range;
+            let r = args.eval.offset_range;
             if !(r > 0.0 && r.is_finite()) {
                 bail!("--offset-range {r}: give a positive finite number of seconds, e.g. 1");
             }
@@ -349,11 +310,12 @@ fn evaluate(
                 .into_iter()
                 .map(|s| s + offset.0)
                 .collect();
-            let pairs = associate_nearest(&gt_times.to_seconds(), &est_seconds, args.t_max_diff)
-                .map_err(|e| match e {
-                    MotionError::InvalidEvalParameter { .. } => anyhow!("--t-max-diff: {e}"),
-                    e => place(e, &estimate.name, options),
-                })?;
+            let pairs =
+                associate_nearest(&gt_times.to_seconds(), &est_seconds, args.eval.t_max_diff)
+                    .map_err(|e| match e {
+                        MotionError::InvalidEvalParameter { .. } => anyhow!("--t-max-diff: {e}"),
+                        e => place(e, &estimate.name, options),
+                    })?;
             // a longer estimate's poses can pair twice: count each once
             let mut used: Vec<usize> = pairs.iter().map(|p| p.1).collect();
             used.sort_unstable();
