@@ -412,7 +412,7 @@ fn completions_and_help() {
             "{shell}"
         );
     }
-    for command in ["fit", "bspline", "info", "completions"] {
+    for command in ["fit", "bspline", "info", "eval", "completions"] {
         let run = cli!(s; command, "--help");
         assert_ok!(run);
         assert!(

@@ -17,7 +17,8 @@ Examples:
   motion-cli fit --degree 3 --ctrl 4 poses.txt        interpolate four poses, CSV to standard output
   motion-cli fit --ctrl 20 -o motion.json run.tum     approximate a trajectory with 20 control points
   motion-cli bspline --weights 1,3,1,1 poses.txt      the poses as weighted control points
-  motion-cli info groundtruth.txt                     check a file before fitting";
+  motion-cli info groundtruth.txt                     check a file before fitting
+  motion-cli eval --align se3 gt.txt estimate.tum     score an estimate, as evo_ape --align";
 
 const FIT_EXAMPLES: &str = "\
 Examples:
@@ -71,8 +72,8 @@ Examples:
   # the absolute trajectory error after a rigid alignment, as evo_ape -a
   motion-cli eval --align se3 groundtruth.txt estimate.tum
 
-  # evo's own association (nearest time within 10 ms), RPE over 1 m of path, as JSON
-  motion-cli eval --association nearest --metric rpe --delta 1 --delta-unit m --format json gt.txt est.tum
+  # evo's own association (nearest time within 10 ms), the RPE over 1 m of path
+  motion-cli eval --association nearest --metric rpe --delta 1 --delta-unit m gt.txt est.tum
 
   # the clock offset estimated, two estimates scored in one table, per-pose errors to a file
   motion-cli eval --align se3 --time-offset auto --errors errors.csv gt.txt orb.tum vins.tum";
