@@ -635,6 +635,16 @@ fn bad_input_is_one_clear_error_and_no_output() {
         e.starts_with("error: --align-first: est.tum: the number of poses to align on is 500"),
         "{e}"
     );
+    let e = refused(&s, &["gt.txt", "est.tum", "--errors", "est.tum"]);
+    assert_eq!(
+        e,
+        "error: --errors est.tum: that is the estimate est.tum; choose another output file"
+    );
+    let e = refused(&s, &["gt.txt", "est.tum", "-o", "gt.txt"]);
+    assert!(
+        e.starts_with("error: -o gt.txt: that is the input file"),
+        "{e}"
+    );
     // KITTI files have no times: spline or nearest association is refused by name
     s.file(
         "est.kitti",

@@ -78,6 +78,20 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
             serde_json::to_string_pretty(&value)? + "\n"
         }
     };
+    // the summary and the errors never replace an input
+    for (option, path) in [("-o", &args.output), ("--errors", &args.errors)] {
+        if let Some(path) = path
+            && let Some(input) = estimates
+                .iter()
+                .find(|e| e.path().is_some_and(|p| same_file(p, path)))
+        {
+            bail!(
+                "{option} {}: that is the estimate {}; choose another output file",
+                path.display(),
+                input.name
+            );
+        }
+    }
     let errors_table = args.errors.as_ref().map(|_| errors_csv(&results, &options));
     if let (Some(path), Some(table)) = (args.errors.as_deref(), errors_table) {
         write_to(Some(path), ground_truth.path(), |w| {
@@ -90,6 +104,15 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
         w.write_all(summary.as_bytes())?;
         Ok(w.flush()?)
     })
+}
+
+/// Whether two paths name one existing file.
+fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+        _ => false,
+    }
 }
 
 /// The ground truth's fit, the span of its time parameters, and its gaps.
