@@ -2,9 +2,10 @@
 
 use std::path::PathBuf;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use motion_args::{
     ControlDesignArgs, CurveArgs, FitDesignArgs, InputFormatArgs, ToleranceArgs, UpArgs, choice,
+    parse_max_gap,
 };
 use motion_core::DEFAULT_RESOLUTION;
 use motion_core::gaps::MaxGap;
@@ -16,7 +17,8 @@ Examples:
   motion-cli fit --degree 3 --ctrl 4 poses.txt        interpolate four poses, CSV to standard output
   motion-cli fit --ctrl 20 -o motion.json run.tum     approximate a trajectory with 20 control points
   motion-cli bspline --weights 1,3,1,1 poses.txt      the poses as weighted control points
-  motion-cli info groundtruth.txt                     check a file before fitting";
+  motion-cli info groundtruth.txt                     check a file before fitting
+  motion-cli eval --align se3 gt.txt estimate.tum     score an estimate, as evo_ape --align";
 
 const FIT_EXAMPLES: &str = "\
 Examples:
@@ -65,6 +67,17 @@ Examples:
   # with the noise of a typical MEMS IMU (Kalibr's imu.yaml), reproducible
   motion-cli imu --ctrl 2000 --noise 1.7e-4,2.0e-3,1.9e-5,3.0e-3 --seed 7 -o imu0.csv groundtruth.csv";
 
+const EVAL_EXAMPLES: &str = "\
+Examples:
+  # the absolute trajectory error after a rigid alignment, as evo_ape -a
+  motion-cli eval --align se3 groundtruth.txt estimate.tum
+
+  # evo's own association (nearest time within 10 ms), the RPE over 1 m of path
+  motion-cli eval --association nearest --metric rpe --delta 1 --delta-unit m gt.txt est.tum
+
+  # the clock offset estimated, two estimates scored in one table, per-pose errors to a file
+  motion-cli eval --align se3 --time-offset auto --errors errors.csv gt.txt orb.tum vins.tum";
+
 const INFO_EXAMPLES: &str = "\
 Examples:
   motion-cli info assets/poses.txt
@@ -101,6 +114,10 @@ pub enum Command {
     /// as EuRoC's imu0/data.csv.
     #[command(after_help = IMU_EXAMPLES)]
     Imu(ImuArgs),
+    /// Score estimated trajectories against a ground truth: APE, RPE or KITTI drift
+    /// after an alignment, as evo computes them.
+    #[command(after_help = EVAL_EXAMPLES)]
+    Eval(EvalArgs),
     /// Show what a pose file holds: format, pose count, radius, chord lengths.
     #[command(after_help = INFO_EXAMPLES)]
     Info(InfoArgs),
@@ -304,6 +321,44 @@ pub struct InfoArgs {
     pub radius: Option<f64>,
 }
 
+/// `motion-cli eval`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// The ground truth: any pose file (TUM, EuRoC, KITTI, JSON, seed).
+    #[arg(value_name = "GROUNDTRUTH")]
+    pub ground_truth: PathBuf,
+    /// One or more estimates, each scored against the ground truth.
+    #[arg(value_name = "ESTIMATE", required = true)]
+    pub estimates: Vec<PathBuf>,
+    #[command(flatten)]
+    pub input: InputFormatArgs,
+    /// The ground truth's fit for spline association and --time-offset auto.
+    #[command(flatten)]
+    pub curve: CurveArgs,
+    #[command(flatten)]
+    pub design: FitDesignArgs,
+    #[command(flatten)]
+    pub eval: motion_args::EvalArgs,
+    /// The summary's format [default: from the -o file's extension, else text].
+    #[arg(long, value_name = "FORMAT", value_enum)]
+    pub format: Option<SummaryFormat>,
+    /// Write the summary to FILE (atomically) instead of standard output.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Write one CSV row per scored pose (RPE: per pair; KITTI: per segment) to FILE.
+    #[arg(long, value_name = "FILE.csv")]
+    pub errors: Option<PathBuf>,
+}
+
+/// `--format` of eval.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SummaryFormat {
+    /// evo's summary.
+    Text,
+    /// One object per estimate (an array for several).
+    Json,
+}
+
 /// Knot values to insert (a newtype: clap treats `Vec` as repeated values).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Knots(pub Vec<f64>);
@@ -353,14 +408,6 @@ fn parse_noise(s: &str) -> Result<ImuNoise, String> {
         "sigma_g,sigma_a,sigma_bg,sigma_ba, e.g. 1.7e-4,2e-3,1.9e-5,3e-3",
     )?;
     ImuNoise::try_new(sigmas).map_err(|e| e.to_string())
-}
-
-/// Seconds, `inf` allowed; zero, negative and NaN refused.
-fn parse_max_gap(s: &str) -> Result<MaxGap, String> {
-    let value = s.trim().parse::<f64>().map_err(|_| {
-        format!("`{s}` is not a number: give the largest gap in seconds, e.g. 0.5, or inf")
-    })?;
-    MaxGap::seconds(value).map_err(|e| e.to_string())
 }
 
 #[cfg(test)]
