@@ -394,6 +394,9 @@ pub enum MotionError {
     /// Reading or writing failed.
     #[error("{0}")]
     Io(#[from] std::io::Error),
+    /// A ROS bag that cannot be read as poses.
+    #[error("{0}")]
+    Bag(#[from] BagProblem),
     /// Two trajectories that pair pose for pose differ in length.
     #[error(
         "the ground truth has {ground_truth} poses and the estimate {estimate}, but {what} pairs pose j \
@@ -575,6 +578,129 @@ pub enum PoseProblem {
     NonFinite {
         /// Which part: "rotation", "translation" or "timestamp".
         part: &'static str,
+    },
+}
+
+/// What is wrong with a ROS bag read as poses (docs/math.md §15).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum BagProblem {
+    /// The file does not start with the MCAP magic bytes.
+    #[error("byte 0: not an MCAP file (it does not start with the MCAP magic `\\x89MCAP0\\r\\n`)")]
+    BadMagic,
+    /// The file ends in the middle of a record: it was cut short.
+    #[error("the MCAP file ends in the middle of a record at byte {length}: it is truncated")]
+    Truncated {
+        /// The file's length in bytes.
+        length: u64,
+    },
+    /// The MCAP container (records, chunks, their CRCs) cannot be read.
+    #[error("the MCAP file cannot be read: {message}")]
+    Container {
+        /// The MCAP reader's message.
+        message: String,
+    },
+    /// `--topic` names a topic the bag does not have.
+    #[error("the bag has no topic `{topic}`: choose one of {candidates}")]
+    NoSuchTopic {
+        /// The topic asked for.
+        topic: String,
+        /// The topics that carry poses, or `(none)`.
+        candidates: String,
+    },
+    /// `--topic` names a topic whose type carries no poses.
+    #[error(
+        "topic `{topic}` is of type {found}, which carries no poses: choose one of {candidates}"
+    )]
+    NotPoses {
+        /// The topic asked for.
+        topic: String,
+        /// Its type.
+        found: String,
+        /// The topics that carry poses, or `(none)`.
+        candidates: String,
+    },
+    /// No topic of the bag carries poses.
+    #[error(
+        "the bag has no topic of geometry_msgs/msg/PoseStamped, PoseWithCovarianceStamped, \
+         TransformStamped, nav_msgs/msg/Odometry or nav_msgs/msg/Path; its topics: {topics}"
+    )]
+    NoPoseTopic {
+        /// Every topic with its type, or `(none)`.
+        topics: String,
+    },
+    /// Several topics carry poses and none was chosen.
+    #[error("the bag has several topics of poses: choose one with --topic: {candidates}")]
+    SeveralPoseTopics {
+        /// The topics that carry poses, with their types.
+        candidates: String,
+    },
+    /// The topic's schema is not the message definition the reader decodes.
+    #[error(
+        "topic `{topic}`: the schema of {message_type} differs from ROS 2's at field `{field}`: {difference}"
+    )]
+    SchemaDiffers {
+        /// The topic.
+        topic: String,
+        /// Its type.
+        message_type: String,
+        /// The first field that differs (a dotted path).
+        field: String,
+        /// How it differs.
+        difference: String,
+    },
+    /// The topic's messages or schema are in an encoding the reader does not decode.
+    #[error("topic `{topic}`: {what} encoding is `{found}`, expected `{expected}`")]
+    Encoding {
+        /// The topic.
+        topic: String,
+        /// `message` or `schema`.
+        what: &'static str,
+        /// The encoding in the file.
+        found: String,
+        /// The one the reader decodes.
+        expected: &'static str,
+    },
+    /// A message cannot be decoded as its type.
+    #[error(
+        "topic `{topic}`: message {index} (log time {log_time} ns) is not a valid {message_type}: {problem}"
+    )]
+    Message {
+        /// The topic.
+        topic: String,
+        /// 0-based index of the message on its topic.
+        index: usize,
+        /// Its log time in nanoseconds, to find it with other tools.
+        log_time: u64,
+        /// Its type.
+        message_type: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// The topic has no messages.
+    #[error("topic `{topic}` has no messages")]
+    NoMessages {
+        /// The topic.
+        topic: String,
+    },
+    /// A time that a ROS 2 stamp (`int32` seconds, not before 1970 for MCAP log times)
+    /// cannot hold.
+    #[error(
+        "pose {index}: time {nanoseconds} ns does not fit a ROS 2 stamp: give times from 0 to 2^31 s"
+    )]
+    StampOutOfRange {
+        /// 0-based index of the pose.
+        index: usize,
+        /// Its time in nanoseconds.
+        nanoseconds: i64,
+    },
+    /// A ROS 2 bag directory whose `metadata.yaml` cannot be used.
+    #[error("{path}: {problem}")]
+    Metadata {
+        /// The file.
+        path: String,
+        /// What is wrong.
+        problem: String,
     },
 }
 

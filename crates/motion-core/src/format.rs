@@ -21,11 +21,21 @@ pub enum InputFormat {
     Kitti,
     /// `{"poses": [{"rotation": [x,y,z,w], "translation": [x,y,z]}, ...]}`.
     Json,
+    /// An MCAP file (ROS 2's bag format) of `geometry_msgs` poses, CDR-encoded, their
+    /// `header.stamp` integer nanoseconds (docs/math.md §15).
+    Mcap,
 }
 
 impl InputFormat {
     /// All formats.
-    pub const ALL: [InputFormat; 5] = [Self::Seed, Self::Tum, Self::Euroc, Self::Kitti, Self::Json];
+    pub const ALL: [InputFormat; 6] = [
+        Self::Seed,
+        Self::Tum,
+        Self::Euroc,
+        Self::Kitti,
+        Self::Json,
+        Self::Mcap,
+    ];
 
     /// The name used on command lines.
     pub fn name(self) -> &'static str {
@@ -35,6 +45,7 @@ impl InputFormat {
             Self::Euroc => "euroc",
             Self::Kitti => "kitti",
             Self::Json => "json",
+            Self::Mcap => "mcap",
         }
     }
 
@@ -43,7 +54,7 @@ impl InputFormat {
     pub fn time_unit(self) -> Option<TimeUnit> {
         match self {
             Self::Tum | Self::Json => Some(TimeUnit::Seconds),
-            Self::Euroc => Some(TimeUnit::Nanoseconds),
+            Self::Euroc | Self::Mcap => Some(TimeUnit::Nanoseconds),
             Self::Seed | Self::Kitti => None,
         }
     }
@@ -54,7 +65,7 @@ impl InputFormat {
             Self::Seed => Some(4),
             Self::Tum | Self::Euroc => Some(8),
             Self::Kitti => Some(12),
-            Self::Json => None,
+            Self::Json | Self::Mcap => None,
         }
     }
 
@@ -69,6 +80,10 @@ impl InputFormat {
             Self::Kitti => "expected lines of 12 numbers, a row-major 3x4 matrix",
             Self::Json => {
                 r#"expected {"poses": [{"rotation": [x,y,z,w], "translation": [x,y,z]}, ...]}"#
+            }
+            Self::Mcap => {
+                "expected an MCAP file with a topic of geometry_msgs/msg/PoseStamped, \
+                 PoseWithCovarianceStamped, TransformStamped, nav_msgs/msg/Odometry or nav_msgs/msg/Path"
             }
         }
     }
@@ -87,7 +102,7 @@ impl FromStr for InputFormat {
             .into_iter()
             .find(|f| f.name() == s)
             .ok_or_else(|| {
-                format!("unknown input format `{s}`: choose seed, tum, euroc, kitti or json")
+                format!("unknown input format `{s}`: choose seed, tum, euroc, kitti, json or mcap")
             })
     }
 }

@@ -45,8 +45,8 @@ pub mod time;
 pub use nalgebra;
 
 pub use error::{
-    InsertProblem, KnotProblem, MotionError, MotionFileProblem, ParseProblem, PoseProblem, Result,
-    WeightProblem,
+    BagProblem, InsertProblem, KnotProblem, MotionError, MotionFileProblem, ParseProblem,
+    PoseProblem, Result, WeightProblem,
 };
 pub use format::InputFormat;
 pub use limits::{MAX_RESOLUTION, MIN_QUATERNION_NORM, ROTATION_TOLERANCE};

@@ -12,7 +12,10 @@
 //!   further columns ignored), times in integer nanoseconds, a `#timestamp,...` header;
 //! - `kitti`: 12 numbers per line, a row-major 3x4 matrix `[R | t]`;
 //! - `json`: `{"poses": [{"rotation": [x,y,z,w], "translation": [x,y,z]}, ...]}`, each
-//!   pose with an optional `"time"`.
+//!   pose with an optional `"time"`;
+//! - `mcap`: an MCAP file (ROS 2's bag format), detected by its magic bytes, of
+//!   `geometry_msgs` poses on one topic, their `header.stamp` exact nanoseconds
+//!   ([`bag`], docs/math.md §15).
 //!
 //! Text formats separate numbers by whitespace or commas and allow `#` comments and
 //! blank lines.
@@ -43,6 +46,7 @@
 //! assert_eq!(out.lines().filter(|l| !l.starts_with('#')).count(), 5);
 //! ```
 
+pub mod bag;
 mod decimal;
 mod gltf;
 mod imu_csv;
@@ -53,6 +57,7 @@ mod saved;
 mod up;
 mod write;
 
+pub use bag::{McapOptions, Topic, mcap_topics, read_mcap, write_mcap};
 pub use gltf::{
     AXIS_COLOURS, AnimatedBody, AnimationKeys, DEFAULT_DURATION, GltfContainer, GltfScene,
     MAX_KEYS, Markers, write_gltf,

@@ -22,7 +22,8 @@ const PIECE: usize = 256 << 10;
 const TRANSLATION_W_TOLERANCE: f64 = 1e-12;
 
 /// Parses poses from bytes in memory; `format` forces a format, else it is detected
-/// from the content, never a file name: JSON by a leading `{`, EuRoC by its
+/// from the content, never a file name: MCAP by its magic bytes (its only topic of
+/// poses; [`read_mcap`](crate::read_mcap) chooses one), JSON by a leading `{`, EuRoC by its
 /// `#timestamp,...` header or by comma-separated lines that start with an integer
 /// nanosecond stamp, the other text formats by the first line's width.
 ///
@@ -47,6 +48,9 @@ const TRANSLATION_W_TOLERANCE: f64 = 1e-12;
 /// # Errors
 /// As [`read_poses`].
 pub fn parse_poses(bytes: &[u8], format: Option<InputFormat>) -> Result<Trajectory, MotionError> {
+    if wants_mcap(format, bytes) {
+        return crate::bag::read_mcap(bytes, None);
+    }
     if wants_json(format, bytes) {
         check_no_nul(bytes, 0)?;
         return json::parse(bytes);
@@ -64,7 +68,8 @@ pub fn parse_poses(bytes: &[u8], format: Option<InputFormat>) -> Result<Trajecto
 /// # Errors
 /// [`MotionError::Parse`] at the line and column of the first bad value or line,
 /// [`MotionError::Empty`] when there are no poses, [`MotionError::Binary`] for input
-/// that is not text, [`MotionError::Io`] when reading fails.
+/// that is not text, [`MotionError::Io`] when reading fails, [`MotionError::Bag`] for
+/// an MCAP file that cannot be read as poses (as [`read_mcap`](crate::read_mcap)).
 pub fn read_poses<R: Read>(
     mut reader: R,
     format: Option<InputFormat>,
@@ -75,6 +80,11 @@ pub fn read_poses<R: Read>(
     // touched once
     let mut next: Vec<u8> = Vec::new();
     let mut eof = read_block(&mut reader, &mut buf)?;
+    if wants_mcap(format, &buf) {
+        // binary, read whole: its summary is at the end
+        reader.read_to_end(&mut buf)?;
+        return crate::bag::read_mcap(&buf, None);
+    }
     if wants_json(format, &buf) {
         reader.read_to_end(&mut buf)?;
         check_no_nul(&buf, 0)?;
@@ -218,6 +228,14 @@ pub fn read_times<R: Read>(mut reader: R, unit: TimeUnit) -> Result<Timestamps, 
         });
     }
     Ok(times)
+}
+
+/// MCAP when forced, or when the input starts with MCAP's magic bytes.
+fn wants_mcap(format: Option<InputFormat>, buf: &[u8]) -> bool {
+    match format {
+        Some(f) => f == InputFormat::Mcap,
+        None => crate::bag::is_mcap(buf),
+    }
 }
 
 /// JSON when forced, or when the first non-blank byte opens an object or array.
@@ -884,7 +902,9 @@ fn add_row(
             slots.poses[k] = pose;
             slots.lines[k] = lno;
         }
-        InputFormat::Json => unreachable!("JSON is not parsed by lines"),
+        InputFormat::Json | InputFormat::Mcap => {
+            unreachable!("JSON and MCAP are not parsed by lines")
+        }
     }
     out.rows += 1;
     Ok(())

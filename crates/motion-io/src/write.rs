@@ -694,7 +694,8 @@ impl Num {
 /// Writes poses in one of the input formats, so that they read back as they are.
 /// TUM and EuRoC files take `timestamps` (their text unchanged in the format's own
 /// unit, converted exactly otherwise), or the pose index when there are none; JSON
-/// carries them, in seconds, when given.
+/// carries them, in seconds, when given; MCAP as [`write_mcap`](crate::write_mcap)
+/// writes it, on its default topic and frame.
 ///
 /// ```
 /// use motion_core::Pose;
@@ -724,6 +725,9 @@ pub fn write_poses<W: Write + ?Sized>(
     out: &mut W,
 ) -> Result<(), MotionError> {
     check_writable(poses, timestamps)?;
+    if format == InputFormat::Mcap {
+        return crate::bag::write_mcap(poses, timestamps, &Default::default(), out);
+    }
     // the times in the format's own unit, texts kept
     let converted = match (timestamps, format.time_unit()) {
         (Some(t), Some(unit)) if t.unit() != unit => Some(t.to_unit(unit)?),
@@ -804,6 +808,7 @@ pub fn write_poses<W: Write + ?Sized>(
             }
             buf.extend_from_slice(b"]}\n");
         }
+        InputFormat::Mcap => unreachable!("MCAP is written by write_mcap, above"),
     }
     out.write_all(&buf)?;
     out.flush()?;
@@ -1005,7 +1010,7 @@ mod tests {
             }
             let back_times = back.timestamps.map(|t| t.to_seconds());
             match format {
-                InputFormat::Tum | InputFormat::Json | InputFormat::Euroc => {
+                InputFormat::Tum | InputFormat::Json | InputFormat::Euroc | InputFormat::Mcap => {
                     assert_eq!(back_times.as_deref(), Some(&values[..]), "{format}")
                 }
                 _ => assert_eq!(back_times, None),

@@ -1,0 +1,395 @@
+//! ROS bags (docs/math.md §15): MCAP files, ROS 2's bag format, read as poses and
+//! written from them.
+//!
+//! Poses come from one topic of `geometry_msgs/msg/PoseStamped`,
+//! `PoseWithCovarianceStamped` (the mean), `TransformStamped`, `nav_msgs/msg/Odometry`
+//! (the pose) or `nav_msgs/msg/Path` (every pose of the last message). The time of a
+//! pose is its `header.stamp`, exact integer nanoseconds, never the recording time.
+//! Each topic's `ros2msg` schema is checked against the message definition decoded,
+//! and a field that differs is named.
+
+mod msg;
+mod schema;
+#[cfg(test)]
+mod tests;
+
+use std::collections::BTreeMap;
+use std::io::{Cursor, Write};
+
+use mcap::read::Options;
+use mcap::{McapError, MessageStream};
+use motion_core::{BagProblem, InputFormat, MotionError, Pose};
+
+pub use msg::MessageType;
+
+use crate::{Renormalised, Timestamps, Trajectory};
+
+/// The first bytes of every MCAP file.
+pub const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
+
+/// The topic MCAP files are written on unless told otherwise.
+pub const DEFAULT_TOPIC: &str = "/motion";
+
+/// The `header.frame_id` MCAP files are written with unless told otherwise.
+pub const DEFAULT_FRAME_ID: &str = "world";
+
+/// Whether `bytes` start as an MCAP file does.
+pub fn is_mcap(bytes: &[u8]) -> bool {
+    bytes.starts_with(MCAP_MAGIC)
+}
+
+/// One topic of a bag.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Topic {
+    /// Its name, e.g. `/vrpn/pose`.
+    pub name: String,
+    /// Its schema's type name as the file gives it, empty without a schema.
+    pub message_type: String,
+    /// How many messages it has.
+    pub messages: u64,
+    /// The type read as poses, when it carries them.
+    pub poses: Option<MessageType>,
+}
+
+/// Everything about one topic the reader needs.
+struct Channel {
+    topic: Topic,
+    schema_encoding: String,
+    schema: Vec<u8>,
+    message_encoding: String,
+}
+
+fn container(e: McapError, length: usize) -> MotionError {
+    MotionError::Bag(match e {
+        McapError::BadMagic => BagProblem::BadMagic,
+        McapError::UnexpectedEof | McapError::UnexpectedEoc => BagProblem::Truncated {
+            length: length as u64,
+        },
+        e => BagProblem::Container {
+            message: e.to_string(),
+        },
+    })
+}
+
+fn stream(bytes: &[u8]) -> Result<MessageStream<'_>, MotionError> {
+    if !is_mcap(bytes) {
+        return Err(MotionError::Bag(BagProblem::BadMagic));
+    }
+    MessageStream::new_with_options(bytes, Options::ValidateChunkCrcs.into())
+        .map_err(|e| container(e, bytes.len()))
+}
+
+/// The topics of an MCAP file, by name, merged over channels of one name.
+fn channels(bytes: &[u8]) -> Result<Vec<Channel>, MotionError> {
+    let mut by_name: BTreeMap<String, Channel> = BTreeMap::new();
+    for message in stream(bytes)? {
+        let message = message.map_err(|e| container(e, bytes.len()))?;
+        let c = &message.channel;
+        let entry = by_name.entry(c.topic.clone()).or_insert_with(|| {
+            let (message_type, schema_encoding, schema) = match &c.schema {
+                Some(s) => (s.name.clone(), s.encoding.clone(), s.data.to_vec()),
+                None => Default::default(),
+            };
+            Channel {
+                topic: Topic {
+                    name: c.topic.clone(),
+                    poses: MessageType::from_name(&message_type),
+                    message_type,
+                    messages: 0,
+                },
+                schema_encoding,
+                schema,
+                message_encoding: c.message_encoding.clone(),
+            }
+        });
+        entry.topic.messages += 1;
+    }
+    Ok(by_name.into_values().collect())
+}
+
+/// Every topic of an MCAP file that has messages, in name order, with its type and
+/// message count.
+///
+/// # Errors
+/// [`MotionError::Bag`] for a file that is not MCAP or cannot be read.
+pub fn mcap_topics(bytes: &[u8]) -> Result<Vec<Topic>, MotionError> {
+    Ok(channels(bytes)?.into_iter().map(|c| c.topic).collect())
+}
+
+fn list(topics: &[&Topic]) -> String {
+    if topics.is_empty() {
+        return "(none)".into();
+    }
+    topics
+        .iter()
+        .map(|t| format!("{} ({})", t.name, t.message_type))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The topic to read: `topic` when given, else the only one that carries poses.
+fn choose<'a>(
+    channels: &'a [Channel],
+    topic: Option<&str>,
+) -> Result<(&'a Channel, MessageType), MotionError> {
+    let pose_channels: Vec<(&Channel, MessageType)> = channels
+        .iter()
+        .filter_map(|c| Some((c, c.topic.poses?)))
+        .collect();
+    let candidates: Vec<&Topic> = pose_channels.iter().map(|(c, _)| &c.topic).collect();
+    let bag = |p| Err(MotionError::Bag(p));
+    match topic {
+        Some(name) => match channels.iter().find(|c| c.topic.name == name) {
+            Some(c) => match c.topic.poses {
+                Some(kind) => Ok((c, kind)),
+                None => bag(BagProblem::NotPoses {
+                    topic: name.into(),
+                    found: c.topic.message_type.clone(),
+                    candidates: list(&candidates),
+                }),
+            },
+            None => bag(BagProblem::NoSuchTopic {
+                topic: name.into(),
+                candidates: list(&candidates),
+            }),
+        },
+        None => match (candidates.as_slice(), pose_channels.as_slice()) {
+            ([_], [(c, kind)]) => Ok((c, *kind)),
+            ([], _) => bag(BagProblem::NoPoseTopic {
+                topics: list(&channels.iter().map(|c| &c.topic).collect::<Vec<_>>()),
+            }),
+            _ => bag(BagProblem::SeveralPoseTopics {
+                candidates: list(&candidates),
+            }),
+        },
+    }
+}
+
+/// Checks the channel's encodings and schema against the type read.
+fn check(channel: &Channel, kind: MessageType) -> Result<(), MotionError> {
+    let topic = &channel.topic.name;
+    let encoding = |what, found: &str, expected| {
+        Err(MotionError::Bag(BagProblem::Encoding {
+            topic: topic.clone(),
+            what,
+            found: found.to_string(),
+            expected,
+        }))
+    };
+    if channel.message_encoding != "cdr" {
+        return encoding("message", &channel.message_encoding, "cdr");
+    }
+    if channel.schema_encoding != "ros2msg" {
+        return encoding("schema", &channel.schema_encoding, "ros2msg");
+    }
+    let text = String::from_utf8_lossy(&channel.schema);
+    // our own schemas define every type they use (tested)
+    schema::leaves(&schema::schema_text(kind), kind.name())
+        .and_then(|expected| schema::check(&text, &channel.topic.message_type, &expected))
+        .map_err(|d| {
+            MotionError::Bag(BagProblem::SchemaDiffers {
+                topic: topic.clone(),
+                message_type: kind.name().into(),
+                field: d.field,
+                difference: d.difference,
+            })
+        })
+}
+
+/// Reads the poses of one topic of an MCAP file: `topic`, or without it the only
+/// topic whose type carries poses. Times are the messages' `header.stamp`, exact
+/// integer nanoseconds; quaternions are normalised (and reported as for text files).
+///
+/// # Errors
+/// [`MotionError::Bag`]: a file that is not MCAP, truncated, or whose chunk CRC fails;
+/// a topic that does not exist or carries no poses (listing those that do); no or
+/// several topics of poses without `topic`; a schema that differs (naming the field);
+/// a message that does not decode (naming its topic, index and log time).
+pub fn read_mcap(bytes: &[u8], topic: Option<&str>) -> Result<Trajectory, MotionError> {
+    let channels = channels(bytes)?;
+    let (channel, kind) = choose(&channels, topic)?;
+    check(channel, kind)?;
+    let name = &channel.topic.name;
+    let mut stamped = Vec::new();
+    let mut index = 0;
+    for message in stream(bytes)? {
+        let message = message.map_err(|e| container(e, bytes.len()))?;
+        if &message.channel.topic != name {
+            continue;
+        }
+        let poses = msg::decode(kind, &message.data).map_err(|problem| {
+            MotionError::Bag(BagProblem::Message {
+                topic: name.clone(),
+                index,
+                log_time: message.log_time,
+                message_type: kind.name().into(),
+                problem,
+            })
+        })?;
+        let at = (index, message.log_time);
+        if kind == MessageType::Path {
+            // a path is the whole trajectory so far: the last one counts
+            stamped.clear();
+        }
+        stamped.extend(poses.into_iter().map(|p| (at, p)));
+        index += 1;
+    }
+    if stamped.is_empty() {
+        return Err(MotionError::Bag(BagProblem::NoMessages {
+            topic: name.clone(),
+        }));
+    }
+    let problem = |(index, log_time): (usize, u64), problem: String| {
+        MotionError::Bag(BagProblem::Message {
+            topic: name.clone(),
+            index,
+            log_time,
+            message_type: kind.name().into(),
+            problem,
+        })
+    };
+    let mut poses = Vec::with_capacity(stamped.len());
+    let mut times = Vec::with_capacity(stamped.len());
+    let mut renormalised = None;
+    for (k, (at, (stamp, t, q))) in stamped.into_iter().enumerate() {
+        let ns = stamp.nanoseconds().ok_or_else(|| {
+            problem(
+                at,
+                format!(
+                    "its header.stamp has nanosec {}, which must be below 1000000000",
+                    stamp.nanosec
+                ),
+            )
+        })?;
+        let pose = Pose::try_from_xyzw(q, t).map_err(|p| problem(at, p.to_string()))?;
+        Renormalised::note(
+            &mut renormalised,
+            k,
+            q.iter().map(|v| v * v).sum::<f64>().sqrt(),
+        );
+        poses.push(pose);
+        times.push(ns);
+    }
+    Ok(Trajectory {
+        poses,
+        timestamps: Some(Timestamps::from_nanoseconds(times)),
+        format: InputFormat::Mcap,
+        lines: Vec::new(),
+        renormalised,
+    })
+}
+
+/// How MCAP files are written.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct McapOptions {
+    /// The topic, [`DEFAULT_TOPIC`] by default.
+    pub topic: String,
+    /// Every message's `header.frame_id`, [`DEFAULT_FRAME_ID`] by default.
+    pub frame_id: String,
+}
+
+impl Default for McapOptions {
+    fn default() -> Self {
+        Self {
+            topic: DEFAULT_TOPIC.into(),
+            frame_id: DEFAULT_FRAME_ID.into(),
+        }
+    }
+}
+
+fn write_error(e: McapError) -> MotionError {
+    match e {
+        McapError::Io(e) => MotionError::Io(e),
+        e => MotionError::Io(std::io::Error::other(e.to_string())),
+    }
+}
+
+/// Writes poses as an MCAP file: one `geometry_msgs/msg/PoseStamped` per pose on
+/// `options.topic`, `ros2msg` schema, `cdr` encoding; the stamps (and log times) are
+/// the timestamps, exact to the nanosecond (seconds are converted exactly from their
+/// text), or the pose index in seconds when there are none.
+///
+/// # Errors
+/// [`MotionError::TimestampCount`] unless there is one timestamp per pose,
+/// [`MotionError::InvalidTime`] for times in seconds that are not nanoseconds,
+/// [`BagProblem::StampOutOfRange`] for a time before 1970 or beyond `int32` seconds
+/// (what both a `builtin_interfaces/msg/Time` and an MCAP log time hold),
+/// [`MotionError::Io`] when writing fails.
+pub fn write_mcap<W: Write + ?Sized>(
+    poses: &[Pose],
+    timestamps: Option<&Timestamps>,
+    options: &McapOptions,
+    out: &mut W,
+) -> Result<(), MotionError> {
+    let nanoseconds: Vec<i64> = match timestamps {
+        Some(t) if t.len() != poses.len() => {
+            return Err(MotionError::TimestampCount {
+                found: t.len(),
+                poses: poses.len(),
+            });
+        }
+        Some(t) => t
+            .to_unit(motion_core::time::TimeUnit::Nanoseconds)?
+            .nanoseconds()
+            .unwrap_or_default()
+            .to_vec(),
+        None => (0..poses.len() as i64).map(|k| k * 1_000_000_000).collect(),
+    };
+    let mut writer = mcap::WriteOptions::new()
+        .profile("ros2")
+        .library(concat!("rational-motion ", env!("CARGO_PKG_VERSION")))
+        .create(Cursor::new(Vec::new()))
+        .map_err(write_error)?;
+    let schema = writer
+        .add_schema(
+            MessageType::PoseStamped.name(),
+            "ros2msg",
+            schema::pose_stamped().as_bytes(),
+        )
+        .map_err(write_error)?;
+    let channel = writer
+        .add_channel(schema, &options.topic, "cdr", &BTreeMap::new())
+        .map_err(write_error)?;
+    for (k, (pose, &ns)) in poses.iter().zip(&nanoseconds).enumerate() {
+        let stamp =
+            msg::Stamp::from_nanoseconds(ns)
+                .filter(|_| ns >= 0)
+                .ok_or(MotionError::Bag(BagProblem::StampOutOfRange {
+                    index: k,
+                    nanoseconds: ns,
+                }))?;
+        let (t, q) = (pose.translation(), pose.rotation_xyzw());
+        let message = msg::PoseStamped {
+            header: msg::Header {
+                stamp,
+                frame_id: options.frame_id.clone(),
+            },
+            pose: msg::Pose {
+                position: msg::Vector3 {
+                    x: t.x,
+                    y: t.y,
+                    z: t.z,
+                },
+                orientation: msg::Quaternion {
+                    x: q[0],
+                    y: q[1],
+                    z: q[2],
+                    w: q[3],
+                },
+            },
+        };
+        let data = msg::encode(&message).map_err(|e| MotionError::Io(std::io::Error::other(e)))?;
+        let header = mcap::records::MessageHeader {
+            channel_id: channel,
+            sequence: k as u32,
+            log_time: ns as u64,
+            publish_time: ns as u64,
+        };
+        writer
+            .write_to_known_channel(&header, &data)
+            .map_err(write_error)?;
+    }
+    writer.finish().map_err(write_error)?;
+    out.write_all(&writer.into_inner().into_inner())?;
+    Ok(())
+}
