@@ -6,8 +6,8 @@ use clap::{Args, Parser, Subcommand};
 use motion_args::{
     ControlDesignArgs, CurveArgs, FitDesignArgs, InputFormatArgs, ToleranceArgs, UpArgs, choice,
 };
-use motion_core::DEFAULT_RESOLUTION;
 use motion_core::imu::ImuNoise;
+use motion_core::{DEFAULT_RESOLUTION, InputFormat};
 use motion_io::{Axes, DEFAULT_DURATION, OutputFormat};
 
 const EXAMPLES: &str = "\
@@ -67,7 +67,17 @@ Examples:
 const INFO_EXAMPLES: &str = "\
 Examples:
   motion-cli info assets/poses.txt
-  motion-cli info --input-format kitti 00.txt";
+  motion-cli info --input-format kitti 00.txt
+  motion-cli info run.mcap                      every topic: type, messages, which carry poses
+  motion-cli info --topic /vrpn/pose run.mcap   that topic's trajectory";
+
+const CONVERT_EXAMPLES: &str = "\
+Examples:
+  # a bag's poses as TUM for evo, stamps exact to the nanosecond
+  motion-cli convert --topic /vrpn/pose -o groundtruth.tum run.mcap
+
+  # a EuRoC ground truth as an MCAP bag of PoseStamped on /motion
+  motion-cli convert -o groundtruth.mcap data.csv";
 
 /// Design rational B-spline rigid-body motions from poses; write them as 4x4 matrices.
 #[derive(Debug, Parser)]
@@ -100,9 +110,13 @@ pub enum Command {
     /// as EuRoC's imu0/data.csv.
     #[command(after_help = IMU_EXAMPLES)]
     Imu(ImuArgs),
-    /// Show what a pose file holds: format, pose count, radius, chord lengths.
+    /// Show what a pose file holds: format, pose count, radius, chord lengths; for a bag,
+    /// every topic with its type and message count.
     #[command(after_help = INFO_EXAMPLES)]
     Info(InfoArgs),
+    /// Write the poses of any input in another pose format, exactly and without fitting.
+    #[command(after_help = CONVERT_EXAMPLES)]
+    Convert(ConvertArgs),
     /// Print a shell completion script.
     #[command(
         after_help = "Example:\n  motion-cli completions bash > /etc/bash_completion.d/motion-cli"
@@ -116,11 +130,16 @@ pub enum Command {
 /// Where the poses come from.
 #[derive(Debug, Args)]
 pub struct InputArgs {
-    /// Pose file: seed, TUM, EuRoC, KITTI or JSON (detected); - reads standard input.
+    /// Pose file: seed, TUM, EuRoC, KITTI, JSON or an MCAP bag (detected); - reads
+    /// standard input.
     #[arg(value_name = "FILE")]
     pub file: PathBuf,
     #[command(flatten)]
     pub format: InputFormatArgs,
+    /// Bags: read the poses of topic NAME (PoseStamped, PoseWithCovarianceStamped,
+    /// TransformStamped, Odometry or Path) [default: the bag's only topic of poses].
+    #[arg(long, value_name = "NAME")]
+    pub topic: Option<String>,
 }
 
 /// What to write, and where.
@@ -290,6 +309,26 @@ pub struct InfoArgs {
     /// Hyperspherical radius for the chord lengths [default: the automatic one].
     #[arg(long, value_name = "R", allow_negative_numbers = true)]
     pub radius: Option<f64>,
+}
+
+/// `motion-cli convert`.
+#[derive(Debug, Args)]
+pub struct ConvertArgs {
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// Output format [default: from the -o file's extension: .tum, .csv (EuRoC), .json,
+    /// .mcap; else tum].
+    #[arg(long, value_name = "FORMAT", value_parser = choice::<InputFormat>())]
+    pub format: Option<InputFormat>,
+    /// Write to FILE (atomically) instead of standard output.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// MCAP output: the topic of the poses.
+    #[arg(long, value_name = "NAME", default_value = motion_io::bag::DEFAULT_TOPIC)]
+    pub output_topic: String,
+    /// MCAP output: every message's header.frame_id.
+    #[arg(long, value_name = "ID", default_value = motion_io::bag::DEFAULT_FRAME_ID)]
+    pub frame_id: String,
 }
 
 /// Knot values to insert (a newtype: clap treats `Vec` as repeated values).

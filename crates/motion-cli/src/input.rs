@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, anyhow};
 use motion_core::MotionError;
-use motion_io::{SavedMotion, Trajectory, read_motion, read_poses};
+use motion_io::{ReadOptions, SavedMotion, Trajectory, read_motion, read_poses_with};
 
 use crate::cli::InputArgs;
 
@@ -41,8 +41,11 @@ impl Input {
     /// quaternions.
     pub fn read(args: &InputArgs) -> anyhow::Result<Self> {
         let (name, path, reader) = open(&args.file, "a pose file")?;
-        let trajectory = read_poses(reader, args.format.input_format)
-            .map_err(|e| anyhow!(locate(&e, &name, None)))?;
+        let options = ReadOptions::new()
+            .format(args.format.input_format)
+            .topic(args.topic.clone());
+        let trajectory =
+            read_poses_with(reader, &options).map_err(|e| anyhow!(locate(&e, &name, None)))?;
         if let Some(r) = trajectory.renormalised {
             let line = trajectory
                 .line_of(r.worst_pose)

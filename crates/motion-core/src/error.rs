@@ -683,6 +683,12 @@ pub enum BagProblem {
         /// The topic.
         topic: String,
     },
+    /// A topic was chosen for a file that has none.
+    #[error("--topic {topic} chooses a topic of a bag, but this is not an MCAP file")]
+    TopicOfText {
+        /// The topic asked for.
+        topic: String,
+    },
     /// A time that a ROS 2 stamp (`int32` seconds, not before 1970 for MCAP log times)
     /// cannot hold.
     #[error(

@@ -66,7 +66,7 @@ pub use imu_csv::{IMU_HEADER, write_imu};
 pub use instants::SampleTimes;
 pub use motion_core::InputFormat;
 pub use motion_core::time::{Time, TimeProblem, TimeSpan, TimeUnit, Timestamps};
-pub use parse::{parse_poses, read_poses, read_times};
+pub use parse::{ReadOptions, parse_poses, read_poses, read_poses_with, read_times};
 pub use saved::{MOTION_FILE_VERSION, SavedMotion, parse_motion, read_motion};
 pub use up::UpAxis;
 pub use write::{

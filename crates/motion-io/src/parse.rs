@@ -71,9 +71,53 @@ pub fn parse_poses(bytes: &[u8], format: Option<InputFormat>) -> Result<Trajecto
 /// that is not text, [`MotionError::Io`] when reading fails, [`MotionError::Bag`] for
 /// an MCAP file that cannot be read as poses (as [`read_mcap`](crate::read_mcap)).
 pub fn read_poses<R: Read>(
-    mut reader: R,
+    reader: R,
     format: Option<InputFormat>,
 ) -> Result<Trajectory, MotionError> {
+    read_poses_with(reader, &ReadOptions::new().format(format))
+}
+
+/// How [`read_poses_with`] reads: the format (detected when `None`) and, for bags,
+/// the topic (the only topic of poses when `None`).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct ReadOptions {
+    /// The format, detected from the content when `None`.
+    pub format: Option<InputFormat>,
+    /// A bag's topic to read, its only topic of poses when `None`.
+    pub topic: Option<String>,
+}
+
+impl ReadOptions {
+    /// Everything detected.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// With the format forced (or detected, for `None`).
+    pub fn format(mut self, format: Option<InputFormat>) -> Self {
+        self.format = format;
+        self
+    }
+
+    /// With a bag's topic chosen (or the only one, for `None`).
+    pub fn topic(mut self, topic: Option<String>) -> Self {
+        self.topic = topic;
+        self
+    }
+}
+
+/// [`read_poses`] with a bag's topic: `options.topic` is the topic of an MCAP file to
+/// read ([`read_mcap`](crate::read_mcap)).
+///
+/// # Errors
+/// As [`read_poses`]; [`BagProblem::TopicOfText`](motion_core::BagProblem::TopicOfText)
+/// for a topic given with a text file.
+pub fn read_poses_with<R: Read>(
+    mut reader: R,
+    options: &ReadOptions,
+) -> Result<Trajectory, MotionError> {
+    let format = options.format;
     let mut parser = Parser::new(format);
     let mut buf: Vec<u8> = Vec::new();
     // the block being read while `buf` is parsed; the two swap, so their pages are
@@ -83,7 +127,12 @@ pub fn read_poses<R: Read>(
     if wants_mcap(format, &buf) {
         // binary, read whole: its summary is at the end
         reader.read_to_end(&mut buf)?;
-        return crate::bag::read_mcap(&buf, None);
+        return crate::bag::read_mcap(&buf, options.topic.as_deref());
+    }
+    if let Some(topic) = &options.topic {
+        return Err(MotionError::Bag(motion_core::BagProblem::TopicOfText {
+            topic: topic.clone(),
+        }));
     }
     if wants_json(format, &buf) {
         reader.read_to_end(&mut buf)?;

@@ -1,7 +1,13 @@
 //! `motion-cli info`: what a file holds, to check it before fitting.
 
 use std::fmt::Write as _;
-use std::io::Write;
+use std::fs::File;
+use std::io::{Read, Write};
+
+use anyhow::{Context, anyhow};
+use motion_core::InputFormat;
+use motion_io::bag::is_mcap;
+use motion_io::{Topic, mcap_topics};
 
 use motion_core::design::{chord_lengths, max_degree};
 use motion_core::space::{alignment_flips, auto_radius, check_radius};
@@ -13,18 +19,93 @@ use crate::input::{Input, locate};
 /// Steps listed one by one up to this many poses.
 const LIST_STEPS: usize = 20;
 
+/// The topics of a bag file, `None` for any other input (standard input included).
+fn bag_topics(args: &InfoArgs) -> anyhow::Result<Option<Vec<Topic>>> {
+    let file = &args.input.file;
+    let forced = args.input.format.input_format;
+    if file.as_os_str() == "-" || forced.is_some_and(|f| f != InputFormat::Mcap) || !file.is_file()
+    {
+        return Ok(None);
+    }
+    let name = file.display().to_string();
+    let mut head = [0; 8];
+    let mut f = File::open(file).with_context(|| format!("cannot read {name}"))?;
+    let n = f
+        .read(&mut head)
+        .with_context(|| format!("cannot read {name}"))?;
+    if forced.is_none() && !is_mcap(&head[..n]) {
+        return Ok(None);
+    }
+    let bytes = std::fs::read(file).with_context(|| format!("cannot read {name}"))?;
+    let topics = mcap_topics(&bytes).map_err(|e| anyhow!(locate(&e, &name, None)))?;
+    Ok(Some(topics))
+}
+
+/// The table of a bag's topics.
+fn write_topics(s: &mut String, name: &str, topics: &[Topic]) -> std::fmt::Result {
+    writeln!(s, "file          {name}")?;
+    writeln!(s, "format        mcap")?;
+    writeln!(s, "topics        {}", topics.len())?;
+    let width = topics.iter().map(|t| t.name.len()).max().unwrap_or(0);
+    let type_width = topics
+        .iter()
+        .map(|t| t.message_type.len())
+        .max()
+        .unwrap_or(0);
+    for t in topics {
+        writeln!(
+            s,
+            "  {:<width$}  {:<type_width$}  {:>8} message{}{}",
+            t.name,
+            t.message_type,
+            t.messages,
+            if t.messages == 1 { " " } else { "s" },
+            if t.poses.is_some() { "  poses" } else { "" }
+        )?;
+    }
+    Ok(())
+}
+
 pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
+    let mut s = String::new();
+    let mut topic = args.input.topic.clone();
+    if let Some(topics) = bag_topics(args)? {
+        let name = args.input.file.display().to_string();
+        write_topics(&mut s, &name, &topics)?;
+        let candidates = topics.iter().filter(|t| t.poses.is_some()).count();
+        if args.input.topic.is_none() && candidates != 1 {
+            writeln!(
+                s,
+                "{}",
+                if candidates == 0 {
+                    "no topic carries poses"
+                } else {
+                    "choose a topic of poses with --topic to describe its trajectory"
+                }
+            )?;
+            return print(&s);
+        }
+        if topic.is_none() {
+            topic = topics
+                .iter()
+                .find(|t| t.poses.is_some())
+                .map(|t| t.name.clone());
+        }
+        writeln!(s)?;
+    }
     let input = Input::read(&args.input)?;
     let t = &input.trajectory;
     let poses = &t.poses;
     let count = poses.len();
-    let mut s = String::new();
     let lines = match (t.line_of(0), t.line_of(count - 1)) {
         (Some(a), Some(b)) => format!(" (lines {a} to {b})"),
         _ => String::new(),
     };
     writeln!(s, "file          {}", input.name)?;
     writeln!(s, "format        {}", t.format)?;
+    if let Some(topic) = &topic {
+        writeln!(s, "topic         {topic}")?;
+    }
     writeln!(s, "poses         {count}{lines}")?;
     match &t.timestamps {
         Some(tau) if count > 1 => {
@@ -120,6 +201,10 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
         None => writeln!(s, "unit norm     all quaternions unit to 1e-6")?,
     }
     writeln!(s, "max degree    {}", max_degree(count))?;
+    print(&s)
+}
+
+fn print(s: &str) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
     out.write_all(s.as_bytes())?;
     out.flush()?;

@@ -1,6 +1,7 @@
 //! One module per command.
 
 mod bspline;
+mod convert;
 mod fit;
 mod imu;
 mod info;
@@ -33,6 +34,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Refine(args) => refine::run(&args),
         Command::Imu(args) => imu::run(&args),
         Command::Info(args) => info::run(&args),
+        Command::Convert(args) => convert::run(&args),
         Command::Completions { shell } => {
             // generated into memory: clap_complete panics on a closed pipe
             let mut script = Vec::new();
