@@ -11,7 +11,8 @@ use motion_core::design::{
 };
 use motion_core::{Method, Pose};
 use motion_io::{
-    Export, InputFormat, OutputFormat, Timestamps, parse_motion, parse_poses, write_motion,
+    Export, InputFormat, McapOptions, OutputFormat, Timestamps, mcap_topics, parse_motion,
+    parse_poses, read_mcap, write_mcap, write_motion,
 };
 
 /// Bytes into every parser, detected and forced.
@@ -19,6 +20,42 @@ pub fn parse(data: &[u8]) {
     let _ = parse_poses(data, None);
     for format in InputFormat::ALL {
         let _ = parse_poses(data, Some(format));
+    }
+}
+
+/// Bytes into the MCAP reader, every topic of them. Poses it accepts must write back
+/// as MCAP that reads to the same stamps, to the nanosecond.
+///
+/// # Panics
+/// When accepted poses, written back, do not read to the same stamps and poses: the
+/// finding the fuzzer is after.
+pub fn mcap(data: &[u8]) {
+    let _ = read_mcap(data, None);
+    let Ok(topics) = mcap_topics(data) else {
+        return;
+    };
+    for topic in topics {
+        let Ok(read) = read_mcap(data, Some(&topic.name)) else {
+            continue;
+        };
+        let mut out = Vec::new();
+        // stamps before 1970 have no MCAP log time: an error, not a finding
+        if write_mcap(
+            &read.poses,
+            read.timestamps.as_ref(),
+            &McapOptions::default(),
+            &mut out,
+        )
+        .is_err()
+        {
+            continue;
+        }
+        let back = read_mcap(&out, None).expect("written MCAP reads back");
+        assert_eq!(back.timestamps, read.timestamps, "stamps changed");
+        assert_eq!(back.poses.len(), read.poses.len());
+        for (a, b) in back.poses.iter().zip(&read.poses) {
+            assert!(a.approx_eq(b, 1e-12), "a pose changed");
+        }
     }
 }
 

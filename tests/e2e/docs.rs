@@ -84,9 +84,10 @@ fn every_math_reference_resolves_to_a_section() {
     let sections = sections(&math);
     assert_eq!(
         sections,
-        (1..=14).collect(),
-        "docs/math.md has sections 1 to 14"
+        (1..=sections.len() as u32).collect(),
+        "docs/math.md numbers its sections 1 to N, none missing"
     );
+    assert!(sections.len() >= 15, "docs/math.md has lost sections");
     let mut found = Vec::new();
     let mut cite = |path: &Path, text: &str| {
         for (line, n) in citations(text) {

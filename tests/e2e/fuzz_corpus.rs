@@ -31,3 +31,8 @@ fn design_corpus_replays_without_panics() {
 fn motion_corpus_replays_without_panics() {
     replay("motion", fuzzing::motion);
 }
+
+#[test]
+fn mcap_corpus_replays_without_panics() {
+    replay("mcap", fuzzing::mcap);
+}

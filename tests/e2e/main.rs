@@ -1,5 +1,6 @@
 //! End-to-end tests: the built binaries run on real files.
 
+mod bags;
 mod commands;
 mod docs;
 mod errors;

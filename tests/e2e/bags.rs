@@ -1,0 +1,357 @@
+//! ROS bags end to end: `info`, `fit`, `convert` on MCAP files built here, and the
+//! seeds of the MCAP fuzz corpus (docs/math.md §15).
+
+use std::collections::BTreeMap;
+use std::io::Cursor;
+
+use motion_core::Pose;
+use motion_io::{McapOptions, Timestamps, read_mcap, write_mcap};
+use motion_tests::{motion_cli, root};
+
+use crate::Scratch;
+
+/// EuRoC ground truth with stamps beyond 2^53 ns, odd nanoseconds.
+const EUROC: &str = "#timestamp,px,py,pz,qw,qx,qy,qz
+1403636579758555392,1,2,3,1,0,0,0
+1403636579763555584,1.5,2,3,0.9238795325112867,0,0.3826834323650898,0
+1403636579768555777,2,2.5,3,0.7071067811865476,0,0.7071067811865476,0
+1403636579773555001,2.5,3,3.5,0.5,0,0.8660254037844386,0
+";
+
+fn stamps() -> Vec<i64> {
+    EUROC
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect()
+}
+
+fn poses(count: usize) -> Vec<Pose> {
+    (0..count)
+        .map(|k| {
+            let a = 0.2 * k as f64;
+            Pose::try_from_xyzw([0.0, 0.0, a.sin(), a.cos()], [k as f64, 1.0, -2.0]).unwrap()
+        })
+        .collect()
+}
+
+/// One topic of PoseStamped, written by our writer.
+fn single(topic: &str, poses: &[Pose], ns: &[i64]) -> Vec<u8> {
+    let options = McapOptions {
+        topic: topic.into(),
+        ..McapOptions::default()
+    };
+    let mut out = Vec::new();
+    write_mcap(
+        poses,
+        Some(&Timestamps::from_nanoseconds(ns.to_vec())),
+        &options,
+        &mut out,
+    )
+    .unwrap();
+    out
+}
+
+/// A bag of two pose topics (`/odom/pose` 4, `/vrpn/pose` 3 messages) and a string
+/// topic, the messages of our writer copied by the mcap crate's.
+fn two_topics() -> Vec<u8> {
+    let ns = stamps();
+    let a = single("/vrpn/pose", &poses(3), &ns[..3]);
+    let b = single("/odom/pose", &poses(4), &ns);
+    let mut w = mcap::Writer::new(Cursor::new(Vec::new())).unwrap();
+    let mut channels = BTreeMap::new();
+    for bag in [&a, &b] {
+        for m in mcap::MessageStream::new(bag).unwrap() {
+            let m = m.unwrap();
+            let schema = m.channel.schema.as_ref().unwrap();
+            let channel = *channels.entry(m.channel.topic.clone()).or_insert_with(|| {
+                let s = w
+                    .add_schema(&schema.name, &schema.encoding, &schema.data)
+                    .unwrap();
+                w.add_channel(s, &m.channel.topic, "cdr", &BTreeMap::new())
+                    .unwrap()
+            });
+            let header = mcap::records::MessageHeader {
+                channel_id: channel,
+                sequence: m.sequence,
+                log_time: m.log_time,
+                publish_time: m.publish_time,
+            };
+            w.write_to_known_channel(&header, &m.data).unwrap();
+        }
+    }
+    let s = w
+        .add_schema("std_msgs/msg/String", "ros2msg", b"string data\n")
+        .unwrap();
+    let c = w
+        .add_channel(s, "/chatter", "cdr", &BTreeMap::new())
+        .unwrap();
+    for k in 0..2 {
+        let header = mcap::records::MessageHeader {
+            channel_id: c,
+            sequence: k,
+            log_time: k as u64,
+            publish_time: k as u64,
+        };
+        w.write_to_known_channel(&header, &[0, 1, 0, 0, 1, 0, 0, 0, 0])
+            .unwrap();
+    }
+    w.finish().unwrap();
+    w.into_inner().into_inner()
+}
+
+#[test]
+fn info_lists_the_topics_then_describes_one() {
+    let s = Scratch::new();
+    s.file("run.mcap", two_topics());
+    let run = motion_cli(s.path(), &["info", "run.mcap"], b"");
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let lines: Vec<&str> = run.stdout.lines().collect();
+    assert_eq!(
+        lines,
+        [
+            "file          run.mcap",
+            "format        mcap",
+            "topics        3",
+            "  /chatter    std_msgs/msg/String                   2 messages",
+            "  /odom/pose  geometry_msgs/msg/PoseStamped         4 messages  poses",
+            "  /vrpn/pose  geometry_msgs/msg/PoseStamped         3 messages  poses",
+            "choose a topic of poses with --topic to describe its trajectory",
+        ]
+    );
+    let run = motion_cli(
+        s.path(),
+        &["info", "--topic", "/vrpn/pose", "run.mcap"],
+        b"",
+    );
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(
+        run.stdout
+            .contains("\ntopic         /vrpn/pose\nposes         3\n"),
+        "{}",
+        run.stdout
+    );
+    assert!(
+        run.stdout.contains(
+            "timestamps    1403636579758555392 to 1403636579768555777 ns (0.010000385 s)"
+        ),
+        "{}",
+        run.stdout
+    );
+}
+
+#[test]
+fn several_topics_of_poses_need_a_topic() {
+    let s = Scratch::new();
+    s.file("run.mcap", two_topics());
+    let run = motion_cli(s.path(), &["fit", "-o", "out.csv", "run.mcap"], b"");
+    assert_eq!(run.code, Some(1));
+    assert_eq!(
+        run.error_lines(),
+        [
+            "error: run.mcap: the bag has several topics of poses: choose one with --topic: \
+          /odom/pose (geometry_msgs/msg/PoseStamped), /vrpn/pose (geometry_msgs/msg/PoseStamped)"
+        ]
+    );
+    let run = motion_cli(
+        s.path(),
+        &["fit", "--topic", "/imu", "-o", "out.csv", "run.mcap"],
+        b"",
+    );
+    assert_eq!(run.code, Some(1));
+    assert!(
+        run.error_lines()[0]
+            .starts_with("error: run.mcap: the bag has no topic `/imu`: choose one of /odom/pose"),
+        "{}",
+        run.stderr
+    );
+    assert!(!s.join("out.csv").exists(), "nothing is written");
+}
+
+#[test]
+fn a_fit_on_a_bag_samples_at_its_exact_stamps() {
+    let s = Scratch::new();
+    s.file("run.mcap", two_topics());
+    let args = [
+        "fit",
+        "--topic",
+        "/odom/pose",
+        "--params",
+        "time",
+        "--degree",
+        "2",
+        "--format",
+        "tum",
+        "--resolution",
+        "3",
+        "run.mcap",
+    ];
+    let run = motion_cli(s.path(), &args, b"");
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let rows: Vec<&str> = run.stdout.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(rows.len(), 4);
+    // interpolation: the first and last frames are the poses, at their own stamps
+    for (row, stamp, x) in [
+        (rows[0], "1403636579.758555392", 0.0),
+        (rows[3], "1403636579.773555001", 3.0),
+    ] {
+        let fields: Vec<&str> = row.split(' ').collect();
+        assert_eq!(fields[0], stamp);
+        let t: Vec<f64> = fields[1..4].iter().map(|v| v.parse().unwrap()).collect();
+        assert!(
+            (t[0] - x).abs() < 1e-12 && (t[1] - 1.0).abs() < 1e-12 && t[2] == -2.0,
+            "{row}"
+        );
+    }
+}
+
+#[test]
+fn convert_is_exact_both_ways() {
+    let s = Scratch::new();
+    s.file("gt.csv", EUROC);
+    let run = motion_cli(s.path(), &["convert", "-o", "gt.mcap", "gt.csv"], b"");
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let bag = read_mcap(&std::fs::read(s.join("gt.mcap")).unwrap(), Some("/motion")).unwrap();
+    assert_eq!(bag.timestamps.unwrap().nanoseconds(), Some(&stamps()[..]));
+    // through MCAP and back, EuRoC is what EuRoC to EuRoC writes
+    let direct = motion_cli(s.path(), &["convert", "--format", "euroc", "gt.csv"], b"");
+    let back = motion_cli(s.path(), &["convert", "--format", "euroc", "gt.mcap"], b"");
+    assert_eq!(back.code, Some(0), "{}", back.stderr);
+    assert_eq!(back.stdout, direct.stdout);
+    assert!(
+        back.stdout.contains("\n1403636579773555001,2.5,3.0,3.5,"),
+        "{}",
+        back.stdout
+    );
+    // to TUM: the nanoseconds as decimal seconds, digit for digit
+    let tum = motion_cli(s.path(), &["convert", "-o", "gt.tum", "gt.mcap"], b"");
+    assert_eq!(tum.code, Some(0), "{}", tum.stderr);
+    let times: Vec<String> = s
+        .read("gt.tum")
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| l.split(' ').next().unwrap().to_string())
+        .collect();
+    assert_eq!(
+        times,
+        [
+            "1403636579.758555392",
+            "1403636579.763555584",
+            "1403636579.768555777",
+            "1403636579.773555001"
+        ]
+    );
+    // renamed topic and frame
+    let run = motion_cli(
+        s.path(),
+        &[
+            "convert",
+            "--output-topic",
+            "/gt",
+            "--frame-id",
+            "map",
+            "-o",
+            "gt2.mcap",
+            "gt.tum",
+        ],
+        b"",
+    );
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let bytes = std::fs::read(s.join("gt2.mcap")).unwrap();
+    let back = read_mcap(&bytes, Some("/gt")).unwrap();
+    assert_eq!(back.timestamps.unwrap().nanoseconds(), Some(&stamps()[..]));
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        // CDR: the string's length with its NUL, then the string
+        assert!(
+            m.unwrap().data.windows(8).any(|w| w == b"\x04\0\0\0map\0"),
+            "frame_id map"
+        );
+    }
+}
+
+#[test]
+fn damaged_bags_are_errors_and_nothing_is_written() {
+    let s = Scratch::new();
+    let good = single("/motion", &poses(3), &stamps()[..3]);
+    s.file("cut.mcap", &good[..good.len() / 2]);
+    let run = motion_cli(s.path(), &["convert", "-o", "out.tum", "cut.mcap"], b"");
+    assert_eq!(run.code, Some(1));
+    assert_eq!(
+        run.error_lines(),
+        [format!(
+            "error: cut.mcap: the MCAP file ends in the middle of a record at byte {}: it is truncated",
+            good.len() / 2
+        )]
+    );
+    let mut wrong = good.clone();
+    wrong[1] = b'N';
+    s.file("wrong.mcap", wrong);
+    let run = motion_cli(
+        s.path(),
+        &["info", "--input-format", "mcap", "wrong.mcap"],
+        b"",
+    );
+    assert_eq!(run.code, Some(1));
+    assert_eq!(
+        run.error_lines(),
+        [
+            "error: wrong.mcap: byte 0: not an MCAP file (it does not start with the MCAP magic `\\x89MCAP0\\r\\n`)"
+        ]
+    );
+    let run = motion_cli(
+        s.path(),
+        &["fit", "--topic", "/motion", "-o", "out.tum", "poses.txt"],
+        b"",
+    );
+    assert_eq!(run.code, Some(1));
+    assert_eq!(
+        run.error_lines(),
+        [
+            "error: poses.txt: --topic /motion chooses a topic of a bag, but this is not an MCAP file"
+        ]
+    );
+    assert!(!s.join("out.tum").exists(), "nothing is written");
+}
+
+/// The seeds of `fuzz/corpus/mcap/`: a valid bag, one cut short, one whose magic is
+/// wrong, one whose chunk is damaged.
+fn seeds() -> Vec<(&'static str, Vec<u8>)> {
+    let good = single("/motion", &poses(3), &stamps()[..3]);
+    let mut magic = good.clone();
+    magic[3] = b'X';
+    // a byte inside the one (compressed) chunk: it no longer decompresses to its CRC
+    let mut crc = good.clone();
+    crc[good.len() / 3] ^= 0x10;
+    vec![
+        ("seed-cut.mcap", good[..good.len() * 2 / 3].to_vec()),
+        ("seed-magic.mcap", magic),
+        ("seed-crc.mcap", crc),
+        ("seed-good.mcap", good),
+    ]
+}
+
+/// The committed seeds read as the generated ones do (`MOTION_WRITE_MCAP_SEEDS=1`
+/// writes them again).
+#[test]
+fn mcap_corpus_seeds_read_as_generated() {
+    let dir = root().join("fuzz/corpus/mcap");
+    for (name, bytes) in seeds() {
+        let path = dir.join(name);
+        if std::env::var_os("MOTION_WRITE_MCAP_SEEDS").is_some() {
+            std::fs::create_dir_all(&dir).unwrap();
+            std::fs::write(&path, &bytes).unwrap();
+        }
+        let committed = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let (a, b) = (read_mcap(&committed, None), read_mcap(&bytes, None));
+        match (&a, &b) {
+            (Ok(a), Ok(b)) => assert_eq!(a, b, "{name}"),
+            (Err(a), Err(b)) => assert_eq!(
+                std::mem::discriminant(a),
+                std::mem::discriminant(b),
+                "{name}: {a} / {b}"
+            ),
+            _ => panic!("{name}: {a:?} / {b:?}"),
+        }
+        assert_eq!(b.is_ok(), name == "seed-good.mcap", "{name}: {b:?}");
+    }
+}
