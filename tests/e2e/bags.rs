@@ -355,3 +355,45 @@ fn mcap_corpus_seeds_read_as_generated() {
         assert_eq!(b.is_ok(), name == "seed-good.mcap", "{name}: {b:?}");
     }
 }
+
+#[test]
+fn a_ros2_bag_directory_reads_as_one_bag() {
+    let s = Scratch::new();
+    let ns = stamps();
+    let all = poses(4);
+    std::fs::create_dir(s.join("run")).unwrap();
+    s.file("run/run_0.mcap", single("/motion", &all[..2], &ns[..2]));
+    s.file("run/run_1.mcap", single("/motion", &all[2..], &ns[2..]));
+    s.file(
+        "run/metadata.yaml",
+        "rosbag2_bagfile_information:\n  version: 9\n  storage_identifier: mcap\n  \
+         relative_file_paths:\n  - run_0.mcap\n  - run_1.mcap\n",
+    );
+    let run = motion_cli(s.path(), &["info", "run"], b"");
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(
+        run.stdout
+            .contains("  /motion  geometry_msgs/msg/PoseStamped         4 messages  poses\n"),
+        "{}",
+        run.stdout
+    );
+    let run = motion_cli(s.path(), &["convert", "--format", "euroc", "run"], b"");
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let got: Vec<i64> = run
+        .stdout
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(got, ns);
+    std::fs::remove_file(s.join("run/run_1.mcap")).unwrap();
+    let run = motion_cli(s.path(), &["convert", "-o", "out.tum", "run"], b"");
+    assert_eq!(run.code, Some(1));
+    assert!(
+        run.error_lines()[0].starts_with("error: run: "),
+        "{}",
+        run.stderr
+    );
+    assert!(run.stderr.contains("run_1.mcap"), "{}", run.stderr);
+    assert!(!s.join("out.tum").exists());
+}

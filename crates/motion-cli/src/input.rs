@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, anyhow};
 use motion_core::MotionError;
-use motion_io::{ReadOptions, SavedMotion, Trajectory, read_motion, read_poses_with};
+use motion_io::{ReadOptions, SavedMotion, Trajectory, read_motion, read_path, read_poses_with};
 
 use crate::cli::InputArgs;
 
@@ -40,12 +40,24 @@ impl Input {
     /// Reads `args.file` (or standard input for `-`) and warns about renormalised
     /// quaternions.
     pub fn read(args: &InputArgs) -> anyhow::Result<Self> {
-        let (name, path, reader) = open(&args.file, "a pose file")?;
         let options = ReadOptions::new()
             .format(args.format.input_format)
             .topic(args.topic.clone());
-        let trajectory =
-            read_poses_with(reader, &options).map_err(|e| anyhow!(locate(&e, &name, None)))?;
+        let (name, path, trajectory) = if args.file.join("metadata.yaml").is_file() {
+            // a ROS 2 bag directory
+            let name = args.file.display().to_string();
+            let trajectory =
+                read_path(&args.file, &options).map_err(|e| anyhow!(locate(&e, &name, None)))?;
+            (name, Some(args.file.clone()), trajectory)
+        } else {
+            let (name, path, reader) = open(
+                &args.file,
+                "a pose file, or a ROS 2 bag directory with its metadata.yaml",
+            )?;
+            let trajectory =
+                read_poses_with(reader, &options).map_err(|e| anyhow!(locate(&e, &name, None)))?;
+            (name, path, trajectory)
+        };
         if let Some(r) = trajectory.renormalised {
             let line = trajectory
                 .line_of(r.worst_pose)

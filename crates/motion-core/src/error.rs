@@ -700,6 +700,14 @@ pub enum BagProblem {
         /// Its time in nanoseconds.
         nanoseconds: i64,
     },
+    /// A file of a ROS 2 bag directory cannot be read.
+    #[error("{file}: {problem}")]
+    InFile {
+        /// The bag file.
+        file: String,
+        /// What is wrong in it.
+        problem: Box<BagProblem>,
+    },
     /// A ROS 2 bag directory whose `metadata.yaml` cannot be used.
     #[error("{path}: {problem}")]
     Metadata {

@@ -57,7 +57,7 @@ mod saved;
 mod up;
 mod write;
 
-pub use bag::{McapOptions, Topic, mcap_topics, read_mcap, write_mcap};
+pub use bag::{McapOptions, Topic, mcap_topics, path_topics, read_mcap, read_path, write_mcap};
 pub use gltf::{
     AXIS_COLOURS, AnimatedBody, AnimationKeys, DEFAULT_DURATION, GltfContainer, GltfScene,
     MAX_KEYS, Markers, write_gltf,

@@ -99,7 +99,7 @@ impl Trajectory {
     }
 
     /// The format the poses were read in (`"seed"`, `"tum"`, `"euroc"`, `"kitti"`,
-    /// `"json"`; `"json"` for poses built in Python).
+    /// `"json"`, `"mcap"`; `"json"` for poses built in Python).
     #[getter]
     fn format(&self) -> &'static str {
         self.inner.format.name()
@@ -112,8 +112,9 @@ impl Trajectory {
     }
 }
 
-/// Reads a pose file: seed, TUM, EuRoC, KITTI or JSON, detected unless `format` names
-/// one (the CLI's `--input-format`).
+/// Reads a pose file: seed, TUM, EuRoC, KITTI, JSON or MCAP, detected unless `format`
+/// names one (the CLI's `--input-format`), or a ROS 2 bag directory; `topic` chooses a
+/// bag's topic (the CLI's `--topic`; default: its only topic of poses).
 ///
 /// >>> import rational_motion as rm
 /// >>> t = rm.read_poses("assets/poses.txt")  # doctest: +SKIP
@@ -122,16 +123,26 @@ impl Trajectory {
 ///
 /// Raises `MotionError` with `file:line:column` for a bad value.
 #[pyfunction]
-#[pyo3(signature = (path, format=None))]
-pub fn read_poses(py: Python<'_>, path: PathBuf, format: Option<&str>) -> PyResult<Trajectory> {
+#[pyo3(signature = (path, format=None, *, topic=None))]
+pub fn read_poses(
+    py: Python<'_>,
+    path: PathBuf,
+    format: Option<&str>,
+    topic: Option<String>,
+) -> PyResult<Trajectory> {
     let format = format
         .map(|f| f.parse::<InputFormat>().map_err(|e| at("format", e)))
         .transpose()?;
     let name = path.display().to_string();
-    let file = File::open(&path).map_err(|e| error(format!("{name}: cannot open: {e}")))?;
-    let inner = py
-        .detach(|| motion_io::read_poses(BufReader::new(file), format))
-        .map_err(|e| in_file(e, &name))?;
+    let options = motion_io::ReadOptions::new().format(format).topic(topic);
+    let inner = if path.join("metadata.yaml").is_file() {
+        // a ROS 2 bag directory
+        py.detach(|| motion_io::read_path(&path, &options))
+    } else {
+        let file = File::open(&path).map_err(|e| error(format!("{name}: cannot open: {e}")))?;
+        py.detach(|| motion_io::read_poses_with(BufReader::new(file), &options))
+    }
+    .map_err(|e| in_file(e, &name))?;
     Ok(Trajectory { inner })
 }
 

@@ -7,7 +7,7 @@ use std::io::{Read, Write};
 use anyhow::{Context, anyhow};
 use motion_core::InputFormat;
 use motion_io::bag::is_mcap;
-use motion_io::{Topic, mcap_topics};
+use motion_io::{Topic, mcap_topics, path_topics};
 
 use motion_core::design::{chord_lengths, max_degree};
 use motion_core::space::{alignment_flips, auto_radius, check_radius};
@@ -19,15 +19,21 @@ use crate::input::{Input, locate};
 /// Steps listed one by one up to this many poses.
 const LIST_STEPS: usize = 20;
 
-/// The topics of a bag file, `None` for any other input (standard input included).
+/// The topics of a bag (an MCAP file or a ROS 2 bag directory), `None` for any other
+/// input (standard input included).
 fn bag_topics(args: &InfoArgs) -> anyhow::Result<Option<Vec<Topic>>> {
     let file = &args.input.file;
     let forced = args.input.format.input_format;
+    let name = file.display().to_string();
+    let located = |e| anyhow!(locate(&e, &name, None));
+    if file.join("metadata.yaml").is_file() {
+        return path_topics(file).map_err(located);
+    }
     if file.as_os_str() == "-" || forced.is_some_and(|f| f != InputFormat::Mcap) || !file.is_file()
     {
         return Ok(None);
     }
-    let name = file.display().to_string();
+    // a look at the magic first: text files are read once, as poses
     let mut head = [0; 8];
     let mut f = File::open(file).with_context(|| format!("cannot read {name}"))?;
     let n = f
@@ -37,8 +43,7 @@ fn bag_topics(args: &InfoArgs) -> anyhow::Result<Option<Vec<Topic>>> {
         return Ok(None);
     }
     let bytes = std::fs::read(file).with_context(|| format!("cannot read {name}"))?;
-    let topics = mcap_topics(&bytes).map_err(|e| anyhow!(locate(&e, &name, None)))?;
-    Ok(Some(topics))
+    mcap_topics(&bytes).map(Some).map_err(located)
 }
 
 /// The table of a bag's topics.

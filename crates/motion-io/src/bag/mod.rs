@@ -8,6 +8,7 @@
 //! Each topic's `ros2msg` schema is checked against the message definition decoded,
 //! and a field that differs is named.
 
+mod dir;
 mod msg;
 mod schema;
 #[cfg(test)]
@@ -20,6 +21,7 @@ use mcap::read::Options;
 use mcap::{McapError, MessageStream};
 use motion_core::{BagProblem, InputFormat, MotionError, Pose};
 
+pub use dir::{path_topics, read_path};
 pub use msg::MessageType;
 
 use crate::{Renormalised, Timestamps, Trajectory};
@@ -209,74 +211,94 @@ pub fn read_mcap(bytes: &[u8], topic: Option<&str>) -> Result<Trajectory, Motion
     let channels = channels(bytes)?;
     let (channel, kind) = choose(&channels, topic)?;
     check(channel, kind)?;
-    let name = &channel.topic.name;
-    let mut stamped = Vec::new();
-    let mut index = 0;
-    for message in stream(bytes)? {
-        let message = message.map_err(|e| container(e, bytes.len()))?;
-        if &message.channel.topic != name {
-            continue;
+    let mut poses = TopicPoses::new(&channel.topic.name, kind);
+    poses.read(bytes)?;
+    poses.into_trajectory()
+}
+
+/// The poses of one topic as its messages hold them, gathered over one or more files.
+struct TopicPoses<'a> {
+    topic: &'a str,
+    kind: MessageType,
+    /// Each pose with the index and log time of its message.
+    stamped: Vec<((usize, u64), msg::StampedPose)>,
+    /// Messages so far.
+    index: usize,
+}
+
+impl<'a> TopicPoses<'a> {
+    fn new(topic: &'a str, kind: MessageType) -> Self {
+        Self {
+            topic,
+            kind,
+            stamped: Vec::new(),
+            index: 0,
         }
-        let poses = msg::decode(kind, &message.data).map_err(|problem| {
-            MotionError::Bag(BagProblem::Message {
-                topic: name.clone(),
-                index,
-                log_time: message.log_time,
-                message_type: kind.name().into(),
-                problem,
-            })
-        })?;
-        let at = (index, message.log_time);
-        if kind == MessageType::Path {
-            // a path is the whole trajectory so far: the last one counts
-            stamped.clear();
-        }
-        stamped.extend(poses.into_iter().map(|p| (at, p)));
-        index += 1;
     }
-    if stamped.is_empty() {
-        return Err(MotionError::Bag(BagProblem::NoMessages {
-            topic: name.clone(),
-        }));
-    }
-    let problem = |(index, log_time): (usize, u64), problem: String| {
+
+    fn problem(&self, (index, log_time): (usize, u64), problem: String) -> MotionError {
         MotionError::Bag(BagProblem::Message {
-            topic: name.clone(),
+            topic: self.topic.into(),
             index,
             log_time,
-            message_type: kind.name().into(),
+            message_type: self.kind.name().into(),
             problem,
         })
-    };
-    let mut poses = Vec::with_capacity(stamped.len());
-    let mut times = Vec::with_capacity(stamped.len());
-    let mut renormalised = None;
-    for (k, (at, (stamp, t, q))) in stamped.into_iter().enumerate() {
-        let ns = stamp.nanoseconds().ok_or_else(|| {
-            problem(
-                at,
-                format!(
+    }
+
+    /// Decodes the topic's messages in `bytes`, an MCAP file.
+    fn read(&mut self, bytes: &[u8]) -> Result<(), MotionError> {
+        for message in stream(bytes)? {
+            let message = message.map_err(|e| container(e, bytes.len()))?;
+            if message.channel.topic != self.topic {
+                continue;
+            }
+            let at = (self.index, message.log_time);
+            let poses = msg::decode(self.kind, &message.data).map_err(|p| self.problem(at, p))?;
+            if self.kind == MessageType::Path {
+                // a path is the whole trajectory so far: the last one counts
+                self.stamped.clear();
+            }
+            self.stamped.extend(poses.into_iter().map(|p| (at, p)));
+            self.index += 1;
+        }
+        Ok(())
+    }
+
+    fn into_trajectory(self) -> Result<Trajectory, MotionError> {
+        if self.stamped.is_empty() {
+            return Err(MotionError::Bag(BagProblem::NoMessages {
+                topic: self.topic.into(),
+            }));
+        }
+        let mut poses = Vec::with_capacity(self.stamped.len());
+        let mut times = Vec::with_capacity(self.stamped.len());
+        let mut renormalised = None;
+        for (k, &(at, (stamp, t, q))) in self.stamped.iter().enumerate() {
+            let ns = stamp.nanoseconds().ok_or_else(|| {
+                let why = format!(
                     "its header.stamp has nanosec {}, which must be below 1000000000",
                     stamp.nanosec
-                ),
-            )
-        })?;
-        let pose = Pose::try_from_xyzw(q, t).map_err(|p| problem(at, p.to_string()))?;
-        Renormalised::note(
-            &mut renormalised,
-            k,
-            q.iter().map(|v| v * v).sum::<f64>().sqrt(),
-        );
-        poses.push(pose);
-        times.push(ns);
+                );
+                self.problem(at, why)
+            })?;
+            let pose = Pose::try_from_xyzw(q, t).map_err(|p| self.problem(at, p.to_string()))?;
+            Renormalised::note(
+                &mut renormalised,
+                k,
+                q.iter().map(|v| v * v).sum::<f64>().sqrt(),
+            );
+            poses.push(pose);
+            times.push(ns);
+        }
+        Ok(Trajectory {
+            poses,
+            timestamps: Some(Timestamps::from_nanoseconds(times)),
+            format: InputFormat::Mcap,
+            lines: Vec::new(),
+            renormalised,
+        })
     }
-    Ok(Trajectory {
-        poses,
-        timestamps: Some(Timestamps::from_nanoseconds(times)),
-        format: InputFormat::Mcap,
-        lines: Vec::new(),
-        renormalised,
-    })
 }
 
 /// How MCAP files are written.

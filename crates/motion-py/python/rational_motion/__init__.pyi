@@ -39,9 +39,12 @@ class Trajectory:
         """The poses as 4x4 matrices, (N, 4, 4)."""
 
 def read_poses(
-    path: _Path, format: Optional[Literal["seed", "tum", "euroc", "kitti", "json"]] = None
+    path: _Path,
+    format: Optional[Literal["seed", "tum", "euroc", "kitti", "json", "mcap"]] = None,
+    *,
+    topic: Optional[str] = None,
 ) -> Trajectory:
-    """Reads a pose file (format detected unless given)."""
+    """Reads a pose file or a ROS 2 bag (format detected unless given; topic: a bag's)."""
 
 def write_poses(
     path: _Path,

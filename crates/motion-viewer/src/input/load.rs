@@ -7,7 +7,7 @@ use std::sync::mpsc::{self, Receiver, Sender};
 use std::thread;
 
 use motion_core::InputFormat;
-use motion_io::{Trajectory, parse_poses, read_poses};
+use motion_io::{ReadOptions, Trajectory, parse_poses, read_path, read_poses};
 
 use crate::app::state::Source;
 use crate::error::ViewerError;
@@ -28,6 +28,14 @@ pub fn load_path(path: &Path) -> Result<Trajectory, ViewerError> {
 /// its content is not poses (in `format`, when given).
 pub fn load_path_as(path: &Path, format: Option<InputFormat>) -> Result<Trajectory, ViewerError> {
     let name = || path.display().to_string();
+    if path.join("metadata.yaml").is_file() {
+        // a ROS 2 bag directory
+        let options = ReadOptions::new().format(format);
+        return read_path(path, &options).map_err(|error| ViewerError::Read {
+            name: name(),
+            error,
+        });
+    }
     let file = File::open(path).map_err(|error| ViewerError::Open {
         name: name(),
         error,
