@@ -397,3 +397,49 @@ fn a_ros2_bag_directory_reads_as_one_bag() {
     assert!(run.stderr.contains("run_1.mcap"), "{}", run.stderr);
     assert!(!s.join("out.tum").exists());
 }
+
+#[test]
+fn fit_frames_as_mcap_are_the_euroc_frames() {
+    let s = Scratch::new();
+    s.file("gt.csv", EUROC);
+    let fit = [
+        "fit",
+        "--params",
+        "time",
+        "--degree",
+        "2",
+        "--resolution",
+        "7",
+    ];
+    let euroc = motion_cli(
+        s.path(),
+        &[&fit[..], &["--format", "euroc", "gt.csv"]].concat(),
+        b"",
+    );
+    assert_eq!(euroc.code, Some(0), "{}", euroc.stderr);
+    let run = motion_cli(
+        s.path(),
+        &[&fit[..], &["-o", "fit.mcap", "gt.csv"]].concat(),
+        b"",
+    );
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let back = motion_cli(s.path(), &["convert", "--format", "euroc", "fit.mcap"], b"");
+    assert_eq!(back.code, Some(0), "{}", back.stderr);
+    assert_eq!(back.stdout.lines().count(), 9);
+    // stamps and translations exact; quaternions normalised when read, to the last bit
+    for (a, b) in back.stdout.lines().zip(euroc.stdout.lines()).skip(1) {
+        let (a, b): (Vec<&str>, Vec<&str>) = (a.split(',').collect(), b.split(',').collect());
+        assert_eq!(a[..4], b[..4]);
+        for (x, y) in a[4..].iter().zip(&b[4..]) {
+            let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
+            assert!((x - y).abs() <= 2e-16, "{a:?} / {b:?}");
+        }
+    }
+    let run = motion_cli(
+        s.path(),
+        &[&fit[..], &["--velocities", "-o", "v.mcap", "gt.csv"]].concat(),
+        b"",
+    );
+    assert_eq!(run.code, Some(1));
+    assert!(!s.join("v.mcap").exists());
+}

@@ -44,6 +44,9 @@ pub enum OutputFormat {
     /// EuRoC's header, then `timestamp,px,py,pz,qw,qx,qy,qz` per frame (integer
     /// nanoseconds, quaternion scalar first).
     Euroc,
+    /// An MCAP file (a ROS 2 bag): a `geometry_msgs/msg/PoseStamped` per frame on
+    /// `/motion`, stamped with the frame's time (docs/math.md §15).
+    Mcap,
 }
 
 /// The header of EuRoC files (docs/math.md §13).
@@ -51,11 +54,12 @@ pub const EUROC_HEADER: &str = "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R
 
 impl OutputFormat {
     /// All formats.
-    pub const ALL: [OutputFormat; 6] = [
+    pub const ALL: [OutputFormat; 7] = [
         Self::Csv,
         Self::Json,
         Self::Tum,
         Self::Euroc,
+        Self::Mcap,
         Self::Glb,
         Self::Gltf,
     ];
@@ -69,16 +73,17 @@ impl OutputFormat {
             Self::Euroc => "euroc",
             Self::Glb => "glb",
             Self::Gltf => "gltf",
+            Self::Mcap => "mcap",
         }
     }
 
     /// Whether the format is binary (not for a terminal).
     pub fn is_binary(self) -> bool {
-        self == Self::Glb
+        matches!(self, Self::Glb | Self::Mcap)
     }
 
     /// The format a file name's extension asks for: `.csv`, `.json`, `.tum`/`.txt`,
-    /// `.glb` or `.gltf` (EuRoC files are `.csv` too: they are asked for by name, never
+    /// `.mcap`, `.glb` or `.gltf` (EuRoC files are `.csv` too: they are asked for by name, never
     /// by extension).
     pub fn from_path(path: &Path) -> Option<Self> {
         match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
@@ -87,6 +92,7 @@ impl OutputFormat {
             "tum" | "txt" => Some(Self::Tum),
             "glb" => Some(Self::Glb),
             "gltf" => Some(Self::Gltf),
+            "mcap" => Some(Self::Mcap),
             _ => None,
         }
     }
@@ -260,6 +266,15 @@ pub fn write_motion_with<W: Write + ?Sized>(
         OutputFormat::Json => write_json(&rows, out)?,
         OutputFormat::Glb => write_gltf_motion(export, sampling, GltfContainer::Glb, out)?,
         OutputFormat::Gltf => write_gltf_motion(export, sampling, GltfContainer::Gltf, out)?,
+        OutputFormat::Mcap => {
+            // the frames as EuRoC text first: exact (shortest round-trip numbers,
+            // integer nanoseconds), and the one sampler that writes every format
+            let mut text = Vec::new();
+            write_euroc(&rows, &mut text)?;
+            let frames = crate::parse_poses(&text, Some(InputFormat::Euroc))?;
+            let options = crate::McapOptions::default();
+            crate::write_mcap(&frames.poses, frames.timestamps.as_ref(), &options, out)?
+        }
     }
     out.flush()?;
     Ok(())
@@ -281,7 +296,7 @@ impl<'a> Rows<'a> {
         format: OutputFormat,
     ) -> Result<Self, MotionError> {
         let unit = match format {
-            OutputFormat::Euroc => TimeUnit::Nanoseconds,
+            OutputFormat::Euroc | OutputFormat::Mcap => TimeUnit::Nanoseconds,
             _ => TimeUnit::Seconds,
         };
         let texts = sampling.times.map(|t| t.times_in(unit)).transpose()?;

@@ -558,15 +558,20 @@ impl Motion {
             Some(f) => f.parse::<OutputFormat>().map_err(|e| at("format", e))?,
             None => OutputFormat::from_path(&path).unwrap_or(OutputFormat::Csv),
         };
-        if velocities && matches!(format, OutputFormat::Tum | OutputFormat::Euroc) {
+        if velocities
+            && matches!(
+                format,
+                OutputFormat::Tum | OutputFormat::Euroc | OutputFormat::Mcap
+            )
+        {
             return Err(at(
                 "velocities",
                 format!(
                     "{} output has no velocity columns; use format=\"csv\" or \"json\"",
-                    if format == OutputFormat::Tum {
-                        "TUM"
-                    } else {
-                        "EuRoC"
+                    match format {
+                        OutputFormat::Tum => "TUM",
+                        OutputFormat::Euroc => "EuRoC",
+                        _ => "MCAP (PoseStamped)",
                     }
                 ),
             ));

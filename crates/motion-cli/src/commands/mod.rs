@@ -153,13 +153,18 @@ fn write(
         (out.velocities, "--velocities", "velocity"),
         (out.accelerations, "--accelerations", "acceleration"),
     ] {
-        if asked && matches!(format, OutputFormat::Tum | OutputFormat::Euroc) {
+        if asked
+            && matches!(
+                format,
+                OutputFormat::Tum | OutputFormat::Euroc | OutputFormat::Mcap
+            )
+        {
             anyhow::bail!(
                 "{option}: {} output has no {what} columns; use --format csv or json",
-                if format == OutputFormat::Tum {
-                    "TUM"
-                } else {
-                    "EuRoC"
+                match format {
+                    OutputFormat::Tum => "TUM",
+                    OutputFormat::Euroc => "EuRoC",
+                    _ => "MCAP (PoseStamped)",
                 }
             );
         }
@@ -239,9 +244,10 @@ mod tests {
                 .starts_with("--format glb: binary output is not written to a terminal")
         );
         assert!(refuse_binary_on_terminal(OutputFormat::Glb, false).is_ok());
+        assert!(refuse_binary_on_terminal(OutputFormat::Mcap, true).is_err());
         for format in OutputFormat::ALL
             .into_iter()
-            .filter(|f| *f != OutputFormat::Glb)
+            .filter(|f| !matches!(f, OutputFormat::Glb | OutputFormat::Mcap))
         {
             assert!(refuse_binary_on_terminal(format, true).is_ok(), "{format}");
         }
