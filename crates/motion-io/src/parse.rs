@@ -184,8 +184,8 @@ fn read_block<R: Read>(reader: &mut R, buf: &mut Vec<u8>) -> Result<bool, Motion
 }
 
 /// Reads the times of a times file (what `--at` takes): the timestamps of any
-/// timestamped pose file (TUM, EuRoC, JSON with times), converted exactly to `unit`
-/// (docs/math.md §8), or one time per line in `unit` with `#` comments and blank
+/// timestamped pose file (TUM, EuRoC, JSON with times, an MCAP bag's only topic of
+/// poses), converted exactly to `unit` (docs/math.md §8), or one time per line in `unit` with `#` comments and blank
 /// lines. Each time keeps its text, so that outputs can carry it unchanged.
 ///
 /// ```
@@ -209,6 +209,14 @@ fn read_block<R: Read>(reader: &mut R, buf: &mut Vec<u8>) -> Result<bool, Motion
 pub fn read_times<R: Read>(mut reader: R, unit: TimeUnit) -> Result<Timestamps, MotionError> {
     let mut bytes = Vec::new();
     reader.read_to_end(&mut bytes)?;
+    if crate::bag::is_mcap(&bytes) {
+        // a bag's stamps, of its only topic of poses
+        let poses = crate::bag::read_mcap(&bytes, None)?;
+        let times = poses.timestamps.ok_or(MotionError::UntimedPoses {
+            format: poses.format,
+        })?;
+        return times.to_unit(unit);
+    }
     check_no_nul(&bytes, 0)?;
     let body = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
     let text = std::str::from_utf8(body).map_err(|e| MotionError::Binary {

@@ -17,8 +17,13 @@ mod tests;
 use std::collections::BTreeMap;
 use std::io::{Cursor, Write};
 
-use mcap::read::Options;
-use mcap::{McapError, MessageStream};
+use std::borrow::Cow;
+use std::sync::Arc;
+
+use mcap::McapError;
+use mcap::read::ChannelAccumulator;
+use mcap::records::Record;
+use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use motion_core::{BagProblem, InputFormat, MotionError, Pose};
 
 pub use dir::{path_topics, read_path};
@@ -73,12 +78,112 @@ fn container(e: McapError, length: usize) -> MotionError {
     })
 }
 
-fn stream(bytes: &[u8]) -> Result<MessageStream<'_>, MotionError> {
+/// The longest record (or decompressed chunk record) read: far above what rosbag2 and
+/// the mcap crate write (chunks of about 1 MiB), and a bound on what a damaged length
+/// makes the reader allocate.
+const MAX_RECORD: usize = 256 << 20;
+
+/// One message with its channel.
+struct Message {
+    channel: Arc<mcap::Channel<'static>>,
+    log_time: u64,
+    data: Vec<u8>,
+}
+
+/// The messages of an MCAP file in file order, chunks decompressed and their CRCs
+/// checked, record lengths bounded (mcap's own message stream sets no bound, and
+/// allocates what a damaged length says).
+struct Messages<'a> {
+    buf: &'a [u8],
+    reader: LinearReader,
+    channels: ChannelAccumulator<'static>,
+    past_data_end: bool,
+    done: bool,
+}
+
+impl Iterator for Messages<'_> {
+    type Item = Result<Message, McapError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.done {
+            return None;
+        }
+        let outcome = self.step();
+        if !matches!(outcome, Some(Ok(_))) {
+            self.done = true;
+        }
+        outcome
+    }
+}
+
+impl Messages<'_> {
+    fn step(&mut self) -> Option<Result<Message, McapError>> {
+        while let Some(event) = self.reader.next_event() {
+            let (opcode, data) = match event {
+                Ok(LinearReadEvent::ReadRequest(need)) => {
+                    let len = need.min(self.buf.len());
+                    self.reader.insert(len).copy_from_slice(&self.buf[..len]);
+                    self.reader.notify_read(len);
+                    self.buf = &self.buf[len..];
+                    continue;
+                }
+                Ok(LinearReadEvent::Record { opcode, data }) => (opcode, data),
+                Err(e) => return Some(Err(e)),
+            };
+            if self.past_data_end {
+                continue;
+            }
+            let record = match mcap::parse_record(opcode, data) {
+                Ok(r) => r,
+                Err(e) => return Some(Err(e)),
+            };
+            let added = match record {
+                Record::Schema { header, data } => self
+                    .channels
+                    .add_schema(header, Cow::Owned(data.into_owned())),
+                Record::Channel(c) => self.channels.add_channel(c),
+                Record::Message { header, data } => {
+                    return Some(match self.channels.get(header.channel_id) {
+                        Some(channel) => Ok(Message {
+                            channel,
+                            log_time: header.log_time,
+                            data: data.into_owned(),
+                        }),
+                        None => Err(McapError::UnknownChannel(
+                            header.sequence,
+                            header.channel_id,
+                        )),
+                    });
+                }
+                Record::DataEnd(_) => {
+                    // the summary after it repeats schemas and channels
+                    self.past_data_end = true;
+                    Ok(())
+                }
+                _ => Ok(()),
+            };
+            if let Err(e) = added {
+                return Some(Err(e));
+            }
+        }
+        None
+    }
+}
+
+fn stream(bytes: &[u8]) -> Result<Messages<'_>, MotionError> {
     if !is_mcap(bytes) {
         return Err(MotionError::Bag(BagProblem::BadMagic));
     }
-    MessageStream::new_with_options(bytes, Options::ValidateChunkCrcs.into())
-        .map_err(|e| container(e, bytes.len()))
+    let options = LinearReaderOptions::default()
+        .with_record_length_limit(MAX_RECORD.max(bytes.len()))
+        .with_validate_chunk_crcs(true);
+    Ok(Messages {
+        buf: bytes,
+        reader: LinearReader::new_with_options(options),
+        channels: ChannelAccumulator::default(),
+        past_data_end: false,
+        done: false,
+    })
 }
 
 /// The topics of an MCAP file, by name, merged over channels of one name.

@@ -396,3 +396,27 @@ fn written_mcap_reads_back_to_the_nanosecond() {
         }
     );
 }
+
+#[test]
+fn a_bag_gives_its_stamps_as_times() {
+    let bytes = bag(&[topic("/poses", MessageType::TransformStamped, 3)], None);
+    let times = crate::read_times(&bytes[..], crate::TimeUnit::Nanoseconds).unwrap();
+    assert_eq!(times.nanoseconds(), Some(&[ns(0), ns(1), ns(2)][..]));
+    let s = crate::read_times(&bytes[..], crate::TimeUnit::Seconds).unwrap();
+    assert_eq!(s.text(2), "1700000002.123456803");
+}
+
+#[test]
+fn a_damaged_record_length_is_an_error_not_an_allocation() {
+    let bytes = bag(&[topic("/poses", MessageType::PoseStamped, 3)], None);
+    // the first message's CDR data, and its record's length field before it: opcode,
+    // length (8), then channel (2), sequence (4), log and publish times (16)
+    let data = messages(MessageType::PoseStamped, 1).remove(0);
+    let at = bytes.windows(data.len()).position(|w| w == data).unwrap();
+    let length = at - 30;
+    assert_eq!(bytes[length - 1], 0x05, "a message record");
+    let mut bad = bytes.clone();
+    bad[length..length + 8].copy_from_slice(&(u64::MAX / 3).to_le_bytes());
+    let e = read_mcap(&bad, None).unwrap_err();
+    assert!(matches!(e, MotionError::Bag(_)), "{e}");
+}
