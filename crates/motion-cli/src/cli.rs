@@ -7,9 +7,9 @@ use motion_args::{
     ControlDesignArgs, CurveArgs, FitDesignArgs, InputFormatArgs, ToleranceArgs, UpArgs, choice,
     parse_max_gap,
 };
-use motion_core::DEFAULT_RESOLUTION;
 use motion_core::gaps::MaxGap;
 use motion_core::imu::ImuNoise;
+use motion_core::{DEFAULT_RESOLUTION, InputFormat};
 use motion_io::{Axes, DEFAULT_DURATION, OutputFormat};
 
 const EXAMPLES: &str = "\
@@ -81,7 +81,17 @@ Examples:
 const INFO_EXAMPLES: &str = "\
 Examples:
   motion-cli info assets/poses.txt
-  motion-cli info --input-format kitti 00.txt";
+  motion-cli info --input-format kitti 00.txt
+  motion-cli info run.mcap                      every topic: type, messages, which carry poses
+  motion-cli info --topic /vrpn/pose run.mcap   that topic's trajectory";
+
+const CONVERT_EXAMPLES: &str = "\
+Examples:
+  # a bag's poses as TUM for evo, stamps exact to the nanosecond
+  motion-cli convert --topic /vrpn/pose -o groundtruth.tum run.mcap
+
+  # a EuRoC ground truth as an MCAP bag of PoseStamped on /motion
+  motion-cli convert -o groundtruth.mcap data.csv";
 
 /// Design rational B-spline rigid-body motions from poses; write them as 4x4 matrices.
 #[derive(Debug, Parser)]
@@ -118,9 +128,13 @@ pub enum Command {
     /// after an alignment, as evo computes them.
     #[command(after_help = EVAL_EXAMPLES)]
     Eval(EvalArgs),
-    /// Show what a pose file holds: format, pose count, radius, chord lengths.
+    /// Show what a pose file holds: format, pose count, radius, chord lengths; for a bag,
+    /// every topic with its type and message count.
     #[command(after_help = INFO_EXAMPLES)]
     Info(InfoArgs),
+    /// Write the poses of any input in another pose format, exactly and without fitting.
+    #[command(after_help = CONVERT_EXAMPLES)]
+    Convert(ConvertArgs),
     /// Print a shell completion script.
     #[command(
         after_help = "Example:\n  motion-cli completions bash > /etc/bash_completion.d/motion-cli"
@@ -134,11 +148,16 @@ pub enum Command {
 /// Where the poses come from.
 #[derive(Debug, Args)]
 pub struct InputArgs {
-    /// Pose file: seed, TUM, EuRoC, KITTI or JSON (detected); - reads standard input.
+    /// Pose file: seed, TUM, EuRoC, KITTI, JSON or an MCAP bag (detected); - reads
+    /// standard input.
     #[arg(value_name = "FILE")]
     pub file: PathBuf,
     #[command(flatten)]
     pub format: InputFormatArgs,
+    /// Bags: read the poses of topic NAME (PoseStamped, PoseWithCovarianceStamped,
+    /// TransformStamped, Odometry or Path) [default: the bag's only topic of poses].
+    #[arg(long, value_name = "NAME")]
+    pub topic: Option<String>,
 }
 
 /// What to write, and where.
@@ -324,7 +343,8 @@ pub struct InfoArgs {
 /// `motion-cli eval`.
 #[derive(Debug, Args)]
 pub struct EvalArgs {
-    /// The ground truth: any pose file (TUM, EuRoC, KITTI, JSON, seed).
+    /// The ground truth: any pose file (seed, TUM, EuRoC, KITTI, JSON) or an MCAP bag
+    /// with one topic of poses.
     #[arg(value_name = "GROUNDTRUTH")]
     pub ground_truth: PathBuf,
     /// One or more estimates, each scored against the ground truth.
@@ -357,6 +377,26 @@ pub enum SummaryFormat {
     Text,
     /// One object per estimate (an array for several).
     Json,
+}
+
+/// `motion-cli convert`.
+#[derive(Debug, Args)]
+pub struct ConvertArgs {
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// Output format [default: from the -o file's extension: .tum, .csv (EuRoC), .json,
+    /// .mcap; else tum].
+    #[arg(long, value_name = "FORMAT", value_parser = choice::<InputFormat>())]
+    pub format: Option<InputFormat>,
+    /// Write to FILE (atomically) instead of standard output.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// MCAP output: the topic of the poses.
+    #[arg(long, value_name = "NAME", default_value = motion_io::bag::DEFAULT_TOPIC)]
+    pub output_topic: String,
+    /// MCAP output: every message's header.frame_id.
+    #[arg(long, value_name = "ID", default_value = motion_io::bag::DEFAULT_FRAME_ID)]
+    pub frame_id: String,
 }
 
 /// Knot values to insert (a newtype: clap treats `Vec` as repeated values).

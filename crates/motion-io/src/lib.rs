@@ -12,7 +12,10 @@
 //!   further columns ignored), times in integer nanoseconds, a `#timestamp,...` header;
 //! - `kitti`: 12 numbers per line, a row-major 3x4 matrix `[R | t]`;
 //! - `json`: `{"poses": [{"rotation": [x,y,z,w], "translation": [x,y,z]}, ...]}`, each
-//!   pose with an optional `"time"`.
+//!   pose with an optional `"time"`;
+//! - `mcap`: an MCAP file (ROS 2's bag format), detected by its magic bytes, of
+//!   `geometry_msgs` poses on one topic, their `header.stamp` exact nanoseconds
+//!   ([`bag`], docs/math.md §15).
 //!
 //! Text formats separate numbers by whitespace or commas and allow `#` comments and
 //! blank lines.
@@ -44,6 +47,7 @@
 //! assert_eq!(out.lines().filter(|l| !l.starts_with('#')).count(), 5);
 //! ```
 
+pub mod bag;
 mod decimal;
 mod gltf;
 mod imu_csv;
@@ -54,6 +58,7 @@ mod saved;
 mod up;
 mod write;
 
+pub use bag::{McapOptions, Topic, mcap_topics, path_topics, read_mcap, read_path, write_mcap};
 pub use gltf::{
     AXIS_COLOURS, AnimatedBody, AnimationKeys, DEFAULT_DURATION, GltfContainer, GltfScene,
     MAX_KEYS, Markers, write_gltf,
@@ -62,7 +67,7 @@ pub use imu_csv::{IMU_HEADER, write_imu};
 pub use instants::SampleTimes;
 pub use motion_core::InputFormat;
 pub use motion_core::time::{Time, TimeProblem, TimeSpan, TimeUnit, Timestamps};
-pub use parse::{parse_poses, read_poses, read_times};
+pub use parse::{ReadOptions, parse_poses, read_poses, read_poses_with, read_times};
 pub use saved::{MOTION_FILE_VERSION, SavedMotion, parse_motion, read_motion};
 pub use up::UpAxis;
 pub use write::{

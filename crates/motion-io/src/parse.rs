@@ -22,7 +22,8 @@ const PIECE: usize = 256 << 10;
 const TRANSLATION_W_TOLERANCE: f64 = 1e-12;
 
 /// Parses poses from bytes in memory; `format` forces a format, else it is detected
-/// from the content, never a file name: JSON by a leading `{`, EuRoC by its
+/// from the content, never a file name: MCAP by its magic bytes (its only topic of
+/// poses; [`read_mcap`](crate::read_mcap) chooses one), JSON by a leading `{`, EuRoC by its
 /// `#timestamp,...` header or by comma-separated lines that start with an integer
 /// nanosecond stamp, the other text formats by the first line's width.
 ///
@@ -47,6 +48,9 @@ const TRANSLATION_W_TOLERANCE: f64 = 1e-12;
 /// # Errors
 /// As [`read_poses`].
 pub fn parse_poses(bytes: &[u8], format: Option<InputFormat>) -> Result<Trajectory, MotionError> {
+    if wants_mcap(format, bytes) {
+        return crate::bag::read_mcap(bytes, None);
+    }
     if wants_json(format, bytes) {
         check_no_nul(bytes, 0)?;
         return json::parse(bytes);
@@ -64,17 +68,72 @@ pub fn parse_poses(bytes: &[u8], format: Option<InputFormat>) -> Result<Trajecto
 /// # Errors
 /// [`MotionError::Parse`] at the line and column of the first bad value or line,
 /// [`MotionError::Empty`] when there are no poses, [`MotionError::Binary`] for input
-/// that is not text, [`MotionError::Io`] when reading fails.
+/// that is not text, [`MotionError::Io`] when reading fails, [`MotionError::Bag`] for
+/// an MCAP file that cannot be read as poses (as [`read_mcap`](crate::read_mcap)).
 pub fn read_poses<R: Read>(
-    mut reader: R,
+    reader: R,
     format: Option<InputFormat>,
 ) -> Result<Trajectory, MotionError> {
+    read_poses_with(reader, &ReadOptions::new().format(format))
+}
+
+/// How [`read_poses_with`] reads: the format (detected when `None`) and, for bags,
+/// the topic (the only topic of poses when `None`).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct ReadOptions {
+    /// The format, detected from the content when `None`.
+    pub format: Option<InputFormat>,
+    /// A bag's topic to read, its only topic of poses when `None`.
+    pub topic: Option<String>,
+}
+
+impl ReadOptions {
+    /// Everything detected.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// With the format forced (or detected, for `None`).
+    pub fn format(mut self, format: Option<InputFormat>) -> Self {
+        self.format = format;
+        self
+    }
+
+    /// With a bag's topic chosen (or the only one, for `None`).
+    pub fn topic(mut self, topic: Option<String>) -> Self {
+        self.topic = topic;
+        self
+    }
+}
+
+/// [`read_poses`] with a bag's topic: `options.topic` is the topic of an MCAP file to
+/// read ([`read_mcap`](crate::read_mcap)).
+///
+/// # Errors
+/// As [`read_poses`]; [`BagProblem::TopicOfText`](motion_core::BagProblem::TopicOfText)
+/// for a topic given with a text file.
+pub fn read_poses_with<R: Read>(
+    mut reader: R,
+    options: &ReadOptions,
+) -> Result<Trajectory, MotionError> {
+    let format = options.format;
     let mut parser = Parser::new(format);
     let mut buf: Vec<u8> = Vec::new();
     // the block being read while `buf` is parsed; the two swap, so their pages are
     // touched once
     let mut next: Vec<u8> = Vec::new();
     let mut eof = read_block(&mut reader, &mut buf)?;
+    if wants_mcap(format, &buf) {
+        // binary, read whole: its summary is at the end
+        reader.read_to_end(&mut buf)?;
+        return crate::bag::read_mcap(&buf, options.topic.as_deref());
+    }
+    if let Some(topic) = &options.topic {
+        return Err(MotionError::Bag(motion_core::BagProblem::TopicOfText {
+            topic: topic.clone(),
+        }));
+    }
     if wants_json(format, &buf) {
         reader.read_to_end(&mut buf)?;
         check_no_nul(&buf, 0)?;
@@ -125,8 +184,8 @@ fn read_block<R: Read>(reader: &mut R, buf: &mut Vec<u8>) -> Result<bool, Motion
 }
 
 /// Reads the times of a times file (what `--at` takes): the timestamps of any
-/// timestamped pose file (TUM, EuRoC, JSON with times), converted exactly to `unit`
-/// (docs/math.md §8), or one time per line in `unit` with `#` comments and blank
+/// timestamped pose file (TUM, EuRoC, JSON with times, an MCAP bag's only topic of
+/// poses), converted exactly to `unit` (docs/math.md §8), or one time per line in `unit` with `#` comments and blank
 /// lines. Each time keeps its text, so that outputs can carry it unchanged.
 ///
 /// ```
@@ -150,6 +209,14 @@ fn read_block<R: Read>(reader: &mut R, buf: &mut Vec<u8>) -> Result<bool, Motion
 pub fn read_times<R: Read>(mut reader: R, unit: TimeUnit) -> Result<Timestamps, MotionError> {
     let mut bytes = Vec::new();
     reader.read_to_end(&mut bytes)?;
+    if crate::bag::is_mcap(&bytes) {
+        // a bag's stamps, of its only topic of poses
+        let poses = crate::bag::read_mcap(&bytes, None)?;
+        let times = poses.timestamps.ok_or(MotionError::UntimedPoses {
+            format: poses.format,
+        })?;
+        return times.to_unit(unit);
+    }
     check_no_nul(&bytes, 0)?;
     let body = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
     let text = std::str::from_utf8(body).map_err(|e| MotionError::Binary {
@@ -218,6 +285,14 @@ pub fn read_times<R: Read>(mut reader: R, unit: TimeUnit) -> Result<Timestamps, 
         });
     }
     Ok(times)
+}
+
+/// MCAP when forced, or when the input starts with MCAP's magic bytes.
+fn wants_mcap(format: Option<InputFormat>, buf: &[u8]) -> bool {
+    match format {
+        Some(f) => f == InputFormat::Mcap,
+        None => crate::bag::is_mcap(buf),
+    }
 }
 
 /// JSON when forced, or when the first non-blank byte opens an object or array.
@@ -884,7 +959,9 @@ fn add_row(
             slots.poses[k] = pose;
             slots.lines[k] = lno;
         }
-        InputFormat::Json => unreachable!("JSON is not parsed by lines"),
+        InputFormat::Json | InputFormat::Mcap => {
+            unreachable!("JSON and MCAP are not parsed by lines")
+        }
     }
     out.rows += 1;
     Ok(())

@@ -44,6 +44,9 @@ pub enum OutputFormat {
     /// EuRoC's header, then `timestamp,px,py,pz,qw,qx,qy,qz` per frame (integer
     /// nanoseconds, quaternion scalar first).
     Euroc,
+    /// An MCAP file (a ROS 2 bag): a `geometry_msgs/msg/PoseStamped` per frame on
+    /// `/motion`, stamped with the frame's time (docs/math.md §15).
+    Mcap,
 }
 
 /// The header of EuRoC files (docs/math.md §13).
@@ -51,11 +54,12 @@ pub const EUROC_HEADER: &str = "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R
 
 impl OutputFormat {
     /// All formats.
-    pub const ALL: [OutputFormat; 6] = [
+    pub const ALL: [OutputFormat; 7] = [
         Self::Csv,
         Self::Json,
         Self::Tum,
         Self::Euroc,
+        Self::Mcap,
         Self::Glb,
         Self::Gltf,
     ];
@@ -69,16 +73,17 @@ impl OutputFormat {
             Self::Euroc => "euroc",
             Self::Glb => "glb",
             Self::Gltf => "gltf",
+            Self::Mcap => "mcap",
         }
     }
 
     /// Whether the format is binary (not for a terminal).
     pub fn is_binary(self) -> bool {
-        self == Self::Glb
+        matches!(self, Self::Glb | Self::Mcap)
     }
 
     /// The format a file name's extension asks for: `.csv`, `.json`, `.tum`/`.txt`,
-    /// `.glb` or `.gltf` (EuRoC files are `.csv` too: they are asked for by name, never
+    /// `.mcap`, `.glb` or `.gltf` (EuRoC files are `.csv` too: they are asked for by name, never
     /// by extension).
     pub fn from_path(path: &Path) -> Option<Self> {
         match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
@@ -87,6 +92,7 @@ impl OutputFormat {
             "tum" | "txt" => Some(Self::Tum),
             "glb" => Some(Self::Glb),
             "gltf" => Some(Self::Gltf),
+            "mcap" => Some(Self::Mcap),
             _ => None,
         }
     }
@@ -265,6 +271,15 @@ pub fn write_motion_with<W: Write + ?Sized>(
         OutputFormat::Json => write_json(&rows, out)?,
         OutputFormat::Glb => write_gltf_motion(export, sampling, GltfContainer::Glb, out)?,
         OutputFormat::Gltf => write_gltf_motion(export, sampling, GltfContainer::Gltf, out)?,
+        OutputFormat::Mcap => {
+            // the frames as EuRoC text first: exact (shortest round-trip numbers,
+            // integer nanoseconds), and the one sampler that writes every format
+            let mut text = Vec::new();
+            write_euroc(&rows, &mut text)?;
+            let frames = crate::parse_poses(&text, Some(InputFormat::Euroc))?;
+            let options = crate::McapOptions::default();
+            crate::write_mcap(&frames.poses, frames.timestamps.as_ref(), &options, out)?
+        }
     }
     out.flush()?;
     Ok(())
@@ -286,7 +301,7 @@ impl<'a> Rows<'a> {
         format: OutputFormat,
     ) -> Result<Self, MotionError> {
         let unit = match format {
-            OutputFormat::Euroc => TimeUnit::Nanoseconds,
+            OutputFormat::Euroc | OutputFormat::Mcap => TimeUnit::Nanoseconds,
             _ => TimeUnit::Seconds,
         };
         let texts = sampling.times.map(|t| t.times_in(unit)).transpose()?;
@@ -719,7 +734,8 @@ impl Num {
 /// Writes poses in one of the input formats, so that they read back as they are.
 /// TUM and EuRoC files take `timestamps` (their text unchanged in the format's own
 /// unit, converted exactly otherwise), or the pose index when there are none; JSON
-/// carries them, in seconds, when given.
+/// carries them, in seconds, when given; MCAP as [`write_mcap`](crate::write_mcap)
+/// writes it, on its default topic and frame.
 ///
 /// ```
 /// use motion_core::Pose;
@@ -749,6 +765,9 @@ pub fn write_poses<W: Write + ?Sized>(
     out: &mut W,
 ) -> Result<(), MotionError> {
     check_writable(poses, timestamps)?;
+    if format == InputFormat::Mcap {
+        return crate::bag::write_mcap(poses, timestamps, &Default::default(), out);
+    }
     // the times in the format's own unit, texts kept
     let converted = match (timestamps, format.time_unit()) {
         (Some(t), Some(unit)) if t.unit() != unit => Some(t.to_unit(unit)?),
@@ -829,6 +848,7 @@ pub fn write_poses<W: Write + ?Sized>(
             }
             buf.extend_from_slice(b"]}\n");
         }
+        InputFormat::Mcap => unreachable!("MCAP is written by write_mcap, above"),
     }
     out.write_all(&buf)?;
     out.flush()?;
@@ -1032,7 +1052,7 @@ mod tests {
             }
             let back_times = back.timestamps.map(|t| t.to_seconds());
             match format {
-                InputFormat::Tum | InputFormat::Json | InputFormat::Euroc => {
+                InputFormat::Tum | InputFormat::Json | InputFormat::Euroc | InputFormat::Mcap => {
                     assert_eq!(back_times.as_deref(), Some(&values[..]), "{format}")
                 }
                 _ => assert_eq!(back_times, None),

@@ -28,6 +28,8 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
         Input::read(&InputArgs {
             file: file.to_path_buf(),
             format: args.input,
+            // a bag's only topic of poses; choosing one per side is for later
+            topic: None,
         })
     };
     let ground_truth = read(&args.ground_truth)?;
