@@ -149,7 +149,7 @@ pub fn bspline(
 }
 
 /// The options every motion shares.
-fn curve_args(
+pub(crate) fn curve_args(
     degree: Option<usize>,
     method: Option<&str>,
     knots: Option<&Bound<'_, PyAny>>,
@@ -168,7 +168,7 @@ fn curve_args(
 }
 
 /// `"auto"` or a number `lambda >= 0` (the CLI's `--smooth LAMBDA|auto`).
-fn smooth_arg(smooth: &Bound<'_, PyAny>) -> PyResult<Smoothing> {
+pub(crate) fn smooth_arg(smooth: &Bound<'_, PyAny>) -> PyResult<Smoothing> {
     if let Ok(s) = smooth.cast::<PyString>() {
         return s
             .to_cow()?

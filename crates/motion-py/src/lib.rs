@@ -1,7 +1,7 @@
 //! Python bindings of rational-motion: the `rational_motion` module.
 //!
-//! The API mirrors `motion-cli`: [`read_poses`](poses::read_poses), `fit`, `bspline`
-//! and a `Motion` that samples 4x4 matrices, velocities, accelerations and IMU
+//! The API mirrors `motion-cli`: [`read_poses`](poses::read_poses), `fit`, `bspline`,
+//! [`evaluate`](eval::evaluate) (the CLI's `eval`) and a `Motion` that samples 4x4 matrices, velocities, accelerations and IMU
 //! readings, with the options spelled as the command line spells them (keyword
 //! arguments) and resolved by the same step (`motion_args`), so the numbers are the
 //! CLI's. Arrays come in and go out as numpy arrays; the GIL is released while core
@@ -14,6 +14,7 @@
 mod array;
 mod design;
 mod error;
+mod eval;
 mod motion;
 mod poses;
 
@@ -32,5 +33,6 @@ fn _rational_motion(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(poses::write_poses, m)?)?;
     m.add_function(wrap_pyfunction!(design::fit, m)?)?;
     m.add_function(wrap_pyfunction!(design::bspline, m)?)?;
+    m.add_function(wrap_pyfunction!(eval::evaluate, m)?)?;
     Ok(())
 }

@@ -2,7 +2,8 @@
 
 Fit poses (4x4 matrices, or quaternions and translations) with the options of
 ``motion-cli`` and get the same numbers: sampled matrices, velocities,
-accelerations, synthetic IMU readings, the CLI's motion JSON.
+accelerations, synthetic IMU readings, the CLI's motion JSON; score an
+estimated trajectory against a ground truth as ``motion-cli eval`` does.
 
 >>> import numpy as np, rational_motion as rm
 >>> q = np.array([[0, 0, 0, 1], [0, 0, 0.38, 0.92], [0, 0, 0.71, 0.71]])
@@ -22,6 +23,7 @@ from ._rational_motion import (
     MotionError,
     Trajectory,
     bspline,
+    evaluate,
     fit,
     read_poses,
     write_poses,
@@ -34,6 +36,7 @@ __all__ = [
     "MotionError",
     "Trajectory",
     "bspline",
+    "evaluate",
     "fit",
     "read_poses",
     "write_poses",

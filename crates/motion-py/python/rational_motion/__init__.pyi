@@ -1,7 +1,7 @@
 """Type stubs of rational_motion (the native module is rational_motion._rational_motion)."""
 
 from os import PathLike
-from typing import Literal, Optional, Sequence, Tuple, Union
+from typing import Literal, Optional, Sequence, Tuple, TypedDict, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -80,6 +80,75 @@ def bspline(
     radius: Optional[float] = None,
 ) -> Motion:
     """The motion with the poses as its control points."""
+
+class Excluded(TypedDict):
+    outside: int
+    in_gaps: int
+    gaps: int
+    unmatched: int
+
+class Association(TypedDict):
+    kind: Literal["spline", "nearest", "index"]
+    poses: int
+    scored: int
+    excluded: Excluded
+
+class Alignment(TypedDict):
+    kind: Literal["none", "origin", "se3", "sim3", "posyaw"]
+    poses: int
+    rotation: _Array
+    translation: _Array
+    scale: float
+
+class TimeOffset(TypedDict):
+    seconds: float
+    std: Optional[float]
+
+class Evaluation(TypedDict):
+    """What evaluate returns: the keys of motion-cli eval's JSON, and per-pose arrays."""
+
+    metric: Literal["ape", "rpe", "kitti"]
+    relation: str
+    association: Association
+    align: Alignment
+    time_offset: TimeOffset
+    ground_truth_fit: Optional[str]
+    stats: dict[str, float]
+    errors: _Array
+    error_indices: npt.NDArray[np.int64]
+    indices: npt.NDArray[np.int64]
+    times: Optional[_Array]
+    positions: _Array
+
+def evaluate(
+    gt: Union[_Path, _Poses],
+    est: Union[_Path, _Poses],
+    *,
+    metric: Literal["ape", "rpe", "kitti"] = "ape",
+    relation: Literal["trans", "rot", "full", "angle-deg", "angle-rad", "point"] = "trans",
+    delta: float = 1.0,
+    delta_unit: Literal["f", "m", "deg", "rad"] = "f",
+    all_pairs: bool = False,
+    align: Literal["none", "origin", "se3", "sim3", "posyaw"] = "none",
+    up: Optional[Literal["z", "y", "-y"]] = None,
+    align_first: Optional[int] = None,
+    association: Optional[Literal["spline", "nearest", "index"]] = None,
+    t_max_diff: float = 0.01,
+    max_gap: Optional[float] = None,
+    time_offset: Optional[Union[float, Literal["auto"]]] = None,
+    offset_range: float = 1.0,
+    input_format: Optional[Literal["seed", "tum", "euroc", "kitti", "json"]] = None,
+    degree: Optional[int] = None,
+    ctrl: Optional[int] = None,
+    method: Optional[Literal["dq", "polar"]] = None,
+    params: Optional[Literal["uniform", "chord", "centripetal", "time"]] = None,
+    knots: Optional[_Knots] = None,
+    free_ends: bool = False,
+    no_align: bool = False,
+    radius: Optional[float] = None,
+    smooth: Optional[Union[float, Literal["auto"]]] = None,
+) -> Evaluation:
+    """Scores est against gt as motion-cli eval does, with its options and numbers."""
 
 class Motion:
     """A rational B-spline rigid-body motion; u runs over [0, 1]."""
