@@ -53,7 +53,11 @@ const POSES_PER_CONTROL_POINT: usize = 4;
 /// `None`), `positions` (the aligned estimate's positions, `(m, 3)`), `errors` (one
 /// per pose for APE, per pair for RPE, per segment for KITTI: its translation error in
 /// percent) and `error_indices` (the estimate index of each error: the pose, the
-/// pair's second pose, the segment's first).
+/// pair's second pose, the segment's first); for KITTI also `segments`, `(k, 5)`: first
+/// and last estimate index, length in metres, translation drift in percent and rotation
+/// drift in degrees per 100 m, the rows of the CLI's `--errors` table. `notes` lists
+/// what the ground truth's fit chose that the CLI notes on standard error (e.g. an
+/// approximation where timestamps repeat).
 ///
 /// >>> import numpy as np, rational_motion as rm
 /// >>> k = np.arange(20.0)
@@ -315,6 +319,8 @@ fn association_kind(
 /// The ground truth's fit, the span of its times, its gaps and what the CLI says of it.
 struct GroundTruthFit {
     design: Design,
+    /// What the resolved options chose, as the CLI notes it on standard error.
+    notes: Vec<String>,
     span: TimeSpan,
     gaps: Gaps,
     description: String,
@@ -337,7 +343,9 @@ fn ground_truth_fit(
         )));
     };
     let n = t.poses.len();
-    let mut options = resolve_fit(curve, design, n, true).map_err(core)?.options;
+    let resolved = resolve_fit(curve, design, n, true).map_err(core)?;
+    let mut notes = resolved.notes;
+    let mut options = resolved.options;
     if options.params != Parametrization::Time {
         return Err(error(format!(
             "params=\"{}\": the ground truth's fit is sampled at the estimate's times, which needs params=\"time\"",
@@ -347,11 +355,17 @@ fn ground_truth_fit(
     let stamps: Vec<Time> = times.iter().collect();
     let repeated = stamps.windows(2).filter(|w| w[1] <= w[0]).count();
     if repeated > 0 && design.ctrl.is_none() && options.smoothing.is_none() {
-        options.control_points = Some(
-            n.div_ceil(POSES_PER_CONTROL_POINT)
-                .max(options.degree + 1)
-                .min(n),
-        );
+        let ctrl = n
+            .div_ceil(POSES_PER_CONTROL_POINT)
+            .max(options.degree + 1)
+            .min(n);
+        options.control_points = Some(ctrl);
+        notes.push(format!(
+            "{}: {repeated} timestamp{} repeat{}, which interpolation cannot fit: the ground truth is approximated with {ctrl} control points (choose with ctrl or smooth)",
+            input.name,
+            if repeated == 1 { "" } else { "s" },
+            if repeated == 1 { "s" } else { "" },
+        ));
     }
     let fitted = py
         .detach(|| fit(&t.poses, Some(times), &options))
@@ -373,6 +387,7 @@ fn ground_truth_fit(
     let gaps = Gaps::of(times, eval.max_gap.unwrap_or_default());
     Ok(GroundTruthFit {
         design: fitted,
+        notes,
         span,
         gaps,
         description,
@@ -606,6 +621,28 @@ fn result<'py>(
         }
     };
     out.set_item("stats", stats)?;
+    if let Scores::Kitti(k) = &r.score.scores {
+        // the CLI's --errors table: first, last (estimate indices), length, drifts
+        let rows: Vec<f64> = k
+            .all
+            .iter()
+            .flat_map(|s| {
+                [
+                    r.indices[s.first] as f64,
+                    r.indices[s.last] as f64,
+                    s.length,
+                    100.0 * s.translation,
+                    100.0 * s.rotation.to_degrees(),
+                ]
+            })
+            .collect();
+        let n = k.all.len();
+        out.set_item("segments", array(py, rows, &[n, 5])?)?;
+    }
+    let notes: Vec<&str> = gt_fit
+        .map(|f| f.notes.iter().map(String::as_str).collect())
+        .unwrap_or_default();
+    out.set_item("notes", notes)?;
     let n = errors.len();
     out.set_item("errors", array(py, errors, &[n])?)?;
     let error_indices: Vec<f64> = at_pose.iter().map(|&k| r.indices[k] as f64).collect();

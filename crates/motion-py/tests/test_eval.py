@@ -107,9 +107,14 @@ def test_kitti_drift_is_the_clis(cli, tmp_path):
     gt, est = tmp_path / "gt.kitti", tmp_path / "est.kitti"
     rm.write_poses(gt, (q, t), format="kitti")
     rm.write_poses(est, (q, 1.02 * t), format="kitti")
-    out = json.loads(cli("eval", "--metric", "kitti", "--format", "json", gt, est).stdout)
+    table = tmp_path / "errors.csv"
+    out = json.loads(cli("eval", "--metric", "kitti", "--format", "json", "--errors", table, gt, est).stdout)
     r = rm.evaluate(gt, est, metric="kitti")
     assert r["stats"] == out["stats"]
+    rows = list(csv.DictReader(table.open()))
+    columns = ["first", "last", "length", "translation_percent", "rotation_deg_per_100m"]
+    np.testing.assert_array_equal(r["segments"], [[float(row[c]) for c in columns] for row in rows])
+    np.testing.assert_array_equal(r["errors"], r["segments"][:, 3])
     assert r["association"]["kind"] == "index" and r["times"] is None
     assert len(r["errors"]) == r["stats"]["segments"] > 0
     # each segment ends on the first frame past L, 1 m further: 2 % of (L + 1) over L
@@ -145,6 +150,21 @@ def test_an_estimated_time_offset_is_found(files):
     outside = np.count_nonzero((e < g[0]) | (e > g[-1]))
     assert r["association"]["excluded"]["outside"] == outside >= 1
     assert r["association"]["scored"] == 100 - outside
+
+
+def test_repeated_ground_truth_times_are_approximated_and_noted(cli, tmp_path):
+    q, t, times = helix(120)
+    times[40] = times[39]  # one repeat
+    gt = tmp_path / "gt.tum"
+    rm.write_poses(gt, (q, t), times, format="tum")
+    p = cli("eval", "--format", "json", "--align", "se3", gt, gt)
+    out = json.loads(p.stdout)
+    r = rm.evaluate(gt, gt, align="se3")
+    assert r["ground_truth_fit"] == out["ground_truth_fit"] == "dq, degree 3, 30 control points (approximation), time parameters"
+    assert r["stats"] == out["stats"]
+    cli_notes = [line.removeprefix("note: ") for line in p.stderr.splitlines() if line.startswith("note: ")]
+    assert r["notes"] == [n.replace("--ctrl or --smooth", "ctrl or smooth") for n in cli_notes]
+    assert "1 timestamp repeats" in r["notes"][-1]
 
 
 def cli_error(cli, *args):

@@ -3,6 +3,8 @@
 from os import PathLike
 from typing import Literal, Optional, Sequence, Tuple, TypedDict, Union
 
+from typing_extensions import NotRequired
+
 import numpy as np
 import numpy.typing as npt
 
@@ -119,6 +121,8 @@ class Evaluation(TypedDict):
     indices: npt.NDArray[np.int64]
     times: Optional[_Array]
     positions: _Array
+    segments: NotRequired[_Array]
+    notes: list[str]
 
 def evaluate(
     gt: Union[_Path, _Poses],
