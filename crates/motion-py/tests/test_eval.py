@@ -210,3 +210,20 @@ def test_bad_arguments_say_which(files, tmp_path):
         rm.evaluate(gt, untimed, association="spline")
     with pytest.raises(rm.MotionError, match="^est: give a path, a Trajectory"):
         rm.evaluate(gt, 3.5)
+
+
+def test_parallel_evaluations_equal_serial_ones():
+    from concurrent.futures import ThreadPoolExecutor
+
+    def job(k):
+        q, t, times = helix(150 + 10 * k, seed=k)
+        est = rm.Trajectory(seen_from_frame(q, t, noise=1e-3, seed=k), times + 0.01 * k)
+        r = rm.evaluate(rm.Trajectory((q, t), times), est, align="sim3", time_offset="auto", offset_range=0.2)
+        return r["stats"], r["errors"], r["time_offset"]
+
+    serial = [job(k) for k in range(4)]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        parallel = list(pool.map(job, range(4)))
+    for (s, e, o), (s2, e2, o2) in zip(serial, parallel):
+        assert s == s2 and o == o2
+        np.testing.assert_array_equal(e, e2)
