@@ -163,6 +163,8 @@ pub fn locate(e: &MotionError, name: &str, trajectory: Option<&Trajectory>) -> S
         MotionError::InvalidRadius { .. } => format!("--radius: {e}"),
         MotionError::InvalidResolution { .. } => format!("--resolution: {e}"),
         MotionError::InvalidDuration { .. } => format!("--duration: {e}"),
+        MotionError::NoArcLength { .. } => format!("--spacing arc: {e}"),
+        MotionError::InvalidFieldOfView { .. } => format!("--fov: {e}"),
         MotionError::InsertKnot { .. } => format!("--insert: {e}"),
         MotionError::SmoothingDegree { .. }
         | MotionError::InvalidSmoothing { .. }

@@ -11,6 +11,7 @@ mod walk;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use motion_core::arc::Spacing;
 use motion_core::design::{
     ControlOptions, FitOptions, Parametrization, Smoothing, control_motion, fit,
 };
@@ -119,7 +120,7 @@ fn smoothing(c: &mut Criterion) {
     group.finish();
 }
 
-/// Sampling to 4x4 matrices into a reused buffer.
+/// Sampling to 4x4 matrices into a reused buffer; frames at equal arc length.
 fn sample(c: &mut Criterion) {
     let mut group = configure(c, "sample");
     let poses = walk::smooth_walk(10_000, 3);
@@ -147,6 +148,33 @@ fn sample(c: &mut Criterion) {
             });
         }
     }
+    // equal arc length (docs/math.md §16): the table, the parameters and the frames,
+    // beside the uniform grid of the same count (dq/1e6)
+    let design = fit(
+        &poses,
+        None,
+        &FitOptions {
+            control_points: Some(100),
+            ..Default::default()
+        },
+    )
+    .expect("fit");
+    let frames = 1_000_000;
+    let mut out: Vec<Frame> = Vec::with_capacity(frames);
+    group.throughput(Throughput::Elements(frames as u64));
+    group.bench_function(BenchmarkId::new("arc", label(frames)), |b| {
+        b.iter(|| {
+            let us = design
+                .motion
+                .spaced_parameters(frames - 1, Spacing::Arc)
+                .expect("arc");
+            out.clear();
+            design
+                .motion
+                .sample_at(&us, DerivativeOrder::Pose, &mut out)
+                .expect("sample")
+        })
+    });
     group.finish();
 }
 

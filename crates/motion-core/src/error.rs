@@ -380,6 +380,25 @@ pub enum MotionError {
         /// The span, in seconds.
         seconds: f64,
     },
+    /// Arc-length spacing of a motion that neither moves nor turns (docs/math.md §16).
+    #[error(
+        "the motion neither moves nor turns (path length {length:e}, rotation angle {angle:e} rad): \
+         there is no arc length to space frames by; space them uniformly in u instead"
+    )]
+    NoArcLength {
+        /// The length of the body origin's path.
+        length: f64,
+        /// The rotation angle swept, radians.
+        angle: f64,
+    },
+    /// A camera's vertical field of view outside `(0, 180)` degrees.
+    #[error(
+        "the field of view {degrees} degrees is not between 0 and 180 (both excluded): give e.g. 50"
+    )]
+    InvalidFieldOfView {
+        /// The field of view given, degrees.
+        degrees: f64,
+    },
     /// An animation's duration must be a positive finite number of seconds.
     #[error(
         "the duration {value} s is not a positive number of seconds: give a duration above 0, e.g. 5"

@@ -28,6 +28,7 @@
 //! assert!((frames[100][(0, 3)] - 2.0).abs() < 1e-12); // ends on the last pose
 //! ```
 
+pub mod arc;
 pub mod bspline;
 pub mod design;
 mod error;
