@@ -57,13 +57,14 @@ use std::marker::PhantomData;
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::error::ErrorKind;
 use clap::{Arg, Args, Command};
+use motion_core::arc::Spacing;
 use motion_core::bspline::Ends;
 use motion_core::design::{
     ControlOptions, FitOptions, KnotPlacement, Parametrization, Smoothing, Tolerance,
     default_degree, max_degree, parse_weights,
 };
 use motion_core::{InputFormat, KnotProblem, Method, MotionError};
-use motion_io::{Axes, OutputFormat, UpAxis};
+use motion_io::{Axes, CameraConvention, OutputFormat, UpAxis};
 use serde::{Deserialize, Serialize};
 
 /// A value an option chooses from a fixed list, named as on the command line.
@@ -96,7 +97,9 @@ choice_from_core!(
     InputFormat,
     OutputFormat,
     UpAxis,
-    Axes
+    Axes,
+    Spacing,
+    CameraConvention
 );
 
 /// clap's value parser for a [`Choice`]: exactly the names of [`Choice::ALL`], listed
@@ -590,9 +593,11 @@ mod tests {
         check_choice::<Method>(&["dq", "polar"]);
         check_choice::<Parametrization>(&["uniform", "chord", "centripetal", "time"]);
         check_choice::<InputFormat>(&["seed", "tum", "euroc", "kitti", "json"]);
-        check_choice::<OutputFormat>(&["csv", "json", "tum", "euroc", "glb", "gltf"]);
+        check_choice::<OutputFormat>(&["csv", "json", "tum", "euroc", "glb", "gltf", "usda"]);
         check_choice::<UpAxis>(&["z", "y", "-y"]);
         check_choice::<Axes>(&["world", "body"]);
+        check_choice::<Spacing>(&["uniform", "arc"]);
+        check_choice::<CameraConvention>(&["opencv", "opengl"]);
     }
 
     #[test]

@@ -7,9 +7,10 @@ use motion_args::{
     ControlDesignArgs, CurveArgs, FitDesignArgs, InputFormatArgs, ToleranceArgs, UpArgs, choice,
 };
 use motion_core::DEFAULT_RESOLUTION;
+use motion_core::arc::Spacing;
 use motion_core::gaps::MaxGap;
 use motion_core::imu::ImuNoise;
-use motion_io::{Axes, DEFAULT_DURATION, OutputFormat};
+use motion_io::{Axes, CameraConvention, DEFAULT_DURATION, DEFAULT_FOV, OutputFormat};
 
 const EXAMPLES: &str = "\
 Examples:
@@ -148,6 +149,18 @@ pub struct OutputArgs {
     /// glTF: which way is up in the poses (the file is written in glTF's y-up axes).
     #[command(flatten)]
     pub up: UpArgs,
+    /// How frames are spaced: uniform in u, or arc at equal arc length of the body
+    /// origin's path (equal rotation angle for a motion that only turns): glTF and USD
+    /// keys then at constant speed.
+    #[arg(long, value_name = "SPACING", default_value = "uniform", value_parser = choice::<Spacing>(), conflicts_with_all = ["at", "rate"])]
+    pub spacing: Spacing,
+    /// glTF and USD: animate a camera instead of the axes, looking along the body's +z
+    /// with -y up (opencv: SLAM and TUM camera poses) or along -z with +y up (opengl).
+    #[arg(long, value_name = "CONVENTION", value_parser = choice::<CameraConvention>())]
+    pub camera: Option<CameraConvention>,
+    /// The camera's vertical field of view in degrees, in (0, 180).
+    #[arg(long, value_name = "DEG", default_value_t = DEFAULT_FOV, allow_negative_numbers = true, requires = "camera")]
+    pub fov: f64,
     /// Append accelerations ax,ay,az (body origin) and alphax,alphay,alphaz (angular),
     /// after the velocities; per unit u squared (per second squared with --params time).
     #[arg(long)]

@@ -139,6 +139,7 @@ fn gltf(c: &mut Criterion) {
         bodies: &[body],
         markers: &[],
         up: UpAxis::PlusZ,
+        camera: None,
     };
     group.bench_function("write_gltf/glb/1e6", |b| {
         b.iter(|| {

@@ -10,7 +10,7 @@
 
 use std::io::Write;
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
@@ -187,6 +187,91 @@ pub struct GltfScene<'a> {
     pub markers: &'a [Markers<'a>],
     /// The world's up axis; the file is in glTF's y-up axes.
     pub up: UpAxis,
+    /// Each body a camera instead of the axes (docs/math.md §17).
+    pub camera: Option<Camera>,
+}
+
+/// Which way a camera pose's body axes look.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
+pub enum CameraConvention {
+    /// Looking along the body's `+z`, `-y` up (SLAM and TUM camera poses):
+    /// `R_cam = R diag(1, -1, -1)`.
+    #[default]
+    #[serde(rename = "opencv")]
+    OpenCv,
+    /// Looking along the body's `-z`, `+y` up (glTF's own): `R_cam = R`.
+    #[serde(rename = "opengl")]
+    OpenGl,
+}
+
+impl CameraConvention {
+    /// Both, in the order the command line lists them.
+    pub const ALL: [CameraConvention; 2] = [CameraConvention::OpenCv, CameraConvention::OpenGl];
+
+    /// The name used on command lines: `opencv` or `opengl`.
+    pub fn name(self) -> &'static str {
+        match self {
+            CameraConvention::OpenCv => "opencv",
+            CameraConvention::OpenGl => "opengl",
+        }
+    }
+
+    /// The body-frame rotation `K` with `R_cam = R K`: a half turn about `x` for
+    /// OpenCV, none for OpenGL.
+    pub fn correction(self) -> UnitQuaternion<f64> {
+        match self {
+            CameraConvention::OpenCv => {
+                UnitQuaternion::new_unchecked(Quaternion::new(0.0, 1.0, 0.0, 0.0))
+            }
+            CameraConvention::OpenGl => UnitQuaternion::identity(),
+        }
+    }
+}
+
+/// The default vertical field of view of a camera, degrees.
+pub const DEFAULT_FOV: f64 = 50.0;
+
+/// A perspective camera the motion carries (docs/math.md §17).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    convention: CameraConvention,
+    fov: f64,
+}
+
+impl Camera {
+    /// A camera of `convention` with a vertical field of view of `fov` degrees.
+    ///
+    /// ```
+    /// use motion_io::{Camera, CameraConvention};
+    /// assert!(Camera::try_new(CameraConvention::OpenCv, 50.0).is_ok());
+    /// assert!(Camera::try_new(CameraConvention::OpenCv, 180.0).is_err());
+    /// ```
+    ///
+    /// # Errors
+    /// [`MotionError::InvalidFieldOfView`] outside `(0, 180)`.
+    pub fn try_new(convention: CameraConvention, fov: f64) -> Result<Self, MotionError> {
+        if !(fov > 0.0 && fov < 180.0) {
+            return Err(MotionError::InvalidFieldOfView { degrees: fov });
+        }
+        Ok(Self { convention, fov })
+    }
+
+    /// Which way it looks.
+    pub fn convention(self) -> CameraConvention {
+        self.convention
+    }
+
+    /// The vertical field of view, degrees.
+    pub fn fov(self) -> f64 {
+        self.fov
+    }
+
+    /// The camera's rotation `R_cam = R K` for a body at `pose`.
+    pub fn rotation(self, pose: &Pose) -> UnitQuaternion<f64> {
+        pose.rotation() * self.convention.correction()
+    }
 }
 
 /// Writes `scene` as glTF 2.0.
@@ -196,7 +281,7 @@ pub struct GltfScene<'a> {
 /// use motion_io::{write_gltf, AnimatedBody, GltfContainer, GltfScene, UpAxis};
 /// let poses = [Pose::identity(), Pose::try_from_xyzw([0., 0., 1., 1.], [1., 0., 0.]).unwrap()];
 /// let body = AnimatedBody { name: "turn", colour: [0.9, 0.1, 0.8], times: &[0.0, 2.0], poses: &poses };
-/// let scene = GltfScene { bodies: &[body], markers: &[], up: UpAxis::PlusZ };
+/// let scene = GltfScene { bodies: &[body], markers: &[], up: UpAxis::PlusZ, camera: None };
 /// let mut glb = Vec::new();
 /// write_gltf(&scene, GltfContainer::Glb, &mut glb).unwrap();
 /// assert_eq!(&glb[..4], b"glTF");
@@ -231,7 +316,7 @@ struct Track {
 }
 
 impl Track {
-    fn new(body: &AnimatedBody, up: UpAxis) -> Result<Self, MotionError> {
+    fn new(body: &AnimatedBody, up: UpAxis, camera: Option<Camera>) -> Result<Self, MotionError> {
         if body.times.len() != body.poses.len() {
             return Err(MotionError::TimestampCount {
                 found: body.times.len(),
@@ -270,7 +355,10 @@ impl Track {
             .par_iter()
             .with_min_len(4096)
             .map(|pose| {
-                let (t, q) = gltf_pose(pose, up);
+                let (t, q) = match camera {
+                    Some(camera) => camera_pose(pose, camera, up),
+                    None => gltf_pose(pose, up),
+                };
                 (t.map(|c| c as f32), q)
             })
             .collect();
@@ -300,6 +388,15 @@ fn gltf_pose(pose: &Pose, up: UpAxis) -> ([f64; 3], [f64; 4]) {
     ([t.x, t.y, t.z], p.rotation_xyzw())
 }
 
+/// A camera at `pose` in glTF's axes: translation `G t` and the rotation `G R_cam`: the
+/// world's axes change, the camera's own do not (it looks along its local `-z`).
+fn camera_pose(pose: &Pose, camera: Camera, up: UpAxis) -> ([f64; 3], [f64; 4]) {
+    let t = up.gltf_from_world() * pose.translation();
+    let q = up.gltf_rotation() * camera.rotation(pose);
+    let c = q.coords;
+    ([t.x, t.y, t.z], [c.x, c.y, c.z, c.w])
+}
+
 /// A unit quaternion rounded to f32 and renormalised there.
 fn unit_f32(q: [f64; 4]) -> [f32; 4] {
     let f = q.map(|c| c as f32);
@@ -316,7 +413,7 @@ fn build(scene: &GltfScene) -> Result<(Document, Vec<u8>), MotionError> {
     let tracks = scene
         .bodies
         .iter()
-        .map(|b| Track::new(b, up))
+        .map(|b| Track::new(b, up, scene.camera))
         .collect::<Result<Vec<_>, _>>()?;
     let mut bin = Bin::default();
     // times, translations, rotations and the path: 44 bytes a key, plus the meshes
@@ -346,8 +443,12 @@ fn build(scene: &GltfScene) -> Result<(Document, Vec<u8>), MotionError> {
     let mut nodes = Vec::new();
     let mut roots = Vec::new();
     let mut animations = Vec::new();
-    let mut body_mesh = |name: &str, colour: [f32; 3], meshes: &mut Vec<Value>| {
+    // the material alone (`with_mesh` false) for a camera's path
+    let mut body_mesh = |name: &str, colour: [f32; 3], meshes: &mut Vec<Value>, with_mesh: bool| {
         materials.push(material(name, colour));
+        if !with_mesh {
+            return (None, materials.len() - 1);
+        }
         meshes.push(json!({
             "name": format!("{name} body"),
             "primitives": [
@@ -355,18 +456,32 @@ fn build(scene: &GltfScene) -> Result<(Document, Vec<u8>), MotionError> {
                 { "attributes": hub_attributes, "material": materials.len() - 1, "mode": TRIANGLES },
             ],
         }));
-        (meshes.len() - 1, materials.len() - 1)
+        (Some(meshes.len() - 1), materials.len() - 1)
     };
 
+    let mut cameras = Vec::new();
     for (body, track) in scene.bodies.iter().zip(&tracks) {
-        let (mesh, material) = body_mesh(body.name, body.colour, &mut meshes);
+        let (mesh, material) =
+            body_mesh(body.name, body.colour, &mut meshes, scene.camera.is_none());
         let node = nodes.len();
-        nodes.push(json!({
+        let mut value = json!({
             "name": body.name,
-            "mesh": mesh,
             "translation": track.translations[0],
             "rotation": track.rotations[0],
-        }));
+        });
+        match scene.camera {
+            Some(camera) => {
+                // near plane a hundredth of the body's axes: in scale with the scene
+                cameras.push(json!({
+                    "name": body.name,
+                    "type": "perspective",
+                    "perspective": { "yfov": camera.fov().to_radians(), "znear": 0.01 * size },
+                }));
+                value["camera"] = json!(cameras.len() - 1);
+            }
+            None => value["mesh"] = json!(mesh),
+        }
+        nodes.push(value);
         roots.push(node);
         let input = bin.scalar(&track.times);
         let translation = bin.vec3(&track.translations, None, false);
@@ -393,7 +508,7 @@ fn build(scene: &GltfScene) -> Result<(Document, Vec<u8>), MotionError> {
     }
 
     for set in scene.markers.iter().filter(|m| !m.poses.is_empty()) {
-        let (mesh, _) = body_mesh(set.name, set.colour, &mut meshes);
+        let (mesh, _) = body_mesh(set.name, set.colour, &mut meshes, true);
         let first = nodes.len() + 1;
         roots.push(nodes.len());
         nodes.push(json!({
@@ -426,6 +541,9 @@ fn build(scene: &GltfScene) -> Result<(Document, Vec<u8>), MotionError> {
         ("meshes", Value::Array(meshes)),
         ("materials", Value::Array(materials)),
     ];
+    if !cameras.is_empty() {
+        doc.push(("cameras", Value::Array(cameras)));
+    }
     if !animations.is_empty() {
         doc.push(("animations", Value::Array(animations)));
     }
@@ -770,5 +888,79 @@ mod tests {
         assert_eq!(linear(1.0), 1.0);
         assert!((linear(0.5) - 0.214_041).abs() < 1e-5);
         assert_eq!(linear(f32::NAN), 0.0);
+    }
+}
+
+#[cfg(test)]
+mod camera_tests {
+    use super::*;
+
+    fn node_rotation(camera: Option<Camera>, up: UpAxis, pose: &Pose) -> (Value, [f64; 4]) {
+        let poses = [*pose, Pose::identity()];
+        let body = AnimatedBody {
+            name: "cam",
+            colour: [1.0; 3],
+            times: &[0.0, 1.0],
+            poses: &poses,
+        };
+        let scene = GltfScene {
+            bodies: &[body],
+            markers: &[],
+            up,
+            camera,
+        };
+        let (doc, _) = build(&scene).unwrap();
+        let doc: serde_json::Map<String, Value> =
+            doc.into_iter().map(|(k, v)| (k.to_string(), v)).collect();
+        let node = doc["nodes"][0].clone();
+        let q: Vec<f64> = node["rotation"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        (Value::Object(doc), [q[0], q[1], q[2], q[3]])
+    }
+
+    #[test]
+    fn an_opencv_camera_node_turns_by_g_r_diag_1_minus_1_minus_1() {
+        let pose = Pose::new(
+            UnitQuaternion::from_euler_angles(0.3, -0.2, 1.1),
+            Vector3::new(1.0, 2.0, 3.0),
+        );
+        for up in UpAxis::ALL {
+            let camera = Camera::try_new(CameraConvention::OpenCv, 35.0).unwrap();
+            let (doc, q) = node_rotation(Some(camera), up, &pose);
+            let got = UnitQuaternion::from_quaternion(Quaternion::new(q[3], q[0], q[1], q[2]));
+            let flip = Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, -1.0));
+            let want = up.gltf_from_world() * pose.rotation().to_rotation_matrix().matrix() * flip;
+            let got = got.to_rotation_matrix().into_inner();
+            assert!((got - want).amax() < 1e-6, "{up}: {got} against {want}");
+            let yfov = doc["cameras"][0]["perspective"]["yfov"].as_f64().unwrap();
+            assert!((yfov - 35f64.to_radians()).abs() < 1e-12);
+            assert_eq!(doc["cameras"][0]["type"], "perspective");
+            assert_eq!(doc["nodes"][0]["camera"], 0);
+            assert!(doc["nodes"][0].get("mesh").is_none());
+            // an OpenGL camera is the body's own rotation, in glTF's world axes
+            let gl = Camera::try_new(CameraConvention::OpenGl, 35.0).unwrap();
+            let (_, q) = node_rotation(Some(gl), up, &pose);
+            let got = UnitQuaternion::from_quaternion(Quaternion::new(q[3], q[0], q[1], q[2]));
+            let want = up.gltf_from_world() * pose.rotation().to_rotation_matrix().matrix();
+            assert!((got.to_rotation_matrix().into_inner() - want).amax() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn fields_of_view_outside_0_to_180_are_refused() {
+        for fov in [0.0, -5.0, 180.0, 200.0, f64::NAN, f64::INFINITY] {
+            let e = Camera::try_new(CameraConvention::OpenGl, fov).unwrap_err();
+            assert!(matches!(e, MotionError::InvalidFieldOfView { .. }), "{fov}");
+        }
+        assert_eq!(
+            Camera::try_new(CameraConvention::OpenGl, 179.5)
+                .unwrap()
+                .fov(),
+            179.5
+        );
     }
 }

@@ -32,6 +32,7 @@
 //!     resolution: 4,
 //!     velocities: false,
 //!     time_span: poses.time_span(),
+//!     data_times: None,
 //!     residuals: None,
 //!     gltf: Default::default(),
 //! };
@@ -51,11 +52,12 @@ mod json;
 mod parse;
 mod saved;
 mod up;
+mod usd;
 mod write;
 
 pub use gltf::{
-    AXIS_COLOURS, AnimatedBody, AnimationKeys, DEFAULT_DURATION, GltfContainer, GltfScene,
-    MAX_KEYS, Markers, write_gltf,
+    AXIS_COLOURS, AnimatedBody, AnimationKeys, Camera, CameraConvention, DEFAULT_DURATION,
+    DEFAULT_FOV, GltfContainer, GltfScene, MAX_KEYS, Markers, write_gltf,
 };
 pub use imu_csv::{IMU_HEADER, write_imu};
 pub use instants::SampleTimes;

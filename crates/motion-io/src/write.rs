@@ -12,10 +12,11 @@ use std::str::FromStr;
 
 use rayon::prelude::*;
 
-use crate::gltf::{AnimationKeys, DEFAULT_DURATION, GltfContainer, GltfScene, write_gltf};
+use crate::gltf::{AnimationKeys, Camera, DEFAULT_DURATION, GltfContainer, GltfScene, write_gltf};
 use crate::{
     InputFormat, MOTION_FILE_VERSION, SampleTimes, Time, TimeSpan, TimeUnit, Timestamps, UpAxis,
 };
+use motion_core::arc::Spacing;
 use motion_core::design::{Design, Mode, Residuals};
 use motion_core::time::ns_to_decimal_seconds;
 use motion_core::{
@@ -44,6 +45,9 @@ pub enum OutputFormat {
     /// EuRoC's header, then `timestamp,px,py,pz,qw,qx,qy,qz` per frame (integer
     /// nanoseconds, quaternion scalar first).
     Euroc,
+    /// USD text (`.usda`): an animated `Xform`, one time sample per frame, and its path
+    /// (docs/math.md §17).
+    Usda,
 }
 
 /// The header of EuRoC files (docs/math.md §13).
@@ -51,13 +55,14 @@ pub const EUROC_HEADER: &str = "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R
 
 impl OutputFormat {
     /// All formats.
-    pub const ALL: [OutputFormat; 6] = [
+    pub const ALL: [OutputFormat; 7] = [
         Self::Csv,
         Self::Json,
         Self::Tum,
         Self::Euroc,
         Self::Glb,
         Self::Gltf,
+        Self::Usda,
     ];
 
     /// The name used on command lines.
@@ -69,6 +74,7 @@ impl OutputFormat {
             Self::Euroc => "euroc",
             Self::Glb => "glb",
             Self::Gltf => "gltf",
+            Self::Usda => "usda",
         }
     }
 
@@ -78,7 +84,7 @@ impl OutputFormat {
     }
 
     /// The format a file name's extension asks for: `.csv`, `.json`, `.tum`/`.txt`,
-    /// `.glb` or `.gltf` (EuRoC files are `.csv` too: they are asked for by name, never
+    /// `.glb`, `.gltf` or `.usda` (EuRoC files are `.csv` too: they are asked for by name, never
     /// by extension).
     pub fn from_path(path: &Path) -> Option<Self> {
         match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
@@ -87,6 +93,7 @@ impl OutputFormat {
             "tum" | "txt" => Some(Self::Tum),
             "glb" => Some(Self::Glb),
             "gltf" => Some(Self::Gltf),
+            "usda" => Some(Self::Usda),
             _ => None,
         }
     }
@@ -105,7 +112,9 @@ impl FromStr for OutputFormat {
             .into_iter()
             .find(|f| f.name() == s)
             .ok_or_else(|| {
-                format!("unknown output format `{s}`: choose csv, json, tum, euroc, glb or gltf")
+                format!(
+                    "unknown output format `{s}`: choose csv, json, tum, euroc, glb, gltf or usda"
+                )
             })
     }
 }
@@ -141,6 +150,8 @@ pub struct GltfOptions {
     pub duration: f64,
     /// The world's up axis.
     pub up: UpAxis,
+    /// Animate a camera instead of the axes body (docs/math.md §17).
+    pub camera: Option<Camera>,
 }
 
 impl Default for GltfOptions {
@@ -148,6 +159,7 @@ impl Default for GltfOptions {
         Self {
             duration: DEFAULT_DURATION,
             up: UpAxis::default(),
+            camera: None,
         }
     }
 }
@@ -220,6 +232,10 @@ pub struct Sampling<'a> {
     /// in the times' texts; glTF keys at `tau - tau_0`, which must then increase). Needs
     /// [`Export::time_span`].
     pub times: Option<&'a SampleTimes>,
+    /// How the `resolution + 1` frames are spaced when there are no `times`: uniformly
+    /// in `u`, or at equal arc length (docs/math.md §16; CSV's and JSON's `u` are then
+    /// those parameters, glTF's and USD's keys at constant speed).
+    pub spacing: Spacing,
 }
 
 /// Writes the sampled motion in `format`, as [`write_motion`] does, at the times and
@@ -265,6 +281,7 @@ pub fn write_motion_with<W: Write + ?Sized>(
         OutputFormat::Json => write_json(&rows, out)?,
         OutputFormat::Glb => write_gltf_motion(export, sampling, GltfContainer::Glb, out)?,
         OutputFormat::Gltf => write_gltf_motion(export, sampling, GltfContainer::Gltf, out)?,
+        OutputFormat::Usda => crate::usd::write_usda_motion(export, sampling, out)?,
     }
     out.flush()?;
     Ok(())
@@ -277,6 +294,9 @@ struct Rows<'a> {
     sampling: &'a Sampling<'a>,
     /// The times' texts: seconds, or nanoseconds for EuRoC.
     texts: Option<Timestamps>,
+    /// The frames' parameters when they are not the grid `z / resolution`: the times'
+    /// or those of equal arc length.
+    parameters: Option<Vec<f64>>,
 }
 
 impl<'a> Rows<'a> {
@@ -290,10 +310,15 @@ impl<'a> Rows<'a> {
             _ => TimeUnit::Seconds,
         };
         let texts = sampling.times.map(|t| t.times_in(unit)).transpose()?;
+        let parameters = match sampling.times {
+            Some(t) => Some(t.parameters().to_vec()),
+            None => spaced(export, sampling.spacing)?,
+        };
         Ok(Self {
             export,
             sampling,
             texts,
+            parameters,
         })
     }
 
@@ -614,13 +639,19 @@ fn write_gltf_motion<W: Write + ?Sized>(
         return Err(MotionError::InvalidTimeSpan { seconds: span });
     }
     let motion = &export.design.motion;
-    let keys = match sampling.times {
+    let keys = match (sampling.times, spaced(export, sampling.spacing)?) {
         // u = (tau - tau_0) / T, so the key is at u T seconds
-        Some(times) => {
+        (Some(times), _) => {
             let us = times.parameters();
             AnimationKeys::at(motion, us, us.iter().map(|u| u * span).collect())?
         }
-        None => AnimationKeys::sample(motion, export.resolution, span)?,
+        // constant speed: key k at k T / N
+        (None, Some(us)) => {
+            let n = export.resolution as f64;
+            let seconds = (0..us.len()).map(|k| k as f64 / n * span).collect();
+            AnimationKeys::at(motion, &us, seconds)?
+        }
+        (None, None) => AnimationKeys::sample(motion, export.resolution, span)?,
     };
     let (mode, method) = (export.design.mode, export.design.motion.method());
     let name = format!("{mode} {method}");
@@ -629,13 +660,27 @@ fn write_gltf_motion<W: Write + ?Sized>(
         bodies: &[body],
         markers: &[],
         up: export.gltf.up,
+        camera: export.gltf.camera,
     };
     write_gltf(&scene, container, out)
 }
 
+/// The parameters of the `resolution + 1` frames at equal arc length; `None` for the
+/// uniform grid.
+pub(crate) fn spaced(export: &Export, spacing: Spacing) -> Result<Option<Vec<f64>>, MotionError> {
+    match spacing {
+        Spacing::Uniform => Ok(None),
+        Spacing::Arc => export
+            .design
+            .motion
+            .spaced_parameters(export.resolution, spacing)
+            .map(Some),
+    }
+}
+
 /// The viewer's colour of a motion: the control-point motion green, fits magenta (dual
 /// quaternions) or blue (polar).
-fn motion_colour(mode: Mode, method: Method) -> [f32; 3] {
+pub(crate) fn motion_colour(mode: Mode, method: Method) -> [f32; 3] {
     match (mode, method) {
         (Mode::ControlPoints, _) => [0.1, 0.82, 0.5],
         (_, Method::DualQuat) => [0.94, 0.1, 0.86],
@@ -652,7 +697,7 @@ where
     F: Fn(usize, &Frame, &mut Vec<u8>, &mut Num) + Sync,
 {
     let export = rows.export;
-    let times = rows.sampling.times.map(|t| t.parameters());
+    let times = rows.parameters.as_deref();
     let count = times.map_or(export.resolution + 1, <[f64]>::len);
     let batch = CHUNK * 4 * rayon::current_num_threads();
     let motion = &export.design.motion;

@@ -264,7 +264,11 @@ fn motions_export_valid_gltf_that_reads_back_to_their_matrices() {
                     time_span: case.time_span,
                     data_times: None,
                     residuals: None,
-                    gltf: GltfOptions { duration, up },
+                    gltf: GltfOptions {
+                        duration,
+                        up,
+                        camera: None,
+                    },
                 };
                 let mut bytes = Vec::new();
                 write_motion(format, &export, &mut bytes).unwrap();
@@ -373,6 +377,7 @@ fn scene_file(dir: &Path) -> PathBuf {
         bodies: &bodies,
         markers: &markers,
         up: UpAxis::MinusY,
+        camera: None,
     };
     let mut bytes = Vec::new();
     write_gltf(&scene, GltfContainer::Glb, &mut bytes).unwrap();
@@ -443,6 +448,7 @@ fn bad_key_times_and_durations_are_errors() {
             bodies: &[b],
             markers: &[],
             up: UpAxis::PlusZ,
+            camera: None,
         };
         write_gltf(&scene, GltfContainer::Glb, &mut Vec::new())
     };
@@ -479,6 +485,7 @@ fn bad_key_times_and_durations_are_errors() {
             gltf: GltfOptions {
                 duration,
                 up: UpAxis::PlusZ,
+                camera: None,
             },
         };
         let err = write_motion(OutputFormat::Glb, &export, &mut Vec::new()).unwrap_err();
@@ -560,4 +567,93 @@ fn keys_at_sample_times() {
         matches!(err, Err(MotionError::InvalidKeyTime { index: 1, .. })),
         "{err:?}"
     );
+}
+
+/// Cameras (docs/math.md §17) at constant speed (§16): the node's rotation is
+/// `G R_cam`, `R_cam = R diag(1, -1, -1)` for opencv and `R` for opengl; Blender's
+/// import (`B (G R_cam)`, the importer's quarter turn for cameras undoing the change
+/// of axes) shows `R_cam` for z-up data; the keys are at `k T / N` and the arc
+/// parameters; every file validator-clean.
+#[test]
+fn cameras_at_constant_speed_are_valid_and_turned_by_the_convention() {
+    use motion_core::arc::Spacing;
+    use motion_io::{Camera, CameraConvention, Sampling, write_motion_with};
+    // its own folder: the other test removes the shared one when it ends
+    let dir = tempfile_dir().with_extension("cameras");
+    std::fs::create_dir_all(&dir).unwrap();
+    let resolution = 60;
+    let design = fit(&poses(7), None, &FitOptions::default()).unwrap();
+    let motion = &design.motion;
+    let us = motion.arc_table().unwrap().parameters(resolution).unwrap();
+    let flip = Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, -1.0));
+    let mut files = Vec::new();
+    for convention in CameraConvention::ALL {
+        for up in UpAxis::ALL {
+            for format in [OutputFormat::Glb, OutputFormat::Gltf] {
+                let what = format!("{} {up} {format}", convention.name());
+                let export = Export {
+                    design: &design,
+                    resolution,
+                    velocities: false,
+                    time_span: None,
+                    data_times: None,
+                    residuals: None,
+                    gltf: GltfOptions {
+                        duration: 3.0,
+                        up,
+                        camera: Some(Camera::try_new(convention, 45.0).unwrap()),
+                    },
+                };
+                let sampling = Sampling {
+                    spacing: Spacing::Arc,
+                    ..Default::default()
+                };
+                let mut bytes = Vec::new();
+                write_motion_with(format, &export, &sampling, &mut bytes).unwrap();
+                let asset = read(&bytes);
+                let camera = asset.document.cameras().next().expect("a camera");
+                match camera.projection() {
+                    gltf::camera::Projection::Perspective(p) => {
+                        assert!(
+                            (p.yfov() as f64 - 45f64.to_radians()).abs() < 1e-6,
+                            "{what}"
+                        )
+                    }
+                    _ => panic!("{what}: not perspective"),
+                }
+                let anims = animations(&asset);
+                let (node, times, matrices) = &anims[0];
+                let n = asset.document.nodes().nth(*node).unwrap();
+                assert!(n.camera().is_some() && n.mesh().is_none(), "{what}");
+                assert_eq!(times.len(), resolution + 1);
+                for (k, (time, m)) in times.iter().zip(matrices).enumerate() {
+                    let t = k as f64 / resolution as f64 * 3.0;
+                    assert!((*time as f64 - t).abs() < 1e-6, "{what}: key {k} at {time}");
+                    let pose = motion.matrix_at(us[k]).unwrap();
+                    let r = pose.fixed_view::<3, 3>(0, 0).into_owned();
+                    let r_cam = match convention {
+                        CameraConvention::OpenCv => r * flip,
+                        CameraConvention::OpenGl => r,
+                    };
+                    let rot = m.fixed_view::<3, 3>(0, 0).into_owned();
+                    assert!((rot - g(up) * r_cam).amax() < 1e-6, "{what}: key {k}");
+                    let t = m.fixed_view::<3, 1>(0, 3).into_owned();
+                    let want = g(up) * pose.fixed_view::<3, 1>(0, 3);
+                    assert!((t - want).amax() < 1e-5, "{what}: key {k}");
+                    if up == UpAxis::PlusZ {
+                        assert!((blender() * rot - r_cam).amax() < 1e-6, "{what}: Blender");
+                    }
+                }
+                let file = dir.join(format!(
+                    "camera-{}-{}.{format}",
+                    convention.name(),
+                    up.name().replace('-', "minus")
+                ));
+                std::fs::write(&file, &bytes).unwrap();
+                files.push(file);
+            }
+        }
+    }
+    validate(&files);
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -17,8 +17,8 @@ use anyhow::{Context, anyhow};
 use motion_core::MotionError;
 use motion_core::gaps::{Gaps, MaxGap, seconds_text};
 use motion_io::{
-    Export, GltfOptions, OutputFormat, SampleTimes, Sampling, TimeSpan, Timestamps, read_times,
-    write_motion_with,
+    Camera, Export, GltfOptions, OutputFormat, SampleTimes, Sampling, TimeSpan, Timestamps,
+    read_times, write_motion_with,
 };
 
 use crate::cli::{Cli, Command, OutputArgs};
@@ -233,7 +233,26 @@ fn write(
                 "{option}: glTF output animates poses only; use --format csv or json for derivatives"
             );
         }
+        if asked && format == OutputFormat::Usda {
+            anyhow::bail!(
+                "{option}: USD output animates poses only; use --format csv or json for derivatives"
+            );
+        }
     }
+    let animated = matches!(
+        format,
+        OutputFormat::Glb | OutputFormat::Gltf | OutputFormat::Usda
+    );
+    if out.camera.is_some() && !animated {
+        anyhow::bail!(
+            "--camera: {format} output has no camera; use --format glb, gltf or usda (or -o FILE.glb)"
+        );
+    }
+    let camera = out
+        .camera
+        .map(|c| Camera::try_new(c, out.fov))
+        .transpose()
+        .map_err(|e| source.error(e))?;
     let to_stdout = out.output.as_deref().is_none_or(|p| p.as_os_str() == "-");
     refuse_binary_on_terminal(format, to_stdout && std::io::stdout().is_terminal())?;
     if !(out.duration > 0.0 && out.duration.is_finite()) {
@@ -268,12 +287,14 @@ fn write(
         gltf: GltfOptions {
             duration: out.duration,
             up: out.up.axis(),
+            camera,
         },
     };
     let sampling = Sampling {
         accelerations: out.accelerations,
         axes: out.frame,
         times: times.as_ref(),
+        spacing: out.spacing,
     };
     write_to(out.output.as_deref(), source.path, |w| {
         write_motion_with(format, &export, &sampling, w).map_err(|e| source.error(e))

@@ -82,6 +82,7 @@ pub fn scene_bytes(
             bodies: &bodies,
             markers,
             up: scene.up,
+            camera: None,
         },
         container,
         &mut out,
@@ -101,6 +102,7 @@ impl super::ViewerApp {
         motion_io::GltfOptions {
             duration: f64::from(self.settings.play_seconds),
             up: self.settings.up,
+            camera: None,
         }
     }
 
