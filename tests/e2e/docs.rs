@@ -84,8 +84,8 @@ fn every_math_reference_resolves_to_a_section() {
     let sections = sections(&math);
     assert_eq!(
         sections,
-        (1..=14).collect(),
-        "docs/math.md has sections 1 to 14"
+        (1..=14).chain([16, 17]).collect(),
+        "docs/math.md has sections 1 to 14, 16 and 17 (15 is kept for ROS bags)"
     );
     let mut found = Vec::new();
     let mut cite = |path: &Path, text: &str| {
