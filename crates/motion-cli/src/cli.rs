@@ -128,11 +128,12 @@ pub struct InputArgs {
 /// What to write, and where.
 #[derive(Debug, Args)]
 pub struct OutputArgs {
-    /// Number of steps: frames are written at u = 0, 1/N, .., 1.
+    /// Number of steps: frames are written at u = 0, 1/N, .., 1 (or at equal arc length,
+    /// --spacing arc).
     #[arg(long, value_name = "N", default_value_t = DEFAULT_RESOLUTION)]
     pub resolution: usize,
     /// Output format [default: from the -o file's extension, else csv]; glb and gltf write
-    /// a glTF 2.0 animation (binary, or JSON with the buffer embedded).
+    /// a glTF 2.0 animation (binary, or JSON with the buffer embedded), usda a USD stage.
     #[arg(long, value_name = "FORMAT", value_parser = choice::<OutputFormat>())]
     pub format: Option<OutputFormat>,
     /// Write to FILE (atomically: a temporary beside it, then a rename) instead of standard output.
@@ -142,11 +143,12 @@ pub struct OutputArgs {
     /// (per second with --params time).
     #[arg(long)]
     pub velocities: bool,
-    /// glTF: seconds from u = 0 to u = 1 when the parameters are not times (with time
+    /// glTF and USD: seconds from u = 0 to u = 1 when the parameters are not times (with time
     /// parameters the keys are at the poses' own seconds).
     #[arg(long, value_name = "SECONDS", default_value_t = DEFAULT_DURATION, allow_negative_numbers = true)]
     pub duration: f64,
-    /// glTF: which way is up in the poses (the file is written in glTF's y-up axes).
+    /// glTF and USD: which way is up in the poses (glTF is written in its y-up axes, USD
+    /// declares the axis).
     #[command(flatten)]
     pub up: UpArgs,
     /// How frames are spaced: uniform in u, or arc at equal arc length of the body
