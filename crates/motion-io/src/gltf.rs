@@ -422,23 +422,34 @@ fn build(scene: &GltfScene) -> Result<(Document, Vec<u8>), MotionError> {
 
     let size = axes_length(scene);
     let g = up.gltf_from_world();
-    let axes = axes_mesh(&g, size);
-    let axes_prim = json!({
-        "attributes": {
-            "POSITION": bin.vec3(&axes.positions, Some(ARRAY_BUFFER), true),
-            "NORMAL": bin.vec3(&axes.normals, Some(ARRAY_BUFFER), false),
-            "COLOR_0": bin.vec3(&axes.colours, Some(ARRAY_BUFFER), false),
-        },
-        "material": 0,
-        "mode": TRIANGLES,
-    });
-    let hub = hub_mesh(&g, size);
-    let hub_attributes = json!({
-        "POSITION": bin.vec3(&hub.positions, Some(ARRAY_BUFFER), true),
-        "NORMAL": bin.vec3(&hub.normals, Some(ARRAY_BUFFER), false),
-    });
+    // cameras alone carry no body mesh: nothing of it is written (no unused objects)
+    let body_meshes = scene.camera.is_none() || scene.markers.iter().any(|m| !m.poses.is_empty());
+    let (axes_prim, hub_attributes) = match body_meshes {
+        true => {
+            let axes = axes_mesh(&g, size);
+            let axes_prim = json!({
+                "attributes": {
+                    "POSITION": bin.vec3(&axes.positions, Some(ARRAY_BUFFER), true),
+                    "NORMAL": bin.vec3(&axes.normals, Some(ARRAY_BUFFER), false),
+                    "COLOR_0": bin.vec3(&axes.colours, Some(ARRAY_BUFFER), false),
+                },
+                "material": 0,
+                "mode": TRIANGLES,
+            });
+            let hub = hub_mesh(&g, size);
+            let hub_attributes = json!({
+                "POSITION": bin.vec3(&hub.positions, Some(ARRAY_BUFFER), true),
+                "NORMAL": bin.vec3(&hub.normals, Some(ARRAY_BUFFER), false),
+            });
+            (axes_prim, hub_attributes)
+        }
+        false => (Value::Null, Value::Null),
+    };
 
-    let mut materials = vec![material("axes", [1.0; 3])];
+    let mut materials = match body_meshes {
+        true => vec![material("axes", [1.0; 3])],
+        false => Vec::new(),
+    };
     let mut meshes = Vec::new();
     let mut nodes = Vec::new();
     let mut roots = Vec::new();

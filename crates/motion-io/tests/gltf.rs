@@ -625,6 +625,10 @@ fn cameras_at_constant_speed_are_valid_and_turned_by_the_convention() {
                 let (node, times, matrices) = &anims[0];
                 let n = asset.document.nodes().nth(*node).unwrap();
                 assert!(n.camera().is_some() && n.mesh().is_none(), "{what}");
+                // no body mesh nor its material left unused: the path alone
+                let meshes: Vec<_> = asset.document.meshes().filter_map(|m| m.name()).collect();
+                assert_eq!(meshes, ["interpolation dq path"], "{what}");
+                assert_eq!(asset.document.materials().count(), 1, "{what}");
                 assert_eq!(times.len(), resolution + 1);
                 for (k, (time, m)) in times.iter().zip(matrices).enumerate() {
                     let t = k as f64 / resolution as f64 * 3.0;
