@@ -162,6 +162,28 @@ fn sample(c: &mut Criterion) {
     let frames = 1_000_000;
     let mut out: Vec<Frame> = Vec::with_capacity(frames);
     group.throughput(Throughput::Elements(frames as u64));
+    // the parts: the arc parameters alone, and frames at given (uniform) parameters
+    group.bench_function(BenchmarkId::new("arc-parameters", label(frames)), |b| {
+        b.iter(|| {
+            design
+                .motion
+                .spaced_parameters(frames - 1, Spacing::Arc)
+                .expect("arc")
+        })
+    });
+    let uniform = design
+        .motion
+        .spaced_parameters(frames - 1, Spacing::Uniform)
+        .expect("uniform");
+    group.bench_function(BenchmarkId::new("at-parameters", label(frames)), |b| {
+        b.iter(|| {
+            out.clear();
+            design
+                .motion
+                .sample_at(&uniform, DerivativeOrder::Pose, &mut out)
+                .expect("sample")
+        })
+    });
     group.bench_function(BenchmarkId::new("arc", label(frames)), |b| {
         b.iter(|| {
             let us = design

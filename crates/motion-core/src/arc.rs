@@ -8,6 +8,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::{DerivativeOrder, Motion, MotionError};
 
+/// Frames per parallel work item of [`ArcTable::parameters`].
+const CHUNK: usize = 4096;
+
 /// Gauss-Legendre points per piece.
 const NODES: usize = 10;
 
@@ -60,7 +63,9 @@ pub enum ArcMeasure {
 }
 
 /// One piece of a knot span: the speed as a Legendre series in `x` in `[-1, 1]`,
-/// `u = a + half (x + 1)`, and the arc length up to its start.
+/// `u = a + half (x + 1)`, and the arc length up to its start. The length from the
+/// start is also kept as a polynomial in `x` (monomials: Horner, no divisions, where
+/// `u(s)` solves it a million times).
 #[derive(Debug, Clone)]
 struct Piece {
     a: f64,
@@ -68,6 +73,8 @@ struct Piece {
     start: f64,
     /// The speed's Legendre coefficients, per unit `u`.
     coefficients: [f64; NODES],
+    /// `S(x) - start = sum_i m_i x^i`, zero at `x = -1`.
+    monomials: [f64; NODES + 1],
 }
 
 impl Piece {
@@ -81,11 +88,27 @@ impl Piece {
                 *c += (2 * k + 1) as f64 / 2.0 * w * speeds[j] * p[k];
             }
         }
+        let half = (b - a) / 2.0;
+        // the speed in monomials of x, then integrated from -1
+        let mut speed = [0.0; NODES];
+        for (k, c) in coefficients.iter().enumerate() {
+            for (j, m) in rule.legendre_monomials[k].iter().enumerate() {
+                speed[j] += c * m;
+            }
+        }
+        let mut monomials = [0.0; NODES + 1];
+        for (j, v) in speed.iter().enumerate() {
+            let m = half * v / (j + 1) as f64;
+            monomials[j + 1] = m;
+            // minus the value at x = -1: (-1)^(j+1) m
+            monomials[0] += if j % 2 == 0 { m } else { -m };
+        }
         Self {
             a,
-            half: (b - a) / 2.0,
+            half,
             start: 0.0,
             coefficients,
+            monomials,
         }
     }
 
@@ -96,17 +119,13 @@ impl Piece {
 
     /// The length from the piece's start to `x`, and the speed there per unit `x`.
     fn partial(&self, x: f64) -> (f64, f64) {
-        // int_{-1}^x P_0 = x + 1; int_{-1}^x P_k = (P_{k+1} - P_{k-1}) / (2k + 1)
-        let (mut p_prev, mut p) = (1.0, x);
-        let mut integral = self.coefficients[0] * (x + 1.0);
-        let mut speed = self.coefficients[0];
-        for k in 1..NODES {
-            let p_next = ((2 * k + 1) as f64 * x * p - k as f64 * p_prev) / (k + 1) as f64;
-            integral += self.coefficients[k] * (p_next - p_prev) / (2 * k + 1) as f64;
-            speed += self.coefficients[k] * p;
-            (p_prev, p) = (p, p_next);
+        let m = &self.monomials;
+        let (mut value, mut slope) = (m[NODES], 0.0);
+        for i in (0..NODES).rev() {
+            slope = slope * x + value;
+            value = value * x + m[i];
         }
-        (self.half * integral, self.half * speed)
+        (value, slope)
     }
 }
 
@@ -123,6 +142,8 @@ fn legendre(x: f64, p: &mut [f64; NODES]) {
 struct Rule {
     nodes: [f64; NODES],
     weights: [f64; NODES],
+    /// `P_k(x) = sum_j legendre_monomials[k][j] x^j`.
+    legendre_monomials: [[f64; NODES]; NODES],
 }
 
 impl Rule {
@@ -150,7 +171,27 @@ impl Rule {
             nodes[i] = x;
             weights[i] = 2.0 / ((1.0 - x * x) * derivative * derivative);
         }
-        Self { nodes, weights }
+        // (k + 1) P_{k+1} = (2k + 1) x P_k - k P_{k-1}
+        let mut legendre_monomials = [[0.0; NODES]; NODES];
+        legendre_monomials[0][0] = 1.0;
+        legendre_monomials[1][1] = 1.0;
+        for k in 1..n - 1 {
+            for j in 0..n {
+                let shifted = if j > 0 {
+                    legendre_monomials[k][j - 1]
+                } else {
+                    0.0
+                };
+                legendre_monomials[k + 1][j] = ((2 * k + 1) as f64 * shifted
+                    - k as f64 * legendre_monomials[k - 1][j])
+                    / (k + 1) as f64;
+            }
+        }
+        Self {
+            nodes,
+            weights,
+            legendre_monomials,
+        }
     }
 }
 
@@ -282,6 +323,11 @@ impl ArcTable {
         self.length
     }
 
+    /// How many pieces the quadrature cut the knot spans into.
+    pub fn pieces(&self) -> usize {
+        self.pieces.len()
+    }
+
     /// What the table measures.
     pub fn measure(&self) -> ArcMeasure {
         self.measure
@@ -310,19 +356,28 @@ impl ArcTable {
             .pieces
             .partition_point(|p| p.start <= s)
             .saturating_sub(1);
+        self.solve(i, s, None).0
+    }
+
+    /// `u(s)` in piece `i`, whose length range holds `s`, from `guess` (in `x`) or the
+    /// linear guess; with the solution's `x` and the slope there.
+    fn solve(&self, i: usize, s: f64, guess: Option<f64>) -> (f64, f64, f64) {
         let Some(p) = self.pieces.get(i) else {
-            return 0.0;
+            return (0.0, -1.0, 0.0);
         };
         let target = s - p.start;
         let tolerance = INVERSE_TOLERANCE * self.length;
         let (mut lo, mut hi) = (-1.0_f64, 1.0_f64);
         // the linear guess
-        let mut x = match p.length() > 0.0 {
-            true => (2.0 * target / p.length() - 1.0).clamp(-1.0, 1.0),
-            false => 0.0,
+        let mut x = match (guess, p.length() > 0.0) {
+            (Some(g), _) => g.clamp(-1.0, 1.0),
+            (None, true) => (2.0 * target / p.length() - 1.0).clamp(-1.0, 1.0),
+            (None, false) => 0.0,
         };
+        let mut slope = 0.0;
         for _ in 0..100 {
-            let (value, slope) = p.partial(x);
+            let value;
+            (value, slope) = p.partial(x);
             let f = value - target;
             if f.abs() <= tolerance {
                 break;
@@ -341,7 +396,7 @@ impl ArcTable {
                 break;
             }
         }
-        (p.a + p.half * (x + 1.0)).clamp(0.0, 1.0)
+        ((p.a + p.half * (x + 1.0)).clamp(0.0, 1.0), x, slope)
     }
 
     /// The parameters of `resolution + 1` frames at `s_k = k L / resolution`, from
@@ -352,14 +407,41 @@ impl ArcTable {
     pub fn parameters(&self, resolution: usize) -> Result<Vec<f64>, MotionError> {
         crate::check_resolution(resolution)?;
         let n = resolution as f64;
-        Ok((0..=resolution)
-            .into_par_iter()
-            .map(|k| match k {
-                0 => 0.0,
-                k if k == resolution => 1.0,
-                k => self.parameter_at(k as f64 * self.length / n),
-            })
-            .collect())
+        let mut us = vec![0.0; resolution + 1];
+        // sorted targets: one search per chunk, then the pieces walked in order
+        us.par_chunks_mut(CHUNK).enumerate().for_each(|(c, chunk)| {
+            // the piece, and the last solution in it: the next guess steps on by the
+            // slope there (one Newton step fewer than the linear guess)
+            let mut last: Option<(usize, f64, f64, f64)> = None;
+            for (j, u) in chunk.iter_mut().enumerate() {
+                let k = c * CHUNK + j;
+                let s = k as f64 * self.length / n;
+                *u = match k {
+                    0 => 0.0,
+                    k if k == resolution => 1.0,
+                    _ if !(s < self.length) => 1.0,
+                    _ => {
+                        let mut at = match last {
+                            Some((at, ..)) => at,
+                            None => self
+                                .pieces
+                                .partition_point(|p| p.start <= s)
+                                .saturating_sub(1),
+                        };
+                        while self.pieces.get(at + 1).is_some_and(|p| p.start <= s) {
+                            at += 1;
+                        }
+                        let guess = last
+                            .filter(|&(piece, _, _, slope)| piece == at && slope > 0.0)
+                            .map(|(_, x, previous, slope)| x + (s - previous) / slope);
+                        let (u, x, slope) = self.solve(at, s, guess);
+                        last = Some((at, x, s, slope));
+                        u
+                    }
+                };
+            }
+        });
+        Ok(us)
     }
 }
 
