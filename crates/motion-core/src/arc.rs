@@ -119,13 +119,20 @@ impl Piece {
 
     /// The length from the piece's start to `x`, and the speed there per unit `x`.
     fn partial(&self, x: f64) -> (f64, f64) {
+        let (value, slope, _) = self.partial_curved(x);
+        (value, slope)
+    }
+
+    /// [`partial`](Self::partial) and half the second derivative per unit `x`.
+    fn partial_curved(&self, x: f64) -> (f64, f64, f64) {
         let m = &self.monomials;
-        let (mut value, mut slope) = (m[NODES], 0.0);
+        let (mut value, mut slope, mut curvature) = (m[NODES], 0.0, 0.0);
         for i in (0..NODES).rev() {
+            curvature = curvature * x + slope;
             slope = slope * x + value;
             value = value * x + m[i];
         }
-        (value, slope)
+        (value, slope, curvature)
     }
 }
 
@@ -376,8 +383,8 @@ impl ArcTable {
         };
         let mut slope = 0.0;
         for _ in 0..100 {
-            let value;
-            (value, slope) = p.partial(x);
+            let (value, curvature);
+            (value, slope, curvature) = p.partial_curved(x);
             let f = value - target;
             if f.abs() <= tolerance {
                 break;
@@ -388,10 +395,17 @@ impl ArcTable {
                 hi = x;
             }
             let newton = x - f / slope;
-            x = match slope > 0.0 && newton > lo && newton < hi {
+            let inside = slope > 0.0 && newton > lo && newton < hi;
+            x = match inside {
                 true => newton,
                 false => (lo + hi) / 2.0,
             };
+            // a short step from a close guess: its residual, |S''| step^2 / 2 to the
+            // next order, is known without evaluating again
+            let step = f / slope;
+            if inside && step.abs() < 1e-3 && curvature.abs() * step * step <= tolerance / 8.0 {
+                break;
+            }
             if hi - lo <= f64::EPSILON {
                 break;
             }
