@@ -2,6 +2,7 @@
 
 mod bags;
 mod commands;
+mod design;
 mod docs;
 mod errors;
 mod eval;

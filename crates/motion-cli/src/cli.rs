@@ -7,10 +7,11 @@ use motion_args::{
     ControlDesignArgs, CurveArgs, FitDesignArgs, InputFormatArgs, ToleranceArgs, UpArgs, choice,
     parse_max_gap,
 };
+use motion_core::arc::Spacing;
 use motion_core::gaps::MaxGap;
 use motion_core::imu::ImuNoise;
 use motion_core::{DEFAULT_RESOLUTION, InputFormat};
-use motion_io::{Axes, DEFAULT_DURATION, OutputFormat};
+use motion_io::{Axes, CameraConvention, DEFAULT_DURATION, DEFAULT_FOV, OutputFormat};
 
 const EXAMPLES: &str = "\
 Examples:
@@ -163,11 +164,12 @@ pub struct InputArgs {
 /// What to write, and where.
 #[derive(Debug, Args)]
 pub struct OutputArgs {
-    /// Number of steps: frames are written at u = 0, 1/N, .., 1.
+    /// Number of steps: frames are written at u = 0, 1/N, .., 1 (or at equal arc length,
+    /// --spacing arc).
     #[arg(long, value_name = "N", default_value_t = DEFAULT_RESOLUTION)]
     pub resolution: usize,
     /// Output format [default: from the -o file's extension, else csv]; glb and gltf write
-    /// a glTF 2.0 animation (binary, or JSON with the buffer embedded).
+    /// a glTF 2.0 animation (binary, or JSON with the buffer embedded), usda a USD stage.
     #[arg(long, value_name = "FORMAT", value_parser = choice::<OutputFormat>())]
     pub format: Option<OutputFormat>,
     /// Write to FILE (atomically: a temporary beside it, then a rename) instead of standard output.
@@ -177,13 +179,26 @@ pub struct OutputArgs {
     /// (per second with --params time).
     #[arg(long)]
     pub velocities: bool,
-    /// glTF: seconds from u = 0 to u = 1 when the parameters are not times (with time
+    /// glTF and USD: seconds from u = 0 to u = 1 when the parameters are not times (with time
     /// parameters the keys are at the poses' own seconds).
     #[arg(long, value_name = "SECONDS", default_value_t = DEFAULT_DURATION, allow_negative_numbers = true)]
     pub duration: f64,
-    /// glTF: which way is up in the poses (the file is written in glTF's y-up axes).
+    /// glTF and USD: which way is up in the poses (glTF is written in its y-up axes, USD
+    /// declares the axis).
     #[command(flatten)]
     pub up: UpArgs,
+    /// How frames are spaced: uniform in u, or arc at equal arc length of the body
+    /// origin's path (equal rotation angle for a motion that only turns): glTF and USD
+    /// keys then at constant speed.
+    #[arg(long, value_name = "SPACING", default_value = "uniform", value_parser = choice::<Spacing>(), conflicts_with_all = ["at", "rate"])]
+    pub spacing: Spacing,
+    /// glTF and USD: animate a camera instead of the axes, looking along the body's +z
+    /// with -y up (opencv: SLAM and TUM camera poses) or along -z with +y up (opengl).
+    #[arg(long, value_name = "CONVENTION", value_parser = choice::<CameraConvention>())]
+    pub camera: Option<CameraConvention>,
+    /// The camera's vertical field of view in degrees, in (0, 180).
+    #[arg(long, value_name = "DEG", default_value_t = DEFAULT_FOV, allow_negative_numbers = true, requires = "camera")]
+    pub fov: f64,
     /// Append accelerations ax,ay,az (body origin) and alphax,alphay,alphaz (angular),
     /// after the velocities; per unit u squared (per second squared with --params time).
     #[arg(long)]

@@ -56,12 +56,13 @@ mod json;
 mod parse;
 mod saved;
 mod up;
+mod usd;
 mod write;
 
 pub use bag::{McapOptions, Topic, mcap_topics, path_topics, read_mcap, read_path, write_mcap};
 pub use gltf::{
-    AXIS_COLOURS, AnimatedBody, AnimationKeys, DEFAULT_DURATION, GltfContainer, GltfScene,
-    MAX_KEYS, Markers, write_gltf,
+    AXIS_COLOURS, AnimatedBody, AnimationKeys, Camera, CameraConvention, DEFAULT_DURATION,
+    DEFAULT_FOV, GltfContainer, GltfScene, MAX_KEYS, Markers, write_gltf,
 };
 pub use imu_csv::{IMU_HEADER, write_imu};
 pub use instants::SampleTimes;

@@ -12,10 +12,11 @@ use std::str::FromStr;
 
 use rayon::prelude::*;
 
-use crate::gltf::{AnimationKeys, DEFAULT_DURATION, GltfContainer, GltfScene, write_gltf};
+use crate::gltf::{AnimationKeys, Camera, DEFAULT_DURATION, GltfContainer, GltfScene, write_gltf};
 use crate::{
     InputFormat, MOTION_FILE_VERSION, SampleTimes, Time, TimeSpan, TimeUnit, Timestamps, UpAxis,
 };
+use motion_core::arc::Spacing;
 use motion_core::design::{Design, Mode, Residuals};
 use motion_core::time::ns_to_decimal_seconds;
 use motion_core::{
@@ -47,6 +48,9 @@ pub enum OutputFormat {
     /// An MCAP file (a ROS 2 bag): a `geometry_msgs/msg/PoseStamped` per frame on
     /// `/motion`, stamped with the frame's time (docs/math.md §15).
     Mcap,
+    /// USD text (`.usda`): an animated `Xform`, one time sample per frame, and its path
+    /// (docs/math.md §17).
+    Usda,
 }
 
 /// The header of EuRoC files (docs/math.md §13).
@@ -54,7 +58,7 @@ pub const EUROC_HEADER: &str = "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R
 
 impl OutputFormat {
     /// All formats.
-    pub const ALL: [OutputFormat; 7] = [
+    pub const ALL: [OutputFormat; 8] = [
         Self::Csv,
         Self::Json,
         Self::Tum,
@@ -62,6 +66,7 @@ impl OutputFormat {
         Self::Mcap,
         Self::Glb,
         Self::Gltf,
+        Self::Usda,
     ];
 
     /// The name used on command lines.
@@ -74,6 +79,7 @@ impl OutputFormat {
             Self::Glb => "glb",
             Self::Gltf => "gltf",
             Self::Mcap => "mcap",
+            Self::Usda => "usda",
         }
     }
 
@@ -83,7 +89,7 @@ impl OutputFormat {
     }
 
     /// The format a file name's extension asks for: `.csv`, `.json`, `.tum`/`.txt`,
-    /// `.mcap`, `.glb` or `.gltf` (EuRoC files are `.csv` too: they are asked for by name, never
+    /// `.mcap`, `.glb`, `.gltf` or `.usda` (EuRoC files are `.csv` too: they are asked for by name, never
     /// by extension).
     pub fn from_path(path: &Path) -> Option<Self> {
         match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
@@ -93,6 +99,7 @@ impl OutputFormat {
             "glb" => Some(Self::Glb),
             "gltf" => Some(Self::Gltf),
             "mcap" => Some(Self::Mcap),
+            "usda" => Some(Self::Usda),
             _ => None,
         }
     }
@@ -111,7 +118,9 @@ impl FromStr for OutputFormat {
             .into_iter()
             .find(|f| f.name() == s)
             .ok_or_else(|| {
-                format!("unknown output format `{s}`: choose csv, json, tum, euroc, glb or gltf")
+                format!(
+                    "unknown output format `{s}`: choose csv, json, tum, euroc, glb, gltf or usda"
+                )
             })
     }
 }
@@ -147,6 +156,8 @@ pub struct GltfOptions {
     pub duration: f64,
     /// The world's up axis.
     pub up: UpAxis,
+    /// Animate a camera instead of the axes body (docs/math.md §17).
+    pub camera: Option<Camera>,
 }
 
 impl Default for GltfOptions {
@@ -154,6 +165,7 @@ impl Default for GltfOptions {
         Self {
             duration: DEFAULT_DURATION,
             up: UpAxis::default(),
+            camera: None,
         }
     }
 }
@@ -226,6 +238,10 @@ pub struct Sampling<'a> {
     /// in the times' texts; glTF keys at `tau - tau_0`, which must then increase). Needs
     /// [`Export::time_span`].
     pub times: Option<&'a SampleTimes>,
+    /// How the `resolution + 1` frames are spaced when there are no `times`: uniformly
+    /// in `u`, or at equal arc length (docs/math.md §16; CSV's and JSON's `u` are then
+    /// those parameters, glTF's and USD's keys at constant speed).
+    pub spacing: Spacing,
 }
 
 /// Writes the sampled motion in `format`, as [`write_motion`] does, at the times and
@@ -280,6 +296,7 @@ pub fn write_motion_with<W: Write + ?Sized>(
             let options = crate::McapOptions::default();
             crate::write_mcap(&frames.poses, frames.timestamps.as_ref(), &options, out)?
         }
+        OutputFormat::Usda => crate::usd::write_usda_motion(export, sampling, out)?,
     }
     out.flush()?;
     Ok(())
@@ -292,6 +309,9 @@ struct Rows<'a> {
     sampling: &'a Sampling<'a>,
     /// The times' texts: seconds, or nanoseconds for EuRoC.
     texts: Option<Timestamps>,
+    /// The frames' parameters when they are not the grid `z / resolution`: the times'
+    /// or those of equal arc length.
+    parameters: Option<Vec<f64>>,
 }
 
 impl<'a> Rows<'a> {
@@ -305,10 +325,15 @@ impl<'a> Rows<'a> {
             _ => TimeUnit::Seconds,
         };
         let texts = sampling.times.map(|t| t.times_in(unit)).transpose()?;
+        let parameters = match sampling.times {
+            Some(t) => Some(t.parameters().to_vec()),
+            None => spaced(export, sampling.spacing)?,
+        };
         Ok(Self {
             export,
             sampling,
             texts,
+            parameters,
         })
     }
 
@@ -629,13 +654,19 @@ fn write_gltf_motion<W: Write + ?Sized>(
         return Err(MotionError::InvalidTimeSpan { seconds: span });
     }
     let motion = &export.design.motion;
-    let keys = match sampling.times {
+    let keys = match (sampling.times, spaced(export, sampling.spacing)?) {
         // u = (tau - tau_0) / T, so the key is at u T seconds
-        Some(times) => {
+        (Some(times), _) => {
             let us = times.parameters();
             AnimationKeys::at(motion, us, us.iter().map(|u| u * span).collect())?
         }
-        None => AnimationKeys::sample(motion, export.resolution, span)?,
+        // constant speed: key k at k T / N
+        (None, Some(us)) => {
+            let n = export.resolution as f64;
+            let seconds = (0..us.len()).map(|k| k as f64 / n * span).collect();
+            AnimationKeys::at(motion, &us, seconds)?
+        }
+        (None, None) => AnimationKeys::sample(motion, export.resolution, span)?,
     };
     let (mode, method) = (export.design.mode, export.design.motion.method());
     let name = format!("{mode} {method}");
@@ -644,13 +675,27 @@ fn write_gltf_motion<W: Write + ?Sized>(
         bodies: &[body],
         markers: &[],
         up: export.gltf.up,
+        camera: export.gltf.camera,
     };
     write_gltf(&scene, container, out)
 }
 
+/// The parameters of the `resolution + 1` frames at equal arc length; `None` for the
+/// uniform grid.
+pub(crate) fn spaced(export: &Export, spacing: Spacing) -> Result<Option<Vec<f64>>, MotionError> {
+    match spacing {
+        Spacing::Uniform => Ok(None),
+        Spacing::Arc => export
+            .design
+            .motion
+            .spaced_parameters(export.resolution, spacing)
+            .map(Some),
+    }
+}
+
 /// The viewer's colour of a motion: the control-point motion green, fits magenta (dual
 /// quaternions) or blue (polar).
-fn motion_colour(mode: Mode, method: Method) -> [f32; 3] {
+pub(crate) fn motion_colour(mode: Mode, method: Method) -> [f32; 3] {
     match (mode, method) {
         (Mode::ControlPoints, _) => [0.1, 0.82, 0.5],
         (_, Method::DualQuat) => [0.94, 0.1, 0.86],
@@ -667,7 +712,7 @@ where
     F: Fn(usize, &Frame, &mut Vec<u8>, &mut Num) + Sync,
 {
     let export = rows.export;
-    let times = rows.sampling.times.map(|t| t.parameters());
+    let times = rows.parameters.as_deref();
     let count = times.map_or(export.resolution + 1, <[f64]>::len);
     let batch = CHUNK * 4 * rayon::current_num_threads();
     let motion = &export.design.motion;
