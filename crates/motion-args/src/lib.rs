@@ -611,8 +611,10 @@ mod tests {
     fn choices_are_the_enums_own_names_in_order() {
         check_choice::<Method>(&["dq", "polar"]);
         check_choice::<Parametrization>(&["uniform", "chord", "centripetal", "time"]);
-        check_choice::<InputFormat>(&["seed", "tum", "euroc", "kitti", "json"]);
-        check_choice::<OutputFormat>(&["csv", "json", "tum", "euroc", "glb", "gltf", "usda"]);
+        check_choice::<InputFormat>(&["seed", "tum", "euroc", "kitti", "json", "mcap"]);
+        check_choice::<OutputFormat>(&[
+            "csv", "json", "tum", "euroc", "mcap", "glb", "gltf", "usda",
+        ]);
         check_choice::<UpAxis>(&["z", "y", "-y"]);
         check_choice::<Axes>(&["world", "body"]);
         check_choice::<Spacing>(&["uniform", "arc"]);
@@ -649,7 +651,7 @@ mod tests {
         let e = Fit::try_parse_from(["test", "--input-format", "csv"]).unwrap_err();
         assert!(
             e.to_string()
-                .contains("[possible values: seed, tum, euroc, kitti, json]"),
+                .contains("[possible values: seed, tum, euroc, kitti, json, mcap]"),
             "{e}"
         );
     }
