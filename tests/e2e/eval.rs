@@ -645,6 +645,13 @@ fn bad_input_is_one_clear_error_and_no_output() {
         e.starts_with("error: -o gt.txt: that is the input file"),
         "{e}"
     );
+    // a refused summary file leaves no errors table behind
+    std::fs::create_dir(s.path().join("out")).unwrap();
+    let e = refused(
+        &s,
+        &["gt.txt", "est.tum", "--errors", "err.csv", "-o", "out"],
+    );
+    assert_eq!(e, "error: -o out: is a directory; give a file name");
     // KITTI files have no times: spline or nearest association is refused by name
     s.file(
         "est.kitti",

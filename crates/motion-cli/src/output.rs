@@ -24,20 +24,8 @@ pub fn write_to(
         return write(&mut out);
     };
     let name = path.display();
-    let existing = match fs::metadata(path) {
-        Ok(meta) => Some(meta),
-        Err(e) if e.kind() == io::ErrorKind::NotFound => None,
-        Err(e) => return Err(e).with_context(|| format!("-o {name}: cannot write there")),
-    };
-    if let (Some(meta), Some(input)) = (&existing, input)
-        && let Ok(input_meta) = fs::metadata(input)
-        && meta.dev() == input_meta.dev()
-        && meta.ino() == input_meta.ino()
-    {
-        bail!("-o {name}: that is the input file; choose another output file");
-    }
+    let existing = check_destination(path, input)?;
     match &existing {
-        Some(meta) if meta.is_dir() => bail!("-o {name}: is a directory; give a file name"),
         Some(meta) if !meta.is_file() => {
             let file = OpenOptions::new()
                 .write(true)
@@ -83,6 +71,33 @@ pub fn write_to(
         .map_err(|e| e.error)
         .with_context(|| format!("-o {name}: cannot replace the file"))?;
     Ok(())
+}
+
+/// The checks [`write_to`] makes before it writes to `path`: that it can be looked at,
+/// is not the input file and is not a directory. Its metadata, `None` for a new file.
+/// A command that writes several files checks them all first, so that one refused
+/// leaves none written.
+pub fn check_destination(
+    path: &Path,
+    input: Option<&Path>,
+) -> anyhow::Result<Option<fs::Metadata>> {
+    let name = path.display();
+    let existing = match fs::metadata(path) {
+        Ok(meta) => Some(meta),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => None,
+        Err(e) => return Err(e).with_context(|| format!("-o {name}: cannot write there")),
+    };
+    if let (Some(meta), Some(input)) = (&existing, input)
+        && let Ok(input_meta) = fs::metadata(input)
+        && meta.dev() == input_meta.dev()
+        && meta.ino() == input_meta.ino()
+    {
+        bail!("-o {name}: that is the input file; choose another output file");
+    }
+    if existing.as_ref().is_some_and(fs::Metadata::is_dir) {
+        bail!("-o {name}: is a directory; give a file name");
+    }
+    Ok(existing)
 }
 
 /// Whether an error comes from writing to a pipe whose reader has gone.

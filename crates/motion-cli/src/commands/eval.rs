@@ -17,7 +17,7 @@ use serde_json::{Value, json};
 use super::resolved;
 use crate::cli::{EvalArgs, InputArgs, SummaryFormat};
 use crate::input::{Input, note};
-use crate::output::write_to;
+use crate::output::{check_destination, write_to};
 
 /// Poses per control point of the ground truth's default fit when its times repeat
 /// (interpolation needs distinct times).
@@ -93,6 +93,11 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
                 input.name
             );
         }
+    }
+    // the summary's file is checked before the errors table is written, so that a
+    // refused -o leaves no table behind
+    if let Some(path) = args.output.as_deref().filter(|p| p.as_os_str() != "-") {
+        check_destination(path, ground_truth.path())?;
     }
     let errors_table = args.errors.as_ref().map(|_| errors_csv(&results, &options));
     if let (Some(path), Some(table)) = (args.errors.as_deref(), errors_table) {
