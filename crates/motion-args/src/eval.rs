@@ -2,13 +2,15 @@
 //! declared once for the command line and, later, the viewer and Python.
 
 use clap::{Args, ValueEnum};
-use motion_core::MotionError;
+use motion_core::design::Design;
 use motion_core::eval::{
     AlignMethod, DEFAULT_T_MAX_DIFF, Delta, DeltaUnit, KittiOptions, Metric, PairOptions, Relation,
     ScoreOptions,
 };
 use motion_core::gaps::MaxGap;
 use motion_core::nalgebra::Unit;
+use motion_core::time::{Time, Timestamps};
+use motion_core::{Method, MotionError};
 
 use crate::{UpArgs, choice, parse_max_gap};
 
@@ -188,6 +190,62 @@ pub enum AssociationKind {
     Nearest,
     /// Pose j with pose j.
     Index,
+}
+
+impl AssociationKind {
+    /// The name on command lines: `spline`, `nearest` or `index`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Spline => "spline",
+            Self::Nearest => "nearest",
+            Self::Index => "index",
+        }
+    }
+}
+
+/// Poses per control point of the ground truth's default fit when its times repeat
+/// (interpolation needs distinct times).
+pub const POSES_PER_CONTROL_POINT: usize = 4;
+
+/// How many of the steps between consecutive `times` do not increase (repeats).
+pub fn repeated_times(times: &Timestamps) -> usize {
+    let stamps: Vec<Time> = times.iter().collect();
+    stamps.windows(2).filter(|w| w[1] <= w[0]).count()
+}
+
+/// The control points of the ground truth's default fit of `poses` poses at `degree`
+/// when its times repeat: one per [`POSES_PER_CONTROL_POINT`] poses, at least
+/// `degree + 1`, at most `poses`.
+pub fn approximating_control_points(poses: usize, degree: usize) -> usize {
+    poses
+        .div_ceil(POSES_PER_CONTROL_POINT)
+        .max(degree + 1)
+        .min(poses)
+}
+
+/// What the ground truth's fit of `poses` poses is, as eval reports it:
+/// `dq, degree 3, 5240 control points (approximation), time parameters`.
+pub fn describe_fit(design: &Design, method: Method, poses: usize) -> String {
+    let ctrl = design.motion.curve().control_points().len();
+    let kind = match (ctrl == poses, design.smoothing) {
+        (_, Some(s)) => format!("smoothed, lambda {:e}", s.lambda),
+        (true, None) => "interpolation".to_string(),
+        (false, None) => "approximation".to_string(),
+    };
+    format!(
+        "{}, degree {}, {ctrl} control points ({kind}), time parameters",
+        method.name(),
+        design.motion.degree()
+    )
+}
+
+/// The alignment the time-offset search re-solves at each step: the one asked for,
+/// SE(3) where that is none or the origin (which an offset cannot improve).
+pub fn offset_alignment(align: AlignMethod) -> AlignMethod {
+    match align {
+        AlignMethod::Origin | AlignMethod::None => AlignMethod::Se3,
+        other => other,
+    }
 }
 
 /// `--time-offset`.

@@ -54,7 +54,10 @@
 
 mod eval;
 
-pub use eval::{AlignKind, AssociationKind, DeltaUnitArg, EvalArgs, MetricKind, TimeOffsetArg};
+pub use eval::{
+    AlignKind, AssociationKind, DeltaUnitArg, EvalArgs, MetricKind, POSES_PER_CONTROL_POINT,
+    TimeOffsetArg, approximating_control_points, describe_fit, offset_alignment, repeated_times,
+};
 
 use std::ffi::OsStr;
 use std::marker::PhantomData;

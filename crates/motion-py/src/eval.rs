@@ -7,13 +7,13 @@ use std::path::PathBuf;
 
 use motion_args::{
     AlignKind, AssociationKind, DeltaUnitArg, EvalArgs, FitDesignArgs, MetricKind, TimeOffsetArg,
-    UpArgs, resolve_fit,
+    UpArgs, approximating_control_points, describe_fit, offset_alignment, repeated_times,
+    resolve_fit,
 };
 use motion_core::design::{Design, Parametrization, fit};
 use motion_core::eval::{
-    AlignMethod, DEFAULT_T_MAX_DIFF, MotionTimes, OffsetOptions, Relation, Score, ScoreOptions,
-    Scores, associate_index, associate_nearest, associate_spline, estimate_time_offset, score,
-    shifted,
+    DEFAULT_T_MAX_DIFF, MotionTimes, OffsetOptions, Relation, Score, ScoreOptions, Scores,
+    associate_index, associate_nearest, associate_spline, estimate_time_offset, score, shifted,
 };
 use motion_core::gaps::{Gaps, MaxGap};
 use motion_core::time::{Time, TimeSpan};
@@ -26,10 +26,6 @@ use crate::array::{array, table};
 use crate::design::{curve_args, smooth_arg};
 use crate::error::{at, core, error, in_file};
 use crate::poses::{Trajectory, poses_arg};
-
-/// Poses per control point of the ground truth's default fit when its times repeat
-/// (interpolation needs distinct times), as the CLI's.
-const POSES_PER_CONTROL_POINT: usize = 4;
 
 /// Scores the estimate `est` against the ground truth `gt` as `motion-cli eval` does:
 /// associates their poses, aligns the estimate, computes the metric and sums it up.
@@ -277,14 +273,6 @@ fn input(
     })
 }
 
-fn kind_name(kind: AssociationKind) -> &'static str {
-    match kind {
-        AssociationKind::Spline => "spline",
-        AssociationKind::Nearest => "nearest",
-        AssociationKind::Index => "index",
-    }
-}
-
 /// The association asked for, else spline when both have times, else index (the CLI's).
 fn association_kind(
     eval: &EvalArgs,
@@ -302,7 +290,7 @@ fn association_kind(
             if !timed(input) {
                 return Err(error(format!(
                     "association=\"{}\": {} has no timestamps ({} format); pair pose j with pose j by association=\"index\"",
-                    kind_name(kind),
+                    kind.name(),
                     input.name,
                     input.trajectory.format.name()
                 )));
@@ -327,7 +315,7 @@ struct GroundTruthFit {
 }
 
 /// The ground truth fitted as the CLI fits it: time parameters, interpolation unless
-/// times repeat (then one control point per [`POSES_PER_CONTROL_POINT`] poses).
+/// times repeat (then one control point per [`motion_args::POSES_PER_CONTROL_POINT`] poses).
 fn ground_truth_fit(
     py: Python<'_>,
     curve: &motion_args::CurveArgs,
@@ -352,13 +340,9 @@ fn ground_truth_fit(
             options.params.name()
         )));
     }
-    let stamps: Vec<Time> = times.iter().collect();
-    let repeated = stamps.windows(2).filter(|w| w[1] <= w[0]).count();
+    let repeated = repeated_times(times);
     if repeated > 0 && design.ctrl.is_none() && options.smoothing.is_none() {
-        let ctrl = n
-            .div_ceil(POSES_PER_CONTROL_POINT)
-            .max(options.degree + 1)
-            .min(n);
+        let ctrl = approximating_control_points(n, options.degree);
         options.control_points = Some(ctrl);
         notes.push(format!(
             "{}: {repeated} timestamp{} repeat{}, which interpolation cannot fit: the ground truth is approximated with {ctrl} control points (choose with ctrl or smooth)",
@@ -370,17 +354,7 @@ fn ground_truth_fit(
     let fitted = py
         .detach(|| fit(&t.poses, Some(times), &options))
         .map_err(core)?;
-    let ctrl = fitted.motion.curve().control_points().len();
-    let kind = match (ctrl == n, fitted.smoothing) {
-        (_, Some(s)) => format!("smoothed, lambda {:e}", s.lambda),
-        (true, None) => "interpolation".to_string(),
-        (false, None) => "approximation".to_string(),
-    };
-    let description = format!(
-        "{}, degree {}, {ctrl} control points ({kind}), time parameters",
-        options.method.name(),
-        fitted.motion.degree()
-    );
+    let description = describe_fit(&fitted, options.method, n);
     let span = times
         .span()
         .ok_or_else(|| error(format!("{}: the ground truth has no time span", input.name)))?;
@@ -428,10 +402,7 @@ fn run(
                     "offset_range {r}: give a positive finite number of seconds, e.g. 1"
                 ));
             }
-            let align = match options.align {
-                AlignMethod::Origin | AlignMethod::None => AlignMethod::Se3,
-                other => other,
-            };
+            let align = offset_alignment(options.align);
             let motion_times = MotionTimes {
                 start: f.span.first.as_seconds(),
                 span: f.span.seconds(),
@@ -547,7 +518,7 @@ fn result<'py>(
     out.set_item("relation", options.relation.name())?;
 
     let association = PyDict::new(py);
-    association.set_item("kind", kind_name(r.kind))?;
+    association.set_item("kind", r.kind.name())?;
     association.set_item("poses", estimate.trajectory.poses.len())?;
     association.set_item("scored", r.indices.len())?;
     let excluded = PyDict::new(py);

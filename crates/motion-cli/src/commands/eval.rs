@@ -3,7 +3,10 @@
 //! Everything is computed first and written last, so that an error leaves no output.
 
 use anyhow::{anyhow, bail};
-use motion_args::{AssociationKind, TimeOffsetArg};
+use motion_args::{
+    AssociationKind, TimeOffsetArg, approximating_control_points, describe_fit, offset_alignment,
+    repeated_times,
+};
 use motion_core::design::{Design, Parametrization, fit};
 use motion_core::eval::{
     AlignMethod, Metric, MotionTimes, OffsetOptions, Relation, Score, ScoreOptions, Scores, Stats,
@@ -18,10 +21,6 @@ use super::resolved;
 use crate::cli::{EvalArgs, InputArgs, SummaryFormat};
 use crate::input::{Input, note};
 use crate::output::{check_destination, write_to};
-
-/// Poses per control point of the ground truth's default fit when its times repeat
-/// (interpolation needs distinct times).
-const POSES_PER_CONTROL_POINT: usize = 4;
 
 pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
     let read = |file: &std::path::Path| {
@@ -183,7 +182,7 @@ fn association_kind(
             if !timed(input) {
                 bail!(
                     "--association {}: {} has no timestamps ({} format); pair pose j with pose j by --association index",
-                    name(kind),
+                    kind.name(),
                     input.name,
                     input.trajectory.format.name()
                 );
@@ -197,17 +196,9 @@ fn association_kind(
     Ok(kind)
 }
 
-fn name(kind: AssociationKind) -> &'static str {
-    match kind {
-        AssociationKind::Spline => "spline",
-        AssociationKind::Nearest => "nearest",
-        AssociationKind::Index => "index",
-    }
-}
-
 /// Fits the ground truth with the design options of `fit`, time parameters required.
 /// By default it interpolates; where times repeat (interpolation needs distinct ones)
-/// it approximates with one control point per [`POSES_PER_CONTROL_POINT`] poses.
+/// it approximates with one control point per [`motion_args::POSES_PER_CONTROL_POINT`] poses.
 fn ground_truth_fit(args: &EvalArgs, input: &Input) -> anyhow::Result<GroundTruthFit> {
     let t = &input.trajectory;
     let Some(times) = t.timestamps.as_ref() else {
@@ -227,13 +218,9 @@ fn ground_truth_fit(args: &EvalArgs, input: &Input) -> anyhow::Result<GroundTrut
             options.params.name()
         );
     }
-    let stamps: Vec<Time> = times.iter().collect();
-    let repeated = stamps.windows(2).filter(|w| w[1] <= w[0]).count();
+    let repeated = repeated_times(times);
     if repeated > 0 && args.design.ctrl.is_none() && options.smoothing.is_none() {
-        let ctrl = n
-            .div_ceil(POSES_PER_CONTROL_POINT)
-            .max(options.degree + 1)
-            .min(n);
+        let ctrl = approximating_control_points(n, options.degree);
         options.control_points = Some(ctrl);
         note(&format!(
             "{}: {repeated} timestamp{} repeat{}, which interpolation cannot fit: the ground truth is approximated with {ctrl} control points (choose with --ctrl or --smooth)",
@@ -243,17 +230,7 @@ fn ground_truth_fit(args: &EvalArgs, input: &Input) -> anyhow::Result<GroundTrut
         ));
     }
     let design = fit(&t.poses, Some(times), &options).map_err(|e| input.error(e))?;
-    let ctrl = design.motion.curve().control_points().len();
-    let kind = match (ctrl == n, design.smoothing) {
-        (_, Some(s)) => format!("smoothed, lambda {:e}", s.lambda),
-        (true, None) => "interpolation".to_string(),
-        (false, None) => "approximation".to_string(),
-    };
-    let description = format!(
-        "{}, degree {}, {ctrl} control points ({kind}), time parameters",
-        options.method.name(),
-        design.motion.degree()
-    );
+    let description = describe_fit(&design, options.method, n);
     let span = times
         .span()
         .ok_or_else(|| anyhow!("{}: the ground truth has no time span", input.name))?;
@@ -284,10 +261,7 @@ fn evaluate(
             if !(r > 0.0 && r.is_finite()) {
                 bail!("--offset-range {r}: give a positive finite number of seconds, e.g. 1");
             }
-            let align = match options.align {
-                AlignMethod::Origin | AlignMethod::None => AlignMethod::Se3,
-                other => other,
-            };
+            let align = offset_alignment(options.align);
             let motion_times = MotionTimes {
                 start: f.span.first.as_seconds(),
                 span: f.span.seconds(),
@@ -424,7 +398,7 @@ fn association_text(r: &Evaluated) -> String {
     let scored = r.indices.len();
     let mut text = format!(
         "association: {}, {scored} of {} estimate poses scored",
-        name(r.association),
+        r.association.name(),
         r.poses
     );
     let e = &r.excluded;
@@ -596,7 +570,7 @@ fn to_json(
         "metric": options.metric.name(),
         "relation": options.relation.name(),
         "association": {
-            "kind": name(r.association),
+            "kind": r.association.name(),
             "poses": r.poses,
             "scored": r.indices.len(),
             "excluded": {
