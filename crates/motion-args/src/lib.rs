@@ -55,8 +55,10 @@
 mod eval;
 
 pub use eval::{
-    AlignKind, AssociationKind, DeltaUnitArg, EvalArgs, MetricKind, POSES_PER_CONTROL_POINT,
-    TimeOffsetArg, approximating_control_points, describe_fit, offset_alignment, repeated_times,
+    AlignKind, AssociationKind, DeltaUnitArg, EstimateReport, EvalArgs, EvalError, EvalInput,
+    EvalOption, EvalProblem, EvalReport, Excluded, MetricKind, POSES_PER_CONTROL_POINT, Spelling,
+    TimeOffset, TimeOffsetArg, approximating_control_points, describe_fit, evaluate,
+    offset_alignment, repeated_times,
 };
 
 use std::ffi::OsStr;

@@ -6,18 +6,12 @@ use std::io::BufReader;
 use std::path::PathBuf;
 
 use motion_args::{
-    AlignKind, AssociationKind, DeltaUnitArg, EvalArgs, FitDesignArgs, MetricKind, TimeOffsetArg,
-    UpArgs, approximating_control_points, describe_fit, offset_alignment, repeated_times,
-    resolve_fit,
+    AlignKind, AssociationKind, DeltaUnitArg, EvalArgs, EvalError, EvalInput, EvalReport,
+    FitDesignArgs, MetricKind, Spelling, TimeOffsetArg, UpArgs,
 };
-use motion_core::design::{Design, Parametrization, fit};
-use motion_core::eval::{
-    DEFAULT_T_MAX_DIFF, MotionTimes, OffsetOptions, Relation, Score, ScoreOptions, Scores,
-    associate_index, associate_nearest, associate_spline, estimate_time_offset, score, shifted,
-};
-use motion_core::gaps::{Gaps, MaxGap};
-use motion_core::time::{Time, TimeSpan};
-use motion_core::{MotionError as CoreError, Pose};
+use motion_core::design::Parametrization;
+use motion_core::eval::{DEFAULT_T_MAX_DIFF, Relation, Scores};
+use motion_core::gaps::MaxGap;
 use motion_io::{InputFormat, Trajectory as CoreTrajectory, UpAxis};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
@@ -161,7 +155,6 @@ pub fn evaluate<'py>(
         time_offset: time_offset.map(time_offset_arg).transpose()?,
         offset_range,
     };
-    let options = eval.score_options().map_err(|e| at("align_first", e))?;
     let curve = curve_args(degree, method, knots, !no_align, radius)?;
     let design = FitDesignArgs {
         ctrl,
@@ -176,26 +169,24 @@ pub fn evaluate<'py>(
         .transpose()?;
     let ground_truth = input(py, gt, "gt", format)?;
     let estimate = input(py, est, "est", format)?;
-    let kind = association_kind(&eval, &ground_truth, &estimate)?;
-    let needs_fit =
-        kind == AssociationKind::Spline || eval.time_offset == Some(TimeOffsetArg::Auto);
-    let gt_fit = match needs_fit {
-        true => Some(ground_truth_fit(py, &curve, &design, &eval, &ground_truth)?),
-        false => None,
-    };
-    let evaluated = py
+    let mut notes = Vec::new();
+    let report = py
         .detach(|| {
-            run(
+            motion_args::evaluate(
                 &eval,
-                &options,
-                &ground_truth,
-                gt_fit.as_ref(),
-                &estimate,
-                kind,
+                &curve,
+                &design,
+                ground_truth.named(),
+                &[estimate.named()],
+                Spelling::Python,
+                &mut |n| notes.push(n),
             )
         })
-        .map_err(error)?;
-    result(py, &evaluated, &estimate, &options, gt_fit.as_ref())
+        .map_err(|e| match e {
+            EvalError::Fit { source, .. } => core(source),
+            e => error(e.message(Spelling::Python)),
+        })?;
+    result(py, &report, &notes)
 }
 
 /// The value of `choices` named `given`, else an error listing them.
@@ -241,6 +232,15 @@ struct Input {
     trajectory: CoreTrajectory,
 }
 
+impl Input {
+    fn named(&self) -> EvalInput<'_> {
+        EvalInput {
+            name: &self.name,
+            trajectory: &self.trajectory,
+        }
+    }
+}
+
 fn input(
     py: Python<'_>,
     obj: &Bound<'_, PyAny>,
@@ -273,259 +273,32 @@ fn input(
     })
 }
 
-/// The association asked for, else spline when both have times, else index (the CLI's).
-fn association_kind(
-    eval: &EvalArgs,
-    ground_truth: &Input,
-    estimate: &Input,
-) -> PyResult<AssociationKind> {
-    let timed = |i: &Input| i.trajectory.timestamps.is_some();
-    let kind = match eval.association {
-        Some(kind) => kind,
-        None if timed(ground_truth) && timed(estimate) => AssociationKind::Spline,
-        None => AssociationKind::Index,
-    };
-    if kind != AssociationKind::Index {
-        for input in [ground_truth, estimate] {
-            if !timed(input) {
-                return Err(error(format!(
-                    "association=\"{}\": {} has no timestamps ({} format); pair pose j with pose j by association=\"index\"",
-                    kind.name(),
-                    input.name,
-                    input.trajectory.format.name()
-                )));
-            }
-        }
-    } else if eval.time_offset.is_some() {
-        return Err(error(
-            "time_offset: index association pairs poses by position, so there are no times to offset; give association=\"spline\" or \"nearest\"",
-        ));
-    }
-    Ok(kind)
-}
-
-/// The ground truth's fit, the span of its times, its gaps and what the CLI says of it.
-struct GroundTruthFit {
-    design: Design,
-    /// What the resolved options chose, as the CLI notes it on standard error.
-    notes: Vec<String>,
-    span: TimeSpan,
-    gaps: Gaps,
-    description: String,
-}
-
-/// The ground truth fitted as the CLI fits it: time parameters, interpolation unless
-/// times repeat (then one control point per [`motion_args::POSES_PER_CONTROL_POINT`] poses).
-fn ground_truth_fit(
-    py: Python<'_>,
-    curve: &motion_args::CurveArgs,
-    design: &FitDesignArgs,
-    eval: &EvalArgs,
-    input: &Input,
-) -> PyResult<GroundTruthFit> {
-    let t = &input.trajectory;
-    let Some(times) = t.timestamps.as_ref() else {
-        return Err(error(format!(
-            "{}: the ground truth has no timestamps, which spline association and time_offset=\"auto\" need",
-            input.name
-        )));
-    };
-    let n = t.poses.len();
-    let resolved = resolve_fit(curve, design, n, true).map_err(core)?;
-    let mut notes = resolved.notes;
-    let mut options = resolved.options;
-    if options.params != Parametrization::Time {
-        return Err(error(format!(
-            "params=\"{}\": the ground truth's fit is sampled at the estimate's times, which needs params=\"time\"",
-            options.params.name()
-        )));
-    }
-    let repeated = repeated_times(times);
-    if repeated > 0 && design.ctrl.is_none() && options.smoothing.is_none() {
-        let ctrl = approximating_control_points(n, options.degree);
-        options.control_points = Some(ctrl);
-        notes.push(format!(
-            "{}: {repeated} timestamp{} repeat{}, which interpolation cannot fit: the ground truth is approximated with {ctrl} control points (choose with ctrl or smooth)",
-            input.name,
-            if repeated == 1 { "" } else { "s" },
-            if repeated == 1 { "s" } else { "" },
-        ));
-    }
-    let fitted = py
-        .detach(|| fit(&t.poses, Some(times), &options))
-        .map_err(core)?;
-    let description = describe_fit(&fitted, options.method, n);
-    let span = times
-        .span()
-        .ok_or_else(|| error(format!("{}: the ground truth has no time span", input.name)))?;
-    let gaps = Gaps::of(times, eval.max_gap.unwrap_or_default());
-    Ok(GroundTruthFit {
-        design: fitted,
-        notes,
-        span,
-        gaps,
-        description,
-    })
-}
-
-/// One estimate, scored.
-struct Evaluated {
-    kind: AssociationKind,
-    /// Outside the ground truth's times, in its gaps, in how many gaps, unmatched.
-    excluded: [usize; 4],
-    /// The estimate's index of each associated pose.
-    indices: Vec<usize>,
-    /// The offset in seconds, and its standard error when estimated.
-    offset: (f64, Option<f64>),
-    score: Score,
-}
-
-/// Offset, association and score, without the GIL; the error is the message.
-fn run(
-    eval: &EvalArgs,
-    options: &ScoreOptions,
-    ground_truth: &Input,
-    gt_fit: Option<&GroundTruthFit>,
-    estimate: &Input,
-    kind: AssociationKind,
-) -> Result<Evaluated, String> {
-    let est = &estimate.trajectory;
-    let gt = &ground_truth.trajectory;
-    let name = &estimate.name;
-    let offset = match (eval.time_offset, gt_fit, est.timestamps.as_ref()) {
-        (None, ..) => (0.0, None),
-        (Some(TimeOffsetArg::Seconds(d)), ..) => (d, None),
-        (Some(TimeOffsetArg::Auto), Some(f), Some(times)) => {
-            let r = eval.offset_range;
-            if !(r > 0.0 && r.is_finite()) {
-                return Err(format!(
-                    "offset_range {r}: give a positive finite number of seconds, e.g. 1"
-                ));
-            }
-            let align = offset_alignment(options.align);
-            let motion_times = MotionTimes {
-                start: f.span.first.as_seconds(),
-                span: f.span.seconds(),
-            };
-            let found = estimate_time_offset(
-                &f.design.motion,
-                &motion_times,
-                &times.to_seconds(),
-                &est.poses,
-                &OffsetOptions {
-                    range: (-r, r),
-                    align,
-                    ..OffsetOptions::default()
-                },
-            )
-            .map_err(|e| match e {
-                CoreError::TooFewPoses { .. } => format!(
-                    "offset_range {r}: {name}: {e}; a smaller range keeps more of the estimate inside the ground truth's times"
-                ),
-                e => format!("time_offset=\"auto\": {name}: {e}"),
-            })?;
-            (found.offset, Some(found.std_error))
-        }
-        (Some(TimeOffsetArg::Auto), ..) => {
-            return Err(format!(
-                "time_offset=\"auto\": {name} and the ground truth need timestamps"
-            ));
-        }
-    };
-    let mut excluded = [0; 4];
-    let (gt_poses, indices): (Vec<Pose>, Vec<usize>) = match kind {
-        AssociationKind::Spline => {
-            let (Some(f), Some(times)) = (gt_fit, est.timestamps.as_ref()) else {
-                return Err("association=\"spline\": both need timestamps".to_string());
-            };
-            let at: Vec<Time> = times.iter().map(|t| shifted(t, offset.0)).collect();
-            let a = associate_spline(&f.design.motion, &f.span, &f.gaps, &at)
-                .map_err(|e| place(e, name, options))?;
-            excluded[..3].copy_from_slice(&[a.outside, a.in_gaps, a.gaps_hit]);
-            (a.ground_truth, a.scored)
-        }
-        AssociationKind::Nearest => {
-            let (Some(gt_times), Some(est_times)) = (&gt.timestamps, &est.timestamps) else {
-                return Err("association=\"nearest\": both need timestamps".to_string());
-            };
-            let est_seconds: Vec<f64> = est_times
-                .to_seconds()
-                .into_iter()
-                .map(|s| s + offset.0)
-                .collect();
-            let pairs = associate_nearest(&gt_times.to_seconds(), &est_seconds, eval.t_max_diff)
-                .map_err(|e| match e {
-                    CoreError::InvalidEvalParameter { .. } => format!("t_max_diff: {e}"),
-                    e => place(e, name, options),
-                })?;
-            // a longer estimate's poses can pair twice: count each once
-            let mut used: Vec<usize> = pairs.iter().map(|p| p.1).collect();
-            used.sort_unstable();
-            used.dedup();
-            excluded[3] = est.poses.len() - used.len();
-            pairs.iter().map(|&(g, e)| (gt.poses[g], e)).unzip()
-        }
-        AssociationKind::Index => {
-            let pairs = associate_index(gt.poses.len(), est.poses.len())
-                .map_err(|e| place(e, name, options))?;
-            pairs.iter().map(|&(g, e)| (gt.poses[g], e)).unzip()
-        }
-    };
-    let est_poses: Vec<Pose> = indices.iter().map(|&j| est.poses[j]).collect();
-    let score = score(&gt_poses, &est_poses, options).map_err(|e| place(e, name, options))?;
-    Ok(Evaluated {
-        kind,
-        excluded,
-        indices,
-        offset,
-        score,
-    })
-}
-
-/// An evaluation's error placed at the keyword argument that decides it, as the CLI
-/// places it at the option.
-fn place(e: CoreError, estimate: &str, options: &ScoreOptions) -> String {
-    let argument = match &e {
-        CoreError::NoPosePairs { .. } => "delta".to_string(),
-        CoreError::InvalidEvalParameter { name, .. } if name.contains("RPE") => "delta".to_string(),
-        CoreError::InvalidEvalParameter { name, .. } if name.contains("align") => {
-            "align_first".to_string()
-        }
-        CoreError::DegenerateAlignment { .. } | CoreError::TooFewPoses { .. } => {
-            format!("align=\"{}\"", options.align.name())
-        }
-        CoreError::PoseCountMismatch { what, .. } if what.contains("association") => {
-            "association=\"index\"".to_string()
-        }
-        CoreError::NoAssociation { .. } => "association=\"nearest\"".to_string(),
-        CoreError::NoScoredTimes { .. } => "association=\"spline\"".to_string(),
-        CoreError::NoKittiSegment { .. } => "metric=\"kitti\"".to_string(),
-        _ => return format!("{estimate}: {e}"),
-    };
-    format!("{argument}: {estimate}: {e}")
-}
-
 /// The result dict: the CLI's JSON summary's keys, and the per-pose arrays.
 fn result<'py>(
     py: Python<'py>,
-    r: &Evaluated,
-    estimate: &Input,
-    options: &ScoreOptions,
-    gt_fit: Option<&GroundTruthFit>,
+    report: &EvalReport,
+    notes: &[String],
 ) -> PyResult<Bound<'py, PyDict>> {
+    let options = &report.options;
+    let Some(r) = report.estimates.first() else {
+        return Err(error("no estimate was scored"));
+    };
     let out = PyDict::new(py);
     out.set_item("metric", options.metric.name())?;
     out.set_item("relation", options.relation.name())?;
 
     let association = PyDict::new(py);
-    association.set_item("kind", r.kind.name())?;
-    association.set_item("poses", estimate.trajectory.poses.len())?;
+    association.set_item("kind", r.association.name())?;
+    association.set_item("poses", r.poses)?;
     association.set_item("scored", r.indices.len())?;
     let excluded = PyDict::new(py);
-    for (key, n) in ["outside", "in_gaps", "gaps", "unmatched"]
-        .iter()
-        .zip(r.excluded)
-    {
+    let e = &r.excluded;
+    for (key, n) in [
+        ("outside", e.outside),
+        ("in_gaps", e.in_gaps),
+        ("gaps", e.gaps_hit),
+        ("unmatched", e.unmatched),
+    ] {
         excluded.set_item(key, n)?;
     }
     association.set_item("excluded", excluded)?;
@@ -548,13 +321,12 @@ fn result<'py>(
     out.set_item("align", alignment)?;
 
     let offset = PyDict::new(py);
-    offset.set_item("seconds", r.offset.0)?;
-    offset.set_item("std", r.offset.1)?;
+    offset.set_item("seconds", r.offset.seconds)?;
+    offset.set_item("std", r.offset.std)?;
     out.set_item("time_offset", offset)?;
-    let fitted = r.kind == AssociationKind::Spline || r.offset.1.is_some();
     out.set_item(
         "ground_truth_fit",
-        gt_fit.filter(|_| fitted).map(|f| f.description.as_str()),
+        report.fit.as_deref().filter(|_| r.fitted()),
     )?;
 
     let stats = PyDict::new(py);
@@ -610,9 +382,6 @@ fn result<'py>(
         let n = k.all.len();
         out.set_item("segments", array(py, rows, &[n, 5])?)?;
     }
-    let notes: Vec<&str> = gt_fit
-        .map(|f| f.notes.iter().map(String::as_str).collect())
-        .unwrap_or_default();
     out.set_item("notes", notes)?;
     let n = errors.len();
     out.set_item("errors", array(py, errors, &[n])?)?;
@@ -621,9 +390,8 @@ fn result<'py>(
     let m = indices.len();
     out.set_item("error_indices", int_array(py, error_indices)?)?;
     out.set_item("indices", int_array(py, indices)?)?;
-    let times = estimate
-        .trajectory
-        .timestamps
+    let times = r
+        .times
         .as_ref()
         .map(|t| {
             let seconds = t.to_seconds();

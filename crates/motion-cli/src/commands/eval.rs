@@ -4,20 +4,11 @@
 
 use anyhow::{anyhow, bail};
 use motion_args::{
-    AssociationKind, TimeOffsetArg, approximating_control_points, describe_fit, offset_alignment,
-    repeated_times,
+    AssociationKind, EstimateReport, EvalError, EvalInput, EvalReport, Spelling, evaluate,
 };
-use motion_core::design::{Design, Parametrization, fit};
-use motion_core::eval::{
-    AlignMethod, Metric, MotionTimes, OffsetOptions, Relation, Score, ScoreOptions, Scores, Stats,
-    associate_index, associate_nearest, associate_spline, estimate_time_offset, score, shifted,
-};
-use motion_core::gaps::Gaps;
-use motion_core::time::{Time, TimeSpan, Timestamps};
-use motion_core::{MotionError, Pose};
+use motion_core::eval::{AlignMethod, Metric, Relation, Scores, Stats};
 use serde_json::{Value, json};
 
-use super::resolved;
 use crate::cli::{EvalArgs, InputArgs, SummaryFormat};
 use crate::input::{Input, note};
 use crate::output::{check_destination, write_to};
@@ -37,22 +28,25 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
         .iter()
         .map(|f| read(f))
         .collect::<anyhow::Result<Vec<_>>>()?;
-    let options = score_options(args)?;
-    let kinds: Vec<AssociationKind> = estimates
-        .iter()
-        .map(|e| association_kind(args, &ground_truth, e))
-        .collect::<anyhow::Result<_>>()?;
-    let needs_fit = kinds.contains(&AssociationKind::Spline)
-        || args.eval.time_offset == Some(TimeOffsetArg::Auto);
-    let gt_fit = match needs_fit {
-        true => Some(ground_truth_fit(args, &ground_truth)?),
-        false => None,
-    };
-    let results = estimates
-        .iter()
-        .zip(&kinds)
-        .map(|(e, &kind)| evaluate(args, &options, &ground_truth, gt_fit.as_ref(), e, kind))
-        .collect::<anyhow::Result<Vec<_>>>()?;
+    fn named(i: &Input) -> EvalInput<'_> {
+        EvalInput {
+            name: &i.name,
+            trajectory: &i.trajectory,
+        }
+    }
+    let report = evaluate(
+        &args.eval,
+        &args.curve,
+        &args.design,
+        named(&ground_truth),
+        &estimates.iter().map(named).collect::<Vec<_>>(),
+        Spelling::Cli,
+        &mut |n| note(&n),
+    )
+    .map_err(|e| match e {
+        EvalError::Fit { source, .. } => ground_truth.error(source),
+        e => anyhow!(e.message(Spelling::Cli)),
+    })?;
     let format = args.format.unwrap_or_else(|| {
         match args
             .output
@@ -64,13 +58,13 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
             false => SummaryFormat::Text,
         }
     });
-    let fit_text = gt_fit.as_ref().map(|f| f.description.as_str());
     let summary = match format {
-        SummaryFormat::Text => text(&ground_truth, &results, fit_text, &options),
+        SummaryFormat::Text => text(&ground_truth, &report),
         SummaryFormat::Json => {
-            let objects: Vec<Value> = results
+            let objects: Vec<Value> = report
+                .estimates
                 .iter()
-                .map(|r| to_json(&ground_truth, r, fit_text, &options))
+                .map(|r| to_json(&ground_truth, r, &report))
                 .collect();
             let value = match objects.len() {
                 1 => objects.into_iter().next().unwrap_or(Value::Null),
@@ -98,7 +92,7 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
     if let Some(path) = args.output.as_deref().filter(|p| p.as_os_str() != "-") {
         check_destination(path, ground_truth.path())?;
     }
-    let errors_table = args.errors.as_ref().map(|_| errors_csv(&results, &options));
+    let errors_table = args.errors.as_ref().map(|_| errors_csv(&report));
     if let (Some(path), Some(table)) = (args.errors.as_deref(), errors_table) {
         write_to(Some(path), ground_truth.path(), |w| {
             w.write_all(table.as_bytes())?;
@@ -119,257 +113,6 @@ fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
         (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
         _ => false,
     }
-}
-
-/// The ground truth's fit, the span of its time parameters, and its gaps.
-struct GroundTruthFit {
-    design: Design,
-    span: TimeSpan,
-    gaps: Gaps,
-    /// What the output says about it: `dq, degree 3, 250 control points (interpolation),
-    /// time parameters`.
-    description: String,
-}
-
-/// What was excluded from one estimate, and why.
-#[derive(Debug, Default)]
-struct Excluded {
-    /// Outside the ground truth's times (spline).
-    outside: usize,
-    /// Inside gaps of the ground truth (spline), and in how many gaps.
-    in_gaps: usize,
-    gaps_hit: usize,
-    /// Without a ground-truth time within --t-max-diff (nearest).
-    unmatched: usize,
-}
-
-/// One estimate, scored.
-struct Evaluated {
-    name: String,
-    poses: usize,
-    association: AssociationKind,
-    excluded: Excluded,
-    /// The estimate's index of each associated pose.
-    indices: Vec<usize>,
-    /// The estimate's timestamps, for the errors table.
-    times: Option<Timestamps>,
-    /// The offset in seconds, and its standard error when estimated.
-    offset: (f64, Option<f64>),
-    score: Score,
-}
-
-/// The metric and alignment; the one error is about `--align-first`.
-fn score_options(args: &EvalArgs) -> anyhow::Result<ScoreOptions> {
-    args.eval
-        .score_options()
-        .map_err(|e| anyhow!("--align-first: {e}"))
-}
-
-/// The association asked for, else spline when both files have times, else index.
-fn association_kind(
-    args: &EvalArgs,
-    ground_truth: &Input,
-    estimate: &Input,
-) -> anyhow::Result<AssociationKind> {
-    let timed = |i: &Input| i.trajectory.timestamps.is_some();
-    let kind = match args.eval.association {
-        Some(kind) => kind,
-        None if timed(ground_truth) && timed(estimate) => AssociationKind::Spline,
-        None => AssociationKind::Index,
-    };
-    if kind != AssociationKind::Index {
-        for input in [ground_truth, estimate] {
-            if !timed(input) {
-                bail!(
-                    "--association {}: {} has no timestamps ({} format); pair pose j with pose j by --association index",
-                    kind.name(),
-                    input.name,
-                    input.trajectory.format.name()
-                );
-            }
-        }
-    } else if args.eval.time_offset.is_some() {
-        bail!(
-            "--time-offset: index association pairs poses by position, so there are no times to offset; give --association spline or nearest"
-        );
-    }
-    Ok(kind)
-}
-
-/// Fits the ground truth with the design options of `fit`, time parameters required.
-/// By default it interpolates; where times repeat (interpolation needs distinct ones)
-/// it approximates with one control point per [`motion_args::POSES_PER_CONTROL_POINT`] poses.
-fn ground_truth_fit(args: &EvalArgs, input: &Input) -> anyhow::Result<GroundTruthFit> {
-    let t = &input.trajectory;
-    let Some(times) = t.timestamps.as_ref() else {
-        bail!(
-            "{}: the ground truth has no timestamps, which spline association and --time-offset auto need",
-            input.name
-        );
-    };
-    let n = t.poses.len();
-    let mut options = resolved(
-        motion_args::resolve_fit(&args.curve, &args.design, n, true),
-        input,
-    )?;
-    if options.params != Parametrization::Time {
-        bail!(
-            "--params {}: the ground truth's fit is sampled at the estimate's times, which needs --params time",
-            options.params.name()
-        );
-    }
-    let repeated = repeated_times(times);
-    if repeated > 0 && args.design.ctrl.is_none() && options.smoothing.is_none() {
-        let ctrl = approximating_control_points(n, options.degree);
-        options.control_points = Some(ctrl);
-        note(&format!(
-            "{}: {repeated} timestamp{} repeat{}, which interpolation cannot fit: the ground truth is approximated with {ctrl} control points (choose with --ctrl or --smooth)",
-            input.name,
-            if repeated == 1 { "" } else { "s" },
-            if repeated == 1 { "s" } else { "" },
-        ));
-    }
-    let design = fit(&t.poses, Some(times), &options).map_err(|e| input.error(e))?;
-    let description = describe_fit(&design, options.method, n);
-    let span = times
-        .span()
-        .ok_or_else(|| anyhow!("{}: the ground truth has no time span", input.name))?;
-    let gaps = Gaps::of(times, args.eval.max_gap.unwrap_or_default());
-    Ok(GroundTruthFit {
-        design,
-        span,
-        gaps,
-        description,
-    })
-}
-
-fn evaluate(
-    args: &EvalArgs,
-    options: &ScoreOptions,
-    ground_truth: &Input,
-    gt_fit: Option<&GroundTruthFit>,
-    estimate: &Input,
-    kind: AssociationKind,
-) -> anyhow::Result<Evaluated> {
-    let est = &estimate.trajectory;
-    let gt = &ground_truth.trajectory;
-    let offset = match (args.eval.time_offset, gt_fit, est.timestamps.as_ref()) {
-        (None, ..) => (0.0, None),
-        (Some(TimeOffsetArg::Seconds(d)), ..) => (d, None),
-        (Some(TimeOffsetArg::Auto), Some(f), Some(times)) => {
-            let r = args.eval.offset_range;
-            if !(r > 0.0 && r.is_finite()) {
-                bail!("--offset-range {r}: give a positive finite number of seconds, e.g. 1");
-            }
-            let align = offset_alignment(options.align);
-            let motion_times = MotionTimes {
-                start: f.span.first.as_seconds(),
-                span: f.span.seconds(),
-            };
-            let found = estimate_time_offset(
-                &f.design.motion,
-                &motion_times,
-                &times.to_seconds(),
-                &est.poses,
-                &OffsetOptions {
-                    range: (-r, r),
-                    align,
-                    ..OffsetOptions::default()
-                },
-            )
-            .map_err(|e| match e {
-                MotionError::TooFewPoses { .. } => anyhow!(
-                    "--offset-range {r}: {}: {e}; a smaller range keeps more of the estimate inside the ground truth's times",
-                    estimate.name
-                ),
-                e => anyhow!("--time-offset auto: {}: {e}", estimate.name),
-            })?;
-            (found.offset, Some(found.std_error))
-        }
-        (Some(TimeOffsetArg::Auto), ..) => bail!(
-            "--time-offset auto: {} and the ground truth need timestamps",
-            estimate.name
-        ),
-    };
-    let mut excluded = Excluded::default();
-    let (gt_poses, indices): (Vec<Pose>, Vec<usize>) = match kind {
-        AssociationKind::Spline => {
-            let (Some(f), Some(times)) = (gt_fit, est.timestamps.as_ref()) else {
-                bail!("--association spline: both files need timestamps");
-            };
-            let at: Vec<Time> = times.iter().map(|t| shifted(t, offset.0)).collect();
-            let a = associate_spline(&f.design.motion, &f.span, &f.gaps, &at)
-                .map_err(|e| place(e, &estimate.name, options))?;
-            excluded.outside = a.outside;
-            excluded.in_gaps = a.in_gaps;
-            excluded.gaps_hit = a.gaps_hit;
-            (a.ground_truth, a.scored)
-        }
-        AssociationKind::Nearest => {
-            let (Some(gt_times), Some(est_times)) = (&gt.timestamps, &est.timestamps) else {
-                bail!("--association nearest: both files need timestamps");
-            };
-            let est_seconds: Vec<f64> = est_times
-                .to_seconds()
-                .into_iter()
-                .map(|s| s + offset.0)
-                .collect();
-            let pairs =
-                associate_nearest(&gt_times.to_seconds(), &est_seconds, args.eval.t_max_diff)
-                    .map_err(|e| match e {
-                        MotionError::InvalidEvalParameter { .. } => anyhow!("--t-max-diff: {e}"),
-                        e => place(e, &estimate.name, options),
-                    })?;
-            // a longer estimate's poses can pair twice: count each once
-            let mut used: Vec<usize> = pairs.iter().map(|p| p.1).collect();
-            used.sort_unstable();
-            used.dedup();
-            excluded.unmatched = est.poses.len() - used.len();
-            pairs.iter().map(|&(g, e)| (gt.poses[g], e)).unzip()
-        }
-        AssociationKind::Index => {
-            let pairs = associate_index(gt.poses.len(), est.poses.len())
-                .map_err(|e| place(e, &estimate.name, options))?;
-            pairs.iter().map(|&(g, e)| (gt.poses[g], e)).unzip()
-        }
-    };
-    let est_poses: Vec<Pose> = indices.iter().map(|&j| est.poses[j]).collect();
-    let score =
-        score(&gt_poses, &est_poses, options).map_err(|e| place(e, &estimate.name, options))?;
-    Ok(Evaluated {
-        name: estimate.name.clone(),
-        poses: est.poses.len(),
-        association: kind,
-        excluded,
-        indices,
-        times: est.timestamps.clone(),
-        offset,
-        score,
-    })
-}
-
-/// An evaluation's error placed at the option that decides it.
-fn place(e: MotionError, estimate: &str, options: &ScoreOptions) -> anyhow::Error {
-    let option = match &e {
-        MotionError::NoPosePairs { .. } => "--delta".to_string(),
-        MotionError::InvalidEvalParameter { name, .. } if name.contains("RPE") => {
-            "--delta".to_string()
-        }
-        MotionError::InvalidEvalParameter { name, .. } if name.contains("align") => {
-            "--align-first".to_string()
-        }
-        MotionError::DegenerateAlignment { .. } | MotionError::TooFewPoses { .. } => {
-            format!("--align {}", options.align.name())
-        }
-        MotionError::PoseCountMismatch { what, .. } if what.contains("association") => {
-            "--association index".to_string()
-        }
-        MotionError::NoAssociation { .. } => "--association nearest".to_string(),
-        MotionError::NoScoredTimes { .. } => "--association spline".to_string(),
-        MotionError::NoKittiSegment { .. } => "--metric kitti".to_string(),
-        _ => return anyhow!("{estimate}: {e}"),
-    };
-    anyhow!("{option}: {estimate}: {e}")
 }
 
 /// The relation as evo's summary heads it.
@@ -394,7 +137,7 @@ fn align_title(method: &AlignMethod) -> &'static str {
     }
 }
 
-fn association_text(r: &Evaluated) -> String {
+fn association_text(r: &EstimateReport) -> String {
     let scored = r.indices.len();
     let mut text = format!(
         "association: {}, {scored} of {} estimate poses scored",
@@ -426,12 +169,8 @@ fn association_text(r: &Evaluated) -> String {
     text
 }
 
-fn text(
-    ground_truth: &Input,
-    results: &[Evaluated],
-    fit: Option<&str>,
-    options: &ScoreOptions,
-) -> String {
+fn text(ground_truth: &Input, report: &EvalReport) -> String {
+    let (results, options) = (&report.estimates, &report.options);
     let mut out = String::new();
     for r in results {
         let a = &r.score.alignment;
@@ -444,7 +183,7 @@ fn text(
         );
         out += &association_text(r);
         out += "\n";
-        if let (true, Some(fit)) = (fitted(r), fit) {
+        if let (true, Some(fit)) = (r.fitted(), &report.fit) {
             out += &format!("ground truth fit: {fit}\n");
         }
         let t = a.translation;
@@ -459,7 +198,7 @@ fn text(
             a.scale
         );
         if r.association != AssociationKind::Index {
-            out += &match r.offset {
+            out += &match (r.offset.seconds, r.offset.std) {
                 (d, Some(std)) => format!("time offset: {d:.6} s, std {std:.6} s (estimated)\n"),
                 (d, None) => format!("time offset: {d} s\n"),
             };
@@ -524,12 +263,6 @@ fn text(
     out
 }
 
-/// Whether the ground truth's fit scored this estimate (spline association) or found
-/// its time offset.
-fn fitted(r: &Evaluated) -> bool {
-    r.association == AssociationKind::Spline || r.offset.1.is_some()
-}
-
 /// The statistics in evo's order.
 fn stat_rows(s: &Stats) -> [(&'static str, f64); 7] {
     [
@@ -543,12 +276,8 @@ fn stat_rows(s: &Stats) -> [(&'static str, f64); 7] {
     ]
 }
 
-fn to_json(
-    ground_truth: &Input,
-    r: &Evaluated,
-    fit: Option<&str>,
-    options: &ScoreOptions,
-) -> Value {
+fn to_json(ground_truth: &Input, r: &EstimateReport, report: &EvalReport) -> Value {
+    let options = &report.options;
     let a = &r.score.alignment;
     let m = a.rotation.to_rotation_matrix();
     let rows: Vec<[f64; 3]> = (0..3).map(|i| [m[(i, 0)], m[(i, 1)], m[(i, 2)]]).collect();
@@ -587,15 +316,16 @@ fn to_json(
             "translation": [a.translation.x, a.translation.y, a.translation.z],
             "scale": a.scale,
         },
-        "time_offset": { "seconds": r.offset.0, "std": r.offset.1 },
-        "ground_truth_fit": if fitted(r) { fit } else { None },
+        "time_offset": { "seconds": r.offset.seconds, "std": r.offset.std },
+        "ground_truth_fit": report.fit.as_ref().filter(|_| r.fitted()),
         "stats": stats,
     })
 }
 
 /// One row per scored pose (RPE: per pair, at its second pose; KITTI: per segment),
 /// every estimate in one table.
-fn errors_csv(results: &[Evaluated], options: &ScoreOptions) -> String {
+fn errors_csv(report: &EvalReport) -> String {
+    let (results, options) = (&report.estimates, &report.options);
     let timed = results.iter().all(|r| r.times.is_some());
     let mut out = match (&options.metric, timed) {
         (Metric::Kitti(_), _) => {
