@@ -798,3 +798,242 @@ fn sim3_and_posyaw_recover_scale_and_yaw() {
     ));
     assert!(v["stats"]["rmse"].as_f64().unwrap() > 0.1, "{}", v["stats"]);
 }
+
+/// A millimetre-scale error that varies from pose to pose, so that the plot's colours
+/// span the colormap.
+fn wobble(k: usize) -> Vector3<f64> {
+    let k = k as f64;
+    Vector3::new(
+        2e-3 * (0.7 * k).sin(),
+        1e-3 * (1.3 * k).cos(),
+        5e-4 * (0.3 * k).sin(),
+    )
+}
+
+/// The pixel of `image` closest in colour to `rgb`, as the largest channel difference.
+fn closest(pixels: &[[u8; 3]], rgb: [u8; 3]) -> u8 {
+    pixels
+        .iter()
+        .map(|p| (0..3).map(|c| p[c].abs_diff(rgb[c])).max().unwrap_or(0))
+        .min()
+        .unwrap_or(u8::MAX)
+}
+
+#[test]
+fn plot_png_is_large_not_blank_and_its_colour_bar_spans_viridis() {
+    let s = Scratch::new();
+    s.file("gt.txt", ground_truth());
+    s.file("est.tum", estimate(&every_other_truth_time(), 0.0, wobble));
+    let run = eval(
+        &s,
+        &[
+            "--align", "se3", "--plot", "plot.png", "-o", "out.json", "gt.txt", "est.tum",
+        ],
+    );
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let summary = json(&std::fs::read_to_string(s.path().join("out.json")).expect("summary"));
+    assert!(summary["stats"]["rmse"].as_f64().expect("rmse") > 1e-4);
+    let png = std::fs::read(s.path().join("plot.png")).expect("plot.png written");
+    let image = image::load_from_memory(&png).expect("a PNG").to_rgb8();
+    let (w, h) = image.dimensions();
+    assert!(w >= 1200 && h >= 800, "{w}x{h}");
+    // not blank: the luminance varies
+    let lum: Vec<f64> = image
+        .pixels()
+        .map(|p| f64::from(p[0]) + f64::from(p[1]) + f64::from(p[2]))
+        .collect();
+    let mean = lum.iter().sum::<f64>() / lum.len() as f64;
+    let var = lum.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / lum.len() as f64;
+    assert!(var > 100.0, "variance {var}");
+    // the colour bar: a column 130 - 5 - 12 pixels from the right edge, from viridis'
+    // dark purple #440154 to its yellow #fde725
+    let bar: Vec<[u8; 3]> = (0..h)
+        .map(|y| image.get_pixel(w - 130 + 5 + 12, y).0)
+        .collect();
+    assert!(
+        closest(&bar, [0x44, 0x01, 0x54]) <= 12,
+        "no dark end in the bar"
+    );
+    assert!(
+        closest(&bar, [0xfd, 0xe7, 0x25]) <= 12,
+        "no yellow end in the bar"
+    );
+    // and the trajectory is coloured: points of both ends in the right half
+    let right: Vec<[u8; 3]> = image
+        .enumerate_pixels()
+        .filter(|(x, _, _)| *x > w / 2 && *x < w - 130)
+        .map(|(_, _, p)| p.0)
+        .collect();
+    assert!(closest(&right, [0x44, 0x01, 0x54]) <= 30, "no dark point");
+    assert!(closest(&right, [0xfd, 0xe7, 0x25]) <= 30, "no yellow point");
+}
+
+/// The texts of an SVG's `<text>` elements.
+fn svg_texts(svg: &str) -> Vec<String> {
+    let doc = roxmltree::Document::parse(svg).expect("the SVG is XML");
+    doc.descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| n.text().unwrap_or_default().trim().to_string())
+        .collect()
+}
+
+#[test]
+fn plot_svg_has_the_legend_and_several_estimates_share_one_figure() {
+    let s = Scratch::new();
+    s.file("gt.txt", ground_truth());
+    let taus = every_other_truth_time();
+    s.file("est.tum", estimate(&taus, 0.0, wobble));
+    s.file("est2.tum", estimate(&taus, 0.0, |k| 2.0 * wobble(k + 3)));
+    let run = eval(
+        &s,
+        &[
+            "--align", "se3", "--format", "json", "--plot", "plot.svg", "gt.txt", "est.tum",
+        ],
+    );
+    let summary = ok(&run);
+    let svg = std::fs::read_to_string(s.path().join("plot.svg")).expect("plot.svg written");
+    let texts = svg_texts(&svg);
+    let rmse = summary["stats"]["rmse"].as_f64().expect("rmse");
+    for (label, key) in [("rmse", "rmse"), ("median", "median"), ("mean", "mean")] {
+        let entry = texts
+            .iter()
+            .find(|t| t.starts_with(&format!("{label} ")))
+            .unwrap_or_else(|| panic!("no {label} in the legend: {texts:?}"));
+        // the legend's number is the summary's, to 4 significant digits
+        let shown: f64 = entry[label.len() + 1..].parse().expect("a number");
+        let value = summary["stats"][key].as_f64().expect("stat");
+        assert!((shown - value).abs() <= 1e-3 * value, "{entry} vs {value}");
+    }
+    assert!(rmse > 0.0);
+    for t in [
+        "ground truth",
+        "APE, translation part (m)",
+        "time from the first scored pose (s)",
+    ] {
+        assert!(texts.iter().any(|x| x == t), "no {t:?} in {texts:?}");
+    }
+
+    // two estimates: one figure, each estimate's lines named in the legend
+    let run = eval(
+        &s,
+        &[
+            "--metric", "rpe", "--plot", "two.svg", "gt.txt", "est.tum", "est2.tum",
+        ],
+    );
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let texts = svg_texts(&std::fs::read_to_string(s.path().join("two.svg")).expect("two.svg"));
+    for name in ["est.tum", "est2.tum"] {
+        for label in ["rmse", "median", "mean"] {
+            let prefix = format!("{name}: {label} ");
+            assert!(
+                texts.iter().any(|t| t.starts_with(&prefix)),
+                "no {prefix:?} in {texts:?}"
+            );
+        }
+    }
+    assert!(
+        texts.iter().any(|t| t == "RPE, translation part (m)"),
+        "{texts:?}"
+    );
+}
+
+#[test]
+fn a_plot_that_cannot_be_written_is_one_error_and_leaves_no_output() {
+    let s = Scratch::new();
+    s.file("gt.txt", ground_truth());
+    s.file("est.tum", estimate(&every_other_truth_time(), 0.0, wobble));
+    std::fs::create_dir(s.path().join("dir.png")).expect("mkdir");
+    let others = [
+        "-o",
+        "out.json",
+        "--errors",
+        "errors.csv",
+        "gt.txt",
+        "est.tum",
+    ];
+    let with = |plot: &'static str| -> Vec<&'static str> {
+        let mut v = vec!["--plot", plot];
+        v.extend_from_slice(&others);
+        v
+    };
+
+    // an extension that names no format: a usage error, before anything is read
+    let before = s.listing();
+    let run = eval(&s, &with("plot.jpg"));
+    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("--plot") && run.stderr.contains(".png nor .svg"),
+        "{}",
+        run.stderr
+    );
+    assert_eq!(s.listing(), before);
+
+    let e = refused(&s, &with("missing/plot.png"));
+    assert!(
+        e.starts_with("error: --plot missing/plot.png: cannot create a file in missing"),
+        "{e}"
+    );
+    let e = refused(&s, &with("dir.png"));
+    assert!(
+        e.starts_with("error: --plot dir.png: not a regular file"),
+        "{e}"
+    );
+    // an estimate is never replaced by the plot
+    s.file("est.png", estimate(&every_other_truth_time(), 0.0, wobble));
+    let e = refused(&s, &["--plot", "est.png", "gt.txt", "est.png"]);
+    assert!(
+        e.starts_with("error: --plot est.png: that is the estimate est.png"),
+        "{e}"
+    );
+    s.file("gt.svg", ground_truth());
+    let e = refused(&s, &["--plot", "gt.svg", "gt.svg", "est.tum"]);
+    assert!(
+        e.starts_with("error: --plot gt.svg: that is the ground truth gt.svg"),
+        "{e}"
+    );
+}
+
+#[test]
+fn kitti_plots_the_segments_drift_along_the_path_seen_down_up() {
+    let s = Scratch::new();
+    // a y-up drive of 1 m a frame turning slowly; the estimate 3 % too long
+    let drive = |scale: f64| {
+        (0..900).map(move |k| {
+            let yaw = 0.002 * f64::from(k);
+            Isometry3::from_parts(
+                Translation3::new(
+                    scale * 500.0 * yaw.sin(),
+                    0.0,
+                    scale * 500.0 * (1.0 - yaw.cos()),
+                ),
+                UnitQuaternion::from_euler_angles(0.0, yaw, 0.0),
+            )
+        })
+    };
+    s.file("gt.txt", kitti(drive(1.0)));
+    s.file("est.txt", kitti(drive(1.03)));
+    let v = ok(&eval(
+        &s,
+        &[
+            "--metric", "kitti", "--up", "y", "--format", "json", "--plot", "k.svg", "gt.txt",
+            "est.txt",
+        ],
+    ));
+    let texts = svg_texts(&s.read("k.svg"));
+    for t in [
+        "start of the segment along the ground truth's path (m)",
+        "translation drift (%)",
+        "z (m)",
+        "x (m)",
+    ] {
+        assert!(texts.iter().any(|x| x == t), "no {t:?} in {texts:?}");
+    }
+    // the mean line is KITTI's number: the mean drift of all segments
+    let mean = texts
+        .iter()
+        .find_map(|t| t.strip_prefix("mean "))
+        .expect("a mean in the legend");
+    let shown: f64 = mean.parse().expect("a number");
+    let t = v["stats"]["translation_percent"].as_f64().expect("drift");
+    assert!(t > 2.8 && (shown - t).abs() < 1e-3 * t, "{shown} vs {t}");
+}

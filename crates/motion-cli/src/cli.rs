@@ -77,7 +77,10 @@ Examples:
   motion-cli eval --association nearest --metric rpe --delta 1 --delta-unit m gt.txt est.tum
 
   # the clock offset estimated, two estimates scored in one table, per-pose errors to a file
-  motion-cli eval --align se3 --time-offset auto --errors errors.csv gt.txt orb.tum vins.tum";
+  motion-cli eval --align se3 --time-offset auto --errors errors.csv gt.txt orb.tum vins.tum
+
+  # the errors over time and the trajectories from above, as a picture
+  motion-cli eval --align se3 --plot eval.png gt.txt est.tum";
 
 const INFO_EXAMPLES: &str = "\
 Examples:
@@ -383,6 +386,10 @@ pub struct EvalArgs {
     /// Write one CSV row per scored pose (RPE: per pair; KITTI: per segment) to FILE.
     #[arg(long, value_name = "FILE.csv")]
     pub errors: Option<PathBuf>,
+    /// Draw the errors against time with their rmse, median and mean, and the trajectories
+    /// from above coloured by error, into one 1200x800 PNG or SVG (by the extension).
+    #[arg(long, value_name = "FILE.png|FILE.svg", value_parser = crate::plot::parse_plot_file)]
+    pub plot: Option<crate::plot::PlotFile>,
 }
 
 /// `--format` of eval.

@@ -6,6 +6,7 @@ mod cli;
 mod commands;
 mod input;
 mod output;
+mod plot;
 mod report;
 
 use std::io::Write;

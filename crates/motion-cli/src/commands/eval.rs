@@ -12,6 +12,7 @@ use serde_json::{Value, json};
 use crate::cli::{EvalArgs, InputArgs, SummaryFormat};
 use crate::input::{Input, note};
 use crate::output::{check_destination, write_to};
+use crate::plot;
 
 pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
     let read = |file: &std::path::Path| {
@@ -73,16 +74,31 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
             serde_json::to_string_pretty(&value)? + "\n"
         }
     };
-    // the summary and the errors never replace an input
-    for (option, path) in [("-o", &args.output), ("--errors", &args.errors)] {
+    let plot = match &args.plot {
+        Some(file) => Some(plot_bytes(args, &ground_truth, &report, file.format)?),
+        None => None,
+    };
+    // the summary, the errors and the plot never replace an input
+    let plot_path = args.plot.as_ref().map(|p| p.path.clone());
+    for (option, path) in [
+        ("-o", &args.output),
+        ("--errors", &args.errors),
+        ("--plot", &plot_path),
+    ] {
         if let Some(path) = path
             && let Some(input) = estimates
                 .iter()
+                // -o and --errors are checked against the ground truth by write_to
+                .chain((option == "--plot").then_some(&ground_truth))
                 .find(|e| e.path().is_some_and(|p| same_file(p, path)))
         {
             bail!(
-                "{option} {}: that is the estimate {}; choose another output file",
+                "{option} {}: that is the {} {}; choose another output file",
                 path.display(),
+                match std::ptr::eq(input, &ground_truth) {
+                    true => "ground truth",
+                    false => "estimate",
+                },
                 input.name
             );
         }
@@ -92,6 +108,12 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
     if let Some(path) = args.output.as_deref().filter(|p| p.as_os_str() != "-") {
         check_destination(path, ground_truth.path())?;
     }
+    // a plot that cannot be written is found before anything is written; it is renamed
+    // into place last
+    let staged = match (plot_path.as_deref(), plot) {
+        (Some(path), Some(bytes)) => Some(plot::stage(path, &bytes)?),
+        _ => None,
+    };
     let errors_table = args.errors.as_ref().map(|_| errors_csv(&report));
     if let (Some(path), Some(table)) = (args.errors.as_deref(), errors_table) {
         write_to(Some(path), ground_truth.path(), |w| {
@@ -103,7 +125,49 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
     write_to(args.output.as_deref(), ground_truth.path(), |w| {
         w.write_all(summary.as_bytes())?;
         Ok(w.flush()?)
-    })
+    })?;
+    staged.map_or(Ok(()), plot::Staged::persist)
+}
+
+/// The `--plot` figure's bytes: the errors, and the trajectories seen down `--up`.
+fn plot_bytes(
+    args: &EvalArgs,
+    ground_truth: &Input,
+    report: &EvalReport,
+    format: plot::PlotFormat,
+) -> anyhow::Result<Vec<u8>> {
+    let options = &report.options;
+    let error = match options.metric {
+        Metric::Kitti(_) => "translation drift (%)".to_string(),
+        _ => {
+            let unit = options.relation.unit();
+            let unit = match unit.is_empty() {
+                true => String::new(),
+                false => format!(" ({unit})"),
+            };
+            format!(
+                "{}, {}{unit}",
+                options.metric.name().to_uppercase(),
+                relation_title(options.relation)
+            )
+        }
+    };
+    let title = match options.metric {
+        Metric::Kitti(_) => format!("KITTI drift, {}", align_title(&options.align)),
+        _ => format!(
+            "{} w.r.t. {}, {}",
+            options.metric.name().to_uppercase(),
+            relation_title(options.relation),
+            align_title(&options.align)
+        ),
+    };
+    let figure = plot::Figure::new(
+        plot::Labels { title, error },
+        &report.estimates,
+        &ground_truth.trajectory.poses,
+        args.eval.up.axis().up(),
+    )?;
+    figure.render(format)
 }
 
 /// Whether two paths name one existing file.
