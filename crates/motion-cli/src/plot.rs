@@ -279,18 +279,19 @@ impl Figure {
                 };
                 let style = line_colour.stroke_width(2);
                 let ends = [(x.0, value), (x.1, value)];
-                // several estimates: rmse solid, median dashed, mean dotted, in the legend too
+                // rmse solid, median dashed, mean dotted, in the legend too: lines that lie
+                // close stay apart
                 let dash = move |(x, y): (i32, i32), pieces: [(i32, i32); 3]| {
                     let [a, b, c] = pieces
                         .map(|(from, to)| PathElement::new([(x + from, y), (x + to, y)], style));
                     EmptyElement::at((0, 0)) + a + b + c
                 };
-                match (one, label) {
-                    (false, "median") => chart
+                match label {
+                    "median" => chart
                         .draw_series(DashedLineSeries::new(ends, 10, 6, style))?
                         .label(text)
                         .legend(move |p| dash(p, [(0, 6), (9, 14), (17, 20)])),
-                    (false, "mean") => chart
+                    "mean" => chart
                         .draw_series(DashedLineSeries::new(ends, 3, 4, style))?
                         .label(text)
                         .legend(move |p| dash(p, [(0, 3), (8, 11), (16, 19)])),
@@ -355,6 +356,7 @@ impl Figure {
         let mut chart = builder().build_cartesian_2d(x.0..x.1, y.0..y.1)?;
         chart
             .configure_mesh()
+            .x_labels(7)
             .x_desc(format!("{} (m)", self.plane[0]))
             .y_desc(format!("{} (m)", self.plane[1]))
             .label_style((FAMILY, 15))
