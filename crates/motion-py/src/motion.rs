@@ -4,13 +4,15 @@ use std::io::Write;
 use std::path::Path;
 use std::sync::OnceLock;
 
+use motion_core::arc::Spacing;
 use motion_core::design::{Design, Residuals};
 use motion_core::gaps::{Gaps, MaxGap};
 use motion_core::imu::{DEFAULT_GRAVITY, ImuNoise, ImuOptions, simulate};
 use motion_core::nalgebra::Vector3;
 use motion_core::{DEFAULT_RESOLUTION, DerivativeOrder, Frame, Pose};
 use motion_io::{
-    Export, OutputFormat, SampleTimes, TimeSpan, Timestamps, parse_motion, write_motion,
+    Camera, CameraConvention, DEFAULT_FOV, Export, GltfOptions, OutputFormat, SampleTimes,
+    Sampling, TimeSpan, Timestamps, parse_motion, write_motion_with,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -109,29 +111,31 @@ impl Motion {
         Ok(self.fitted.residuals.get_or_init(|| computed).as_ref())
     }
 
-    /// The curve parameters of `u`, of `times`, or of the sampling at `resolution`.
+    /// The curve parameters of `u`, of `times`, or of the sampling at `resolution`
+    /// spaced as `spacing` says (which only the last one takes).
     fn parameters(
         &self,
+        py: Python<'_>,
         resolution: usize,
         u: Option<&Bound<'_, PyAny>>,
         times: Option<&Bound<'_, PyAny>>,
         max_gap: Option<f64>,
+        spacing: Spacing,
     ) -> PyResult<Vec<f64>> {
+        if spacing != Spacing::Uniform && (u.is_some() || times.is_some()) {
+            return Err(at(
+                "spacing",
+                "spaces the frames of a resolution; leave it out with u or times",
+            ));
+        }
         match (u, times) {
             (Some(_), Some(_)) => Err(error("give u or times, not both")),
             (Some(u), None) => Ok(vector(u, "u")?.0),
             (None, Some(t)) => self.times_to_u(t, "times", max_gap),
             (None, None) => {
                 motion_core::check_resolution(resolution).map_err(core)?;
-                Ok((0..=resolution)
-                    .map(|z| {
-                        if z == resolution {
-                            1.0
-                        } else {
-                            z as f64 / resolution as f64
-                        }
-                    })
-                    .collect())
+                py.detach(|| self.design.motion.spaced_parameters(resolution, spacing))
+                    .map_err(spaced)
             }
         }
     }
@@ -190,7 +194,9 @@ impl Motion {
         frame: &str,
         order: DerivativeOrder,
         max_gap: Option<f64>,
+        spacing: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
+        let spacing = spacing_named(spacing)?;
         let body = match frame {
             "world" => false,
             "body" => true,
@@ -201,7 +207,7 @@ impl Motion {
                 ));
             }
         };
-        let us = self.parameters(resolution, u, times, max_gap)?;
+        let us = self.parameters(py, resolution, u, times, max_gap, spacing)?;
         let frames = self.frames(py, &us, order)?;
         let scale = self.per_second();
         let mut values = Vec::with_capacity(6 * frames.len());
@@ -227,6 +233,7 @@ impl Motion {
         py: Python<'_>,
         resolution: usize,
         velocities: bool,
+        gltf: GltfOptions,
     ) -> PyResult<Export<'a>> {
         Ok(Export {
             design: &self.design,
@@ -235,9 +242,69 @@ impl Motion {
             time_span: self.time_span,
             data_times: self.data_times.as_ref(),
             residuals: self.residuals_value(py)?,
-            gltf: Default::default(),
+            gltf,
         })
     }
+}
+
+/// The spacing named as motion-cli's `--spacing` names it.
+fn spacing_named(name: &str) -> PyResult<Spacing> {
+    Spacing::ALL
+        .into_iter()
+        .find(|s| s.name() == name)
+        .ok_or_else(|| {
+            at(
+                "spacing",
+                format!("unknown spacing `{name}`: choose uniform or arc"),
+            )
+        })
+}
+
+/// An error of spacing frames: the arc length's placed at `spacing`, the others as
+/// the CLI places them.
+fn spaced(e: motion_core::MotionError) -> PyErr {
+    match e {
+        e @ motion_core::MotionError::NoArcLength { .. } => at("spacing=\"arc\"", e),
+        e => core(e),
+    }
+}
+
+/// The camera of `write`'s `camera` and `fov`, for a format that animates one.
+fn camera_of(
+    format: OutputFormat,
+    camera: Option<&str>,
+    fov: Option<f64>,
+) -> PyResult<Option<Camera>> {
+    let Some(name) = camera else {
+        return match fov {
+            Some(_) => Err(at(
+                "fov",
+                "is the camera's field of view: give camera=\"opencv\" or \"opengl\" too",
+            )),
+            None => Ok(None),
+        };
+    };
+    let convention = CameraConvention::ALL
+        .into_iter()
+        .find(|c| c.name() == name)
+        .ok_or_else(|| {
+            at(
+                "camera",
+                format!("unknown camera `{name}`: choose opencv or opengl"),
+            )
+        })?;
+    if !matches!(
+        format,
+        OutputFormat::Glb | OutputFormat::Gltf | OutputFormat::Usda
+    ) {
+        return Err(at(
+            "camera",
+            format!("{format} output has no camera; use format=\"glb\", \"gltf\" or \"usda\""),
+        ));
+    }
+    Camera::try_new(convention, fov.unwrap_or(DEFAULT_FOV))
+        .map(Some)
+        .map_err(|e| at("fov", e))
 }
 
 #[pymethods]
@@ -253,12 +320,32 @@ impl Motion {
     }
 
     /// The `resolution + 1` frames at `u = 0, 1/resolution, .., 1` as 4x4 matrices,
-    /// `(resolution + 1, 4, 4)` (the CLI's `--resolution`).
-    #[pyo3(signature = (resolution=DEFAULT_RESOLUTION))]
-    fn sample<'py>(&self, py: Python<'py>, resolution: usize) -> PyResult<Bound<'py, PyAny>> {
-        let ms = py
-            .detach(|| self.design.motion.sample(resolution))
-            .map_err(core)?;
+    /// `(resolution + 1, 4, 4)` (the CLI's `--resolution`); `spacing="arc"` puts them
+    /// at equal arc length along the path instead, from `u = 0` to `u = 1` (constant
+    /// speed, the CLI's `--spacing arc`; equal rotation angle for a motion that only
+    /// turns).
+    ///
+    /// >>> import numpy as np, rational_motion as rm
+    /// >>> m = rm.bspline((np.array([[0, 0, 0, 1.0]] * 3), np.array([[0, 0, 0], [2, 0, 0], [3, 0, 0.0]])), degree=2, radius=1.0)
+    /// >>> m.sample(3, spacing="arc")[:, 0, 3].round(12).tolist()
+    /// [0.0, 1.0, 2.0, 3.0]
+    #[pyo3(signature = (resolution=DEFAULT_RESOLUTION, *, spacing="uniform"))]
+    fn sample<'py>(
+        &self,
+        py: Python<'py>,
+        resolution: usize,
+        spacing: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let ms = match spacing_named(spacing)? {
+            Spacing::Uniform => py
+                .detach(|| self.design.motion.sample(resolution))
+                .map_err(core)?,
+            arc => {
+                let us = self.parameters(py, resolution, None, None, None, arc)?;
+                let frames = self.frames(py, &us, DerivativeOrder::Pose)?;
+                frames.iter().map(|f| f.pose.to_matrix()).collect()
+            }
+        };
         array::matrices(py, &ms)
     }
 
@@ -305,7 +392,8 @@ impl Motion {
     /// or per second with time parameters (the CLI's `--velocities`); at the sampling
     /// `resolution`, at parameters `u`, or at `times` (seconds); `frame="body"` gives
     /// them in the body frame (`R^T v`, `R^T omega`); `max_gap` as `at_times`.
-    #[pyo3(signature = (resolution=DEFAULT_RESOLUTION, *, u=None, times=None, frame="world", max_gap=None))]
+    #[pyo3(signature = (resolution=DEFAULT_RESOLUTION, *, u=None, times=None, frame="world", max_gap=None, spacing="uniform"))]
+    #[allow(clippy::too_many_arguments)] // one per Python keyword
     fn velocities<'py>(
         &self,
         py: Python<'py>,
@@ -314,15 +402,17 @@ impl Motion {
         times: Option<&Bound<'py, PyAny>>,
         frame: &str,
         max_gap: Option<f64>,
+        spacing: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
         let order = DerivativeOrder::Velocity;
-        self.derivatives(py, resolution, u, times, frame, order, max_gap)
+        self.derivatives(py, resolution, u, times, frame, order, max_gap, spacing)
     }
 
     /// Accelerations `ax ay az alphax alphay alphaz` (`t''` of the body origin, angular
     /// acceleration), `(k, 6)`, per unit `u` squared or per second squared with time
     /// parameters; arguments as `velocities`.
-    #[pyo3(signature = (resolution=DEFAULT_RESOLUTION, *, u=None, times=None, frame="world", max_gap=None))]
+    #[pyo3(signature = (resolution=DEFAULT_RESOLUTION, *, u=None, times=None, frame="world", max_gap=None, spacing="uniform"))]
+    #[allow(clippy::too_many_arguments)] // one per Python keyword
     fn accelerations<'py>(
         &self,
         py: Python<'py>,
@@ -331,9 +421,10 @@ impl Motion {
         times: Option<&Bound<'py, PyAny>>,
         frame: &str,
         max_gap: Option<f64>,
+        spacing: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
         let order = DerivativeOrder::Acceleration;
-        self.derivatives(py, resolution, u, times, frame, order, max_gap)
+        self.derivatives(py, resolution, u, times, frame, order, max_gap, spacing)
     }
 
     /// Synthetic IMU readings at `times` (seconds, increasing), `(k, 6)`: gyroscope
@@ -555,14 +646,24 @@ impl Motion {
     }
 
     /// The CLI's motion JSON (`-o motion.json`): the design, its frames at
-    /// `resolution` and, for fits, the residuals. `Motion.from_json` reads it back
-    /// bit for bit.
-    #[pyo3(signature = (resolution=DEFAULT_RESOLUTION, *, velocities=false))]
-    fn to_json(&self, py: Python<'_>, resolution: usize, velocities: bool) -> PyResult<String> {
-        let export = self.export(py, resolution, velocities)?;
+    /// `resolution` (spaced as `sample`'s `spacing`) and, for fits, the residuals.
+    /// `Motion.from_json` reads it back bit for bit.
+    #[pyo3(signature = (resolution=DEFAULT_RESOLUTION, *, velocities=false, spacing="uniform"))]
+    fn to_json(
+        &self,
+        py: Python<'_>,
+        resolution: usize,
+        velocities: bool,
+        spacing: &str,
+    ) -> PyResult<String> {
+        let sampling = Sampling {
+            spacing: spacing_named(spacing)?,
+            ..Sampling::default()
+        };
+        let export = self.export(py, resolution, velocities, GltfOptions::default())?;
         let mut out = Vec::new();
-        py.detach(|| write_motion(OutputFormat::Json, &export, &mut out))
-            .map_err(core)?;
+        py.detach(|| write_motion_with(OutputFormat::Json, &export, &sampling, &mut out))
+            .map_err(spaced)?;
         String::from_utf8(out).map_err(|e| error(e.to_string()))
     }
 
@@ -583,9 +684,14 @@ impl Motion {
     }
 
     /// Writes the sampled motion as the CLI's `-o` does: `format` `"csv"`, `"json"`,
-    /// `"tum"`, `"euroc"`, `"glb"` or `"gltf"` (default: from the extension, else
-    /// CSV), `resolution` steps, `velocities` columns; atomically.
-    #[pyo3(signature = (path, *, format=None, resolution=DEFAULT_RESOLUTION, velocities=false))]
+    /// `"tum"`, `"euroc"`, `"mcap"`, `"glb"`, `"gltf"` or `"usda"` (default: from the
+    /// extension, else CSV), `resolution` steps spaced as `sample`'s `spacing`,
+    /// `velocities` columns; glTF and USD animate over `duration` seconds without time
+    /// parameters (`--duration`) and, with `camera` (`"opencv"`: looking along the
+    /// body's `+z`, `-y` up; `"opengl"`: along `-z`, `+y` up), a camera of vertical
+    /// field of view `fov` degrees in `(0, 180)` instead of the axes. Atomically.
+    #[pyo3(signature = (path, *, format=None, resolution=DEFAULT_RESOLUTION, velocities=false, spacing="uniform", camera=None, fov=None, duration=motion_io::DEFAULT_DURATION))]
+    #[allow(clippy::too_many_arguments)] // one per Python keyword
     fn write(
         &self,
         py: Python<'_>,
@@ -593,6 +699,10 @@ impl Motion {
         format: Option<&str>,
         resolution: usize,
         velocities: bool,
+        spacing: &str,
+        camera: Option<&str>,
+        fov: Option<f64>,
+        duration: f64,
     ) -> PyResult<()> {
         let format = match format {
             Some(f) => f.parse::<OutputFormat>().map_err(|e| at("format", e))?,
@@ -616,9 +726,18 @@ impl Motion {
                 ),
             ));
         }
-        let export = self.export(py, resolution, velocities)?;
+        let sampling = Sampling {
+            spacing: spacing_named(spacing)?,
+            ..Sampling::default()
+        };
+        let gltf = GltfOptions {
+            duration,
+            camera: camera_of(format, camera, fov)?,
+            ..GltfOptions::default()
+        };
+        let export = self.export(py, resolution, velocities, gltf)?;
         write_atomically(py, &path, |w| {
-            write_motion(format, &export, w).map_err(core)
+            write_motion_with(format, &export, &sampling, w).map_err(spaced)
         })
     }
 }

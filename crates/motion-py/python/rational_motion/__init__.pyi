@@ -160,8 +160,11 @@ def evaluate(
 class Motion:
     """A rational B-spline rigid-body motion; u runs over [0, 1]."""
 
-    def sample(self, resolution: int = 100) -> _Array:
-        """(resolution + 1, 4, 4) matrices at u = 0, 1/resolution, .., 1."""
+    def sample(
+        self, resolution: int = 100, *, spacing: Literal["uniform", "arc"] = "uniform"
+    ) -> _Array:
+        """(resolution + 1, 4, 4) matrices at u = 0, 1/resolution, .., 1; with
+        spacing="arc" at equal arc length along the path (constant speed)."""
     def at(self, u: Union[float, _ArrayLike]) -> _Array:
         """(4, 4) at a number u, (k, 4, 4) at an array of them."""
     def at_times(self, times: _ArrayLike, *, max_gap: Optional[float] = None) -> _Array:
@@ -176,8 +179,10 @@ class Motion:
         times: Optional[_ArrayLike] = None,
         frame: Literal["world", "body"] = "world",
         max_gap: Optional[float] = None,
+        spacing: Literal["uniform", "arc"] = "uniform",
     ) -> _Array:
-        """(k, 6): vx vy vz wx wy wz, per second with time parameters; max_gap as at_times."""
+        """(k, 6): vx vy vz wx wy wz, per second with time parameters; max_gap as at_times. spacing as
+        sample's, for the frames of a resolution."""
     def accelerations(
         self,
         resolution: int = 100,
@@ -186,8 +191,10 @@ class Motion:
         times: Optional[_ArrayLike] = None,
         frame: Literal["world", "body"] = "world",
         max_gap: Optional[float] = None,
+        spacing: Literal["uniform", "arc"] = "uniform",
     ) -> _Array:
-        """(k, 6): t'' and the angular acceleration; max_gap as at_times."""
+        """(k, 6): t'' and the angular acceleration; max_gap as at_times. spacing as
+        sample's, for the frames of a resolution."""
     def imu(
         self,
         times: _ArrayLike,
@@ -231,7 +238,13 @@ class Motion:
     def notes(self) -> list[str]: ...
     @property
     def time_span(self) -> Optional[Tuple[float, float]]: ...
-    def to_json(self, resolution: int = 100, *, velocities: bool = False) -> str:
+    def to_json(
+        self,
+        resolution: int = 100,
+        *,
+        velocities: bool = False,
+        spacing: Literal["uniform", "arc"] = "uniform",
+    ) -> str:
         """The CLI's motion JSON."""
     @staticmethod
     def from_json(text: str) -> Motion:
@@ -240,8 +253,15 @@ class Motion:
         self,
         path: _Path,
         *,
-        format: Optional[Literal["csv", "json", "tum", "euroc", "glb", "gltf"]] = None,
+        format: Optional[
+            Literal["csv", "json", "tum", "euroc", "mcap", "glb", "gltf", "usda"]
+        ] = None,
         resolution: int = 100,
         velocities: bool = False,
+        spacing: Literal["uniform", "arc"] = "uniform",
+        camera: Optional[Literal["opencv", "opengl"]] = None,
+        fov: Optional[float] = None,
+        duration: float = 5.0,
     ) -> None:
-        """Writes the sampled motion as the CLI's -o does, atomically."""
+        """Writes the sampled motion as the CLI's -o does, atomically; glTF and USD
+        animate a camera (field of view fov degrees, default 50) with camera=."""
