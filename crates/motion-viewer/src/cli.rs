@@ -20,12 +20,18 @@ use crate::layers::{Layer, Layers, MotionKind};
 #[derive(Debug, Clone, Default, Parser)]
 #[command(name = "motion-viewer", version, about, long_about = None)]
 pub struct Args {
-    /// A pose file (seed, TUM, EuRoC, KITTI or JSON); the bundled four poses when left out.
+    /// A pose file (seed, TUM, EuRoC, KITTI, JSON, an MCAP bag or a ROS 2 bag
+    /// directory); the bundled four poses when left out.
     pub file: Option<PathBuf>,
 
     /// The format of FILE, as motion-cli takes it.
     #[command(flatten)]
     pub input_format: InputFormatArgs,
+
+    /// The topic of FILE's bag to read poses from (its only topic of poses when left
+    /// out); the panel lists a bag's topics of poses to choose from.
+    #[arg(long, value_name = "TOPIC", requires = "file")]
+    pub topic: Option<String>,
 
     /// Render one frame to this PNG file and exit.
     #[arg(long, value_name = "OUT.png")]
@@ -79,6 +85,12 @@ impl Args {
     /// [`Loader::file_format`](crate::input::load::Loader::file_format).
     pub fn file_format(&self) -> Option<(PathBuf, InputFormat)> {
         self.file.clone().zip(self.input_format.input_format)
+    }
+
+    /// FILE and the bag topic `--topic` gives it, for
+    /// [`Loader::topic`](crate::input::load::Loader::topic).
+    pub fn file_topic(&self) -> Option<(PathBuf, String)> {
+        self.file.clone().zip(self.topic.clone())
     }
 
     /// Applies the options given to `settings`, leaving the rest as they are.

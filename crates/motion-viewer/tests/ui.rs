@@ -1368,3 +1368,79 @@ fn the_view_moves_with_one_sample_and_is_antialiased_again_once_the_camera_stops
     assert!(!h.state().camera_moving());
     assert!(h.state().is_idle());
 }
+
+/// A ROS 2 bag directory of two files, each with 3 poses on its own topic: `/a` at
+/// `x = k`, `/b` at `y = k`.
+fn two_topic_bag(dir: &Path) -> std::path::PathBuf {
+    let bag = dir.join("bag");
+    std::fs::create_dir(&bag).unwrap();
+    for (t, name) in ["/a", "/b"].into_iter().enumerate() {
+        let poses: Vec<motion_core::Pose> = (0..3)
+            .map(|k| {
+                let mut p = [0.0; 3];
+                p[t] = k as f64;
+                motion_core::Pose::try_from_xyzw([0., 0., 0., 1.], p).unwrap()
+            })
+            .collect();
+        let ns = (0..3).map(|k| 1_700_000_000_000_000_000 + k * 100_000_000);
+        let options = motion_io::McapOptions {
+            topic: name.to_owned(),
+            ..Default::default()
+        };
+        let mut out = Vec::new();
+        let stamps = motion_io::Timestamps::from_nanoseconds(ns.collect());
+        motion_io::write_mcap(&poses, Some(&stamps), &options, &mut out).unwrap();
+        std::fs::write(bag.join(format!("run_{t}.mcap")), out).unwrap();
+    }
+    let yaml = "rosbag2_bagfile_information:\n  version: 9\n  storage_identifier: mcap\n  relative_file_paths:\n    - run_0.mcap\n    - run_1.mcap\n";
+    std::fs::write(bag.join("metadata.yaml"), yaml).unwrap();
+    bag
+}
+
+#[test]
+fn the_topic_chooser_lists_a_bags_topics_and_reads_the_one_picked() {
+    let dir = temp_dir();
+    let bag = two_topic_bag(dir.path());
+    let mut h = harness();
+    h.state_mut().apply(Action::Open(bag.clone()));
+    settle(&mut h);
+    let e = h.state().load_error().map(ToString::to_string);
+    assert!(
+        e.as_deref()
+            .is_some_and(|e| e.contains("several topics of poses")),
+        "{e:?}"
+    );
+    click(&mut h, Role::ComboBox, "topic");
+    click_label(&mut h, "/b (geometry_msgs/msg/PoseStamped, 3 messages)");
+    assert!(
+        h.state().load_error().is_none(),
+        "{:?}",
+        h.state().load_error()
+    );
+    assert_eq!(h.state().doc().source, Source::File(bag));
+    let t = h.state().doc().poses[2].translation();
+    assert_eq!([t[0], t[1], t[2]], [0.0, 2.0, 0.0], "the poses of /b");
+}
+
+#[test]
+fn the_pace_and_export_combos_reach_the_app() {
+    let mut h = harness();
+    click(&mut h, Role::ComboBox, "pace");
+    click_label(&mut h, "constant speed (arc length)");
+    assert_eq!(h.state().playback().spacing, motion_core::arc::Spacing::Arc);
+    // the export's frames and camera
+    click(&mut h, Role::ComboBox, "as");
+    click_label(&mut h, "usda");
+    click(&mut h, Role::ComboBox, "animate");
+    click_label(&mut h, "a camera, OpenCV (+z ahead, -y up)");
+    click(&mut h, Role::ComboBox, "frames");
+    click_label(&mut h, "equal arc length");
+    let options = h.state().export_options();
+    assert_eq!(
+        (options.spacing, options.camera),
+        (
+            motion_core::arc::Spacing::Arc,
+            Some(motion_io::CameraConvention::OpenCv)
+        )
+    );
+}

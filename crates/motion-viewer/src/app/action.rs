@@ -9,6 +9,7 @@ use std::sync::Arc;
 
 use motion_args::DesignArgs;
 use motion_core::Pose;
+use motion_core::arc::Spacing;
 use motion_core::design::KnotPlacement;
 use motion_io::{OutputFormat, UpAxis};
 
@@ -93,6 +94,8 @@ pub enum Action {
     SetPlaybackMotion(MotionKind),
     /// Seconds per pass of playback.
     SetPlaySeconds(f32),
+    /// Play in equal steps of `u` (or time) or at constant speed along the path.
+    SetPlaybackSpacing(Spacing),
     /// Seconds of motion per second of real-time playback.
     SetPlaySpeed(f64),
     /// Plot the accelerations (`true`) or the speeds along the played motion.
@@ -150,6 +153,13 @@ pub enum Action {
     Redo,
     /// Which motion the export writes, and how.
     SetExport(ExportChoice),
+    /// How the export samples and what it animates (spacing, camera).
+    SetExportOptions(crate::app::export::ExportOptions),
+    /// Read the bag whose topics are listed ([`ViewerApp::bag_topics`]) from this
+    /// topic (`None`: its only topic of poses), now and on every reload.
+    ///
+    /// [`ViewerApp::bag_topics`]: super::ViewerApp::bag_topics
+    SetTopic(Option<String>),
     /// Write the export as chosen ([`SetExport`](Action::SetExport)) to this file; the
     /// note (or why not) becomes the status.
     Export(PathBuf),

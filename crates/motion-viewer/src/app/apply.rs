@@ -53,6 +53,7 @@ impl ViewerApp {
             Action::SetPlaybackU(u) => self.playback.u = u.clamp(0.0, 1.0),
             Action::SetPlaybackMotion(kind) => self.settings.playback = kind,
             Action::SetPlaySeconds(s) => self.settings.play_seconds = s,
+            Action::SetPlaybackSpacing(spacing) => self.playback.spacing = spacing,
             Action::SetPlaySpeed(speed) => {
                 let range = super::playback::SPEED_RANGE;
                 self.playback.speed = speed.clamp(*range.start(), *range.end());
@@ -101,6 +102,8 @@ impl ViewerApp {
             Action::Undo => self.undo(),
             Action::Redo => self.redo(),
             Action::SetExport(choice) => self.export = choice,
+            Action::SetExportOptions(options) => self.export_options = options,
+            Action::SetTopic(topic) => self.choose_topic(topic),
             Action::Export(path) => {
                 let written = if self.export.is_scene() {
                     self.export_scene(&path)

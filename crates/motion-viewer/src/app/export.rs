@@ -5,12 +5,62 @@
 use std::io::{BufWriter, Write};
 use std::path::Path;
 
+use motion_core::arc::Spacing;
 use motion_core::design::Parametrization;
-use motion_io::{Export, InputFormat, OutputFormat, write_motion, write_poses};
+use motion_io::{
+    Camera, CameraConvention, DEFAULT_FOV, Export, InputFormat, OutputFormat, Sampling,
+    write_motion_with, write_poses,
+};
 
 use super::ViewerApp;
 use crate::error::{ViewerError, WriteProblem};
 use crate::layers::MotionKind;
+
+/// How an export samples its motions and what the animation moves, as motion-cli's
+/// `--spacing`, `--camera` and `--fov` say it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExportOptions {
+    /// Frames at equal steps of `u`, or of arc length: constant speed (docs/math.md
+    /// §16).
+    pub spacing: Spacing,
+    /// glTF and USD: animate a camera looking this way instead of the axes
+    /// (docs/math.md §17); the other formats have no camera.
+    pub camera: Option<CameraConvention>,
+    /// The camera's vertical field of view in degrees, in `(0, 180)`.
+    pub fov: f64,
+}
+
+impl Default for ExportOptions {
+    fn default() -> Self {
+        Self {
+            spacing: Spacing::Uniform,
+            camera: None,
+            fov: DEFAULT_FOV,
+        }
+    }
+}
+
+impl ExportOptions {
+    /// The camera to animate in `format`: `None` without one, or for a format that has
+    /// none.
+    ///
+    /// # Errors
+    /// [`MotionError::InvalidFieldOfView`](motion_core::MotionError::InvalidFieldOfView)
+    /// for a field of view outside `(0, 180)`.
+    pub fn camera_for(
+        &self,
+        format: OutputFormat,
+    ) -> Result<Option<Camera>, motion_core::MotionError> {
+        let animated = matches!(
+            format,
+            OutputFormat::Glb | OutputFormat::Gltf | OutputFormat::Usda
+        );
+        self.camera
+            .filter(|_| animated)
+            .map(|c| Camera::try_new(c, self.fov))
+            .transpose()
+    }
+}
 
 /// Writes `path` through `write`, atomically: the bytes go to a temporary file in the
 /// same directory, which replaces `path` only when `write` and the flush succeeded.
@@ -50,11 +100,12 @@ pub fn write_atomically(
 }
 
 impl ViewerApp {
-    /// Writes motion `kind` (shown and computed) to `path` with the CLI's writer;
-    /// returns the note for the user.
+    /// Writes motion `kind` (shown and computed) to `path` with the CLI's writer, spaced
+    /// and with the camera of [`ExportOptions`]; returns the note for the user.
     ///
     /// # Errors
     /// [`ViewerError::NotComputed`] for a hidden or uncomputed motion,
+    /// [`ViewerError::Motion`] for a field of view outside `(0, 180)`,
     /// [`ViewerError::Write`] when the file cannot be written (the old one stays).
     pub(super) fn export_motion(
         &self,
@@ -78,11 +129,24 @@ impl ViewerApp {
             time_span,
             data_times: time_span.and(self.doc.timestamps()),
             residuals: result.residuals.as_ref(),
-            gltf: self.gltf_options(),
+            gltf: motion_io::GltfOptions {
+                camera: self.export_options.camera_for(format)?,
+                ..self.gltf_options()
+            },
         };
-        write_atomically(path, |out| Ok(write_motion(format, &export, out)?))?;
+        let sampling = Sampling {
+            spacing: self.export_options.spacing,
+            ..Sampling::default()
+        };
+        write_atomically(path, |out| {
+            Ok(write_motion_with(format, &export, &sampling, out)?)
+        })?;
+        let spaced = match self.export_options.spacing {
+            Spacing::Uniform => "",
+            Spacing::Arc => " at equal arc length",
+        };
         Ok(format!(
-            "wrote {} frames of the {} motion to {}",
+            "wrote {} frames{spaced} of the {} motion to {}",
             result.resolution + 1,
             kind.label(),
             path.display()
@@ -128,6 +192,131 @@ impl ViewerApp {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::app::{Action, ExportChoice};
+    use std::sync::Arc;
+    use std::time::Duration;
+
+    /// The app with its motions computed.
+    fn app() -> ViewerApp {
+        let mut app =
+            ViewerApp::with_wake(Default::default(), &Default::default(), Arc::new(|| {}));
+        assert!(app.wait_idle(Duration::from_secs(60)), "motions computed");
+        app
+    }
+
+    /// Exports the dual-quaternion fit as `format` with `options` to `path`; the status.
+    fn export(
+        app: &mut ViewerApp,
+        format: OutputFormat,
+        options: ExportOptions,
+        path: &Path,
+    ) -> String {
+        app.apply(Action::SetExport(ExportChoice {
+            kind: MotionKind::DualQuat,
+            format,
+            scene: false,
+        }));
+        app.apply(Action::SetExportOptions(options));
+        app.apply(Action::Export(path.to_path_buf()));
+        app.status().unwrap_or_default().to_owned()
+    }
+
+    /// The lines of the `Xform`'s time samples.
+    fn time_samples(text: &str) -> Vec<&str> {
+        let start = text
+            .find("xformOp:transform.timeSamples = {")
+            .expect("time samples");
+        let body = &text[start..];
+        let end = body.find("\n        }").expect("their end");
+        body[..end].lines().skip(1).collect()
+    }
+
+    #[test]
+    fn usd_export_has_the_up_axis_and_a_time_sample_per_frame() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut app = app();
+        let frames = app.motion(MotionKind::DualQuat).unwrap().resolution + 1;
+        let path = dir.path().join("dq.usda");
+        let note = export(
+            &mut app,
+            OutputFormat::Usda,
+            ExportOptions::default(),
+            &path,
+        );
+        assert!(note.contains(&format!("wrote {frames} frames")), "{note}");
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            text.starts_with("#usda 1.0"),
+            "{}",
+            &text[..40.min(text.len())]
+        );
+        assert!(text.contains("upAxis = \"Z\""), "the view's +z up");
+        let samples = time_samples(&text);
+        assert_eq!(samples.len(), frames);
+        for (k, line) in samples.iter().enumerate() {
+            assert!(line.trim_start().starts_with(&format!("{k}: ")), "{line}");
+        }
+        assert!(!text.contains("def Camera"));
+
+        // a camera when asked for, and its field of view checked before writing
+        let camera = ExportOptions {
+            camera: Some(CameraConvention::OpenCv),
+            fov: 40.0,
+            ..ExportOptions::default()
+        };
+        let cam = dir.path().join("camera.usda");
+        export(&mut app, OutputFormat::Usda, camera, &cam);
+        assert!(
+            std::fs::read_to_string(&cam)
+                .unwrap()
+                .contains("def Camera \"camera\"")
+        );
+        let bad = dir.path().join("bad.usda");
+        let note = export(
+            &mut app,
+            OutputFormat::Usda,
+            ExportOptions {
+                fov: 180.0,
+                ..camera
+            },
+            &bad,
+        );
+        assert!(note.contains("field of view 180"), "{note}");
+        assert!(!bad.exists());
+    }
+
+    #[test]
+    fn mcap_export_reads_back_as_the_frames() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut app = app();
+        let motion = app
+            .motion(MotionKind::DualQuat)
+            .unwrap()
+            .design
+            .motion
+            .clone();
+        let resolution = app.motion(MotionKind::DualQuat).unwrap().resolution;
+        for spacing in Spacing::ALL {
+            let path = dir.path().join(format!("dq-{}.mcap", spacing.name()));
+            let options = ExportOptions {
+                spacing,
+                ..ExportOptions::default()
+            };
+            let note = export(&mut app, OutputFormat::Mcap, options, &path);
+            assert!(note.contains("wrote"), "{note}");
+            let read = motion_io::read_path(&path, &motion_io::ReadOptions::new()).unwrap();
+            assert_eq!(read.format, InputFormat::Mcap);
+            let us = motion.spaced_parameters(resolution, spacing).unwrap();
+            assert_eq!(read.poses.len(), us.len());
+            for (k, (pose, u)) in read.poses.iter().zip(&us).enumerate() {
+                let want = motion.pose_at(*u).unwrap();
+                assert!(pose.approx_eq(&want, 1e-12), "{spacing:?} frame {k}");
+            }
+            // without times, a frame's stamp is its u in seconds
+            let ns = read.timestamps.unwrap().nanoseconds().unwrap().to_vec();
+            assert_eq!(ns[resolution], 1_000_000_000);
+        }
+    }
 
     fn leftovers(dir: &Path) -> Vec<String> {
         std::fs::read_dir(dir)

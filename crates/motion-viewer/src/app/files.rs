@@ -9,7 +9,7 @@ use super::action::{Action, Actions};
 use super::state::Document;
 use crate::error::ViewerError;
 use crate::input::dialog::{self, Purpose};
-use crate::input::load::{Loaded, Request};
+use crate::input::load::{BagTopics, Loaded, Request};
 use crate::input::watch::FileWatcher;
 
 /// How long after a change on disk the file is read (editors write in steps).
@@ -205,8 +205,89 @@ impl ViewerApp {
         true
     }
 
+    /// The topics of poses of the bag last read or tried (with the one chosen), when
+    /// it has several: what the topic chooser lists.
+    pub fn bag_topics(&self) -> Option<&BagTopics> {
+        self.loader.bag.as_ref().filter(|b| b.topics.len() > 1)
+    }
+
+    /// Reads the bag of [`bag_topics`](Self::bag_topics) from `topic` (its only topic
+    /// of poses for `None`), now and on every reload.
+    pub(super) fn choose_topic(&mut self, topic: Option<String>) {
+        let Some(path) = self.loader.bag.as_ref().map(|b| b.path.clone()) else {
+            return;
+        };
+        self.loader.topic = topic.map(|t| (path.clone(), t));
+        let reload = self.doc.source.path() == Some(&path);
+        self.loader.start(Request::Path(path), reload, self.waker());
+    }
+
     /// Shows why a dropped file could not be read.
     pub(crate) fn drop_failed(&mut self, name: String, reason: String) {
         self.load_error = Some(ViewerError::Dropped { name, reason });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::input::load::test_bags;
+    use clap::Parser as _;
+    use std::sync::Arc;
+
+    fn app(args: &crate::Args) -> ViewerApp {
+        ViewerApp::with_wake(Default::default(), args, Arc::new(|| {}))
+    }
+
+    #[test]
+    fn a_bag_of_two_topics_shows_them_and_the_one_chosen_is_read_and_reloaded() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("two.mcap");
+        std::fs::write(&path, test_bags::bag(&["/a", "/b"], 6)).unwrap();
+        let mut app = app(&Default::default());
+        assert!(app.wait_idle(Duration::from_secs(60)));
+        assert_eq!(app.bag_topics(), None, "the bundled poses are no bag");
+        app.apply(Action::Open(path.clone()));
+        assert!(app.wait_idle(Duration::from_secs(60)));
+        // none chosen: the error, and the candidates to choose from
+        let e = app
+            .load_error()
+            .map(ToString::to_string)
+            .unwrap_or_default();
+        assert!(e.contains("several topics of poses"), "{e}");
+        let bag = app.bag_topics().unwrap();
+        let names: Vec<&str> = bag.topics.iter().map(|t| t.name.as_str()).collect();
+        assert_eq!((names, bag.chosen.as_deref()), (vec!["/a", "/b"], None));
+        assert_eq!(app.doc().poses.len(), 4, "the bundled poses stay shown");
+
+        app.apply(Action::SetTopic(Some("/b".to_owned())));
+        assert!(app.wait_idle(Duration::from_secs(60)));
+        assert!(app.load_error().is_none(), "{:?}", app.load_error());
+        assert_eq!(app.doc().poses.len(), 6);
+        assert!(app.doc().poses[5].approx_eq(&test_bags::pose(1, 5), 1e-12));
+        assert_eq!(app.bag_topics().unwrap().chosen.as_deref(), Some("/b"));
+        // a reload reads the chosen topic again
+        app.apply(Action::Reload);
+        assert!(app.wait_idle(Duration::from_secs(60)));
+        assert!(app.doc().poses[2].approx_eq(&test_bags::pose(1, 2), 1e-12));
+        app.apply(Action::SetTopic(Some("/a".to_owned())));
+        assert!(app.wait_idle(Duration::from_secs(60)));
+        assert!(app.doc().poses[2].approx_eq(&test_bags::pose(0, 2), 1e-12));
+    }
+
+    #[test]
+    fn the_topic_option_is_for_the_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("two.mcap");
+        std::fs::write(&path, test_bags::bag(&["/a", "/b"], 6)).unwrap();
+        let file = path.display().to_string();
+        let args = crate::Args::try_parse_from(["motion-viewer", "--topic", "/b", &file]).unwrap();
+        let mut app = app(&args);
+        assert!(app.wait_idle(Duration::from_secs(60)));
+        assert!(app.load_error().is_none(), "{:?}", app.load_error());
+        assert!(app.doc().poses[1].approx_eq(&test_bags::pose(1, 1), 1e-12));
+        assert_eq!(app.bag_topics().unwrap().chosen.as_deref(), Some("/b"));
+        let e = crate::Args::try_parse_from(["motion-viewer", "--topic", "/b"]).unwrap_err();
+        assert!(e.to_string().contains("FILE"), "{e}");
     }
 }

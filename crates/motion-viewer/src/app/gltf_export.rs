@@ -4,10 +4,12 @@
 
 use std::path::Path;
 
+use motion_core::arc::Spacing;
 use motion_core::design::Parametrization;
 use motion_core::{MotionError, Pose};
 use motion_io::{
-    AnimatedBody, AnimationKeys, GltfContainer, GltfScene, Markers, TimeSpan, UpAxis, write_gltf,
+    AnimatedBody, AnimationKeys, Camera, GltfContainer, GltfScene, Markers, OutputFormat, TimeSpan,
+    UpAxis, write_gltf,
 };
 
 use super::compute::MotionResult;
@@ -27,6 +29,10 @@ pub struct SceneExport<'a> {
     pub duration: f64,
     /// The world's up axis.
     pub up: UpAxis,
+    /// Keys at equal steps of `u`, or of arc length (constant speed, docs/math.md §16).
+    pub spacing: Spacing,
+    /// Each motion a camera instead of the axes (docs/math.md §17).
+    pub camera: Option<Camera>,
 }
 
 /// glTF's container for an output path: `.gltf` is JSON, anything else binary `.glb`.
@@ -58,7 +64,17 @@ pub fn scene_bytes(
             Some(s) => s.seconds(),
             None => duration,
         };
-        let sampled = AnimationKeys::sample(&result.design.motion, result.resolution, seconds)?;
+        let motion = &result.design.motion;
+        let sampled = match scene.spacing {
+            Spacing::Uniform => AnimationKeys::sample(motion, result.resolution, seconds)?,
+            // constant speed: key k at k T / N, as motion-cli's glTF output keys it
+            Spacing::Arc => {
+                let us = motion.spaced_parameters(result.resolution, Spacing::Arc)?;
+                let n = result.resolution as f64;
+                let times = (0..us.len()).map(|k| k as f64 / n * seconds).collect();
+                AnimationKeys::at(motion, &us, times)?
+            }
+        };
         keys.push((result.spec.kind, sampled));
     }
     let bodies: Vec<AnimatedBody> = keys
@@ -82,7 +98,7 @@ pub fn scene_bytes(
             bodies: &bodies,
             markers,
             up: scene.up,
-            camera: None,
+            camera: scene.camera,
         },
         container,
         &mut out,
@@ -111,6 +127,7 @@ impl super::ViewerApp {
     ///
     /// # Errors
     /// [`ViewerError::NothingToExport`] without a shown, computed motion,
+    /// [`ViewerError::Motion`] for a camera's field of view outside `(0, 180)`,
     /// [`ViewerError::Write`] when the file cannot be written (the old one stays).
     pub(super) fn export_scene(&self, path: &Path) -> Result<String, ViewerError> {
         let motions: Vec<&MotionResult> = MotionKind::ALL
@@ -131,6 +148,8 @@ impl super::ViewerApp {
             time_span: self.doc.timestamps().and_then(|t| t.span()),
             duration: options.duration,
             up: self.settings.up,
+            spacing: self.export_options.spacing,
+            camera: self.export_options.camera_for(OutputFormat::Glb)?,
         };
         write_atomically(path, |out| {
             let bytes = scene_bytes(&motions, &scene, container_for(path))?;
@@ -187,6 +206,8 @@ mod tests {
                 time_span: None,
                 duration,
                 up: UpAxis::PlusZ,
+                spacing: Spacing::Uniform,
+                camera: None,
             };
             let e = scene_bytes(&refs, &scene, GltfContainer::Glb).unwrap_err();
             assert!(matches!(e, MotionError::InvalidDuration { .. }), "{e}");
@@ -203,6 +224,8 @@ mod tests {
             time_span: None,
             duration: 3.0,
             up: UpAxis::PlusY,
+            spacing: Spacing::Uniform,
+            camera: None,
         };
         for container in [GltfContainer::Glb, GltfContainer::Gltf] {
             let bytes = scene_bytes(&refs, &scene, container).unwrap();
@@ -248,6 +271,54 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    #[test]
+    fn arc_spacing_keys_the_motions_at_equal_arc_length_and_cameras_are_added() {
+        let (doc, results) = results();
+        let refs: Vec<_> = results.iter().collect();
+        let camera = Camera::try_new(motion_io::CameraConvention::OpenCv, 50.0).unwrap();
+        let scene = SceneExport {
+            data: &doc.poses,
+            time_span: None,
+            duration: 2.0,
+            up: UpAxis::PlusY,
+            spacing: Spacing::Arc,
+            camera: Some(camera),
+        };
+        let bytes = scene_bytes(&refs, &scene, GltfContainer::Glb).unwrap();
+        let gltf = gltf::Gltf::from_slice(&bytes).unwrap();
+        assert_eq!(gltf.cameras().count(), results.len());
+        let buffer = gltf.blob.clone().unwrap();
+        for (animation, result) in gltf.animations().zip(&results) {
+            let motion = &result.design.motion;
+            let us = motion.spaced_parameters(20, Spacing::Arc).unwrap();
+            let translation = animation
+                .channels()
+                .find(|c| c.target().property() == gltf::animation::Property::Translation)
+                .unwrap();
+            let reader = translation.reader(|_| Some(&buffer));
+            let times: Vec<f32> = reader.read_inputs().unwrap().collect();
+            // equal steps of time: constant speed
+            assert!(
+                (times[1] - 0.1).abs() < 1e-6 && times[20] == 2.0,
+                "{times:?}"
+            );
+            let Some(gltf::animation::util::ReadOutputs::Translations(t)) = reader.read_outputs()
+            else {
+                panic!("translations");
+            };
+            for (key, u) in t.zip(&us) {
+                let want = motion.pose_at(*u).unwrap();
+                let want = want.translation();
+                for c in 0..3 {
+                    assert!((f64::from(key[c]) - want[c]).abs() < 1e-5, "{u} {c}");
+                }
+            }
+            // not the uniform keys: the bundled motions do not move at constant speed
+            let mid = motion.pose_at(0.5).unwrap();
+            assert!(!motion.pose_at(us[10]).unwrap().approx_eq(&mid, 1e-3));
         }
     }
 }

@@ -73,6 +73,8 @@ pub struct ViewerApp {
     net: Option<refine::ControlNet>,
     /// Playback.
     playback: Playback,
+    /// The arc-length table of the played motion, for arc spacing.
+    playback_arc: playback::ArcCache,
     /// The last failed load (the data shown stays the last good one).
     load_error: Option<ViewerError>,
     /// A note for the user (saved, exported, watching failed...).
@@ -86,6 +88,8 @@ pub struct ViewerApp {
     motions: [MotionSlot; 3],
     /// Export settings.
     export: ExportChoice,
+    /// How exports sample and what they animate.
+    export_options: export::ExportOptions,
     /// A gizmo drag in progress.
     gizmo: Option<GizmoDrag>,
     /// Frame everything at the next layout of the view.
@@ -194,6 +198,11 @@ impl ViewerApp {
         self.export
     }
 
+    /// How exports sample and what they animate.
+    pub fn export_options(&self) -> export::ExportOptions {
+        self.export_options
+    }
+
     /// The gizmo drag in progress.
     pub fn gizmo(&self) -> Option<GizmoDrag> {
         self.gizmo
@@ -253,6 +262,7 @@ impl ViewerApp {
             selected_control: None,
             net: None,
             playback: Playback::default(),
+            playback_arc: Default::default(),
             load_error: None,
             status: None,
             path_text: String::new(),
@@ -263,6 +273,7 @@ impl ViewerApp {
                 format: OutputFormat::Csv,
                 scene: true,
             },
+            export_options: Default::default(),
             gizmo: None,
             frame_request: persisted.camera.is_none(),
             euler: None,
@@ -290,6 +301,7 @@ impl ViewerApp {
         app.camera.up = app.settings.up;
         // `--input-format` is for FILE alone, at the start and on every reload
         app.loader.file_format = args.file_format();
+        app.loader.topic = args.file_topic();
         app.keep_camera = args.file.is_none() && persisted.camera.is_some();
         let file = args.file.clone().or(persisted.last_file);
         if let Some(path) = file {

@@ -37,7 +37,9 @@ pub fn position(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
             {
                 actions.push(Action::SetPlaySeconds(seconds));
             }
-            if app.doc().timestamps().is_some() {
+            if app.doc().timestamps().is_some()
+                && app.playback().spacing == motion_core::arc::Spacing::Uniform
+            {
                 ui.label(
                     RichText::new("real time needs a fit with time parameters")
                         .small()
