@@ -87,6 +87,13 @@ impl Args {
         self.file.clone().zip(self.input_format.input_format)
     }
 
+    /// How FILE is read: `--input-format` and `--topic`.
+    pub fn read_options(&self) -> motion_io::ReadOptions {
+        motion_io::ReadOptions::new()
+            .format(self.input_format.input_format)
+            .topic(self.topic.clone())
+    }
+
     /// FILE and the bag topic `--topic` gives it, for
     /// [`Loader::topic`](crate::input::load::Loader::topic).
     pub fn file_topic(&self) -> Option<(PathBuf, String)> {
@@ -218,6 +225,28 @@ mod tests {
         assert_eq!(args.file_format(), None);
         let args = Args::try_parse_from(["motion-viewer", "00.txt"]).unwrap();
         assert_eq!(args.file_format(), None);
+    }
+
+    #[test]
+    fn the_topic_is_for_the_file_in_the_window_and_the_screenshot() {
+        let args = Args::try_parse_from([
+            "motion-viewer",
+            "--topic",
+            "/vrpn/pose",
+            "--input-format",
+            "mcap",
+            "run.mcap",
+        ])
+        .unwrap();
+        assert_eq!(
+            args.file_topic(),
+            Some((PathBuf::from("run.mcap"), "/vrpn/pose".to_owned()))
+        );
+        let options = args.read_options();
+        assert_eq!(options.topic.as_deref(), Some("/vrpn/pose"));
+        assert_eq!(options.format, Some(InputFormat::Mcap));
+        let args = Args::try_parse_from(["motion-viewer", "run.mcap"]).unwrap();
+        assert_eq!((args.file_topic(), args.read_options().topic), (None, None));
     }
 
     #[test]

@@ -12,7 +12,7 @@ use crate::app::scene::{Results, build_scene};
 use crate::app::state::{Document, Settings, Source};
 use crate::cli::Args;
 use crate::error::{GpuProblem, ViewerError};
-use crate::input::load::{load_path, load_path_as};
+use crate::input::load::{load_path, load_path_with};
 use crate::layers::MotionKind;
 use crate::render::gpu::{
     DEPTH_FORMAT, SCENE_FORMAT, Underlay, clearing_pass, read_texture, supported_samples, texture,
@@ -331,7 +331,7 @@ pub fn run(args: &Args, out: &Path) -> anyhow::Result<()> {
     let doc = match &args.file {
         Some(path) => Document::new(
             Source::File(path.clone()),
-            load_path_as(path, args.input_format.input_format)?,
+            load_path_with(path, &args.read_options())?,
             0,
         ),
         None => Document::bundled(),

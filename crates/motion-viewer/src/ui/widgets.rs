@@ -3,6 +3,7 @@
 use egui::{Color32, Ui};
 
 use crate::app::ViewerApp;
+use crate::input::load::BagTopics;
 use crate::layers::MotionKind;
 
 /// Colour of error messages.
@@ -116,6 +117,37 @@ pub(crate) fn translation_fields(
                 .changed();
         }
         changed.then(|| [moved[0] - t[0], moved[1] - t[1], moved[2] - t[2]])
+    })
+    .inner
+}
+
+/// The label of the topic chooser's combo box.
+pub const TOPIC_COMBO: &str = "topic";
+
+/// A combo box of `bag`'s topics of poses, the chosen one selected (none chosen: a
+/// prompt to choose, as reading it needs); the topic picked this frame, if any. `id`
+/// tells the input's chooser from the overlay's (whose loader lists its bag's topics
+/// too).
+pub(crate) fn topic_chooser(ui: &mut Ui, id: &str, bag: &BagTopics) -> Option<Option<String>> {
+    ui.horizontal(|ui| {
+        let label = ui.label(TOPIC_COMBO);
+        let mut picked = None;
+        let shown = bag.chosen.as_deref().unwrap_or("choose a topic of poses");
+        egui::ComboBox::from_id_salt(id)
+            .selected_text(shown)
+            .width(250.0)
+            .show_ui(ui, |ui| {
+                for t in &bag.topics {
+                    let text = format!("{} ({}, {} messages)", t.name, t.message_type, t.messages);
+                    let chosen = bag.chosen.as_deref() == Some(t.name.as_str());
+                    if ui.selectable_label(chosen, text).clicked() && !chosen {
+                        picked = Some(Some(t.name.clone()));
+                    }
+                }
+            })
+            .response
+            .labelled_by(label.id);
+        picked
     })
     .inner
 }

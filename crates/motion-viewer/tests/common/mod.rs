@@ -130,3 +130,31 @@ pub fn helix_tum(n: usize) -> String {
     }
     s
 }
+
+/// A ROS 2 bag directory of two files, each with 3 poses on its own topic: `/a` at
+/// `x = k`, `/b` at `y = k`.
+pub fn two_topic_bag(dir: &std::path::Path) -> std::path::PathBuf {
+    let bag = dir.join("bag");
+    std::fs::create_dir(&bag).unwrap();
+    for (t, name) in ["/a", "/b"].into_iter().enumerate() {
+        let poses: Vec<motion_core::Pose> = (0..3)
+            .map(|k| {
+                let mut p = [0.0; 3];
+                p[t] = k as f64;
+                motion_core::Pose::try_from_xyzw([0., 0., 0., 1.], p).unwrap()
+            })
+            .collect();
+        let ns = (0..3).map(|k| 1_700_000_000_000_000_000 + k * 100_000_000);
+        let options = motion_io::McapOptions {
+            topic: name.to_owned(),
+            ..Default::default()
+        };
+        let mut out = Vec::new();
+        let stamps = motion_io::Timestamps::from_nanoseconds(ns.collect());
+        motion_io::write_mcap(&poses, Some(&stamps), &options, &mut out).unwrap();
+        std::fs::write(bag.join(format!("run_{t}.mcap")), out).unwrap();
+    }
+    let yaml = "rosbag2_bagfile_information:\n  version: 9\n  storage_identifier: mcap\n  relative_file_paths:\n    - run_0.mcap\n    - run_1.mcap\n";
+    std::fs::write(bag.join("metadata.yaml"), yaml).unwrap();
+    bag
+}

@@ -5,8 +5,7 @@ use egui::{RichText, Ui};
 use crate::app::state::Source;
 use crate::app::{Action, Actions, ViewerApp};
 use crate::input::dialog::Purpose;
-use crate::input::load::BagTopics;
-use crate::ui::widgets::{ERROR, path_field};
+use crate::ui::widgets::{ERROR, path_field, topic_chooser};
 
 /// Shows the input file; what the user changes is pushed to `actions`.
 pub(super) fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
@@ -72,34 +71,4 @@ pub(super) fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     if let Some(s) = app.status() {
         ui.label(RichText::new(s).small().italics());
     }
-}
-
-/// The label of the topic chooser's combo box.
-pub const TOPIC_COMBO: &str = "topic";
-
-/// A combo box of `bag`'s topics of poses, the chosen one selected (none chosen: a
-/// prompt to choose, as reading it needs); the topic picked this frame, if any. `id`
-/// tells the input's chooser from the overlay's.
-pub(crate) fn topic_chooser(ui: &mut Ui, id: &str, bag: &BagTopics) -> Option<Option<String>> {
-    ui.horizontal(|ui| {
-        let label = ui.label(TOPIC_COMBO);
-        let mut picked = None;
-        let shown = bag.chosen.as_deref().unwrap_or("choose a topic of poses");
-        egui::ComboBox::from_id_salt(id)
-            .selected_text(shown)
-            .width(250.0)
-            .show_ui(ui, |ui| {
-                for t in &bag.topics {
-                    let text = format!("{} ({}, {} messages)", t.name, t.message_type, t.messages);
-                    let chosen = bag.chosen.as_deref() == Some(t.name.as_str());
-                    if ui.selectable_label(chosen, text).clicked() && !chosen {
-                        picked = Some(Some(t.name.clone()));
-                    }
-                }
-            })
-            .response
-            .labelled_by(label.id);
-        picked
-    })
-    .inner
 }
