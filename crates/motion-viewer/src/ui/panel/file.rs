@@ -5,7 +5,7 @@ use egui::{RichText, Ui};
 use crate::app::state::Source;
 use crate::app::{Action, Actions, ViewerApp};
 use crate::input::dialog::Purpose;
-use crate::ui::widgets::{ERROR, path_field};
+use crate::ui::widgets::{ERROR, path_field, topic_chooser};
 
 /// Shows the input file; what the user changes is pushed to `actions`.
 pub(super) fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
@@ -15,6 +15,9 @@ pub(super) fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     let field = path_field(ui, app.path_text(), "path of a pose file", "Load");
     actions.push_some(field.typed.map(Action::SetPathText));
     actions.push_some(field.load.map(Action::Open));
+    if let Some(bag) = app.bag_topics() {
+        actions.push_some(topic_chooser(ui, "input topic", bag).map(Action::SetTopic));
+    }
     ui.horizontal(|ui| {
         if ui.button("Open…").clicked() {
             actions.push(Action::OpenDialog(Purpose::Open));
