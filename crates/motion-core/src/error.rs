@@ -962,6 +962,30 @@ pub enum KnotProblem {
         /// How often it may appear.
         max: usize,
     },
+    /// The breakpoints of a periodic (closed) knot vector do not start at 0 and rise
+    /// strictly below 1.
+    #[error(
+        "breakpoint {index} of the closed loop is {value}: a loop's breakpoints start at 0 \
+         and increase strictly, staying below 1"
+    )]
+    PeriodicBreakpoint {
+        /// 0-based index of the first offending breakpoint.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// A saved periodic knot vector is not the periodic extension of its breakpoints.
+    #[error(
+        "knot {index} is {found}, but a closed loop's knots repeat with period 1: expected {expected}"
+    )]
+    NotPeriodic {
+        /// 0-based index of the first offending knot.
+        index: usize,
+        /// Its value.
+        found: f64,
+        /// The periodic extension's value there.
+        expected: f64,
+    },
 }
 
 /// What is wrong with a list of weights.

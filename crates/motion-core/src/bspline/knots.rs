@@ -13,10 +13,15 @@ use crate::limits::MAX_DEGREE;
 /// assert!(KnotVector::try_new(vec![0., 0., 0.5, 1., 1.], 1, 3).is_ok());
 /// assert!(KnotVector::try_new(vec![0., 0., 0.5, 0.4, 1., 1.], 1, 4).is_err());
 /// ```
+///
+/// A closed (periodic) vector, made by [`periodic`](Self::periodic), is not clamped:
+/// see there.
 #[derive(Debug, Clone, PartialEq)]
 pub struct KnotVector {
     knots: Vec<f64>,
     degree: usize,
+    /// Periodic: the last `degree` control points repeat the first ones.
+    closed: bool,
 }
 
 impl KnotVector {
@@ -40,7 +45,11 @@ impl KnotVector {
         knots.resize(degree + 1, 0.0);
         knots.extend((1..=n - degree).map(|j| j as f64 / spans));
         knots.extend(std::iter::repeat_n(1.0, degree + 1));
-        Ok(Self { knots, degree })
+        Ok(Self {
+            knots,
+            degree,
+            closed: false,
+        })
     }
 
     /// Checks a user-given knot vector for `control_points` control points of degree
@@ -108,7 +117,123 @@ impl KnotVector {
             }
             start = end;
         }
-        Ok(Self { knots, degree })
+        Ok(Self {
+            knots,
+            degree,
+            closed: false,
+        })
+    }
+
+    /// A periodic knot vector for a closed loop of `breakpoints.len()` distinct control
+    /// points of degree `degree` (docs/math.md §16): the breakpoints
+    /// `0 = b_0 < b_1 < .. < b_(N-1) < 1` extended with period 1,
+    /// `u_(p+j) = b_(j mod N) + floor(j / N)` for `j = -p..=N+p`. The curve on it has
+    /// `N + p` control points of which the last `p` repeat the first `p`
+    /// (`P_(N+i) = P_i`); its domain `[u_p, u_(N+p)]` is `[0, 1]`, and at `u = 1` it
+    /// is back where it was at `u = 0`, with every derivative up to `p - 1`.
+    ///
+    /// ```
+    /// use motion_core::bspline::KnotVector;
+    /// let knots = KnotVector::periodic(2, &[0.0, 0.25, 0.5]).unwrap();
+    /// assert!(knots.is_closed());
+    /// assert_eq!(knots.as_slice(), &[-0.75, -0.5, 0.0, 0.25, 0.5, 1.0, 1.25, 1.5]);
+    /// assert_eq!((knots.control_count(), knots.loop_count()), (5, 3));
+    /// ```
+    ///
+    /// # Errors
+    /// [`KnotProblem::Shape`] for a degree outside `1..=MAX_DEGREE` or no more
+    /// breakpoints than the degree; [`KnotProblem::PeriodicBreakpoint`] for the first
+    /// breakpoint that is not finite, does not start at 0, does not increase or reaches 1.
+    pub fn periodic(degree: usize, breakpoints: &[f64]) -> Result<Self, KnotProblem> {
+        let count = breakpoints.len();
+        check_shape(degree, count)?;
+        let fault = breakpoints.iter().enumerate().find(|&(i, &b)| {
+            !b.is_finite()
+                || b >= 1.0
+                || if i == 0 {
+                    b != 0.0
+                } else {
+                    b <= breakpoints[i - 1]
+                }
+        });
+        if let Some((index, &value)) = fault {
+            return Err(KnotProblem::PeriodicBreakpoint { index, value });
+        }
+        let mut knots = Vec::new();
+        knots
+            .try_reserve_exact(count + 2 * degree + 1)
+            .map_err(|_| KnotProblem::TooLarge {
+                control_points: count,
+            })?;
+        let (n, p) = (count as isize, degree as isize);
+        knots.extend(
+            (-p..=n + p).map(|j| breakpoints[j.rem_euclid(n) as usize] + j.div_euclid(n) as f64),
+        );
+        Ok(Self {
+            knots,
+            degree,
+            closed: true,
+        })
+    }
+
+    /// Periodic uniform knots for a closed loop of `loop_points` distinct control
+    /// points: breakpoints `b_j = j / N` ([`periodic`](Self::periodic)).
+    ///
+    /// # Errors
+    /// As [`periodic`](Self::periodic).
+    pub fn periodic_uniform(degree: usize, loop_points: usize) -> Result<Self, KnotProblem> {
+        let breakpoints: Vec<f64> = (0..loop_points)
+            .map(|j| j as f64 / loop_points as f64)
+            .collect();
+        Self::periodic(degree, &breakpoints)
+    }
+
+    /// Checks a saved periodic knot vector (as [`periodic`](Self::periodic) writes it)
+    /// for `control_points` control points (`N + p`, the repeated ones counted): it is
+    /// rebuilt from its breakpoints `u_p..u_(N+p-1)` and must equal that rebuild to
+    /// `1e-12`.
+    ///
+    /// # Errors
+    /// [`KnotProblem::Count`] unless there are `control_points + degree + 1` knots,
+    /// [`KnotProblem::Shape`] unless `control_points > 2 degree`; the errors of
+    /// [`periodic`](Self::periodic) for the breakpoints, [`KnotProblem::NotPeriodic`]
+    /// for the first other knot that is not their periodic extension.
+    pub fn try_periodic(
+        knots: &[f64],
+        degree: usize,
+        control_points: usize,
+    ) -> Result<Self, KnotProblem> {
+        let expected = control_points.saturating_add(degree + 1);
+        if knots.len() != expected {
+            return Err(KnotProblem::Count {
+                found: knots.len(),
+                expected,
+                control_points,
+                degree,
+            });
+        }
+        let loop_points = control_points.saturating_sub(degree);
+        check_shape(degree, loop_points)?;
+        let built = Self::periodic(degree, &knots[degree..degree + loop_points])?;
+        if let Some((index, (&found, &want))) = knots
+            .iter()
+            .zip(&built.knots)
+            .enumerate()
+            .find(|(_, (a, b))| !((*a - *b).abs() <= 1e-12))
+        {
+            return Err(KnotProblem::NotPeriodic {
+                index,
+                found,
+                expected: want,
+            });
+        }
+        Ok(built)
+    }
+
+    /// Whether the vector is periodic ([`periodic`](Self::periodic)): the curve on it
+    /// is a closed loop.
+    pub fn is_closed(&self) -> bool {
+        self.closed
     }
 
     /// The degree `p`.
@@ -116,9 +241,20 @@ impl KnotVector {
         self.degree
     }
 
-    /// The number of control points, `n + 1`.
+    /// The number of control points, `n + 1` (on a periodic vector the `p` repeated
+    /// ones included).
     pub fn control_count(&self) -> usize {
         self.knots.len() - self.degree - 1
+    }
+
+    /// The number of distinct control points: [`control_count`](Self::control_count),
+    /// less the `p` repeated ones on a periodic vector.
+    pub fn loop_count(&self) -> usize {
+        if self.closed {
+            self.control_count() - self.degree
+        } else {
+            self.control_count()
+        }
     }
 
     /// The knots `u_0..u_(n+p+1)`.

@@ -3,8 +3,10 @@
 mod banded;
 pub mod basis;
 mod curve;
+mod cyclic;
 mod knots;
 mod penalty;
+mod periodic;
 mod pieces;
 mod refine;
 mod smooth;
@@ -14,6 +16,7 @@ pub use curve::BSplineCurve;
 pub use curve::check_weights;
 pub use knots::KnotVector;
 pub(crate) use knots::SpanFinder;
+pub use periodic::{interpolate_closed, least_squares_closed};
 pub(crate) use pieces::{BasisPieces, Pieces};
 pub use smooth::{AUTO_LOG10_RANGE, Smoothed, Smoothing, SmoothingScore, smooth};
 pub(crate) use solve::check_params;
