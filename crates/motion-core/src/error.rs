@@ -290,6 +290,45 @@ pub enum MotionError {
         /// What is wrong there.
         problem: MotionFileProblem,
     },
+    /// A closed motion asked for with smoothing, which works on clamped knots only.
+    #[error(
+        "--closed does not combine with smoothing: the smoothing penalty is built on clamped \
+         knots; drop --smooth, or fit the loop with fewer control points instead"
+    )]
+    ClosedSmoothing,
+    /// A closed motion asked for with a given knot vector.
+    #[error(
+        "--closed places its own periodic knots (uniform or average): drop the given knot vector"
+    )]
+    ClosedGivenKnots,
+    /// A closed motion asked for with time parameters.
+    #[error(
+        "--closed does not take time parameters: the loop's period after the last timestamp \
+         is not given; use --params chord, centripetal or uniform"
+    )]
+    ClosedTimeParameters,
+    /// The last pose of a loop repeats the first.
+    #[error(
+        "pose {last} repeats pose 0, so the closing step of the loop has no length: \
+         leave the last pose out, --closed joins it back to the first"
+    )]
+    LoopRepeatsStart {
+        /// 0-based index of the last pose.
+        last: usize,
+    },
+    /// Hemisphere alignment of a loop does not return to the first pose's hemisphere.
+    #[error(
+        "the loop's rotation does not return: after hemisphere alignment the quaternions of \
+         pose {last} and pose {first} point into opposite hemispheres (the orientation turns an \
+         odd number of full turns around the loop), so no closed B-spline of quaternions joins \
+         them; drop --closed, or give poses whose rotation comes back"
+    )]
+    ClosedHemisphere {
+        /// 0-based index of the last pose.
+        last: usize,
+        /// 0-based index of the first pose.
+        first: usize,
+    },
     /// A knot cannot be inserted into a motion.
     #[error("cannot insert knot {value}: {problem}")]
     InsertKnot {
@@ -581,6 +620,12 @@ pub enum MotionFileProblem {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum InsertProblem {
+    /// Knots are not inserted into a closed (periodic) motion, which would lose its
+    /// period.
+    #[error(
+        "the motion is closed, and inserting knots would break its period: refine an open motion"
+    )]
+    Closed,
     /// Only interior knots can be inserted (the ends are already clamped).
     #[error("knots are inserted strictly inside (0, 1); choose values between 0 and 1")]
     Outside,

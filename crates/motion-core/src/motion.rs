@@ -204,6 +204,12 @@ impl Motion {
     /// [`MotionError::InsertKnot`] for a value outside `(0, 1)` or one that would appear
     /// more often than the degree.
     pub fn insert_knots(&self, values: &[f64]) -> Result<Self, MotionError> {
+        if let (true, Some(&value)) = (self.is_closed(), values.first()) {
+            return Err(MotionError::InsertKnot {
+                value,
+                problem: crate::error::InsertProblem::Closed,
+            });
+        }
         let curve = self.curve.insert_knots(values)?;
         let space = self.method.space(self.radius)?;
         Ok(Self::new(curve, space.as_ref(), self.radius))
@@ -228,11 +234,24 @@ impl Motion {
     /// assert!(moved.pose_at(1.0).unwrap().approx_eq(&want, 1e-12));
     /// assert!(motion.with_control_displaced(2, &up).is_none());
     /// ```
+    /// On a closed motion `index` counts the loop's distinct control points, and the
+    /// repeated copy moves with its original, so the loop stays closed.
     pub fn with_control_displaced(&self, index: usize, by: &Pose) -> Option<Self> {
         let space = self.method.space(self.radius).ok()?;
         let mut points = self.curve.control_points().to_vec();
+        let knots = self.curve.knots();
+        if index >= knots.loop_count() {
+            return None;
+        }
         let point = points.get_mut(index)?;
         *point = space.displaced(point, by);
+        let moved = *point;
+        if let Some(copy) = points
+            .get_mut(index + knots.loop_count())
+            .filter(|_| knots.is_closed())
+        {
+            *copy = moved;
+        }
         let curve = BSplineCurve::new(
             self.curve.knots().clone(),
             points,
@@ -240,6 +259,13 @@ impl Motion {
         )
         .ok()?;
         Some(Self::new(curve, space.as_ref(), self.radius))
+    }
+
+    /// Whether the motion is a closed loop (periodic knots, docs/math.md §16): the
+    /// frame at `u = 1` is the frame at `u = 0`, and so is every derivative up to
+    /// `p - 1`.
+    pub fn is_closed(&self) -> bool {
+        self.curve.knots().is_closed()
     }
 
     /// The method of the image space.
@@ -304,8 +330,9 @@ impl Motion {
     /// let motion = control_motion(&[Pose::identity(), b], &ControlOptions { degree: 1, method: Method::Polar, radius: Some(3.0), ..Default::default() }).unwrap().motion;
     /// assert!(motion.control_poses()[1].unwrap().approx_eq(&b, 1e-12));
     /// ```
+    /// On a closed motion, the loop's distinct control points only.
     pub fn control_poses(&self) -> Vec<Option<Pose>> {
-        self.homogeneous
+        self.homogeneous[..self.curve.knots().loop_count()]
             .iter()
             .map(|h| self.pose_from(h, f64::NAN).ok())
             .collect()
@@ -992,6 +1019,7 @@ mod tests {
                 knots: KnotPlacement::Uniform,
                 weights,
                 align: false,
+                closed: false,
             },
         )
         .unwrap()

@@ -442,6 +442,7 @@ mod tests {
                     knots: KnotPlacement::Uniform,
                     weights,
                     align: false,
+                    closed: false,
                 },
             )
             .unwrap()

@@ -9,7 +9,7 @@ use std::fmt;
 
 pub use crate::parametrization::Parametrization;
 pub use knots::{KnotPlacement, place_knots};
-pub use params::{chord_lengths, parameters};
+pub use params::{chord_lengths, loop_parameters, parameters};
 pub use residuals::{Residual, ResidualSummary, Residuals, Tolerance};
 
 use crate::bspline::basis::MAX_DEGREE;
@@ -119,6 +119,11 @@ pub struct FitOptions {
     /// `lambda >= 0` on `integral |C''|^2` (0 is the plain fit), or one chosen by
     /// generalized cross-validation. Needs degree 2 or more.
     pub smoothing: Option<Smoothing>,
+    /// A closed (periodic) motion (docs/math.md §16): through or near the poses and
+    /// back to the first, every derivative up to `p - 1` continuous at the seam. Needs
+    /// 3 poses or more and more control points than the degree; `ends` does not apply
+    /// (a loop has none), smoothing, given knots and time parameters are refused.
+    pub closed: bool,
 }
 
 impl Default for FitOptions {
@@ -133,6 +138,7 @@ impl Default for FitOptions {
             align: true,
             radius: None,
             smoothing: None,
+            closed: false,
         }
     }
 }
@@ -153,6 +159,10 @@ pub struct ControlOptions {
     pub align: bool,
     /// A hyperspherical radius replacing the automatic one.
     pub radius: Option<f64>,
+    /// A closed (periodic) motion: the poses are the loop's distinct control points
+    /// on periodic uniform knots (docs/math.md §16). Needs 3 poses or more, more than
+    /// the degree; given knots are refused.
+    pub closed: bool,
 }
 
 impl Default for ControlOptions {
@@ -164,6 +174,7 @@ impl Default for ControlOptions {
             weights: None,
             align: true,
             radius: None,
+            closed: false,
         }
     }
 }
@@ -283,6 +294,9 @@ pub fn fit(
     timestamps: Option<&Timestamps>,
     options: &FitOptions,
 ) -> Result<Design, MotionError> {
+    if options.closed {
+        return fit_closed(poses, options);
+    }
     let count = poses.len();
     check_degree(count, options.degree, "to fit a motion")?;
     let p = options.degree;
@@ -376,6 +390,9 @@ fn check_smoothing(degree: usize, smoothing: Option<Smoothing>) -> Result<(), Mo
 /// [`MotionError::InvalidRadius`], [`MotionError::Knots`] for unusable `knots` and
 /// [`MotionError::Weights`] for unusable `weights`.
 pub fn control_motion(poses: &[Pose], options: &ControlOptions) -> Result<Design, MotionError> {
+    if options.closed {
+        return control_loop(poses, options);
+    }
     check_degree(poses.len(), options.degree, "for a B-spline motion")?;
     let radius = radius(poses, options.radius)?;
     let space = options.method.space(radius)?;
@@ -391,6 +408,178 @@ pub fn control_motion(poses: &[Pose], options: &ControlOptions) -> Result<Design
     let data = image(space.as_ref(), poses, &flips);
     let points = (0..poses.len()).map(data).collect();
     let curve = BSplineCurve::new(knots, points, options.weights.clone())?;
+    Ok(Design {
+        motion: Motion::new(curve, space.as_ref(), radius),
+        mode: Mode::ControlPoints,
+        params: None,
+        flipped: flipped(&flips),
+        smoothing: None,
+    })
+}
+
+/// Checks a loop of `count` poses and `ctrl` distinct control points of `degree`:
+/// at least 3 poses, `degree < ctrl`.
+fn check_loop(count: usize, ctrl: usize, degree: usize) -> Result<(), MotionError> {
+    if count < 3 {
+        return Err(MotionError::TooFewPoses {
+            found: count,
+            needed: 3,
+            why: "for a closed motion",
+        });
+    }
+    let max = ctrl.saturating_sub(1).min(MAX_DEGREE);
+    if degree == 0 || degree > max {
+        let why = if max < MAX_DEGREE {
+            " (one less than the loop's distinct control points)"
+        } else {
+            " (the library's limit)"
+        };
+        return Err(MotionError::DegreeOutOfRange { degree, max, why });
+    }
+    Ok(())
+}
+
+/// Hemisphere alignment of a loop: the flips of [`flips`], refused when the step from
+/// the last pose back to the first would need one more (docs/math.md §16).
+fn loop_flips(poses: &[Pose], align: bool) -> Result<Vec<bool>, MotionError> {
+    let flips = flips(poses, align);
+    let last = poses.len() - 1;
+    let raw = poses[last]
+        .rotation()
+        .coords
+        .dot(&poses[0].rotation().coords);
+    if align && (raw < 0.0) != flips[last] {
+        return Err(MotionError::ClosedHemisphere { last, first: 0 });
+    }
+    Ok(flips)
+}
+
+/// The breakpoints of a closed fit's periodic knots (docs/math.md §16): uniform, or
+/// averaged from the loop parameters `params` (`m + 1` of them, all in `[0, 1)`) for
+/// `ctrl` distinct control points. Interpolation (`ctrl = m + 1`) puts them at the
+/// parameters for odd degrees and at 0 and the midpoints of consecutive parameters for
+/// even ones, so that each span holds one parameter; approximation interpolates the
+/// parameters, extended by `ubar_(m+1) = 1`, at `j (m + 1) / ctrl`.
+fn loop_breakpoints(
+    params: &[f64],
+    degree: usize,
+    ctrl: usize,
+    placement: &KnotPlacement,
+) -> Result<KnotVector, MotionError> {
+    let count = params.len();
+    let at = |k: usize| params.get(k).copied().unwrap_or(1.0);
+    let breakpoints: Vec<f64> = match placement {
+        KnotPlacement::Given(_) => return Err(MotionError::ClosedGivenKnots),
+        KnotPlacement::Uniform => (0..ctrl).map(|j| j as f64 / ctrl as f64).collect(),
+        KnotPlacement::Average if ctrl == count && degree % 2 == 0 => std::iter::once(0.0)
+            .chain(params.windows(2).map(|w| 0.5 * (w[0] + w[1])))
+            .collect(),
+        KnotPlacement::Average => {
+            let d = count as f64 / ctrl as f64;
+            (0..ctrl)
+                .map(|j| {
+                    let jd = j as f64 * d;
+                    let i = (jd.floor() as usize).min(count - 1);
+                    let a = jd - i as f64;
+                    (1.0 - a) * at(i) + a * at(i + 1)
+                })
+                .collect()
+        }
+    };
+    Ok(KnotVector::periodic(degree, &breakpoints)?)
+}
+
+/// [`fit`] with [`FitOptions::closed`]: interpolation or least squares on periodic
+/// knots (docs/math.md §16).
+fn fit_closed(poses: &[Pose], options: &FitOptions) -> Result<Design, MotionError> {
+    let count = poses.len();
+    let p = options.degree;
+    let ctrl = options.control_points.unwrap_or(count);
+    check_loop(count, count, p)?;
+    if ctrl <= p || ctrl > count {
+        return Err(MotionError::ControlCountOutOfRange {
+            ctrl,
+            degree: p,
+            poses: count,
+            min: p + 1,
+            max: count,
+        });
+    }
+    check_smoothing(p, options.smoothing)?;
+    if options
+        .smoothing
+        .is_some_and(|s| s != Smoothing::Fixed(0.0))
+    {
+        return Err(MotionError::ClosedSmoothing);
+    }
+    if matches!(options.knots, KnotPlacement::Given(_)) {
+        return Err(MotionError::ClosedGivenKnots);
+    }
+    let radius = radius(poses, options.radius)?;
+    let params = loop_parameters(poses, options.params, radius)?;
+    let interpolating = ctrl == count;
+    if interpolating {
+        if let Some(k) = (1..count).find(|&k| params[k] <= params[k - 1]) {
+            return Err(MotionError::CoincidentPoses {
+                first: k - 1,
+                second: k,
+                params: options.params,
+            });
+        }
+    }
+    if options.params != Parametrization::Uniform && poses[count - 1].approx_eq(&poses[0], 0.0) {
+        return Err(MotionError::LoopRepeatsStart { last: count - 1 });
+    }
+    let knots = loop_breakpoints(&params, p, ctrl, &options.knots)?;
+    let space = options.method.space(radius)?;
+    let flips = loop_flips(poses, options.align)?;
+    let data = image(space.as_ref(), poses, &flips);
+    let points = if interpolating {
+        bspline::interpolate_closed(&params, data, &knots)?
+    } else {
+        bspline::least_squares_closed(&params, data, &knots)?
+    };
+    let curve = BSplineCurve::new(knots, points, None)?;
+    Ok(Design {
+        motion: Motion::new(curve, space.as_ref(), radius),
+        mode: if interpolating {
+            Mode::Interpolation
+        } else {
+            Mode::Approximation
+        },
+        params: Some(params),
+        flipped: flipped(&flips),
+        smoothing: None,
+    })
+}
+
+/// [`control_motion`] with [`ControlOptions::closed`]: the poses are the loop's
+/// distinct control points, on periodic uniform knots.
+fn control_loop(poses: &[Pose], options: &ControlOptions) -> Result<Design, MotionError> {
+    let count = poses.len();
+    let p = options.degree;
+    check_loop(count, count, p)?;
+    match &options.knots {
+        KnotPlacement::Uniform => {}
+        KnotPlacement::Given(_) => return Err(MotionError::ClosedGivenKnots),
+        KnotPlacement::Average => return Err(KnotProblem::AverageWithoutData.into()),
+    }
+    let radius = radius(poses, options.radius)?;
+    let space = options.method.space(radius)?;
+    let knots = KnotVector::periodic_uniform(p, count)?;
+    let weights = match &options.weights {
+        Some(w) => {
+            bspline::check_weights(w, count)?;
+            let mut w = w.clone();
+            w.extend_from_within(..p);
+            Some(w)
+        }
+        None => None,
+    };
+    let flips = loop_flips(poses, options.align)?;
+    let data = image(space.as_ref(), poses, &flips);
+    let points = (0..count + p).map(|k| data(k % count)).collect();
+    let curve = BSplineCurve::new(knots, points, weights)?;
     Ok(Design {
         motion: Motion::new(curve, space.as_ref(), radius),
         mode: Mode::ControlPoints,
@@ -456,3 +645,6 @@ pub fn fit_within(
 
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod closed_tests;

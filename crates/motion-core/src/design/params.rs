@@ -56,6 +56,63 @@ pub fn parameters(
     Ok(cumulative(&steps, total))
 }
 
+/// The data parameters `0 = ubar_0 < .. < ubar_m < 1` of the poses of a closed loop
+/// (docs/math.md §16): as [`parameters`], but the step from the last pose back to the
+/// first counts, so `ubar_k` is the share of the loop before pose `k`.
+///
+/// ```
+/// use motion_core::{Pose, design::{Parametrization, loop_parameters}};
+/// let at = |x: f64, y: f64| Pose::try_from_xyzw([0., 0., 0., 1.], [x, y, 0.]).unwrap();
+/// let square = [at(0., 0.), at(1., 0.), at(1., 1.), at(0., 1.)];
+/// let u = loop_parameters(&square, Parametrization::Chord, 1.0).unwrap();
+/// assert_eq!(u, vec![0.0, 0.25, 0.5, 0.75]);
+/// ```
+///
+/// # Errors
+/// [`MotionError::TooFewPoses`] for fewer than 3 poses,
+/// [`MotionError::ClosedTimeParameters`] for [`Parametrization::Time`],
+/// [`MotionError::NoMotion`] when all poses coincide.
+pub fn loop_parameters(
+    poses: &[Pose],
+    kind: Parametrization,
+    radius: f64,
+) -> Result<Vec<f64>, MotionError> {
+    let count = poses.len();
+    if count < 3 {
+        return Err(MotionError::TooFewPoses {
+            found: count,
+            needed: 3,
+            why: "for a closed motion",
+        });
+    }
+    let mut steps = match kind {
+        Parametrization::Time => return Err(MotionError::ClosedTimeParameters),
+        Parametrization::Uniform => vec![1.0; count],
+        Parametrization::Chord | Parametrization::Centripetal => {
+            let mut steps = chord_lengths(poses, radius);
+            let closing = [poses[count - 1], poses[0]];
+            steps.extend(chord_lengths(&closing, radius));
+            steps
+        }
+    };
+    if kind == Parametrization::Centripetal {
+        steps.iter_mut().for_each(|d| *d = d.sqrt());
+    }
+    let total: f64 = steps.iter().sum();
+    if !(total > 0.0) {
+        return Err(MotionError::NoMotion { params: kind });
+    }
+    let mut sum = 0.0;
+    Ok(steps[..count]
+        .iter()
+        .map(|d| {
+            let u = sum / total;
+            sum += d;
+            u
+        })
+        .collect())
+}
+
 /// The chord lengths between consecutive poses,
 /// `d_k = sqrt(|t_k - t_(k-1)|^2 + (R theta_k)^2)`, `theta_k` the angle of the relative
 /// rotation (docs/math.md §4).

@@ -1,0 +1,284 @@
+//! Closed (periodic) motions, docs/math.md §16: the seam, the residuals, the errors.
+
+use super::*;
+use crate::DerivativeOrder;
+
+fn pose(q: [f64; 4], t: [f64; 3]) -> Pose {
+    Pose::try_from_xyzw(q, t).unwrap()
+}
+
+/// `count` poses round a circle, the body turning twice about z on the way (so its
+/// quaternion comes back) and nodding about x.
+fn circle(count: usize) -> Vec<Pose> {
+    (0..count)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / count as f64;
+            // a half angle of `a` about z: two full turns over the loop
+            let (s, c) = a.sin_cos();
+            let nod = 0.2 * (3.0 * a).sin();
+            pose(
+                [nod * c, nod * s, s, c],
+                [3.0 * a.cos(), 2.0 * a.sin(), 0.4 * (2.0 * a).sin()],
+            )
+        })
+        .collect()
+}
+
+/// Random-looking poses whose rotations stay near the identity, in a loop.
+fn scattered(count: usize) -> Vec<Pose> {
+    let r = |k: usize, salt: f64| ((k as f64 + salt) * 12.9898).sin() * 43758.5453 % 1.0;
+    (0..count)
+        .map(|k| {
+            pose(
+                [0.3 * r(k, 1.), 0.3 * r(k, 2.), 0.3 * r(k, 3.), 1.0],
+                [5.0 * r(k, 4.), 5.0 * r(k, 5.), 5.0 * r(k, 6.)],
+            )
+        })
+        .collect()
+}
+
+fn closed(degree: usize, method: Method) -> FitOptions {
+    FitOptions {
+        degree,
+        method,
+        closed: true,
+        ..Default::default()
+    }
+}
+
+/// The largest difference of frame, velocity and acceleration (those the degree makes
+/// continuous) between `u = 1` and `u = 0`.
+fn seam_jump(motion: &Motion) -> f64 {
+    let order = match motion.degree() {
+        1 => DerivativeOrder::Pose,
+        2 => DerivativeOrder::Velocity,
+        _ => DerivativeOrder::Acceleration,
+    };
+    let (a, b) = (
+        motion.frame_at(0.0, order).unwrap(),
+        motion.frame_at(1.0, order).unwrap(),
+    );
+    let mut jump = (a.pose.to_matrix() - b.pose.to_matrix()).amax();
+    if let (Some(va), Some(vb)) = (a.velocity, b.velocity) {
+        jump = jump
+            .max((va.linear - vb.linear).amax())
+            .max((va.angular - vb.angular).amax());
+    }
+    if let (Some(aa), Some(ab)) = (a.acceleration, b.acceleration) {
+        jump = jump
+            .max((aa.linear - ab.linear).amax())
+            .max((aa.angular - ab.angular).amax());
+    }
+    jump
+}
+
+#[test]
+fn closed_interpolation_hits_every_pose_and_has_no_seam() {
+    for poses in [circle(12), scattered(9), circle(41)] {
+        for method in Method::ALL {
+            for params in [
+                Parametrization::Uniform,
+                Parametrization::Chord,
+                Parametrization::Centripetal,
+            ] {
+                for degree in 1..=5 {
+                    let options = FitOptions {
+                        params,
+                        ..closed(degree, method)
+                    };
+                    let design = fit(&poses, None, &options).unwrap();
+                    assert!(design.motion.is_closed());
+                    assert_eq!(design.mode, Mode::Interpolation);
+                    let r = design.residuals(&poses).unwrap().unwrap();
+                    assert!(
+                        r.max_translation() < 1e-10 && r.max_rotation_deg() < 1e-8,
+                        "{method:?} {params:?} p {degree}: {} {}",
+                        r.max_translation(),
+                        r.max_rotation_deg()
+                    );
+                    let jump = seam_jump(&design.motion);
+                    assert!(jump < 1e-9, "{method:?} {params:?} p {degree}: seam {jump}");
+                    assert_eq!(design.motion.control_poses().len(), poses.len());
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn an_open_fit_of_the_same_loop_has_a_seam() {
+    // the reference the seam test must beat: an open fit through the same poses
+    // and back to the first does not join smoothly
+    let mut poses = circle(12);
+    poses.push(poses[0]);
+    let open = fit(&poses, None, &FitOptions::default()).unwrap();
+    assert!(seam_jump(&open.motion) > 1e-3);
+}
+
+#[test]
+fn every_derivative_below_the_degree_is_continuous_at_the_seam() {
+    // the curve in image space: derivatives up to p - 1 by the basis, compared across
+    // the seam on the raw control points; derivative p jumps there in general
+    let poses = scattered(11);
+    for degree in 2..=5 {
+        let design = fit(&poses, None, &closed(degree, Method::DualQuat)).unwrap();
+        let curve = design.motion.curve();
+        let knots = curve.knots().as_slice();
+        let p = degree;
+        let value = |u: f64, order: usize| {
+            let span = curve.knots().find_span(u);
+            let d = crate::bspline::basis::basis_derivatives(span, u, p, order, knots);
+            (0..=p).fold(Point8::zeros(), |acc, i| {
+                acc + curve.control_points()[span - p + i] * d[order][i]
+            })
+        };
+        for order in 0..p {
+            let jump = (value(1.0, order) - value(0.0, order)).amax();
+            let size = value(0.5, order).amax().max(1.0);
+            assert!(jump < 1e-9 * size, "p {p} order {order}: {jump}");
+        }
+    }
+}
+
+#[test]
+fn closed_approximation_beats_an_open_fit_of_its_size_on_a_loop() {
+    let poses = circle(60);
+    for method in Method::ALL {
+        let options = FitOptions {
+            control_points: Some(12),
+            ..closed(3, method)
+        };
+        let design = fit(&poses, None, &options).unwrap();
+        assert_eq!(design.mode, Mode::Approximation);
+        assert_eq!(design.motion.curve().knots().loop_count(), 12);
+        let r = design.residuals(&poses).unwrap().unwrap();
+        assert!(seam_jump(&design.motion) < 1e-9);
+        // an open fit with as many control points, pinned to the first and last pose
+        let mut looped = poses.clone();
+        looped.push(poses[0]);
+        let open = fit(
+            &looped,
+            None,
+            &FitOptions {
+                control_points: Some(12),
+                method,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let ro = open.residuals(&looped).unwrap().unwrap();
+        assert!(
+            r.rms_translation() < ro.rms_translation(),
+            "{method:?}: closed {} open {}",
+            r.rms_translation(),
+            ro.rms_translation()
+        );
+        assert!(r.max_translation() < 0.05, "{}", r.max_translation());
+    }
+}
+
+#[test]
+fn closed_control_motion_repeats_its_first_points() {
+    let poses = circle(7);
+    let design = control_motion(
+        &poses,
+        &ControlOptions {
+            degree: 3,
+            closed: true,
+            weights: Some(vec![1., 2., 1., 0.5, 1., 3., 1.]),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let curve = design.motion.curve();
+    assert_eq!(curve.control_points().len(), 10);
+    assert_eq!(curve.weights()[7..], curve.weights()[..3]);
+    assert!(seam_jump(&design.motion) < 1e-9);
+    // moving a control pose moves its copy: still closed
+    let up = Pose::new(
+        nalgebra::UnitQuaternion::identity(),
+        nalgebra::Vector3::new(0., 0., 1.),
+    );
+    let moved = design.motion.with_control_displaced(1, &up).unwrap();
+    assert!(seam_jump(&moved) < 1e-9);
+    assert!(design.motion.with_control_displaced(7, &up).is_none());
+}
+
+#[test]
+fn bad_loops_are_refused_with_what_to_change() {
+    let poses = circle(12);
+    let e = fit(&poses[..2], None, &closed(1, Method::DualQuat)).unwrap_err();
+    assert!(
+        matches!(e, MotionError::TooFewPoses { needed: 3, .. }),
+        "{e}"
+    );
+    let e = fit(&poses[..4], None, &closed(4, Method::DualQuat)).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            MotionError::DegreeOutOfRange {
+                degree: 4,
+                max: 3,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let smooth = FitOptions {
+        smoothing: Some(Smoothing::Auto),
+        ..closed(3, Method::DualQuat)
+    };
+    assert!(matches!(
+        fit(&poses, None, &smooth),
+        Err(MotionError::ClosedSmoothing)
+    ));
+    let timed = FitOptions {
+        params: Parametrization::Time,
+        ..closed(3, Method::DualQuat)
+    };
+    assert!(matches!(
+        fit(&poses, None, &timed),
+        Err(MotionError::ClosedTimeParameters)
+    ));
+    let mut repeated = poses.clone();
+    repeated.push(poses[0]);
+    assert!(matches!(
+        fit(&repeated, None, &closed(3, Method::DualQuat)),
+        Err(MotionError::LoopRepeatsStart { last: 12 })
+    ));
+    // one full turn about z over the loop: the quaternion ends at -q_0
+    let turning: Vec<Pose> = (0..10)
+        .map(|k| {
+            let a = std::f64::consts::PI * k as f64 / 10.0;
+            pose(
+                [0., 0., a.sin(), a.cos()],
+                [(2. * a).cos(), (2. * a).sin(), 0.],
+            )
+        })
+        .collect();
+    let e = fit(&turning, None, &closed(3, Method::DualQuat)).unwrap_err();
+    assert!(
+        matches!(e, MotionError::ClosedHemisphere { last: 9, first: 0 }),
+        "{e}"
+    );
+    assert!(e.to_string().contains("pose 9 and pose 0"), "{e}");
+    let e = control_motion(
+        &turning,
+        &ControlOptions {
+            closed: true,
+            ..Default::default()
+        },
+    )
+    .unwrap_err();
+    assert!(matches!(e, MotionError::ClosedHemisphere { .. }));
+    assert!(matches!(
+        design_refine(&poses),
+        Err(MotionError::InsertKnot { .. })
+    ));
+}
+
+fn design_refine(poses: &[Pose]) -> Result<Motion, MotionError> {
+    fit(poses, None, &closed(3, Method::DualQuat))?
+        .motion
+        .insert_knots(&[0.5])
+}
