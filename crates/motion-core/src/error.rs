@@ -296,6 +296,9 @@ pub enum MotionError {
          knots; drop --smooth, or fit the loop with fewer control points instead"
     )]
     ClosedSmoothing,
+    /// A closed motion asked for with free ends, which a loop does not have.
+    #[error("--closed and --free-ends do not combine: a loop has no ends; drop --free-ends")]
+    ClosedFreeEnds,
     /// A closed motion asked for with a given knot vector.
     #[error(
         "--closed places its own periodic knots (uniform or average): drop the given knot vector"

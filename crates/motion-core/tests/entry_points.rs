@@ -196,8 +196,9 @@ proptest! {
     fn fits_return(poses in any_poses(), stamps in prop::option::of(floats()), options in fit_options(),
                    u in wild(), resolution in resolution(), translation in wild(), angle in wild()) {
         if let Ok(design) = fit(&poses, times(&stamps).as_ref(), &options) {
-            prop_assert_eq!(design.motion.curve().control_points().len(),
+            prop_assert_eq!(design.motion.curve().knots().loop_count(),
                             options.control_points.unwrap_or(poses.len()));
+            prop_assert_eq!(design.motion.is_closed(), options.closed);
             let residuals = design.residuals(&poses).expect("a fit has parameters");
             if let Ok(r) = &residuals {
                 prop_assert_eq!(r.per_pose.len(), poses.len());
@@ -215,7 +216,8 @@ proptest! {
     fn control_point_motions_return(poses in any_poses(), options in control_options(), u in wild(),
                                     resolution in resolution()) {
         if let Ok(design) = control_motion(&poses, &options) {
-            prop_assert_eq!(design.motion.curve().control_points().len(), poses.len());
+            prop_assert_eq!(design.motion.curve().knots().loop_count(), poses.len());
+            prop_assert_eq!(design.motion.is_closed(), options.closed);
             prop_assert!(design.residuals(&poses).is_none());
             exercise(&design.motion, u, resolution, tame(&poses));
         }

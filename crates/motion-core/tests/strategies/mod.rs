@@ -156,21 +156,30 @@ pub fn fit_options() -> impl Strategy<Value = FitOptions> {
             wild().prop_map(Smoothing::Fixed)
         ]),
     );
-    prop_oneof![2 => likely, 1 => any].prop_map(
-        |(degree, control_points, method, params, knots, free, align, radius, smoothing)| {
-            FitOptions {
-                degree,
-                control_points,
-                method,
-                params,
-                knots,
-                ends: if free { Ends::Free } else { Ends::Pinned },
-                align,
-                radius,
-                smoothing,
-            }
-        },
+    // a quarter of them closed loops
+    (
+        prop_oneof![2 => likely, 1 => any],
+        prop::bool::weighted(0.25),
     )
+        .prop_map(
+            |(
+                (degree, control_points, method, params, knots, free, align, radius, smoothing),
+                closed,
+            )| {
+                FitOptions {
+                    closed,
+                    degree,
+                    control_points,
+                    method,
+                    params,
+                    knots,
+                    ends: if free { Ends::Free } else { Ends::Pinned },
+                    align,
+                    radius,
+                    smoothing,
+                }
+            },
+        )
 }
 
 /// Options that often work, or anything.
@@ -191,16 +200,21 @@ pub fn control_options() -> impl Strategy<Value = ControlOptions> {
         any::<bool>(),
         prop::option::of(wild()),
     );
-    prop_oneof![2 => likely, 1 => any].prop_map(
-        |(degree, method, knots, weights, align, radius)| ControlOptions {
-            degree,
-            method,
-            knots,
-            weights,
-            align,
-            radius,
-        },
+    (
+        prop_oneof![2 => likely, 1 => any],
+        prop::bool::weighted(0.25),
     )
+        .prop_map(
+            |((degree, method, knots, weights, align, radius), closed)| ControlOptions {
+                closed,
+                degree,
+                method,
+                knots,
+                weights,
+                align,
+                radius,
+            },
+        )
 }
 
 pub fn resolution() -> impl Strategy<Value = usize> {
