@@ -193,6 +193,11 @@ pub struct CurveArgs {
     /// degree + 1 values) [default: average for fits, uniform for the poses as control points].
     #[arg(long, value_name = "KNOTS", allow_hyphen_values = true)]
     pub knots: Option<KnotPlacement>,
+    /// A closed loop: periodic knots, the motion returns to the first pose with every
+    /// derivative below the degree continuous (3 poses or more; no --smooth, --free-ends,
+    /// given knots or time parameters; chord parameters by default).
+    #[arg(long)]
+    pub closed: bool,
 }
 
 /// Options of the fits: control-point count, data parameters, end treatment.
@@ -353,6 +358,11 @@ pub fn resolve_fit(
 ) -> Result<Resolved<FitOptions>, MotionError> {
     let (degree, note) = curve.degree_for(count);
     let defaults = FitOptions::default();
+    if curve.closed && fit.free_ends {
+        return Err(MotionError::ClosedFreeEnds);
+    }
+    // a loop's period after its last timestamp is unknown: chord, unless asked
+    let timed = has_timestamps && !curve.closed;
     Ok(Resolved {
         options: FitOptions {
             degree,
@@ -360,7 +370,7 @@ pub fn resolve_fit(
             method: curve.method.unwrap_or(defaults.method),
             params: fit
                 .params
-                .unwrap_or_else(|| Parametrization::default_for(has_timestamps)),
+                .unwrap_or_else(|| Parametrization::default_for(timed)),
             knots: curve.knots.clone().unwrap_or(defaults.knots),
             ends: if fit.free_ends {
                 Ends::Free
@@ -370,6 +380,7 @@ pub fn resolve_fit(
             align: !curve.no_align,
             radius: curve.radius,
             smoothing: fit.smooth,
+            closed: curve.closed,
         },
         notes: note.into_iter().collect(),
     })
@@ -399,6 +410,7 @@ pub fn resolve_control(
             weights: control.weights.as_ref().map(|w| w.0.clone()),
             align: !curve.no_align,
             radius: curve.radius,
+            closed: curve.closed,
         },
         notes: note.into_iter().collect(),
     })
@@ -512,6 +524,7 @@ mod tests {
                 align: false,
                 radius: Some(12.5),
                 smoothing: Some(Smoothing::Auto),
+                closed: false,
             }
         );
         assert_eq!(
@@ -528,8 +541,27 @@ mod tests {
                 weights: Some(vec![1.0, 2.0, 3.0, 4.0]),
                 align: false,
                 radius: Some(12.5),
+                closed: false,
             }
         );
+    }
+
+    #[test]
+    fn closed_reaches_both_jobs_and_takes_chord_parameters_by_default() {
+        let d = parse(&["--closed"]);
+        let fit = d.resolve_fit(8, true).unwrap().options;
+        assert!(fit.closed);
+        assert_eq!(fit.params, Parametrization::Chord);
+        assert!(d.resolve_control(8).unwrap().options.closed);
+        let given = parse(&["--closed", "--params", "uniform"]);
+        assert_eq!(
+            given.resolve_fit(8, true).unwrap().options.params,
+            Parametrization::Uniform
+        );
+        let e = parse(&["--closed", "--free-ends"])
+            .resolve_fit(8, false)
+            .unwrap_err();
+        assert!(matches!(e, MotionError::ClosedFreeEnds), "{e}");
     }
 
     #[test]
