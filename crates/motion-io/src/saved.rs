@@ -55,7 +55,9 @@ pub fn read_motion<R: Read>(mut reader: R) -> Result<SavedMotion, MotionError> {
 ///
 /// Required keys: `version`, `mode`, `method`, `degree`, `radius`, `knots` (the whole
 /// clamped vector), `control_points` (image points `P_i`, 8 numbers each) and
-/// `weights`; optional: `params`, `time_span` (with `time_unit`), `data_times` (the data's
+/// `weights`; optional: `closed` (`true` for a closed loop, docs/math.md §16: then
+/// `knots` is the periodic vector, its breakpoints `knots[p..p+N]` extended with period
+/// 1, and the last `p` control points and weights repeat the first), `params`, `time_span` (with `time_unit`), `data_times` (the data's
 /// timestamps in `time_unit`, from `time_span`'s first to its last, one per data
 /// parameter) and `residuals`. `frames` and any other
 /// key (such as `smoothing`) are skipped: the motion is evaluated from its curve.
@@ -159,6 +161,7 @@ struct Fields {
     mode: Option<String>,
     method: Option<String>,
     degree: Option<u64>,
+    closed: Option<bool>,
     radius: Option<f64>,
     knots: Option<Vec<f64>>,
     control_points: Option<Vec<Point8>>,
@@ -258,11 +261,21 @@ impl Fields {
             ));
         }
         let count = points.len();
-        let knots = KnotVector::try_new(knots, degree, count).map_err(|problem| {
+        let closed = self.closed.unwrap_or(false);
+        let knots = if closed {
+            KnotVector::try_periodic(&knots, degree, count)
+        } else {
+            KnotVector::try_new(knots, degree, count)
+        };
+        let knots = knots.map_err(|problem| {
             let path = match problem {
                 KnotProblem::NotFinite { index, .. }
                 | KnotProblem::Decreasing { index, .. }
+                | KnotProblem::NotPeriodic { index, .. }
                 | KnotProblem::NotClamped { index, .. } => format!("knots[{index}]"),
+                KnotProblem::PeriodicBreakpoint { index, .. } => {
+                    format!("knots[{}]", index + degree)
+                }
                 _ => "knots".to_string(),
             };
             MotionError::MotionFile {
@@ -339,6 +352,30 @@ impl Fields {
             }
             (r, _) => r.map(|per_pose| Residuals { per_pose }),
         };
+        if closed {
+            // the repeated control points and weights must repeat exactly
+            let loop_count = knots.loop_count();
+            if let Some(i) = (0..degree).find(|&i| points[loop_count + i] != points[i]) {
+                return Err(invalid(
+                    &format!("control_points[{}]", loop_count + i),
+                    format!(
+                        "a closed motion's last {degree} control points repeat its first: \
+                         control point {} must equal control point {i}",
+                        loop_count + i
+                    ),
+                ));
+            }
+            if let Some(i) = (0..degree).find(|&i| weights[loop_count + i] != weights[i]) {
+                return Err(invalid(
+                    &format!("weights[{}]", loop_count + i),
+                    format!(
+                        "a closed motion's last {degree} weights repeat its first: \
+                         weight {} must equal weight {i}",
+                        loop_count + i
+                    ),
+                ));
+            }
+        }
         let curve = BSplineCurve::new(knots, points, Some(weights))?;
         Ok(SavedMotion {
             design: Design {
@@ -449,6 +486,7 @@ impl<'de> Visitor<'de> for Top<'_> {
                 "mode" => f.mode.replace(map.next_value().map_err(fail)?).is_some(),
                 "method" => f.method.replace(map.next_value().map_err(fail)?).is_some(),
                 "degree" => f.degree.replace(map.next_value().map_err(fail)?).is_some(),
+                "closed" => f.closed.replace(map.next_value().map_err(fail)?).is_some(),
                 "radius" => f.radius.replace(map.next_value().map_err(fail)?).is_some(),
                 "knots" | "weights" | "params" => {
                     let seed = Numbers { key, failure };
@@ -754,6 +792,59 @@ mod tests {
             );
             assert_eq!(fa, fb);
         }
+    }
+
+    #[test]
+    fn closed_motions_read_back_closed_and_broken_loops_are_named() {
+        let poses = poses();
+        let designs = [
+            fit(
+                &poses,
+                None,
+                &FitOptions {
+                    closed: true,
+                    ..FitOptions::default()
+                },
+            )
+            .unwrap(),
+            control_motion(
+                &poses,
+                &ControlOptions {
+                    degree: 2,
+                    closed: true,
+                    ..Default::default()
+                },
+            )
+            .unwrap(),
+        ];
+        for design in &designs {
+            let json = saved(design, None, None);
+            let text = String::from_utf8(json.clone()).unwrap();
+            assert!(text.contains("\"closed\":true"), "{}", design.mode);
+            let back = parse_motion(&json).unwrap();
+            assert!(back.design.motion.is_closed());
+            assert_eq!(back.design.motion.curve(), design.motion.curve());
+            assert_eq!(
+                design.motion.sample(101).unwrap(),
+                back.design.motion.sample(101).unwrap()
+            );
+        }
+        let text = String::from_utf8(saved(&designs[0], None, None)).unwrap();
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        // a knot off the period
+        v["knots"][12] = serde_json::json!(7.5);
+        let (path, message) = error(&v.to_string());
+        assert_eq!(path, "knots[12]");
+        assert!(message.contains("period 1"), "{message}");
+        // a repeated control point that does not repeat
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        v["control_points"][9][0] = serde_json::json!(123.0);
+        let (path, message) = error(&v.to_string());
+        assert_eq!(path, "control_points[9]");
+        assert!(message.contains("must equal control point 0"), "{message}");
+        // without the key, periodic knots are not clamped
+        let (path, _) = error(&without(&text, "closed"));
+        assert_eq!(path, "knots[0]");
     }
 
     #[test]

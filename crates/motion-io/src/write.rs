@@ -501,6 +501,10 @@ fn write_json<W: Write + ?Sized>(rows: &Rows, out: &mut W) -> Result<(), MotionE
         .as_bytes(),
     );
     num.put(&mut head, motion.radius());
+    if motion.is_closed() {
+        // periodic knots, the last `degree` control points repeating the first
+        head.extend_from_slice(b",\"closed\":true");
+    }
     head.extend_from_slice(b",\"knots\":");
     num.array(&mut head, curve.knots().as_slice());
     if let Some(params) = &design.params {
