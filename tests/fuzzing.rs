@@ -151,6 +151,7 @@ fn run(job: &Job) {
             weights: job.weights.clone(),
             align: job.align,
             radius: job.radius,
+            closed: false,
         };
         control_motion(&poses, &options)
     } else {
@@ -168,6 +169,7 @@ fn run(job: &Job) {
             align: job.align,
             radius: job.radius,
             smoothing: None,
+            closed: false,
         };
         // invalid times (NaN) are refused before the fit, as from a file
         let times = match job.timestamps.clone().map(Timestamps::from_seconds) {

@@ -1,6 +1,7 @@
 //! End-to-end tests: the built binaries run on real files.
 
 mod bags;
+mod closed;
 mod commands;
 mod design;
 mod docs;

@@ -18,7 +18,7 @@ pub fn residuals(design: &Design, r: &Residuals, input: &Input) {
         design.mode,
         design.motion.method(),
         design.motion.degree(),
-        design.motion.curve().control_points().len(),
+        design.motion.curve().knots().loop_count(),
         r.per_pose.len(),
         "pose",
         "line",

@@ -27,7 +27,7 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         Some(tolerance) => {
             let (design, residuals) = fit_within(&t.poses, timestamps, &options, tolerance)
                 .map_err(|e| input.error(e))?;
-            let ctrl = design.motion.curve().control_points().len();
+            let ctrl = design.motion.curve().knots().loop_count();
             let within = residuals.within(tolerance);
             note(&format!(
                 "{ctrl} control points{}: max residuals {:.6} and {:.4} degrees",

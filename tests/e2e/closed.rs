@@ -1,0 +1,163 @@
+//! Closed loops, `--closed` (docs/math.md §16): the first and last frame equal, the
+//! loop saved as JSON with `"closed": true` and sampled back, bad loops refused with one
+//! `error:` line and nothing written.
+
+use motion_tests::{MATRIX_HEADER, assert_error, assert_ok, cli, csv_rows};
+
+use crate::{Scratch, json, numbers};
+
+/// Eight poses round an ellipse, the body turning twice about z on the way (so its
+/// quaternion comes back), in TUM format.
+fn ellipse() -> String {
+    (0..8)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / 8.0;
+            format!(
+                "{k} {} {} {} 0 0 {} {}\n",
+                3.0 * a.cos(),
+                2.0 * a.sin(),
+                0.3 * (2.0 * a).sin(),
+                a.sin(),
+                a.cos()
+            )
+        })
+        .collect()
+}
+
+fn largest_difference(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .skip(1) // u
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn a_closed_fit_ends_where_it_starts_and_an_open_one_does_not() {
+    let s = Scratch::new();
+    let input = s.file("loop.tum", ellipse());
+    for extra in [
+        &[][..],
+        &["--ctrl", "6"],
+        &["--method", "polar", "--degree", "4"],
+    ] {
+        let mut args = vec!["fit", "--closed", "--resolution", "40"];
+        args.extend_from_slice(extra);
+        args.push(input.as_str());
+        let run = motion_tests::motion_cli(s.path(), &args, b"");
+        assert_ok!(run);
+        let rows = csv_rows(&run.stdout, MATRIX_HEADER);
+        assert_eq!(
+            rows.len(),
+            41,
+            "resolution 40: frames 0..=40, the last the first"
+        );
+        let jump = largest_difference(&rows[0], &rows[40]);
+        assert!(jump < 1e-9, "{extra:?}: {jump}");
+        // a step across the seam is as small as the steps beside it
+        let seam = largest_difference(&rows[39], &rows[0]);
+        let inside = largest_difference(&rows[1], &rows[0]);
+        assert!(seam < 2.0 * inside, "{extra:?}: {seam} vs {inside}");
+    }
+    let run = cli!(s; "fit", "--resolution", "40", input.as_str());
+    assert_ok!(run);
+    let rows = csv_rows(&run.stdout, MATRIX_HEADER);
+    assert!(largest_difference(&rows[0], &rows[40]) > 0.1);
+}
+
+#[test]
+fn a_closed_motion_saves_as_closed_and_samples_back_the_same() {
+    let s = Scratch::new();
+    let input = s.file("loop.tum", ellipse());
+    for job in ["fit", "bspline"] {
+        let run = cli!(s; job, "--closed", "--format", "json", "-o", "loop.json", input.as_str());
+        assert_ok!(run);
+        let saved = json(&s.read("loop.json"));
+        assert_eq!(saved["closed"], serde_json::Value::Bool(true), "{job}");
+        // 8 distinct control points and 3 repeated, on 8 + 3 + 3 + 1 knots
+        assert_eq!(saved["control_points"].as_array().unwrap().len(), 11);
+        assert_eq!(numbers(&saved["knots"]).len(), 15);
+        let direct = cli!(s; job, "--closed", "--resolution", "25", input.as_str());
+        assert_ok!(direct);
+        let back = cli!(s; "sample", "--resolution", "25", "loop.json");
+        assert_ok!(back);
+        let (a, b) = (
+            csv_rows(&direct.stdout, MATRIX_HEADER),
+            csv_rows(&back.stdout, MATRIX_HEADER),
+        );
+        assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(&b) {
+            assert!(largest_difference(x, y) < 1e-12, "{job}");
+        }
+        assert!(largest_difference(&b[0], &b[25]) < 1e-9, "{job}");
+    }
+    // refine cannot keep the period: refused, nothing written
+    let run = cli!(s; "refine", "--insert", "0.5", "-o", "finer.json", "loop.json");
+    assert_error!(
+        run,
+        "--insert: cannot insert knot 0.5: the motion is closed"
+    );
+    assert!(!s.listing().iter().any(|f| f == "finer.json"));
+}
+
+#[test]
+fn bad_loops_are_refused_and_nothing_is_written() {
+    let s = Scratch::new();
+    let input = s.file("loop.tum", ellipse());
+    let two = s.file("two.tum", "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n");
+    // one full turn about z: the quaternion ends in the other hemisphere
+    let turning: String = (0..8)
+        .map(|k| {
+            let a = std::f64::consts::PI * k as f64 / 8.0;
+            format!(
+                "{k} {} {} 0 0 0 {} {}\n",
+                (2. * a).cos(),
+                (2. * a).sin(),
+                a.sin(),
+                a.cos()
+            )
+        })
+        .collect();
+    let turning = s.file("turning.tum", turning);
+    let mut repeated = ellipse();
+    repeated.push_str("8 3 0 0 0 0 0 1\n");
+    let repeated = s.file("repeated.tum", repeated);
+    let cases: [(&[&str], &str); 6] = [
+        (
+            &["fit", two.as_str()],
+            "two.tum: 2 poses given, but at least 3 are needed for a closed motion",
+        ),
+        (
+            &["fit", "--degree", "8", input.as_str()],
+            "--degree: degree 8 is out of range: choose a degree from 1 to 7 (one less than the loop's",
+        ),
+        (
+            &["bspline", "--degree", "8", input.as_str()],
+            "--degree: degree 8 is out of range",
+        ),
+        (
+            &["fit", turning.as_str()],
+            "turning.tum: the loop's rotation does not return: after hemisphere alignment the quaternions of pose 7 and pose 0",
+        ),
+        (
+            &["fit", "--smooth", "auto", input.as_str()],
+            "loop.tum: --closed does not combine with smoothing",
+        ),
+        (
+            &["fit", repeated.as_str()],
+            "repeated.tum: pose 8 repeats pose 0",
+        ),
+    ];
+    for (args, start) in cases {
+        let mut all = vec![args[0], "--closed", "-o", "out.json"];
+        all.extend_from_slice(&args[1..]);
+        let run = motion_tests::motion_cli(s.path(), &all, b"");
+        assert_error!(run, start);
+        assert!(!s.listing().iter().any(|f| f == "out.json"), "{args:?}");
+    }
+    let run = cli!(s; "fit", "--closed", "--free-ends", "-o", "out.json", input.as_str());
+    assert_error!(run, "loop.tum: --closed and --free-ends do not combine");
+    let run = cli!(s; "fit", "--closed", "--params", "time", "-o", "out.json", input.as_str());
+    assert_error!(run, "loop.tum: --closed does not take time parameters");
+    assert!(!s.listing().iter().any(|f| f == "out.json"));
+}
