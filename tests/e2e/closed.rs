@@ -144,7 +144,7 @@ fn bad_loops_are_refused_and_nothing_is_written() {
             "loop.tum: --closed does not combine with smoothing",
         ),
         (
-            &["fit", repeated.as_str()],
+            &["fit", "--params", "chord", repeated.as_str()],
             "repeated.tum: pose 8 repeats pose 0",
         ),
     ];
@@ -157,7 +157,41 @@ fn bad_loops_are_refused_and_nothing_is_written() {
     }
     let run = cli!(s; "fit", "--closed", "--free-ends", "-o", "out.json", input.as_str());
     assert_error!(run, "loop.tum: --closed and --free-ends do not combine");
-    let run = cli!(s; "fit", "--closed", "--params", "time", "-o", "out.json", input.as_str());
-    assert_error!(run, "loop.tum: --closed does not take time parameters");
     assert!(!s.listing().iter().any(|f| f == "out.json"));
+}
+
+#[test]
+fn a_timed_loop_closes_one_median_step_after_its_last_time() {
+    let s = Scratch::new();
+    // times 0..7 s, one step of 1 s: the loop's period is 8 s
+    let input = s.file("loop.tum", ellipse());
+    let run = cli!(s; "fit", "--closed", "--format", "json", "-o", "loop.json", input.as_str());
+    assert_ok!(run);
+    let saved = json(&s.read("loop.json"));
+    assert_eq!(numbers(&saved["time_span"]), [0.0, 8.0]);
+    let params = numbers(&saved["params"]);
+    for (k, u) in params.iter().enumerate() {
+        assert!((u - k as f64 / 8.0).abs() < 1e-15, "{params:?}");
+    }
+    // at the poses' own times and at the period: the poses, and the first again
+    let times = s.file("times.txt", "0\n3\n7.5\n8\n");
+    let run = cli!(s; "sample", "--at", times.as_str(), "--format", "tum", "loop.json");
+    assert_ok!(run);
+    let rows: Vec<Vec<f64>> = run
+        .stdout
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 4);
+    assert!(largest_difference(&rows[0], &rows[3]) < 1e-9, "{rows:?}");
+    let a = std::f64::consts::TAU * 3.0 / 8.0;
+    assert!(
+        (rows[1][1] - 3.0 * a.cos()).abs() < 1e-12 && (rows[1][2] - 2.0 * a.sin()).abs() < 1e-12
+    );
+    // the IMU rides the loop, through the closing step
+    let run = cli!(s; "imu", "--closed", "--rate", "20", "-o", "imu.csv", input.as_str());
+    assert_ok!(run);
+    let lines = s.read("imu.csv").lines().count();
+    assert!(lines > 150, "{lines} lines");
 }

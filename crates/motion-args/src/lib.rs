@@ -194,8 +194,8 @@ pub struct CurveArgs {
     #[arg(long, value_name = "KNOTS", allow_hyphen_values = true)]
     pub knots: Option<KnotPlacement>,
     /// A closed loop: periodic knots, the motion returns to the first pose with every
-    /// derivative below the degree continuous (3 poses or more; no --smooth, --free-ends,
-    /// given knots or time parameters; chord parameters by default).
+    /// derivative below the degree continuous (3 poses or more; no --smooth, --free-ends
+    /// or given knots; time parameters close the loop one median step after the last time).
     #[arg(long)]
     pub closed: bool,
 }
@@ -361,8 +361,6 @@ pub fn resolve_fit(
     if curve.closed && fit.free_ends {
         return Err(MotionError::ClosedFreeEnds);
     }
-    // a loop's period after its last timestamp is unknown: chord, unless asked
-    let timed = has_timestamps && !curve.closed;
     Ok(Resolved {
         options: FitOptions {
             degree,
@@ -370,7 +368,7 @@ pub fn resolve_fit(
             method: curve.method.unwrap_or(defaults.method),
             params: fit
                 .params
-                .unwrap_or_else(|| Parametrization::default_for(timed)),
+                .unwrap_or_else(|| Parametrization::default_for(has_timestamps)),
             knots: curve.knots.clone().unwrap_or(defaults.knots),
             ends: if fit.free_ends {
                 Ends::Free
@@ -547,11 +545,11 @@ mod tests {
     }
 
     #[test]
-    fn closed_reaches_both_jobs_and_takes_chord_parameters_by_default() {
+    fn closed_reaches_both_jobs() {
         let d = parse(&["--closed"]);
         let fit = d.resolve_fit(8, true).unwrap().options;
         assert!(fit.closed);
-        assert_eq!(fit.params, Parametrization::Chord);
+        assert_eq!(fit.params, Parametrization::Time);
         assert!(d.resolve_control(8).unwrap().options.closed);
         let given = parse(&["--closed", "--params", "uniform"]);
         assert_eq!(

@@ -304,10 +304,11 @@ pub enum MotionError {
         "--closed places its own periodic knots (uniform or average): drop the given knot vector"
     )]
     ClosedGivenKnots,
-    /// A closed motion asked for with time parameters.
+    /// A closed motion with time parameters whose closing step would be empty.
     #[error(
-        "--closed does not take time parameters: the loop's period after the last timestamp \
-         is not given; use --params chord, centripetal or uniform"
+        "--closed with time parameters closes the loop one median step after the last \
+         timestamp, but the median step between the timestamps is zero: \
+         use --params chord, centripetal or uniform"
     )]
     ClosedTimeParameters,
     /// The last pose of a loop repeats the first.

@@ -1,7 +1,7 @@
 //! `motion-cli fit`: interpolation or approximation.
 
 use motion_core::bspline::AUTO_LOG10_RANGE;
-use motion_core::design::{Parametrization, Residuals, Smoothing, SmoothingScore, fit, fit_within};
+use motion_core::design::{Residuals, Smoothing, SmoothingScore, fit, fit_time_span, fit_within};
 use motion_io::OutputFormat;
 
 use super::{resolved, warn_flips, write};
@@ -21,7 +21,6 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         ),
         &input,
     )?;
-    let params = options.params;
     let timestamps = t.timestamps.as_ref();
     let (design, residuals) = match args.tolerance.tolerance {
         Some(tolerance) => {
@@ -64,15 +63,15 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     {
         report::residuals(&design, r, &input);
     }
-    let time_span = (params == Parametrization::Time)
-        .then(|| t.time_span())
-        .flatten();
+    let time_span = fit_time_span(&options, t.timestamps.as_ref());
+    // a loop's span ends one step after its last time: its data times do not fill it
+    let data_times = t.timestamps.as_ref().filter(|_| !options.closed);
     write(
         args.output.format(),
         &design,
         residuals.as_ref(),
         time_span,
-        t.timestamps.as_ref(),
+        data_times,
         &input.source(),
         &args.output,
     )

@@ -2,7 +2,7 @@
 
 use anyhow::anyhow;
 use motion_core::MotionError;
-use motion_core::design::{Parametrization, fit};
+use motion_core::design::{Parametrization, fit, fit_time_span};
 use motion_core::imu::{ImuOptions, simulate};
 use motion_core::nalgebra::Vector3;
 use motion_io::{TimeUnit, write_imu};
@@ -16,9 +16,9 @@ pub fn run(args: &ImuArgs) -> anyhow::Result<()> {
     let input = Input::read(&args.input)?;
     let t = &input.trajectory;
     let source = input.source();
-    let Some(span) = t.time_span() else {
+    if t.time_span().is_none() {
         return Err(input.error(MotionError::MissingTimestamps));
-    };
+    }
     let options = resolved(
         motion_args::resolve_fit(&args.curve, &args.design, t.poses.len(), true),
         &input,
@@ -30,6 +30,9 @@ pub fn run(args: &ImuArgs) -> anyhow::Result<()> {
             MotionError::NeedsTimeParameters { what: "the IMU" }
         ));
     }
+    // a closed loop's span runs one median step past the last time
+    let span = fit_time_span(&options, t.timestamps.as_ref())
+        .ok_or_else(|| input.error(MotionError::ClosedTimeParameters))?;
     let design = fit(&t.poses, t.timestamps.as_ref(), &options).map_err(|e| input.error(e))?;
     warn_flips(&design, &input);
     let request = TimesRequest {
@@ -37,7 +40,7 @@ pub fn run(args: &ImuArgs) -> anyhow::Result<()> {
         rate: args.at.is_none().then_some(args.rate),
         clip: args.clip,
         max_gap: args.max_gap,
-        data: t.timestamps.as_ref(),
+        data: t.timestamps.as_ref().filter(|_| !options.closed),
     };
     let times = sample_times(&request, Some(span), &source)?
         .ok_or_else(|| anyhow!("--rate: give a rate or --at FILE"))?;

@@ -238,8 +238,13 @@ fn bad_loops_are_refused_with_what_to_change() {
     };
     assert!(matches!(
         fit(&poses, None, &timed),
-        Err(MotionError::ClosedTimeParameters)
+        Err(MotionError::MissingTimestamps)
     ));
+    let mut stalled = vec![0.0; 11];
+    stalled.push(1.0);
+    let stalled = crate::time::Timestamps::from_seconds(stalled).unwrap();
+    let e = fit(&poses, Some(&stalled), &timed).unwrap_err();
+    assert!(matches!(e, MotionError::ClosedTimeParameters), "{e}");
     let mut repeated = poses.clone();
     repeated.push(poses[0]);
     assert!(matches!(
@@ -275,6 +280,35 @@ fn bad_loops_are_refused_with_what_to_change() {
         design_refine(&poses),
         Err(MotionError::InsertKnot { .. })
     ));
+}
+
+#[test]
+fn time_parameters_close_the_loop_one_median_step_after_the_last_time() {
+    let poses = circle(12);
+    // steps of 1 s but one of 3 s: the median step closes the loop
+    let mut times: Vec<f64> = (0..12).map(|k| 100.0 + k as f64).collect();
+    times.iter_mut().skip(5).for_each(|t| *t += 2.0);
+    let tau = crate::time::Timestamps::from_seconds(times.clone()).unwrap();
+    let options = FitOptions {
+        params: Parametrization::Time,
+        ..closed(3, Method::DualQuat)
+    };
+    let design = fit(&poses, Some(&tau), &options).unwrap();
+    let span = fit_time_span(&options, Some(&tau)).unwrap();
+    assert_eq!(span.seconds(), 14.0);
+    let params = design.params.as_ref().unwrap();
+    for (k, t) in times.iter().enumerate() {
+        assert!((params[k] - (t - 100.0) / 14.0).abs() < 1e-15);
+    }
+    let r = design.residuals(&poses).unwrap().unwrap();
+    assert!(r.max_translation() < 1e-10);
+    assert!(seam_jump(&design.motion) < 1e-9);
+    // an open fit's span ends at the last time
+    let open = FitOptions {
+        closed: false,
+        ..options
+    };
+    assert_eq!(fit_time_span(&open, Some(&tau)).unwrap().seconds(), 13.0);
 }
 
 fn design_refine(poses: &[Pose]) -> Result<Motion, MotionError> {

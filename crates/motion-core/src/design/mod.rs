@@ -9,7 +9,7 @@ use std::fmt;
 
 pub use crate::parametrization::Parametrization;
 pub use knots::{KnotPlacement, place_knots};
-pub use params::{chord_lengths, loop_parameters, parameters};
+pub use params::{chord_lengths, fit_time_span, loop_parameters, loop_time_span, parameters};
 pub use residuals::{Residual, ResidualSummary, Residuals, Tolerance};
 
 use crate::bspline::basis::MAX_DEGREE;
@@ -122,7 +122,8 @@ pub struct FitOptions {
     /// A closed (periodic) motion (docs/math.md §16): through or near the poses and
     /// back to the first, every derivative up to `p - 1` continuous at the seam. Needs
     /// 3 poses or more and more control points than the degree; `ends` does not apply
-    /// (a loop has none), smoothing, given knots and time parameters are refused.
+    /// (a loop has none), smoothing and given knots are refused. Time parameters close
+    /// the loop one median step after the last timestamp ([`fit_time_span`]).
     pub closed: bool,
 }
 
@@ -295,7 +296,7 @@ pub fn fit(
     options: &FitOptions,
 ) -> Result<Design, MotionError> {
     if options.closed {
-        return fit_closed(poses, options);
+        return fit_closed(poses, timestamps, options);
     }
     let count = poses.len();
     check_degree(count, options.degree, "to fit a motion")?;
@@ -491,7 +492,11 @@ fn loop_breakpoints(
 
 /// [`fit`] with [`FitOptions::closed`]: interpolation or least squares on periodic
 /// knots (docs/math.md §16).
-fn fit_closed(poses: &[Pose], options: &FitOptions) -> Result<Design, MotionError> {
+fn fit_closed(
+    poses: &[Pose],
+    timestamps: Option<&Timestamps>,
+    options: &FitOptions,
+) -> Result<Design, MotionError> {
     let count = poses.len();
     let p = options.degree;
     let ctrl = options.control_points.unwrap_or(count);
@@ -516,10 +521,17 @@ fn fit_closed(poses: &[Pose], options: &FitOptions) -> Result<Design, MotionErro
         return Err(MotionError::ClosedGivenKnots);
     }
     let radius = radius(poses, options.radius)?;
-    let params = loop_parameters(poses, options.params, radius)?;
+    let params = loop_parameters(poses, options.params, radius, timestamps)?;
     let interpolating = ctrl == count;
     if interpolating {
         if let Some(k) = (1..count).find(|&k| params[k] <= params[k - 1]) {
+            if let Some(tau) = timestamps.filter(|_| options.params == Parametrization::Time) {
+                return Err(MotionError::RepeatedTimestamp {
+                    first: k - 1,
+                    second: k,
+                    time: tau.text(k).to_string(),
+                });
+            }
             return Err(MotionError::CoincidentPoses {
                 first: k - 1,
                 second: k,
@@ -527,7 +539,11 @@ fn fit_closed(poses: &[Pose], options: &FitOptions) -> Result<Design, MotionErro
             });
         }
     }
-    if options.params != Parametrization::Uniform && poses[count - 1].approx_eq(&poses[0], 0.0) {
+    let chord_like = matches!(
+        options.params,
+        Parametrization::Chord | Parametrization::Centripetal
+    );
+    if chord_like && poses[count - 1].approx_eq(&poses[0], 0.0) {
         return Err(MotionError::LoopRepeatsStart { last: count - 1 });
     }
     let knots = loop_breakpoints(&params, p, ctrl, &options.knots)?;

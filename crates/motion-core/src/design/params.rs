@@ -1,7 +1,7 @@
 use rayon::prelude::*;
 
 use crate::parametrization::Parametrization;
-use crate::time::Timestamps;
+use crate::time::{Time, TimeSpan, Timestamps};
 use crate::{MotionError, Pose};
 
 /// The data parameters `ubar_0 = 0 <= .. <= ubar_m = 1` of the poses (docs/math.md §4).
@@ -58,24 +58,27 @@ pub fn parameters(
 
 /// The data parameters `0 = ubar_0 < .. < ubar_m < 1` of the poses of a closed loop
 /// (docs/math.md §16): as [`parameters`], but the step from the last pose back to the
-/// first counts, so `ubar_k` is the share of the loop before pose `k`.
+/// first counts, so `ubar_k` is the share of the loop before pose `k`. With time
+/// parameters that step is the median step between the timestamps
+/// ([`loop_time_span`]).
 ///
 /// ```
 /// use motion_core::{Pose, design::{Parametrization, loop_parameters}};
 /// let at = |x: f64, y: f64| Pose::try_from_xyzw([0., 0., 0., 1.], [x, y, 0.]).unwrap();
 /// let square = [at(0., 0.), at(1., 0.), at(1., 1.), at(0., 1.)];
-/// let u = loop_parameters(&square, Parametrization::Chord, 1.0).unwrap();
+/// let u = loop_parameters(&square, Parametrization::Chord, 1.0, None).unwrap();
 /// assert_eq!(u, vec![0.0, 0.25, 0.5, 0.75]);
 /// ```
 ///
 /// # Errors
-/// [`MotionError::TooFewPoses`] for fewer than 3 poses,
-/// [`MotionError::ClosedTimeParameters`] for [`Parametrization::Time`],
-/// [`MotionError::NoMotion`] when all poses coincide.
+/// [`MotionError::TooFewPoses`] for fewer than 3 poses; [`MotionError::NoMotion`] when
+/// all poses coincide; for time parameters the errors of [`parameters`] and
+/// [`MotionError::ClosedTimeParameters`] when the median step is zero.
 pub fn loop_parameters(
     poses: &[Pose],
     kind: Parametrization,
     radius: f64,
+    timestamps: Option<&Timestamps>,
 ) -> Result<Vec<f64>, MotionError> {
     let count = poses.len();
     if count < 3 {
@@ -86,7 +89,13 @@ pub fn loop_parameters(
         });
     }
     let mut steps = match kind {
-        Parametrization::Time => return Err(MotionError::ClosedTimeParameters),
+        Parametrization::Time => {
+            // the checks of open time parameters: count, order, a span
+            time_parameters(count, timestamps)?;
+            let tau = timestamps.ok_or(MotionError::MissingTimestamps)?;
+            let span = loop_time_span(tau).ok_or(MotionError::ClosedTimeParameters)?;
+            return Ok(tau.iter().map(|t| span.parameter(t)).collect());
+        }
         Parametrization::Uniform => vec![1.0; count],
         Parametrization::Chord | Parametrization::Centripetal => {
             let mut steps = chord_lengths(poses, radius);
@@ -111,6 +120,57 @@ pub fn loop_parameters(
             u
         })
         .collect())
+}
+
+/// The time span of a closed loop's time parameters (docs/math.md §16): from `tau_0`
+/// to `tau_m` plus the closing step, the median step between consecutive timestamps
+/// (in their unit, exact for nanoseconds), so that `u = 1` comes one typical step after
+/// the last pose. `None` for fewer than 2 timestamps or a median step that is not
+/// positive.
+///
+/// ```
+/// use motion_core::design::loop_time_span;
+/// use motion_core::time::{Time, Timestamps};
+/// let tau = Timestamps::from_seconds(vec![10.0, 11.0, 13.0, 14.0]).unwrap();
+/// assert_eq!(loop_time_span(&tau).unwrap().last, Time::Seconds(15.0));
+/// ```
+pub fn loop_time_span(timestamps: &Timestamps) -> Option<TimeSpan> {
+    let count = timestamps.len();
+    if count < 2 {
+        return None;
+    }
+    let first = timestamps.get(0)?;
+    let last = match (timestamps.nanoseconds(), timestamps.seconds()) {
+        (Some(ns), _) => {
+            let mut steps: Vec<i64> = ns.windows(2).map(|w| w[1] - w[0]).collect();
+            steps.sort_unstable();
+            let step = steps[steps.len() / 2];
+            (step > 0).then(|| Time::Nanoseconds(ns[count - 1] + step))?
+        }
+        (_, Some(s)) => {
+            let mut steps: Vec<f64> = s.windows(2).map(|w| w[1] - w[0]).collect();
+            steps.sort_unstable_by(f64::total_cmp);
+            let step = steps[steps.len() / 2];
+            (step > 0.0).then(|| Time::Seconds(s[count - 1] + step))?
+        }
+        _ => return None,
+    };
+    Some(TimeSpan { first, last })
+}
+
+/// The time span that maps times to `u` for a fit with `options` on poses with
+/// `timestamps`: `None` unless the fit has time parameters; for a closed fit the
+/// loop's ([`loop_time_span`]), else the timestamps' own.
+pub fn fit_time_span(
+    options: &crate::design::FitOptions,
+    timestamps: Option<&Timestamps>,
+) -> Option<TimeSpan> {
+    let tau = timestamps.filter(|_| options.params == Parametrization::Time)?;
+    if options.closed {
+        loop_time_span(tau)
+    } else {
+        tau.span()
+    }
 }
 
 /// The chord lengths between consecutive poses,
