@@ -6,8 +6,8 @@ use motion_args::{
 use motion_core::Method;
 use motion_core::bspline::Smoothing;
 use motion_core::design::{
-    KnotPlacement, Parametrization, Tolerance, control_motion, fit as core_fit, fit_within,
-    parse_weights,
+    KnotPlacement, Parametrization, Tolerance, control_motion, fit as core_fit, fit_time_span,
+    fit_within, parse_weights,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyString;
@@ -29,7 +29,10 @@ use crate::poses::poses_arg;
 /// the whole clamped vector), `free_ends`, `align` (the CLI's `--no-align` is
 /// `align=False`), `radius`, `tolerance` (`T` or `(T, DEG)`: the fewest control
 /// points whose residuals stay within), `smooth` (a weight `lambda >= 0` on the
-/// bending energy, or `"auto"` for the one generalized cross-validation chooses).
+/// bending energy, or `"auto"` for the one generalized cross-validation chooses),
+/// `closed` (a closed loop back to the first pose, periodic knots, every derivative
+/// below the degree continuous at the seam; with times, the loop closes one median step
+/// after the last; no `free_ends`, `smooth` or given knots).
 ///
 /// >>> import numpy as np, rational_motion as rm
 /// >>> q = np.array([[0, 0, 0, 1], [0, 0, 0.38, 0.92], [0, 0, 0.71, 0.71]])
@@ -42,7 +45,7 @@ use crate::poses::poses_arg;
 ///
 /// Raises `MotionError` (a `ValueError`) for bad poses or options.
 #[pyfunction]
-#[pyo3(signature = (poses, times=None, *, degree=None, ctrl=None, method=None, params=None, knots=None, free_ends=false, align=true, radius=None, smooth=None, tolerance=None))]
+#[pyo3(signature = (poses, times=None, *, degree=None, ctrl=None, method=None, params=None, knots=None, free_ends=false, align=true, radius=None, smooth=None, tolerance=None, closed=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn fit(
     py: Python<'_>,
@@ -58,9 +61,13 @@ pub fn fit(
     radius: Option<f64>,
     smooth: Option<&Bound<'_, PyAny>>,
     tolerance: Option<&Bound<'_, PyAny>>,
+    closed: bool,
 ) -> PyResult<Motion> {
     let (poses, timestamps) = poses_arg(poses, times)?;
-    let curve = curve_args(degree, method, knots, align, radius)?;
+    let curve = CurveArgs {
+        closed,
+        ..curve_args(degree, method, knots, align, radius)?
+    };
     let design = FitDesignArgs {
         ctrl,
         params: params
@@ -77,10 +84,11 @@ pub fn fit(
     }
     let resolved = resolve_fit(&curve, &design, poses.len(), timestamps.is_some()).map_err(core)?;
     let options = resolved.options;
-    let time_span = (options.params == Parametrization::Time)
-        .then(|| timestamps.as_ref().and_then(|t| t.span()))
-        .flatten();
-    let data_times = time_span.and(timestamps.clone());
+    let time_span = fit_time_span(&options, timestamps.as_ref());
+    // a loop's span ends one step after its last time: its data times do not fill it
+    let data_times = time_span
+        .and(timestamps.clone())
+        .filter(|_| !options.closed);
     let result = py.detach(|| match tolerance {
         Some(tolerance) => {
             fit_within(&poses, timestamps.as_ref(), &options, tolerance).map(|(d, r)| (d, Some(r)))
@@ -101,7 +109,8 @@ pub fn fit(
 ///
 /// Options as the CLI's: `degree`, `method`, `knots` (`"uniform"`, the default, or the
 /// whole clamped vector), `weights` (one positive weight per pose, a sequence or
-/// `"w0,w1,..."`), `align`, `radius`.
+/// `"w0,w1,..."`), `align`, `radius`, `closed` (the poses as the distinct control
+/// points of a closed loop, on periodic uniform knots).
 ///
 /// >>> import numpy as np, rational_motion as rm
 /// >>> q = np.array([[0, 0, 0, 1], [0, 0, 0.38, 0.92], [0, 0, 0.71, 0.71]])
@@ -109,7 +118,7 @@ pub fn fit(
 /// >>> rm.bspline((q, t), degree=2, weights=[1, 4, 1]).control_points.shape
 /// (3, 8)
 #[pyfunction]
-#[pyo3(signature = (poses, *, degree=None, method=None, knots=None, weights=None, align=true, radius=None))]
+#[pyo3(signature = (poses, *, degree=None, method=None, knots=None, weights=None, align=true, radius=None, closed=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn bspline(
     py: Python<'_>,
@@ -120,9 +129,13 @@ pub fn bspline(
     weights: Option<&Bound<'_, PyAny>>,
     align: bool,
     radius: Option<f64>,
+    closed: bool,
 ) -> PyResult<Motion> {
     let (poses, _) = poses_arg(poses, None)?;
-    let curve = curve_args(degree, method, knots, align, radius)?;
+    let curve = CurveArgs {
+        closed,
+        ..curve_args(degree, method, knots, align, radius)?
+    };
     let weights = weights
         .map(|w| -> PyResult<Weights> {
             if let Ok(s) = w.cast::<PyString>() {
@@ -164,6 +177,7 @@ pub(crate) fn curve_args(
         no_align: !align,
         radius,
         knots: knots.map(knots_arg).transpose()?,
+        closed: false,
     })
 }
 

@@ -444,6 +444,13 @@ impl Motion {
         self.design.motion.degree()
     }
 
+    /// Whether the motion is a closed loop: periodic knots, the last `degree` control
+    /// points repeating the first, the frame at `u = 1` the frame at `u = 0`.
+    #[getter]
+    fn closed(&self) -> bool {
+        self.design.motion.is_closed()
+    }
+
     /// The image space: `"dq"` or `"polar"`.
     #[getter]
     fn method(&self) -> &'static str {

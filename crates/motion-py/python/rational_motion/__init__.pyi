@@ -71,6 +71,7 @@ def fit(
     radius: Optional[float] = None,
     smooth: Optional[Union[float, Literal["auto"]]] = None,
     tolerance: Optional[Union[float, Tuple[float, float]]] = None,
+    closed: bool = False,
 ) -> Motion:
     """Interpolates (ctrl = number of poses, the default) or approximates the poses."""
 
@@ -83,6 +84,7 @@ def bspline(
     weights: Optional[Union[str, Sequence[float], _ArrayLike]] = None,
     align: bool = True,
     radius: Optional[float] = None,
+    closed: bool = False,
 ) -> Motion:
     """The motion with the poses as its control points."""
 
@@ -204,6 +206,8 @@ class Motion:
         """The same motion with the knots `insert` inserted."""
     @property
     def degree(self) -> int: ...
+    @property
+    def closed(self) -> bool: ...
     @property
     def method(self) -> Literal["dq", "polar"]: ...
     @property
