@@ -301,7 +301,8 @@ impl KnotVector {
     }
 
     /// The control point whose [Greville abscissa](Self::greville) is nearest `u`
-    /// (the first of equally near ones).
+    /// (the first of equally near ones); on a periodic vector a repeated control point
+    /// counts as its original (`P_(N+i) = P_i`: index `i`).
     ///
     /// ```
     /// use motion_core::bspline::KnotVector;
@@ -310,9 +311,10 @@ impl KnotVector {
     /// ```
     pub fn nearest_greville(&self, u: f64) -> usize {
         let distance = |i: usize| self.greville(i).map_or(f64::INFINITY, |g| (g - u).abs());
-        (0..self.control_count())
+        let nearest = (0..self.control_count())
             .min_by(|&a, &b| distance(a).total_cmp(&distance(b)))
-            .unwrap_or(0)
+            .unwrap_or(0);
+        nearest % self.loop_count()
     }
 }
 
@@ -525,6 +527,44 @@ mod tests {
         for (u, i) in want {
             assert_eq!(k.nearest_greville(u), i, "u = {u}");
         }
+    }
+
+    #[test]
+    fn periodic_knots_repeat_with_period_one_and_read_back() {
+        let k = KnotVector::periodic(3, &[0.0, 0.1, 0.35, 0.6, 0.8]).unwrap();
+        let s = k.as_slice();
+        assert_eq!(s.len(), 5 + 2 * 3 + 1);
+        for i in 0..s.len() - 5 {
+            assert!((s[i + 5] - s[i] - 1.0).abs() < 1e-15, "{s:?}");
+        }
+        assert_eq!((s[3], s[8]), (0.0, 1.0));
+        assert_eq!(KnotVector::try_periodic(s, 3, 8), Ok(k.clone()));
+        let mut off = s.to_vec();
+        off[10] += 1e-6;
+        assert!(matches!(
+            KnotVector::try_periodic(&off, 3, 8),
+            Err(KnotProblem::NotPeriodic { index: 10, .. })
+        ));
+        for bad in [
+            &[0.1, 0.5, 0.7, 0.9][..],
+            &[0.0, 0.5, 0.5, 0.9],
+            &[0.0, 0.5, 1.0, 0.7],
+        ] {
+            assert!(matches!(
+                KnotVector::periodic(2, bad),
+                Err(KnotProblem::PeriodicBreakpoint { .. })
+            ));
+        }
+        assert!(matches!(
+            KnotVector::periodic_uniform(3, 3),
+            Err(KnotProblem::Shape { .. })
+        ));
+        // abscissae (i - 1) / 6 for uniform cubic knots on six points: P_7 = P_1 sits
+        // at u = 1 and counts as P_1
+        let u = KnotVector::periodic_uniform(3, 6).unwrap();
+        assert_eq!(u.greville(7), Some(1.0));
+        assert_eq!(u.nearest_greville(0.999), 1);
+        assert_eq!(u.nearest_greville(0.5), 4);
     }
 
     #[test]
