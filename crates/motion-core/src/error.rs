@@ -1023,6 +1023,9 @@ pub enum KnotProblem {
         /// Its value.
         value: f64,
     },
+    /// A closed fit was given a clamped knot vector.
+    #[error("a closed loop is fitted on periodic knots: make them with KnotVector::periodic")]
+    NotPeriodicVector,
     /// A saved periodic knot vector is not the periodic extension of its breakpoints.
     #[error(
         "knot {index} is {found}, but a closed loop's knots repeat with period 1: expected {expected}"

@@ -62,8 +62,9 @@ fn wrapped(mut points: Vec<Point8>, p: usize) -> Vec<Point8> {
 /// ```
 ///
 /// # Errors
-/// [`MotionError::TooFewPoses`] unless there is one parameter per distinct control
-/// point, [`MotionError::InvalidParameters`] for the first parameter outside `[0, 1)`
+/// [`KnotProblem::NotPeriodicVector`](crate::KnotProblem::NotPeriodicVector) for clamped
+/// knots; [`MotionError::TooFewPoses`] unless there is one parameter per distinct
+/// control point, [`MotionError::InvalidParameters`] for the first parameter outside `[0, 1)`
 /// or not increasing, [`MotionError::Singular`] when the system is singular.
 pub fn interpolate_closed<F>(
     params: &[f64],
@@ -73,8 +74,11 @@ pub fn interpolate_closed<F>(
 where
     F: Fn(usize) -> Point8,
 {
+    if !knots.is_closed() {
+        return Err(crate::KnotProblem::NotPeriodicVector.into());
+    }
     let n = knots.loop_count();
-    if params.len() != n || !knots.is_closed() {
+    if params.len() != n {
         return Err(MotionError::TooFewPoses {
             found: params.len(),
             needed: n,
@@ -142,7 +146,8 @@ where
 /// `params` must be non-decreasing in `[0, 1)`.
 ///
 /// # Errors
-/// [`MotionError::TooFewPoses`] for fewer parameters than distinct control points,
+/// [`KnotProblem::NotPeriodicVector`](crate::KnotProblem::NotPeriodicVector) for clamped
+/// knots; [`MotionError::TooFewPoses`] for fewer parameters than distinct control points,
 /// [`MotionError::InvalidParameters`] for the first parameter outside `[0, 1)` or
 /// decreasing, [`MotionError::Singular`] when some control point has too little data
 /// (the normal equations are singular).
@@ -154,8 +159,11 @@ pub fn least_squares_closed<F>(
 where
     F: Fn(usize) -> Point8,
 {
+    if !knots.is_closed() {
+        return Err(crate::KnotProblem::NotPeriodicVector.into());
+    }
     let n = knots.loop_count();
-    if params.len() < n || !knots.is_closed() {
+    if params.len() < n {
         return Err(MotionError::TooFewPoses {
             found: params.len(),
             needed: n,
@@ -271,6 +279,12 @@ mod tests {
 
     #[test]
     fn bad_parameters_are_named() {
+        let clamped = KnotVector::clamped_uniform(2, 4).unwrap();
+        let err = interpolate_closed(&[0.0, 0.2, 0.4, 0.9], |_| Point8::zeros(), &clamped);
+        assert!(matches!(
+            err,
+            Err(MotionError::Knots(crate::KnotProblem::NotPeriodicVector))
+        ));
         let knots = KnotVector::periodic_uniform(2, 4).unwrap();
         let err = interpolate_closed(&[0.0, 0.5, 0.4, 0.9], |_| Point8::zeros(), &knots);
         assert!(matches!(

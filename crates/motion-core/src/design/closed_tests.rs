@@ -311,6 +311,33 @@ fn time_parameters_close_the_loop_one_median_step_after_the_last_time() {
     assert_eq!(fit_time_span(&open, Some(&tau)).unwrap().seconds(), 13.0);
 }
 
+#[test]
+fn the_arc_length_of_a_loop_runs_round_the_closing_span() {
+    // the closed interpolation of a circle of radius 3 (no turning): close to 2 pi 3,
+    // measured against a fine polyline of the motion's own samples
+    let poses: Vec<Pose> = (0..16)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / 16.0;
+            pose([0., 0., 0., 1.], [3.0 * a.cos(), 3.0 * a.sin(), 0.0])
+        })
+        .collect();
+    let design = fit(&poses, None, &closed(3, Method::DualQuat)).unwrap();
+    let table = crate::arc::ArcTable::new(&design.motion).unwrap();
+    let frames = design.motion.sample(20_000).unwrap();
+    let polyline: f64 = frames
+        .windows(2)
+        .map(|w| (w[1].fixed_view::<3, 1>(0, 3) - w[0].fixed_view::<3, 1>(0, 3)).norm())
+        .sum();
+    assert!((table.length() - polyline).abs() < 1e-6 * polyline);
+    assert!((table.length() - std::f64::consts::TAU * 3.0).abs() < 1e-3 * 6.0 * 3.15);
+    // the last span, from pose 15 back to pose 0, holds its share
+    let last = table.length() - table.length_at(design.params.as_ref().unwrap()[15]);
+    assert!(
+        (last - table.length() / 16.0).abs() < 1e-9 * table.length(),
+        "{last}"
+    );
+}
+
 fn design_refine(poses: &[Pose]) -> Result<Motion, MotionError> {
     fit(poses, None, &closed(3, Method::DualQuat))?
         .motion
