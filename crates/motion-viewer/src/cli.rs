@@ -114,6 +114,7 @@ fn take_given(design: &mut DesignArgs, given: &DesignArgs) {
                 no_align,
                 radius,
                 knots,
+                closed,
             },
         fit:
             FitDesignArgs {
@@ -130,6 +131,7 @@ fn take_given(design: &mut DesignArgs, given: &DesignArgs) {
     curve.no_align |= no_align;
     curve.radius = radius.or(curve.radius);
     curve.knots = knots.or(curve.knots.take());
+    curve.closed |= closed;
     fit.ctrl = ctrl.or(fit.ctrl);
     fit.params = params.or(fit.params);
     fit.free_ends |= free_ends;

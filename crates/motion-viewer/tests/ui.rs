@@ -1368,3 +1368,24 @@ fn the_view_moves_with_one_sample_and_is_antialiased_again_once_the_camera_stops
     assert!(!h.state().camera_moving());
     assert!(h.state().is_idle());
 }
+
+#[test]
+fn the_closed_toggle_makes_the_fits_loops_without_a_seam_and_undoes() {
+    let mut h = harness();
+    click(&mut h, Role::CheckBox, "Closed");
+    settle(&mut h);
+    assert!(h.state().settings().design.curve.closed);
+    assert_eq!(undo_steps(&h), (1, 0), "one step");
+    for kind in [MotionKind::DualQuat, MotionKind::Polar] {
+        let r = h.state().motion(kind).unwrap();
+        assert!(r.design.motion.is_closed(), "{kind:?}");
+        // the drawn path ends on the frame it starts with
+        let (first, last) = (r.frames[0], *r.frames.last().unwrap());
+        assert!(first.abs_diff_eq(last, 1e-5), "{kind:?}: {first} vs {last}");
+    }
+    click(&mut h, Role::Button, "Undo");
+    settle(&mut h);
+    assert!(!h.state().settings().design.curve.closed);
+    let dq = h.state().motion(MotionKind::DualQuat).unwrap();
+    assert!(!dq.design.motion.is_closed());
+}

@@ -1,5 +1,6 @@
 //! The panel's design controls: degree, control points, smoothing, resolution,
-//! radius, parameters, knots, ends, alignment, the B-spline motion's space and weights.
+//! radius, parameters, knots, ends, closed loops, alignment, the B-spline motion's space
+//! and weights.
 
 use egui::{RichText, Slider, SliderClamping, Ui};
 use motion_args::{DesignArgs, Weights};
@@ -100,10 +101,25 @@ pub(super) fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     ui.horizontal(|ui| {
         let approximating = s.ctrl_for(count) < count;
         ui.add_enabled(
-            approximating,
+            approximating && !d.curve.closed,
             egui::Checkbox::new(&mut d.fit.free_ends, "Free ends"),
         )
         .on_hover_text("approximations: let the ends move off the first and last pose");
+        if ui
+            .add_enabled(
+                count >= 3,
+                egui::Checkbox::new(&mut d.curve.closed, "Closed"),
+            )
+            .on_hover_text(
+                "a loop back to the first pose, without a seam: periodic knots, every \
+                 derivative below the degree continuous (3 poses or more)",
+            )
+            .changed()
+            && d.curve.closed
+        {
+            // a loop has no ends: free ends would only be refused
+            d.fit.free_ends = false;
+        }
         let mut align = !d.curve.no_align;
         if ui.checkbox(&mut align, "Hemisphere alignment").changed() {
             d.curve.no_align = !align;
