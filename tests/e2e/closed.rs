@@ -155,6 +155,12 @@ fn bad_loops_are_refused_and_nothing_is_written() {
         assert_error!(run, start);
         assert!(!s.listing().iter().any(|f| f == "out.json"), "{args:?}");
     }
+    // eval scores the ground truth over its own span: a loop would run past it
+    let run = cli!(s; "eval", "--closed", "-o", "out.json", input.as_str(), input.as_str());
+    assert_error!(
+        run,
+        "--closed: the ground truth is scored over its own time span"
+    );
     let run = cli!(s; "fit", "--closed", "--free-ends", "-o", "out.json", input.as_str());
     assert_error!(run, "loop.tum: --closed and --free-ends do not combine");
     assert!(!s.listing().iter().any(|f| f == "out.json"));

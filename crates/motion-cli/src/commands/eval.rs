@@ -218,6 +218,11 @@ fn ground_truth_fit(args: &EvalArgs, input: &Input) -> anyhow::Result<GroundTrut
             options.params.name()
         );
     }
+    if options.closed {
+        bail!(
+            "--closed: the ground truth is scored over its own time span, which a closed loop runs past; drop --closed"
+        );
+    }
     let repeated = repeated_times(times);
     if repeated > 0 && args.design.ctrl.is_none() && options.smoothing.is_none() {
         let ctrl = approximating_control_points(n, options.degree);
