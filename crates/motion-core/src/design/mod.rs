@@ -472,7 +472,7 @@ fn loop_breakpoints(
     let breakpoints: Vec<f64> = match placement {
         KnotPlacement::Given(_) => return Err(MotionError::ClosedGivenKnots),
         KnotPlacement::Uniform => (0..ctrl).map(|j| j as f64 / ctrl as f64).collect(),
-        KnotPlacement::Average if ctrl == count && degree % 2 == 0 => std::iter::once(0.0)
+        KnotPlacement::Average if ctrl == count && degree.is_multiple_of(2) => std::iter::once(0.0)
             .chain(params.windows(2).map(|w| 0.5 * (w[0] + w[1])))
             .collect(),
         KnotPlacement::Average => {
@@ -523,21 +523,19 @@ fn fit_closed(
     let radius = radius(poses, options.radius)?;
     let params = loop_parameters(poses, options.params, radius, timestamps)?;
     let interpolating = ctrl == count;
-    if interpolating {
-        if let Some(k) = (1..count).find(|&k| params[k] <= params[k - 1]) {
-            if let Some(tau) = timestamps.filter(|_| options.params == Parametrization::Time) {
-                return Err(MotionError::RepeatedTimestamp {
-                    first: k - 1,
-                    second: k,
-                    time: tau.text(k).to_string(),
-                });
-            }
-            return Err(MotionError::CoincidentPoses {
+    if interpolating && let Some(k) = (1..count).find(|&k| params[k] <= params[k - 1]) {
+        if let Some(tau) = timestamps.filter(|_| options.params == Parametrization::Time) {
+            return Err(MotionError::RepeatedTimestamp {
                 first: k - 1,
                 second: k,
-                params: options.params,
+                time: tau.text(k).to_string(),
             });
         }
+        return Err(MotionError::CoincidentPoses {
+            first: k - 1,
+            second: k,
+            params: options.params,
+        });
     }
     let chord_like = matches!(
         options.params,
