@@ -343,3 +343,29 @@ fn design_refine(poses: &[Pose]) -> Result<Motion, MotionError> {
         .motion
         .insert_knots(&[0.5])
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn random_loops_interpolate_exactly_and_close(
+        raw in proptest::collection::vec(
+            (proptest::array::uniform3(-0.4..0.4f64), proptest::array::uniform3(-5.0..5.0f64)),
+            3..40,
+        ),
+        degree in 1..=5usize,
+        polar in proptest::bool::ANY,
+    ) {
+        // rotations near the identity: alignment never flips the closing step
+        let poses: Vec<Pose> = raw
+            .iter()
+            .map(|(q, t)| pose([q[0], q[1], q[2], 1.0], *t))
+            .collect();
+        proptest::prop_assume!(degree < poses.len());
+        let method = if polar { Method::Polar } else { Method::DualQuat };
+        let design = fit(&poses, None, &closed(degree, method)).unwrap();
+        let r = design.residuals(&poses).unwrap().unwrap();
+        proptest::prop_assert!(r.max_translation() < 1e-9, "{}", r.max_translation());
+        proptest::prop_assert!(seam_jump(&design.motion) < 1e-8 * (1.0 + r.max_translation()));
+    }
+}
