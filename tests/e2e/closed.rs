@@ -59,6 +59,14 @@ fn a_closed_fit_ends_where_it_starts_and_an_open_one_does_not() {
         let inside = largest_difference(&rows[1], &rows[0]);
         assert!(seam < 2.0 * inside, "{extra:?}: {seam} vs {inside}");
     }
+    // velocities and accelerations (per second: time parameters) join at the seam too
+    let run = cli!(s; "fit", "--closed", "--resolution", "40", "--velocities", "--accelerations", input.as_str());
+    assert_ok!(run);
+    let header = format!("{MATRIX_HEADER},vx,vy,vz,wx,wy,wz,ax,ay,az,alphax,alphay,alphaz");
+    let rows = csv_rows(&run.stdout, &header);
+    assert!(rows[0][17..].iter().any(|v| v.abs() > 0.1), "it moves");
+    let jump = largest_difference(&rows[0], &rows[40]);
+    assert!(jump < 1e-9, "derivatives: {jump}");
     let run = cli!(s; "fit", "--resolution", "40", input.as_str());
     assert_ok!(run);
     let rows = csv_rows(&run.stdout, MATRIX_HEADER);
