@@ -369,6 +369,8 @@ pub enum EvalProblem {
     GroundTruthUntimed(String),
     /// `--params` other than time for the ground truth's fit.
     Params(&'static str),
+    /// `--closed` for the ground truth's fit.
+    Closed,
     /// A ground truth without a time span.
     NoTimeSpan(String),
     /// `--offset-range` not a positive finite number.
@@ -434,6 +436,11 @@ impl EvalProblem {
                 "{}: the ground truth's fit is sampled at the estimate's times, which needs {}",
                 s.choice("params", p),
                 s.choice("params", "time")
+            ),
+            Self::Closed => format!(
+                "{}: the ground truth is scored over its own time span, which a closed loop runs past; drop {}",
+                s.option("closed"),
+                s.option("closed")
             ),
             Self::NoTimeSpan(name) => format!("{name}: the ground truth has no time span"),
             Self::OffsetRange(r) => format!(
@@ -657,6 +664,9 @@ fn ground_truth_fit(
     let mut options = resolved.options;
     if options.params != Parametrization::Time {
         return Err(problem(EvalProblem::Params(options.params.name())));
+    }
+    if options.closed {
+        return Err(problem(EvalProblem::Closed));
     }
     let repeated = repeated_times(times);
     if repeated > 0 && design.ctrl.is_none() && options.smoothing.is_none() {

@@ -195,6 +195,11 @@ pub struct CurveArgs {
     /// degree + 1 values) [default: average for fits, uniform for the poses as control points].
     #[arg(long, value_name = "KNOTS", allow_hyphen_values = true)]
     pub knots: Option<KnotPlacement>,
+    /// A closed loop: periodic knots, the motion returns to the first pose with every
+    /// derivative below the degree continuous (3 poses or more; no --smooth, --free-ends
+    /// or given knots; time parameters close the loop one median step after the last time).
+    #[arg(long)]
+    pub closed: bool,
 }
 
 /// Options of the fits: control-point count, data parameters, end treatment.
@@ -355,6 +360,9 @@ pub fn resolve_fit(
 ) -> Result<Resolved<FitOptions>, MotionError> {
     let (degree, note) = curve.degree_for(count);
     let defaults = FitOptions::default();
+    if curve.closed && fit.free_ends {
+        return Err(MotionError::ClosedFreeEnds);
+    }
     Ok(Resolved {
         options: FitOptions {
             degree,
@@ -372,6 +380,7 @@ pub fn resolve_fit(
             align: !curve.no_align,
             radius: curve.radius,
             smoothing: fit.smooth,
+            closed: curve.closed,
         },
         notes: note.into_iter().collect(),
     })
@@ -401,6 +410,7 @@ pub fn resolve_control(
             weights: control.weights.as_ref().map(|w| w.0.clone()),
             align: !curve.no_align,
             radius: curve.radius,
+            closed: curve.closed,
         },
         notes: note.into_iter().collect(),
     })
@@ -514,6 +524,7 @@ mod tests {
                 align: false,
                 radius: Some(12.5),
                 smoothing: Some(Smoothing::Auto),
+                closed: false,
             }
         );
         assert_eq!(
@@ -530,8 +541,27 @@ mod tests {
                 weights: Some(vec![1.0, 2.0, 3.0, 4.0]),
                 align: false,
                 radius: Some(12.5),
+                closed: false,
             }
         );
+    }
+
+    #[test]
+    fn closed_reaches_both_jobs() {
+        let d = parse(&["--closed"]);
+        let fit = d.resolve_fit(8, true).unwrap().options;
+        assert!(fit.closed);
+        assert_eq!(fit.params, Parametrization::Time);
+        assert!(d.resolve_control(8).unwrap().options.closed);
+        let given = parse(&["--closed", "--params", "uniform"]);
+        assert_eq!(
+            given.resolve_fit(8, true).unwrap().options.params,
+            Parametrization::Uniform
+        );
+        let e = parse(&["--closed", "--free-ends"])
+            .resolve_fit(8, false)
+            .unwrap_err();
+        assert!(matches!(e, MotionError::ClosedFreeEnds), "{e}");
     }
 
     #[test]

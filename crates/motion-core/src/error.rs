@@ -290,6 +290,49 @@ pub enum MotionError {
         /// What is wrong there.
         problem: MotionFileProblem,
     },
+    /// A closed motion asked for with smoothing, which works on clamped knots only.
+    #[error(
+        "--closed does not combine with smoothing: the smoothing penalty is built on clamped \
+         knots; drop --smooth, or fit the loop with fewer control points instead"
+    )]
+    ClosedSmoothing,
+    /// A closed motion asked for with free ends, which a loop does not have.
+    #[error("--closed and --free-ends do not combine: a loop has no ends; drop --free-ends")]
+    ClosedFreeEnds,
+    /// A closed motion asked for with a given knot vector.
+    #[error(
+        "--closed places its own periodic knots (uniform or average): drop the given knot vector"
+    )]
+    ClosedGivenKnots,
+    /// A closed motion with time parameters whose closing step would be empty.
+    #[error(
+        "--closed with time parameters closes the loop one median step after the last \
+         timestamp, but the median step between the timestamps is zero: \
+         use --params chord, centripetal or uniform"
+    )]
+    ClosedTimeParameters,
+    /// The last pose of a loop repeats the first.
+    #[error(
+        "pose {last} repeats pose 0, so the closing step of the loop has no length: \
+         leave the last pose out, --closed joins it back to the first"
+    )]
+    LoopRepeatsStart {
+        /// 0-based index of the last pose.
+        last: usize,
+    },
+    /// Hemisphere alignment of a loop does not return to the first pose's hemisphere.
+    #[error(
+        "the loop's rotation does not return: after hemisphere alignment the quaternions of \
+         pose {last} and pose {first} point into opposite hemispheres (the orientation turns an \
+         odd number of full turns around the loop), so no closed B-spline of quaternions joins \
+         them; drop --closed, or give poses whose rotation comes back"
+    )]
+    ClosedHemisphere {
+        /// 0-based index of the last pose.
+        last: usize,
+        /// 0-based index of the first pose.
+        first: usize,
+    },
     /// A knot cannot be inserted into a motion.
     #[error("cannot insert knot {value}: {problem}")]
     InsertKnot {
@@ -581,6 +624,12 @@ pub enum MotionFileProblem {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum InsertProblem {
+    /// Knots are not inserted into a closed (periodic) motion, which would lose its
+    /// period.
+    #[error(
+        "the motion is closed, and inserting knots would break its period: refine an open motion"
+    )]
+    Closed,
     /// Only interior knots can be inserted (the ends are already clamped).
     #[error("knots are inserted strictly inside (0, 1); choose values between 0 and 1")]
     Outside,
@@ -961,6 +1010,33 @@ pub enum KnotProblem {
         multiplicity: usize,
         /// How often it may appear.
         max: usize,
+    },
+    /// The breakpoints of a periodic (closed) knot vector do not start at 0 and rise
+    /// strictly below 1.
+    #[error(
+        "breakpoint {index} of the closed loop is {value}: a loop's breakpoints start at 0 \
+         and increase strictly, staying below 1"
+    )]
+    PeriodicBreakpoint {
+        /// 0-based index of the first offending breakpoint.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// A closed fit was given a clamped knot vector.
+    #[error("a closed loop is fitted on periodic knots: make them with KnotVector::periodic")]
+    NotPeriodicVector,
+    /// A saved periodic knot vector is not the periodic extension of its breakpoints.
+    #[error(
+        "knot {index} is {found}, but a closed loop's knots repeat with period 1: expected {expected}"
+    )]
+    NotPeriodic {
+        /// 0-based index of the first offending knot.
+        index: usize,
+        /// Its value.
+        found: f64,
+        /// The periodic extension's value there.
+        expected: f64,
     },
 }
 

@@ -133,6 +133,7 @@ fn take_given(design: &mut DesignArgs, given: &DesignArgs) {
                 no_align,
                 radius,
                 knots,
+                closed,
             },
         fit:
             FitDesignArgs {
@@ -149,6 +150,7 @@ fn take_given(design: &mut DesignArgs, given: &DesignArgs) {
     curve.no_align |= no_align;
     curve.radius = radius.or(curve.radius);
     curve.knots = knots.or(curve.knots.take());
+    curve.closed |= closed;
     fit.ctrl = ctrl.or(fit.ctrl);
     fit.params = params.or(fit.params);
     fit.free_ends |= free_ends;

@@ -1,0 +1,211 @@
+//! Closed loops, `--closed` (docs/math.md §16): the first and last frame equal, the
+//! loop saved as JSON with `"closed": true` and sampled back, bad loops refused with one
+//! `error:` line and nothing written.
+
+use motion_tests::{MATRIX_HEADER, assert_error, assert_ok, cli, csv_rows};
+
+use crate::{Scratch, json, numbers};
+
+/// Eight poses round an ellipse, the body turning twice about z on the way (so its
+/// quaternion comes back), in TUM format.
+fn ellipse() -> String {
+    (0..8)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / 8.0;
+            format!(
+                "{k} {} {} {} 0 0 {} {}\n",
+                3.0 * a.cos(),
+                2.0 * a.sin(),
+                0.3 * (2.0 * a).sin(),
+                a.sin(),
+                a.cos()
+            )
+        })
+        .collect()
+}
+
+fn largest_difference(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .skip(1) // u
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn a_closed_fit_ends_where_it_starts_and_an_open_one_does_not() {
+    let s = Scratch::new();
+    let input = s.file("loop.tum", ellipse());
+    for extra in [
+        &[][..],
+        &["--ctrl", "6"],
+        &["--method", "polar", "--degree", "4"],
+    ] {
+        let mut args = vec!["fit", "--closed", "--resolution", "40"];
+        args.extend_from_slice(extra);
+        args.push(input.as_str());
+        let run = motion_tests::motion_cli(s.path(), &args, b"");
+        assert_ok!(run);
+        let rows = csv_rows(&run.stdout, MATRIX_HEADER);
+        assert_eq!(
+            rows.len(),
+            41,
+            "resolution 40: frames 0..=40, the last the first"
+        );
+        let jump = largest_difference(&rows[0], &rows[40]);
+        assert!(jump < 1e-9, "{extra:?}: {jump}");
+        // a step across the seam is as small as the steps beside it
+        let seam = largest_difference(&rows[39], &rows[0]);
+        let inside = largest_difference(&rows[1], &rows[0]);
+        assert!(seam < 2.0 * inside, "{extra:?}: {seam} vs {inside}");
+    }
+    // velocities and accelerations (per second: time parameters) join at the seam too
+    let run = cli!(s; "fit", "--closed", "--resolution", "40", "--velocities", "--accelerations", input.as_str());
+    assert_ok!(run);
+    let header = format!("{MATRIX_HEADER},vx,vy,vz,wx,wy,wz,ax,ay,az,alphax,alphay,alphaz");
+    let rows = csv_rows(&run.stdout, &header);
+    assert!(rows[0][17..].iter().any(|v| v.abs() > 0.1), "it moves");
+    let jump = largest_difference(&rows[0], &rows[40]);
+    assert!(jump < 1e-9, "derivatives: {jump}");
+    let run = cli!(s; "fit", "--resolution", "40", input.as_str());
+    assert_ok!(run);
+    let rows = csv_rows(&run.stdout, MATRIX_HEADER);
+    assert!(largest_difference(&rows[0], &rows[40]) > 0.1);
+}
+
+#[test]
+fn a_closed_motion_saves_as_closed_and_samples_back_the_same() {
+    let s = Scratch::new();
+    let input = s.file("loop.tum", ellipse());
+    for job in ["fit", "bspline"] {
+        let run = cli!(s; job, "--closed", "--format", "json", "-o", "loop.json", input.as_str());
+        assert_ok!(run);
+        let saved = json(&s.read("loop.json"));
+        assert_eq!(saved["closed"], serde_json::Value::Bool(true), "{job}");
+        // 8 distinct control points and 3 repeated, on 8 + 3 + 3 + 1 knots
+        assert_eq!(saved["control_points"].as_array().unwrap().len(), 11);
+        assert_eq!(numbers(&saved["knots"]).len(), 15);
+        let direct = cli!(s; job, "--closed", "--resolution", "25", input.as_str());
+        assert_ok!(direct);
+        let back = cli!(s; "sample", "--resolution", "25", "loop.json");
+        assert_ok!(back);
+        let (a, b) = (
+            csv_rows(&direct.stdout, MATRIX_HEADER),
+            csv_rows(&back.stdout, MATRIX_HEADER),
+        );
+        assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(&b) {
+            assert!(largest_difference(x, y) < 1e-12, "{job}");
+        }
+        assert!(largest_difference(&b[0], &b[25]) < 1e-9, "{job}");
+    }
+    // refine cannot keep the period: refused, nothing written
+    let run = cli!(s; "refine", "--insert", "0.5", "-o", "finer.json", "loop.json");
+    assert_error!(
+        run,
+        "--insert: cannot insert knot 0.5: the motion is closed"
+    );
+    assert!(!s.listing().iter().any(|f| f == "finer.json"));
+}
+
+#[test]
+fn bad_loops_are_refused_and_nothing_is_written() {
+    let s = Scratch::new();
+    let input = s.file("loop.tum", ellipse());
+    let two = s.file("two.tum", "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n");
+    // one full turn about z: the quaternion ends in the other hemisphere
+    let turning: String = (0..8)
+        .map(|k| {
+            let a = std::f64::consts::PI * k as f64 / 8.0;
+            format!(
+                "{k} {} {} 0 0 0 {} {}\n",
+                (2. * a).cos(),
+                (2. * a).sin(),
+                a.sin(),
+                a.cos()
+            )
+        })
+        .collect();
+    let turning = s.file("turning.tum", turning);
+    let mut repeated = ellipse();
+    repeated.push_str("8 3 0 0 0 0 0 1\n");
+    let repeated = s.file("repeated.tum", repeated);
+    let cases: [(&[&str], &str); 6] = [
+        (
+            &["fit", two.as_str()],
+            "two.tum: 2 poses given, but at least 3 are needed for a closed motion",
+        ),
+        (
+            &["fit", "--degree", "8", input.as_str()],
+            "--degree: degree 8 is out of range: choose a degree from 1 to 7 (one less than the loop's",
+        ),
+        (
+            &["bspline", "--degree", "8", input.as_str()],
+            "--degree: degree 8 is out of range",
+        ),
+        (
+            &["fit", turning.as_str()],
+            "turning.tum: the loop's rotation does not return: after hemisphere alignment the quaternions of pose 7 and pose 0",
+        ),
+        (
+            &["fit", "--smooth", "auto", input.as_str()],
+            "loop.tum: --closed does not combine with smoothing",
+        ),
+        (
+            &["fit", "--params", "chord", repeated.as_str()],
+            "repeated.tum: pose 8 repeats pose 0",
+        ),
+    ];
+    for (args, start) in cases {
+        let mut all = vec![args[0], "--closed", "-o", "out.json"];
+        all.extend_from_slice(&args[1..]);
+        let run = motion_tests::motion_cli(s.path(), &all, b"");
+        assert_error!(run, start);
+        assert!(!s.listing().iter().any(|f| f == "out.json"), "{args:?}");
+    }
+    // eval scores the ground truth over its own span: a loop would run past it
+    let run = cli!(s; "eval", "--closed", "-o", "out.json", input.as_str(), input.as_str());
+    assert_error!(
+        run,
+        "--closed: the ground truth is scored over its own time span"
+    );
+    let run = cli!(s; "fit", "--closed", "--free-ends", "-o", "out.json", input.as_str());
+    assert_error!(run, "loop.tum: --closed and --free-ends do not combine");
+    assert!(!s.listing().iter().any(|f| f == "out.json"));
+}
+
+#[test]
+fn a_timed_loop_closes_one_median_step_after_its_last_time() {
+    let s = Scratch::new();
+    // times 0..7 s, one step of 1 s: the loop's period is 8 s
+    let input = s.file("loop.tum", ellipse());
+    let run = cli!(s; "fit", "--closed", "--format", "json", "-o", "loop.json", input.as_str());
+    assert_ok!(run);
+    let saved = json(&s.read("loop.json"));
+    assert_eq!(numbers(&saved["time_span"]), [0.0, 8.0]);
+    let params = numbers(&saved["params"]);
+    for (k, u) in params.iter().enumerate() {
+        assert!((u - k as f64 / 8.0).abs() < 1e-15, "{params:?}");
+    }
+    // at the poses' own times and at the period: the poses, and the first again
+    let times = s.file("times.txt", "0\n3\n7.5\n8\n");
+    let run = cli!(s; "sample", "--at", times.as_str(), "--format", "tum", "loop.json");
+    assert_ok!(run);
+    let rows: Vec<Vec<f64>> = run
+        .stdout
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 4);
+    assert!(largest_difference(&rows[0], &rows[3]) < 1e-9, "{rows:?}");
+    let a = std::f64::consts::TAU * 3.0 / 8.0;
+    assert!(
+        (rows[1][1] - 3.0 * a.cos()).abs() < 1e-12 && (rows[1][2] - 2.0 * a.sin()).abs() < 1e-12
+    );
+    // the IMU rides the loop, through the closing step
+    let run = cli!(s; "imu", "--closed", "--rate", "20", "-o", "imu.csv", input.as_str());
+    assert_ok!(run);
+    let lines = s.read("imu.csv").lines().count();
+    assert!(lines > 150, "{lines} lines");
+}
