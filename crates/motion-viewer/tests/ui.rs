@@ -1415,7 +1415,9 @@ fn the_pace_and_export_combos_reach_the_app() {
             Some(motion_io::CameraConvention::OpenCv)
         )
     );
+}
 
+#[test]
 fn the_closed_toggle_makes_the_fits_loops_without_a_seam_and_undoes() {
     let mut h = harness();
     click(&mut h, Role::CheckBox, "Closed");
