@@ -342,7 +342,20 @@ pub fn run(args: &Args, out: &Path) -> anyhow::Result<()> {
     let mut scene = build_scene(&doc.poses, &settings, &results, None, 1);
     if let Some(path) = &args.overlay {
         let overlay = load_path(path).context("--overlay")?;
-        crate::app::overlay::draw(&mut scene, &overlay, settings.max_bodies);
+        // aligned and coloured by its error against the first shown fit, as the
+        // window draws it by default; as read where it cannot be compared
+        let scoring = crate::app::overlay::Scoring {
+            up: settings.up,
+            ..Default::default()
+        };
+        let compared = [MotionKind::DualQuat, MotionKind::Polar]
+            .into_iter()
+            .filter_map(|k| results[k.index()].as_deref())
+            .find_map(|r| {
+                let (motion, gaps) = (&r.design.motion, r.gaps.as_deref());
+                crate::app::overlay::compare(motion, r.time.as_ref(), gaps, &overlay, &scoring).ok()
+            });
+        crate::app::overlay::draw(&mut scene, &overlay, compared.as_ref(), settings.max_bodies);
     }
     let size = args.size.unwrap_or(DEFAULT_SIZE);
     let camera = framed_camera(&scene, settings.up, size);

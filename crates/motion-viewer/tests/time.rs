@@ -18,7 +18,7 @@ use motion_core::{DerivativeOrder, Motion, Pose};
 use motion_io::{SampleTimes, TimeUnit, Timestamps};
 use motion_tests::{assert_ok, cli};
 use motion_viewer::app::Action;
-use motion_viewer::app::overlay::OVERLAY_COLOUR;
+use motion_viewer::app::overlay::{OVERLAY_COLOUR, OverlayAlign};
 use motion_viewer::input::load::load_path;
 use motion_viewer::layers::MotionKind;
 use motion_viewer::ui::timeline::{SECONDS_SLIDER, SPEED_SLIDER};
@@ -102,7 +102,24 @@ fn u_of(text: &str, span: motion_io::TimeSpan) -> f64 {
     SampleTimes::at(&at, span, false).unwrap().parameters()[0]
 }
 
-/// The overlay's cyan, lit or not: its hue, saturated.
+/// How many pixels of `region` differ between `a` and `b` (by more than a little in
+/// some channel): what drawing the overlay changed.
+fn differing(a: &image::RgbaImage, b: &image::RgbaImage, region: [u32; 4]) -> usize {
+    let [x0, y0, x1, y1] = region;
+    let mut n = 0;
+    for y in y0..y1.min(a.height()).min(b.height()) {
+        for x in x0..x1.min(a.width()).min(b.width()) {
+            let (p, q) = (a.get_pixel(x, y).0, b.get_pixel(x, y).0);
+            if p.iter().zip(q).take(3).any(|(&u, v)| u.abs_diff(v) > 40) {
+                n += 1;
+            }
+        }
+    }
+    n
+}
+
+/// The overlay's cyan as read (where it is not compared), lit or not: its hue,
+/// saturated.
 fn cyan(p: [f32; 3]) -> bool {
     let (hue, s) = common::hue_saturation(p);
     let (want, _) = common::hue_saturation(OVERLAY_COLOUR.map(|c| c * 255.0));
@@ -283,6 +300,10 @@ fn an_overlay_is_drawn_and_its_error_is_what_motion_cli_samples_at_its_times() {
         estimate.to_str().unwrap(),
         truth.to_str().unwrap(),
     ]));
+    // the overlay as read: its error is that of the poses in the file
+    h.state_mut()
+        .apply(Action::SetOverlayAlign(OverlayAlign::None));
+    settle(&mut h);
     let app = h.state();
     let span_seconds = app.playback_time().unwrap().seconds();
     let overlay = app.overlay().shown.as_ref().expect("the overlay loaded");
@@ -330,12 +351,17 @@ fn an_overlay_is_drawn_and_its_error_is_what_motion_cli_samples_at_its_times() {
             .all(|p| (0.0..=span_seconds).contains(&p[0]))
     );
 
+    // aligned again (the default), as the view and the snapshot show it
+    h.state_mut()
+        .apply(Action::SetOverlayAlign(OverlayAlign::Se3));
+    settle(&mut h);
+
     // the table and its note, as --clip warns
     reveal_label(&mut h, "overlay vs dq");
     h.get_by_label("overlay vs polar");
     h.get_by_label_contains(&format!("dropped {} of the 83 overlay poses", c.dropped));
 
-    // drawn in its own colour
+    // drawn coloured by its error
     let image = h.render().unwrap();
     let r = h.state().view_rect().unwrap();
     let region = [
@@ -344,8 +370,6 @@ fn an_overlay_is_drawn_and_its_error_is_what_motion_cli_samples_at_its_times() {
         r.max.x as u32,
         r.max.y as u32,
     ];
-    let drawn = common::count(&image, cyan, region);
-    assert!(drawn > 300, "overlay drawn");
 
     // the window with the overlay, its table rows and the plots in view
     reveal_label(&mut h, "Edit poses");
@@ -368,12 +392,110 @@ fn an_overlay_is_drawn_and_its_error_is_what_motion_cli_samples_at_its_times() {
     h.state_mut().apply(Action::CloseOverlay);
     settle(&mut h);
     assert!(h.query_by_label("overlay vs dq").is_none());
-    let image = h.render().unwrap();
-    let left = common::count(&image, cyan, region);
-    // (antialiased edges between green and blue are cyan too)
+    let closed = h.render().unwrap();
+    let drawn = differing(&image, &closed, region);
+    assert!(drawn > 300, "overlay drawn: {drawn} pixels");
+}
+
+#[test]
+fn the_panel_shows_the_statistics_of_the_chosen_metric_alignment_and_offset() {
+    use motion_viewer::app::overlay::{OverlayMetric, TimeOffsetChoice};
+    use motion_viewer::ui::overlay::number;
+    let dir = common::temp_dir();
+    let (truth, estimate) = write_pair(dir.path());
+    let mut h = harness_with(args(&[
+        "--overlay",
+        estimate.to_str().unwrap(),
+        truth.to_str().unwrap(),
+    ]));
+    let comparison = |h: &Harness<'static, ViewerApp>| match h
+        .state()
+        .overlay()
+        .comparison(MotionKind::DualQuat)
+    {
+        Some(Ok(c)) => c.clone(),
+        other => panic!("no comparison: {other:?}"),
+    };
+    // se3 by default: the APE's translation of the aligned estimate, its few cm of noise
+    let c = comparison(&h);
+    assert_eq!(c.scoring.align, OverlayAlign::Se3);
     assert!(
-        left * 10 < drawn,
-        "{left} of {drawn} cyan pixels after closing"
+        c.stats.rmse > 0.01 && c.stats.rmse < 0.05,
+        "{}",
+        c.stats.rmse
+    );
+    assert_eq!(c.stats.count, c.residuals.per_pose.len());
+    reveal_label(&mut h, "overlay vs dq: APE translation (m), se3 aligned");
+    for name in ["rmse", "mean", "median", "std", "min", "max", "count"] {
+        assert!(
+            !h.get_all_by_label(name).collect::<Vec<_>>().is_empty(),
+            "{name}"
+        );
+    }
+    let s = c.stats;
+    for v in [s.rmse, s.mean, s.median, s.std, s.min, s.max] {
+        h.get_all_by_label(&number(v))
+            .next()
+            .expect("a statistic shown");
+    }
+    h.get_all_by_label(&s.count.to_string())
+        .next()
+        .expect("the count");
+
+    // sim3 shows its scale; an estimated offset its value and standard error
+    h.state_mut()
+        .apply(Action::SetOverlayAlign(OverlayAlign::Sim3));
+    h.state_mut()
+        .apply(Action::SetOverlayOffset(TimeOffsetChoice::Estimate));
+    settle(&mut h);
+    settle(&mut h);
+    let c = comparison(&h);
+    let offset = c.scoring.offset.expect("an estimated offset");
+    // within the range searched (on a helix a time shift is nearly a screw motion,
+    // which the alignment mimics: the unit tests check the value on a curve that
+    // shows it)
+    assert!(offset.seconds.abs() <= 1.0, "{}", offset.seconds);
+    let std = offset.std_error.expect("its standard error");
+    assert!(std.is_finite() && std > 0.0, "{std}");
+    reveal_label(&mut h, "overlay vs dq: APE translation (m), sim3 aligned");
+    // (the polar fit's line is like it)
+    let line = format!(
+        "scale {:.6}, time offset {} s ± {} s (estimated)",
+        c.alignment.scale,
+        number(offset.seconds),
+        number(std)
+    );
+    h.get_all_by_label(&line).next().expect(&line);
+
+    // another metric: its name and statistics
+    h.state_mut()
+        .apply(Action::SetOverlayMetric(OverlayMetric::RpeRotation));
+    settle(&mut h);
+    let c = comparison(&h);
+    assert_eq!(c.stats.count, c.residuals.per_pose.len() - 1, "pairs");
+    reveal_label(&mut h, "overlay vs dq: RPE rotation (°), sim3 aligned");
+
+    // too few poses to align: the reason, no statistics
+    let few = dir.path().join("few.tum");
+    std::fs::write(
+        &few,
+        format!(
+            "{} 2 0 0 0 0 0 1\n{} 1.9 0.5 0.02 0 0 0.1 0.99\n",
+            T0 + 0.05,
+            T0 + 0.1
+        ),
+    )
+    .unwrap();
+    h.state_mut()
+        .apply(Action::SetOverlayAlign(OverlayAlign::Se3));
+    h.state_mut()
+        .apply(Action::SetOverlayOffset(TimeOffsetChoice::Off));
+    h.state_mut().apply(Action::OpenOverlay(few));
+    settle(&mut h);
+    h.get_by_label_contains("the overlay cannot be aligned by se3: 2 poses given");
+    assert!(
+        h.query_by_label_contains("RPE rotation (°), se3 aligned")
+            .is_none()
     );
 }
 
@@ -439,11 +561,21 @@ fn a_screenshot_draws_the_overlay_and_names_a_bad_one() {
     let with_overlay = [&size[..], &["--overlay", estimate, truth]].concat();
     motion_viewer::headless::run(&args(&with_overlay), &out).unwrap();
     let with = image::open(&out).unwrap().to_rgba8();
-    let (before, after) = (
-        common::count(&without, cyan, common::all(&without)),
+    let drawn = differing(&without, &with, common::all(&with));
+    assert!(drawn > 200, "{drawn} pixels drawn");
+    // compared with the fit, coloured by its error; without a fit to compare with,
+    // in its cyan
+    let plain = [&size[..], &["--overlay", estimate, "--show", "data", truth]].concat();
+    motion_viewer::headless::run(&args(&plain), &out).unwrap();
+    let uncompared = image::open(&out).unwrap().to_rgba8();
+    let (coloured, flat) = (
         common::count(&with, cyan, common::all(&with)),
+        common::count(&uncompared, cyan, common::all(&uncompared)),
     );
-    assert!(after > 200 && after > 5 * before, "{before} then {after}");
+    assert!(
+        flat > 200 && coloured * 5 < flat,
+        "cyan: {coloured} compared, {flat} not"
+    );
 
     let bad = dir.path().join("bad.tum");
     std::fs::write(
@@ -472,6 +604,10 @@ fn the_overlay_is_read_again_when_its_file_changes() {
         estimate.to_str().unwrap(),
         truth.to_str().unwrap(),
     ]));
+    // as read: an alignment would take the move below out
+    h.state_mut()
+        .apply(Action::SetOverlayAlign(OverlayAlign::None));
+    settle(&mut h);
     let rms = |h: &Harness<'static, ViewerApp>| match h
         .state()
         .overlay()

@@ -12,6 +12,7 @@ use motion_core::Pose;
 use motion_core::design::KnotPlacement;
 use motion_io::{OutputFormat, UpAxis};
 
+use super::overlay::{OverlayAlign, OverlayMetric, TimeOffsetChoice};
 use crate::input::dialog::Purpose;
 use crate::layers::{Layer, MotionKind};
 
@@ -68,6 +69,12 @@ pub enum Action {
     OpenOverlay(PathBuf),
     /// Remove the overlay.
     CloseOverlay,
+    /// How the overlay is aligned to the fits before it is scored.
+    SetOverlayAlign(OverlayAlign),
+    /// The metric whose statistics are shown and whose errors colour the overlay.
+    SetOverlayMetric(OverlayMetric),
+    /// The time offset between the overlay's clock and the fits'.
+    SetOverlayOffset(TimeOffsetChoice),
     /// Open the native file dialog for this purpose.
     OpenDialog(Purpose),
     /// Show or hide a layer.

@@ -117,6 +117,9 @@ impl Edit {
             | Action::SetOverlayPathText(_)
             | Action::OpenOverlay(_)
             | Action::CloseOverlay
+            | Action::SetOverlayAlign(_)
+            | Action::SetOverlayMetric(_)
+            | Action::SetOverlayOffset(_)
             | Action::OpenDialog(_)
             | Action::SetLayer(..)
             | Action::SetPlotRotation(_)

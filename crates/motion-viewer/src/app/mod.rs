@@ -323,6 +323,7 @@ impl ViewerApp {
     pub fn is_idle(&self) -> bool {
         self.loader.pending.is_none()
             && !self.overlay.loading()
+            && !self.overlay.searching()
             && self.motions.iter().all(|s| s.pending.is_none())
     }
 

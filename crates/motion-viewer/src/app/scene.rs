@@ -73,7 +73,8 @@ pub(super) struct SceneKey {
     body_scale: f32,
     max_bodies: usize,
     up: UpAxis,
-    overlay: Option<u64>,
+    /// The overlay's version and its comparisons' generation.
+    overlay: Option<(u64, u64)>,
 }
 
 impl ViewerApp {
@@ -88,7 +89,7 @@ impl ViewerApp {
             body_scale: self.settings.body_scale,
             max_bodies: self.settings.max_bodies,
             up: self.settings.up,
-            overlay: self.overlay.shown.as_ref().map(|o| o.version),
+            overlay: (self.overlay.shown.as_ref()).map(|o| (o.version, self.overlay.generation)),
         };
         if self.scene_key.as_ref() != Some(&key) {
             let results: Results = std::array::from_fn(|i| self.motions[i].result.clone());
@@ -102,7 +103,13 @@ impl ViewerApp {
                 version,
             );
             if let Some(o) = &self.overlay.shown {
-                super::overlay::draw(&mut scene, &o.trajectory, self.settings.max_bodies);
+                let compared = self.overlay.drawn().map(|c| &**c);
+                super::overlay::draw(
+                    &mut scene,
+                    &o.trajectory,
+                    compared,
+                    self.settings.max_bodies,
+                );
             }
             self.scene = Arc::new(scene);
             self.scene_key = Some(key);

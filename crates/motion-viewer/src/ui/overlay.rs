@@ -1,5 +1,7 @@
-//! The overlay's part of the panel: its file, what it holds, and its error against
-//! the fits (rows of the residual table, dashed lines of the residual plot).
+//! The overlay's part of the panel: its file, what it holds, how it is aligned and
+//! scored, and its error against the fits (rows of the residual table, dashed lines
+//! of the residual plot, the statistics of the chosen metric and the colour bar of the
+//! colours the view draws it in).
 
 use std::sync::Arc;
 
@@ -7,7 +9,10 @@ use egui::{RichText, Ui};
 
 use super::plot::colour32;
 use super::widgets::{ERROR, path_field};
-use crate::app::overlay::{Comparison, OVERLAY_COLOUR};
+use crate::app::overlay::{
+    Comparison, OVERLAY_COLOUR, OverlayAlign, OverlayMetric, OverlayProblem, TimeOffsetChoice,
+    error_colour,
+};
 use crate::app::{Action, Actions, ViewerApp};
 use crate::input::dialog::Purpose;
 use crate::layers::MotionKind;
@@ -59,6 +64,9 @@ pub fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
         }
         ui.label(RichText::new(info).small());
     }
+    if state.shown.is_some() {
+        scoring_controls(app, ui, actions);
+    }
     if let Some(e) = &state.error {
         ui.colored_label(ERROR, e.to_string());
         if state.shown.is_some() {
@@ -79,6 +87,188 @@ pub fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     }
     for note in notes {
         ui.label(RichText::new(note).small().italics());
+    }
+}
+
+/// The alignment, metric and time-offset choices.
+fn scoring_controls(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
+    let state = app.overlay();
+    let settings = state.settings;
+    ui.horizontal(|ui| {
+        let label = ui.label("align");
+        let mut align = settings.align;
+        egui::ComboBox::from_id_salt("overlay align")
+            .selected_text(align.name())
+            .show_ui(ui, |ui| {
+                for a in OverlayAlign::ALL {
+                    ui.selectable_value(&mut align, a, a.name());
+                }
+            })
+            .response
+            .labelled_by(label.id);
+        if align != settings.align {
+            actions.push(Action::SetOverlayAlign(align));
+        }
+        let label = ui.label("metric");
+        let mut metric = settings.metric;
+        egui::ComboBox::from_id_salt("overlay metric")
+            .selected_text(metric.label())
+            .show_ui(ui, |ui| {
+                for m in OverlayMetric::ALL {
+                    ui.selectable_value(&mut metric, m, m.label());
+                }
+            })
+            .response
+            .labelled_by(label.id);
+        if metric != settings.metric {
+            actions.push(Action::SetOverlayMetric(metric));
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.label("time offset");
+        let mut offset = settings.offset;
+        let typed = match offset {
+            TimeOffsetChoice::Seconds(d) => d,
+            _ => 0.0,
+        };
+        ui.selectable_value(&mut offset, TimeOffsetChoice::Off, "off");
+        ui.selectable_value(&mut offset, TimeOffsetChoice::Seconds(typed), "seconds");
+        ui.selectable_value(&mut offset, TimeOffsetChoice::Estimate, "estimate");
+        if let TimeOffsetChoice::Seconds(mut d) = offset {
+            let field = egui::DragValue::new(&mut d)
+                .speed(0.001)
+                .max_decimals(4)
+                .suffix(" s");
+            if ui.add(field).changed() && d.is_finite() {
+                offset = TimeOffsetChoice::Seconds(d);
+            }
+        }
+        if offset == TimeOffsetChoice::Estimate && state.searching() {
+            ui.spinner();
+        }
+        if offset != settings.offset {
+            actions.push(Action::SetOverlayOffset(offset));
+        }
+    });
+}
+
+/// The statistics of the overlay's chosen metric against each fit, beside the
+/// residuals: rmse, mean, median, std, min, max and count, the alignment's scale (sim3)
+/// and the time offset; or why there are none. Then the colour bar of the view's
+/// colours.
+pub fn statistics(app: &ViewerApp, ui: &mut Ui) {
+    let state = app.overlay();
+    if state.shown.is_none() {
+        return;
+    }
+    for kind in FITS {
+        match state.comparison(kind) {
+            Some(Ok(c)) => {
+                ui.label(
+                    RichText::new(format!(
+                        "overlay vs {}: {}, {} aligned",
+                        kind.name(),
+                        c.scoring.metric.label(),
+                        c.scoring.align.name()
+                    ))
+                    .strong(),
+                );
+                egui::Grid::new(("overlay statistics", kind.index()))
+                    .striped(true)
+                    .show(ui, |ui| {
+                        let s = &c.stats;
+                        for name in ["rmse", "mean", "median", "std", "min", "max", "count"] {
+                            ui.label(name);
+                        }
+                        ui.end_row();
+                        for v in [s.rmse, s.mean, s.median, s.std, s.min, s.max] {
+                            ui.label(number(v));
+                        }
+                        ui.label(s.count.to_string());
+                        ui.end_row();
+                    });
+                let mut notes = Vec::new();
+                if c.scoring.align == OverlayAlign::Sim3 {
+                    notes.push(format!("scale {:.6}", c.alignment.scale));
+                }
+                if let Some(o) = c.scoring.offset {
+                    notes.push(match o.std_error {
+                        Some(std) => format!(
+                            "time offset {} s ± {} s (estimated)",
+                            number(o.seconds),
+                            number(std)
+                        ),
+                        None => format!("time offset {} s", number(o.seconds)),
+                    });
+                }
+                if !notes.is_empty() {
+                    ui.label(notes.join(", "));
+                }
+            }
+            Some(Err(OverlayProblem::OffsetPending)) => {
+                ui.horizontal(|ui| {
+                    ui.spinner();
+                    ui.label(format!(
+                        "overlay vs {}: {}",
+                        kind.name(),
+                        OverlayProblem::OffsetPending
+                    ));
+                });
+            }
+            // the reason is shown under the overlay's choices
+            Some(Err(_)) | None => {}
+        }
+    }
+    if let Some(c) = state.drawn() {
+        colour_bar(ui, c);
+    }
+}
+
+/// The colour map from the smallest error to the largest, as the view draws the
+/// overlay, with its ends' values.
+fn colour_bar(ui: &mut Ui, c: &Comparison) {
+    ui.horizontal(|ui| {
+        ui.label(number(c.stats.min));
+        let (rect, _) = ui.allocate_exact_size(egui::vec2(160.0, 12.0), egui::Sense::hover());
+        let steps = 32;
+        let width = rect.width() / steps as f32;
+        for k in 0..steps {
+            let t = (k as f64 + 0.5) / f64::from(steps);
+            let left = rect.left() + width * k as f32;
+            let cell = egui::Rect::from_min_max(
+                egui::pos2(left, rect.top()),
+                egui::pos2(left + width + 0.5, rect.bottom()),
+            );
+            ui.painter()
+                .rect_filled(cell, 0.0, colour32(error_colour(t)));
+        }
+        ui.label(format!(
+            "{} {}",
+            number(c.stats.max),
+            unit(c.scoring.metric)
+        ));
+    })
+    .response
+    .on_hover_text(
+        "the overlay's colours in the view: its error, smallest to largest (grey: not scored)",
+    );
+}
+
+/// The unit of `metric`'s errors.
+fn unit(metric: OverlayMetric) -> &'static str {
+    match metric {
+        OverlayMetric::ApeTranslation | OverlayMetric::RpeTranslation => "m",
+        OverlayMetric::ApeRotation | OverlayMetric::RpeRotation => "°",
+    }
+}
+
+/// A statistic for the panel: four decimals, or three significant digits for small
+/// values.
+pub fn number(v: f64) -> String {
+    if v == 0.0 || v.abs() >= 1e-3 {
+        format!("{v:.4}")
+    } else {
+        format!("{v:.3e}")
     }
 }
 
@@ -132,13 +322,28 @@ mod tests {
             per_pose: Vec::new(),
         };
         Comparison {
+            scoring: Default::default(),
+            alignment: Default::default(),
+            aligned: Vec::new(),
+            scored: Vec::new(),
             summary: residuals.summary(),
             residuals,
+            errors: vec![0.0],
+            stats: motion_core::eval::Stats::new(&[0.0]).unwrap(),
+            pose_errors: Vec::new(),
             series: Default::default(),
             dropped,
             in_gaps,
             total: 10,
         }
+    }
+
+    #[test]
+    fn statistics_read_in_four_decimals_or_three_digits() {
+        assert_eq!(number(0.0), "0.0000");
+        assert_eq!(number(0.12345), "0.1235");
+        assert_eq!(number(-2.5), "-2.5000");
+        assert_eq!(number(1.234e-10), "1.234e-10");
     }
 
     #[test]

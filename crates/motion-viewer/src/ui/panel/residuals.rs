@@ -42,6 +42,7 @@ pub(super) fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
             }
             crate::ui::overlay::table_rows(app, ui);
         });
+    crate::ui::overlay::statistics(app, ui);
     ui.horizontal(|ui| {
         let mut rotation = app.plot_rotation();
         ui.selectable_value(&mut rotation, false, "translation");
