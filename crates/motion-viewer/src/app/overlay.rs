@@ -31,7 +31,7 @@ use crate::input::load::{Loaded, Loader, Request};
 use crate::input::watch::FileWatcher;
 use crate::layers::{MotionKind, Rgb};
 use crate::render::SceneData;
-use crate::render::scene::{Bounds, mesh_instance, pose_matrix, pose_origin, segment};
+use crate::render::scene::{Bounds, blended_segment, mesh_instance, pose_matrix, pose_origin};
 
 /// The overlay's colour in the view (where it has no errors to be coloured by), the
 /// table and the plot: cyan, apart from every layer's.
@@ -787,8 +787,8 @@ impl ViewerApp {
 
 /// Adds the overlay's path and bodies (every k-th beyond `max_bodies`, the ends kept)
 /// to `scene`, its bounds and framing points. With a `comparison` the overlay is drawn
-/// aligned and coloured by its error ([`Comparison::pose_colours`]; a path segment
-/// takes the mean of its ends' colours), else as read, in [`OVERLAY_COLOUR`].
+/// aligned and coloured by its error ([`Comparison::pose_colours`]; the path blends
+/// them from pose to pose), else as read, in [`OVERLAY_COLOUR`].
 pub fn draw(
     scene: &mut SceneData,
     overlay: &Trajectory,
@@ -804,12 +804,12 @@ pub fn draw(
     };
     let size = scene.body_size * OVERLAY_BODY;
     for (w, c) in poses.windows(2).zip(colours.windows(2)) {
-        let colour = std::array::from_fn(|i| 0.5 * (c[0][i] + c[1][i]));
-        scene.segments.push(segment(
+        scene.segments.push(blended_segment(
             pose_origin(&w[0]),
             pose_origin(&w[1]),
             OVERLAY_WIDTH,
-            colour,
+            c[0],
+            c[1],
         ));
     }
     let stride = poses.len().div_ceil(max_bodies.max(1)).max(1);
@@ -1166,6 +1166,10 @@ mod tests {
             c.aligned[40].translation().x as f32 as f64
         );
         assert_eq!(scene.segments.len(), 100);
+        // the path's colours are its poses': segment 39 ends, and 40 starts, in the top
+        assert_eq!(scene.segments[39][12..15], error_colour(1.0));
+        assert_eq!(scene.segments[40][8..11], error_colour(1.0));
+        assert_eq!(scene.segments[40][12..15], colours[41]);
     }
 
     #[test]

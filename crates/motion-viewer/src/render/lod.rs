@@ -304,6 +304,7 @@ impl Split {
             }
             let mut joined = segments[i];
             joined[4..7].copy_from_slice(&segments[last][4..7]);
+            joined[12..].copy_from_slice(&segments[last][12..]);
             self.segments.push(joined);
             i = last + 1;
         }

@@ -12,8 +12,9 @@ use crate::layers::{Layer, Layers, MotionKind, Rgb};
 /// A mesh instance: a model matrix (column-major) and an RGBA tint.
 pub type MeshInstance = [f32; 20];
 
-/// A line segment instance: start, width in pixels, end, unused, RGBA colour.
-pub type SegmentInstance = [f32; 12];
+/// A line segment instance: start, width in pixels, end, unused, the RGBA colour at
+/// the start and the RGBA colour at the end (the shader blends them along it).
+pub type SegmentInstance = [f32; 16];
 
 /// Colour of the selected data pose's body.
 pub const SELECTED_COLOUR: Rgb = [1.0, 0.5, 0.12];
@@ -185,10 +186,16 @@ pub fn mesh_instance(frame: Mat4, size: f32, colour: Rgb) -> MeshInstance {
     out
 }
 
-/// A segment instance from `a` to `b`.
+/// A segment instance from `a` to `b`, in one colour.
 pub fn segment(a: Vec3, b: Vec3, width: f32, colour: Rgb) -> SegmentInstance {
+    blended_segment(a, b, width, colour, colour)
+}
+
+/// A segment instance from `a` in colour `from` to `b` in colour `to`.
+pub fn blended_segment(a: Vec3, b: Vec3, width: f32, from: Rgb, to: Rgb) -> SegmentInstance {
     [
-        a.x, a.y, a.z, width, b.x, b.y, b.z, 0.0, colour[0], colour[1], colour[2], 1.0,
+        a.x, a.y, a.z, width, b.x, b.y, b.z, 0.0, from[0], from[1], from[2], 1.0, to[0], to[1],
+        to[2], 1.0,
     ]
 }
 

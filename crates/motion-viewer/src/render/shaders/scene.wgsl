@@ -52,11 +52,13 @@ struct SegmentOut {
 // Clip-space w below which a point counts as behind the eye.
 const NEAR_W: f32 = 1e-5;
 
-// A segment: xyz of its ends, w of `start` its width in pixels; its colour.
+// A segment: xyz of its ends, w of `start` its width in pixels; its colours at the
+// start and at the end, blended along it.
 struct Segment {
     start: vec4<f32>,
     end: vec4<f32>,
     colour: vec4<f32>,
+    end_colour: vec4<f32>,
 };
 
 @group(1) @binding(0) var<storage, read> segments: array<Segment>;
@@ -70,7 +72,9 @@ fn vs_segment(@builtin(vertex_index) index: u32) -> SegmentOut {
     let start = segment.start;
     let end = segment.end;
     var out: SegmentOut;
-    out.colour = segment.colour;
+    // two triangles: corners 0..5 -> (end, side)
+    let at_end = corner == 1u || corner == 2u || corner == 4u;
+    out.colour = select(segment.colour, segment.end_colour, at_end);
     var a = frame.view_proj * vec4<f32>(start.xyz, 1.0);
     var b = frame.view_proj * vec4<f32>(end.xyz, 1.0);
     if (a.w < NEAR_W && b.w < NEAR_W) {
@@ -95,8 +99,6 @@ fn vs_segment(@builtin(vertex_index) index: u32) -> SegmentOut {
         dir = dir / len;
     }
     let normal = vec2<f32>(-dir.y, dir.x);
-    // two triangles: corners 0..5 -> (end, side)
-    let at_end = corner == 1u || corner == 2u || corner == 4u;
     let side = select(-1.0, 1.0, corner == 2u || corner == 4u || corner == 5u);
     let half_width = start.w * 0.5;
     var p = select(a, b, at_end);
@@ -113,8 +115,9 @@ fn vs_segment(@builtin(vertex_index) index: u32) -> SegmentOut {
 fn vs_thin(@builtin(vertex_index) index: u32) -> SegmentOut {
     let segment = segments[index / 2u];
     var out: SegmentOut;
-    out.colour = segment.colour;
-    let p = select(segment.start.xyz, segment.end.xyz, (index & 1u) == 1u);
+    let at_end = (index & 1u) == 1u;
+    out.colour = select(segment.colour, segment.end_colour, at_end);
+    let p = select(segment.start.xyz, segment.end.xyz, at_end);
     out.position = frame.view_proj * vec4<f32>(p, 1.0);
     return out;
 }
