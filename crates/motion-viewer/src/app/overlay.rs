@@ -659,6 +659,15 @@ impl ViewerApp {
     pub(crate) fn update_comparisons(&mut self) {
         let settings = self.overlay.settings;
         let up = self.settings.up;
+        if settings.offset != TimeOffsetChoice::Estimate {
+            // a search no longer asked for is dropped (its thread's result with it); a
+            // finished one is kept for when it is asked for again
+            for search in &mut self.overlay.searches {
+                if search.as_ref().is_some_and(|s| s.pending.is_some()) {
+                    *search = None;
+                }
+            }
+        }
         for kind in [MotionKind::DualQuat, MotionKind::Polar] {
             let i = kind.index();
             let fit = self.motion(kind).filter(|r| r.residuals.is_some()).cloned();
@@ -1263,5 +1272,111 @@ mod tests {
             "{e:?}"
         );
         assert!(e.to_string().contains("lie on one line"), "{e}");
+    }
+
+    #[test]
+    fn the_overlay_choices_are_actions_and_not_undoable_steps() {
+        use crate::app::Action;
+        use crate::app::history::Edit;
+        let mut app =
+            ViewerApp::with_wake(Default::default(), &Default::default(), Arc::new(|| {}));
+        assert_eq!(app.overlay().settings, OverlaySettings::default());
+        assert_eq!(
+            app.overlay().settings.align,
+            OverlayAlign::Se3,
+            "se3 by default"
+        );
+        let actions = [
+            Action::SetOverlayAlign(OverlayAlign::Sim3),
+            Action::SetOverlayMetric(OverlayMetric::RpeRotation),
+            Action::SetOverlayOffset(TimeOffsetChoice::Seconds(0.25)),
+        ];
+        for action in actions {
+            assert_eq!(Edit::of(&action), None, "{action:?}");
+            app.apply(action);
+        }
+        assert_eq!(
+            app.overlay().settings,
+            OverlaySettings {
+                align: OverlayAlign::Sim3,
+                metric: OverlayMetric::RpeRotation,
+                offset: TimeOffsetChoice::Seconds(0.25),
+            }
+        );
+        // no overlay, nothing to compare or search
+        app.update_comparisons();
+        assert!(app.overlay().drawn().is_none() && !app.overlay().searching());
+    }
+
+    /// `trajectory` as a TUM file.
+    fn tum(trajectory: &Trajectory) -> String {
+        let times = trajectory.timestamps.as_ref().unwrap();
+        let mut text = String::from("# timestamp tx ty tz qx qy qz qw\n");
+        for (k, p) in trajectory.poses.iter().enumerate() {
+            let (t, q) = (p.translation(), p.rotation_xyzw());
+            text += &format!(
+                "{} {} {} {} {} {} {} {}\n",
+                times.get(k).unwrap().as_seconds(),
+                t[0],
+                t[1],
+                t[2],
+                q[0],
+                q[1],
+                q[2],
+                q[3]
+            );
+        }
+        text
+    }
+
+    #[test]
+    fn the_app_estimates_the_offset_beside_the_ui_and_then_aligns_with_it() {
+        use crate::app::Action;
+        use std::time::Duration;
+        let dir = tempfile::tempdir().unwrap();
+        let (motion, _) = curve();
+        let (truth, lagging) = (dir.path().join("truth.tum"), dir.path().join("est.tum"));
+        std::fs::write(&truth, tum(&estimate(&motion, &Alignment::identity(), 0.0))).unwrap();
+        // the estimate in another frame, its clock 0.2 s behind
+        std::fs::write(&lagging, tum(&estimate(&motion, &frame(1.0), 0.2))).unwrap();
+        let args = crate::cli::Args {
+            file: Some(truth),
+            overlay: Some(lagging),
+            ..Default::default()
+        };
+        let mut app = ViewerApp::with_wake(Default::default(), &args, Arc::new(|| {}));
+        assert!(app.wait_idle(Duration::from_secs(60)));
+        app.update_comparisons();
+        let rmse = |app: &ViewerApp| match app.overlay().comparison(MotionKind::DualQuat) {
+            Some(Ok(c)) => c.stats.rmse,
+            other => panic!("no comparison: {other:?}"),
+        };
+        let unshifted = rmse(&app);
+        assert!(unshifted > 0.05, "{unshifted}");
+
+        app.apply(Action::SetOverlayOffset(TimeOffsetChoice::Estimate));
+        app.update_comparisons();
+        assert!(app.overlay().searching());
+        assert!(matches!(
+            app.overlay().comparison(MotionKind::DualQuat),
+            Some(Err(OverlayProblem::OffsetPending))
+        ));
+        assert!(!app.is_idle(), "a search keeps the app busy");
+        assert!(app.wait_idle(Duration::from_secs(120)));
+        app.update_comparisons();
+        let Some(Ok(c)) = app.overlay().comparison(MotionKind::DualQuat) else {
+            panic!("no comparison after the search");
+        };
+        let offset = c.scoring.offset.unwrap();
+        // the fit of the truth's poses is nearly the curve they were sampled from
+        assert!((offset.seconds - 0.2).abs() < 5e-3, "{}", offset.seconds);
+        assert!(offset.std_error.is_some_and(|s| s < 5e-3));
+        assert!(
+            c.stats.rmse < 0.2 * unshifted,
+            "{} then {}",
+            unshifted,
+            c.stats.rmse
+        );
+        assert!(c.stats.rmse < 0.01, "{}", c.stats.rmse);
     }
 }
