@@ -243,9 +243,10 @@ pub enum OverlayProblem {
     /// The time offset is being estimated.
     #[error("estimating the time offset…")]
     OffsetPending,
-    /// The time-offset search failed.
+    /// The time-offset search failed (shared: the search's result is kept for the
+    /// comparisons made with it).
     #[error("the time offset cannot be estimated: {0}; type an offset or turn it off")]
-    Offset(String),
+    Offset(Arc<MotionError>),
 }
 
 /// The overlay against one fit: its poses aligned, and their errors at their times.
@@ -429,23 +430,20 @@ pub fn compare(
     })
 }
 
-/// The time offset of `overlay` against `motion`, a fit over `span`, by core's search
-/// with the alignment `align` re-solved at each offset (SE(3) for none or the origin,
-/// as motion-cli eval does).
+/// The time offset of the poses `poses` at `times` against `motion`, a fit over
+/// `span`, by core's search in ±[`OFFSET_RANGE`] seconds with the alignment `align`
+/// re-solved at each offset (SE(3) for none or the origin, as motion-cli eval does).
 ///
 /// # Errors
-/// [`OverlayProblem::NoOverlayTimes`], and core's refusal as a message (too few
-/// poses within the fit's times for every offset tried, an offset not observable).
+/// Core's refusal: too few poses within the fit's times for every offset tried, an
+/// offset not observable (the fit stands still, or moves as the alignment can mimic).
 pub fn search_offset(
     motion: &Motion,
     span: &motion_io::TimeSpan,
-    overlay: &Trajectory,
+    times: &Timestamps,
+    poses: &[Pose],
     align: AlignMethod,
-) -> Result<motion_core::eval::TimeOffset, OverlayProblem> {
-    let times = overlay
-        .timestamps
-        .as_ref()
-        .ok_or(OverlayProblem::NoOverlayTimes)?;
+) -> Result<motion_core::eval::TimeOffset, MotionError> {
     let motion_times = MotionTimes {
         start: span.first.as_seconds(),
         span: span.seconds(),
@@ -455,14 +453,7 @@ pub fn search_offset(
         align: motion_args::offset_alignment(align),
         ..OffsetOptions::default()
     };
-    estimate_time_offset(
-        motion,
-        &motion_times,
-        &times.to_seconds(),
-        &overlay.poses,
-        &options,
-    )
-    .map_err(|e| OverlayProblem::Offset(e.to_string()))
+    estimate_time_offset(motion, &motion_times, &times.to_seconds(), poses, &options)
 }
 
 /// A comparison as last computed, with what it was computed from.
@@ -498,13 +489,15 @@ impl SearchKey {
     }
 }
 
-/// A time-offset search: running on its own thread, or finished (the offset, or why
-/// not, as a message).
+/// What a time-offset search found: the offset, or core's reason.
+type Found = Result<AppliedOffset, Arc<MotionError>>;
+
+/// A time-offset search: running on its own thread, or finished.
 #[derive(Debug)]
 struct OffsetSearch {
     key: SearchKey,
-    pending: Option<Receiver<Result<AppliedOffset, String>>>,
-    found: Option<Result<AppliedOffset, String>>,
+    pending: Option<Receiver<Found>>,
+    found: Option<Found>,
 }
 
 /// The overlay's state in the app: the file, its reading, and its comparisons.
@@ -556,16 +549,18 @@ impl OverlayState {
 
     /// Takes the searches that finished.
     fn poll_searches(&mut self) {
-        for search in self.searches.iter_mut().flatten() {
+        for slot in &mut self.searches {
+            let Some(search) = slot else { continue };
             let Some(rx) = &search.pending else { continue };
             match rx.try_recv() {
-                Ok(found) => search.found = Some(found),
-                Err(TryRecvError::Empty) => continue,
-                Err(TryRecvError::Disconnected) => {
-                    search.found = Some(Err("the search stopped".to_owned()));
+                Ok(found) => {
+                    search.found = Some(found);
+                    search.pending = None;
                 }
+                Err(TryRecvError::Empty) => {}
+                // its thread ended without a result: the next comparison starts another
+                Err(TryRecvError::Disconnected) => *slot = None,
             }
-            search.pending = None;
         }
     }
 
@@ -752,44 +747,54 @@ impl ViewerApp {
             Some(axis) => axis.span(),
             None => return Err(OverlayProblem::NoFitTimes),
         };
+        if overlay.trajectory.timestamps.is_none() {
+            return Err(OverlayProblem::NoOverlayTimes);
+        }
         let (tx, rx) = mpsc::channel();
         let (fit, trajectory) = (key.fit.clone(), overlay.trajectory.clone());
         let method = key.align.method(key.up);
+        let search = move || -> Found {
+            let found = match trajectory.timestamps.as_ref() {
+                Some(t) => search_offset(&fit.design.motion, &span, t, &trajectory.poses, method),
+                // checked above; an overlay without times has no time to offset
+                None => Err(MotionError::TooFewPoses {
+                    found: 0,
+                    needed: 1,
+                    why: "with timestamps to search for a time offset",
+                }),
+            };
+            found
+                .map(|t| AppliedOffset {
+                    seconds: t.offset,
+                    std_error: Some(t.std_error),
+                })
+                .map_err(Arc::new)
+        };
         let wake = self.waker();
-        // thousands of poses take longer than a frame: the search runs beside the UI
+        // thousands of poses take seconds: the search runs beside the UI
+        let (tx_search, search_here) = (search.clone(), search);
         let spawned = std::thread::Builder::new()
             .name("motion-viewer time offset".to_owned())
             .spawn(move || {
-                let found = search_offset(&fit.design.motion, &span, &trajectory, method)
-                    .map(|t| AppliedOffset {
-                        seconds: t.offset,
-                        std_error: Some(t.std_error),
-                    })
-                    .map_err(|e| match e {
-                        OverlayProblem::Offset(message) => message,
-                        other => other.to_string(),
-                    });
                 // a search no longer wanted has dropped its receiver
-                let _ = tx.send(found);
+                let _ = tx.send(tx_search());
                 wake();
             });
-        let search = match spawned {
-            Ok(_) => OffsetSearch {
-                key,
-                pending: Some(rx),
-                found: None,
-            },
-            Err(e) => OffsetSearch {
-                key,
-                pending: None,
-                found: Some(Err(format!("no thread to search on: {e}"))),
-            },
+        let (pending, found) = match spawned {
+            Ok(_) => (Some(rx), None),
+            // no thread to be had: searched here, slow but right
+            Err(_) => (None, Some(search_here())),
         };
-        let outcome = match &search.found {
+        let outcome = match &found {
+            Some(Ok(f)) => Ok(Some(*f)),
             Some(Err(e)) => Err(OverlayProblem::Offset(e.clone())),
-            _ => Err(OverlayProblem::OffsetPending),
+            None => Err(OverlayProblem::OffsetPending),
         };
-        self.overlay.searches[i] = Some(search);
+        self.overlay.searches[i] = Some(OffsetSearch {
+            key,
+            pending,
+            found,
+        });
         outcome
     }
 }
@@ -1220,7 +1225,15 @@ mod tests {
         assert!(on.stats.rmse < 1e-9, "{}", on.stats.rmse);
         assert_eq!(on.scoring.offset.map(|o| o.seconds), Some(0.2));
         // the search finds it, with its standard error
-        let found = search_offset(&motion, &axis.span(), &lagging, AlignMethod::Se3).unwrap();
+        let times = lagging.timestamps.as_ref().unwrap();
+        let found = search_offset(
+            &motion,
+            &axis.span(),
+            times,
+            &lagging.poses,
+            AlignMethod::Se3,
+        )
+        .unwrap();
         assert!((found.offset - 0.2).abs() < 1e-6, "{}", found.offset);
         assert!(found.std_error.is_finite() && found.std_error < 1e-3);
     }
