@@ -1239,6 +1239,28 @@ mod tests {
     }
 
     #[test]
+    fn an_offset_the_motion_cannot_show_is_refused_with_what_to_do() {
+        // along a straight line at constant speed a time shift is a translation, which
+        // the alignment takes
+        let seconds = (0..41).map(|k| 10.0 + 0.1 * f64::from(k)).collect();
+        let times = Timestamps::from_seconds(seconds).unwrap();
+        let poses = (0..41).map(|k| at(0.1 * f64::from(k), 0.)).collect();
+        let overlay = Trajectory::from_poses(poses, Some(times));
+        let span = TimeSpan {
+            first: Time::Seconds(10.0),
+            last: Time::Seconds(14.0),
+        };
+        let times = overlay.timestamps.as_ref().unwrap();
+        let e = search_offset(&line(), &span, times, &overlay.poses, AlignMethod::Se3).unwrap_err();
+        let text = OverlayProblem::Offset(Arc::new(e)).to_string();
+        assert!(
+            text.starts_with("the time offset cannot be estimated: ")
+                && text.ends_with("; type an offset or turn it off"),
+            "{text}"
+        );
+    }
+
+    #[test]
     fn alignments_that_cannot_be_solved_say_why() {
         let (motion, axis) = curve();
         let times = Timestamps::from_seconds(vec![11.0, 12.0]).unwrap();
