@@ -705,6 +705,20 @@ impl ViewerApp {
             if current {
                 continue;
             }
+            // while the offset is searched for, the comparison of the same fit and
+            // overlay stays shown, so the view does not jump to the overlay as read
+            let shown = self.overlay.compared[i]
+                .as_ref()
+                .filter(|c| searching && Arc::ptr_eq(&c.fit, &fit) && c.version == overlay.version)
+                .and_then(|c| c.outcome.as_ref().ok().cloned());
+            if let Some(previous) = shown {
+                if let Some(c) = &mut self.overlay.compared[i] {
+                    c.searching = true;
+                    c.scoring = scoring;
+                    c.outcome = Ok(previous);
+                }
+                continue;
+            }
             let outcome = offset.and_then(|_| {
                 compare(
                     &fit.design.motion,
@@ -1392,10 +1406,7 @@ mod tests {
         app.apply(Action::SetOverlayOffset(TimeOffsetChoice::Estimate));
         app.update_comparisons();
         assert!(app.overlay().searching());
-        assert!(matches!(
-            app.overlay().comparison(MotionKind::DualQuat),
-            Some(Err(OverlayProblem::OffsetPending))
-        ));
+        assert_eq!(rmse(&app), unshifted, "the last comparison shown meanwhile");
         assert!(!app.is_idle(), "a search keeps the app busy");
         assert!(app.wait_idle(Duration::from_secs(120)));
         app.update_comparisons();

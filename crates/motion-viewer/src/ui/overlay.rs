@@ -77,6 +77,8 @@ pub fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     let mut notes: Vec<String> = Vec::new();
     for kind in FITS {
         let note = match state.comparison(kind) {
+            // a search has its spinner, beside the choice and under the residuals
+            Some(Err(OverlayProblem::OffsetPending)) => continue,
             Some(Err(e)) => e.to_string(),
             Some(Ok(c)) if c.dropped + c.in_gaps > 0 => dropped_note(c),
             _ => continue,
@@ -162,62 +164,55 @@ pub fn statistics(app: &ViewerApp, ui: &mut Ui) {
         return;
     }
     for kind in FITS {
-        match state.comparison(kind) {
-            Some(Ok(c)) => {
-                ui.label(
-                    RichText::new(format!(
-                        "overlay vs {}: {}, {} aligned",
-                        kind.name(),
-                        c.scoring.metric.label(),
-                        c.scoring.align.name()
-                    ))
-                    .strong(),
-                );
-                egui::Grid::new(("overlay statistics", kind.index()))
-                    .striped(true)
-                    .show(ui, |ui| {
-                        let s = &c.stats;
-                        for name in ["rmse", "mean", "median", "std", "min", "max", "count"] {
-                            ui.label(name);
-                        }
-                        ui.end_row();
-                        for v in [s.rmse, s.mean, s.median, s.std, s.min, s.max] {
-                            ui.label(number(v));
-                        }
-                        ui.label(s.count.to_string());
-                        ui.end_row();
-                    });
-                let mut notes = Vec::new();
-                if c.scoring.align == OverlayAlign::Sim3 {
-                    notes.push(format!("scale {:.6}", c.alignment.scale));
-                }
-                if let Some(o) = c.scoring.offset {
-                    notes.push(match o.std_error {
-                        Some(std) => format!(
-                            "time offset {} s ± {} s (estimated)",
-                            number(o.seconds),
-                            number(std)
-                        ),
-                        None => format!("time offset {} s", number(o.seconds)),
-                    });
-                }
-                if !notes.is_empty() {
-                    ui.label(notes.join(", "));
-                }
+        // the reason there is none is shown under the overlay's choices; a search below
+        if let Some(Ok(c)) = state.comparison(kind) {
+            ui.label(
+                RichText::new(format!(
+                    "overlay vs {}: {}, {} aligned",
+                    kind.name(),
+                    c.scoring.metric.label(),
+                    c.scoring.align.name()
+                ))
+                .strong(),
+            );
+            egui::Grid::new(("overlay statistics", kind.index()))
+                .striped(true)
+                .show(ui, |ui| {
+                    let s = &c.stats;
+                    for name in ["rmse", "mean", "median", "std", "min", "max", "count"] {
+                        ui.label(name);
+                    }
+                    ui.end_row();
+                    for v in [s.rmse, s.mean, s.median, s.std, s.min, s.max] {
+                        ui.label(number(v));
+                    }
+                    ui.label(s.count.to_string());
+                    ui.end_row();
+                });
+            let mut notes = Vec::new();
+            if c.scoring.align == OverlayAlign::Sim3 {
+                notes.push(format!("scale {:.6}", c.alignment.scale));
             }
-            Some(Err(OverlayProblem::OffsetPending)) => {
-                ui.horizontal(|ui| {
-                    ui.spinner();
-                    ui.label(format!(
-                        "overlay vs {}: {}",
-                        kind.name(),
-                        OverlayProblem::OffsetPending
-                    ));
+            if let Some(o) = c.scoring.offset {
+                notes.push(match o.std_error {
+                    Some(std) => format!(
+                        "time offset {} s ± {} s (estimated)",
+                        number(o.seconds),
+                        number(std)
+                    ),
+                    None => format!("time offset {} s", number(o.seconds)),
                 });
             }
-            // the reason is shown under the overlay's choices
-            Some(Err(_)) | None => {}
+            if !notes.is_empty() {
+                ui.label(notes.join(", "));
+            }
         }
+    }
+    if state.searching() {
+        ui.horizontal(|ui| {
+            ui.spinner();
+            ui.label(OverlayProblem::OffsetPending.to_string());
+        });
     }
     if let Some(c) = state.drawn() {
         colour_bar(ui, c);
