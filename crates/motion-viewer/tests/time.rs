@@ -466,6 +466,15 @@ fn the_panel_shows_the_statistics_of_the_chosen_metric_alignment_and_offset() {
         number(std)
     );
     h.get_all_by_label(&line).next().expect(&line);
+    // "seconds" takes the estimate over, to be adjusted
+    reveal_label(&mut h, "time offset");
+    h.get_by_role_and_label(Role::Button, "seconds").click();
+    h.step();
+    assert_eq!(
+        h.state().overlay().settings.offset,
+        TimeOffsetChoice::Seconds(offset.seconds)
+    );
+    settle(&mut h);
 
     // another metric: its name and statistics
     h.state_mut()

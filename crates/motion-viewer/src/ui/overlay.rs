@@ -129,9 +129,13 @@ fn scoring_controls(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     ui.horizontal(|ui| {
         ui.label("time offset");
         let mut offset = settings.offset;
+        // "seconds" starts from the offset in use (an estimated one, to be adjusted)
         let typed = match offset {
             TimeOffsetChoice::Seconds(d) => d,
-            _ => 0.0,
+            _ => state
+                .drawn()
+                .and_then(|c| c.scoring.offset)
+                .map_or(0.0, |o| o.seconds),
         };
         ui.selectable_value(&mut offset, TimeOffsetChoice::Off, "off");
         ui.selectable_value(&mut offset, TimeOffsetChoice::Seconds(typed), "seconds");
@@ -156,8 +160,8 @@ fn scoring_controls(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
 
 /// The statistics of the overlay's chosen metric against each fit, beside the
 /// residuals: rmse, mean, median, std, min, max and count, the alignment's scale (sim3)
-/// and the time offset; or why there are none. Then the colour bar of the view's
-/// colours.
+/// and the time offset (why there are none is said under the overlay's choices); a
+/// spinner while the offset is searched for; then the colour bar of the view's colours.
 pub fn statistics(app: &ViewerApp, ui: &mut Ui) {
     let state = app.overlay();
     if state.shown.is_none() {
