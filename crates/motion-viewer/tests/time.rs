@@ -17,8 +17,8 @@ use motion_core::design::{FitOptions, fit};
 use motion_core::{DerivativeOrder, Motion, Pose};
 use motion_io::{SampleTimes, TimeUnit, Timestamps};
 use motion_tests::{assert_ok, cli};
-use motion_viewer::app::Action;
 use motion_viewer::app::overlay::{OVERLAY_COLOUR, OverlayAlign};
+use motion_viewer::app::{Action, ExportChoice};
 use motion_viewer::input::load::load_path;
 use motion_viewer::layers::MotionKind;
 use motion_viewer::ui::timeline::{SECONDS_SLIDER, SPEED_SLIDER};
@@ -648,4 +648,76 @@ fn the_overlay_is_read_again_when_its_file_changes() {
         settle(&mut h);
     }
     assert!(rms(&h) > 0.45, "{}", rms(&h));
+}
+
+/// The last key time of each animation of the glTF file at `path`, seconds.
+fn last_key_times(path: &Path) -> Vec<f32> {
+    let gltf = gltf::Gltf::from_slice(&std::fs::read(path).unwrap()).unwrap();
+    let buffer = gltf.blob.clone().expect("a binary glTF");
+    gltf.animations()
+        .map(|a| {
+            let channel = a.channels().next().expect("a channel");
+            let times = channel.reader(|_| Some(&buffer)).read_inputs().unwrap();
+            times.last().expect("keys")
+        })
+        .collect()
+}
+
+#[test]
+fn a_closed_timed_fit_plays_and_exports_the_loops_span() {
+    // a loop of 20 poses at 10 Hz from T0 (1.9 s), the last a step before the first:
+    // the loop's span is 2.0 s (docs/math.md §16)
+    let dir = common::temp_dir();
+    let mut text = String::from("# timestamp tx ty tz qx qy qz qw\n");
+    for k in 0..20 {
+        let a = std::f64::consts::TAU * f64::from(k) / 20.0;
+        // a yaw that swings back, so the quaternions close up too
+        let p = [2.0 * a.cos(), 2.0 * a.sin(), 0.0];
+        text += &tum_line(T0 + 0.1 * f64::from(k), p, 0.3 * a.sin());
+    }
+    let file = dir.path().join("loop.tum");
+    std::fs::write(&file, text).unwrap();
+    let mut h = harness_with(args(&["--closed", file.to_str().unwrap()]));
+    let state = h.state();
+    assert!(state.load_error().is_none(), "{:?}", state.load_error());
+    let fit = state.motion_error(MotionKind::DualQuat);
+    assert!(fit.is_none(), "{fit:?}");
+    let axis = state.playback_time().expect("real time along the fit");
+    assert!((axis.seconds() - 2.0).abs() < 1e-6, "{}", axis.seconds());
+    h.get_by_label_contains("s of 2.000 s");
+    // the open fit of the same poses ends at the last time
+    let mut design = h.state().settings().design.clone();
+    design.curve.closed = false;
+    h.state_mut().apply(Action::SetDesign(design.clone()));
+    settle(&mut h);
+    let open = h.state().playback_time().unwrap().seconds();
+    assert!((open - 1.9).abs() < 1e-6, "{open}");
+    design.curve.closed = true;
+    h.state_mut().apply(Action::SetDesign(design));
+    settle(&mut h);
+
+    // one motion, and every shown one in a scene: keyed to the end of the loop
+    let one = dir.path().join("dq.glb");
+    h.state_mut().apply(Action::SetExport(ExportChoice {
+        kind: MotionKind::DualQuat,
+        format: motion_io::OutputFormat::Glb,
+        scene: false,
+    }));
+    h.state_mut().apply(Action::Export(one.clone()));
+    assert!(one.exists(), "{:?}", h.state().status());
+    let scene = dir.path().join("scene.glb");
+    h.state_mut().apply(Action::SetExport(ExportChoice {
+        kind: MotionKind::DualQuat,
+        format: motion_io::OutputFormat::Glb,
+        scene: true,
+    }));
+    h.state_mut().apply(Action::Export(scene.clone()));
+    assert!(scene.exists(), "{:?}", h.state().status());
+    for path in [one, scene] {
+        let last = last_key_times(&path);
+        assert!(!last.is_empty(), "{path:?}");
+        for t in last {
+            assert!((f64::from(t) - 2.0).abs() < 1e-5, "{path:?}: {t}");
+        }
+    }
 }

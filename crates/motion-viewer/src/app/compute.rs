@@ -10,8 +10,8 @@ use std::time::{Duration, Instant};
 use glam::Mat4;
 use motion_core::Pose;
 use motion_core::design::{
-    ControlOptions, Design, FitOptions, Mode, Parametrization, ResidualSummary, Residuals,
-    control_motion, fit,
+    ControlOptions, Design, FitOptions, Mode, ResidualSummary, Residuals, control_motion, fit,
+    fit_time_span,
 };
 use motion_core::gaps::{Gaps, MaxGap, Place};
 use motion_io::Timestamps;
@@ -243,15 +243,11 @@ pub fn segments_in_gaps(axis: &TimeAxis, gaps: &Gaps, resolution: usize) -> Vec<
         .collect()
 }
 
-/// The time axis of a fit whose parameters are the timestamps' (docs/math.md §8).
+/// The time axis of a fit whose parameters are the timestamps' (docs/math.md §8): core's
+/// [`fit_time_span`], so a closed loop's ends one median step after its last time
+/// (docs/math.md §16).
 fn time_axis(spec: &JobSpec, timestamps: Option<&Timestamps>) -> Option<TimeAxis> {
-    let timed = spec
-        .fit_options()
-        .is_some_and(|o| o.params == Parametrization::Time);
-    timestamps
-        .filter(|_| timed)
-        .and_then(Timestamps::span)
-        .and_then(TimeAxis::new)
+    fit_time_span(spec.fit_options()?, timestamps).and_then(TimeAxis::new)
 }
 
 /// Points per plotted residual line, at most.

@@ -6,13 +6,13 @@ use std::io::{BufWriter, Write};
 use std::path::Path;
 
 use motion_core::arc::Spacing;
-use motion_core::design::Parametrization;
 use motion_io::{
     Camera, CameraConvention, DEFAULT_FOV, Export, InputFormat, OutputFormat, Sampling,
     write_motion_with, write_poses,
 };
 
 use super::ViewerApp;
+use super::time::TimeAxis;
 use crate::error::{ViewerError, WriteProblem};
 use crate::layers::MotionKind;
 
@@ -116,18 +116,18 @@ impl ViewerApp {
         let result = self
             .motion(kind)
             .ok_or(ViewerError::NotComputed(kind.label()))?;
-        let time_span =
-            if result.spec.fit_options().map(|o| o.params) == Some(Parametrization::Time) {
-                self.doc.timestamps().and_then(|t| t.span())
-            } else {
-                None
-            };
+        // the fit's own span (a closed loop's ends one step after its last time), as
+        // motion-cli fit writes it
+        let time_span = result.time.as_ref().map(TimeAxis::span);
+        let closed = result.spec.fit_options().is_some_and(|o| o.closed);
+        // a loop's span ends one step after its last time: its data times do not fill it
+        let data_times = time_span.and(self.doc.timestamps()).filter(|_| !closed);
         let export = Export {
             design: &result.design,
             resolution: result.resolution,
             velocities: false,
             time_span,
-            data_times: time_span.and(self.doc.timestamps()),
+            data_times,
             residuals: result.residuals.as_ref(),
             gltf: motion_io::GltfOptions {
                 camera: self.export_options.camera_for(format)?,

@@ -14,6 +14,7 @@ use motion_io::{
 
 use super::compute::MotionResult;
 use super::export::write_atomically;
+use super::time::TimeAxis;
 use crate::error::ViewerError;
 use crate::layers::{Layer, MotionKind};
 
@@ -22,8 +23,9 @@ use crate::layers::{Layer, MotionKind};
 pub struct SceneExport<'a> {
     /// The data poses, written as static markers (empty: none).
     pub data: &'a [Pose],
-    /// `(tau_0, tau_m)` of the input, for motions fitted with time parameters: their key
-    /// times are `tau - tau_0`.
+    /// The span of the motions fitted with time parameters (the input's
+    /// `(tau_0, tau_m)`, or a closed loop's, one step longer: docs/math.md §16): their
+    /// key times are `tau - tau_0`.
     pub time_span: Option<TimeSpan>,
     /// Seconds from `u = 0` to `u = 1` for the other motions.
     pub duration: f64,
@@ -145,7 +147,10 @@ impl super::ViewerApp {
         let options = self.gltf_options();
         let scene = SceneExport {
             data,
-            time_span: self.doc.timestamps().and_then(|t| t.span()),
+            // the fits' own span: a closed loop's ends one step after its last time
+            time_span: motions
+                .iter()
+                .find_map(|r| r.time.as_ref().map(TimeAxis::span)),
             duration: options.duration,
             up: self.settings.up,
             spacing: self.export_options.spacing,
