@@ -46,6 +46,11 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     pub overlay: Option<PathBuf>,
 
+    /// The topic of the overlay's bag to read poses from (its only topic of poses when
+    /// left out), as `--topic` is for FILE.
+    #[arg(long, value_name = "TOPIC", requires = "overlay")]
+    pub overlay_topic: Option<String>,
+
     /// What to show: any of data, polygon, bspline, dq, polar.
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     pub show: Option<Vec<Layer>>,
@@ -98,6 +103,16 @@ impl Args {
     /// [`Loader::topic`](crate::input::load::Loader::topic).
     pub fn file_topic(&self) -> Option<(PathBuf, String)> {
         self.file.clone().zip(self.topic.clone())
+    }
+
+    /// How the overlay's file is read: its format detected, `--overlay-topic`.
+    pub fn overlay_read_options(&self) -> motion_io::ReadOptions {
+        motion_io::ReadOptions::new().topic(self.overlay_topic.clone())
+    }
+
+    /// The overlay's file and the bag topic `--overlay-topic` gives it.
+    pub fn overlay_file_topic(&self) -> Option<(PathBuf, String)> {
+        self.overlay.clone().zip(self.overlay_topic.clone())
     }
 
     /// Applies the options given to `settings`, leaving the rest as they are.
@@ -249,6 +264,33 @@ mod tests {
         assert_eq!(options.format, Some(InputFormat::Mcap));
         let args = Args::try_parse_from(["motion-viewer", "run.mcap"]).unwrap();
         assert_eq!((args.file_topic(), args.read_options().topic), (None, None));
+    }
+
+    #[test]
+    fn the_overlay_topic_is_for_the_overlays_file() {
+        let args = Args::try_parse_from([
+            "motion-viewer",
+            "--overlay",
+            "estimate.mcap",
+            "--overlay-topic",
+            "/odom",
+            "--topic",
+            "/vrpn/pose",
+            "truth.mcap",
+        ])
+        .unwrap();
+        assert_eq!(
+            args.overlay_file_topic(),
+            Some((PathBuf::from("estimate.mcap"), "/odom".to_owned()))
+        );
+        assert_eq!(args.overlay_read_options().topic.as_deref(), Some("/odom"));
+        // the file's topic stays the file's
+        assert_eq!(args.read_options().topic.as_deref(), Some("/vrpn/pose"));
+        let args = Args::try_parse_from(["motion-viewer", "--overlay", "e.mcap"]).unwrap();
+        assert_eq!(args.overlay_file_topic(), None);
+        assert_eq!(args.overlay_read_options().topic, None);
+        let e = Args::try_parse_from(["motion-viewer", "--overlay-topic", "/odom"]).unwrap_err();
+        assert!(e.to_string().contains("--overlay"), "{e}");
     }
 
     #[test]

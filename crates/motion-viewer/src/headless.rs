@@ -12,7 +12,7 @@ use crate::app::scene::{Results, build_scene};
 use crate::app::state::{Document, Settings, Source};
 use crate::cli::Args;
 use crate::error::{GpuProblem, ViewerError};
-use crate::input::load::{load_path, load_path_with};
+use crate::input::load::load_path_with;
 use crate::layers::MotionKind;
 use crate::render::gpu::{
     DEPTH_FORMAT, SCENE_FORMAT, Underlay, clearing_pass, read_texture, supported_samples, texture,
@@ -341,7 +341,7 @@ pub fn run(args: &Args, out: &Path) -> anyhow::Result<()> {
     let results = compute_shown(&doc, &settings)?;
     let mut scene = build_scene(&doc.poses, &settings, &results, None, 1);
     if let Some(path) = &args.overlay {
-        let overlay = load_path(path).context("--overlay")?;
+        let overlay = load_path_with(path, &args.overlay_read_options()).context("--overlay")?;
         // aligned and coloured by its error against the first shown fit, as the
         // window draws it by default; as read where it cannot be compared
         let scoring = crate::app::overlay::Scoring {

@@ -178,3 +178,36 @@ fn screenshot_reads_the_topic_given_of_a_bag() {
     assert!(!out.status.success());
     assert!(stderr(&out).contains("/c"), "{}", stderr(&out));
 }
+
+#[test]
+fn screenshot_reads_the_overlay_topic_given_of_its_bag() {
+    let dir = temp_dir();
+    let bag = two_topic_bag(dir.path());
+    let png = dir.path().join("overlay.png");
+    let (png_arg, bag_arg) = (png.to_str().unwrap(), bag.to_str().unwrap());
+    let args = |topic: Option<&'static str>| {
+        let mut args = vec!["--screenshot", png_arg, "--size", "160x100"];
+        args.extend(["--overlay", bag_arg]);
+        if let Some(t) = topic {
+            args.extend(["--overlay-topic", t]);
+        }
+        args
+    };
+    let out = viewer(&args(None));
+    assert!(!out.status.success());
+    let e = stderr(&out);
+    assert!(
+        e.contains("--overlay") && e.contains("several topics of poses") && e.contains("/b"),
+        "{e}"
+    );
+    assert!(!png.exists());
+    let out = viewer(&args(Some("/b")));
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(
+        image::open(&png).unwrap().to_rgba8().dimensions(),
+        (160, 100)
+    );
+    let out = viewer(&args(Some("/c")));
+    assert!(!out.status.success());
+    assert!(stderr(&out).contains("/c"), "{}", stderr(&out));
+}

@@ -1437,3 +1437,31 @@ fn the_closed_toggle_makes_the_fits_loops_without_a_seam_and_undoes() {
     let dq = h.state().motion(MotionKind::DualQuat).unwrap();
     assert!(!dq.design.motion.is_closed());
 }
+
+#[test]
+fn the_overlays_topic_chooser_lists_its_bags_topics_and_reads_the_one_picked() {
+    let dir = temp_dir();
+    let bag = two_topic_bag(dir.path());
+    let mut h = harness();
+    h.state_mut().apply(Action::OpenOverlay(bag.clone()));
+    settle(&mut h);
+    let e = h.state().overlay().error.as_ref().map(ToString::to_string);
+    assert!(
+        e.as_deref()
+            .is_some_and(|e| e.contains("several topics of poses")),
+        "{e:?}"
+    );
+    // the input is the bundled poses, so the one topic combo is the overlay's
+    click(&mut h, Role::ComboBox, "topic");
+    click_label(&mut h, "/a (geometry_msgs/msg/PoseStamped, 3 messages)");
+    let overlay = h.state().overlay();
+    assert!(overlay.error.is_none(), "{:?}", overlay.error);
+    let shown = overlay.shown.as_ref().expect("the overlay read");
+    assert_eq!(shown.path, bag);
+    let t = shown.trajectory.poses[2].translation();
+    assert_eq!([t[0], t[1], t[2]], [2.0, 0.0, 0.0], "the poses of /a");
+    assert_eq!(
+        overlay.bag_topics().and_then(|b| b.chosen.as_deref()),
+        Some("/a")
+    );
+}

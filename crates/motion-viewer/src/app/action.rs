@@ -76,6 +76,11 @@ pub enum Action {
     SetOverlayMetric(OverlayMetric),
     /// The time offset between the overlay's clock and the fits'.
     SetOverlayOffset(TimeOffsetChoice),
+    /// Read the overlay's bag whose topics are listed ([`OverlayState::bag_topics`])
+    /// from this topic (`None`: its only topic of poses), now and on every reload.
+    ///
+    /// [`OverlayState::bag_topics`]: super::overlay::OverlayState::bag_topics
+    SetOverlayTopic(Option<String>),
     /// Open the native file dialog for this purpose.
     OpenDialog(Purpose),
     /// Show or hide a layer.

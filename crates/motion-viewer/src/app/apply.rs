@@ -36,6 +36,7 @@ impl ViewerApp {
             Action::SetOverlayAlign(align) => self.overlay.settings.align = align,
             Action::SetOverlayMetric(metric) => self.overlay.settings.metric = metric,
             Action::SetOverlayOffset(offset) => self.overlay.settings.offset = offset,
+            Action::SetOverlayTopic(topic) => self.choose_overlay_topic(topic),
             Action::OpenDialog(purpose) => self.open_dialog(purpose),
             Action::SetLayer(layer, on) => *self.settings.layers.get_mut(layer) = on,
             Action::SetDesign(design) => self.settings.design = design,

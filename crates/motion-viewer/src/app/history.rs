@@ -120,6 +120,7 @@ impl Edit {
             | Action::SetOverlayAlign(_)
             | Action::SetOverlayMetric(_)
             | Action::SetOverlayOffset(_)
+            | Action::SetOverlayTopic(_)
             | Action::OpenDialog(_)
             | Action::SetLayer(..)
             | Action::SetPlotRotation(_)

@@ -311,6 +311,8 @@ impl ViewerApp {
         } else {
             app.settings.fit_to(app.doc.poses.len());
         }
+        // `--overlay-topic` is for the overlay's file, as `--topic` is for FILE
+        app.set_overlay_topic(args.overlay_file_topic());
         if let Some(path) = args.overlay.clone() {
             app.open_overlay(path);
         }

@@ -27,7 +27,7 @@ use super::ViewerApp;
 use super::compute::{MotionResult, residual_series};
 use super::time::TimeAxis;
 use crate::error::ViewerError;
-use crate::input::load::{Loaded, Loader, Request};
+use crate::input::load::{BagTopics, Loaded, Loader, Request};
 use crate::input::watch::FileWatcher;
 use crate::layers::{MotionKind, Rgb};
 use crate::render::SceneData;
@@ -529,6 +529,12 @@ impl OverlayState {
         self.loader.pending.is_some()
     }
 
+    /// The topics of poses of the overlay's bag last read or tried (with the one
+    /// chosen), when it has several: what the overlay's topic chooser lists.
+    pub fn bag_topics(&self) -> Option<&BagTopics> {
+        self.loader.bag.as_ref().filter(|b| b.topics.len() > 1)
+    }
+
     /// The overlay's comparison with the fit `kind`, when both are there.
     pub fn comparison(&self, kind: MotionKind) -> Option<&Result<Arc<Comparison>, OverlayProblem>> {
         self.compared[kind.index()].as_ref().map(|c| &c.outcome)
@@ -596,9 +602,29 @@ impl ViewerApp {
         self.overlay.loader.start(Request::Path(path), false, wake);
     }
 
+    /// Reads the overlay's bag of [`OverlayState::bag_topics`] from `topic` (its only
+    /// topic of poses for `None`), now and on every reload.
+    pub(super) fn choose_overlay_topic(&mut self, topic: Option<String>) {
+        let state = &mut self.overlay;
+        let Some(path) = state.loader.bag.as_ref().map(|b| b.path.clone()) else {
+            return;
+        };
+        state.loader.topic = topic.map(|t| (path.clone(), t));
+        let reload = state.shown.as_ref().is_some_and(|o| o.path == path);
+        let wake = self.waker();
+        self.overlay.loader.start(Request::Path(path), reload, wake);
+    }
+
+    /// Sets the topic read from the overlay's bag at `path` (`--overlay-topic`).
+    pub(super) fn set_overlay_topic(&mut self, topic: Option<(PathBuf, String)>) {
+        self.overlay.loader.topic = topic;
+    }
+
     /// Removes the overlay.
     pub(super) fn close_overlay(&mut self) {
         self.overlay.loader.pending = None;
+        // no overlay, no topics to choose from
+        self.overlay.loader.bag = None;
         self.overlay.watcher = None;
         self.overlay.reload_at = None;
         self.overlay.shown = None;
@@ -1424,5 +1450,73 @@ mod tests {
             c.stats.rmse
         );
         assert!(c.stats.rmse < 0.01, "{}", c.stats.rmse);
+    }
+
+    #[test]
+    fn an_overlay_bag_of_two_topics_lists_them_and_reads_the_one_chosen() {
+        use crate::app::Action;
+        use crate::app::history::Edit;
+        use crate::input::load::test_bags;
+        use clap::Parser as _;
+        use std::time::Duration;
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("two.mcap");
+        std::fs::write(&path, test_bags::bag(&["/a", "/b"], 6)).unwrap();
+        let mut app =
+            ViewerApp::with_wake(Default::default(), &Default::default(), Arc::new(|| {}));
+        app.apply(Action::OpenOverlay(path.clone()));
+        assert!(app.wait_idle(Duration::from_secs(60)));
+        // none chosen: the error names the candidates, and the chooser lists them
+        let e = app.overlay().error.as_ref().map(ToString::to_string);
+        let e = e.unwrap_or_default();
+        assert!(
+            e.contains("several topics of poses") && e.contains("/a") && e.contains("/b"),
+            "{e}"
+        );
+        assert!(app.overlay().shown.is_none());
+        let bag = app.overlay().bag_topics().unwrap();
+        let names: Vec<&str> = bag.topics.iter().map(|t| t.name.as_str()).collect();
+        assert_eq!((names, bag.chosen.as_deref()), (vec!["/a", "/b"], None));
+        assert_eq!(app.bag_topics(), None, "the input is not the overlay's bag");
+
+        let choose = Action::SetOverlayTopic(Some("/b".to_owned()));
+        assert_eq!(Edit::of(&choose), None, "not an undoable step");
+        app.apply(choose);
+        assert!(app.wait_idle(Duration::from_secs(60)));
+        assert!(app.overlay().error.is_none(), "{:?}", app.overlay().error);
+        let shown = app.overlay().shown.as_ref().unwrap();
+        assert_eq!(shown.trajectory.poses.len(), 6);
+        assert!(shown.trajectory.poses[4].approx_eq(&test_bags::pose(1, 4), 1e-12));
+        assert_eq!(
+            app.overlay().bag_topics().unwrap().chosen.as_deref(),
+            Some("/b")
+        );
+        // the other topic replaces it
+        app.apply(Action::SetOverlayTopic(Some("/a".to_owned())));
+        assert!(app.wait_idle(Duration::from_secs(60)));
+        let shown = app.overlay().shown.as_ref().unwrap();
+        assert!(shown.trajectory.poses[4].approx_eq(&test_bags::pose(0, 4), 1e-12));
+        app.apply(Action::CloseOverlay);
+        assert_eq!(
+            app.overlay().bag_topics(),
+            None,
+            "closed: nothing to choose"
+        );
+
+        // --overlay-topic reads it from the start
+        let file = path.display().to_string();
+        let args = crate::Args::try_parse_from([
+            "motion-viewer",
+            "--overlay",
+            &file,
+            "--overlay-topic",
+            "/b",
+        ])
+        .unwrap();
+        let mut app = ViewerApp::with_wake(Default::default(), &args, Arc::new(|| {}));
+        assert!(app.wait_idle(Duration::from_secs(60)));
+        assert!(app.overlay().error.is_none(), "{:?}", app.overlay().error);
+        let shown = app.overlay().shown.as_ref().unwrap();
+        assert!(shown.trajectory.poses[2].approx_eq(&test_bags::pose(1, 2), 1e-12));
     }
 }

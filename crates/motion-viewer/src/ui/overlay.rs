@@ -8,7 +8,7 @@ use std::sync::Arc;
 use egui::{RichText, Ui};
 
 use super::plot::colour32;
-use super::widgets::{ERROR, path_field};
+use super::widgets::{ERROR, path_field, topic_chooser};
 use crate::app::overlay::{
     Comparison, OVERLAY_COLOUR, OverlayAlign, OverlayMetric, OverlayProblem, TimeOffsetChoice,
     error_colour,
@@ -40,6 +40,9 @@ pub fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
     );
     actions.push_some(field.typed.map(Action::SetOverlayPathText));
     actions.push_some(field.load.map(Action::OpenOverlay));
+    if let Some(bag) = state.bag_topics() {
+        actions.push_some(topic_chooser(ui, "overlay topic", bag).map(Action::SetOverlayTopic));
+    }
     ui.horizontal(|ui| {
         if ui.button("Open overlay…").clicked() {
             actions.push(Action::OpenDialog(Purpose::Overlay));
