@@ -30,7 +30,13 @@ pub struct Series<'a> {
 pub fn show(ui: &mut egui::Ui, lines: &[Series<'_>], rotation: bool, seconds: bool) {
     Plot::new("residuals")
         .height(130.0)
-        .legend(Legend::default())
+        // small and in the order drawn (the fits, then the overlay's errors): the
+        // default's size and name order hid half the panel-wide plot
+        .legend(
+            Legend::default()
+                .text_style(egui::TextStyle::Small)
+                .follow_insertion_order(true),
+        )
         .x_axis_label(if seconds { "seconds" } else { "pose" })
         .y_axis_label(if rotation { "degrees" } else { "distance" })
         .allow_scroll(false)

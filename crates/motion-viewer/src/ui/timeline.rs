@@ -132,7 +132,12 @@ pub fn plot(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
         .map_or(app.playback().u, |t| t.seconds_at(app.playback().u));
     let response = Plot::new("derivatives")
         .height(130.0)
-        .legend(Legend::default())
+        // as the residual plot's: small, in the order drawn
+        .legend(
+            Legend::default()
+                .text_style(egui::TextStyle::Small)
+                .follow_insertion_order(true),
+        )
         .x_axis_label(if d.in_seconds { "seconds" } else { "u" })
         .y_axis_label(unit)
         .allow_scroll(false)
