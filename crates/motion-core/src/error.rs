@@ -764,6 +764,103 @@ pub enum BagProblem {
         /// What is wrong.
         problem: String,
     },
+    /// A `--tf PARENT:CHILD` chain that cannot be read.
+    #[error(transparent)]
+    Tf(#[from] TfProblem),
+}
+
+/// What is wrong with a `--tf PARENT:CHILD` chain of a bag's `/tf` and `/tf_static`
+/// (docs/math.md §15).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum TfProblem {
+    /// The chain is not written `PARENT:CHILD`.
+    #[error("--tf `{given}`: {why}: give PARENT:CHILD, two frame names, e.g. world:base_link")]
+    Syntax {
+        /// What was given.
+        given: String,
+        /// What is wrong with it.
+        why: &'static str,
+    },
+    /// Both a topic and a chain were chosen.
+    #[error("--topic {topic} and --tf {chain} both choose the poses: give one of them")]
+    TopicAndChain {
+        /// The topic.
+        topic: String,
+        /// The chain, `PARENT:CHILD`.
+        chain: String,
+    },
+    /// A chain was asked of a file that is not a bag.
+    #[error("--tf {chain} chains the transforms of a bag, but this is not an MCAP file")]
+    ChainOfText {
+        /// The chain, `PARENT:CHILD`.
+        chain: String,
+    },
+    /// The bag has no `/tf` or `/tf_static`.
+    #[error(
+        "the bag has no /tf or /tf_static topic to chain --tf {chain} from; its topics: {topics}"
+    )]
+    NoTfTopics {
+        /// The chain, `PARENT:CHILD`.
+        chain: String,
+        /// Every topic with its type, or `(none)`.
+        topics: String,
+    },
+    /// `/tf` or `/tf_static` is of another type than `tf2_msgs/msg/TFMessage`.
+    #[error("topic `{topic}` is of type {found}, expected tf2_msgs/msg/TFMessage")]
+    NotTfMessage {
+        /// The topic.
+        topic: String,
+        /// Its type.
+        found: String,
+    },
+    /// A frame of the chain is in no transform.
+    #[error("frame `{frame}` is in no transform of /tf or /tf_static; its frames: {frames}")]
+    UnknownFrame {
+        /// The frame asked for.
+        frame: String,
+        /// Every frame the transforms name, or `(none)`.
+        frames: String,
+    },
+    /// The two frames are in different trees.
+    #[error(
+        "no chain of transforms joins `{parent}` and `{child}`: the root of `{parent}`'s tree is \
+         `{parent_root}`, that of `{child}`'s is `{child_root}`"
+    )]
+    NoChain {
+        /// The chain's first frame.
+        parent: String,
+        /// Its last frame.
+        child: String,
+        /// The root (a frame without a parent) above `parent`.
+        parent_root: String,
+        /// The root above `child`.
+        child_root: String,
+    },
+    /// Following parents from a frame comes back to it.
+    #[error("the transforms form a loop through frame `{frame}`: a tf tree has none")]
+    Loop {
+        /// A frame on the loop.
+        frame: String,
+    },
+    /// No stamp of the dynamic link nearest the child lies within another dynamic
+    /// link's stamps: every pose would be dropped.
+    #[error(
+        "--tf {chain}: no stamp of {driver} ({stamps}) lies within the stamps of {link} ({range}): \
+         every pose of the chain would be dropped"
+    )]
+    NoCommonStamps {
+        /// The chain, `PARENT:CHILD`.
+        chain: String,
+        /// The link whose stamps are the poses', `parent -> child`.
+        driver: String,
+        /// Its stamps' range in nanoseconds.
+        stamps: String,
+        /// The link none of them falls within.
+        link: String,
+        /// Its stamps' range in nanoseconds.
+        range: String,
+    },
 }
 
 /// What is wrong with a line of an input file.

@@ -48,7 +48,7 @@ pub use nalgebra;
 
 pub use error::{
     BagProblem, InsertProblem, KnotProblem, MotionError, MotionFileProblem, ParseProblem,
-    PoseProblem, Result, WeightProblem,
+    PoseProblem, Result, TfProblem, WeightProblem,
 };
 pub use format::InputFormat;
 pub use limits::{MAX_RESOLUTION, MIN_QUATERNION_NORM, ROTATION_TOLERANCE};

@@ -89,6 +89,7 @@ pub(super) fn parse(bytes: &[u8]) -> Result<Trajectory, MotionError> {
         format: InputFormat::Json,
         lines,
         renormalised,
+        notes: Vec::new(),
     })
 }
 

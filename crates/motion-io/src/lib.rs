@@ -59,7 +59,10 @@ mod up;
 mod usd;
 mod write;
 
-pub use bag::{McapOptions, Topic, mcap_topics, path_topics, read_mcap, read_path, write_mcap};
+pub use bag::{
+    McapOptions, TfChain, TfLink, Topic, mcap_tf_links, mcap_topics, path_tf_links, path_topics,
+    read_mcap, read_mcap_with, read_path, write_mcap,
+};
 pub use gltf::{
     AXIS_COLOURS, AnimatedBody, AnimationKeys, Camera, CameraConvention, DEFAULT_DURATION,
     DEFAULT_FOV, GltfContainer, GltfScene, MAX_KEYS, Markers, write_gltf,
@@ -147,6 +150,9 @@ pub struct Trajectory {
     lines: Vec<u32>,
     /// The quaternions that were not unit.
     pub renormalised: Option<Renormalised>,
+    /// What the reader noted that the user should know, one sentence each (stamps a
+    /// `--tf` chain dropped); the command line prints them as warnings.
+    pub notes: Vec<String>,
 }
 
 impl Trajectory {
@@ -158,6 +164,7 @@ impl Trajectory {
             timestamps,
             format: InputFormat::Json,
             renormalised: None,
+            notes: Vec::new(),
         }
     }
 

@@ -86,6 +86,9 @@ pub struct ReadOptions {
     pub format: Option<InputFormat>,
     /// A bag's topic to read, its only topic of poses when `None`.
     pub topic: Option<String>,
+    /// A bag's chain of `/tf` and `/tf_static` to read instead of a topic
+    /// (docs/math.md §15).
+    pub tf: Option<crate::TfChain>,
 }
 
 impl ReadOptions {
@@ -104,6 +107,29 @@ impl ReadOptions {
     pub fn topic(mut self, topic: Option<String>) -> Self {
         self.topic = topic;
         self
+    }
+
+    /// With a bag's chain of transforms chosen instead of a topic.
+    pub fn tf(mut self, tf: Option<crate::TfChain>) -> Self {
+        self.tf = tf;
+        self
+    }
+
+    /// The chain of transforms to read, `None` for a topic.
+    ///
+    /// # Errors
+    /// [`TfProblem::TopicAndChain`](motion_core::TfProblem::TopicAndChain) when a topic
+    /// is chosen too.
+    pub(crate) fn chain(&self) -> Result<Option<&crate::TfChain>, MotionError> {
+        match (&self.topic, &self.tf) {
+            (Some(topic), Some(chain)) => Err(MotionError::Bag(motion_core::BagProblem::Tf(
+                motion_core::TfProblem::TopicAndChain {
+                    topic: topic.clone(),
+                    chain: chain.to_string(),
+                },
+            ))),
+            (_, tf) => Ok(tf.as_ref()),
+        }
     }
 }
 
@@ -127,7 +153,14 @@ pub fn read_poses_with<R: Read>(
     if wants_mcap(format, &buf) {
         // binary, read whole: its summary is at the end
         reader.read_to_end(&mut buf)?;
-        return crate::bag::read_mcap(&buf, options.topic.as_deref());
+        return crate::bag::read_mcap_with(&buf, options);
+    }
+    if let Some(chain) = &options.tf {
+        return Err(MotionError::Bag(motion_core::BagProblem::Tf(
+            motion_core::TfProblem::ChainOfText {
+                chain: chain.to_string(),
+            },
+        )));
     }
     if let Some(topic) = &options.topic {
         return Err(MotionError::Bag(motion_core::BagProblem::TopicOfText {
@@ -684,6 +717,7 @@ impl Parser {
             format,
             lines: out.lines,
             renormalised: out.renormalised,
+            notes: Vec::new(),
         })
     }
 

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use motion_core::{BagProblem, MotionError};
 use yaml_rust2::YamlLoader;
 
-use super::{Channel, Topic, TopicPoses, channels, check, choose};
+use super::{Channel, TfLink, TfLinks, Topic, TopicPoses, channels, check, choose};
 use crate::{ReadOptions, Trajectory, read_poses_with};
 
 /// The bag files a ROS 2 bag directory's `metadata.yaml` lists, as paths.
@@ -112,6 +112,20 @@ pub fn read_path(path: &Path, options: &ReadOptions) -> Result<Trajectory, Motio
         .map(|f| open(f))
         .collect::<Result<_, _>>()?;
     let all = merged(&files);
+    if let Some(chain) = options.chain()? {
+        super::tf_channels(&all, chain)?;
+        let mut links = TfLinks::new();
+        let mut counts = std::collections::BTreeMap::new();
+        for (bytes, channels) in &files {
+            // each file's own schemas checked too
+            if channels.iter().any(|c| is_tf(&c.topic)) {
+                super::tf_channels(channels, chain)?;
+                super::read_tf(bytes, &mut links, &mut counts)?;
+            }
+        }
+        let chained = links.chain(chain).map_err(BagProblem::Tf)?;
+        return Ok(chained.into_trajectory(motion_core::InputFormat::Mcap));
+    }
     let (chosen, kind) = choose(&all, options.topic.as_deref())?;
     let mut poses = TopicPoses::new(&chosen.topic.name, kind);
     for (bytes, channels) in &files {
@@ -121,6 +135,38 @@ pub fn read_path(path: &Path, options: &ReadOptions) -> Result<Trajectory, Motio
         }
     }
     poses.into_trajectory()
+}
+
+fn is_tf(topic: &Topic) -> bool {
+    topic.name == super::TF_TOPIC || topic.name == super::TF_STATIC_TOPIC
+}
+
+/// The links of `/tf` and `/tf_static` of a bag at `path`: an MCAP file, or a ROS 2
+/// bag directory (over its files); `None` for a file of another format.
+///
+/// # Errors
+/// As [`read_path`], for a bag that cannot be read or a transform that does not
+/// decode.
+pub fn path_tf_links(path: &Path) -> Result<Option<Vec<TfLink>>, MotionError> {
+    if !path.is_dir() {
+        let bytes = std::fs::read(path)?;
+        if !super::is_mcap(&bytes) {
+            return Ok(None);
+        }
+        return Ok(Some(super::mcap_tf_links(&bytes)?));
+    }
+    let mut links = TfLinks::new();
+    let mut counts = std::collections::BTreeMap::new();
+    for f in bag_files(path)? {
+        let (bytes, channels) = open(&f)?;
+        let tf = channels
+            .iter()
+            .any(|c| is_tf(&c.topic) && super::msg::is_tf_message(&c.topic.message_type));
+        if tf {
+            super::read_tf(&bytes, &mut links, &mut counts)?;
+        }
+    }
+    Ok(Some(links.links()))
 }
 
 /// The topics of a bag at `path`: an MCAP file, or a ROS 2 bag directory (merged

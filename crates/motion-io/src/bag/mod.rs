@@ -6,13 +6,17 @@
 //! (the pose) or `nav_msgs/msg/Path` (every pose of the last message). The time of a
 //! pose is its `header.stamp`, exact integer nanoseconds, never the recording time.
 //! Each topic's `ros2msg` schema is checked against the message definition decoded,
-//! and a field that differs is named.
+//! and a field that differs is named. `--tf PARENT:CHILD` chains the transforms of
+//! `/tf` and `/tf_static` instead ([`TfChain`], [`TfLinks`]).
 
 mod dir;
 mod msg;
 mod schema;
 #[cfg(test)]
 mod tests;
+mod tf;
+#[cfg(test)]
+mod tf_tests;
 
 use std::collections::BTreeMap;
 use std::io::{Cursor, Write};
@@ -26,10 +30,11 @@ use mcap::records::Record;
 use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use motion_core::{BagProblem, InputFormat, MotionError, Pose};
 
-pub use dir::{path_topics, read_path};
-pub use msg::MessageType;
+pub use dir::{path_tf_links, path_topics, read_path};
+pub use msg::{MessageType, TF_MESSAGE};
+pub use tf::{Chained, TF_STATIC_TOPIC, TF_TOPIC, TfChain, TfLink, TfLinks};
 
-use crate::{Renormalised, Timestamps, Trajectory};
+use crate::{ReadOptions, Renormalised, Timestamps, Trajectory};
 
 /// The first bytes of every MCAP file.
 pub const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
@@ -274,6 +279,12 @@ fn choose<'a>(
 
 /// Checks the channel's encodings and schema against the type read.
 fn check(channel: &Channel, kind: MessageType) -> Result<(), MotionError> {
+    check_schema(channel, kind.name(), &schema::schema_text(kind))
+}
+
+/// Checks the channel's encodings, and its schema against `expected`, the `ros2msg`
+/// text of `type_name`.
+fn check_schema(channel: &Channel, type_name: &str, expected: &str) -> Result<(), MotionError> {
     let topic = &channel.topic.name;
     let encoding = |what, found: &str, expected| {
         Err(MotionError::Bag(BagProblem::Encoding {
@@ -291,16 +302,138 @@ fn check(channel: &Channel, kind: MessageType) -> Result<(), MotionError> {
     }
     let text = String::from_utf8_lossy(&channel.schema);
     // our own schemas define every type they use (tested)
-    schema::leaves(&schema::schema_text(kind), kind.name())
+    schema::leaves(expected, type_name)
         .and_then(|expected| schema::check(&text, &channel.topic.message_type, &expected))
         .map_err(|d| {
             MotionError::Bag(BagProblem::SchemaDiffers {
                 topic: topic.clone(),
-                message_type: kind.name().into(),
+                message_type: type_name.into(),
                 field: d.field,
                 difference: d.difference,
             })
         })
+}
+
+/// The `/tf` and `/tf_static` channels, checked to be `tf2_msgs/msg/TFMessage`.
+fn tf_channels<'a>(
+    channels: &'a [Channel],
+    chain: &TfChain,
+) -> Result<Vec<&'a Channel>, MotionError> {
+    let found: Vec<&Channel> = channels
+        .iter()
+        .filter(|c| c.topic.name == TF_TOPIC || c.topic.name == TF_STATIC_TOPIC)
+        .collect();
+    if found.is_empty() {
+        return Err(MotionError::Bag(BagProblem::Tf(
+            motion_core::TfProblem::NoTfTopics {
+                chain: chain.to_string(),
+                topics: list(&channels.iter().map(|c| &c.topic).collect::<Vec<_>>()),
+            },
+        )));
+    }
+    for c in &found {
+        if !msg::is_tf_message(&c.topic.message_type) {
+            return Err(MotionError::Bag(BagProblem::Tf(
+                motion_core::TfProblem::NotTfMessage {
+                    topic: c.topic.name.clone(),
+                    found: c.topic.message_type.clone(),
+                },
+            )));
+        }
+        check_schema(c, TF_MESSAGE, &schema::tf_message())?;
+    }
+    Ok(found)
+}
+
+/// Adds the transforms of `/tf` and `/tf_static` in `bytes`, an MCAP file, to
+/// `links`; `counts` holds the messages read so far per topic (over the files of a
+/// bag directory), so that errors give a message's index on its topic.
+fn read_tf(
+    bytes: &[u8],
+    links: &mut TfLinks,
+    counts: &mut BTreeMap<String, usize>,
+) -> Result<(), MotionError> {
+    for message in stream(bytes)? {
+        let message = message.map_err(|e| container(e, bytes.len()))?;
+        let topic = message.channel.topic.as_str();
+        let is_static = match topic {
+            TF_TOPIC => false,
+            TF_STATIC_TOPIC => true,
+            _ => continue,
+        };
+        let index = counts.entry(topic.to_string()).or_insert(0);
+        let problem = |problem: String| {
+            MotionError::Bag(BagProblem::Message {
+                topic: topic.into(),
+                index: *index,
+                log_time: message.log_time,
+                message_type: TF_MESSAGE.into(),
+                problem,
+            })
+        };
+        let decoded = msg::decode_tf(&message.data).map_err(problem)?;
+        for (j, t) in decoded.transforms.iter().enumerate() {
+            let stamp = t.header.stamp;
+            let ns = stamp.nanoseconds().ok_or_else(|| {
+                problem(format!(
+                    "transform {j}: its header.stamp has nanosec {}, which must be below 1000000000",
+                    stamp.nanosec
+                ))
+            })?;
+            let (p, q) = (t.transform.translation, t.transform.rotation);
+            links
+                .add(
+                    &t.header.frame_id,
+                    &t.child_frame_id,
+                    ns,
+                    [p.x, p.y, p.z],
+                    [q.x, q.y, q.z, q.w],
+                    is_static,
+                )
+                .map_err(|p| problem(format!("transform {j}: {p}")))?;
+        }
+        *index += 1;
+    }
+    Ok(())
+}
+
+/// The links of an MCAP file's `/tf` and `/tf_static` (none without them, or when
+/// they are not `tf2_msgs/msg/TFMessage`), by parent then child.
+///
+/// # Errors
+/// [`MotionError::Bag`] for a file that cannot be read or a transform that does not
+/// decode.
+pub fn mcap_tf_links(bytes: &[u8]) -> Result<Vec<TfLink>, MotionError> {
+    let channels = channels(bytes)?;
+    let tf = channels.iter().any(|c| {
+        (c.topic.name == TF_TOPIC || c.topic.name == TF_STATIC_TOPIC)
+            && msg::is_tf_message(&c.topic.message_type)
+    });
+    let mut links = TfLinks::new();
+    if tf {
+        read_tf(bytes, &mut links, &mut BTreeMap::new())?;
+    }
+    Ok(links.links())
+}
+
+/// Reads an MCAP file as `options` say: the poses of `options.topic` (as
+/// [`read_mcap`]), or of the chain `options.tf` through `/tf` and `/tf_static`
+/// (docs/math.md §15; stamps dropped are the trajectory's notes).
+///
+/// # Errors
+/// As [`read_mcap`]; [`BagProblem::Tf`] for a topic and a chain both given, a bag
+/// without `/tf` or `/tf_static`, an unknown frame, frames no chain joins, or stamps
+/// all dropped; [`BagProblem::Message`] for a transform that does not decode.
+pub fn read_mcap_with(bytes: &[u8], options: &ReadOptions) -> Result<Trajectory, MotionError> {
+    let Some(chain) = options.chain()? else {
+        return read_mcap(bytes, options.topic.as_deref());
+    };
+    let channels = channels(bytes)?;
+    tf_channels(&channels, chain)?;
+    let mut links = TfLinks::new();
+    read_tf(bytes, &mut links, &mut BTreeMap::new())?;
+    let chained = links.chain(chain).map_err(BagProblem::Tf)?;
+    Ok(chained.into_trajectory(InputFormat::Mcap))
 }
 
 /// Reads the poses of one topic of an MCAP file: `topic`, or without it the only
@@ -402,6 +535,7 @@ impl<'a> TopicPoses<'a> {
             format: InputFormat::Mcap,
             lines: Vec::new(),
             renormalised,
+            notes: Vec::new(),
         })
     }
 }

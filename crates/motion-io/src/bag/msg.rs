@@ -177,6 +177,25 @@ pub struct TransformStamped {
     pub transform: Transform,
 }
 
+/// The ROS 2 name of `tf2_msgs/msg/TFMessage`, the type of `/tf` and `/tf_static`.
+pub const TF_MESSAGE: &str = "tf2_msgs/msg/TFMessage";
+
+/// Whether a schema name, `pkg/msg/Name` or ROS 1's `pkg/Name`, is `tf2_msgs/msg/TFMessage`.
+pub fn is_tf_message(name: &str) -> bool {
+    name.replace("/msg/", "/") == "tf2_msgs/TFMessage"
+}
+
+/// `tf2_msgs/msg/TFMessage`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TfMessage {
+    pub transforms: Vec<TransformStamped>,
+}
+
+/// Decodes a `tf2_msgs/msg/TFMessage` (its CDR bytes, header included).
+pub fn decode_tf(data: &[u8]) -> Result<TfMessage, String> {
+    cdr(data)
+}
+
 /// `geometry_msgs/msg/Twist`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Twist {

@@ -89,6 +89,29 @@ pub fn pose_stamped() -> String {
     )
 }
 
+const TRANSFORM_STAMPED: &str =
+    "std_msgs/Header header\nstring child_frame_id\nTransform transform\n";
+
+/// `geometry_msgs/msg/Transform` and the types it uses, as they follow a message's text.
+fn transform() -> String {
+    format!(
+        "================================================================================\n\
+         MSG: geometry_msgs/Transform\nVector3 translation\nQuaternion rotation\n\n{VECTOR3}\n\
+         ================================================================================\n\
+         MSG: geometry_msgs/Quaternion\nfloat64 x 0\nfloat64 y 0\nfloat64 z 0\nfloat64 w 1\n"
+    )
+}
+
+/// The `ros2msg` schema of `tf2_msgs/msg/TFMessage`, as rosbag2 writes it for `/tf`.
+pub fn tf_message() -> String {
+    format!(
+        "geometry_msgs/TransformStamped[] transforms\n\n\
+         ================================================================================\n\
+         MSG: geometry_msgs/TransformStamped\n{TRANSFORM_STAMPED}\n{HEADER}\n{}",
+        transform()
+    )
+}
+
 /// The `ros2msg` schema of `type_name` (one of [`super::msg::MessageType`]'s).
 pub fn schema_text(kind: super::msg::MessageType) -> String {
     use super::msg::MessageType as T;
@@ -98,13 +121,7 @@ pub fn schema_text(kind: super::msg::MessageType) -> String {
             "# This expresses an estimated pose with a reference coordinate frame and timestamp\n\n\
              std_msgs/Header header\nPoseWithCovariance pose\n\n{HEADER}\n{POSE_WITH_COVARIANCE}\n{POSE}"
         ),
-        T::TransformStamped => format!(
-            "std_msgs/Header header\nstring child_frame_id\nTransform transform\n\n{HEADER}\n\
-             ================================================================================\n\
-             MSG: geometry_msgs/Transform\nVector3 translation\nQuaternion rotation\n\n{VECTOR3}\n\
-             ================================================================================\n\
-             MSG: geometry_msgs/Quaternion\nfloat64 x 0\nfloat64 y 0\nfloat64 z 0\nfloat64 w 1\n"
-        ),
+        T::TransformStamped => format!("{TRANSFORM_STAMPED}\n{HEADER}\n{}", transform()),
         T::Odometry => format!(
             "std_msgs/Header header\nstring child_frame_id\ngeometry_msgs/PoseWithCovariance pose\n\
              geometry_msgs/TwistWithCovariance twist\n\n{HEADER}\n{POSE_WITH_COVARIANCE}\n{POSE}\n\
@@ -320,6 +337,21 @@ mod tests {
         );
         let e = check(&text, "geometry_msgs/msg/PoseStamped", &expected).unwrap_err();
         assert_eq!(e.field, "header.stamp");
+    }
+
+    #[test]
+    fn tf_message_flattens_to_its_transforms() {
+        let tf = leaves(&tf_message(), super::super::msg::TF_MESSAGE).unwrap();
+        let paths: Vec<String> = tf.iter().map(|l| format!("{} {}", l.ty, l.path)).collect();
+        assert_eq!(paths.len(), 3 + 1 + 7);
+        assert_eq!(paths[3], "string transforms[].child_frame_id");
+        assert_eq!(paths[10], "float64 transforms[].transform.rotation.w");
+        let single = leaves(
+            &schema_text(super::super::msg::MessageType::TransformStamped),
+            "geometry_msgs/msg/TransformStamped",
+        )
+        .unwrap();
+        assert_eq!(single.len(), tf.len());
     }
 
     #[test]
