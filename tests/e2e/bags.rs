@@ -443,3 +443,400 @@ fn fit_frames_as_mcap_are_the_euroc_frames() {
     assert_eq!(run.code, Some(1));
     assert!(!s.join("v.mcap").exists());
 }
+
+/// `--tf PARENT:CHILD`: chains of `/tf` and `/tf_static` through the binary.
+mod tf {
+    use std::collections::BTreeMap;
+    use std::io::Cursor;
+
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+
+    use super::{EUROC, stamps};
+    use crate::Scratch;
+    use motion_tests::motion_cli;
+
+    /// `tf2_msgs/msg/TFMessage` as a schema written by hand, without comments.
+    const TF_SCHEMA: &str = "geometry_msgs/TransformStamped[] transforms
+================================================================================
+MSG: geometry_msgs/TransformStamped
+std_msgs/Header header
+string child_frame_id
+Transform transform
+================================================================================
+MSG: std_msgs/Header
+builtin_interfaces/Time stamp
+string frame_id
+================================================================================
+MSG: builtin_interfaces/Time
+int32 sec
+uint32 nanosec
+================================================================================
+MSG: geometry_msgs/Transform
+Vector3 translation
+Quaternion rotation
+================================================================================
+MSG: geometry_msgs/Vector3
+float64 x
+float64 y
+float64 z
+================================================================================
+MSG: geometry_msgs/Quaternion
+float64 x
+float64 y
+float64 z
+float64 w
+";
+
+    /// Little-endian CDR, aligned from the end of the 4-byte encapsulation header.
+    struct Cdr(Vec<u8>);
+
+    impl Cdr {
+        fn new() -> Self {
+            Self(vec![0, 1, 0, 0])
+        }
+        fn align(&mut self, n: usize) {
+            while !(self.0.len() - 4).is_multiple_of(n) {
+                self.0.push(0);
+            }
+        }
+        fn u32(&mut self, v: u32) {
+            self.align(4);
+            self.0.extend_from_slice(&v.to_le_bytes());
+        }
+        fn f64(&mut self, v: f64) {
+            self.align(8);
+            self.0.extend_from_slice(&v.to_le_bytes());
+        }
+        fn string(&mut self, s: &str) {
+            self.u32(s.len() as u32 + 1);
+            self.0.extend_from_slice(s.as_bytes());
+            self.0.push(0);
+        }
+    }
+
+    /// One link's transform at a stamp.
+    struct Tf<'a> {
+        parent: &'a str,
+        child: &'a str,
+        ns: i64,
+        iso: Isometry3<f64>,
+    }
+
+    fn message(transforms: &[Tf]) -> Vec<u8> {
+        let mut c = Cdr::new();
+        c.u32(transforms.len() as u32);
+        for t in transforms {
+            c.u32(t.ns.div_euclid(1_000_000_000) as u32);
+            c.u32(t.ns.rem_euclid(1_000_000_000) as u32);
+            c.string(t.parent);
+            c.string(t.child);
+            let (p, q) = (t.iso.translation.vector, t.iso.rotation.coords);
+            for v in [p.x, p.y, p.z, q.x, q.y, q.z, q.w] {
+                c.f64(v);
+            }
+        }
+        c.0
+    }
+
+    /// A bag of `/tf` and `/tf_static` messages (each a list of transforms).
+    fn bag(topics: &[(&str, Vec<Vec<u8>>)]) -> Vec<u8> {
+        let mut w = mcap::Writer::new(Cursor::new(Vec::new())).unwrap();
+        let schema = w
+            .add_schema("tf2_msgs/msg/TFMessage", "ros2msg", TF_SCHEMA.as_bytes())
+            .unwrap();
+        for (name, messages) in topics {
+            let channel = w
+                .add_channel(schema, name, "cdr", &BTreeMap::new())
+                .unwrap();
+            for (k, data) in messages.iter().enumerate() {
+                let header = mcap::records::MessageHeader {
+                    channel_id: channel,
+                    sequence: k as u32,
+                    log_time: 7 + k as u64,
+                    publish_time: 0,
+                };
+                w.write_to_known_channel(&header, data).unwrap();
+            }
+        }
+        w.finish().unwrap();
+        w.into_inner().into_inner()
+    }
+
+    fn fixed() -> Isometry3<f64> {
+        Isometry3::from_parts(
+            Translation3::new(10.0, -3.0, 0.5),
+            UnitQuaternion::from_scaled_axis(Vector3::new(0.1, -0.2, 0.9)),
+        )
+    }
+
+    /// `odom -> base` at the EuRoC stamps: turning about z and y, moving.
+    fn moving(k: usize) -> Isometry3<f64> {
+        let a = 0.3 * k as f64;
+        Isometry3::from_parts(
+            Translation3::new(a, 2.0 * a, -a),
+            UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.2 * a, a)),
+        )
+    }
+
+    /// `world -> odom` static; `odom -> base` at the EuRoC stamps, the first two in one
+    /// message; `map -> other`, a frame of another tree.
+    fn robot() -> Vec<u8> {
+        let ns = stamps();
+        let tf = |k: usize| Tf {
+            parent: "odom",
+            child: "base",
+            ns: ns[k],
+            iso: moving(k),
+        };
+        let dynamic = vec![
+            message(&[tf(0), tf(1)]),
+            message(&[tf(2)]),
+            message(&[
+                tf(3),
+                Tf {
+                    parent: "map",
+                    child: "other",
+                    ns: ns[3],
+                    iso: Isometry3::identity(),
+                },
+            ]),
+        ];
+        let fixed = vec![message(&[Tf {
+            parent: "world",
+            child: "odom",
+            ns: 0,
+            iso: fixed(),
+        }])];
+        bag(&[("/tf", dynamic), ("/tf_static", fixed)])
+    }
+
+    fn tum_rows(text: &str) -> Vec<(String, Vec<f64>)> {
+        text.lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(|l| {
+                let mut fields = l.split(' ');
+                let t = fields.next().unwrap().to_string();
+                (t, fields.map(|v| v.parse().unwrap()).collect())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn convert_writes_the_composed_poses_at_the_exact_stamps() {
+        let s = Scratch::new();
+        s.file("bag.mcap", robot());
+        let run = motion_cli(
+            s.path(),
+            &["convert", "--tf", "world:base", "-o", "x.tum", "bag.mcap"],
+            b"",
+        );
+        assert_eq!(run.code, Some(0), "{}", run.stderr);
+        let rows = tum_rows(&s.read("x.tum"));
+        let times: Vec<&str> = rows.iter().map(|r| r.0.as_str()).collect();
+        // the EuRoC nanoseconds as decimal seconds
+        let euroc: Vec<String> = EUROC
+            .lines()
+            .skip(1)
+            .map(|l| {
+                let ns = l.split(',').next().unwrap();
+                format!("{}.{}", &ns[..10], &ns[10..])
+            })
+            .collect();
+        assert_eq!(times, euroc);
+        for (k, (_, v)) in rows.iter().enumerate() {
+            let want = fixed() * moving(k);
+            let t = want.translation.vector;
+            let q = want.rotation.coords;
+            let sign = if q.dot(&nalgebra::Vector4::new(v[3], v[4], v[5], v[6])) < 0.0 {
+                -1.0
+            } else {
+                1.0
+            };
+            let expected = [
+                t.x,
+                t.y,
+                t.z,
+                sign * q.x,
+                sign * q.y,
+                sign * q.z,
+                sign * q.w,
+            ];
+            for (a, b) in v.iter().zip(expected) {
+                assert!((a - b).abs() < 1e-12, "pose {k}: {v:?} vs {expected:?}");
+            }
+        }
+        // the other way round, and chained through the common parent `odom`
+        let run = motion_cli(
+            s.path(),
+            &["convert", "--tf", "base:world", "bag.mcap"],
+            b"",
+        );
+        assert_eq!(run.code, Some(0), "{}", run.stderr);
+        let back = tum_rows(&run.stdout);
+        let inv = (fixed() * moving(2)).inverse().translation.vector;
+        assert!((back[2].1[0] - inv.x).abs() < 1e-12, "{:?}", back[2]);
+    }
+
+    #[test]
+    fn info_lists_the_links_and_describes_a_chain() {
+        let s = Scratch::new();
+        s.file("bag.mcap", robot());
+        let run = motion_cli(s.path(), &["info", "bag.mcap"], b"");
+        assert_eq!(run.code, Some(0), "{}", run.stderr);
+        let lines: Vec<&str> = run.stdout.lines().collect();
+        assert_eq!(
+            lines[5..],
+            [
+                "tf links      3 (/tf and /tf_static)",
+                "  map -> other   dynamic         1 transform",
+                "  odom -> base   dynamic         4 transforms",
+                "  world -> odom  static          1 transform",
+                "no topic carries poses: describe a chain of the tf links with --tf PARENT:CHILD",
+            ],
+            "{}",
+            run.stdout
+        );
+        let run = motion_cli(s.path(), &["info", "--tf", "world:base", "bag.mcap"], b"");
+        assert_eq!(run.code, Some(0), "{}", run.stderr);
+        assert!(
+            run.stdout
+                .contains("\ntf chain      world -> base\nposes         4\n"),
+            "{}",
+            run.stdout
+        );
+    }
+
+    #[test]
+    fn eval_reads_each_side_of_one_bag_by_its_own_options() {
+        let s = Scratch::new();
+        s.file("bag.mcap", robot());
+        // the chain against itself, and against its static link alone
+        let run = motion_cli(
+            s.path(),
+            &[
+                "eval",
+                "--association",
+                "nearest",
+                "--gt-tf",
+                "world:base",
+                "--tf",
+                "world:base",
+                "--format",
+                "json",
+                "bag.mcap",
+                "bag.mcap",
+            ],
+            b"",
+        );
+        assert_eq!(run.code, Some(0), "{}", run.stderr);
+        let v: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
+        assert_eq!(v["stats"]["count"], 4, "{v}");
+        assert!(v["stats"]["max"].as_f64().unwrap() < 1e-12, "{v}");
+        let run = motion_cli(
+            s.path(),
+            &[
+                "eval",
+                "--gt-tf",
+                "world:base",
+                "--tf",
+                "odom:base",
+                "bag.mcap",
+                "bag.mcap",
+            ],
+            b"",
+        );
+        assert_eq!(run.code, Some(0), "{}", run.stderr);
+        let run = motion_cli(
+            s.path(),
+            &[
+                "eval",
+                "--gt-topic",
+                "/gt",
+                "--gt-tf",
+                "world:base",
+                "bag.mcap",
+                "bag.mcap",
+            ],
+            b"",
+        );
+        assert_eq!(run.code, Some(2), "{}", run.stderr);
+        assert!(run.stderr.contains("cannot be used with"), "{}", run.stderr);
+    }
+
+    #[test]
+    fn bad_chains_exit_1_and_write_nothing() {
+        let s = Scratch::new();
+        s.file("bag.mcap", robot());
+        let cases: [(&str, &str); 3] = [
+            (
+                "world:nowhere",
+                "error: bag.mcap: frame `nowhere` is in no transform of /tf or /tf_static; its \
+                 frames: base, map, odom, other, world",
+            ),
+            (
+                "world:other",
+                "error: bag.mcap: no chain of transforms joins `world` and `other`: the root of \
+                 `world`'s tree is `world`, that of `other`'s is `map`",
+            ),
+            (
+                "base:map",
+                "error: bag.mcap: no chain of transforms joins `base` and `map`: the root of \
+                 `base`'s tree is `world`, that of `map`'s is `map`",
+            ),
+        ];
+        for (chain, error) in cases {
+            let run = motion_cli(
+                s.path(),
+                &["convert", "--tf", chain, "-o", "x.tum", "bag.mcap"],
+                b"",
+            );
+            assert_eq!(run.code, Some(1), "{chain}: {}", run.stderr);
+            assert_eq!(run.error_lines(), [error]);
+            assert!(!s.join("x.tum").exists(), "nothing is written");
+        }
+        // a text file, a bag without /tf, a chain badly written, both options
+        let run = motion_cli(
+            s.path(),
+            &["fit", "--tf", "a:b", "-o", "x.tum", "poses.txt"],
+            b"",
+        );
+        assert_eq!(run.code, Some(1));
+        assert_eq!(
+            run.error_lines(),
+            [
+                "error: poses.txt: --tf a:b chains the transforms of a bag, but this is not an MCAP file"
+            ]
+        );
+        s.file(
+            "poses.mcap",
+            super::single("/p", &super::poses(2), &stamps()[..2]),
+        );
+        let run = motion_cli(
+            s.path(),
+            &["convert", "--tf", "a:b", "-o", "x.tum", "poses.mcap"],
+            b"",
+        );
+        assert_eq!(run.code, Some(1));
+        assert_eq!(
+            run.error_lines(),
+            [
+                "error: poses.mcap: the bag has no /tf or /tf_static topic to chain --tf a:b from; \
+              its topics: /p (geometry_msgs/msg/PoseStamped)"
+            ]
+        );
+        let run = motion_cli(s.path(), &["convert", "--tf", "a:b:c", "bag.mcap"], b"");
+        assert_eq!(run.code, Some(2));
+        assert!(
+            run.stderr.contains("--tf `a:b:c`: it names 3 frames"),
+            "{}",
+            run.stderr
+        );
+        let run = motion_cli(
+            s.path(),
+            &["convert", "--tf", "a:b", "--topic", "/p", "bag.mcap"],
+            b"",
+        );
+        assert_eq!(run.code, Some(2));
+        assert!(!s.join("x.tum").exists(), "nothing is written");
+    }
+}

@@ -11,7 +11,7 @@ use motion_core::arc::Spacing;
 use motion_core::gaps::MaxGap;
 use motion_core::imu::ImuNoise;
 use motion_core::{DEFAULT_RESOLUTION, InputFormat};
-use motion_io::{Axes, CameraConvention, DEFAULT_DURATION, DEFAULT_FOV, OutputFormat};
+use motion_io::{Axes, CameraConvention, DEFAULT_DURATION, DEFAULT_FOV, OutputFormat, TfChain};
 
 const EXAMPLES: &str = "\
 Examples:
@@ -77,19 +77,26 @@ Examples:
   motion-cli eval --association nearest --metric rpe --delta 1 --delta-unit m gt.txt est.tum
 
   # the clock offset estimated, two estimates scored in one table, per-pose errors to a file
-  motion-cli eval --align se3 --time-offset auto --errors errors.csv gt.txt orb.tum vins.tum";
+  motion-cli eval --align se3 --time-offset auto --errors errors.csv gt.txt orb.tum vins.tum
+
+  # ground truth and estimate from one bag: a topic of poses against a chain of /tf
+  motion-cli eval --gt-topic /vicon/pose --tf odom:base_link --align se3 run.mcap run.mcap";
 
 const INFO_EXAMPLES: &str = "\
 Examples:
   motion-cli info assets/poses.txt
   motion-cli info --input-format kitti 00.txt
   motion-cli info run.mcap                      every topic: type, messages, which carry poses
-  motion-cli info --topic /vrpn/pose run.mcap   that topic's trajectory";
+  motion-cli info --topic /vrpn/pose run.mcap   that topic's trajectory
+  motion-cli info --tf map:base_link run.mcap   the chain of /tf from map to base_link";
 
 const CONVERT_EXAMPLES: &str = "\
 Examples:
   # a bag's poses as TUM for evo, stamps exact to the nanosecond
   motion-cli convert --topic /vrpn/pose -o groundtruth.tum run.mcap
+
+  # the robot's poses in the map frame, chained through /tf and /tf_static
+  motion-cli convert --tf map:base_link -o base.tum run.mcap
 
   # a EuRoC ground truth as an MCAP bag of PoseStamped on /motion
   motion-cli convert -o groundtruth.mcap data.csv";
@@ -159,6 +166,10 @@ pub struct InputArgs {
     /// TransformStamped, Odometry or Path) [default: the bag's only topic of poses].
     #[arg(long, value_name = "NAME")]
     pub topic: Option<String>,
+    /// Bags: the poses of frame CHILD in frame PARENT, the transforms of /tf and
+    /// /tf_static chained, at the stamps of the moving link nearest CHILD.
+    #[arg(long, value_name = "PARENT:CHILD", conflicts_with = "topic")]
+    pub tf: Option<TfChain>,
 }
 
 /// What to write, and where.
@@ -367,6 +378,18 @@ pub struct EvalArgs {
     pub estimates: Vec<PathBuf>,
     #[command(flatten)]
     pub input: InputFormatArgs,
+    /// Bags: the estimates' topic of poses [default: each bag's only topic of poses].
+    #[arg(long, value_name = "NAME")]
+    pub topic: Option<String>,
+    /// Bags: the estimates as the chain of /tf and /tf_static from PARENT to CHILD.
+    #[arg(long, value_name = "PARENT:CHILD", conflicts_with = "topic")]
+    pub tf: Option<TfChain>,
+    /// Bags: the ground truth's topic of poses [default: its only topic of poses].
+    #[arg(long, value_name = "NAME")]
+    pub gt_topic: Option<String>,
+    /// Bags: the ground truth as the chain of /tf and /tf_static from PARENT to CHILD.
+    #[arg(long, value_name = "PARENT:CHILD", conflicts_with = "gt_topic")]
+    pub gt_tf: Option<TfChain>,
     /// The ground truth's fit for spline association and --time-offset auto.
     #[command(flatten)]
     pub curve: CurveArgs,

@@ -42,7 +42,8 @@ impl Input {
     pub fn read(args: &InputArgs) -> anyhow::Result<Self> {
         let options = ReadOptions::new()
             .format(args.format.input_format)
-            .topic(args.topic.clone());
+            .topic(args.topic.clone())
+            .tf(args.tf.clone());
         let (name, path, trajectory) = if args.file.join("metadata.yaml").is_file() {
             // a ROS 2 bag directory
             let name = args.file.display().to_string();
@@ -69,6 +70,9 @@ impl Input {
                 if r.count == 1 { " was" } else { "s were" },
                 r.worst_norm
             ));
+        }
+        for n in &trajectory.notes {
+            note(&format!("{name}: {n}"));
         }
         Ok(Self {
             name,

@@ -23,20 +23,7 @@ use crate::input::{Input, note};
 use crate::output::{check_destination, write_to};
 
 pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
-    let read = |file: &std::path::Path| {
-        Input::read(&InputArgs {
-            file: file.to_path_buf(),
-            format: args.input,
-            // a bag's only topic of poses; choosing one per side is for later
-            topic: None,
-        })
-    };
-    let ground_truth = read(&args.ground_truth)?;
-    let estimates = args
-        .estimates
-        .iter()
-        .map(|f| read(f))
-        .collect::<anyhow::Result<Vec<_>>>()?;
+    let (ground_truth, estimates) = read_inputs(args)?;
     let options = score_options(args)?;
     let kinds: Vec<AssociationKind> = estimates
         .iter()
@@ -119,6 +106,27 @@ fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
         (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
         _ => false,
     }
+}
+
+/// The ground truth and the estimates, each bag's poses chosen by its side's
+/// options: `--gt-topic`/`--gt-tf` for the ground truth, `--topic`/`--tf` for every
+/// estimate.
+fn read_inputs(args: &EvalArgs) -> anyhow::Result<(Input, Vec<Input>)> {
+    let read = |file: &std::path::Path, topic: &Option<String>, tf: &Option<motion_io::TfChain>| {
+        Input::read(&InputArgs {
+            file: file.to_path_buf(),
+            format: args.input,
+            topic: topic.clone(),
+            tf: tf.clone(),
+        })
+    };
+    let ground_truth = read(&args.ground_truth, &args.gt_topic, &args.gt_tf)?;
+    let estimates = args
+        .estimates
+        .iter()
+        .map(|f| read(f, &args.topic, &args.tf))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    Ok((ground_truth, estimates))
 }
 
 /// The ground truth's fit, the span of its time parameters, and its gaps.

@@ -7,7 +7,7 @@ use std::io::{Read, Write};
 use anyhow::{Context, anyhow};
 use motion_core::InputFormat;
 use motion_io::bag::is_mcap;
-use motion_io::{Topic, mcap_topics, path_topics};
+use motion_io::{TfLink, Topic, mcap_tf_links, mcap_topics, path_tf_links, path_topics};
 
 use motion_core::design::{chord_lengths, max_degree};
 use motion_core::gaps::{Gaps, MaxGap, seconds_text};
@@ -20,15 +20,17 @@ use crate::input::{Input, locate};
 /// Steps listed one by one up to this many poses.
 const LIST_STEPS: usize = 20;
 
-/// The topics of a bag (an MCAP file or a ROS 2 bag directory), `None` for any other
-/// input (standard input included).
-fn bag_topics(args: &InfoArgs) -> anyhow::Result<Option<Vec<Topic>>> {
+/// The topics of a bag (an MCAP file or a ROS 2 bag directory) and the links of its
+/// `/tf` and `/tf_static`, `None` for any other input (standard input included).
+fn bag_topics(args: &InfoArgs) -> anyhow::Result<Option<(Vec<Topic>, Vec<TfLink>)>> {
     let file = &args.input.file;
     let forced = args.input.format.input_format;
     let name = file.display().to_string();
     let located = |e| anyhow!(locate(&e, &name, None));
     if file.join("metadata.yaml").is_file() {
-        return path_topics(file).map_err(located);
+        let topics = path_topics(file).map_err(located)?;
+        let links = path_tf_links(file).map_err(located)?;
+        return Ok(topics.zip(links));
     }
     if file.as_os_str() == "-" || forced.is_some_and(|f| f != InputFormat::Mcap) || !file.is_file()
     {
@@ -44,7 +46,32 @@ fn bag_topics(args: &InfoArgs) -> anyhow::Result<Option<Vec<Topic>>> {
         return Ok(None);
     }
     let bytes = std::fs::read(file).with_context(|| format!("cannot read {name}"))?;
-    mcap_topics(&bytes).map(Some).map_err(located)
+    let topics = mcap_topics(&bytes).map_err(located)?;
+    let links = mcap_tf_links(&bytes).map_err(located)?;
+    Ok(Some((topics, links)))
+}
+
+/// The block of a bag's `/tf` links, nothing without them.
+fn write_links(s: &mut String, links: &[TfLink]) -> std::fmt::Result {
+    if links.is_empty() {
+        return Ok(());
+    }
+    writeln!(s, "tf links      {} (/tf and /tf_static)", links.len())?;
+    let names: Vec<String> = links
+        .iter()
+        .map(|l| format!("{} -> {}", l.parent, l.child))
+        .collect();
+    let width = names.iter().map(|n| n.len()).max().unwrap_or(0);
+    for (l, name) in links.iter().zip(&names) {
+        writeln!(
+            s,
+            "  {name:<width$}  {:<7}  {:>8} transform{}",
+            if l.is_static { "static" } else { "dynamic" },
+            l.transforms,
+            if l.transforms == 1 { "" } else { "s" }
+        )?;
+    }
+    Ok(())
 }
 
 /// The table of a bag's topics.
@@ -75,23 +102,30 @@ fn write_topics(s: &mut String, name: &str, topics: &[Topic]) -> std::fmt::Resul
 pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
     let mut s = String::new();
     let mut topic = args.input.topic.clone();
-    if let Some(topics) = bag_topics(args)? {
+    if let Some((topics, links)) = bag_topics(args)? {
         let name = args.input.file.display().to_string();
         write_topics(&mut s, &name, &topics)?;
+        write_links(&mut s, &links)?;
         let candidates = topics.iter().filter(|t| t.poses.is_some()).count();
-        if args.input.topic.is_none() && candidates != 1 {
+        let chosen = args.input.topic.is_some() || args.input.tf.is_some();
+        if !chosen && candidates != 1 {
             writeln!(
                 s,
-                "{}",
+                "{}{}",
                 if candidates == 0 {
                     "no topic carries poses"
                 } else {
                     "choose a topic of poses with --topic to describe its trajectory"
+                },
+                match (links.is_empty(), candidates) {
+                    (true, _) => "",
+                    (false, 0) => ": describe a chain of the tf links with --tf PARENT:CHILD",
+                    (false, _) => ", or a chain of the tf links with --tf PARENT:CHILD",
                 }
             )?;
             return print(&s);
         }
-        if topic.is_none() {
+        if topic.is_none() && args.input.tf.is_none() {
             topic = topics
                 .iter()
                 .find(|t| t.poses.is_some())
@@ -111,6 +145,9 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
     writeln!(s, "format        {}", t.format)?;
     if let Some(topic) = &topic {
         writeln!(s, "topic         {topic}")?;
+    }
+    if let Some(chain) = &args.input.tf {
+        writeln!(s, "tf chain      {} -> {}", chain.parent, chain.child)?;
     }
     writeln!(s, "poses         {count}{lines}")?;
     match &t.timestamps {
