@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use motion_core::nalgebra::{Matrix3, Vector3};
 use motion_core::{MotionError as CoreError, ParseProblem, Pose, PoseProblem, ROTATION_TOLERANCE};
-use motion_io::{InputFormat, Timestamps, Trajectory as CoreTrajectory};
+use motion_io::{InputFormat, TfChain, Timestamps, Trajectory as CoreTrajectory};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use rayon::prelude::*;
@@ -105,6 +105,12 @@ impl Trajectory {
         self.inner.format.name()
     }
 
+    /// What the reader noted, one sentence each: the stamps a `tf` chain dropped.
+    #[getter]
+    fn notes(&self) -> Vec<String> {
+        self.inner.notes.clone()
+    }
+
     /// The poses as 4x4 matrices `[[R, t], [0, 0, 0, 1]]`, `(N, 4, 4)`.
     fn matrices<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let ms: Vec<_> = self.inner.poses.iter().map(Pose::to_matrix).collect();
@@ -114,7 +120,10 @@ impl Trajectory {
 
 /// Reads a pose file: seed, TUM, EuRoC, KITTI, JSON or MCAP, detected unless `format`
 /// names one (the CLI's `--input-format`), or a ROS 2 bag directory; `topic` chooses a
-/// bag's topic (the CLI's `--topic`; default: its only topic of poses).
+/// bag's topic (the CLI's `--topic`; default: its only topic of poses), or `tf` a chain
+/// of its `/tf` and `/tf_static` (the CLI's `--tf`): `"parent:child"` or a pair
+/// `("parent", "child")`, the poses of `child` in `parent`'s frame. Stamps a chain drops
+/// are in `notes`.
 ///
 /// >>> import rational_motion as rm
 /// >>> t = rm.read_poses("assets/poses.txt")  # doctest: +SKIP
@@ -123,18 +132,28 @@ impl Trajectory {
 ///
 /// Raises `MotionError` with `file:line:column` for a bad value.
 #[pyfunction]
-#[pyo3(signature = (path, format=None, *, topic=None))]
+#[pyo3(signature = (path, format=None, *, topic=None, tf=None))]
 pub fn read_poses(
     py: Python<'_>,
     path: PathBuf,
     format: Option<&str>,
     topic: Option<String>,
+    tf: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Trajectory> {
     let format = format
         .map(|f| f.parse::<InputFormat>().map_err(|e| at("format", e)))
         .transpose()?;
+    let tf = tf.map(tf_chain).transpose()?;
+    if let (Some(topic), Some(chain)) = (&topic, &tf) {
+        return Err(error(format!(
+            "topic {topic:?} and tf \"{chain}\" both choose the poses: give one of them"
+        )));
+    }
     let name = path.display().to_string();
-    let options = motion_io::ReadOptions::new().format(format).topic(topic);
+    let options = motion_io::ReadOptions::new()
+        .format(format)
+        .topic(topic)
+        .tf(tf);
     let inner = if path.join("metadata.yaml").is_file() {
         // a ROS 2 bag directory
         py.detach(|| motion_io::read_path(&path, &options))
@@ -144,6 +163,26 @@ pub fn read_poses(
     }
     .map_err(|e| in_file(e, &name))?;
     Ok(Trajectory { inner })
+}
+
+/// `tf=`: `"parent:child"` or a pair of frame names.
+fn tf_chain(tf: &Bound<'_, PyAny>) -> PyResult<TfChain> {
+    let text = match tf.extract::<String>() {
+        Ok(text) => text,
+        Err(_) => match tf.extract::<(String, String)>() {
+            Ok((parent, child)) if parent.contains(':') || child.contains(':') => {
+                return Err(at("tf", "a frame name holds `:`"));
+            }
+            Ok((parent, child)) => format!("{parent}:{child}"),
+            Err(_) => {
+                return Err(at(
+                    "tf",
+                    "give \"parent:child\" or a pair (\"parent\", \"child\") of frame names",
+                ));
+            }
+        },
+    };
+    text.parse::<TfChain>().map_err(|e| at("tf", e))
 }
 
 /// Writes poses to a pose file in `format` (`"seed"`, `"tum"`, `"euroc"`, `"kitti"`,

@@ -1,7 +1,7 @@
 """Type stubs of rational_motion (the native module is rational_motion._rational_motion)."""
 
 from os import PathLike
-from typing import Literal, Optional, Sequence, Tuple, TypedDict, Union
+from typing import List, Literal, Optional, Sequence, Tuple, TypedDict, Union
 
 from typing_extensions import NotRequired
 
@@ -36,7 +36,10 @@ class Trajectory:
         """Translations, (N, 3)."""
     @property
     def format(self) -> str:
-        """The format read: seed, tum, euroc, kitti or json."""
+        """The format read: seed, tum, euroc, kitti, json or mcap."""
+    @property
+    def notes(self) -> List[str]:
+        """What the reader noted: the stamps a tf chain dropped."""
     def matrices(self) -> _Array:
         """The poses as 4x4 matrices, (N, 4, 4)."""
 
@@ -45,8 +48,10 @@ def read_poses(
     format: Optional[Literal["seed", "tum", "euroc", "kitti", "json", "mcap"]] = None,
     *,
     topic: Optional[str] = None,
+    tf: Optional[Union[str, Tuple[str, str]]] = None,
 ) -> Trajectory:
-    """Reads a pose file or a ROS 2 bag (format detected unless given; topic: a bag's)."""
+    """Reads a pose file or a ROS 2 bag (format detected unless given; topic: a bag's;
+    tf: "parent:child", a chain of its /tf and /tf_static)."""
 
 def write_poses(
     path: _Path,
