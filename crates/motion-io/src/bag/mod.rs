@@ -104,6 +104,8 @@ struct Messages<'a> {
     channels: ChannelAccumulator<'static>,
     past_data_end: bool,
     done: bool,
+    /// Whether messages carry their data: a pass that only counts them copies none.
+    with_data: bool,
 }
 
 impl Iterator for Messages<'_> {
@@ -152,7 +154,10 @@ impl Messages<'_> {
                         Some(channel) => Ok(Message {
                             channel,
                             log_time: header.log_time,
-                            data: data.into_owned(),
+                            data: match self.with_data {
+                                true => data.into_owned(),
+                                false => Vec::new(),
+                            },
                         }),
                         None => Err(McapError::UnknownChannel(
                             header.sequence,
@@ -188,13 +193,16 @@ fn stream(bytes: &[u8]) -> Result<Messages<'_>, MotionError> {
         channels: ChannelAccumulator::default(),
         past_data_end: false,
         done: false,
+        with_data: true,
     })
 }
 
 /// The topics of an MCAP file, by name, merged over channels of one name.
 fn channels(bytes: &[u8]) -> Result<Vec<Channel>, MotionError> {
     let mut by_name: BTreeMap<String, Channel> = BTreeMap::new();
-    for message in stream(bytes)? {
+    let mut messages = stream(bytes)?;
+    messages.with_data = false;
+    for message in messages {
         let message = message.map_err(|e| container(e, bytes.len()))?;
         let c = &message.channel;
         let entry = by_name.entry(c.topic.clone()).or_insert_with(|| {
