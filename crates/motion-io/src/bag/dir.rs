@@ -55,8 +55,10 @@ fn bag_files(dir: &Path) -> Result<Vec<PathBuf>, MotionError> {
     Ok(files)
 }
 
-/// A bag file's bytes and channels, errors naming the file.
-fn open(path: &Path) -> Result<(Vec<u8>, Vec<Channel>), MotionError> {
+/// A bag file's bytes and channels, errors naming the file; `to_read`: the channels
+/// from the summary where it has one (the pass that reads them checks every chunk),
+/// else from a pass over every message.
+fn open(path: &Path, to_read: bool) -> Result<(Vec<u8>, Vec<Channel>), MotionError> {
     let in_file = |e: MotionError| match e {
         MotionError::Bag(problem) => MotionError::Bag(BagProblem::InFile {
             file: path.display().to_string(),
@@ -70,7 +72,11 @@ fn open(path: &Path) -> Result<(Vec<u8>, Vec<Channel>), MotionError> {
             format!("{}: {e}", path.display()),
         ))
     })?;
-    let channels = channels(&bytes).map_err(in_file)?;
+    let channels = match to_read {
+        true => super::topics_to_read(&bytes),
+        false => channels(&bytes),
+    }
+    .map_err(in_file)?;
     Ok((bytes, channels))
 }
 
@@ -109,7 +115,7 @@ pub fn read_path(path: &Path, options: &ReadOptions) -> Result<Trajectory, Motio
     }
     let files: Vec<(Vec<u8>, Vec<Channel>)> = bag_files(path)?
         .iter()
-        .map(|f| open(f))
+        .map(|f| open(f, true))
         .collect::<Result<_, _>>()?;
     let all = merged(&files);
     if let Some(chain) = options.chain()? {
@@ -158,7 +164,7 @@ pub fn path_tf_links(path: &Path) -> Result<Option<Vec<TfLink>>, MotionError> {
     let mut links = TfLinks::new();
     let mut counts = std::collections::BTreeMap::new();
     for f in bag_files(path)? {
-        let (bytes, channels) = open(&f)?;
+        let (bytes, channels) = open(&f, false)?;
         let tf = channels
             .iter()
             .any(|c| is_tf(&c.topic) && super::msg::is_tf_message(&c.topic.message_type));
@@ -184,7 +190,7 @@ pub fn path_topics(path: &Path) -> Result<Option<Vec<Topic>>, MotionError> {
     }
     let files: Vec<(Vec<u8>, Vec<Channel>)> = bag_files(path)?
         .iter()
-        .map(|f| open(f))
+        .map(|f| open(f, false))
         .collect::<Result<_, _>>()?;
     Ok(Some(merged(&files).into_iter().map(|c| c.topic).collect()))
 }

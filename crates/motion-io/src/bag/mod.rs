@@ -197,7 +197,27 @@ fn stream(bytes: &[u8]) -> Result<Messages<'_>, MotionError> {
     })
 }
 
-/// The topics of an MCAP file, by name, merged over channels of one name.
+/// A topic of no messages yet, from its channel.
+fn channel_of(c: &mcap::Channel) -> Channel {
+    let (message_type, schema_encoding, schema) = match &c.schema {
+        Some(s) => (s.name.clone(), s.encoding.clone(), s.data.to_vec()),
+        None => Default::default(),
+    };
+    Channel {
+        topic: Topic {
+            name: c.topic.clone(),
+            poses: MessageType::from_name(&message_type),
+            message_type,
+            messages: 0,
+        },
+        schema_encoding,
+        schema,
+        message_encoding: c.message_encoding.clone(),
+    }
+}
+
+/// The topics of an MCAP file, by name, merged over channels of one name: every
+/// message visited (and its chunk's CRC checked).
 fn channels(bytes: &[u8]) -> Result<Vec<Channel>, MotionError> {
     let mut by_name: BTreeMap<String, Channel> = BTreeMap::new();
     let mut messages = stream(bytes)?;
@@ -205,26 +225,47 @@ fn channels(bytes: &[u8]) -> Result<Vec<Channel>, MotionError> {
     for message in messages {
         let message = message.map_err(|e| container(e, bytes.len()))?;
         let c = &message.channel;
-        let entry = by_name.entry(c.topic.clone()).or_insert_with(|| {
-            let (message_type, schema_encoding, schema) = match &c.schema {
-                Some(s) => (s.name.clone(), s.encoding.clone(), s.data.to_vec()),
-                None => Default::default(),
-            };
-            Channel {
-                topic: Topic {
-                    name: c.topic.clone(),
-                    poses: MessageType::from_name(&message_type),
-                    message_type,
-                    messages: 0,
-                },
-                schema_encoding,
-                schema,
-                message_encoding: c.message_encoding.clone(),
-            }
-        });
+        let entry = by_name
+            .entry(c.topic.clone())
+            .or_insert_with(|| channel_of(c));
         entry.topic.messages += 1;
     }
     Ok(by_name.into_values().collect())
+}
+
+/// The topics as the summary section's statistics count them, without a pass over
+/// the messages: `None` for a file without a summary holding statistics, counts that
+/// do not add up, or a summary that cannot be read (a pass over the messages then
+/// finds what is wrong).
+fn summary_channels(bytes: &[u8]) -> Option<Vec<Channel>> {
+    let summary = mcap::Summary::read(bytes).ok()??;
+    let stats = summary.stats.as_ref()?;
+    if stats.channel_message_counts.values().sum::<u64>() != stats.message_count {
+        return None;
+    }
+    let mut by_name: BTreeMap<String, Channel> = BTreeMap::new();
+    for (id, c) in &summary.channels {
+        let count = stats.channel_message_counts.get(id).copied().unwrap_or(0);
+        if count > 0 {
+            let entry = by_name
+                .entry(c.topic.clone())
+                .or_insert_with(|| channel_of(c));
+            entry.topic.messages += count;
+        }
+    }
+    Some(by_name.into_values().collect())
+}
+
+/// The topics of an MCAP file for reading one: from its summary when it has one, else
+/// by a pass over the messages (the pass that reads the topic checks every chunk).
+fn topics_to_read(bytes: &[u8]) -> Result<Vec<Channel>, MotionError> {
+    if !is_mcap(bytes) {
+        return Err(MotionError::Bag(BagProblem::BadMagic));
+    }
+    match summary_channels(bytes) {
+        Some(c) => Ok(c),
+        None => channels(bytes),
+    }
 }
 
 /// Every topic of an MCAP file that has messages, in name order, with its type and
@@ -436,7 +477,7 @@ pub fn read_mcap_with(bytes: &[u8], options: &ReadOptions) -> Result<Trajectory,
     let Some(chain) = options.chain()? else {
         return read_mcap(bytes, options.topic.as_deref());
     };
-    let channels = channels(bytes)?;
+    let channels = topics_to_read(bytes)?;
     tf_channels(&channels, chain)?;
     let mut links = TfLinks::new();
     read_tf(bytes, &mut links, &mut BTreeMap::new())?;
@@ -454,7 +495,7 @@ pub fn read_mcap_with(bytes: &[u8], options: &ReadOptions) -> Result<Trajectory,
 /// several topics of poses without `topic`; a schema that differs (naming the field);
 /// a message that does not decode (naming its topic, index and log time).
 pub fn read_mcap(bytes: &[u8], topic: Option<&str>) -> Result<Trajectory, MotionError> {
-    let channels = channels(bytes)?;
+    let channels = topics_to_read(bytes)?;
     let (channel, kind) = choose(&channels, topic)?;
     check(channel, kind)?;
     let mut poses = TopicPoses::new(&channel.topic.name, kind);
