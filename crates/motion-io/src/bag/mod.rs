@@ -22,7 +22,6 @@ use std::collections::BTreeMap;
 use std::io::{Cursor, Write};
 
 use std::borrow::Cow;
-use std::sync::Arc;
 
 use mcap::McapError;
 use mcap::read::ChannelAccumulator;
@@ -88,113 +87,60 @@ fn container(e: McapError, length: usize) -> MotionError {
 /// makes the reader allocate.
 const MAX_RECORD: usize = 256 << 20;
 
-/// One message with its channel.
-struct Message {
-    channel: Arc<mcap::Channel<'static>>,
-    log_time: u64,
-    data: Vec<u8>,
-}
-
-/// The messages of an MCAP file in file order, chunks decompressed and their CRCs
-/// checked, record lengths bounded (mcap's own message stream sets no bound, and
-/// allocates what a damaged length says).
-struct Messages<'a> {
-    buf: &'a [u8],
-    reader: LinearReader,
-    channels: ChannelAccumulator<'static>,
-    past_data_end: bool,
-    done: bool,
-    /// Whether messages carry their data: a pass that only counts them copies none.
-    with_data: bool,
-}
-
-impl Iterator for Messages<'_> {
-    type Item = Result<Message, McapError>;
-
-    fn next(&mut self) -> Option<Self::Item> {
-        if self.done {
-            return None;
-        }
-        let outcome = self.step();
-        if !matches!(outcome, Some(Ok(_))) {
-            self.done = true;
-        }
-        outcome
-    }
-}
-
-impl Messages<'_> {
-    fn step(&mut self) -> Option<Result<Message, McapError>> {
-        while let Some(event) = self.reader.next_event() {
-            let (opcode, data) = match event {
-                Ok(LinearReadEvent::ReadRequest(need)) => {
-                    let len = need.min(self.buf.len());
-                    self.reader.insert(len).copy_from_slice(&self.buf[..len]);
-                    self.reader.notify_read(len);
-                    self.buf = &self.buf[len..];
-                    continue;
-                }
-                Ok(LinearReadEvent::Record { opcode, data }) => (opcode, data),
-                Err(e) => return Some(Err(e)),
-            };
-            if self.past_data_end {
-                continue;
-            }
-            let record = match mcap::parse_record(opcode, data) {
-                Ok(r) => r,
-                Err(e) => return Some(Err(e)),
-            };
-            let added = match record {
-                Record::Schema { header, data } => self
-                    .channels
-                    .add_schema(header, Cow::Owned(data.into_owned())),
-                Record::Channel(c) => self.channels.add_channel(c),
-                Record::Message { header, data } => {
-                    return Some(match self.channels.get(header.channel_id) {
-                        Some(channel) => Ok(Message {
-                            channel,
-                            log_time: header.log_time,
-                            data: match self.with_data {
-                                true => data.into_owned(),
-                                false => Vec::new(),
-                            },
-                        }),
-                        None => Err(McapError::UnknownChannel(
-                            header.sequence,
-                            header.channel_id,
-                        )),
-                    });
-                }
-                Record::DataEnd(_) => {
-                    // the summary after it repeats schemas and channels
-                    self.past_data_end = true;
-                    Ok(())
-                }
-                _ => Ok(()),
-            };
-            if let Err(e) = added {
-                return Some(Err(e));
-            }
-        }
-        None
-    }
-}
-
-fn stream(bytes: &[u8]) -> Result<Messages<'_>, MotionError> {
+/// Calls `f` with each message of an MCAP file in file order: its channel, log time
+/// and bytes, borrowed from the reader (nothing is copied). Chunks are decompressed
+/// and their CRCs checked, record lengths bounded (mcap's own message stream sets no
+/// bound, and allocates what a damaged length says). Stops at the first error, the
+/// file's or `f`'s.
+fn for_each_message(
+    bytes: &[u8],
+    mut f: impl FnMut(&mcap::Channel<'static>, u64, &[u8]) -> Result<(), MotionError>,
+) -> Result<(), MotionError> {
     if !is_mcap(bytes) {
         return Err(MotionError::Bag(BagProblem::BadMagic));
     }
     let options = LinearReaderOptions::default()
         .with_record_length_limit(MAX_RECORD.max(bytes.len()))
         .with_validate_chunk_crcs(true);
-    Ok(Messages {
-        buf: bytes,
-        reader: LinearReader::new_with_options(options),
-        channels: ChannelAccumulator::default(),
-        past_data_end: false,
-        done: false,
-        with_data: true,
-    })
+    let mut reader = LinearReader::new_with_options(options);
+    let mut channels = ChannelAccumulator::<'static>::default();
+    let mut rest = bytes;
+    let mut past_data_end = false;
+    let fail = |e| container(e, bytes.len());
+    while let Some(event) = reader.next_event() {
+        let (opcode, data) = match event.map_err(fail)? {
+            LinearReadEvent::ReadRequest(need) => {
+                let len = need.min(rest.len());
+                reader.insert(len).copy_from_slice(&rest[..len]);
+                reader.notify_read(len);
+                rest = &rest[len..];
+                continue;
+            }
+            LinearReadEvent::Record { opcode, data } => (opcode, data),
+        };
+        if past_data_end {
+            continue;
+        }
+        match mcap::parse_record(opcode, data).map_err(fail)? {
+            Record::Schema { header, data } => channels
+                .add_schema(header, Cow::Owned(data.into_owned()))
+                .map_err(fail)?,
+            Record::Channel(c) => channels.add_channel(c).map_err(fail)?,
+            Record::Message { header, data } => {
+                let channel = channels.get(header.channel_id).ok_or_else(|| {
+                    fail(McapError::UnknownChannel(
+                        header.sequence,
+                        header.channel_id,
+                    ))
+                })?;
+                f(&channel, header.log_time, &data)?;
+            }
+            // the summary after it repeats schemas and channels
+            Record::DataEnd(_) => past_data_end = true,
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 /// A topic of no messages yet, from its channel.
@@ -220,16 +166,17 @@ fn channel_of(c: &mcap::Channel) -> Channel {
 /// message visited (and its chunk's CRC checked).
 fn channels(bytes: &[u8]) -> Result<Vec<Channel>, MotionError> {
     let mut by_name: BTreeMap<String, Channel> = BTreeMap::new();
-    let mut messages = stream(bytes)?;
-    messages.with_data = false;
-    for message in messages {
-        let message = message.map_err(|e| container(e, bytes.len()))?;
-        let c = &message.channel;
-        let entry = by_name
-            .entry(c.topic.clone())
-            .or_insert_with(|| channel_of(c));
-        entry.topic.messages += 1;
-    }
+    for_each_message(bytes, |c, _, _| {
+        match by_name.get_mut(&c.topic) {
+            Some(entry) => entry.topic.messages += 1,
+            None => {
+                let mut entry = channel_of(c);
+                entry.topic.messages = 1;
+                by_name.insert(c.topic.clone(), entry);
+            }
+        }
+        Ok(())
+    })?;
     Ok(by_name.into_values().collect())
 }
 
@@ -402,25 +349,24 @@ fn read_tf(
     links: &mut TfLinks,
     counts: &mut BTreeMap<String, usize>,
 ) -> Result<(), MotionError> {
-    for message in stream(bytes)? {
-        let message = message.map_err(|e| container(e, bytes.len()))?;
-        let topic = message.channel.topic.as_str();
+    for_each_message(bytes, |channel, log_time, data| {
+        let topic = channel.topic.as_str();
         let is_static = match topic {
             TF_TOPIC => false,
             TF_STATIC_TOPIC => true,
-            _ => continue,
+            _ => return Ok(()),
         };
         let index = counts.entry(topic.to_string()).or_insert(0);
         let problem = |problem: String| {
             MotionError::Bag(BagProblem::Message {
                 topic: topic.into(),
                 index: *index,
-                log_time: message.log_time,
+                log_time,
                 message_type: TF_MESSAGE.into(),
                 problem,
             })
         };
-        let decoded = msg::decode_tf(&message.data).map_err(problem)?;
+        let decoded = msg::decode_tf(data).map_err(problem)?;
         for (j, t) in decoded.transforms.iter().enumerate() {
             let stamp = t.header.stamp;
             let ns = stamp.nanoseconds().ok_or_else(|| {
@@ -442,8 +388,8 @@ fn read_tf(
                 .map_err(|p| problem(format!("transform {j}: {p}")))?;
         }
         *index += 1;
-    }
-    Ok(())
+        Ok(())
+    })
 }
 
 /// The links of an MCAP file's `/tf` and `/tf_static` (none without them, or when
@@ -535,21 +481,20 @@ impl<'a> TopicPoses<'a> {
 
     /// Decodes the topic's messages in `bytes`, an MCAP file.
     fn read(&mut self, bytes: &[u8]) -> Result<(), MotionError> {
-        for message in stream(bytes)? {
-            let message = message.map_err(|e| container(e, bytes.len()))?;
-            if message.channel.topic != self.topic {
-                continue;
+        for_each_message(bytes, |channel, log_time, data| {
+            if channel.topic != self.topic {
+                return Ok(());
             }
-            let at = (self.index, message.log_time);
-            let poses = msg::decode(self.kind, &message.data).map_err(|p| self.problem(at, p))?;
+            let at = (self.index, log_time);
+            let poses = msg::decode(self.kind, data).map_err(|p| self.problem(at, p))?;
             if self.kind == MessageType::Path {
                 // a path is the whole trajectory so far: the last one counts
                 self.stamped.clear();
             }
             self.stamped.extend(poses.into_iter().map(|p| (at, p)));
             self.index += 1;
-        }
-        Ok(())
+            Ok(())
+        })
     }
 
     fn into_trajectory(self) -> Result<Trajectory, MotionError> {
