@@ -6,19 +6,22 @@
 //! (the pose) or `nav_msgs/msg/Path` (every pose of the last message). The time of a
 //! pose is its `header.stamp`, exact integer nanoseconds, never the recording time.
 //! Each topic's `ros2msg` schema is checked against the message definition decoded,
-//! and a field that differs is named.
+//! and a field that differs is named. `--tf PARENT:CHILD` chains the transforms of
+//! `/tf` and `/tf_static` instead ([`TfChain`], [`TfLinks`]).
 
 mod dir;
 mod msg;
 mod schema;
 #[cfg(test)]
 mod tests;
+mod tf;
+#[cfg(test)]
+mod tf_tests;
 
 use std::collections::BTreeMap;
 use std::io::{Cursor, Write};
 
 use std::borrow::Cow;
-use std::sync::Arc;
 
 use mcap::McapError;
 use mcap::read::ChannelAccumulator;
@@ -26,10 +29,11 @@ use mcap::records::Record;
 use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use motion_core::{BagProblem, InputFormat, MotionError, Pose};
 
-pub use dir::{path_topics, read_path};
-pub use msg::MessageType;
+pub use dir::{path_tf_links, path_topics, read_path};
+pub use msg::{MessageType, TF_MESSAGE};
+pub use tf::{Chained, TF_STATIC_TOPIC, TF_TOPIC, TfChain, TfLink, TfLinks};
 
-use crate::{Renormalised, Timestamps, Trajectory};
+use crate::{ReadOptions, Renormalised, Timestamps, Trajectory};
 
 /// The first bytes of every MCAP file.
 pub const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
@@ -83,135 +87,132 @@ fn container(e: McapError, length: usize) -> MotionError {
 /// makes the reader allocate.
 const MAX_RECORD: usize = 256 << 20;
 
-/// One message with its channel.
-struct Message {
-    channel: Arc<mcap::Channel<'static>>,
-    log_time: u64,
-    data: Vec<u8>,
-}
-
-/// The messages of an MCAP file in file order, chunks decompressed and their CRCs
-/// checked, record lengths bounded (mcap's own message stream sets no bound, and
-/// allocates what a damaged length says).
-struct Messages<'a> {
-    buf: &'a [u8],
-    reader: LinearReader,
-    channels: ChannelAccumulator<'static>,
-    past_data_end: bool,
-    done: bool,
-}
-
-impl Iterator for Messages<'_> {
-    type Item = Result<Message, McapError>;
-
-    fn next(&mut self) -> Option<Self::Item> {
-        if self.done {
-            return None;
-        }
-        let outcome = self.step();
-        if !matches!(outcome, Some(Ok(_))) {
-            self.done = true;
-        }
-        outcome
-    }
-}
-
-impl Messages<'_> {
-    fn step(&mut self) -> Option<Result<Message, McapError>> {
-        while let Some(event) = self.reader.next_event() {
-            let (opcode, data) = match event {
-                Ok(LinearReadEvent::ReadRequest(need)) => {
-                    let len = need.min(self.buf.len());
-                    self.reader.insert(len).copy_from_slice(&self.buf[..len]);
-                    self.reader.notify_read(len);
-                    self.buf = &self.buf[len..];
-                    continue;
-                }
-                Ok(LinearReadEvent::Record { opcode, data }) => (opcode, data),
-                Err(e) => return Some(Err(e)),
-            };
-            if self.past_data_end {
-                continue;
-            }
-            let record = match mcap::parse_record(opcode, data) {
-                Ok(r) => r,
-                Err(e) => return Some(Err(e)),
-            };
-            let added = match record {
-                Record::Schema { header, data } => self
-                    .channels
-                    .add_schema(header, Cow::Owned(data.into_owned())),
-                Record::Channel(c) => self.channels.add_channel(c),
-                Record::Message { header, data } => {
-                    return Some(match self.channels.get(header.channel_id) {
-                        Some(channel) => Ok(Message {
-                            channel,
-                            log_time: header.log_time,
-                            data: data.into_owned(),
-                        }),
-                        None => Err(McapError::UnknownChannel(
-                            header.sequence,
-                            header.channel_id,
-                        )),
-                    });
-                }
-                Record::DataEnd(_) => {
-                    // the summary after it repeats schemas and channels
-                    self.past_data_end = true;
-                    Ok(())
-                }
-                _ => Ok(()),
-            };
-            if let Err(e) = added {
-                return Some(Err(e));
-            }
-        }
-        None
-    }
-}
-
-fn stream(bytes: &[u8]) -> Result<Messages<'_>, MotionError> {
+/// Calls `f` with each message of an MCAP file in file order: its channel, log time
+/// and bytes, borrowed from the reader (nothing is copied). Chunks are decompressed
+/// and their CRCs checked, record lengths bounded (mcap's own message stream sets no
+/// bound, and allocates what a damaged length says). Stops at the first error, the
+/// file's or `f`'s.
+fn for_each_message(
+    bytes: &[u8],
+    mut f: impl FnMut(&mcap::Channel<'static>, u64, &[u8]) -> Result<(), MotionError>,
+) -> Result<(), MotionError> {
     if !is_mcap(bytes) {
         return Err(MotionError::Bag(BagProblem::BadMagic));
     }
     let options = LinearReaderOptions::default()
         .with_record_length_limit(MAX_RECORD.max(bytes.len()))
         .with_validate_chunk_crcs(true);
-    Ok(Messages {
-        buf: bytes,
-        reader: LinearReader::new_with_options(options),
-        channels: ChannelAccumulator::default(),
-        past_data_end: false,
-        done: false,
-    })
+    let mut reader = LinearReader::new_with_options(options);
+    let mut channels = ChannelAccumulator::<'static>::default();
+    let mut rest = bytes;
+    let mut past_data_end = false;
+    let fail = |e| container(e, bytes.len());
+    while let Some(event) = reader.next_event() {
+        let (opcode, data) = match event.map_err(fail)? {
+            LinearReadEvent::ReadRequest(need) => {
+                let len = need.min(rest.len());
+                reader.insert(len).copy_from_slice(&rest[..len]);
+                reader.notify_read(len);
+                rest = &rest[len..];
+                continue;
+            }
+            LinearReadEvent::Record { opcode, data } => (opcode, data),
+        };
+        if past_data_end {
+            continue;
+        }
+        match mcap::parse_record(opcode, data).map_err(fail)? {
+            Record::Schema { header, data } => channels
+                .add_schema(header, Cow::Owned(data.into_owned()))
+                .map_err(fail)?,
+            Record::Channel(c) => channels.add_channel(c).map_err(fail)?,
+            Record::Message { header, data } => {
+                let channel = channels.get(header.channel_id).ok_or_else(|| {
+                    fail(McapError::UnknownChannel(
+                        header.sequence,
+                        header.channel_id,
+                    ))
+                })?;
+                f(&channel, header.log_time, &data)?;
+            }
+            // the summary after it repeats schemas and channels
+            Record::DataEnd(_) => past_data_end = true,
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
-/// The topics of an MCAP file, by name, merged over channels of one name.
+/// A topic of no messages yet, from its channel.
+fn channel_of(c: &mcap::Channel) -> Channel {
+    let (message_type, schema_encoding, schema) = match &c.schema {
+        Some(s) => (s.name.clone(), s.encoding.clone(), s.data.to_vec()),
+        None => Default::default(),
+    };
+    Channel {
+        topic: Topic {
+            name: c.topic.clone(),
+            poses: MessageType::from_name(&message_type),
+            message_type,
+            messages: 0,
+        },
+        schema_encoding,
+        schema,
+        message_encoding: c.message_encoding.clone(),
+    }
+}
+
+/// The topics of an MCAP file, by name, merged over channels of one name: every
+/// message visited (and its chunk's CRC checked).
 fn channels(bytes: &[u8]) -> Result<Vec<Channel>, MotionError> {
     let mut by_name: BTreeMap<String, Channel> = BTreeMap::new();
-    for message in stream(bytes)? {
-        let message = message.map_err(|e| container(e, bytes.len()))?;
-        let c = &message.channel;
-        let entry = by_name.entry(c.topic.clone()).or_insert_with(|| {
-            let (message_type, schema_encoding, schema) = match &c.schema {
-                Some(s) => (s.name.clone(), s.encoding.clone(), s.data.to_vec()),
-                None => Default::default(),
-            };
-            Channel {
-                topic: Topic {
-                    name: c.topic.clone(),
-                    poses: MessageType::from_name(&message_type),
-                    message_type,
-                    messages: 0,
-                },
-                schema_encoding,
-                schema,
-                message_encoding: c.message_encoding.clone(),
+    for_each_message(bytes, |c, _, _| {
+        match by_name.get_mut(&c.topic) {
+            Some(entry) => entry.topic.messages += 1,
+            None => {
+                let mut entry = channel_of(c);
+                entry.topic.messages = 1;
+                by_name.insert(c.topic.clone(), entry);
             }
-        });
-        entry.topic.messages += 1;
-    }
+        }
+        Ok(())
+    })?;
     Ok(by_name.into_values().collect())
+}
+
+/// The topics as the summary section's statistics count them, without a pass over
+/// the messages: `None` for a file without a summary holding statistics, counts that
+/// do not add up, or a summary that cannot be read (a pass over the messages then
+/// finds what is wrong).
+fn summary_channels(bytes: &[u8]) -> Option<Vec<Channel>> {
+    let summary = mcap::Summary::read(bytes).ok()??;
+    let stats = summary.stats.as_ref()?;
+    if stats.channel_message_counts.values().sum::<u64>() != stats.message_count {
+        return None;
+    }
+    let mut by_name: BTreeMap<String, Channel> = BTreeMap::new();
+    for (id, c) in &summary.channels {
+        let count = stats.channel_message_counts.get(id).copied().unwrap_or(0);
+        if count > 0 {
+            let entry = by_name
+                .entry(c.topic.clone())
+                .or_insert_with(|| channel_of(c));
+            entry.topic.messages += count;
+        }
+    }
+    Some(by_name.into_values().collect())
+}
+
+/// The topics of an MCAP file for reading one: from its summary when it has one, else
+/// by a pass over the messages (the pass that reads the topic checks every chunk).
+fn topics_to_read(bytes: &[u8]) -> Result<Vec<Channel>, MotionError> {
+    if !is_mcap(bytes) {
+        return Err(MotionError::Bag(BagProblem::BadMagic));
+    }
+    match summary_channels(bytes) {
+        Some(c) => Ok(c),
+        None => channels(bytes),
+    }
 }
 
 /// Every topic of an MCAP file that has messages, in name order, with its type and
@@ -274,6 +275,12 @@ fn choose<'a>(
 
 /// Checks the channel's encodings and schema against the type read.
 fn check(channel: &Channel, kind: MessageType) -> Result<(), MotionError> {
+    check_schema(channel, kind.name(), &schema::schema_text(kind))
+}
+
+/// Checks the channel's encodings, and its schema against `expected`, the `ros2msg`
+/// text of `type_name`.
+fn check_schema(channel: &Channel, type_name: &str, expected: &str) -> Result<(), MotionError> {
     let topic = &channel.topic.name;
     let encoding = |what, found: &str, expected| {
         Err(MotionError::Bag(BagProblem::Encoding {
@@ -291,16 +298,137 @@ fn check(channel: &Channel, kind: MessageType) -> Result<(), MotionError> {
     }
     let text = String::from_utf8_lossy(&channel.schema);
     // our own schemas define every type they use (tested)
-    schema::leaves(&schema::schema_text(kind), kind.name())
+    schema::leaves(expected, type_name)
         .and_then(|expected| schema::check(&text, &channel.topic.message_type, &expected))
         .map_err(|d| {
             MotionError::Bag(BagProblem::SchemaDiffers {
                 topic: topic.clone(),
-                message_type: kind.name().into(),
+                message_type: type_name.into(),
                 field: d.field,
                 difference: d.difference,
             })
         })
+}
+
+/// The `/tf` and `/tf_static` channels, checked to be `tf2_msgs/msg/TFMessage`.
+fn tf_channels<'a>(
+    channels: &'a [Channel],
+    chain: &TfChain,
+) -> Result<Vec<&'a Channel>, MotionError> {
+    let found: Vec<&Channel> = channels
+        .iter()
+        .filter(|c| c.topic.name == TF_TOPIC || c.topic.name == TF_STATIC_TOPIC)
+        .collect();
+    if found.is_empty() {
+        return Err(MotionError::Bag(BagProblem::Tf(
+            motion_core::TfProblem::NoTfTopics {
+                chain: chain.to_string(),
+                topics: list(&channels.iter().map(|c| &c.topic).collect::<Vec<_>>()),
+            },
+        )));
+    }
+    for c in &found {
+        if !msg::is_tf_message(&c.topic.message_type) {
+            return Err(MotionError::Bag(BagProblem::Tf(
+                motion_core::TfProblem::NotTfMessage {
+                    topic: c.topic.name.clone(),
+                    found: c.topic.message_type.clone(),
+                },
+            )));
+        }
+        check_schema(c, TF_MESSAGE, &schema::tf_message())?;
+    }
+    Ok(found)
+}
+
+/// Adds the transforms of `/tf` and `/tf_static` in `bytes`, an MCAP file, to
+/// `links`; `counts` holds the messages read so far per topic (over the files of a
+/// bag directory), so that errors give a message's index on its topic.
+fn read_tf(
+    bytes: &[u8],
+    links: &mut TfLinks,
+    counts: &mut BTreeMap<String, usize>,
+) -> Result<(), MotionError> {
+    for_each_message(bytes, |channel, log_time, data| {
+        let topic = channel.topic.as_str();
+        let is_static = match topic {
+            TF_TOPIC => false,
+            TF_STATIC_TOPIC => true,
+            _ => return Ok(()),
+        };
+        let index = counts.entry(topic.to_string()).or_insert(0);
+        let problem = |problem: String| {
+            MotionError::Bag(BagProblem::Message {
+                topic: topic.into(),
+                index: *index,
+                log_time,
+                message_type: TF_MESSAGE.into(),
+                problem,
+            })
+        };
+        let decoded = msg::decode_tf(data).map_err(problem)?;
+        for (j, t) in decoded.transforms.iter().enumerate() {
+            let stamp = t.header.stamp;
+            let ns = stamp.nanoseconds().ok_or_else(|| {
+                problem(format!(
+                    "transform {j}: its header.stamp has nanosec {}, which must be below 1000000000",
+                    stamp.nanosec
+                ))
+            })?;
+            let (p, q) = (t.transform.translation, t.transform.rotation);
+            links
+                .add(
+                    &t.header.frame_id,
+                    &t.child_frame_id,
+                    ns,
+                    [p.x, p.y, p.z],
+                    [q.x, q.y, q.z, q.w],
+                    is_static,
+                )
+                .map_err(|p| problem(format!("transform {j}: {p}")))?;
+        }
+        *index += 1;
+        Ok(())
+    })
+}
+
+/// The links of an MCAP file's `/tf` and `/tf_static` (none without them, or when
+/// they are not `tf2_msgs/msg/TFMessage`), by parent then child.
+///
+/// # Errors
+/// [`MotionError::Bag`] for a file that cannot be read or a transform that does not
+/// decode.
+pub fn mcap_tf_links(bytes: &[u8]) -> Result<Vec<TfLink>, MotionError> {
+    let channels = channels(bytes)?;
+    let tf = channels.iter().any(|c| {
+        (c.topic.name == TF_TOPIC || c.topic.name == TF_STATIC_TOPIC)
+            && msg::is_tf_message(&c.topic.message_type)
+    });
+    let mut links = TfLinks::new();
+    if tf {
+        read_tf(bytes, &mut links, &mut BTreeMap::new())?;
+    }
+    Ok(links.links())
+}
+
+/// Reads an MCAP file as `options` say: the poses of `options.topic` (as
+/// [`read_mcap`]), or of the chain `options.tf` through `/tf` and `/tf_static`
+/// (docs/math.md §15; stamps dropped are the trajectory's notes).
+///
+/// # Errors
+/// As [`read_mcap`]; [`BagProblem::Tf`] for a topic and a chain both given, a bag
+/// without `/tf` or `/tf_static`, an unknown frame, frames no chain joins, or stamps
+/// all dropped; [`BagProblem::Message`] for a transform that does not decode.
+pub fn read_mcap_with(bytes: &[u8], options: &ReadOptions) -> Result<Trajectory, MotionError> {
+    let Some(chain) = options.chain()? else {
+        return read_mcap(bytes, options.topic.as_deref());
+    };
+    let channels = topics_to_read(bytes)?;
+    tf_channels(&channels, chain)?;
+    let mut links = TfLinks::new();
+    read_tf(bytes, &mut links, &mut BTreeMap::new())?;
+    let chained = links.chain(chain).map_err(BagProblem::Tf)?;
+    Ok(chained.into_trajectory(InputFormat::Mcap))
 }
 
 /// Reads the poses of one topic of an MCAP file: `topic`, or without it the only
@@ -313,7 +441,7 @@ fn check(channel: &Channel, kind: MessageType) -> Result<(), MotionError> {
 /// several topics of poses without `topic`; a schema that differs (naming the field);
 /// a message that does not decode (naming its topic, index and log time).
 pub fn read_mcap(bytes: &[u8], topic: Option<&str>) -> Result<Trajectory, MotionError> {
-    let channels = channels(bytes)?;
+    let channels = topics_to_read(bytes)?;
     let (channel, kind) = choose(&channels, topic)?;
     check(channel, kind)?;
     let mut poses = TopicPoses::new(&channel.topic.name, kind);
@@ -353,21 +481,20 @@ impl<'a> TopicPoses<'a> {
 
     /// Decodes the topic's messages in `bytes`, an MCAP file.
     fn read(&mut self, bytes: &[u8]) -> Result<(), MotionError> {
-        for message in stream(bytes)? {
-            let message = message.map_err(|e| container(e, bytes.len()))?;
-            if message.channel.topic != self.topic {
-                continue;
+        for_each_message(bytes, |channel, log_time, data| {
+            if channel.topic != self.topic {
+                return Ok(());
             }
-            let at = (self.index, message.log_time);
-            let poses = msg::decode(self.kind, &message.data).map_err(|p| self.problem(at, p))?;
+            let at = (self.index, log_time);
+            let poses = msg::decode(self.kind, data).map_err(|p| self.problem(at, p))?;
             if self.kind == MessageType::Path {
                 // a path is the whole trajectory so far: the last one counts
                 self.stamped.clear();
             }
             self.stamped.extend(poses.into_iter().map(|p| (at, p)));
             self.index += 1;
-        }
-        Ok(())
+            Ok(())
+        })
     }
 
     fn into_trajectory(self) -> Result<Trajectory, MotionError> {
@@ -402,6 +529,7 @@ impl<'a> TopicPoses<'a> {
             format: InputFormat::Mcap,
             lines: Vec::new(),
             renormalised,
+            notes: Vec::new(),
         })
     }
 }
