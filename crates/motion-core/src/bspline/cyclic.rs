@@ -1,5 +1,7 @@
 //! Cyclic banded linear systems with eight right-hand sides: the systems of closed
-//! (periodic) fits, whose band wraps around into the corners (docs/math.md §16).
+//! (periodic) fits, whose band wraps around into the corners (docs/math.md §16). An
+//! anti-periodic loop's corner entries carry the loop sign `-1`: they are entries like
+//! any other here.
 //!
 //! The last `r` unknowns are split off as a border: the rest is an ordinary banded
 //! system, eliminated in `O(n (lo + hi) (r + 8))`, and the `r x r` Schur complement is
@@ -73,7 +75,8 @@ impl CyclicBand {
     /// Solves `A x = b` in place. Elimination in the banded block does not pivot: the
     /// systems here are symmetric positive definite (normal equations) or contiguous
     /// blocks of B-spline collocation matrices, which are totally positive (de Boor and
-    /// Pinkus, 1977); the dense Schur complement pivots.
+    /// Pinkus, 1977); the dense Schur complement pivots. An anti-periodic loop's signed
+    /// entries fall in the corners, which the border and its pivoting take up.
     ///
     /// # Errors
     /// [`MotionError::Singular`] naming the unknown where elimination broke down.

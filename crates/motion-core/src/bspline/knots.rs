@@ -20,8 +20,41 @@ use crate::limits::MAX_DEGREE;
 pub struct KnotVector {
     knots: Vec<f64>,
     degree: usize,
-    /// Periodic: the last `degree` control points repeat the first ones.
-    closed: bool,
+    /// Periodic knots: how the last `degree` control points repeat the first ones;
+    /// `None` for clamped knots.
+    closure: Option<Closure>,
+}
+
+/// How a closed loop's repeated control points repeat the first ones (docs/math.md
+/// §16): `P_(N+i) = s P_i` with the loop sign `s = +1` or `-1`. The curve then has
+/// `C(u + 1) = s C(u)`; both signs are the same pose, the image spaces being
+/// homogeneous, so either way the motion closes with every derivative up to `p - 1`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Closure {
+    /// `P_(N+i) = P_i`: the loop's quaternions return to themselves.
+    #[default]
+    Periodic,
+    /// `P_(N+i) = -P_i`: the quaternions return to their negatives, as on a loop
+    /// whose orientation turns once round (an orbit, a circuit).
+    AntiPeriodic,
+}
+
+impl Closure {
+    /// The loop sign `s`: `1.0` or `-1.0`.
+    pub fn sign(self) -> f64 {
+        match self {
+            Closure::Periodic => 1.0,
+            Closure::AntiPeriodic => -1.0,
+        }
+    }
+
+    /// The name used in files: `periodic` or `anti-periodic`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Closure::Periodic => "periodic",
+            Closure::AntiPeriodic => "anti-periodic",
+        }
+    }
 }
 
 impl KnotVector {
@@ -48,7 +81,7 @@ impl KnotVector {
         Ok(Self {
             knots,
             degree,
-            closed: false,
+            closure: None,
         })
     }
 
@@ -120,7 +153,7 @@ impl KnotVector {
         Ok(Self {
             knots,
             degree,
-            closed: false,
+            closure: None,
         })
     }
 
@@ -172,7 +205,7 @@ impl KnotVector {
         Ok(Self {
             knots,
             degree,
-            closed: true,
+            closure: Some(Closure::Periodic),
         })
     }
 
@@ -233,7 +266,34 @@ impl KnotVector {
     /// Whether the vector is periodic ([`periodic`](Self::periodic)): the curve on it
     /// is a closed loop.
     pub fn is_closed(&self) -> bool {
-        self.closed
+        self.closure.is_some()
+    }
+
+    /// How a periodic vector's repeated control points repeat the first ones; `None`
+    /// for clamped knots. [`periodic`](Self::periodic) makes [`Closure::Periodic`].
+    pub fn closure(&self) -> Option<Closure> {
+        self.closure
+    }
+
+    /// The same periodic knots with the repeated control points repeating as `closure`
+    /// says.
+    ///
+    /// ```
+    /// use motion_core::bspline::{Closure, KnotVector};
+    /// let knots = KnotVector::periodic_uniform(2, 4).unwrap();
+    /// let anti = knots.with_closure(Closure::AntiPeriodic).unwrap();
+    /// assert_eq!(anti.closure(), Some(Closure::AntiPeriodic));
+    /// assert_eq!(anti.as_slice(), KnotVector::periodic_uniform(2, 4).unwrap().as_slice());
+    /// ```
+    ///
+    /// # Errors
+    /// [`KnotProblem::NotPeriodicVector`] for clamped knots, which have no loop.
+    pub fn with_closure(mut self, closure: Closure) -> Result<Self, KnotProblem> {
+        if self.closure.is_none() {
+            return Err(KnotProblem::NotPeriodicVector);
+        }
+        self.closure = Some(closure);
+        Ok(self)
     }
 
     /// The degree `p`.
@@ -250,7 +310,7 @@ impl KnotVector {
     /// The number of distinct control points: [`control_count`](Self::control_count),
     /// less the `p` repeated ones on a periodic vector.
     pub fn loop_count(&self) -> usize {
-        if self.closed {
+        if self.is_closed() {
             self.control_count() - self.degree
         } else {
             self.control_count()

@@ -14,7 +14,7 @@ mod solve;
 
 pub use curve::BSplineCurve;
 pub use curve::check_weights;
-pub use knots::KnotVector;
+pub use knots::{Closure, KnotVector};
 pub(crate) use knots::SpanFinder;
 pub use periodic::{interpolate_closed, least_squares_closed};
 pub(crate) use pieces::{BasisPieces, Pieces};

@@ -1,6 +1,8 @@
 //! Interpolation and least squares on a periodic knot vector (docs/math.md §16): the
 //! unknowns are the `N` distinct control points of the loop, the basis functions of the
-//! repeated ones `P_(N+i) = P_i` fold onto them, and the systems become cyclic banded.
+//! repeated ones `P_(N+i) = s P_i` fold onto them, times the loop sign `s`
+//! ([`Closure`](super::Closure)), and the systems become cyclic banded with the
+//! wrapped (corner) entries signed.
 
 use super::KnotVector;
 use super::basis::{BasisValues, basis_functions};
@@ -25,27 +27,39 @@ fn check_loop_params(params: &[f64], strict: bool) -> Result<(), MotionError> {
     }
 }
 
+/// The loop sign `s` of periodic `knots`.
+fn loop_sign(knots: &KnotVector) -> f64 {
+    knots.closure().unwrap_or_default().sign()
+}
+
 /// Calls `f(column, value)` for the `p + 1` basis functions non-zero at `u`, their
-/// columns folded onto the loop's `N` control points.
+/// columns folded onto the loop's `N` control points: a basis function of a repeated
+/// control point `P_(N+i) = s P_i` counts `s` times for `P_i`.
 fn folded_row(knots: &KnotVector, u: f64, mut f: impl FnMut(usize, f64)) {
     let p = knots.degree();
     let n = knots.loop_count();
+    let s = loop_sign(knots);
     let span = knots.find_span(u);
     let mut basis: BasisValues = Default::default();
     basis_functions(span, u, p, knots.as_slice(), &mut basis);
     for (i, &b) in basis[..=p].iter().enumerate() {
-        f((span - p + i) % n, b);
+        let c = span - p + i;
+        f(c % n, if c >= n { s * b } else { b });
     }
 }
 
-/// The loop's `N` control points, followed by the `p` repeated ones.
-fn wrapped(mut points: Vec<Point8>, p: usize) -> Vec<Point8> {
+/// The loop's `N` control points, followed by the `p` repeated ones `s P_i`.
+fn wrapped(mut points: Vec<Point8>, p: usize, s: f64) -> Vec<Point8> {
     points.extend_from_within(..p);
+    let n = points.len() - p;
+    for x in &mut points[n..] {
+        *x *= s;
+    }
     points
 }
 
-/// The `N + p` control points (the last `p` repeating the first) of the closed curve
-/// on the periodic `knots` that passes through `data(k)` at `params[k]`: solves the
+/// The `N + p` control points (the last `p` repeating the first, times the loop sign
+/// of `knots`) of the closed curve on the periodic `knots` that passes through `data(k)` at `params[k]`: solves the
 /// cyclic banded collocation system in `O(N p^2)` (docs/math.md §16).
 ///
 /// `params` must increase strictly in `[0, 1)`, one per distinct control point.
@@ -135,11 +149,11 @@ where
     let mut y: Vec<Point8> = (0..n).map(data).collect();
     a.solve_in_place(&mut y)?;
     let x = (0..n).map(|c| y[column(c)]).collect();
-    Ok(wrapped(x, knots.degree()))
+    Ok(wrapped(x, knots.degree(), loop_sign(knots)))
 }
 
-/// The `N + p` control points (the last `p` repeating the first) of the closed curve
-/// on the periodic `knots` that fits `data(k)` at `params[k]` in the least-squares
+/// The `N + p` control points (the last `p` repeating the first, times the loop sign
+/// of `knots`) of the closed curve on the periodic `knots` that fits `data(k)` at `params[k]` in the least-squares
 /// sense: the normal equations `(N^T N) P = N^T X` on the folded basis are cyclic
 /// banded, of bandwidth `p` (docs/math.md §16). A loop has no ends to pin.
 ///
@@ -188,7 +202,7 @@ where
         }
     }
     gram.solve_in_place(&mut rhs)?;
-    Ok(wrapped(rhs, p))
+    Ok(wrapped(rhs, p, loop_sign(knots)))
 }
 
 #[cfg(test)]
@@ -274,6 +288,90 @@ mod tests {
         }
         for i in 0..p {
             assert_eq!(got[count + i], got[i]);
+        }
+    }
+
+    /// The signed collocation matrix built from the unrolled basis: column `c` of the
+    /// `N + p` control points goes to `c mod N`, times `s` when `c >= N`.
+    fn signed_collocation(params: &[f64], knots: &KnotVector, s: f64) -> DMatrix<f64> {
+        let (n, p) = (knots.loop_count(), knots.degree());
+        let mut a = DMatrix::<f64>::zeros(params.len(), n);
+        for (k, &u) in params.iter().enumerate() {
+            for c in 0..n + p {
+                // the basis function of control point c alone: the curve of the unit point
+                let mut points = vec![Point8::zeros(); n + p];
+                points[c][0] = 1.0;
+                let unit = BSplineCurve::new(knots.clone(), points, None).unwrap();
+                a[(k, c % n)] += if c >= n { s } else { 1.0 } * unit.point(u)[0];
+            }
+        }
+        a
+    }
+
+    #[test]
+    fn an_anti_periodic_loop_interpolates_and_changes_sign_at_the_seam() {
+        for p in 1..=5 {
+            for count in [p + 1, p + 2, 9, 40, 131] {
+                if count < 3 {
+                    continue;
+                }
+                let params = loop_params(count, 0.3 * p as f64);
+                let knots = KnotVector::periodic(p, &breakpoints(&params, p))
+                    .unwrap()
+                    .with_closure(super::super::Closure::AntiPeriodic)
+                    .unwrap();
+                let points = interpolate_closed(&params, |k| point(k, 2.0), &knots).unwrap();
+                for i in 0..p {
+                    assert_eq!(points[count + i], -points[i], "p {p} count {count}");
+                }
+                // the same signed system, solved densely
+                if count <= 40 {
+                    let lu = signed_collocation(&params, &knots, -1.0).lu();
+                    for c in 0..8 {
+                        let b = nalgebra::DVector::from_fn(count, |k, _| point(k, 2.0)[c]);
+                        let want = lu.solve(&b).unwrap();
+                        for i in 0..count {
+                            let e = (points[i][c] - want[i]).abs();
+                            assert!(e < 1e-10, "p {p} count {count} [{i}][{c}]: {e}");
+                        }
+                    }
+                }
+                let curve = BSplineCurve::new(knots, points, None).unwrap();
+                for (k, &u) in params.iter().enumerate() {
+                    let e = (curve.point(u) - point(k, 2.0)).amax();
+                    assert!(e < 1e-10, "p {p} count {count} k {k}: {e}");
+                }
+                let e = (curve.point(1.0) + curve.point(0.0)).amax();
+                assert!(e < 1e-12, "p {p} count {count}: seam {e}");
+                if p >= 2 {
+                    let e = (curve.derivative(1.0) + curve.derivative(0.0)).amax();
+                    assert!(e < 1e-9, "p {p} count {count}: seam derivative {e}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn anti_periodic_least_squares_agrees_with_dense_least_squares() {
+        for p in [2, 3, 4] {
+            let count = 11;
+            let params = loop_params(60, 0.1 * p as f64);
+            let knots = KnotVector::periodic_uniform(p, count)
+                .unwrap()
+                .with_closure(super::super::Closure::AntiPeriodic)
+                .unwrap();
+            let got = least_squares_closed(&params, |k| point(k, 1.5), &knots).unwrap();
+            let svd = signed_collocation(&params, &knots, -1.0).svd(true, true);
+            for c in 0..8 {
+                let b = nalgebra::DVector::from_fn(params.len(), |k, _| point(k, 1.5)[c]);
+                let want = svd.solve(&b, 1e-14).unwrap();
+                for i in 0..count {
+                    assert!((got[i][c] - want[i]).abs() < 1e-10, "p {p}: {i} {c}");
+                }
+            }
+            for i in 0..p {
+                assert_eq!(got[count + i], -got[i]);
+            }
         }
     }
 
