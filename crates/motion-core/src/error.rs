@@ -320,12 +320,12 @@ pub enum MotionError {
         /// 0-based index of the last pose.
         last: usize,
     },
-    /// Hemisphere alignment of a loop does not return to the first pose's hemisphere.
+    /// The closing step of a loop, from its last pose back to the first, turns by 180
+    /// degrees: neither sign of the loop is the shorter way back (docs/math.md §16).
     #[error(
-        "the loop's rotation does not return: after hemisphere alignment the quaternions of \
-         pose {last} and pose {first} point into opposite hemispheres (the orientation turns an \
-         odd number of full turns around the loop), so no closed B-spline of quaternions joins \
-         them; drop --closed, or give poses whose rotation comes back"
+        "the loop's closing step from pose {last} back to pose {first} turns by 180 degrees, \
+         so it has no shorter direction to close in: drop --closed, or give poses whose \
+         closing step turns less"
     )]
     ClosedHemisphere {
         /// 0-based index of the last pose.

@@ -8,7 +8,7 @@ use nalgebra::{DualQuaternion, Matrix4, Quaternion, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
 use crate::bspline::basis::{BasisValues, Degree, Derivatives, Dynamic, basis_in, with_degree};
-use crate::bspline::{BSplineCurve, Pieces, SpanFinder};
+use crate::bspline::{BSplineCurve, Closure, Pieces, SpanFinder};
 use crate::space::{ImageSpace, Method, Point8, quat};
 use crate::{MAX_RESOLUTION, MotionError, Pose};
 
@@ -235,7 +235,8 @@ impl Motion {
     /// assert!(motion.with_control_displaced(2, &up).is_none());
     /// ```
     /// On a closed motion `index` counts the loop's distinct control points, and the
-    /// repeated copy moves with its original, so the loop stays closed.
+    /// repeated copy moves with its original (times the loop sign, [`Closure`]), so the
+    /// loop stays closed.
     pub fn with_control_displaced(&self, index: usize, by: &Pose) -> Option<Self> {
         let space = self.method.space(self.radius).ok()?;
         let mut points = self.curve.control_points().to_vec();
@@ -250,7 +251,7 @@ impl Motion {
             .get_mut(index + knots.loop_count())
             .filter(|_| knots.is_closed())
         {
-            *copy = moved;
+            *copy = moved * self.closure().unwrap_or_default().sign();
         }
         let curve = BSplineCurve::new(
             self.curve.knots().clone(),
@@ -266,6 +267,14 @@ impl Motion {
     /// `p - 1`.
     pub fn is_closed(&self) -> bool {
         self.curve.knots().is_closed()
+    }
+
+    /// How a closed motion's repeated control points repeat the first ones
+    /// (docs/math.md §16): [`Closure::AntiPeriodic`] on a loop whose quaternions come
+    /// back negated, as when the orientation turns once round; `None` for an open
+    /// motion. Either way the motion returns to its first pose.
+    pub fn closure(&self) -> Option<Closure> {
+        self.curve.knots().closure()
     }
 
     /// The method of the image space.

@@ -76,7 +76,7 @@ impl CyclicBand {
     /// systems here are symmetric positive definite (normal equations) or contiguous
     /// blocks of B-spline collocation matrices, which are totally positive (de Boor and
     /// Pinkus, 1977); the dense Schur complement pivots. An anti-periodic loop's signed
-    /// entries fall in the corners, which the border and its pivoting take up.
+    /// entries (where the band wraps) are checked against a dense LU in the tests.
     ///
     /// # Errors
     /// [`MotionError::Singular`] naming the unknown where elimination broke down.

@@ -14,8 +14,8 @@ mod solve;
 
 pub use curve::BSplineCurve;
 pub use curve::check_weights;
-pub use knots::{Closure, KnotVector};
 pub(crate) use knots::SpanFinder;
+pub use knots::{Closure, KnotVector};
 pub use periodic::{interpolate_closed, least_squares_closed};
 pub(crate) use pieces::{BasisPieces, Pieces};
 pub use smooth::{AUTO_LOG10_RANGE, Smoothed, Smoothing, SmoothingScore, smooth};

@@ -251,25 +251,23 @@ fn bad_loops_are_refused_with_what_to_change() {
         fit(&repeated, None, &closed(3, Method::DualQuat)),
         Err(MotionError::LoopRepeatsStart { last: 12 })
     ));
-    // one full turn about z over the loop: the quaternion ends at -q_0
-    let turning: Vec<Pose> = (0..10)
+    // a closing step of exactly half a turn about z: neither sign is the shorter way
+    let half_turn: Vec<Pose> = (0..4)
         .map(|k| {
-            let a = std::f64::consts::PI * k as f64 / 10.0;
-            pose(
-                [0., 0., a.sin(), a.cos()],
-                [(2. * a).cos(), (2. * a).sin(), 0.],
-            )
+            let a = std::f64::consts::FRAC_PI_2 * k as f64 / 3.0;
+            pose([0., 0., a.sin(), a.cos()], [k as f64, (k * k) as f64, 0.])
         })
         .collect();
-    let e = fit(&turning, None, &closed(3, Method::DualQuat)).unwrap_err();
+    let e = fit(&half_turn, None, &closed(2, Method::DualQuat)).unwrap_err();
     assert!(
-        matches!(e, MotionError::ClosedHemisphere { last: 9, first: 0 }),
+        matches!(e, MotionError::ClosedHemisphere { last: 3, first: 0 }),
         "{e}"
     );
-    assert!(e.to_string().contains("pose 9 and pose 0"), "{e}");
+    assert!(e.to_string().contains("pose 3 back to pose 0"), "{e}");
     let e = control_motion(
-        &turning,
+        &half_turn,
         &ControlOptions {
+            degree: 2,
             closed: true,
             ..Default::default()
         },
@@ -338,6 +336,116 @@ fn the_arc_length_of_a_loop_runs_round_the_closing_span() {
     );
 }
 
+/// `count` camera poses orbiting the origin at radius 4 and height 1.5, the body
+/// turning once about z over the loop (a fixed tilt after the turn): the quaternion
+/// ends near `-q_0`.
+fn orbit(count: usize, wobble: impl Fn(usize) -> ([f64; 3], [f64; 3])) -> Vec<Pose> {
+    use nalgebra::{UnitQuaternion, Vector3};
+    let tilt = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -1.9);
+    (0..count)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / count as f64;
+            let (dq, dt) = wobble(k);
+            let turn = UnitQuaternion::from_axis_angle(
+                &Vector3::z_axis(),
+                a + 0.5 * std::f64::consts::FRAC_PI_2,
+            );
+            let noise = UnitQuaternion::from_scaled_axis(Vector3::from(dq));
+            let t = Vector3::new(4.0 * a.cos(), 4.0 * a.sin(), 1.5) + Vector3::from(dt);
+            Pose::new(turn * tilt * noise, t)
+        })
+        .collect()
+}
+
+/// Checks an orbit-like design: anti-periodic, back to its first pose, no seam.
+fn check_turning_loop(design: &Design, what: &str) {
+    let motion = &design.motion;
+    assert_eq!(motion.closure(), Some(Closure::AntiPeriodic), "{what}");
+    let points = motion.curve().control_points();
+    let n = motion.curve().knots().loop_count();
+    for i in 0..motion.degree() {
+        assert_eq!(points[n + i], -points[i], "{what}");
+    }
+    // the image point comes back negated, the pose itself
+    let (c0, c1) = (motion.curve().point(0.0), motion.curve().point(1.0));
+    assert!((c0 + c1).amax() < 1e-12 && (c0 - c1).amax() > 0.1, "{what}");
+    let (a, b) = (motion.pose_at(0.0).unwrap(), motion.pose_at(1.0).unwrap());
+    assert!(a.approx_eq(&b, 1e-12), "{what}: {a:?} vs {b:?}");
+    let jump = seam_jump(motion);
+    assert!(jump < 1e-9, "{what}: seam {jump}");
+}
+
+#[test]
+fn an_orbit_turning_once_round_closes_anti_periodically() {
+    for count in [8, 12, 30] {
+        let poses = orbit(count, |_| ([0.0; 3], [0.0; 3]));
+        let last = poses[count - 1].rotation().coords;
+        // after alignment the last quaternion is near -q_0
+        let flips = alignment_flips(&poses);
+        let sign = if flips[count - 1] { -1.0 } else { 1.0 };
+        assert!(sign * last.dot(&poses[0].rotation().coords) < -0.5);
+        for method in Method::ALL {
+            for degree in 1..=5 {
+                let what = format!("{count} poses, {method:?}, p {degree}");
+                let design = fit(&poses, None, &closed(degree, method)).unwrap();
+                check_turning_loop(&design, &what);
+                let r = design.residuals(&poses).unwrap().unwrap();
+                assert!(
+                    r.max_translation() < 1e-10 && r.max_rotation_deg() < 1e-8,
+                    "{what}: {} {}",
+                    r.max_translation(),
+                    r.max_rotation_deg()
+                );
+                let approx = FitOptions {
+                    control_points: Some(count / 2 + 1).filter(|&c| c > degree),
+                    ..closed(degree, method)
+                };
+                if approx.control_points.is_some() {
+                    let design = fit(&poses, None, &approx).unwrap();
+                    assert_eq!(design.mode, Mode::Approximation);
+                    check_turning_loop(&design, &format!("{what}, approximation"));
+                }
+                let control = control_motion(
+                    &poses,
+                    &ControlOptions {
+                        degree,
+                        method,
+                        closed: true,
+                        ..Default::default()
+                    },
+                )
+                .unwrap();
+                check_turning_loop(&control, &format!("{what}, control points"));
+            }
+        }
+    }
+}
+
+#[test]
+fn without_alignment_a_loop_keeps_its_signs_and_is_periodic() {
+    let poses = orbit(12, |_| ([0.0; 3], [0.0; 3]));
+    let options = FitOptions {
+        align: false,
+        ..closed(3, Method::DualQuat)
+    };
+    let design = fit(&poses, None, &options).unwrap();
+    assert_eq!(design.motion.closure(), Some(Closure::Periodic));
+    // a loop that keeps its rotation's sign stays periodic with alignment too
+    let design = fit(&circle(12), None, &closed(3, Method::DualQuat)).unwrap();
+    assert_eq!(design.motion.closure(), Some(Closure::Periodic));
+}
+
+#[test]
+fn a_displaced_control_point_keeps_an_anti_periodic_loop_closed() {
+    let poses = orbit(10, |_| ([0.0; 3], [0.0; 3]));
+    let design = fit(&poses, None, &closed(3, Method::Polar)).unwrap();
+    let by = pose([0.0, 0.1, 0.0, 1.0], [0.3, -0.2, 0.5]);
+    let moved = design.motion.with_control_displaced(1, &by).unwrap();
+    let points = moved.curve().control_points();
+    assert_eq!(points[11], -points[1]);
+    assert!(seam_jump(&moved) < 1e-9);
+}
+
 fn design_refine(poses: &[Pose]) -> Result<Motion, MotionError> {
     fit(poses, None, &closed(3, Method::DualQuat))?
         .motion
@@ -367,5 +475,23 @@ proptest::proptest! {
         let r = design.residuals(&poses).unwrap().unwrap();
         proptest::prop_assert!(r.max_translation() < 1e-9, "{}", r.max_translation());
         proptest::prop_assert!(seam_jump(&design.motion) < 1e-8 * (1.0 + r.max_translation()));
+    }
+
+    #[test]
+    fn random_loops_with_one_full_turn_close_anti_periodically(
+        raw in proptest::collection::vec(
+            (proptest::array::uniform3(-0.15..0.15f64), proptest::array::uniform3(-0.5..0.5f64)),
+            8..40,
+        ),
+        degree in 1..=5usize,
+        polar in proptest::bool::ANY,
+    ) {
+        let poses = orbit(raw.len(), |k| raw[k]);
+        let method = if polar { Method::Polar } else { Method::DualQuat };
+        let design = fit(&poses, None, &closed(degree, method)).unwrap();
+        check_turning_loop(&design, "random loop");
+        let r = design.residuals(&poses).unwrap().unwrap();
+        proptest::prop_assert!(r.max_translation() < 1e-9, "{}", r.max_translation());
+        proptest::prop_assert!(r.max_rotation_deg() < 1e-7, "{}", r.max_rotation_deg());
     }
 }

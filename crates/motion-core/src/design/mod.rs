@@ -13,7 +13,7 @@ pub use params::{chord_lengths, fit_time_span, loop_parameters, loop_time_span, 
 pub use residuals::{Residual, ResidualSummary, Residuals, Tolerance};
 
 use crate::bspline::basis::MAX_DEGREE;
-use crate::bspline::{self, BSplineCurve, Ends, KnotVector};
+use crate::bspline::{self, BSplineCurve, Closure, Ends, KnotVector};
 pub use crate::bspline::{Smoothing, SmoothingScore};
 use crate::space::{ImageSpace, Method, alignment_flips, auto_radius, check_radius};
 use crate::time::Timestamps;
@@ -440,19 +440,34 @@ fn check_loop(count: usize, ctrl: usize, degree: usize) -> Result<(), MotionErro
     Ok(())
 }
 
-/// Hemisphere alignment of a loop: the flips of [`flips`], refused when the step from
-/// the last pose back to the first would need one more (docs/math.md §16).
-fn loop_flips(poses: &[Pose], align: bool) -> Result<Vec<bool>, MotionError> {
+/// A closing step with `|q_m . q_0|` below this turns by 180 degrees to within
+/// `2e-9` rad: neither sign of the loop is the shorter way back (docs/math.md §16).
+const HALF_TURN_DOT: f64 = 1e-9;
+
+/// Hemisphere alignment of a loop (docs/math.md §16): the flips of [`flips`], and the
+/// closure that aligns the closing step from the last pose back to the first as every
+/// other step is aligned: [`Closure::AntiPeriodic`] when the aligned `q_m . q_0 < 0`
+/// (the orientation turned an odd number of times round). Without alignment the loop
+/// is periodic, its signs as given.
+fn loop_flips(poses: &[Pose], align: bool) -> Result<(Vec<bool>, Closure), MotionError> {
     let flips = flips(poses, align);
+    if !align {
+        return Ok((flips, Closure::Periodic));
+    }
     let last = poses.len() - 1;
     let raw = poses[last]
         .rotation()
         .coords
         .dot(&poses[0].rotation().coords);
-    if align && (raw < 0.0) != flips[last] {
+    if !(raw.abs() >= HALF_TURN_DOT) {
         return Err(MotionError::ClosedHemisphere { last, first: 0 });
     }
-    Ok(flips)
+    let closure = if (raw < 0.0) != flips[last] {
+        Closure::AntiPeriodic
+    } else {
+        Closure::Periodic
+    };
+    Ok((flips, closure))
 }
 
 /// The breakpoints of a closed fit's periodic knots (docs/math.md §16): uniform, or
@@ -544,9 +559,9 @@ fn fit_closed(
     if chord_like && poses[count - 1].approx_eq(&poses[0], 0.0) {
         return Err(MotionError::LoopRepeatsStart { last: count - 1 });
     }
-    let knots = loop_breakpoints(&params, p, ctrl, &options.knots)?;
     let space = options.method.space(radius)?;
-    let flips = loop_flips(poses, options.align)?;
+    let (flips, closure) = loop_flips(poses, options.align)?;
+    let knots = loop_breakpoints(&params, p, ctrl, &options.knots)?.with_closure(closure)?;
     let data = image(space.as_ref(), poses, &flips);
     let points = if interpolating {
         bspline::interpolate_closed(&params, data, &knots)?
@@ -580,7 +595,8 @@ fn control_loop(poses: &[Pose], options: &ControlOptions) -> Result<Design, Moti
     }
     let radius = radius(poses, options.radius)?;
     let space = options.method.space(radius)?;
-    let knots = KnotVector::periodic_uniform(p, count)?;
+    let (flips, closure) = loop_flips(poses, options.align)?;
+    let knots = KnotVector::periodic_uniform(p, count)?.with_closure(closure)?;
     let weights = match &options.weights {
         Some(w) => {
             bspline::check_weights(w, count)?;
@@ -590,9 +606,17 @@ fn control_loop(poses: &[Pose], options: &ControlOptions) -> Result<Design, Moti
         }
         None => None,
     };
-    let flips = loop_flips(poses, options.align)?;
     let data = image(space.as_ref(), poses, &flips);
-    let points = (0..count + p).map(|k| data(k % count)).collect();
+    let s = closure.sign();
+    let points = (0..count + p)
+        .map(|k| {
+            if k < count {
+                data(k)
+            } else {
+                data(k - count) * s
+            }
+        })
+        .collect();
     let curve = BSplineCurve::new(knots, points, weights)?;
     Ok(Design {
         motion: Motion::new(curve, space.as_ref(), radius),
