@@ -15,7 +15,7 @@ use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, MapAccess, SeqA
 
 use crate::{Time, TimeSpan, TimeUnit, Timestamps};
 use motion_core::bspline::basis::MAX_DEGREE;
-use motion_core::bspline::{BSplineCurve, KnotVector, check_weights};
+use motion_core::bspline::{BSplineCurve, Closure, KnotVector, check_weights};
 use motion_core::design::{Design, Mode, Residual, Residuals};
 use motion_core::space::check_radius;
 use motion_core::{KnotProblem, MotionFileProblem, ParseProblem, WeightProblem};
@@ -57,7 +57,10 @@ pub fn read_motion<R: Read>(mut reader: R) -> Result<SavedMotion, MotionError> {
 /// clamped vector), `control_points` (image points `P_i`, 8 numbers each) and
 /// `weights`; optional: `closed` (`true` for a closed loop, docs/math.md §16: then
 /// `knots` is the periodic vector, its breakpoints `knots[p..p+N]` extended with period
-/// 1, and the last `p` control points and weights repeat the first), `params`, `time_span` (with `time_unit`), `data_times` (the data's
+/// 1, and the last `p` control points and weights repeat the first), `closure`
+/// (with `closed`: `"anti-periodic"` when the repeated control points are the first
+/// ones negated, `P_(N+i) = -P_i`, as on a loop that turns once round; absent or
+/// `"periodic"` when they repeat as they are), `params`, `time_span` (with `time_unit`), `data_times` (the data's
 /// timestamps in `time_unit`, from `time_span`'s first to its last, one per data
 /// parameter) and `residuals`. `frames` and any other
 /// key (such as `smoothing`) are skipped: the motion is evaluated from its curve.
@@ -162,6 +165,7 @@ struct Fields {
     method: Option<String>,
     degree: Option<u64>,
     closed: Option<bool>,
+    closure: Option<String>,
     radius: Option<f64>,
     knots: Option<Vec<f64>>,
     control_points: Option<Vec<Point8>>,
@@ -262,8 +266,26 @@ impl Fields {
         }
         let count = points.len();
         let closed = self.closed.unwrap_or(false);
+        let closure = match self.closure.as_deref() {
+            None | Some("periodic") => Closure::Periodic,
+            Some("anti-periodic") => Closure::AntiPeriodic,
+            Some(other) => {
+                return Err(invalid(
+                    "closure",
+                    format!("closure `{other}`: give \"periodic\" or \"anti-periodic\""),
+                ));
+            }
+        };
+        if self.closure.is_some() && !closed {
+            return Err(invalid(
+                "closure",
+                "a closure belongs to a closed loop: add \"closed\": true or drop \"closure\""
+                    .to_string(),
+            ));
+        }
         let knots = if closed {
             KnotVector::try_periodic(&knots, degree, count)
+                .and_then(|knots| knots.with_closure(closure))
         } else {
             KnotVector::try_new(knots, degree, count)
         };
@@ -353,14 +375,20 @@ impl Fields {
             (r, _) => r.map(|per_pose| Residuals { per_pose }),
         };
         if closed {
-            // the repeated control points and weights must repeat exactly
+            // the repeated control points (times the loop sign) and weights must repeat
+            // exactly; negation is exact
             let loop_count = knots.loop_count();
-            if let Some(i) = (0..degree).find(|&i| points[loop_count + i] != points[i]) {
+            let sign = closure.sign();
+            if let Some(i) = (0..degree).find(|&i| points[loop_count + i] != points[i] * sign) {
+                let (what, how) = match closure {
+                    Closure::Periodic => ("repeat its first", "equal"),
+                    Closure::AntiPeriodic => ("repeat its first negated", "be minus"),
+                };
                 return Err(invalid(
                     &format!("control_points[{}]", loop_count + i),
                     format!(
-                        "a closed motion's last {degree} control points repeat its first: \
-                         control point {} must equal control point {i}",
+                        "a closed motion's last {degree} control points {what}: \
+                         control point {} must {how} control point {i}",
                         loop_count + i
                     ),
                 ));
@@ -487,6 +515,7 @@ impl<'de> Visitor<'de> for Top<'_> {
                 "method" => f.method.replace(map.next_value().map_err(fail)?).is_some(),
                 "degree" => f.degree.replace(map.next_value().map_err(fail)?).is_some(),
                 "closed" => f.closed.replace(map.next_value().map_err(fail)?).is_some(),
+                "closure" => f.closure.replace(map.next_value().map_err(fail)?).is_some(),
                 "radius" => f.radius.replace(map.next_value().map_err(fail)?).is_some(),
                 "knots" | "weights" | "params" => {
                     let seed = Numbers { key, failure };
@@ -845,6 +874,60 @@ mod tests {
         // without the key, periodic knots are not clamped
         let (path, _) = error(&without(&text, "closed"));
         assert_eq!(path, "knots[0]");
+    }
+
+    #[test]
+    fn an_anti_periodic_loop_reads_back_bit_identical_and_its_sign_is_checked() {
+        // one full turn about z round a circle: the quaternion comes back negated
+        let orbit: Vec<Pose> = (0..9)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 9.0;
+                let (s, c) = (0.5 * a).sin_cos();
+                Pose::try_from_xyzw([0.1, 0.0, s, c], [4.0 * a.cos(), 4.0 * a.sin(), 1.0]).unwrap()
+            })
+            .collect();
+        for method in Method::ALL {
+            let options = FitOptions {
+                closed: true,
+                method,
+                ..FitOptions::default()
+            };
+            let design = fit(&orbit, None, &options).unwrap();
+            assert_eq!(design.motion.closure(), Some(Closure::AntiPeriodic));
+            let text = String::from_utf8(saved(&design, None, None)).unwrap();
+            assert!(text.contains("\"closure\":\"anti-periodic\""), "{text}");
+            let back = parse_motion(text.as_bytes()).unwrap();
+            assert_eq!(back.design.motion.closure(), Some(Closure::AntiPeriodic));
+            assert_eq!(back.design.motion.curve(), design.motion.curve());
+            assert_eq!(
+                design.motion.sample(101).unwrap(),
+                back.design.motion.sample(101).unwrap()
+            );
+            // without the sign, the repeated control points do not repeat
+            let (path, message) = error(&without(&text, "closure"));
+            assert_eq!(path, "control_points[9]");
+            assert!(message.contains("must equal control point 0"), "{message}");
+            let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+            v["control_points"][10][3] = serde_json::json!(0.5);
+            let (path, message) = error(&v.to_string());
+            assert_eq!(path, "control_points[10]");
+            assert!(
+                message.contains("must be minus control point 1"),
+                "{message}"
+            );
+            v["closure"] = serde_json::json!("twisted");
+            let (path, message) = error(&v.to_string());
+            assert_eq!(path, "closure");
+            assert!(message.contains("anti-periodic"), "{message}");
+        }
+        // a closure without a loop
+        let open = fit(&orbit, None, &FitOptions::default()).unwrap();
+        let text = String::from_utf8(saved(&open, None, None)).unwrap();
+        assert!(!text.contains("closure"));
+        let with = text.replacen('{', "{\"closure\":\"periodic\",", 1);
+        let (path, message) = error(&with);
+        assert_eq!(path, "closure");
+        assert!(message.contains("\"closed\": true"), "{message}");
     }
 
     #[test]

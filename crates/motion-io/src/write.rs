@@ -17,6 +17,7 @@ use crate::{
     InputFormat, MOTION_FILE_VERSION, SampleTimes, Time, TimeSpan, TimeUnit, Timestamps, UpAxis,
 };
 use motion_core::arc::Spacing;
+use motion_core::bspline::Closure;
 use motion_core::design::{Design, Mode, Residuals};
 use motion_core::time::ns_to_decimal_seconds;
 use motion_core::{
@@ -504,6 +505,10 @@ fn write_json<W: Write + ?Sized>(rows: &Rows, out: &mut W) -> Result<(), MotionE
     if motion.is_closed() {
         // periodic knots, the last `degree` control points repeating the first
         head.extend_from_slice(b",\"closed\":true");
+        if motion.closure() == Some(Closure::AntiPeriodic) {
+            // the repeated control points are the first ones negated
+            head.extend_from_slice(b",\"closure\":\"anti-periodic\"");
+        }
     }
     head.extend_from_slice(b",\"knots\":");
     num.array(&mut head, curve.knots().as_slice());
