@@ -108,25 +108,90 @@ fn a_closed_motion_saves_as_closed_and_samples_back_the_same() {
     assert!(!s.listing().iter().any(|f| f == "finer.json"));
 }
 
+/// `count` camera poses orbiting the origin at radius 4, height 1.5, each looking at
+/// the origin in OpenCV's convention (`+z` forward, `-y` up), in TUM format: the
+/// orientation turns once round, so the aligned quaternions end near `-q_0`.
+pub(crate) fn orbit(count: usize) -> String {
+    use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
+    (0..count)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / count as f64;
+            let c = Vector3::new(4.0 * a.cos(), 4.0 * a.sin(), 1.5);
+            let z = -c.normalize();
+            let x = z.cross(&Vector3::z()).normalize();
+            let y = z.cross(&x);
+            let r = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z]));
+            let q = UnitQuaternion::from_rotation_matrix(&r);
+            format!(
+                "{k} {} {} {} {} {} {} {}\n",
+                c.x, c.y, c.z, q.i, q.j, q.k, q.w
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn an_orbit_turning_once_round_closes_and_reads_back_bit_identical() {
+    let s = Scratch::new();
+    let input = s.file("orbit.tum", orbit(8));
+    for (job, extra) in [
+        ("fit", &[][..]),
+        ("fit", &["--ctrl", "6", "--method", "polar"][..]),
+        ("bspline", &[][..]),
+    ] {
+        let mut args = vec![job, "--closed", "--format", "json", "-o", "orbit.json"];
+        args.extend_from_slice(extra);
+        args.push(input.as_str());
+        let run = motion_tests::motion_cli(s.path(), &args, b"");
+        assert_ok!(run);
+        let saved = json(&s.read("orbit.json"));
+        assert_eq!(saved["closed"], serde_json::Value::Bool(true), "{job}");
+        assert_eq!(saved["closure"], "anti-periodic", "{job} {extra:?}");
+        let mut args = vec![
+            job,
+            "--closed",
+            "--resolution",
+            "40",
+            "--velocities",
+            "--accelerations",
+        ];
+        args.extend_from_slice(extra);
+        args.push(input.as_str());
+        let direct = motion_tests::motion_cli(s.path(), &args, b"");
+        assert_ok!(direct);
+        let back = cli!(s; "sample", "--resolution", "40", "--velocities", "--accelerations", "orbit.json");
+        assert_ok!(back);
+        let header = format!("{MATRIX_HEADER},vx,vy,vz,wx,wy,wz,ax,ay,az,alphax,alphay,alphaz");
+        let (a, b) = (
+            csv_rows(&direct.stdout, &header),
+            csv_rows(&back.stdout, &header),
+        );
+        assert_eq!(
+            a, b,
+            "{job} {extra:?}: sample reads the loop back bit-identical"
+        );
+        // the first and last frames, velocities and accelerations are the same
+        let jump = largest_difference(&a[0], &a[40]);
+        assert!(jump < 1e-9, "{job} {extra:?}: seam {jump}");
+        let seam = largest_difference(&a[39], &a[0]);
+        let inside = largest_difference(&a[1], &a[0]);
+        assert!(seam < 2.0 * inside, "{job} {extra:?}: {seam} vs {inside}");
+    }
+}
+
 #[test]
 fn bad_loops_are_refused_and_nothing_is_written() {
     let s = Scratch::new();
     let input = s.file("loop.tum", ellipse());
     let two = s.file("two.tum", "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n");
-    // one full turn about z: the quaternion ends in the other hemisphere
-    let turning: String = (0..8)
+    // a closing step of half a turn about z: neither way back is the shorter
+    let half: String = (0..4)
         .map(|k| {
-            let a = std::f64::consts::PI * k as f64 / 8.0;
-            format!(
-                "{k} {} {} 0 0 0 {} {}\n",
-                (2. * a).cos(),
-                (2. * a).sin(),
-                a.sin(),
-                a.cos()
-            )
+            let a = std::f64::consts::FRAC_PI_2 * k as f64 / 3.0;
+            format!("{k} {k} {} 0 0 0 {} {}\n", k * k, a.sin(), a.cos())
         })
         .collect();
-    let turning = s.file("turning.tum", turning);
+    let half = s.file("half.tum", half);
     let mut repeated = ellipse();
     repeated.push_str("8 3 0 0 0 0 0 1\n");
     let repeated = s.file("repeated.tum", repeated);
@@ -144,8 +209,8 @@ fn bad_loops_are_refused_and_nothing_is_written() {
             "--degree: degree 8 is out of range",
         ),
         (
-            &["fit", turning.as_str()],
-            "turning.tum: the loop's rotation does not return: after hemisphere alignment the quaternions of pose 7 and pose 0",
+            &["fit", "--degree", "2", half.as_str()],
+            "half.tum: the loop's closing step from pose 3 back to pose 0 turns by 180 degrees",
         ),
         (
             &["fit", "--smooth", "auto", input.as_str()],
