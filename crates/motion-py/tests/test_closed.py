@@ -70,10 +70,45 @@ def test_bad_loops_say_what_to_change():
         rm.fit((q, t), closed=True, free_ends=True, ctrl=5)
     with pytest.raises(rm.MotionError, match="one less than the loop's distinct control points"):
         rm.fit((q[:4], t[:4]), closed=True, degree=4)
-    # one full turn about z: the quaternion ends in the other hemisphere
-    a = np.pi * np.arange(8) / 8
-    turning = (np.stack([0 * a, 0 * a, np.sin(a), np.cos(a)], 1), np.stack([np.cos(2 * a), np.sin(2 * a), 0 * a], 1))
-    with pytest.raises(rm.MotionError, match="pose 7 and pose 0 point into opposite hemispheres"):
-        rm.fit(turning, closed=True)
+    # a closing step of half a turn about z: neither way back is the shorter
+    a = np.pi / 2 * np.arange(4) / 3
+    half = (np.stack([0 * a, 0 * a, np.sin(a), np.cos(a)], 1), np.stack([np.arange(4.0), np.arange(4.0) ** 2, 0 * a], 1))
+    with pytest.raises(rm.MotionError, match="closing step from pose 3 back to pose 0 turns by 180 degrees"):
+        rm.fit(half, closed=True, degree=2)
     with pytest.raises(rm.MotionError, match="the motion is closed"):
         rm.fit((q, t), closed=True).refine(0.5)
+
+
+def orbit(count=8):
+    """A camera orbiting the origin, looking at it (OpenCV: +z forward, -y up): the
+    orientation turns once round, so the aligned quaternions end near -q_0."""
+    a = 2 * np.pi * np.arange(count) / count
+    c = np.stack([4 * np.cos(a), 4 * np.sin(a), np.full(count, 1.5)], 1)
+    z = -c / np.linalg.norm(c, axis=1, keepdims=True)
+    x = np.cross(z, [0.0, 0.0, 1.0])
+    x /= np.linalg.norm(x, axis=1, keepdims=True)
+    y = np.cross(z, x)
+    m = np.tile(np.eye(4), (count, 1, 1))
+    m[:, :3, :3] = np.stack([x, y, z], 2)
+    m[:, :3, 3] = c
+    return m
+
+
+@pytest.mark.parametrize("method", ["dq", "polar"])
+@pytest.mark.parametrize("degree", [2, 3, 5])
+def test_an_orbit_turning_once_round_closes(method, degree):
+    m = rm.fit(orbit(), degree=degree, method=method, closed=True)
+    assert m.closed
+    assert np.abs(m.residuals).max() < 1e-8
+    # the same pose, velocity and acceleration at both ends
+    assert np.abs(m.at(1.0) - m.at(0.0)).max() < 1e-9
+    v = m.velocities(u=[0.0, 1.0])
+    assert np.abs(v[1] - v[0]).max() < 1e-9
+    if degree >= 3:
+        acc = m.accelerations(u=[0.0, 1.0])
+        assert np.abs(acc[1] - acc[0]).max() < 1e-9
+    # anti-periodic: the repeated control points are the first ones negated
+    cp = m.control_points
+    assert np.array_equal(cp[8:], -cp[:degree])
+    back = rm.Motion.from_json(m.to_json(resolution=10))
+    assert back.closed and np.array_equal(back.sample(50), m.sample(50))
