@@ -536,7 +536,8 @@ impl Motion {
     }
 
     /// Whether the motion is a closed loop: periodic knots, the last `degree` control
-    /// points repeating the first, the frame at `u = 1` the frame at `u = 0`.
+    /// points repeating the first (negated on a loop whose orientation turns once
+    /// round: the same poses), the frame at `u = 1` the frame at `u = 0`.
     #[getter]
     fn closed(&self) -> bool {
         self.design.motion.is_closed()

@@ -162,8 +162,9 @@ impl KnotVector {
     /// `0 = b_0 < b_1 < .. < b_(N-1) < 1` extended with period 1,
     /// `u_(p+j) = b_(j mod N) + floor(j / N)` for `j = -p..=N+p`. The curve on it has
     /// `N + p` control points of which the last `p` repeat the first `p`
-    /// (`P_(N+i) = P_i`); its domain `[u_p, u_(N+p)]` is `[0, 1]`, and at `u = 1` it
-    /// is back where it was at `u = 0`, with every derivative up to `p - 1`.
+    /// (`P_(N+i) = P_i`, [`Closure::Periodic`]; [`with_closure`](Self::with_closure)
+    /// negates them); its domain `[u_p, u_(N+p)]` is `[0, 1]`, and at `u = 1` it is
+    /// back where it was at `u = 0`, with every derivative up to `p - 1`.
     ///
     /// ```
     /// use motion_core::bspline::KnotVector;
