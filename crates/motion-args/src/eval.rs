@@ -323,8 +323,8 @@ pub enum EvalError {
     Fit {
         /// The ground truth's name.
         name: String,
-        /// What the fit said.
-        source: MotionError,
+        /// What the fit said (boxed: the error stays small on the happy path).
+        source: Box<MotionError>,
     },
     /// Anything else, placed at an option where one decides it.
     #[error("{}", .0.message(Spelling::Cli))]
@@ -656,7 +656,7 @@ fn ground_truth_fit(
     };
     let fit_error = |source| EvalError::Fit {
         name: input.name.to_string(),
-        source,
+        source: Box::new(source),
     };
     let n = t.poses.len();
     let resolved = resolve_fit(curve, design, n, true).map_err(fit_error)?;

@@ -815,7 +815,7 @@ pub enum BagProblem {
     },
     /// A `--tf PARENT:CHILD` chain that cannot be read.
     #[error(transparent)]
-    Tf(#[from] TfProblem),
+    Tf(Box<TfProblem>),
 }
 
 /// What is wrong with a `--tf PARENT:CHILD` chain of a bag's `/tf` and `/tf_static`
@@ -1163,3 +1163,9 @@ pub enum WeightProblem {
 
 /// Shorthand for results of this crate.
 pub type Result<T, E = MotionError> = std::result::Result<T, E>;
+
+impl From<TfProblem> for BagProblem {
+    fn from(p: TfProblem) -> Self {
+        Self::Tf(Box::new(p))
+    }
+}

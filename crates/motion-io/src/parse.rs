@@ -122,7 +122,7 @@ impl ReadOptions {
     /// is chosen too.
     pub(crate) fn chain(&self) -> Result<Option<&crate::TfChain>, MotionError> {
         match (&self.topic, &self.tf) {
-            (Some(topic), Some(chain)) => Err(MotionError::Bag(motion_core::BagProblem::Tf(
+            (Some(topic), Some(chain)) => Err(MotionError::Bag(motion_core::BagProblem::from(
                 motion_core::TfProblem::TopicAndChain {
                     topic: topic.clone(),
                     chain: chain.to_string(),
@@ -156,7 +156,7 @@ pub fn read_poses_with<R: Read>(
         return crate::bag::read_mcap_with(&buf, options);
     }
     if let Some(chain) = &options.tf {
-        return Err(MotionError::Bag(motion_core::BagProblem::Tf(
+        return Err(MotionError::Bag(motion_core::BagProblem::from(
             motion_core::TfProblem::ChainOfText {
                 chain: chain.to_string(),
             },

@@ -183,7 +183,7 @@ pub fn evaluate<'py>(
             )
         })
         .map_err(|e| match e {
-            EvalError::Fit { source, .. } => core(source),
+            EvalError::Fit { source, .. } => core(*source),
             e => error(e.message(Spelling::Python)),
         })?;
     result(py, &report, &notes)

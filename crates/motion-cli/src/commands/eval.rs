@@ -32,7 +32,7 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
         &mut |n| note(&n),
     )
     .map_err(|e| match e {
-        EvalError::Fit { source, .. } => ground_truth.error(source),
+        EvalError::Fit { source, .. } => ground_truth.error(*source),
         e => anyhow!(e.message(Spelling::Cli)),
     })?;
     let format = args.format.unwrap_or_else(|| {

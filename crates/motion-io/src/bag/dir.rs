@@ -129,7 +129,7 @@ pub fn read_path(path: &Path, options: &ReadOptions) -> Result<Trajectory, Motio
                 super::read_tf(bytes, &mut links, &mut counts)?;
             }
         }
-        let chained = links.chain(chain).map_err(BagProblem::Tf)?;
+        let chained = links.chain(chain).map_err(BagProblem::from)?;
         return Ok(chained.into_trajectory(motion_core::InputFormat::Mcap));
     }
     let (chosen, kind) = choose(&all, options.topic.as_deref())?;

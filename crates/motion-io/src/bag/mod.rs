@@ -320,7 +320,7 @@ fn tf_channels<'a>(
         .filter(|c| c.topic.name == TF_TOPIC || c.topic.name == TF_STATIC_TOPIC)
         .collect();
     if found.is_empty() {
-        return Err(MotionError::Bag(BagProblem::Tf(
+        return Err(MotionError::Bag(BagProblem::from(
             motion_core::TfProblem::NoTfTopics {
                 chain: chain.to_string(),
                 topics: list(&channels.iter().map(|c| &c.topic).collect::<Vec<_>>()),
@@ -329,7 +329,7 @@ fn tf_channels<'a>(
     }
     for c in &found {
         if !msg::is_tf_message(&c.topic.message_type) {
-            return Err(MotionError::Bag(BagProblem::Tf(
+            return Err(MotionError::Bag(BagProblem::from(
                 motion_core::TfProblem::NotTfMessage {
                     topic: c.topic.name.clone(),
                     found: c.topic.message_type.clone(),
@@ -427,7 +427,7 @@ pub fn read_mcap_with(bytes: &[u8], options: &ReadOptions) -> Result<Trajectory,
     tf_channels(&channels, chain)?;
     let mut links = TfLinks::new();
     read_tf(bytes, &mut links, &mut BTreeMap::new())?;
-    let chained = links.chain(chain).map_err(BagProblem::Tf)?;
+    let chained = links.chain(chain).map_err(BagProblem::from)?;
     Ok(chained.into_trajectory(InputFormat::Mcap))
 }
 

@@ -106,7 +106,7 @@ fn read(bytes: &[u8], chain: &str) -> Result<crate::Trajectory, MotionError> {
 
 fn tf_problem(e: MotionError) -> TfProblem {
     match e {
-        MotionError::Bag(BagProblem::Tf(p)) => p,
+        MotionError::Bag(BagProblem::Tf(p)) => *p,
         e => panic!("not a tf error: {e}"),
     }
 }
