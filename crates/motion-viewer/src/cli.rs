@@ -9,6 +9,7 @@ use motion_args::{
 };
 use motion_core::InputFormat;
 use motion_core::Method;
+use motion_io::TfChain;
 
 use crate::app::state::Settings;
 use crate::layers::{Layer, Layers, MotionKind};
@@ -33,6 +34,16 @@ pub struct Args {
     #[arg(long, value_name = "TOPIC", requires = "file")]
     pub topic: Option<String>,
 
+    /// FILE's bag: the poses of frame CHILD in frame PARENT, the transforms of /tf and
+    /// /tf_static chained, as motion-cli's `--tf` reads them (instead of a topic).
+    #[arg(
+        long,
+        value_name = "PARENT:CHILD",
+        requires = "file",
+        conflicts_with = "topic"
+    )]
+    pub tf: Option<TfChain>,
+
     /// Render one frame to this PNG file and exit.
     #[arg(long, value_name = "OUT.png")]
     pub screenshot: Option<PathBuf>,
@@ -50,6 +61,16 @@ pub struct Args {
     /// left out), as `--topic` is for FILE.
     #[arg(long, value_name = "TOPIC", requires = "overlay")]
     pub overlay_topic: Option<String>,
+
+    /// The overlay's bag: the poses of frame CHILD in frame PARENT, chained from /tf
+    /// and /tf_static, as `--tf` is for FILE.
+    #[arg(
+        long,
+        value_name = "PARENT:CHILD",
+        requires = "overlay",
+        conflicts_with = "overlay_topic"
+    )]
+    pub overlay_tf: Option<TfChain>,
 
     /// What to show: any of data, polygon, bspline, dq, polar.
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
@@ -92,11 +113,18 @@ impl Args {
         self.file.clone().zip(self.input_format.input_format)
     }
 
-    /// How FILE is read: `--input-format` and `--topic`.
+    /// How FILE is read: `--input-format`, `--topic` or `--tf`.
     pub fn read_options(&self) -> motion_io::ReadOptions {
         motion_io::ReadOptions::new()
             .format(self.input_format.input_format)
             .topic(self.topic.clone())
+            .tf(self.tf.clone())
+    }
+
+    /// FILE and the chain of transforms `--tf` gives it, for
+    /// [`Loader::tf`](crate::input::load::Loader::tf).
+    pub fn file_tf(&self) -> Option<(PathBuf, TfChain)> {
+        self.file.clone().zip(self.tf.clone())
     }
 
     /// FILE and the bag topic `--topic` gives it, for
@@ -105,9 +133,17 @@ impl Args {
         self.file.clone().zip(self.topic.clone())
     }
 
-    /// How the overlay's file is read: its format detected, `--overlay-topic`.
+    /// How the overlay's file is read: its format detected, `--overlay-topic` or
+    /// `--overlay-tf`.
     pub fn overlay_read_options(&self) -> motion_io::ReadOptions {
-        motion_io::ReadOptions::new().topic(self.overlay_topic.clone())
+        motion_io::ReadOptions::new()
+            .topic(self.overlay_topic.clone())
+            .tf(self.overlay_tf.clone())
+    }
+
+    /// The overlay's file and the chain of transforms `--overlay-tf` gives it.
+    pub fn overlay_file_tf(&self) -> Option<(PathBuf, TfChain)> {
+        self.overlay.clone().zip(self.overlay_tf.clone())
     }
 
     /// The overlay's file and the bag topic `--overlay-topic` gives it.
@@ -264,6 +300,47 @@ mod tests {
         assert_eq!(options.format, Some(InputFormat::Mcap));
         let args = Args::try_parse_from(["motion-viewer", "run.mcap"]).unwrap();
         assert_eq!((args.file_topic(), args.read_options().topic), (None, None));
+    }
+
+    #[test]
+    fn the_tf_chains_are_for_their_files_and_parsed_as_motion_cli_parses_them() {
+        let args = Args::try_parse_from([
+            "motion-viewer",
+            "--tf",
+            "world:base",
+            "--overlay",
+            "est.mcap",
+            "--overlay-tf",
+            " /map : cam",
+            "gt.mcap",
+        ])
+        .unwrap();
+        let chain = |s: &str| s.parse::<TfChain>().unwrap();
+        assert_eq!(
+            args.file_tf(),
+            Some((PathBuf::from("gt.mcap"), chain("world:base")))
+        );
+        assert_eq!(args.read_options().tf, Some(chain("world:base")));
+        assert_eq!(args.overlay_read_options().tf, Some(chain("map:cam")));
+        assert_eq!(
+            args.overlay_file_tf(),
+            Some((PathBuf::from("est.mcap"), chain("map:cam")))
+        );
+        let e = Args::try_parse_from(["motion-viewer", "--tf", "a:b:c", "x.mcap"]).unwrap_err();
+        assert!(e.to_string().contains("it names 3 frames"), "{e}");
+        let e = Args::try_parse_from([
+            "motion-viewer",
+            "--overlay",
+            "est.mcap",
+            "--overlay-tf",
+            "a:b",
+            "--overlay-topic",
+            "/odom",
+        ])
+        .unwrap_err();
+        assert!(e.to_string().contains("cannot be used with"), "{e}");
+        let e = Args::try_parse_from(["motion-viewer", "--overlay-tf", "a:b"]).unwrap_err();
+        assert!(e.to_string().contains("--overlay"), "{e}");
     }
 
     #[test]

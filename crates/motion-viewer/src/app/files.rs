@@ -218,6 +218,8 @@ impl ViewerApp {
             return;
         };
         self.loader.topic = topic.map(|t| (path.clone(), t));
+        // a topic chosen replaces `--tf`'s chain for this bag
+        self.loader.tf = self.loader.tf.take().filter(|(file, _)| *file != path);
         let reload = self.doc.source.path() == Some(&path);
         self.loader.start(Request::Path(path), reload, self.waker());
     }
@@ -289,5 +291,46 @@ mod tests {
         assert_eq!(app.bag_topics().unwrap().chosen.as_deref(), Some("/b"));
         let e = crate::Args::try_parse_from(["motion-viewer", "--topic", "/b"]).unwrap_err();
         assert!(e.to_string().contains("FILE"), "{e}");
+    }
+
+    #[test]
+    fn the_tf_option_is_for_the_file_and_its_reloads() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("tf.mcap");
+        std::fs::write(&path, test_bags::tf_bag(6)).unwrap();
+        let file = path.display().to_string();
+        let args =
+            crate::Args::try_parse_from(["motion-viewer", "--tf", "/world:base", &file]).unwrap();
+        let mut app = app(&args);
+        assert!(app.wait_idle(Duration::from_secs(60)));
+        assert!(app.load_error().is_none(), "{:?}", app.load_error());
+        assert_eq!(app.doc().poses.len(), 6);
+        assert!(app.doc().poses[4].approx_eq(&test_bags::chained(4), 1e-12));
+        app.apply(Action::Reload);
+        assert!(app.wait_idle(Duration::from_secs(60)));
+        assert!(app.load_error().is_none(), "{:?}", app.load_error());
+        assert!(app.doc().poses[5].approx_eq(&test_bags::chained(5), 1e-12));
+
+        // a frame the bag lacks: the reader's error, and the bundled poses stay
+        let args =
+            crate::Args::try_parse_from(["motion-viewer", "--tf", "world:nowhere", &file]).unwrap();
+        let mut bad = self::app(&args);
+        assert!(bad.wait_idle(Duration::from_secs(60)));
+        let e = bad
+            .load_error()
+            .map(ToString::to_string)
+            .unwrap_or_default();
+        assert!(
+            e.starts_with(&file)
+                && e.contains("frame `nowhere` is in no transform of /tf or /tf_static"),
+            "{e}"
+        );
+        for wrong in [
+            vec!["motion-viewer", "--tf", "a:b"],
+            vec!["motion-viewer", "--tf", "a:b", "--topic", "/a", &file],
+            vec!["motion-viewer", "--tf", "a:b:c", &file],
+        ] {
+            assert!(crate::Args::try_parse_from(&wrong).is_err(), "{wrong:?}");
+        }
     }
 }

@@ -302,6 +302,7 @@ impl ViewerApp {
         // `--input-format` is for FILE alone, at the start and on every reload
         app.loader.file_format = args.file_format();
         app.loader.topic = args.file_topic();
+        app.loader.tf = args.file_tf();
         app.keep_camera = args.file.is_none() && persisted.camera.is_some();
         let file = args.file.clone().or(persisted.last_file);
         if let Some(path) = file {
@@ -313,6 +314,7 @@ impl ViewerApp {
         }
         // `--overlay-topic` is for the overlay's file, as `--topic` is for FILE
         app.set_overlay_topic(args.overlay_file_topic());
+        app.set_overlay_tf(args.overlay_file_tf());
         if let Some(path) = args.overlay.clone() {
             app.open_overlay(path);
         }

@@ -610,6 +610,8 @@ impl ViewerApp {
             return;
         };
         state.loader.topic = topic.map(|t| (path.clone(), t));
+        // a topic chosen replaces `--overlay-tf`'s chain for this bag
+        state.loader.tf = state.loader.tf.take().filter(|(file, _)| *file != path);
         let reload = state.shown.as_ref().is_some_and(|o| o.path == path);
         let wake = self.waker();
         self.overlay.loader.start(Request::Path(path), reload, wake);
@@ -618,6 +620,12 @@ impl ViewerApp {
     /// Sets the topic read from the overlay's bag at `path` (`--overlay-topic`).
     pub(super) fn set_overlay_topic(&mut self, topic: Option<(PathBuf, String)>) {
         self.overlay.loader.topic = topic;
+    }
+
+    /// Sets the chain of transforms read from the overlay's bag at `path`
+    /// (`--overlay-tf`).
+    pub(super) fn set_overlay_tf(&mut self, tf: Option<(PathBuf, motion_io::TfChain)>) {
+        self.overlay.loader.tf = tf;
     }
 
     /// Removes the overlay.
@@ -1518,5 +1526,44 @@ mod tests {
         assert!(app.overlay().error.is_none(), "{:?}", app.overlay().error);
         let shown = app.overlay().shown.as_ref().unwrap();
         assert!(shown.trajectory.poses[2].approx_eq(&test_bags::pose(1, 2), 1e-12));
+    }
+
+    #[test]
+    fn the_overlay_tf_option_reads_the_chained_poses() {
+        use crate::input::load::test_bags;
+        use clap::Parser as _;
+        use std::time::Duration;
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("tf.mcap");
+        std::fs::write(&path, test_bags::tf_bag(5)).unwrap();
+        let file = path.display().to_string();
+        let with = |chain: &str| {
+            let args = crate::Args::try_parse_from([
+                "motion-viewer",
+                "--overlay",
+                &file,
+                "--overlay-tf",
+                chain,
+            ])
+            .unwrap();
+            let mut app = ViewerApp::with_wake(Default::default(), &args, Arc::new(|| {}));
+            assert!(app.wait_idle(Duration::from_secs(60)));
+            app
+        };
+        let app = with("world:base");
+        assert!(app.overlay().error.is_none(), "{:?}", app.overlay().error);
+        let shown = app.overlay().shown.as_ref().unwrap();
+        assert_eq!(shown.trajectory.poses.len(), 5);
+        for (k, p) in shown.trajectory.poses.iter().enumerate() {
+            assert!(p.approx_eq(&test_bags::chained(k), 1e-12), "pose {k}");
+        }
+        let app = with("world:nowhere");
+        let e = app.overlay().error.as_ref().map(ToString::to_string);
+        assert!(
+            e.as_deref()
+                .is_some_and(|e| e.starts_with(&file) && e.contains("`nowhere`")),
+            "{e:?}"
+        );
+        assert!(app.overlay().shown.is_none());
     }
 }

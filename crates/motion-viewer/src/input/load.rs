@@ -9,7 +9,7 @@ use std::thread;
 
 use motion_core::InputFormat;
 use motion_io::bag::MCAP_MAGIC;
-use motion_io::{ReadOptions, Topic, Trajectory, parse_poses, path_topics, read_path};
+use motion_io::{ReadOptions, TfChain, Topic, Trajectory, parse_poses, path_topics, read_path};
 
 use crate::app::state::Source;
 use crate::error::ViewerError;
@@ -139,6 +139,9 @@ pub struct Loader {
     /// A bag and the topic to read from it (`--topic` with its FILE, or chosen): used
     /// whenever that path is read; other bags give their only topic of poses.
     pub topic: Option<(PathBuf, String)>,
+    /// A bag and the chain of `/tf` and `/tf_static` to read from it instead of a
+    /// topic (`--tf` with its FILE): used whenever that path is read.
+    pub tf: Option<(PathBuf, TfChain)>,
     /// The topics of poses of the last file read (or tried), when it was a bag.
     pub bag: Option<BagTopics>,
 }
@@ -153,6 +156,7 @@ impl Default for Loader {
             pending: None,
             file_format: None,
             topic: None,
+            tf: None,
             bag: None,
         }
     }
@@ -173,10 +177,14 @@ impl Loader {
             (Request::Path(path), Some((file, topic))) if path == file => Some(topic.clone()),
             _ => None,
         };
+        let tf = match (&request, &self.tf) {
+            (Request::Path(path), Some((file, tf))) if path == file => Some(tf.clone()),
+            _ => None,
+        };
         let work = move || {
             let (source, result, topics) = match request {
                 Request::Path(path) => {
-                    let options = ReadOptions::new().format(format).topic(topic);
+                    let options = ReadOptions::new().format(format).topic(topic).tf(tf);
                     let result = load_path_with(&path, &options);
                     let topics = bag_topics(&path);
                     (Source::File(path), result, topics)
@@ -309,12 +317,173 @@ pub(crate) mod test_bags {
         merged.finish().unwrap();
         merged.into_inner().into_inner()
     }
+
+    /// `tf2_msgs/msg/TFMessage`, its definitions without comments.
+    const TF_SCHEMA: &str = "geometry_msgs/TransformStamped[] transforms
+================================================================================
+MSG: geometry_msgs/TransformStamped
+std_msgs/Header header
+string child_frame_id
+Transform transform
+================================================================================
+MSG: std_msgs/Header
+builtin_interfaces/Time stamp
+string frame_id
+================================================================================
+MSG: builtin_interfaces/Time
+int32 sec
+uint32 nanosec
+================================================================================
+MSG: geometry_msgs/Transform
+Vector3 translation
+Quaternion rotation
+================================================================================
+MSG: geometry_msgs/Vector3
+float64 x
+float64 y
+float64 z
+================================================================================
+MSG: geometry_msgs/Quaternion
+float64 x
+float64 y
+float64 z
+float64 w
+";
+
+    /// `world -> odom`, the one static link of [`tf_bag`].
+    pub fn fixed() -> Pose {
+        Pose::try_from_xyzw([0.6_f64.sin(), 0., 0., 0.6_f64.cos()], [10., -3., 0.5]).unwrap()
+    }
+
+    /// `world -> base` at stamp `k` of [`tf_bag`]: `fixed() * pose(0, k)`, composed by
+    /// hand (q1 q2, t1 + q1 t2).
+    pub fn chained(k: usize) -> Pose {
+        let (a, b) = (fixed(), pose(0, k));
+        let q = a.rotation() * b.rotation();
+        let t = a.translation() + a.rotation() * b.translation();
+        let c = q.coords;
+        Pose::try_from_xyzw([c.x, c.y, c.z, c.w], [t.x, t.y, t.z]).unwrap()
+    }
+
+    /// One `TFMessage` of one transform `parent -> child` at `ns`, in little-endian CDR.
+    fn tf_message(parent: &str, child: &str, ns: i64, pose: &Pose) -> Vec<u8> {
+        let mut c = vec![0u8, 1, 0, 0];
+        // aligned from the end of the 4-byte encapsulation header
+        let align = |c: &mut Vec<u8>, n: usize| {
+            while !(c.len() - 4).is_multiple_of(n) {
+                c.push(0);
+            }
+        };
+        let u32 = |c: &mut Vec<u8>, v: u32| {
+            align(c, 4);
+            c.extend_from_slice(&v.to_le_bytes());
+        };
+        let string = |c: &mut Vec<u8>, s: &str| {
+            u32(c, s.len() as u32 + 1);
+            c.extend_from_slice(s.as_bytes());
+            c.push(0);
+        };
+        u32(&mut c, 1);
+        u32(&mut c, ns.div_euclid(1_000_000_000) as u32);
+        u32(&mut c, ns.rem_euclid(1_000_000_000) as u32);
+        string(&mut c, parent);
+        string(&mut c, child);
+        let (t, q) = (pose.translation(), pose.rotation_xyzw());
+        for v in [t.x, t.y, t.z, q[0], q[1], q[2], q[3]] {
+            align(&mut c, 8);
+            c.extend_from_slice(&v.to_le_bytes());
+        }
+        c
+    }
+
+    /// An MCAP file of `/tf_static` (`world -> odom`, [`fixed`]) and `/tf`
+    /// (`odom -> base`, [`pose`]`(0, k)` for `k < count`, stamped 0.1 s apart).
+    pub fn tf_bag(count: usize) -> Vec<u8> {
+        let mut w = mcap::Writer::new(std::io::Cursor::new(Vec::new())).unwrap();
+        let schema = w
+            .add_schema("tf2_msgs/msg/TFMessage", "ros2msg", TF_SCHEMA.as_bytes())
+            .unwrap();
+        let fixed_messages = vec![tf_message("world", "odom", 0, &fixed())];
+        let moving = (0..count)
+            .map(|k| {
+                let ns = 1_700_000_000_000_000_000 + k as i64 * 100_000_000;
+                tf_message("odom", "base", ns, &pose(0, k))
+            })
+            .collect();
+        for (name, messages) in [("/tf_static", fixed_messages), ("/tf", moving)] {
+            let channel = w
+                .add_channel(schema, name, "cdr", &Default::default())
+                .unwrap();
+            for (k, data) in messages.iter().enumerate() {
+                let header = mcap::records::MessageHeader {
+                    channel_id: channel,
+                    sequence: k as u32,
+                    log_time: 7 + k as u64,
+                    publish_time: 0,
+                };
+                w.write_to_known_channel(&header, data).unwrap();
+            }
+        }
+        w.finish().unwrap();
+        w.into_inner().into_inner()
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use std::time::Duration;
+
+    #[test]
+    fn a_tf_chain_reads_the_composed_poses_and_a_bad_one_the_readers_error() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("tf.mcap");
+        std::fs::write(&path, test_bags::tf_bag(5)).unwrap();
+        let chain: TfChain = "world:base".parse().unwrap();
+        let mut loader = Loader {
+            tf: Some((path.clone(), chain)),
+            ..Loader::default()
+        };
+        loader.start(Request::Path(path.clone()), false, || {});
+        let read = loader
+            .wait(Duration::from_secs(10))
+            .unwrap()
+            .result
+            .unwrap();
+        assert_eq!(read.poses.len(), 5);
+        for (k, p) in read.poses.iter().enumerate() {
+            assert!(
+                p.approx_eq(&test_bags::chained(k), 1e-12),
+                "pose {k}: {p:?}"
+            );
+        }
+        // the chain is for its file alone: another path is read without it
+        let other = dir.path().join("other.mcap");
+        std::fs::write(&other, test_bags::bag(&["/a"], 3)).unwrap();
+        loader.start(Request::Path(other), false, || {});
+        let read = loader
+            .wait(Duration::from_secs(10))
+            .unwrap()
+            .result
+            .unwrap();
+        assert!(read.poses[2].approx_eq(&test_bags::pose(0, 2), 1e-12));
+
+        loader.tf = Some((path.clone(), "world:nowhere".parse().unwrap()));
+        loader.start(Request::Path(path.clone()), false, || {});
+        let e = loader
+            .wait(Duration::from_secs(10))
+            .unwrap()
+            .result
+            .unwrap_err();
+        let expected = motion_io::read_path(
+            &path,
+            &ReadOptions::new().tf(loader.tf.clone().map(|t| t.1)),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(expected.contains("`nowhere`"), "{expected}");
+        assert_eq!(e.to_string(), format!("{}: {expected}", path.display()));
+    }
 
     #[test]
     fn a_bag_lists_its_topics_of_poses_and_reads_the_one_chosen() {
