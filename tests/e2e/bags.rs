@@ -580,7 +580,7 @@ float64 w
 
     /// `world -> odom` static; `odom -> base` at the EuRoC stamps, the first two in one
     /// message; `map -> other`, a frame of another tree.
-    fn robot() -> Vec<u8> {
+    pub(super) fn robot() -> Vec<u8> {
         let ns = stamps();
         let tf = |k: usize| Tf {
             parent: "odom",
@@ -838,5 +838,88 @@ float64 w
         );
         assert_eq!(run.code, Some(2));
         assert!(!s.join("x.tum").exists(), "nothing is written");
+    }
+}
+
+/// `--at-topic` / `--at-tf`: the times of an `--at` bag, from the topic or chain chosen.
+#[test]
+fn at_bags_give_the_times_of_the_topic_or_chain_chosen() {
+    let s = Scratch::new();
+    s.file("run.mcap", two_topics());
+    s.file("tf.mcap", tf::robot());
+    s.file("euroc.csv", EUROC.as_bytes());
+    let fit = |extra: &[&str]| {
+        let mut args = vec!["fit", "--params", "time", "--format", "tum"];
+        args.extend_from_slice(extra);
+        motion_cli(s.path(), &args, b"")
+    };
+    let stamps_of = |out: &str| -> Vec<String> {
+        out.lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(|l| l.split(' ').next().unwrap().to_string())
+            .collect()
+    };
+    let euroc: Vec<String> = stamps()
+        .iter()
+        .map(|ns| format!("{}.{:09}", ns / 1_000_000_000, ns % 1_000_000_000))
+        .collect();
+
+    // /vrpn/pose holds the first three stamps, /odom/pose all four
+    let run = fit(&["--at", "run.mcap", "--at-topic", "/vrpn/pose", "euroc.csv"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert_eq!(stamps_of(&run.stdout), euroc[..3]);
+    // the fit interpolates: its frame at the data's second stamp is that pose
+    let second = run
+        .stdout
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .nth(1)
+        .unwrap();
+    let x: f64 = second.split(' ').nth(1).unwrap().parse().unwrap();
+    assert!((x - 1.5).abs() < 1e-9, "{second}");
+    let run = fit(&["--at", "run.mcap", "--at-topic", "/odom/pose", "euroc.csv"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert_eq!(stamps_of(&run.stdout), euroc);
+    // the chain world -> odom -> base moves at the four stamps
+    let run = fit(&["--at", "tf.mcap", "--at-tf", "world:base", "euroc.csv"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert_eq!(stamps_of(&run.stdout), euroc);
+
+    // none chosen: the bag's error, as before; a bad choice names the file
+    let run = fit(&["--at", "run.mcap", "euroc.csv"]);
+    assert_eq!(run.code, Some(1));
+    assert!(
+        run.stderr.contains("several topics of poses"),
+        "{}",
+        run.stderr
+    );
+    let run = fit(&["--at", "run.mcap", "--at-topic", "/chatter", "euroc.csv"]);
+    assert_eq!(run.code, Some(1));
+    assert!(
+        run.stderr.starts_with("error: run.mcap: ") && run.stderr.contains("/chatter"),
+        "{}",
+        run.stderr
+    );
+    let run = fit(&["--at", "tf.mcap", "--at-tf", "world:nowhere", "euroc.csv"]);
+    assert_eq!(run.code, Some(1));
+    assert!(
+        run.stderr.starts_with("error: tf.mcap: ") && run.stderr.contains("`nowhere`"),
+        "{}",
+        run.stderr
+    );
+    for bad in [
+        &["--at-topic", "/vrpn/pose", "euroc.csv"][..],
+        &["--at", "tf.mcap", "--at-tf", "a:b:c", "euroc.csv"],
+        &[
+            "--at",
+            "run.mcap",
+            "--at-tf",
+            "a:b",
+            "--at-topic",
+            "/a",
+            "euroc.csv",
+        ],
+    ] {
+        assert_eq!(fit(bad).code, Some(2), "{bad:?}");
     }
 }

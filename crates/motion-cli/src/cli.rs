@@ -224,6 +224,33 @@ pub struct OutputArgs {
     pub times: TimesArgs,
 }
 
+/// Which poses of an `--at` bag give the times, as `--topic` and `--tf` choose for
+/// the input.
+#[derive(Debug, Args)]
+pub struct AtBagArgs {
+    /// --at's bag: the stamps of topic NAME [default: the bag's only topic of poses].
+    #[arg(long, value_name = "NAME", requires = "at")]
+    pub at_topic: Option<String>,
+    /// --at's bag: the stamps of frame CHILD in frame PARENT, /tf and /tf_static
+    /// chained as --tf chains them.
+    #[arg(
+        long,
+        value_name = "PARENT:CHILD",
+        requires = "at",
+        conflicts_with = "at_topic"
+    )]
+    pub at_tf: Option<TfChain>,
+}
+
+impl AtBagArgs {
+    /// How the `--at` bag is read: its topic or chain (format detected).
+    pub fn read_options(&self) -> motion_io::ReadOptions {
+        motion_io::ReadOptions::new()
+            .topic(self.at_topic.clone())
+            .tf(self.at_tf.clone())
+    }
+}
+
 /// Sampling at given times instead of the resolution's grid.
 #[derive(Debug, Args)]
 #[command(group(clap::ArgGroup::new("sampled").args(["at", "rate"])))]
@@ -232,6 +259,8 @@ pub struct TimesArgs {
     /// the input's unit), in its order; needs time parameters.
     #[arg(long, value_name = "FILE", conflicts_with = "rate")]
     pub at: Option<PathBuf>,
+    #[command(flatten)]
+    pub at_bag: AtBagArgs,
     /// Sample at t0 + k/HZ while <= the last time; needs time parameters.
     #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     pub rate: Option<f64>,
@@ -328,6 +357,8 @@ pub struct ImuArgs {
     /// the input's unit) instead of at a rate.
     #[arg(long, value_name = "FILE", conflicts_with = "rate")]
     pub at: Option<PathBuf>,
+    #[command(flatten)]
+    pub at_bag: AtBagArgs,
     /// Samples per second, from the first time while <= the last.
     #[arg(
         long,

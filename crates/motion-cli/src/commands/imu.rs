@@ -37,6 +37,7 @@ pub fn run(args: &ImuArgs) -> anyhow::Result<()> {
     warn_flips(&design, &input);
     let request = TimesRequest {
         at: args.at.as_deref(),
+        at_bag: args.at_bag.read_options(),
         rate: args.at.is_none().then_some(args.rate),
         clip: args.clip,
         max_gap: args.max_gap,

@@ -103,6 +103,8 @@ fn warn_flips(design: &Design, input: &Input) {
 pub struct TimesRequest<'a> {
     /// `--at FILE`.
     pub at: Option<&'a Path>,
+    /// `--at-topic` or `--at-tf`: which poses of an `--at` bag give the times.
+    pub at_bag: motion_io::ReadOptions,
     /// `--rate HZ`.
     pub rate: Option<f64>,
     /// `--clip`.
@@ -111,6 +113,27 @@ pub struct TimesRequest<'a> {
     pub max_gap: Option<MaxGap>,
     /// The data's times, for the gap rule.
     pub data: Option<&'a Timestamps>,
+}
+
+/// The times of the `--at` file at `path` in the span's unit: a times or pose file's,
+/// or those of the bag's topic or chain that `bag` chooses (a ROS 2 bag directory
+/// too).
+fn at_times(
+    path: &Path,
+    bag: &motion_io::ReadOptions,
+    span: TimeSpan,
+) -> anyhow::Result<Timestamps> {
+    let name = path.display().to_string();
+    let place = |e: MotionError| anyhow!(locate(&e, &name, None));
+    if bag.topic.is_none() && bag.tf.is_none() {
+        let file = File::open(path).with_context(|| format!("--at {name}: cannot read it"))?;
+        return read_times(file, span.unit()).map_err(|e| anyhow!(locate(&e, &name, None)));
+    }
+    let poses = motion_io::read_path(path, bag).map_err(place)?;
+    let times = poses.timestamps.ok_or(MotionError::UntimedPoses {
+        format: poses.format,
+    });
+    times.and_then(|t| t.to_unit(span.unit())).map_err(place)
 }
 
 /// The times to sample at: those of the `--at` file, or `t0 + k / rate`; `None`
@@ -139,9 +162,7 @@ fn sample_times(
     let (sampled, given, (prefix, of_times)) = match (at, request.rate) {
         (Some(path), _) => {
             let name = path.display().to_string();
-            let file = File::open(path).with_context(|| format!("--at {name}: cannot read it"))?;
-            let times =
-                read_times(file, span.unit()).map_err(|e| anyhow!(locate(&e, &name, None)))?;
+            let times = at_times(path, &request.at_bag, span)?;
             let sampled =
                 SampleTimes::at(&times, span, clip).map_err(|e| anyhow!("--at {name}: {e}"))?;
             if sampled.dropped() > 0 {
@@ -272,6 +293,7 @@ fn write(
     motion_core::check_resolution(out.resolution).map_err(|e| source.error(e))?;
     let request = TimesRequest {
         at: out.times.at.as_deref(),
+        at_bag: out.times.at_bag.read_options(),
         rate: out.times.rate,
         clip: out.times.clip,
         max_gap: out.times.max_gap,
