@@ -307,7 +307,7 @@ fn damaged_bags_are_errors_and_nothing_is_written() {
     assert_eq!(
         run.error_lines(),
         [
-            "error: poses.txt: --topic /motion chooses a topic of a bag, but this is not an MCAP file"
+            "error: poses.txt: --topic /motion chooses a topic of a bag, but this is not a bag (MCAP, .db3 or ROS 1)"
         ]
     );
     assert!(!s.join("out.tum").exists(), "nothing is written");

@@ -614,7 +614,9 @@ mod tests {
     fn choices_are_the_enums_own_names_in_order() {
         check_choice::<Method>(&["dq", "polar"]);
         check_choice::<Parametrization>(&["uniform", "chord", "centripetal", "time"]);
-        check_choice::<InputFormat>(&["seed", "tum", "euroc", "kitti", "json", "mcap"]);
+        check_choice::<InputFormat>(&[
+            "seed", "tum", "euroc", "kitti", "json", "mcap", "rosbag2", "rosbag1",
+        ]);
         check_choice::<OutputFormat>(&[
             "csv", "json", "tum", "euroc", "mcap", "glb", "gltf", "usda",
         ]);
@@ -653,8 +655,9 @@ mod tests {
         assert_eq!(f.input.input_format, None);
         let e = Fit::try_parse_from(["test", "--input-format", "csv"]).unwrap_err();
         assert!(
-            e.to_string()
-                .contains("[possible values: seed, tum, euroc, kitti, json, mcap]"),
+            e.to_string().contains(
+                "[possible values: seed, tum, euroc, kitti, json, mcap, rosbag2, rosbag1]"
+            ),
             "{e}"
         );
     }

@@ -732,10 +732,62 @@ pub enum BagProblem {
         topic: String,
     },
     /// A topic was chosen for a file that has none.
-    #[error("--topic {topic} chooses a topic of a bag, but this is not an MCAP file")]
+    #[error(
+        "--topic {topic} chooses a topic of a bag, but this is not a bag (MCAP, .db3 or ROS 1)"
+    )]
     TopicOfText {
         /// The topic asked for.
         topic: String,
+    },
+    /// The file does not start as the format forced (`--input-format`) does.
+    #[error("byte 0: not a {format} (it does not start with `{magic}`)")]
+    WrongMagic {
+        /// What was expected, e.g. `ROS 1 bag`.
+        format: &'static str,
+        /// The magic bytes expected, escaped.
+        magic: &'static str,
+    },
+    /// A SQLite file that rosbag2 did not write: it lacks the `topics` or `messages`
+    /// table.
+    #[error(
+        "a SQLite file without the {missing} table: not a rosbag2 .db3 bag (its tables: {tables})"
+    )]
+    NotDb3Bag {
+        /// The table that is missing.
+        missing: &'static str,
+        /// The tables it has, or `(none)`.
+        tables: String,
+    },
+    /// SQLite cannot read a `.db3` bag.
+    #[error("the .db3 bag cannot be read: {message}")]
+    Db3 {
+        /// SQLite's message.
+        message: String,
+    },
+    /// A ROS 1 bag whose index (the records after its chunks) is not where its header
+    /// says.
+    #[error("the ROS 1 bag's header puts its index at byte {index_pos}, but {why}: {advice}")]
+    Ros1Index {
+        /// Where the header says the index starts.
+        index_pos: u64,
+        /// Why that is wrong.
+        why: String,
+        /// What to do.
+        advice: &'static str,
+    },
+    /// A record of a ROS 1 bag cannot be read.
+    #[error("the ROS 1 bag cannot be read: {place}: {message}")]
+    Ros1 {
+        /// Which record: `the bag header`, `chunk 3 (at byte 4117)`, ...
+        place: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A bag format that is read but not written.
+    #[error("{format} bags are read, not written: write mcap (ROS 2's bag format) instead")]
+    NotWritten {
+        /// The format asked for.
+        format: crate::InputFormat,
     },
     /// A time that a ROS 2 stamp (`int32` seconds, not before 1970 for MCAP log times)
     /// cannot hold.

@@ -24,17 +24,25 @@ pub enum InputFormat {
     /// An MCAP file (ROS 2's bag format) of `geometry_msgs` poses, CDR-encoded, their
     /// `header.stamp` integer nanoseconds (docs/math.md §15).
     Mcap,
+    /// A ROS 2 bag of rosbag2's sqlite3 storage: a `.db3` file (or a bag directory of
+    /// them), CDR-encoded messages as in MCAP.
+    Rosbag2,
+    /// A ROS 1 bag (`#ROSBAG V2.0`), chunks uncompressed, bz2 or lz4, messages in
+    /// ROS 1's serialisation.
+    Rosbag1,
 }
 
 impl InputFormat {
     /// All formats.
-    pub const ALL: [InputFormat; 6] = [
+    pub const ALL: [InputFormat; 8] = [
         Self::Seed,
         Self::Tum,
         Self::Euroc,
         Self::Kitti,
         Self::Json,
         Self::Mcap,
+        Self::Rosbag2,
+        Self::Rosbag1,
     ];
 
     /// The name used on command lines.
@@ -46,6 +54,8 @@ impl InputFormat {
             Self::Kitti => "kitti",
             Self::Json => "json",
             Self::Mcap => "mcap",
+            Self::Rosbag2 => "rosbag2",
+            Self::Rosbag1 => "rosbag1",
         }
     }
 
@@ -54,7 +64,7 @@ impl InputFormat {
     pub fn time_unit(self) -> Option<TimeUnit> {
         match self {
             Self::Tum | Self::Json => Some(TimeUnit::Seconds),
-            Self::Euroc | Self::Mcap => Some(TimeUnit::Nanoseconds),
+            Self::Euroc | Self::Mcap | Self::Rosbag2 | Self::Rosbag1 => Some(TimeUnit::Nanoseconds),
             Self::Seed | Self::Kitti => None,
         }
     }
@@ -65,7 +75,7 @@ impl InputFormat {
             Self::Seed => Some(4),
             Self::Tum | Self::Euroc => Some(8),
             Self::Kitti => Some(12),
-            Self::Json | Self::Mcap => None,
+            Self::Json | Self::Mcap | Self::Rosbag2 | Self::Rosbag1 => None,
         }
     }
 
@@ -85,6 +95,12 @@ impl InputFormat {
                 "expected an MCAP file with a topic of geometry_msgs/msg/PoseStamped, \
                  PoseWithCovarianceStamped, TransformStamped, nav_msgs/msg/Odometry or nav_msgs/msg/Path"
             }
+            Self::Rosbag2 => {
+                "expected a rosbag2 .db3 (SQLite) bag with a topic of geometry_msgs poses"
+            }
+            Self::Rosbag1 => {
+                "expected a ROS 1 bag (#ROSBAG V2.0) with a topic of geometry_msgs poses"
+            }
         }
     }
 }
@@ -102,7 +118,7 @@ impl FromStr for InputFormat {
             .into_iter()
             .find(|f| f.name() == s)
             .ok_or_else(|| {
-                format!("unknown input format `{s}`: choose seed, tum, euroc, kitti, json or mcap")
+                format!("unknown input format `{s}`: choose seed, tum, euroc, kitti, json, mcap, rosbag2 or rosbag1")
             })
     }
 }

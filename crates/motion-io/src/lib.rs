@@ -15,7 +15,11 @@
 //!   pose with an optional `"time"`;
 //! - `mcap`: an MCAP file (ROS 2's bag format), detected by its magic bytes, of
 //!   `geometry_msgs` poses on one topic, their `header.stamp` exact nanoseconds
-//!   ([`bag`], docs/math.md §15).
+//!   ([`bag`], docs/math.md §15);
+//! - `rosbag2`: a rosbag2 `.db3` (SQLite) bag, detected by SQLite's magic, or a ROS 2
+//!   bag directory of them (read by path: [`read_path`]), messages as in MCAP;
+//! - `rosbag1`: a ROS 1 bag (`#ROSBAG V2.0`), chunks uncompressed, bz2 or lz4, ROS 1's
+//!   `geometry_msgs/PoseStamped` and the others, stamps exact nanoseconds.
 //!
 //! Text formats separate numbers by whitespace or commas and allow `#` comments and
 //! blank lines.
@@ -59,7 +63,10 @@ mod up;
 mod usd;
 mod write;
 
-pub use bag::{McapOptions, Topic, mcap_topics, path_topics, read_mcap, read_path, write_mcap};
+pub use bag::{
+    McapOptions, Topic, db3_topics, mcap_topics, path_bag, path_topics, read_db3, read_mcap,
+    read_path, read_ros1, ros1_topics, write_mcap,
+};
 pub use gltf::{
     AXIS_COLOURS, AnimatedBody, AnimationKeys, Camera, CameraConvention, DEFAULT_DURATION,
     DEFAULT_FOV, GltfContainer, GltfScene, MAX_KEYS, Markers, write_gltf,

@@ -22,8 +22,9 @@ const PIECE: usize = 256 << 10;
 const TRANSLATION_W_TOLERANCE: f64 = 1e-12;
 
 /// Parses poses from bytes in memory; `format` forces a format, else it is detected
-/// from the content, never a file name: MCAP by its magic bytes (its only topic of
-/// poses; [`read_mcap`](crate::read_mcap) chooses one), JSON by a leading `{`, EuRoC by its
+/// from the content, never a file name: MCAP, `.db3` (SQLite) and ROS 1 bags by their
+/// magic bytes (their only topic of poses; [`read_mcap`](crate::read_mcap) chooses
+/// one), JSON by a leading `{`, EuRoC by its
 /// `#timestamp,...` header or by comma-separated lines that start with an integer
 /// nanosecond stamp, the other text formats by the first line's width.
 ///
@@ -48,8 +49,8 @@ const TRANSLATION_W_TOLERANCE: f64 = 1e-12;
 /// # Errors
 /// As [`read_poses`].
 pub fn parse_poses(bytes: &[u8], format: Option<InputFormat>) -> Result<Trajectory, MotionError> {
-    if wants_mcap(format, bytes) {
-        return crate::bag::read_mcap(bytes, None);
+    if let Some(bag) = wants_bag(format, bytes) {
+        return crate::bag::read_bytes(bytes, bag, None);
     }
     if wants_json(format, bytes) {
         check_no_nul(bytes, 0)?;
@@ -124,10 +125,10 @@ pub fn read_poses_with<R: Read>(
     // touched once
     let mut next: Vec<u8> = Vec::new();
     let mut eof = read_block(&mut reader, &mut buf)?;
-    if wants_mcap(format, &buf) {
-        // binary, read whole: its summary is at the end
+    if let Some(bag) = wants_bag(format, &buf) {
+        // binary, read whole: its summary (or index) is at the end
         reader.read_to_end(&mut buf)?;
-        return crate::bag::read_mcap(&buf, options.topic.as_deref());
+        return crate::bag::read_bytes(&buf, bag, options.topic.as_deref());
     }
     if let Some(topic) = &options.topic {
         return Err(MotionError::Bag(motion_core::BagProblem::TopicOfText {
@@ -209,9 +210,9 @@ fn read_block<R: Read>(reader: &mut R, buf: &mut Vec<u8>) -> Result<bool, Motion
 pub fn read_times<R: Read>(mut reader: R, unit: TimeUnit) -> Result<Timestamps, MotionError> {
     let mut bytes = Vec::new();
     reader.read_to_end(&mut bytes)?;
-    if crate::bag::is_mcap(&bytes) {
+    if let Some(bag) = crate::bag::sniff(&bytes) {
         // a bag's stamps, of its only topic of poses
-        let poses = crate::bag::read_mcap(&bytes, None)?;
+        let poses = crate::bag::read_bytes(&bytes, bag, None)?;
         let times = poses.timestamps.ok_or(MotionError::UntimedPoses {
             format: poses.format,
         })?;
@@ -287,11 +288,12 @@ pub fn read_times<R: Read>(mut reader: R, unit: TimeUnit) -> Result<Timestamps, 
     Ok(times)
 }
 
-/// MCAP when forced, or when the input starts with MCAP's magic bytes.
-fn wants_mcap(format: Option<InputFormat>, buf: &[u8]) -> bool {
+/// A bag format when forced, or when the input starts with a bag's magic bytes.
+fn wants_bag(format: Option<InputFormat>, buf: &[u8]) -> Option<InputFormat> {
     match format {
-        Some(f) => f == InputFormat::Mcap,
-        None => crate::bag::is_mcap(buf),
+        Some(f @ (InputFormat::Mcap | InputFormat::Rosbag2 | InputFormat::Rosbag1)) => Some(f),
+        Some(_) => None,
+        None => crate::bag::sniff(buf),
     }
 }
 
@@ -959,8 +961,8 @@ fn add_row(
             slots.poses[k] = pose;
             slots.lines[k] = lno;
         }
-        InputFormat::Json | InputFormat::Mcap => {
-            unreachable!("JSON and MCAP are not parsed by lines")
+        InputFormat::Json | InputFormat::Mcap | InputFormat::Rosbag2 | InputFormat::Rosbag1 => {
+            unreachable!("JSON and bags are not parsed by lines")
         }
     }
     out.rows += 1;

@@ -810,8 +810,16 @@ pub fn write_poses<W: Write + ?Sized>(
     out: &mut W,
 ) -> Result<(), MotionError> {
     check_writable(poses, timestamps)?;
-    if format == InputFormat::Mcap {
-        return crate::bag::write_mcap(poses, timestamps, &Default::default(), out);
+    match format {
+        InputFormat::Mcap => {
+            return crate::bag::write_mcap(poses, timestamps, &Default::default(), out);
+        }
+        InputFormat::Rosbag2 | InputFormat::Rosbag1 => {
+            return Err(MotionError::Bag(motion_core::BagProblem::NotWritten {
+                format,
+            }));
+        }
+        _ => {}
     }
     // the times in the format's own unit, texts kept
     let converted = match (timestamps, format.time_unit()) {
@@ -893,7 +901,9 @@ pub fn write_poses<W: Write + ?Sized>(
             }
             buf.extend_from_slice(b"]}\n");
         }
-        InputFormat::Mcap => unreachable!("MCAP is written by write_mcap, above"),
+        InputFormat::Mcap | InputFormat::Rosbag2 | InputFormat::Rosbag1 => {
+            unreachable!("bags are written by write_mcap, or not at all, above")
+        }
     }
     out.write_all(&buf)?;
     out.flush()?;
@@ -1089,6 +1099,12 @@ mod tests {
         let times = Timestamps::from_seconds(values.clone()).unwrap();
         for format in InputFormat::ALL {
             let mut out = Vec::new();
+            if matches!(format, InputFormat::Rosbag2 | InputFormat::Rosbag1) {
+                let e = write_poses(&poses, Some(&times), format, &mut out).unwrap_err();
+                assert!(e.to_string().contains("bags are read, not written"), "{e}");
+                assert!(out.is_empty(), "{format}");
+                continue;
+            }
             write_poses(&poses, Some(&times), format, &mut out).unwrap();
             let back = parse_poses(&out, None).unwrap();
             assert_eq!(back.format, format);

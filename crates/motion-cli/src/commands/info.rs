@@ -1,13 +1,11 @@
 //! `motion-cli info`: what a file holds, to check it before fitting.
 
 use std::fmt::Write as _;
-use std::fs::File;
-use std::io::{Read, Write};
+use std::io::Write;
 
 use anyhow::{Context, anyhow};
 use motion_core::InputFormat;
-use motion_io::bag::is_mcap;
-use motion_io::{Topic, mcap_topics, path_topics};
+use motion_io::{Topic, db3_topics, mcap_topics, path_bag, ros1_topics};
 
 use motion_core::design::{chord_lengths, max_degree};
 use motion_core::gaps::{Gaps, MaxGap, seconds_text};
@@ -20,37 +18,43 @@ use crate::input::{Input, locate};
 /// Steps listed one by one up to this many poses.
 const LIST_STEPS: usize = 20;
 
-/// The topics of a bag (an MCAP file or a ROS 2 bag directory), `None` for any other
-/// input (standard input included).
-fn bag_topics(args: &InfoArgs) -> anyhow::Result<Option<Vec<Topic>>> {
+/// The format and topics of a bag (an MCAP, `.db3` or ROS 1 file, or a ROS 2 bag
+/// directory), `None` for any other input (standard input included).
+fn bag_topics(args: &InfoArgs) -> anyhow::Result<Option<(InputFormat, Vec<Topic>)>> {
     let file = &args.input.file;
     let forced = args.input.format.input_format;
     let name = file.display().to_string();
     let located = |e| anyhow!(locate(&e, &name, None));
     if file.join("metadata.yaml").is_file() {
-        return path_topics(file).map_err(located);
+        return path_bag(file).map_err(located);
     }
-    if file.as_os_str() == "-" || forced.is_some_and(|f| f != InputFormat::Mcap) || !file.is_file()
-    {
+    if file.as_os_str() == "-" || !file.is_file() {
         return Ok(None);
     }
-    // a look at the magic first: text files are read once, as poses
-    let mut head = [0; 8];
-    let mut f = File::open(file).with_context(|| format!("cannot read {name}"))?;
-    let n = f
-        .read(&mut head)
-        .with_context(|| format!("cannot read {name}"))?;
-    if forced.is_none() && !is_mcap(&head[..n]) {
-        return Ok(None);
+    match forced {
+        // a look at the magic only: text files are read once, as poses
+        None => path_bag(file).map_err(located),
+        Some(InputFormat::Mcap) => {
+            let bytes = std::fs::read(file).with_context(|| format!("cannot read {name}"))?;
+            mcap_topics(&bytes)
+                .map(|t| Some((InputFormat::Mcap, t)))
+                .map_err(located)
+        }
+        Some(f @ InputFormat::Rosbag2) => db3_topics(file).map(|t| Some((f, t))).map_err(located),
+        Some(f @ InputFormat::Rosbag1) => ros1_topics(file).map(|t| Some((f, t))).map_err(located),
+        Some(_) => Ok(None),
     }
-    let bytes = std::fs::read(file).with_context(|| format!("cannot read {name}"))?;
-    mcap_topics(&bytes).map(Some).map_err(located)
 }
 
 /// The table of a bag's topics.
-fn write_topics(s: &mut String, name: &str, topics: &[Topic]) -> std::fmt::Result {
+fn write_topics(
+    s: &mut String,
+    name: &str,
+    format: InputFormat,
+    topics: &[Topic],
+) -> std::fmt::Result {
     writeln!(s, "file          {name}")?;
-    writeln!(s, "format        mcap")?;
+    writeln!(s, "format        {format}")?;
     writeln!(s, "topics        {}", topics.len())?;
     let width = topics.iter().map(|t| t.name.len()).max().unwrap_or(0);
     let type_width = topics
@@ -75,9 +79,9 @@ fn write_topics(s: &mut String, name: &str, topics: &[Topic]) -> std::fmt::Resul
 pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
     let mut s = String::new();
     let mut topic = args.input.topic.clone();
-    if let Some(topics) = bag_topics(args)? {
+    if let Some((format, topics)) = bag_topics(args)? {
         let name = args.input.file.display().to_string();
-        write_topics(&mut s, &name, &topics)?;
+        write_topics(&mut s, &name, format, &topics)?;
         let candidates = topics.iter().filter(|t| t.poses.is_some()).count();
         if args.input.topic.is_none() && candidates != 1 {
             writeln!(

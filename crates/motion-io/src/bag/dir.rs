@@ -1,18 +1,23 @@
-//! Reading by path: a ROS 2 bag directory (`metadata.yaml` and the `.mcap` files it
-//! lists, read in its order as one bag), or a single file of any format.
+//! Reading by path: a ROS 2 bag directory (`metadata.yaml` and the `.mcap` or `.db3`
+//! files it lists, read in its order as one bag), a bag file (MCAP, `.db3`, ROS 1), or
+//! a single file of any other format.
 
 use std::fs::File;
-use std::io::BufReader;
+use std::io::{BufReader, Read};
 use std::path::{Path, PathBuf};
 
-use motion_core::{BagProblem, MotionError};
+use motion_core::{BagProblem, InputFormat, MotionError};
 use yaml_rust2::YamlLoader;
 
-use super::{Channel, Topic, TopicPoses, channels, check, choose};
+use super::db3::Db3;
+use super::mcap::McapFile;
+use super::ros1::Ros1;
+use super::{Channel, Container, Topic, TopicPoses, check, choose};
 use crate::{ReadOptions, Trajectory, read_poses_with};
 
-/// The bag files a ROS 2 bag directory's `metadata.yaml` lists, as paths.
-fn bag_files(dir: &Path) -> Result<Vec<PathBuf>, MotionError> {
+/// The storage of a ROS 2 bag directory and the bag files its `metadata.yaml` lists,
+/// as paths.
+fn bag_files(dir: &Path) -> Result<(InputFormat, Vec<PathBuf>), MotionError> {
     let path = dir.join("metadata.yaml");
     let name = path.display().to_string();
     let problem = |problem: String| {
@@ -33,12 +38,15 @@ fn bag_files(dir: &Path) -> Result<Vec<PathBuf>, MotionError> {
             "no rosbag2_bagfile_information: not a rosbag2 metadata file".into(),
         ));
     };
-    let storage = info["storage_identifier"].as_str().unwrap_or("");
-    if storage != "mcap" {
-        return Err(problem(format!(
-            "storage_identifier is `{storage}`: only mcap bags are read (convert .db3 bags with `ros2 bag convert`)"
-        )));
-    }
+    let storage = match info["storage_identifier"].as_str().unwrap_or("") {
+        "mcap" => InputFormat::Mcap,
+        "sqlite3" => InputFormat::Rosbag2,
+        other => {
+            return Err(problem(format!(
+                "storage_identifier is `{other}`: mcap and sqlite3 bags are read"
+            )));
+        }
+    };
     let files = info["relative_file_paths"]
         .as_vec()
         .ok_or_else(|| problem("no relative_file_paths list".into()))?;
@@ -52,41 +60,61 @@ fn bag_files(dir: &Path) -> Result<Vec<PathBuf>, MotionError> {
     if files.is_empty() {
         return Err(problem("relative_file_paths is empty".into()));
     }
-    Ok(files)
+    Ok((storage, files))
 }
 
-/// A bag file's bytes and channels, errors naming the file.
-fn open(path: &Path) -> Result<(Vec<u8>, Vec<Channel>), MotionError> {
-    let in_file = |e: MotionError| match e {
+fn in_file(path: &Path) -> impl Fn(MotionError) -> MotionError + '_ {
+    move |e| match e {
         MotionError::Bag(problem) => MotionError::Bag(BagProblem::InFile {
             file: path.display().to_string(),
             problem: Box::new(problem),
         }),
         e => e,
-    };
-    let bytes = std::fs::read(path).map_err(|e| {
+    }
+}
+
+fn read_file(path: &Path) -> Result<Vec<u8>, MotionError> {
+    std::fs::read(path).map_err(|e| {
         MotionError::Io(std::io::Error::new(
             e.kind(),
             format!("{}: {e}", path.display()),
         ))
-    })?;
-    let channels = channels(&bytes).map_err(in_file)?;
-    Ok((bytes, channels))
+    })
+}
+
+/// A bag file of `format` at `path`, open.
+fn open(path: &Path, format: InputFormat) -> Result<Box<dyn Container>, MotionError> {
+    Ok(match format {
+        InputFormat::Rosbag2 => Box::new(Db3::open(path)?),
+        InputFormat::Rosbag1 => Box::new(Ros1::open(path)?),
+        _ => Box::new(McapFile::owned(read_file(path)?)),
+    })
+}
+
+/// The bag files of a directory, open, with their channels, errors naming the file.
+type Files = Vec<(Box<dyn Container>, Vec<Channel>)>;
+
+fn open_dir(dir: &Path) -> Result<(InputFormat, Files), MotionError> {
+    let (format, paths) = bag_files(dir)?;
+    let files = paths
+        .iter()
+        .map(|path| {
+            let bag = open(path, format).map_err(in_file(path))?;
+            let channels = bag.channels().map_err(in_file(path))?;
+            Ok((bag, channels))
+        })
+        .collect::<Result<_, MotionError>>()?;
+    Ok((format, files))
 }
 
 /// The topics of all files, merged by name (counts summed, the first file's type).
-fn merged(files: &[(Vec<u8>, Vec<Channel>)]) -> Vec<Channel> {
+fn merged(files: &Files) -> Vec<Channel> {
     let mut out: Vec<Channel> = Vec::new();
     for (_, channels) in files {
         for c in channels {
             match out.iter_mut().find(|o| o.topic.name == c.topic.name) {
                 Some(o) => o.topic.messages += c.topic.messages,
-                None => out.push(Channel {
-                    topic: c.topic.clone(),
-                    schema_encoding: c.schema_encoding.clone(),
-                    schema: c.schema.clone(),
-                    message_encoding: c.message_encoding.clone(),
-                }),
+                None => out.push(c.clone()),
             }
         }
     }
@@ -94,53 +122,74 @@ fn merged(files: &[(Vec<u8>, Vec<Channel>)]) -> Vec<Channel> {
     out
 }
 
+/// The bag format of the file at `path` by its first bytes, `None` for other files.
+fn sniff_file(path: &Path) -> Result<Option<InputFormat>, MotionError> {
+    let mut head = Vec::with_capacity(16);
+    File::open(path)?.take(16).read_to_end(&mut head)?;
+    Ok(super::sniff(&head))
+}
+
 /// Reads poses from `path`: a ROS 2 bag directory (its `metadata.yaml` lists `.mcap`
-/// files, read in order as one bag), else a file of any format, detected from its
-/// content or `options.format`, `options.topic` choosing a bag's topic.
+/// or `.db3` files, read in order as one bag), a `.db3` or ROS 1 bag (by its magic, or
+/// `options.format`), else a file of any format, detected from its content or
+/// `options.format`, `options.topic` choosing a bag's topic.
 ///
 /// # Errors
 /// As [`read_poses_with`]; [`BagProblem::Metadata`] for a directory without a usable
-/// `metadata.yaml` (or one of `.db3` files), [`BagProblem::InFile`] naming the bag file
-/// of a directory that cannot be read.
+/// `metadata.yaml`, [`BagProblem::InFile`] naming the bag file of a directory that
+/// cannot be read; as [`read_db3`](super::read_db3) and [`read_ros1`](super::read_ros1).
 pub fn read_path(path: &Path, options: &ReadOptions) -> Result<Trajectory, MotionError> {
+    let topic = options.topic.as_deref();
     if !path.is_dir() {
+        let format = match options.format {
+            Some(f) => Some(f),
+            None => sniff_file(path)?,
+        };
+        if let Some(format @ (InputFormat::Rosbag2 | InputFormat::Rosbag1)) = format {
+            return super::read_bag(open(path, format)?.as_ref(), topic);
+        }
         let file = File::open(path)?;
         return read_poses_with(BufReader::new(file), options);
     }
-    let files: Vec<(Vec<u8>, Vec<Channel>)> = bag_files(path)?
-        .iter()
-        .map(|f| open(f))
-        .collect::<Result<_, _>>()?;
+    let (format, files) = open_dir(path)?;
     let all = merged(&files);
-    let (chosen, kind) = choose(&all, options.topic.as_deref())?;
-    let mut poses = TopicPoses::new(&chosen.topic.name, kind);
-    for (bytes, channels) in &files {
+    let (chosen, kind) = choose(&all, topic)?;
+    let mut poses = TopicPoses::new(&chosen.topic.name, kind, format);
+    for (bag, channels) in &files {
         if let Some(c) = channels.iter().find(|c| c.topic.name == chosen.topic.name) {
-            check(c, kind)?;
-            poses.read(bytes)?;
+            let encoding = check(c, kind)?;
+            poses.read(bag.as_ref(), encoding)?;
         }
     }
     poses.into_trajectory()
 }
 
-/// The topics of a bag at `path`: an MCAP file, or a ROS 2 bag directory (merged
-/// over its files); `None` for a file of another format.
+/// The format and topics of a bag at `path`: an MCAP, `.db3` or ROS 1 file, or a ROS 2
+/// bag directory (merged over its files); `None` for a file of another format.
+///
+/// # Errors
+/// As [`read_path`], for a bag that cannot be read.
+pub fn path_bag(path: &Path) -> Result<Option<(InputFormat, Vec<Topic>)>, MotionError> {
+    if !path.is_dir() {
+        let Some(format) = sniff_file(path)? else {
+            return Ok(None);
+        };
+        let topics = super::topics(open(path, format)?.as_ref())?;
+        return Ok(Some((format, topics)));
+    }
+    let (format, files) = open_dir(path)?;
+    Ok(Some((
+        format,
+        merged(&files).into_iter().map(|c| c.topic).collect(),
+    )))
+}
+
+/// The topics of a bag at `path`, as [`path_bag`] without the format.
 ///
 /// # Errors
 /// As [`read_path`], for a bag that cannot be read.
 pub fn path_topics(path: &Path) -> Result<Option<Vec<Topic>>, MotionError> {
-    if !path.is_dir() {
-        let bytes = std::fs::read(path)?;
-        if !super::is_mcap(&bytes) {
-            return Ok(None);
-        }
-        return Ok(Some(super::mcap_topics(&bytes)?));
-    }
-    let files: Vec<(Vec<u8>, Vec<Channel>)> = bag_files(path)?
-        .iter()
-        .map(|f| open(f))
-        .collect::<Result<_, _>>()?;
-    Ok(Some(merged(&files).into_iter().map(|c| c.topic).collect()))
+    Ok(path_bag(path)?.map(|(_, topics)| topics))
 }
 
 #[cfg(test)]
@@ -219,7 +268,19 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(
-            e.contains("storage_identifier is `sqlite3`: only mcap bags are read"),
+            e.contains("run_0.mcap: byte 0: not a rosbag2 .db3 (SQLite) bag"),
+            "{e}"
+        );
+        write_bag(
+            dir.path(),
+            &["run_0.mcap"],
+            &METADATA.replace("storage_identifier: mcap", "storage_identifier: rosbag_v2"),
+        );
+        let e = read_path(dir.path(), &ReadOptions::new())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("storage_identifier is `rosbag_v2`: mcap and sqlite3 bags are read"),
             "{e}"
         );
         // run_1.mcap cut short

@@ -1,48 +1,56 @@
-//! ROS bags (docs/math.md §15): MCAP files, ROS 2's bag format, read as poses and
-//! written from them.
+//! ROS bags (docs/math.md §15), read as poses: MCAP files, rosbag2's `.db3` (SQLite)
+//! files, ROS 2 bag directories of either, and ROS 1 bags; MCAP files are also written
+//! from poses.
 //!
 //! Poses come from one topic of `geometry_msgs/msg/PoseStamped`,
 //! `PoseWithCovarianceStamped` (the mean), `TransformStamped`, `nav_msgs/msg/Odometry`
-//! (the pose) or `nav_msgs/msg/Path` (every pose of the last message). The time of a
-//! pose is its `header.stamp`, exact integer nanoseconds, never the recording time.
-//! Each topic's `ros2msg` schema is checked against the message definition decoded,
-//! and a field that differs is named.
+//! (the pose) or `nav_msgs/msg/Path` (every pose of the last message), or ROS 1's
+//! types of the same names (`geometry_msgs/PoseStamped`, ...). The time of a pose is
+//! its `header.stamp`, exact integer nanoseconds, never the recording time.
+//! Each topic's schema (`ros2msg`, or a ROS 1 connection's `message_definition`) is
+//! checked against the message definition decoded, and a field that differs is named;
+//! a `.db3` bag without message definitions (rosbag2 before Iron) is read by its type
+//! names alone.
+//!
+//! Each container ([`Container`]: MCAP, `.db3`, ROS 1) yields its channels (topic,
+//! type, schema text) and its raw messages; the topic rule, the schema check and the
+//! decoding are shared.
 
+mod db3;
 mod dir;
+mod mcap;
 mod msg;
+mod ros1;
 mod schema;
+#[cfg(test)]
+mod testbags;
 #[cfg(test)]
 mod tests;
 
-use std::collections::BTreeMap;
-use std::io::{Cursor, Write};
+pub use db3::{DB3_MAGIC, db3_topics, is_db3, read_db3};
+pub use dir::{path_bag, path_topics, read_path};
+pub use mcap::{
+    DEFAULT_FRAME_ID, DEFAULT_TOPIC, MCAP_MAGIC, McapOptions, is_mcap, mcap_topics, read_mcap,
+    write_mcap,
+};
+pub use msg::{Encoding, MessageType};
+pub use ros1::{ROS1_MAGIC, is_ros1, read_ros1, ros1_topics};
 
-use std::borrow::Cow;
-use std::sync::Arc;
-
-use mcap::McapError;
-use mcap::read::ChannelAccumulator;
-use mcap::records::Record;
-use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use motion_core::{BagProblem, InputFormat, MotionError, Pose};
-
-pub use dir::{path_topics, read_path};
-pub use msg::MessageType;
 
 use crate::{Renormalised, Timestamps, Trajectory};
 
-/// The first bytes of every MCAP file.
-pub const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
-
-/// The topic MCAP files are written on unless told otherwise.
-pub const DEFAULT_TOPIC: &str = "/motion";
-
-/// The `header.frame_id` MCAP files are written with unless told otherwise.
-pub const DEFAULT_FRAME_ID: &str = "world";
-
-/// Whether `bytes` start as an MCAP file does.
-pub fn is_mcap(bytes: &[u8]) -> bool {
-    bytes.starts_with(MCAP_MAGIC)
+/// The bag format `bytes` start as, by their magic: MCAP, `.db3` (SQLite) or ROS 1.
+pub fn sniff(bytes: &[u8]) -> Option<InputFormat> {
+    if is_mcap(bytes) {
+        Some(InputFormat::Mcap)
+    } else if is_db3(bytes) {
+        Some(InputFormat::Rosbag2)
+    } else if is_ros1(bytes) {
+        Some(InputFormat::Rosbag1)
+    } else {
+        None
+    }
 }
 
 /// One topic of a bag.
@@ -58,169 +66,65 @@ pub struct Topic {
     pub poses: Option<MessageType>,
 }
 
+/// A message definition as a bag holds it.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub(crate) struct Schema {
+    /// `ros2msg`, `ros1msg`, ... (MCAP's names), empty when the file gives none.
+    pub encoding: String,
+    /// The definition text.
+    pub text: Vec<u8>,
+}
+
 /// Everything about one topic the reader needs.
-struct Channel {
-    topic: Topic,
-    schema_encoding: String,
-    schema: Vec<u8>,
-    message_encoding: String,
+#[derive(Debug, Clone)]
+pub(crate) struct Channel {
+    pub topic: Topic,
+    /// `cdr` (ROS 2) or `ros1`, MCAP's names.
+    pub message_encoding: String,
+    /// `None` where the container has no definitions (a `.db3` bag before Iron): the
+    /// type name alone decides.
+    pub schema: Option<Schema>,
 }
 
-fn container(e: McapError, length: usize) -> MotionError {
-    MotionError::Bag(match e {
-        McapError::BadMagic => BagProblem::BadMagic,
-        McapError::UnexpectedEof | McapError::UnexpectedEoc => BagProblem::Truncated {
-            length: length as u64,
-        },
-        e => BagProblem::Container {
-            message: e.to_string(),
-        },
-    })
+/// One message as a container holds it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct RawMessage<'a> {
+    pub topic: &'a str,
+    /// The recording time in nanoseconds (MCAP's log time, a `.db3` row's timestamp, a
+    /// ROS 1 record's time), to find the message with other tools.
+    pub log_time: u64,
+    /// The serialised message.
+    pub data: &'a [u8],
 }
 
-/// The longest record (or decompressed chunk record) read: far above what rosbag2 and
-/// the mcap crate write (chunks of about 1 MiB), and a bound on what a damaged length
-/// makes the reader allocate.
-const MAX_RECORD: usize = 256 << 20;
-
-/// One message with its channel.
-struct Message {
-    channel: Arc<mcap::Channel<'static>>,
-    log_time: u64,
-    data: Vec<u8>,
+/// A bag: its channels and its messages, whatever the file format.
+pub(crate) trait Container {
+    /// The format read, for [`Trajectory::format`].
+    fn format(&self) -> InputFormat;
+    /// Every topic that has messages, merged by name, in name order.
+    fn channels(&self) -> Result<Vec<Channel>, MotionError>;
+    /// Calls `each` with every message on one of `topics`, in the container's order
+    /// (file order; a `.db3` bag's by recording time).
+    fn messages(
+        &self,
+        topics: &[&str],
+        each: &mut dyn FnMut(RawMessage<'_>) -> Result<(), MotionError>,
+    ) -> Result<(), MotionError>;
 }
 
-/// The messages of an MCAP file in file order, chunks decompressed and their CRCs
-/// checked, record lengths bounded (mcap's own message stream sets no bound, and
-/// allocates what a damaged length says).
-struct Messages<'a> {
-    buf: &'a [u8],
-    reader: LinearReader,
-    channels: ChannelAccumulator<'static>,
-    past_data_end: bool,
-    done: bool,
+/// The topics of a container.
+fn topics(bag: &dyn Container) -> Result<Vec<Topic>, MotionError> {
+    Ok(bag.channels()?.into_iter().map(|c| c.topic).collect())
 }
 
-impl Iterator for Messages<'_> {
-    type Item = Result<Message, McapError>;
-
-    fn next(&mut self) -> Option<Self::Item> {
-        if self.done {
-            return None;
-        }
-        let outcome = self.step();
-        if !matches!(outcome, Some(Ok(_))) {
-            self.done = true;
-        }
-        outcome
-    }
-}
-
-impl Messages<'_> {
-    fn step(&mut self) -> Option<Result<Message, McapError>> {
-        while let Some(event) = self.reader.next_event() {
-            let (opcode, data) = match event {
-                Ok(LinearReadEvent::ReadRequest(need)) => {
-                    let len = need.min(self.buf.len());
-                    self.reader.insert(len).copy_from_slice(&self.buf[..len]);
-                    self.reader.notify_read(len);
-                    self.buf = &self.buf[len..];
-                    continue;
-                }
-                Ok(LinearReadEvent::Record { opcode, data }) => (opcode, data),
-                Err(e) => return Some(Err(e)),
-            };
-            if self.past_data_end {
-                continue;
-            }
-            let record = match mcap::parse_record(opcode, data) {
-                Ok(r) => r,
-                Err(e) => return Some(Err(e)),
-            };
-            let added = match record {
-                Record::Schema { header, data } => self
-                    .channels
-                    .add_schema(header, Cow::Owned(data.into_owned())),
-                Record::Channel(c) => self.channels.add_channel(c),
-                Record::Message { header, data } => {
-                    return Some(match self.channels.get(header.channel_id) {
-                        Some(channel) => Ok(Message {
-                            channel,
-                            log_time: header.log_time,
-                            data: data.into_owned(),
-                        }),
-                        None => Err(McapError::UnknownChannel(
-                            header.sequence,
-                            header.channel_id,
-                        )),
-                    });
-                }
-                Record::DataEnd(_) => {
-                    // the summary after it repeats schemas and channels
-                    self.past_data_end = true;
-                    Ok(())
-                }
-                _ => Ok(()),
-            };
-            if let Err(e) = added {
-                return Some(Err(e));
-            }
-        }
-        None
-    }
-}
-
-fn stream(bytes: &[u8]) -> Result<Messages<'_>, MotionError> {
-    if !is_mcap(bytes) {
-        return Err(MotionError::Bag(BagProblem::BadMagic));
-    }
-    let options = LinearReaderOptions::default()
-        .with_record_length_limit(MAX_RECORD.max(bytes.len()))
-        .with_validate_chunk_crcs(true);
-    Ok(Messages {
-        buf: bytes,
-        reader: LinearReader::new_with_options(options),
-        channels: ChannelAccumulator::default(),
-        past_data_end: false,
-        done: false,
-    })
-}
-
-/// The topics of an MCAP file, by name, merged over channels of one name.
-fn channels(bytes: &[u8]) -> Result<Vec<Channel>, MotionError> {
-    let mut by_name: BTreeMap<String, Channel> = BTreeMap::new();
-    for message in stream(bytes)? {
-        let message = message.map_err(|e| container(e, bytes.len()))?;
-        let c = &message.channel;
-        let entry = by_name.entry(c.topic.clone()).or_insert_with(|| {
-            let (message_type, schema_encoding, schema) = match &c.schema {
-                Some(s) => (s.name.clone(), s.encoding.clone(), s.data.to_vec()),
-                None => Default::default(),
-            };
-            Channel {
-                topic: Topic {
-                    name: c.topic.clone(),
-                    poses: MessageType::from_name(&message_type),
-                    message_type,
-                    messages: 0,
-                },
-                schema_encoding,
-                schema,
-                message_encoding: c.message_encoding.clone(),
-            }
-        });
-        entry.topic.messages += 1;
-    }
-    Ok(by_name.into_values().collect())
-}
-
-/// Every topic of an MCAP file that has messages, in name order, with its type and
-/// message count.
-///
-/// # Errors
-/// [`MotionError::Bag`] for a file that is not MCAP or cannot be read.
-pub fn mcap_topics(bytes: &[u8]) -> Result<Vec<Topic>, MotionError> {
-    Ok(channels(bytes)?.into_iter().map(|c| c.topic).collect())
+/// Reads the poses of `topic` (or the only topic of poses) of one container.
+fn read_bag(bag: &dyn Container, topic: Option<&str>) -> Result<Trajectory, MotionError> {
+    let channels = bag.channels()?;
+    let (channel, kind) = choose(&channels, topic)?;
+    let encoding = check(channel, kind)?;
+    let mut poses = TopicPoses::new(&channel.topic.name, kind, bag.format());
+    poses.read(bag, encoding)?;
+    poses.into_trajectory()
 }
 
 fn list(topics: &[&Topic]) -> String {
@@ -272,10 +176,11 @@ fn choose<'a>(
     }
 }
 
-/// Checks the channel's encodings and schema against the type read.
-fn check(channel: &Channel, kind: MessageType) -> Result<(), MotionError> {
+/// Checks the channel's encodings and schema against the type read, and says how its
+/// messages are serialised: `cdr` with a `ros2msg` schema, or `ros1` with `ros1msg`.
+fn check(channel: &Channel, kind: MessageType) -> Result<Encoding, MotionError> {
     let topic = &channel.topic.name;
-    let encoding = |what, found: &str, expected| {
+    let encoding_problem = |what, found: &str, expected| {
         Err(MotionError::Bag(BagProblem::Encoding {
             topic: topic.clone(),
             what,
@@ -283,15 +188,21 @@ fn check(channel: &Channel, kind: MessageType) -> Result<(), MotionError> {
             expected,
         }))
     };
-    if channel.message_encoding != "cdr" {
-        return encoding("message", &channel.message_encoding, "cdr");
+    let (encoding, schema_encoding, expected) = match channel.message_encoding.as_str() {
+        "cdr" => (Encoding::Cdr, "ros2msg", schema::schema_text(kind)),
+        "ros1" => (Encoding::Ros1, "ros1msg", schema::ros1_schema_text(kind)),
+        found => return encoding_problem("message", found, "cdr"),
+    };
+    let Some(schema) = &channel.schema else {
+        // the type name chose the type (rosbag2's .db3 before Iron has no definitions)
+        return Ok(encoding);
+    };
+    if schema.encoding != schema_encoding {
+        return encoding_problem("schema", &schema.encoding, schema_encoding);
     }
-    if channel.schema_encoding != "ros2msg" {
-        return encoding("schema", &channel.schema_encoding, "ros2msg");
-    }
-    let text = String::from_utf8_lossy(&channel.schema);
+    let text = String::from_utf8_lossy(&schema.text);
     // our own schemas define every type they use (tested)
-    schema::leaves(&schema::schema_text(kind), kind.name())
+    schema::leaves(&expected, kind.name())
         .and_then(|expected| schema::check(&text, &channel.topic.message_type, &expected))
         .map_err(|d| {
             MotionError::Bag(BagProblem::SchemaDiffers {
@@ -300,31 +211,15 @@ fn check(channel: &Channel, kind: MessageType) -> Result<(), MotionError> {
                 field: d.field,
                 difference: d.difference,
             })
-        })
-}
-
-/// Reads the poses of one topic of an MCAP file: `topic`, or without it the only
-/// topic whose type carries poses. Times are the messages' `header.stamp`, exact
-/// integer nanoseconds; quaternions are normalised (and reported as for text files).
-///
-/// # Errors
-/// [`MotionError::Bag`]: a file that is not MCAP, truncated, or whose chunk CRC fails;
-/// a topic that does not exist or carries no poses (listing those that do); no or
-/// several topics of poses without `topic`; a schema that differs (naming the field);
-/// a message that does not decode (naming its topic, index and log time).
-pub fn read_mcap(bytes: &[u8], topic: Option<&str>) -> Result<Trajectory, MotionError> {
-    let channels = channels(bytes)?;
-    let (channel, kind) = choose(&channels, topic)?;
-    check(channel, kind)?;
-    let mut poses = TopicPoses::new(&channel.topic.name, kind);
-    poses.read(bytes)?;
-    poses.into_trajectory()
+        })?;
+    Ok(encoding)
 }
 
 /// The poses of one topic as its messages hold them, gathered over one or more files.
 struct TopicPoses<'a> {
     topic: &'a str,
     kind: MessageType,
+    format: InputFormat,
     /// Each pose with the index and log time of its message.
     stamped: Vec<((usize, u64), msg::StampedPose)>,
     /// Messages so far.
@@ -332,10 +227,11 @@ struct TopicPoses<'a> {
 }
 
 impl<'a> TopicPoses<'a> {
-    fn new(topic: &'a str, kind: MessageType) -> Self {
+    fn new(topic: &'a str, kind: MessageType, format: InputFormat) -> Self {
         Self {
             topic,
             kind,
+            format,
             stamped: Vec::new(),
             index: 0,
         }
@@ -351,23 +247,22 @@ impl<'a> TopicPoses<'a> {
         })
     }
 
-    /// Decodes the topic's messages in `bytes`, an MCAP file.
-    fn read(&mut self, bytes: &[u8]) -> Result<(), MotionError> {
-        for message in stream(bytes)? {
-            let message = message.map_err(|e| container(e, bytes.len()))?;
-            if message.channel.topic != self.topic {
-                continue;
-            }
+    /// Decodes the topic's messages in one container, serialised as `encoding`.
+    fn read(&mut self, bag: &dyn Container, encoding: Encoding) -> Result<(), MotionError> {
+        let topic = self.topic;
+        bag.messages(&[topic], &mut |message| {
+            debug_assert_eq!(message.topic, topic, "the container filters by topic");
             let at = (self.index, message.log_time);
-            let poses = msg::decode(self.kind, &message.data).map_err(|p| self.problem(at, p))?;
+            let poses =
+                msg::decode(self.kind, encoding, message.data).map_err(|p| self.problem(at, p))?;
             if self.kind == MessageType::Path {
                 // a path is the whole trajectory so far: the last one counts
                 self.stamped.clear();
             }
             self.stamped.extend(poses.into_iter().map(|p| (at, p)));
             self.index += 1;
-        }
-        Ok(())
+            Ok(())
+        })
     }
 
     fn into_trajectory(self) -> Result<Trajectory, MotionError> {
@@ -379,14 +274,15 @@ impl<'a> TopicPoses<'a> {
         let mut poses = Vec::with_capacity(self.stamped.len());
         let mut times = Vec::with_capacity(self.stamped.len());
         let mut renormalised = None;
-        for (k, &(at, (stamp, t, q))) in self.stamped.iter().enumerate() {
-            let ns = stamp.nanoseconds().ok_or_else(|| {
+        for (k, &(at, ((sec, nanosec), t, q))) in self.stamped.iter().enumerate() {
+            if nanosec >= 1_000_000_000 {
                 let why = format!(
-                    "its header.stamp has nanosec {}, which must be below 1000000000",
-                    stamp.nanosec
+                    "its header.stamp has nanosec {nanosec}, which must be below 1000000000"
                 );
-                self.problem(at, why)
-            })?;
+                return Err(self.problem(at, why));
+            }
+            // ROS 2 seconds are int32, ROS 1's uint32: either fits i64 nanoseconds
+            let ns = sec * 1_000_000_000 + i64::from(nanosec);
             let pose = Pose::try_from_xyzw(q, t).map_err(|p| self.problem(at, p.to_string()))?;
             Renormalised::note(
                 &mut renormalised,
@@ -399,124 +295,27 @@ impl<'a> TopicPoses<'a> {
         Ok(Trajectory {
             poses,
             timestamps: Some(Timestamps::from_nanoseconds(times)),
-            format: InputFormat::Mcap,
+            format: self.format,
             lines: Vec::new(),
             renormalised,
         })
     }
 }
 
-/// How MCAP files are written.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct McapOptions {
-    /// The topic, [`DEFAULT_TOPIC`] by default.
-    pub topic: String,
-    /// Every message's `header.frame_id`, [`DEFAULT_FRAME_ID`] by default.
-    pub frame_id: String,
-}
-
-impl Default for McapOptions {
-    fn default() -> Self {
-        Self {
-            topic: DEFAULT_TOPIC.into(),
-            frame_id: DEFAULT_FRAME_ID.into(),
-        }
-    }
-}
-
-fn write_error(e: McapError) -> MotionError {
-    match e {
-        McapError::Io(e) => MotionError::Io(e),
-        e => MotionError::Io(std::io::Error::other(e.to_string())),
-    }
-}
-
-/// Writes poses as an MCAP file: one `geometry_msgs/msg/PoseStamped` per pose on
-/// `options.topic`, `ros2msg` schema, `cdr` encoding; the stamps (and log times) are
-/// the timestamps, exact to the nanosecond (seconds are converted exactly from their
-/// text), or the pose index in seconds when there are none.
-///
-/// # Errors
-/// [`MotionError::TimestampCount`] unless there is one timestamp per pose,
-/// [`MotionError::InvalidTime`] for times in seconds that are not nanoseconds,
-/// [`BagProblem::StampOutOfRange`] for a time before 1970 or beyond `int32` seconds
-/// (what both a `builtin_interfaces/msg/Time` and an MCAP log time hold),
-/// [`MotionError::Io`] when writing fails.
-pub fn write_mcap<W: Write + ?Sized>(
-    poses: &[Pose],
-    timestamps: Option<&Timestamps>,
-    options: &McapOptions,
-    out: &mut W,
-) -> Result<(), MotionError> {
-    let nanoseconds: Vec<i64> = match timestamps {
-        Some(t) if t.len() != poses.len() => {
-            return Err(MotionError::TimestampCount {
-                found: t.len(),
-                poses: poses.len(),
-            });
-        }
-        Some(t) => t
-            .to_unit(motion_core::time::TimeUnit::Nanoseconds)?
-            .nanoseconds()
-            .unwrap_or_default()
-            .to_vec(),
-        None => (0..poses.len() as i64).map(|k| k * 1_000_000_000).collect(),
+/// Reads a bag of `format` from bytes in memory: MCAP directly; a `.db3` or ROS 1 bag
+/// through a temporary copy, as SQLite and `rosbag` read files.
+pub(crate) fn read_bytes(
+    bytes: &[u8],
+    format: InputFormat,
+    topic: Option<&str>,
+) -> Result<Trajectory, MotionError> {
+    let opener: fn(&std::path::Path) -> Result<Box<dyn Container>, MotionError> = match format {
+        InputFormat::Rosbag2 => |p| Ok(Box::new(db3::Db3::open(p)?)),
+        InputFormat::Rosbag1 => |p| Ok(Box::new(ros1::Ros1::open(p)?)),
+        _ => return read_mcap(bytes, topic),
     };
-    let mut writer = mcap::WriteOptions::new()
-        .profile("ros2")
-        .library(concat!("rational-motion ", env!("CARGO_PKG_VERSION")))
-        .create(Cursor::new(Vec::new()))
-        .map_err(write_error)?;
-    let schema = writer
-        .add_schema(
-            MessageType::PoseStamped.name(),
-            "ros2msg",
-            schema::pose_stamped().as_bytes(),
-        )
-        .map_err(write_error)?;
-    let channel = writer
-        .add_channel(schema, &options.topic, "cdr", &BTreeMap::new())
-        .map_err(write_error)?;
-    for (k, (pose, &ns)) in poses.iter().zip(&nanoseconds).enumerate() {
-        let stamp =
-            msg::Stamp::from_nanoseconds(ns)
-                .filter(|_| ns >= 0)
-                .ok_or(MotionError::Bag(BagProblem::StampOutOfRange {
-                    index: k,
-                    nanoseconds: ns,
-                }))?;
-        let (t, q) = (pose.translation(), pose.rotation_xyzw());
-        let message = msg::PoseStamped {
-            header: msg::Header {
-                stamp,
-                frame_id: options.frame_id.clone(),
-            },
-            pose: msg::Pose {
-                position: msg::Vector3 {
-                    x: t.x,
-                    y: t.y,
-                    z: t.z,
-                },
-                orientation: msg::Quaternion {
-                    x: q[0],
-                    y: q[1],
-                    z: q[2],
-                    w: q[3],
-                },
-            },
-        };
-        let data = msg::encode(&message).map_err(|e| MotionError::Io(std::io::Error::other(e)))?;
-        let header = mcap::records::MessageHeader {
-            channel_id: channel,
-            sequence: k as u32,
-            log_time: ns as u64,
-            publish_time: ns as u64,
-        };
-        writer
-            .write_to_known_channel(&header, &data)
-            .map_err(write_error)?;
-    }
-    writer.finish().map_err(write_error)?;
-    out.write_all(&writer.into_inner().into_inner())?;
-    Ok(())
+    let mut copy = tempfile::NamedTempFile::new()?;
+    std::io::Write::write_all(&mut copy, bytes)?;
+    let bag = opener(copy.path())?;
+    read_bag(bag.as_ref(), topic)
 }

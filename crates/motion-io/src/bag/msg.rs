@@ -1,5 +1,8 @@
-//! The ROS 2 messages that carry poses, as serde structs in their CDR layout.
+//! The messages that carry poses, as serde structs: ROS 2's in their CDR layout, ROS
+//! 1's in its own serialisation (the same fields, but a `Header` with `seq` and a
+//! `time` of unsigned seconds), generic over the header.
 
+use serde::de::DeserializeOwned;
 use serde::de::{self, SeqAccess, Visitor};
 use serde::ser::SerializeTuple;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
@@ -58,6 +61,7 @@ pub struct Stamp {
 
 impl Stamp {
     /// Integer nanoseconds, or `None` when `nanosec` is not below 1e9.
+    #[cfg(test)]
     pub fn nanoseconds(self) -> Option<i64> {
         (self.nanosec < 1_000_000_000)
             .then(|| self.sec as i64 * 1_000_000_000 + self.nanosec as i64)
@@ -78,6 +82,40 @@ impl Stamp {
 pub struct Header {
     pub stamp: Stamp,
     pub frame_id: String,
+}
+
+/// ROS 1's `time`: unsigned seconds and nanoseconds.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Time1 {
+    pub secs: u32,
+    pub nsecs: u32,
+}
+
+/// ROS 1's `std_msgs/Header`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Header1 {
+    pub seq: u32,
+    pub stamp: Time1,
+    pub frame_id: String,
+}
+
+/// A header's stamp as seconds and nanoseconds (checked later: the nanoseconds may
+/// be out of range in a damaged message).
+pub trait Stamped {
+    /// `(seconds, nanoseconds)`.
+    fn stamp(&self) -> (i64, u32);
+}
+
+impl Stamped for Header {
+    fn stamp(&self) -> (i64, u32) {
+        (self.stamp.sec.into(), self.stamp.nanosec)
+    }
+}
+
+impl Stamped for Header1 {
+    fn stamp(&self) -> (i64, u32) {
+        (self.stamp.secs.into(), self.stamp.nsecs)
+    }
 }
 
 /// `geometry_msgs/msg/Point` and `Vector3`.
@@ -106,8 +144,8 @@ pub struct Pose {
 
 /// `geometry_msgs/msg/PoseStamped`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct PoseStamped {
-    pub header: Header,
+pub struct PoseStamped<H = Header> {
+    pub header: H,
     pub pose: Pose,
 }
 
@@ -157,8 +195,8 @@ pub struct PoseWithCovariance {
 
 /// `geometry_msgs/msg/PoseWithCovarianceStamped`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct PoseWithCovarianceStamped {
-    pub header: Header,
+pub struct PoseWithCovarianceStamped<H = Header> {
+    pub header: H,
     pub pose: PoseWithCovariance,
 }
 
@@ -171,8 +209,8 @@ pub struct Transform {
 
 /// `geometry_msgs/msg/TransformStamped`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct TransformStamped {
-    pub header: Header,
+pub struct TransformStamped<H = Header> {
+    pub header: H,
     pub child_frame_id: String,
     pub transform: Transform,
 }
@@ -193,8 +231,8 @@ pub struct TwistWithCovariance {
 
 /// `nav_msgs/msg/Odometry`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Odometry {
-    pub header: Header,
+pub struct Odometry<H = Header> {
+    pub header: H,
     pub child_frame_id: String,
     pub pose: PoseWithCovariance,
     pub twist: TwistWithCovariance,
@@ -202,24 +240,34 @@ pub struct Odometry {
 
 /// `nav_msgs/msg/Path`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Path {
-    pub header: Header,
-    pub poses: Vec<PoseStamped>,
+pub struct Path<H = Header> {
+    pub header: H,
+    pub poses: Vec<PoseStamped<H>>,
 }
 
-/// A pose as a message holds it: its stamp, position and orientation `x y z w`.
-pub type StampedPose = (Stamp, [f64; 3], [f64; 4]);
+/// A pose as a message holds it: its stamp `(seconds, nanoseconds)`, position and
+/// orientation `x y z w`.
+pub type StampedPose = ((i64, u32), [f64; 3], [f64; 4]);
 
-fn stamped(stamp: Stamp, p: Pose) -> StampedPose {
+fn stamped(header: &impl Stamped, p: Pose) -> StampedPose {
     let (t, q) = (p.position, p.orientation);
-    (stamp, [t.x, t.y, t.z], [q.x, q.y, q.z, q.w])
+    (header.stamp(), [t.x, t.y, t.z], [q.x, q.y, q.z, q.w])
+}
+
+/// How a channel's messages are serialised.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Encoding {
+    /// ROS 2: CDR after a 4-byte encapsulation header (MCAP's `cdr`, rosbag2's `cdr`).
+    Cdr,
+    /// ROS 1: little endian, no header, `u32` lengths (MCAP's `ros1`, ROS 1 bags).
+    Ros1,
 }
 
 /// The 4-byte encapsulation header of a serialised ROS 2 message: CDR, big or little
 /// endian (`00 00` / `00 01`), two option bytes.
 const ENCAPSULATION: usize = 4;
 
-fn cdr<'de, T: Deserialize<'de>>(data: &'de [u8]) -> Result<T, String> {
+fn cdr<T: DeserializeOwned>(data: &[u8]) -> Result<T, String> {
     if data.len() < ENCAPSULATION {
         return Err(format!(
             "{} bytes, shorter than the 4-byte CDR encapsulation header",
@@ -246,37 +294,92 @@ fn cdr<'de, T: Deserialize<'de>>(data: &'de [u8]) -> Result<T, String> {
     }
 }
 
-/// Decodes one message of type `kind` (its CDR bytes, header included) into its poses.
-pub fn decode(kind: MessageType, data: &[u8]) -> Result<Vec<StampedPose>, String> {
+fn ros1<T: DeserializeOwned>(data: &[u8]) -> Result<T, String> {
+    let short = || format!("its {} bytes end before the message does", data.len());
+    // a chunk (hence a message) of a ROS 1 bag is at most 4 GiB
+    let length = u32::try_from(data.len()).map_err(|_| "longer than 4 GiB".to_string())?;
+    let mut de = serde_rosmsg::de::Deserializer::new(std::io::Cursor::new(data), length);
+    let value = T::deserialize(&mut de).map_err(|e| match e.kind() {
+        serde_rosmsg::error::ErrorKind::Overflow | serde_rosmsg::error::ErrorKind::EndOfBuffer => {
+            short()
+        }
+        _ => e.to_string(),
+    })?;
+    if !de.is_fully_read() {
+        return Err(format!(
+            "its {} bytes go on after the message ends: the type does not match",
+            data.len()
+        ));
+    }
+    Ok(value)
+}
+
+/// A serialisation: bytes to a typed message.
+trait Wire {
+    fn de<T: DeserializeOwned>(data: &[u8]) -> Result<T, String>;
+}
+
+struct CdrWire;
+struct Ros1Wire;
+
+impl Wire for CdrWire {
+    fn de<T: DeserializeOwned>(data: &[u8]) -> Result<T, String> {
+        cdr(data)
+    }
+}
+
+impl Wire for Ros1Wire {
+    fn de<T: DeserializeOwned>(data: &[u8]) -> Result<T, String> {
+        ros1(data)
+    }
+}
+
+fn poses<W: Wire, H: Stamped + DeserializeOwned>(
+    kind: MessageType,
+    data: &[u8],
+) -> Result<Vec<StampedPose>, String> {
     Ok(match kind {
         MessageType::PoseStamped => {
-            let m: PoseStamped = cdr(data)?;
-            vec![stamped(m.header.stamp, m.pose)]
+            let m: PoseStamped<H> = W::de(data)?;
+            vec![stamped(&m.header, m.pose)]
         }
         MessageType::PoseWithCovarianceStamped => {
-            let m: PoseWithCovarianceStamped = cdr(data)?;
-            vec![stamped(m.header.stamp, m.pose.pose)]
+            let m: PoseWithCovarianceStamped<H> = W::de(data)?;
+            vec![stamped(&m.header, m.pose.pose)]
         }
         MessageType::TransformStamped => {
-            let m: TransformStamped = cdr(data)?;
+            let m: TransformStamped<H> = W::de(data)?;
             let pose = Pose {
                 position: m.transform.translation,
                 orientation: m.transform.rotation,
             };
-            vec![stamped(m.header.stamp, pose)]
+            vec![stamped(&m.header, pose)]
         }
         MessageType::Odometry => {
-            let m: Odometry = cdr(data)?;
-            vec![stamped(m.header.stamp, m.pose.pose)]
+            let m: Odometry<H> = W::de(data)?;
+            vec![stamped(&m.header, m.pose.pose)]
         }
         MessageType::Path => {
-            let m: Path = cdr(data)?;
+            let m: Path<H> = W::de(data)?;
             m.poses
                 .into_iter()
-                .map(|p| stamped(p.header.stamp, p.pose))
+                .map(|p| stamped(&p.header, p.pose))
                 .collect()
         }
     })
+}
+
+/// Decodes one message of type `kind` in `encoding` (ROS 2's CDR bytes with their
+/// encapsulation header, or ROS 1's) into its poses.
+pub fn decode(
+    kind: MessageType,
+    encoding: Encoding,
+    data: &[u8],
+) -> Result<Vec<StampedPose>, String> {
+    match encoding {
+        Encoding::Cdr => poses::<CdrWire, Header>(kind, data),
+        Encoding::Ros1 => poses::<Ros1Wire, Header1>(kind, data),
+    }
 }
 
 /// The CDR bytes (little endian, encapsulation header first) of a message.
@@ -285,4 +388,13 @@ pub fn encode<T: Serialize>(message: &T) -> Result<Vec<u8>, String> {
     cdr_encoding::to_writer::<_, byteorder::LittleEndian, _>(&mut out, message)
         .map_err(|e| e.to_string())?;
     Ok(out)
+}
+
+/// The ROS 1 bytes of a message (tests write ROS 1 bags with it).
+#[cfg(test)]
+pub fn encode_ros1<T: Serialize>(message: &T) -> Vec<u8> {
+    // serde_rosmsg writes the total length first, as ROS 1's wire protocol does; a
+    // bag's message data does not have it
+    let framed = serde_rosmsg::to_vec(message).expect("ROS 1 serialisation");
+    framed[4..].to_vec()
 }

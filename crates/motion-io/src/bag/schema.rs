@@ -1,5 +1,5 @@
-//! The `ros2msg` schema texts of the message types that carry poses, and the check
-//! that a file's schema lays out the same fields as ours.
+//! The `ros2msg` (and ROS 1 `ros1msg`) schema texts of the message types that carry
+//! poses, and the check that a file's schema lays out the same fields as ours.
 //!
 //! A `ros2msg` schema is the message's `.msg` text, then each type it uses after a
 //! line of `=` and `MSG: package/Name` (as rosbag2 writes them). Both texts are
@@ -33,6 +33,20 @@ int32 sec
 
 # The nanoseconds component, valid in the range [0, 10e9).
 uint32 nanosec
+";
+
+/// ROS 1's `std_msgs/Header`, as a ROS 1 bag's `message_definition` holds it.
+const HEADER1: &str =
+    "================================================================================
+MSG: std_msgs/Header
+# Standard metadata for higher-level stamped data types.
+uint32 seq
+# Two-integer timestamp that is expressed as:
+# * stamp.sec: seconds (stamp_secs) since epoch
+# * stamp.nsec: nanoseconds since stamp_secs
+time stamp
+# Frame this data is associated with
+string frame_id
 ";
 
 const POSE: &str =
@@ -89,6 +103,13 @@ pub fn pose_stamped() -> String {
     )
 }
 
+/// The ROS 1 message definition of `kind`: ROS 2's with ROS 1's `Header`.
+pub fn ros1_schema_text(kind: super::msg::MessageType) -> String {
+    schema_text(kind)
+        .replace(HEADER, HEADER1)
+        .replace("std_msgs/Header header\n", "Header header\n")
+}
+
 /// The `ros2msg` schema of `type_name` (one of [`super::msg::MessageType`]'s).
 pub fn schema_text(kind: super::msg::MessageType) -> String {
     use super::msg::MessageType as T;
@@ -122,9 +143,9 @@ pub fn schema_text(kind: super::msg::MessageType) -> String {
 }
 
 /// ROS's primitive field types.
-const PRIMITIVES: [&str; 17] = [
+const PRIMITIVES: [&str; 18] = [
     "bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32",
-    "uint32", "int64", "uint64", "string", "wstring", "octet", "duration",
+    "uint32", "int64", "uint64", "string", "wstring", "octet", "duration", "time",
 ];
 
 /// One leaf field: its dotted path and primitive type (with any array suffix).
@@ -142,10 +163,11 @@ pub struct Difference {
 }
 
 /// `pkg/msg/Name` and `pkg/Name` are one type; `Name` alone is of the package it is
-/// used in.
+/// used in, except ROS 1's `Header`, which is `std_msgs/Header` everywhere.
 fn normalise(ty: &str, package: &str) -> String {
     let parts: Vec<&str> = ty.split('/').collect();
     match parts.as_slice() {
+        ["Header"] => "std_msgs/Header".into(),
         [name] => format!("{package}/{name}"),
         [pkg, "msg", name] => format!("{pkg}/{name}"),
         _ => ty.to_string(),
@@ -331,5 +353,24 @@ mod tests {
         let odom = leaves(&schema_text(MessageType::Odometry), "nav_msgs/msg/Odometry").unwrap();
         assert_eq!(odom.len(), 3 + 1 + 7 + 1 + 6 + 1);
         assert_eq!(odom[11].ty, "float64[36]");
+    }
+
+    #[test]
+    fn ros1_headers_have_seq_and_time() {
+        use super::super::msg::MessageType;
+        for kind in MessageType::ALL {
+            let text = ros1_schema_text(kind);
+            let ros1 = leaves(&text, &kind.name().replace("/msg/", "/")).unwrap();
+            let ros2 = leaves(&schema_text(kind), kind.name()).unwrap();
+            // one more leaf per header: seq (Path has a header per pose, too)
+            assert_eq!(ros1[0].path, "header.seq", "{kind:?}");
+            assert_eq!(
+                (ros1[1].path.as_str(), ros1[1].ty.as_str()),
+                ("header.stamp", "time"),
+                "{kind:?}"
+            );
+            // seq is added, sec and nanosec become one time
+            assert_eq!(ros1.len(), ros2.len(), "{kind:?}");
+        }
     }
 }
