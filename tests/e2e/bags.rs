@@ -1,5 +1,6 @@
-//! ROS bags end to end: `info`, `fit`, `convert` on MCAP files built here, and the
-//! seeds of the MCAP fuzz corpus (docs/math.md §15).
+//! ROS bags end to end: `info`, `fit`, `convert` on MCAP files built here, the seeds
+//! of the MCAP fuzz corpus, and the `.db3` and ROS 1 bags of the `db3` and `ros1`
+//! corpora (docs/math.md §15).
 
 use std::collections::BTreeMap;
 use std::io::Cursor;
@@ -442,4 +443,177 @@ fn fit_frames_as_mcap_are_the_euroc_frames() {
     );
     assert_eq!(run.code, Some(1));
     assert!(!s.join("v.mcap").exists());
+}
+
+/// A valid bag of the `db3` or `ros1` fuzz corpus (written by motion-io's tests, which
+/// check that the committed seeds read as freshly written ones): stamps
+/// 1700000000.123456789 s + k (1 s + 7 ns), beyond what f64 holds.
+fn fixture(target: &str, name: &str) -> Vec<u8> {
+    let path = root().join("fuzz/corpus").join(target).join(name);
+    std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+const FIXTURE_TUM_TIMES: [&str; 3] = [
+    "1700000000.123456789",
+    "1700000001.123456796",
+    "1700000002.123456803",
+];
+
+fn tum_times(text: &str) -> Vec<&str> {
+    text.lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| l.split(' ').next().unwrap())
+        .collect()
+}
+
+#[test]
+fn ros1_bags_list_their_topics_and_convert_exactly() {
+    let s = Scratch::new();
+    s.file("run.bag", fixture("ros1", "seed-good.bag"));
+    let run = motion_cli(s.path(), &["info", "run.bag"], b"");
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let lines: Vec<&str> = run.stdout.lines().collect();
+    assert_eq!(
+        lines,
+        [
+            "file          run.bag",
+            "format        rosbag1",
+            "topics        2",
+            "  /path  nav_msgs/Path                     2 messages  poses",
+            "  /pose  geometry_msgs/PoseStamped         3 messages  poses",
+            "choose a topic of poses with --topic to describe its trajectory",
+        ]
+    );
+    let run = motion_cli(
+        s.path(),
+        &["convert", "--topic", "/pose", "-o", "gt.tum", "run.bag"],
+        b"",
+    );
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert_eq!(tum_times(&s.read("gt.tum")), FIXTURE_TUM_TIMES);
+    // a path: the poses of its last message, each at its own stamp
+    let run = motion_cli(
+        s.path(),
+        &[
+            "convert", "--topic", "/path", "--format", "euroc", "run.bag",
+        ],
+        b"",
+    );
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let stamps: Vec<&str> = run
+        .stdout
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(stamps, ["1700000000123456789", "1700000001123456796"]);
+    // from standard input, bz2 and lz4 chunks
+    for name in ["seed-bz2.bag", "seed-lz4.bag"] {
+        let run = motion_cli(
+            s.path(),
+            &["convert", "--format", "tum", "-"],
+            &fixture("ros1", name),
+        );
+        assert_eq!(run.code, Some(0), "{name}: {}", run.stderr);
+        assert_eq!(tum_times(&run.stdout), FIXTURE_TUM_TIMES[..2], "{name}");
+    }
+}
+
+#[test]
+fn db3_bags_list_their_topics_and_convert_exactly() {
+    let s = Scratch::new();
+    s.file("run.db3", fixture("db3", "seed-good.db3"));
+    let run = motion_cli(s.path(), &["info", "run.db3"], b"");
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(
+        run.stdout.starts_with(
+            "file          run.db3\nformat        rosbag2\ntopics        1\n  \
+             /pose  geometry_msgs/msg/PoseStamped         3 messages  poses\n"
+        ) && run
+            .stdout
+            .contains("\ntopic         /pose\nposes         3\n"),
+        "{}",
+        run.stdout
+    );
+    assert!(
+        run.stdout
+            .contains("timestamps    1700000000123456789 to 1700000002123456803 ns"),
+        "{}",
+        run.stdout
+    );
+    let run = motion_cli(s.path(), &["convert", "-o", "gt.tum", "run.db3"], b"");
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert_eq!(tum_times(&s.read("gt.tum")), FIXTURE_TUM_TIMES);
+    // and on to MCAP, the same nanoseconds
+    let run = motion_cli(s.path(), &["convert", "-o", "gt.mcap", "run.db3"], b"");
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let back = read_mcap(&std::fs::read(s.join("gt.mcap")).unwrap(), None).unwrap();
+    let want = [
+        1_700_000_000_123_456_789,
+        1_700_000_001_123_456_796,
+        1_700_000_002_123_456_803,
+    ];
+    assert_eq!(back.timestamps.unwrap().nanoseconds(), Some(&want[..]));
+    // the bag is read, never written
+    assert_eq!(
+        std::fs::read(s.join("run.db3")).unwrap(),
+        fixture("db3", "seed-good.db3")
+    );
+}
+
+#[test]
+fn damaged_db3_and_ros1_bags_are_errors_and_nothing_is_written() {
+    let s = Scratch::new();
+    let good = fixture("ros1", "seed-good.bag");
+    let cases: Vec<(&str, Vec<u8>, &[&str], String)> = vec![
+        (
+            "cut.bag",
+            fixture("ros1", "seed-cut.bag"),
+            &[],
+            format!(
+                "error: cut.bag: the ROS 1 bag cannot be read: index record 3: it runs past \
+                 the file's end at byte {}: the file is truncated",
+                good.len() - 40
+            ),
+        ),
+        (
+            "short.db3",
+            fixture("db3", "seed-short.db3"),
+            &[],
+            "error: short.db3: topic `/odom`: message 1 (log time 15 ns) is not a valid \
+             nav_msgs/msg/Odometry: its 50 bytes end before the message does"
+                .into(),
+        ),
+        (
+            "run.bag",
+            good.clone(),
+            &["--topic", "/gt"],
+            "error: run.bag: the bag has no topic `/gt`: choose one of /path (nav_msgs/Path), \
+             /pose (geometry_msgs/PoseStamped)"
+                .into(),
+        ),
+        (
+            "poses.txt",
+            b"0 0 0 0 0 0 0 1\n".to_vec(),
+            &["--input-format", "rosbag1"],
+            "error: poses.txt: byte 0: not a ROS 1 bag (it does not start with `#ROSBAG V2.0\\n`)"
+                .into(),
+        ),
+        (
+            "cut.db3",
+            fixture("db3", "seed-cut.db3"),
+            &[],
+            "error: cut.db3: the .db3 bag cannot be read: database disk image is malformed".into(),
+        ),
+    ];
+    for (name, bytes, extra, error) in cases {
+        s.file(name, bytes);
+        let mut args = vec!["convert", "-o", "out.tum"];
+        args.extend_from_slice(extra);
+        args.push(name);
+        let run = motion_cli(s.path(), &args, b"");
+        assert_eq!(run.code, Some(1), "{name}");
+        assert_eq!(run.error_lines(), [error.as_str()], "{name}");
+        assert!(!s.join("out.tum").exists(), "{name}: nothing is written");
+    }
 }
