@@ -11,8 +11,8 @@ use motion_core::design::{
 };
 use motion_core::{Method, Pose};
 use motion_io::{
-    Export, InputFormat, McapOptions, OutputFormat, Timestamps, mcap_topics, parse_motion,
-    parse_poses, read_mcap, write_mcap, write_motion,
+    Export, InputFormat, McapOptions, OutputFormat, ReadOptions, Timestamps, mcap_topics,
+    parse_motion, parse_poses, path_bag, read_mcap, read_path, write_mcap, write_motion,
 };
 
 /// Bytes into every parser, detected and forced.
@@ -56,6 +56,55 @@ pub fn mcap(data: &[u8]) {
         for (a, b) in back.poses.iter().zip(&read.poses) {
             assert!(a.approx_eq(b, 1e-12), "a pose changed");
         }
+    }
+}
+
+/// Bytes into the rosbag2 `.db3` reader (as a file: SQLite reads files), every topic.
+/// Poses it accepts must write back as MCAP that reads to the same stamps.
+///
+/// # Panics
+/// When accepted poses, written back, do not read to the same stamps: the finding.
+pub fn db3(data: &[u8]) {
+    bag_file(data, InputFormat::Rosbag2, "bag.db3");
+}
+
+/// Bytes into the ROS 1 bag reader (as a file: `rosbag` maps files), every topic.
+/// Poses it accepts must write back as MCAP that reads to the same stamps.
+///
+/// # Panics
+/// When accepted poses, written back, do not read to the same stamps: the finding.
+pub fn ros1(data: &[u8]) {
+    bag_file(data, InputFormat::Rosbag1, "bag.bag");
+}
+
+fn bag_file(data: &[u8], format: InputFormat, name: &str) {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let path = dir.path().join(name);
+    std::fs::write(&path, data).expect("the input written");
+    let forced = ReadOptions::new().format(Some(format));
+    let _ = read_path(&path, &forced);
+    let Ok(Some((_, topics))) = path_bag(&path) else {
+        return;
+    };
+    for topic in topics {
+        let Ok(read) = read_path(&path, &forced.clone().topic(Some(topic.name))) else {
+            continue;
+        };
+        let mut out = Vec::new();
+        // stamps beyond int32 seconds (ROS 1's are unsigned) have no ROS 2 stamp
+        if write_mcap(
+            &read.poses,
+            read.timestamps.as_ref(),
+            &McapOptions::default(),
+            &mut out,
+        )
+        .is_err()
+        {
+            continue;
+        }
+        let back = read_mcap(&out, None).expect("written MCAP reads back");
+        assert_eq!(back.timestamps, read.timestamps, "stamps changed");
+        assert_eq!(back.poses.len(), read.poses.len());
     }
 }
 

@@ -36,3 +36,13 @@ fn motion_corpus_replays_without_panics() {
 fn mcap_corpus_replays_without_panics() {
     replay("mcap", fuzzing::mcap);
 }
+
+#[test]
+fn db3_corpus_replays_without_panics() {
+    replay("db3", fuzzing::db3);
+}
+
+#[test]
+fn ros1_corpus_replays_without_panics() {
+    replay("ros1", fuzzing::ros1);
+}

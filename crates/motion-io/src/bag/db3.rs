@@ -23,6 +23,12 @@ pub fn is_db3(bytes: &[u8]) -> bool {
     bytes.starts_with(DB3_MAGIC)
 }
 
+/// What a file that does not start with [`DB3_MAGIC`] is.
+pub(crate) const WRONG_MAGIC: BagProblem = BagProblem::WrongMagic {
+    format: "rosbag2 .db3 (SQLite) bag",
+    magic: "SQLite format 3\\0",
+};
+
 fn sqlite(e: rusqlite::Error) -> MotionError {
     MotionError::Bag(BagProblem::Db3 {
         message: e.to_string(),
@@ -59,10 +65,7 @@ impl Db3 {
             .take(DB3_MAGIC.len() as u64)
             .read_to_end(&mut head)?;
         if !is_db3(&head) {
-            return Err(MotionError::Bag(BagProblem::WrongMagic {
-                format: "rosbag2 .db3 (SQLite) bag",
-                magic: "SQLite format 3\\0",
-            }));
+            return Err(MotionError::Bag(WRONG_MAGIC));
         }
         let flags = OpenFlags::SQLITE_OPEN_READ_ONLY
             | OpenFlags::SQLITE_OPEN_URI

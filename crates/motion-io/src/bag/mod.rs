@@ -314,6 +314,14 @@ pub(crate) fn read_bytes(
         InputFormat::Rosbag1 => |p| Ok(Box::new(ros1::Ros1::open(p)?)),
         _ => return read_mcap(bytes, topic),
     };
+    // the magic first: no temporary copy of a file that is not the bag forced
+    if sniff(bytes) != Some(format) {
+        return Err(MotionError::Bag(if format == InputFormat::Rosbag2 {
+            db3::WRONG_MAGIC
+        } else {
+            ros1::WRONG_MAGIC
+        }));
+    }
     let mut copy = tempfile::NamedTempFile::new()?;
     std::io::Write::write_all(&mut copy, bytes)?;
     let bag = opener(copy.path())?;

@@ -33,6 +33,12 @@ fn rosbag_error(place: impl Into<String>, e: rosbag::Error, length: u64) -> Moti
     }
 }
 
+/// What a file that does not start with [`ROS1_MAGIC`] is.
+pub(crate) const WRONG_MAGIC: BagProblem = BagProblem::WrongMagic {
+    format: "ROS 1 bag",
+    magic: "#ROSBAG V2.0\\n",
+};
+
 fn problem(place: impl Into<String>, message: impl ToString) -> MotionError {
     let message = message.to_string();
     let message = message.strip_prefix("rosbag::Error: ").unwrap_or(&message);
@@ -60,10 +66,7 @@ fn check_header(path: &Path) -> Result<u64, MotionError> {
         Ok(buf)
     };
     if read(ROS1_MAGIC.len())? != ROS1_MAGIC {
-        return Err(MotionError::Bag(BagProblem::WrongMagic {
-            format: "ROS 1 bag",
-            magic: "#ROSBAG V2.0\\n",
-        }));
+        return Err(MotionError::Bag(WRONG_MAGIC));
     }
     let u32_at = |b: &[u8]| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize;
     let header_len = u32_at(&read(4)?);

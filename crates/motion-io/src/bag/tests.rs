@@ -753,7 +753,7 @@ fn a_bag_directory_of_db3_files_reads_as_one_bag() {
 }
 
 /// The seeds of `fuzz/corpus/db3/` and `fuzz/corpus/ros1/`: valid bags, ones cut
-/// short, ones whose magic is wrong or whose message is short.
+/// short, ones whose magic is wrong, whose chunk is damaged or whose message is short.
 fn bag_seeds(dir: &std::path::Path) -> Vec<(&'static str, &'static str, Vec<u8>)> {
     let path = dir.join("seed.db3");
     testbags::db3(
@@ -784,12 +784,16 @@ fn bag_seeds(dir: &std::path::Path) -> Vec<(&'static str, &'static str, Vec<u8>)
     );
     let mut magic = ros1.clone();
     magic[2] = b'X';
+    // a byte of the first chunk's bz2 stream: its block CRC fails
+    let mut bz2_damaged = ros1_bz2.clone();
+    bz2_damaged[4109 + 60] ^= 0x55;
     vec![
         ("db3", "seed-good.db3", db3.clone()),
         ("db3", "seed-cut.db3", db3[..db3.len() * 2 / 3].to_vec()),
         ("db3", "seed-short.db3", db3_short),
         ("ros1", "seed-good.bag", ros1.clone()),
         ("ros1", "seed-bz2.bag", ros1_bz2),
+        ("ros1", "seed-bz2-damaged.bag", bz2_damaged),
         ("ros1", "seed-lz4.bag", ros1_lz4),
         ("ros1", "seed-cut.bag", ros1[..ros1.len() - 40].to_vec()),
         ("ros1", "seed-magic.bag", magic),
@@ -827,4 +831,41 @@ fn bag_corpus_seeds_read_as_generated() {
         // the good ROS 1 seed has two topics of poses: it needs a topic
         assert_eq!(b.is_ok(), valid, "{name}: {b:?}");
     }
+}
+
+/// A small deterministic fuzz of the `.db3` and ROS 1 readers for `cargo test` (the
+/// cargo-fuzz targets go further): every seed cut at many lengths and with bytes
+/// flipped must give a result, never a panic; a ROS 1 bag cut before its index is an
+/// error.
+#[test]
+fn cut_and_flipped_bags_are_errors_not_panics() {
+    let dir = tempfile::tempdir().unwrap();
+    for (target, name, bytes) in bag_seeds(dir.path()) {
+        let format = if target == "db3" {
+            InputFormat::Rosbag2
+        } else {
+            InputFormat::Rosbag1
+        };
+        let index_pos = match format {
+            InputFormat::Rosbag1 if is_ros1_seed(name) => {
+                u64::from_le_bytes(bytes[39..47].try_into().unwrap()) as usize
+            }
+            _ => 0,
+        };
+        for cut in (0..bytes.len()).step_by(211) {
+            let read = super::read_bytes(&bytes[..cut], format, Some("/pose"));
+            if cut < index_pos {
+                assert!(read.is_err(), "{name} cut at {cut}");
+            }
+        }
+        for at in (0..bytes.len()).step_by(97) {
+            let mut flipped = bytes.clone();
+            flipped[at] ^= 0xa5;
+            let _ = super::read_bytes(&flipped, format, None);
+        }
+    }
+}
+
+fn is_ros1_seed(name: &str) -> bool {
+    name.ends_with(".bag") && name != "seed-magic.bag"
 }
