@@ -99,7 +99,7 @@ impl Trajectory {
     }
 
     /// The format the poses were read in (`"seed"`, `"tum"`, `"euroc"`, `"kitti"`,
-    /// `"json"`, `"mcap"`; `"json"` for poses built in Python).
+    /// `"json"`, `"mcap"`, `"rosbag2"`, `"rosbag1"`; `"json"` for poses built in Python).
     #[getter]
     fn format(&self) -> &'static str {
         self.inner.format.name()
@@ -112,8 +112,9 @@ impl Trajectory {
     }
 }
 
-/// Reads a pose file: seed, TUM, EuRoC, KITTI, JSON or MCAP, detected unless `format`
-/// names one (the CLI's `--input-format`), or a ROS 2 bag directory; `topic` chooses a
+/// Reads a pose file: seed, TUM, EuRoC, KITTI, JSON, an MCAP, rosbag2 `.db3` or ROS 1
+/// bag, detected unless `format` names one (the CLI's `--input-format`), or a ROS 2 bag
+/// directory; `topic` chooses a
 /// bag's topic (the CLI's `--topic`; default: its only topic of poses).
 ///
 /// >>> import rational_motion as rm

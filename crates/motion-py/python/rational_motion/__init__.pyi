@@ -42,7 +42,9 @@ class Trajectory:
 
 def read_poses(
     path: _Path,
-    format: Optional[Literal["seed", "tum", "euroc", "kitti", "json", "mcap"]] = None,
+    format: Optional[
+        Literal["seed", "tum", "euroc", "kitti", "json", "mcap", "rosbag2", "rosbag1"]
+    ] = None,
     *,
     topic: Optional[str] = None,
 ) -> Trajectory:
