@@ -314,41 +314,31 @@ fn ros1<T: DeserializeOwned>(data: &[u8]) -> Result<T, String> {
     Ok(value)
 }
 
-/// A serialisation: bytes to a typed message.
-trait Wire {
-    fn de<T: DeserializeOwned>(data: &[u8]) -> Result<T, String>;
-}
-
-struct CdrWire;
-struct Ros1Wire;
-
-impl Wire for CdrWire {
-    fn de<T: DeserializeOwned>(data: &[u8]) -> Result<T, String> {
-        cdr(data)
+/// Decodes one message of any serde type `T` serialised as `encoding` (the types of
+/// other readers, e.g. transforms, decode with it too).
+pub fn deserialize<T: DeserializeOwned>(encoding: Encoding, data: &[u8]) -> Result<T, String> {
+    match encoding {
+        Encoding::Cdr => cdr(data),
+        Encoding::Ros1 => ros1(data),
     }
 }
 
-impl Wire for Ros1Wire {
-    fn de<T: DeserializeOwned>(data: &[u8]) -> Result<T, String> {
-        ros1(data)
-    }
-}
-
-fn poses<W: Wire, H: Stamped + DeserializeOwned>(
+fn poses<H: Stamped + DeserializeOwned>(
     kind: MessageType,
+    encoding: Encoding,
     data: &[u8],
 ) -> Result<Vec<StampedPose>, String> {
     Ok(match kind {
         MessageType::PoseStamped => {
-            let m: PoseStamped<H> = W::de(data)?;
+            let m: PoseStamped<H> = deserialize(encoding, data)?;
             vec![stamped(&m.header, m.pose)]
         }
         MessageType::PoseWithCovarianceStamped => {
-            let m: PoseWithCovarianceStamped<H> = W::de(data)?;
+            let m: PoseWithCovarianceStamped<H> = deserialize(encoding, data)?;
             vec![stamped(&m.header, m.pose.pose)]
         }
         MessageType::TransformStamped => {
-            let m: TransformStamped<H> = W::de(data)?;
+            let m: TransformStamped<H> = deserialize(encoding, data)?;
             let pose = Pose {
                 position: m.transform.translation,
                 orientation: m.transform.rotation,
@@ -356,11 +346,11 @@ fn poses<W: Wire, H: Stamped + DeserializeOwned>(
             vec![stamped(&m.header, pose)]
         }
         MessageType::Odometry => {
-            let m: Odometry<H> = W::de(data)?;
+            let m: Odometry<H> = deserialize(encoding, data)?;
             vec![stamped(&m.header, m.pose.pose)]
         }
         MessageType::Path => {
-            let m: Path<H> = W::de(data)?;
+            let m: Path<H> = deserialize(encoding, data)?;
             m.poses
                 .into_iter()
                 .map(|p| stamped(&p.header, p.pose))
@@ -377,8 +367,8 @@ pub fn decode(
     data: &[u8],
 ) -> Result<Vec<StampedPose>, String> {
     match encoding {
-        Encoding::Cdr => poses::<CdrWire, Header>(kind, data),
-        Encoding::Ros1 => poses::<Ros1Wire, Header1>(kind, data),
+        Encoding::Cdr => poses::<Header>(kind, encoding, data),
+        Encoding::Ros1 => poses::<Header1>(kind, encoding, data),
     }
 }
 

@@ -5,7 +5,7 @@
 
 use std::collections::{BTreeMap, HashMap};
 use std::fs::File;
-use std::io::Read;
+use std::io::{Read, Seek, SeekFrom};
 use std::path::Path;
 
 use motion_core::{BagProblem, InputFormat, MotionError};
@@ -79,20 +79,9 @@ fn check_header(path: &Path) -> Result<u64, MotionError> {
     let fields = read(header_len)?;
     let data_len = u32_at(&read(4)?);
     let start = (ROS1_MAGIC.len() + 8 + header_len + data_len) as u64;
-    let mut index_pos = None;
-    let mut rest = fields.as_slice();
-    while rest.len() >= 4 {
-        let n = u32_at(rest);
-        let Some(field) = rest.get(4..4 + n) else {
-            break;
-        };
-        if let Some(value) = field.strip_prefix(b"index_pos=")
-            && let Ok(bytes) = <[u8; 8]>::try_from(value)
-        {
-            index_pos = Some(u64::from_le_bytes(bytes));
-        }
-        rest = &rest[4 + n..];
-    }
+    let index_pos = header_field(&fields, b"index_pos")
+        .and_then(|v| <[u8; 8]>::try_from(v).ok())
+        .map(u64::from_le_bytes);
     let Some(index_pos) = index_pos else {
         return Err(problem(header, "it has no index_pos field"));
     };
@@ -112,7 +101,69 @@ fn check_header(path: &Path) -> Result<u64, MotionError> {
             advice: reindex,
         }));
     }
+    check_chunk_sizes(file, start, index_pos)?;
     Ok(length)
+}
+
+/// The most a chunk may hold decompressed: far above what rosbag writes (768 KiB by
+/// default), and a bound on what a damaged `size` makes `rosbag` allocate up front.
+const MAX_CHUNK: u64 = 1 << 30;
+
+/// The value of header field `name` in a record header's fields.
+fn header_field<'a>(mut fields: &'a [u8], name: &[u8]) -> Option<&'a [u8]> {
+    while fields.len() >= 4 {
+        let n = u32::from_le_bytes([fields[0], fields[1], fields[2], fields[3]]) as usize;
+        let field = fields.get(4..4 + n)?;
+        if let Some(value) = field.strip_prefix(name).and_then(|v| v.strip_prefix(b"=")) {
+            return Some(value);
+        }
+        fields = &fields[4 + n..];
+    }
+    None
+}
+
+/// Walks the records between the bag header and the index (seeking over their data)
+/// and checks each chunk's decompressed `size` against [`MAX_CHUNK`]; reading the
+/// records themselves is `rosbag`'s.
+fn check_chunk_sizes(file: File, start: u64, index_pos: u64) -> Result<(), MotionError> {
+    let mut file = std::io::BufReader::new(file);
+    let mut at = start;
+    file.seek(SeekFrom::Start(start))?;
+    let u32_next = |file: &mut std::io::BufReader<File>| -> Option<u32> {
+        let mut b = [0; 4];
+        file.read_exact(&mut b).ok()?;
+        Some(u32::from_le_bytes(b))
+    };
+    // a record that does not fit is rosbag's to report, with its own message
+    while at + 8 <= index_pos {
+        let Some(header_len) = u32_next(&mut file) else {
+            break;
+        };
+        if at + 4 + u64::from(header_len) + 4 > index_pos {
+            break;
+        }
+        let mut header = vec![0; header_len as usize];
+        file.read_exact(&mut header)?;
+        let Some(data_len) = u32_next(&mut file) else {
+            break;
+        };
+        if header_field(&header, b"op") == Some(&[0x05])
+            && let Some(size) = header_field(&header, b"size")
+            && let Ok(size) = <[u8; 4]>::try_from(size)
+            && u64::from(u32::from_le_bytes(size)) > MAX_CHUNK
+        {
+            return Err(problem(
+                format!("the chunk at byte {at}"),
+                format!(
+                    "it claims {} bytes decompressed; chunks are read up to {MAX_CHUNK} bytes",
+                    u32::from_le_bytes(size)
+                ),
+            ));
+        }
+        file.seek_relative(i64::from(data_len))?;
+        at += 8 + u64::from(header_len) + u64::from(data_len);
+    }
+    Ok(())
 }
 
 /// One connection: its topic, type and definition.

@@ -684,6 +684,15 @@ fn damaged_ros1_bags_say_where() {
         error(&magic),
         "byte 0: not a ROS 1 bag (it does not start with `#ROSBAG V2.0\\n`)"
     );
+    // a chunk that claims 4 GiB decompressed: refused before rosbag allocates it
+    let mut huge = good.clone();
+    let size = 4109 + huge[4109..].windows(5).position(|w| w == b"size=").unwrap() + 5;
+    huge[size..size + 4].copy_from_slice(&u32::MAX.to_le_bytes());
+    assert_eq!(
+        error(&huge),
+        "the ROS 1 bag cannot be read: the chunk at byte 4109: it claims 4294967295 bytes \
+         decompressed; chunks are read up to 1073741824 bytes"
+    );
     // a byte of the bz2 stream: it no longer decompresses
     let mut chunk = good.clone();
     chunk[4109 + 60] ^= 0x55;
