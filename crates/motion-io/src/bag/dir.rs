@@ -73,13 +73,15 @@ fn in_file(path: &Path) -> impl Fn(MotionError) -> MotionError + '_ {
     }
 }
 
+fn io_in_file(path: &Path, e: std::io::Error) -> MotionError {
+    MotionError::Io(std::io::Error::new(
+        e.kind(),
+        format!("{}: {e}", path.display()),
+    ))
+}
+
 fn read_file(path: &Path) -> Result<Vec<u8>, MotionError> {
-    std::fs::read(path).map_err(|e| {
-        MotionError::Io(std::io::Error::new(
-            e.kind(),
-            format!("{}: {e}", path.display()),
-        ))
-    })
+    std::fs::read(path).map_err(|e| io_in_file(path, e))
 }
 
 /// A bag file of `format` at `path`, open.
@@ -99,6 +101,8 @@ fn open_dir(dir: &Path) -> Result<(InputFormat, Files), MotionError> {
     let files = paths
         .iter()
         .map(|path| {
+            // SQLite and rosbag open files themselves: a missing one is named here
+            std::fs::metadata(path).map_err(|e| io_in_file(path, e))?;
             let bag = open(path, format).map_err(in_file(path))?;
             let channels = bag.channels().map_err(in_file(path))?;
             Ok((bag, channels))

@@ -759,6 +759,12 @@ fn a_bag_directory_of_db3_files_reads_as_one_bag() {
     check_poses(&t, 5, "directory");
     let (format, topics) = path_bag(dir.path()).unwrap().unwrap();
     assert_eq!((format, topics[0].messages), (InputFormat::Rosbag2, 5));
+    // a file it lists that is not there is named
+    std::fs::remove_file(dir.path().join("run_1.db3")).unwrap();
+    let e = read_path(dir.path(), &ReadOptions::new())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("run_1.db3: No such file"), "{e}");
 }
 
 /// The seeds of `fuzz/corpus/db3/` and `fuzz/corpus/ros1/`: valid bags, ones cut
@@ -877,4 +883,34 @@ fn cut_and_flipped_bags_are_errors_not_panics() {
 
 fn is_ros1_seed(name: &str) -> bool {
     name.ends_with(".bag") && name != "seed-magic.bag"
+}
+
+/// MCAP holds ROS 1 messages too (its `ros1` profile): `ros1` encoding, `ros1msg`
+/// schemas, decoded and checked as a ROS 1 bag's.
+#[test]
+fn mcap_of_ros1_messages_reads_as_a_ros1_bag() {
+    let mut w = mcap::WriteOptions::new()
+        .profile("ros1")
+        .create(Cursor::new(Vec::new()))
+        .unwrap();
+    let kind = MessageType::Odometry;
+    let definition = super::schema::ros1_schema_text(kind);
+    let schema = w
+        .add_schema(&testbags::ros1_name(kind), "ros1msg", definition.as_bytes())
+        .unwrap();
+    let channel = w
+        .add_channel(schema, "/odom", "ros1", &BTreeMap::new())
+        .unwrap();
+    for (k, data) in ros1_messages(kind, 3).iter().enumerate() {
+        let header = mcap::records::MessageHeader {
+            channel_id: channel,
+            sequence: k as u32,
+            log_time: 5,
+            publish_time: 5,
+        };
+        w.write_to_known_channel(&header, data).unwrap();
+    }
+    w.finish().unwrap();
+    let bytes = w.into_inner().into_inner();
+    check_poses(&read_mcap(&bytes, None).unwrap(), 3, "ros1 in MCAP");
 }
