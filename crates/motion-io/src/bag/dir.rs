@@ -93,9 +93,10 @@ fn open(path: &Path, format: InputFormat) -> Result<Box<dyn Container>, MotionEr
     })
 }
 
-/// The bag files of a directory, open, with their channels, errors naming the file.
-type Files = Vec<(Box<dyn Container>, Vec<Channel>)>;
+/// The bag files of a bag, open, with their channels.
+pub(crate) type Files = Vec<(Box<dyn Container>, Vec<Channel>)>;
 
+/// The files of a bag directory, open, errors naming the file.
 fn open_dir(dir: &Path) -> Result<(InputFormat, Files), MotionError> {
     let (format, paths) = bag_files(dir)?;
     let files = paths
@@ -133,31 +134,46 @@ fn sniff_file(path: &Path) -> Result<Option<InputFormat>, MotionError> {
     Ok(super::sniff(&head))
 }
 
+/// The bag at `path`, open: a ROS 2 bag directory's files in its order, or one bag
+/// file (by its magic, or `forced`), each with its channels; `None` for a file that is
+/// not a bag. What any reader of a bag's topics starts from (poses, transforms).
+pub(crate) fn containers(
+    path: &Path,
+    forced: Option<InputFormat>,
+) -> Result<Option<(InputFormat, Files)>, MotionError> {
+    if path.is_dir() {
+        return open_dir(path).map(Some);
+    }
+    let format = match forced {
+        Some(f @ (InputFormat::Mcap | InputFormat::Rosbag2 | InputFormat::Rosbag1)) => f,
+        Some(_) => return Ok(None),
+        None => match sniff_file(path)? {
+            Some(f) => f,
+            None => return Ok(None),
+        },
+    };
+    let bag = open(path, format)?;
+    let channels = bag.channels()?;
+    Ok(Some((format, vec![(bag, channels)])))
+}
+
 /// Reads poses from `path`: a ROS 2 bag directory (its `metadata.yaml` lists `.mcap`
-/// or `.db3` files, read in order as one bag), a `.db3` or ROS 1 bag (by its magic, or
-/// `options.format`), else a file of any format, detected from its content or
-/// `options.format`, `options.topic` choosing a bag's topic.
+/// or `.db3` files, read in order as one bag), an MCAP, `.db3` or ROS 1 bag (by its
+/// magic, or `options.format`), else a file of any format, detected from its content
+/// or `options.format`, `options.topic` choosing a bag's topic.
 ///
 /// # Errors
 /// As [`read_poses_with`]; [`BagProblem::Metadata`] for a directory without a usable
 /// `metadata.yaml`, [`BagProblem::InFile`] naming the bag file of a directory that
-/// cannot be read; as [`read_db3`](super::read_db3) and [`read_ros1`](super::read_ros1).
+/// cannot be read; as [`read_mcap`](super::read_mcap), [`read_db3`](super::read_db3)
+/// and [`read_ros1`](super::read_ros1).
 pub fn read_path(path: &Path, options: &ReadOptions) -> Result<Trajectory, MotionError> {
-    let topic = options.topic.as_deref();
-    if !path.is_dir() {
-        let format = match options.format {
-            Some(f) => Some(f),
-            None => sniff_file(path)?,
-        };
-        if let Some(format @ (InputFormat::Rosbag2 | InputFormat::Rosbag1)) = format {
-            return super::read_bag(open(path, format)?.as_ref(), topic);
-        }
+    let Some((format, files)) = containers(path, options.format)? else {
         let file = File::open(path)?;
         return read_poses_with(BufReader::new(file), options);
-    }
-    let (format, files) = open_dir(path)?;
+    };
     let all = merged(&files);
-    let (chosen, kind) = choose(&all, topic)?;
+    let (chosen, kind) = choose(&all, options.topic.as_deref())?;
     let mut poses = TopicPoses::new(&chosen.topic.name, kind, format);
     for (bag, channels) in &files {
         if let Some(c) = channels.iter().find(|c| c.topic.name == chosen.topic.name) {
@@ -174,18 +190,12 @@ pub fn read_path(path: &Path, options: &ReadOptions) -> Result<Trajectory, Motio
 /// # Errors
 /// As [`read_path`], for a bag that cannot be read.
 pub fn path_bag(path: &Path) -> Result<Option<(InputFormat, Vec<Topic>)>, MotionError> {
-    if !path.is_dir() {
-        let Some(format) = sniff_file(path)? else {
-            return Ok(None);
-        };
-        let topics = super::topics(open(path, format)?.as_ref())?;
-        return Ok(Some((format, topics)));
-    }
-    let (format, files) = open_dir(path)?;
-    Ok(Some((
-        format,
-        merged(&files).into_iter().map(|c| c.topic).collect(),
-    )))
+    Ok(containers(path, None)?.map(|(format, files)| {
+        (
+            format,
+            merged(&files).into_iter().map(|c| c.topic).collect(),
+        )
+    }))
 }
 
 /// The topics of a bag at `path`, as [`path_bag`] without the format.
