@@ -70,7 +70,9 @@ pub fn parse_poses(bytes: &[u8], format: Option<InputFormat>) -> Result<Trajecto
 /// [`MotionError::Parse`] at the line and column of the first bad value or line,
 /// [`MotionError::Empty`] when there are no poses, [`MotionError::Binary`] for input
 /// that is not text, [`MotionError::Io`] when reading fails, [`MotionError::Bag`] for
-/// an MCAP file that cannot be read as poses (as [`read_mcap`](crate::read_mcap)).
+/// a bag (MCAP, `.db3`, ROS 1) that cannot be read as poses (as
+/// [`read_mcap`](crate::read_mcap); `.db3` and ROS 1 bags are read from a temporary
+/// copy, as their readers read files).
 pub fn read_poses<R: Read>(
     reader: R,
     format: Option<InputFormat>,
@@ -108,8 +110,8 @@ impl ReadOptions {
     }
 }
 
-/// [`read_poses`] with a bag's topic: `options.topic` is the topic of an MCAP file to
-/// read ([`read_mcap`](crate::read_mcap)).
+/// [`read_poses`] with a bag's topic: `options.topic` is the topic of a bag (MCAP,
+/// `.db3`, ROS 1) to read ([`read_mcap`](crate::read_mcap)).
 ///
 /// # Errors
 /// As [`read_poses`]; [`BagProblem::TopicOfText`](motion_core::BagProblem::TopicOfText)

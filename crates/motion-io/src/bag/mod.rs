@@ -12,9 +12,9 @@
 //! a `.db3` bag without message definitions (rosbag2 before Iron) is read by its type
 //! names alone.
 //!
-//! Each container ([`Container`]: MCAP, `.db3`, ROS 1) yields its channels (topic,
-//! type, schema text) and its raw messages; the topic rule, the schema check and the
-//! decoding are shared.
+//! Each container (the crate's `Container`: MCAP, `.db3`, ROS 1; a bag directory is
+//! several) yields its channels (topic, type, schema text) and its raw messages; the
+//! topic rule, the schema check and the decoding are shared.
 
 mod db3;
 mod dir;
