@@ -177,20 +177,22 @@ impl Container for Db3 {
         topics: &[&str],
         each: &mut dyn FnMut(RawMessage<'_>) -> Result<(), MotionError>,
     ) -> Result<(), MotionError> {
-        // rosbag2 plays a bag in recording-time order
+        // rosbag2 plays a bag in recording-time order; only the topics asked for are
+        // read (a bag's images or point clouds stay on disk)
+        let marks = vec!["?"; topics.len()].join(", ");
         let mut query = self
             .db
-            .prepare(
+            .prepare(&format!(
                 "SELECT t.name, m.timestamp, m.data FROM messages AS m \
-                 JOIN topics AS t ON m.topic_id = t.id ORDER BY m.timestamp, m.id",
-            )
+                 JOIN topics AS t ON m.topic_id = t.id WHERE t.name IN ({marks}) \
+                 ORDER BY m.timestamp, m.id"
+            ))
             .map_err(sqlite)?;
-        let mut rows = query.query([]).map_err(sqlite)?;
+        let mut rows = query
+            .query(rusqlite::params_from_iter(topics))
+            .map_err(sqlite)?;
         while let Some(row) = rows.next().map_err(sqlite)? {
             let name: String = row.get(0).map_err(sqlite)?;
-            if !topics.contains(&name.as_str()) {
-                continue;
-            }
             let log_time: i64 = row.get(1).map_err(sqlite)?;
             let data: Vec<u8> = row.get(2).map_err(sqlite)?;
             each(RawMessage {
