@@ -290,6 +290,49 @@ pub enum MotionError {
         /// What is wrong there.
         problem: MotionFileProblem,
     },
+    /// A closed motion asked for with smoothing, which works on clamped knots only.
+    #[error(
+        "--closed does not combine with smoothing: the smoothing penalty is built on clamped \
+         knots; drop --smooth, or fit the loop with fewer control points instead"
+    )]
+    ClosedSmoothing,
+    /// A closed motion asked for with free ends, which a loop does not have.
+    #[error("--closed and --free-ends do not combine: a loop has no ends; drop --free-ends")]
+    ClosedFreeEnds,
+    /// A closed motion asked for with a given knot vector.
+    #[error(
+        "--closed places its own periodic knots (uniform or average): drop the given knot vector"
+    )]
+    ClosedGivenKnots,
+    /// A closed motion with time parameters whose closing step would be empty.
+    #[error(
+        "--closed with time parameters closes the loop one median step after the last \
+         timestamp, but the median step between the timestamps is zero: \
+         use --params chord, centripetal or uniform"
+    )]
+    ClosedTimeParameters,
+    /// The last pose of a loop repeats the first.
+    #[error(
+        "pose {last} repeats pose 0, so the closing step of the loop has no length: \
+         leave the last pose out, --closed joins it back to the first"
+    )]
+    LoopRepeatsStart {
+        /// 0-based index of the last pose.
+        last: usize,
+    },
+    /// The closing step of a loop, from its last pose back to the first, turns by 180
+    /// degrees: neither sign of the loop is the shorter way back (docs/math.md §16).
+    #[error(
+        "the loop's closing step from pose {last} back to pose {first} turns by 180 degrees, \
+         so it has no shorter direction to close in: drop --closed, or give poses whose \
+         closing step turns less"
+    )]
+    ClosedHemisphere {
+        /// 0-based index of the last pose.
+        last: usize,
+        /// 0-based index of the first pose.
+        first: usize,
+    },
     /// A knot cannot be inserted into a motion.
     #[error("cannot insert knot {value}: {problem}")]
     InsertKnot {
@@ -581,6 +624,12 @@ pub enum MotionFileProblem {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum InsertProblem {
+    /// Knots are not inserted into a closed (periodic) motion, which would lose its
+    /// period.
+    #[error(
+        "the motion is closed, and inserting knots would break its period: refine an open motion"
+    )]
+    Closed,
     /// Only interior knots can be inserted (the ends are already clamped).
     #[error("knots are inserted strictly inside (0, 1); choose values between 0 and 1")]
     Outside,
@@ -816,6 +865,103 @@ pub enum BagProblem {
         /// What is wrong.
         problem: String,
     },
+    /// A `--tf PARENT:CHILD` chain that cannot be read.
+    #[error(transparent)]
+    Tf(Box<TfProblem>),
+}
+
+/// What is wrong with a `--tf PARENT:CHILD` chain of a bag's `/tf` and `/tf_static`
+/// (docs/math.md §15).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum TfProblem {
+    /// The chain is not written `PARENT:CHILD`.
+    #[error("--tf `{given}`: {why}: give PARENT:CHILD, two frame names, e.g. world:base_link")]
+    Syntax {
+        /// What was given.
+        given: String,
+        /// What is wrong with it.
+        why: &'static str,
+    },
+    /// Both a topic and a chain were chosen.
+    #[error("--topic {topic} and --tf {chain} both choose the poses: give one of them")]
+    TopicAndChain {
+        /// The topic.
+        topic: String,
+        /// The chain, `PARENT:CHILD`.
+        chain: String,
+    },
+    /// A chain was asked of a file that is not a bag.
+    #[error("--tf {chain} chains the transforms of a bag, but this is not an MCAP file")]
+    ChainOfText {
+        /// The chain, `PARENT:CHILD`.
+        chain: String,
+    },
+    /// The bag has no `/tf` or `/tf_static`.
+    #[error(
+        "the bag has no /tf or /tf_static topic to chain --tf {chain} from; its topics: {topics}"
+    )]
+    NoTfTopics {
+        /// The chain, `PARENT:CHILD`.
+        chain: String,
+        /// Every topic with its type, or `(none)`.
+        topics: String,
+    },
+    /// `/tf` or `/tf_static` is of another type than `tf2_msgs/msg/TFMessage`.
+    #[error("topic `{topic}` is of type {found}, expected tf2_msgs/msg/TFMessage")]
+    NotTfMessage {
+        /// The topic.
+        topic: String,
+        /// Its type.
+        found: String,
+    },
+    /// A frame of the chain is in no transform.
+    #[error("frame `{frame}` is in no transform of /tf or /tf_static; its frames: {frames}")]
+    UnknownFrame {
+        /// The frame asked for.
+        frame: String,
+        /// Every frame the transforms name, or `(none)`.
+        frames: String,
+    },
+    /// The two frames are in different trees.
+    #[error(
+        "no chain of transforms joins `{parent}` and `{child}`: the root of `{parent}`'s tree is \
+         `{parent_root}`, that of `{child}`'s is `{child_root}`"
+    )]
+    NoChain {
+        /// The chain's first frame.
+        parent: String,
+        /// Its last frame.
+        child: String,
+        /// The root (a frame without a parent) above `parent`.
+        parent_root: String,
+        /// The root above `child`.
+        child_root: String,
+    },
+    /// Following parents from a frame comes back to it.
+    #[error("the transforms form a loop through frame `{frame}`: a tf tree has none")]
+    Loop {
+        /// A frame on the loop.
+        frame: String,
+    },
+    /// No stamp of the dynamic link nearest the child lies within another dynamic
+    /// link's stamps: every pose would be dropped.
+    #[error(
+        "--tf {chain}: no stamp of {driver} ({stamps}) lies within the stamps of {link} ({range}): \
+         every pose of the chain would be dropped"
+    )]
+    NoCommonStamps {
+        /// The chain, `PARENT:CHILD`.
+        chain: String,
+        /// The link whose stamps are the poses', `parent -> child`.
+        driver: String,
+        /// Its stamps' range in nanoseconds.
+        stamps: String,
+        /// The link none of them falls within.
+        link: String,
+        /// Its stamps' range in nanoseconds.
+        range: String,
+    },
 }
 
 /// What is wrong with a line of an input file.
@@ -1014,6 +1160,33 @@ pub enum KnotProblem {
         /// How often it may appear.
         max: usize,
     },
+    /// The breakpoints of a periodic (closed) knot vector do not start at 0 and rise
+    /// strictly below 1.
+    #[error(
+        "breakpoint {index} of the closed loop is {value}: a loop's breakpoints start at 0 \
+         and increase strictly, staying below 1"
+    )]
+    PeriodicBreakpoint {
+        /// 0-based index of the first offending breakpoint.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// A closed fit was given a clamped knot vector.
+    #[error("a closed loop is fitted on periodic knots: make them with KnotVector::periodic")]
+    NotPeriodicVector,
+    /// A saved periodic knot vector is not the periodic extension of its breakpoints.
+    #[error(
+        "knot {index} is {found}, but a closed loop's knots repeat with period 1: expected {expected}"
+    )]
+    NotPeriodic {
+        /// 0-based index of the first offending knot.
+        index: usize,
+        /// Its value.
+        found: f64,
+        /// The periodic extension's value there.
+        expected: f64,
+    },
 }
 
 /// What is wrong with a list of weights.
@@ -1042,3 +1215,9 @@ pub enum WeightProblem {
 
 /// Shorthand for results of this crate.
 pub type Result<T, E = MotionError> = std::result::Result<T, E>;
+
+impl From<TfProblem> for BagProblem {
+    fn from(p: TfProblem) -> Self {
+        Self::Tf(Box::new(p))
+    }
+}

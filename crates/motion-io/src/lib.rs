@@ -64,8 +64,9 @@ mod usd;
 mod write;
 
 pub use bag::{
-    McapOptions, Topic, db3_topics, mcap_topics, path_bag, path_topics, read_db3, read_mcap,
-    read_path, read_ros1, ros1_topics, write_mcap,
+    McapOptions, TfChain, TfLink, Topic, db3_topics, mcap_tf_links, mcap_topics, path_bag,
+    path_tf_links, path_topics, read_db3, read_mcap, read_mcap_with, read_path, read_ros1,
+    ros1_topics, write_mcap,
 };
 pub use gltf::{
     AXIS_COLOURS, AnimatedBody, AnimationKeys, Camera, CameraConvention, DEFAULT_DURATION,
@@ -154,6 +155,9 @@ pub struct Trajectory {
     lines: Vec<u32>,
     /// The quaternions that were not unit.
     pub renormalised: Option<Renormalised>,
+    /// What the reader noted that the user should know, one sentence each (stamps a
+    /// `--tf` chain dropped); the command line prints them as warnings.
+    pub notes: Vec<String>,
 }
 
 impl Trajectory {
@@ -165,6 +169,7 @@ impl Trajectory {
             timestamps,
             format: InputFormat::Json,
             renormalised: None,
+            notes: Vec::new(),
         }
     }
 

@@ -50,7 +50,7 @@ const TRANSLATION_W_TOLERANCE: f64 = 1e-12;
 /// As [`read_poses`].
 pub fn parse_poses(bytes: &[u8], format: Option<InputFormat>) -> Result<Trajectory, MotionError> {
     if let Some(bag) = wants_bag(format, bytes) {
-        return crate::bag::read_bytes(bytes, bag, None);
+        return crate::bag::read_bytes(bytes, bag, &ReadOptions::new());
     }
     if wants_json(format, bytes) {
         check_no_nul(bytes, 0)?;
@@ -89,6 +89,9 @@ pub struct ReadOptions {
     pub format: Option<InputFormat>,
     /// A bag's topic to read, its only topic of poses when `None`.
     pub topic: Option<String>,
+    /// A bag's chain of `/tf` and `/tf_static` to read instead of a topic
+    /// (docs/math.md §15).
+    pub tf: Option<crate::TfChain>,
 }
 
 impl ReadOptions {
@@ -107,6 +110,29 @@ impl ReadOptions {
     pub fn topic(mut self, topic: Option<String>) -> Self {
         self.topic = topic;
         self
+    }
+
+    /// With a bag's chain of transforms chosen instead of a topic.
+    pub fn tf(mut self, tf: Option<crate::TfChain>) -> Self {
+        self.tf = tf;
+        self
+    }
+
+    /// The chain of transforms to read, `None` for a topic.
+    ///
+    /// # Errors
+    /// [`TfProblem::TopicAndChain`](motion_core::TfProblem::TopicAndChain) when a topic
+    /// is chosen too.
+    pub(crate) fn chain(&self) -> Result<Option<&crate::TfChain>, MotionError> {
+        match (&self.topic, &self.tf) {
+            (Some(topic), Some(chain)) => Err(MotionError::Bag(motion_core::BagProblem::from(
+                motion_core::TfProblem::TopicAndChain {
+                    topic: topic.clone(),
+                    chain: chain.to_string(),
+                },
+            ))),
+            (_, tf) => Ok(tf.as_ref()),
+        }
     }
 }
 
@@ -130,7 +156,14 @@ pub fn read_poses_with<R: Read>(
     if let Some(bag) = wants_bag(format, &buf) {
         // binary, read whole: its summary (or index) is at the end
         reader.read_to_end(&mut buf)?;
-        return crate::bag::read_bytes(&buf, bag, options.topic.as_deref());
+        return crate::bag::read_bytes(&buf, bag, options);
+    }
+    if let Some(chain) = &options.tf {
+        return Err(MotionError::Bag(motion_core::BagProblem::from(
+            motion_core::TfProblem::ChainOfText {
+                chain: chain.to_string(),
+            },
+        )));
     }
     if let Some(topic) = &options.topic {
         return Err(MotionError::Bag(motion_core::BagProblem::TopicOfText {
@@ -214,7 +247,7 @@ pub fn read_times<R: Read>(mut reader: R, unit: TimeUnit) -> Result<Timestamps, 
     reader.read_to_end(&mut bytes)?;
     if let Some(bag) = crate::bag::sniff(&bytes) {
         // a bag's stamps, of its only topic of poses
-        let poses = crate::bag::read_bytes(&bytes, bag, None)?;
+        let poses = crate::bag::read_bytes(&bytes, bag, &ReadOptions::new())?;
         let times = poses.timestamps.ok_or(MotionError::UntimedPoses {
             format: poses.format,
         })?;
@@ -688,6 +721,7 @@ impl Parser {
             format,
             lines: out.lines,
             renormalised: out.renormalised,
+            notes: Vec::new(),
         })
     }
 

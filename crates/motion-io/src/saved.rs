@@ -15,7 +15,7 @@ use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, MapAccess, SeqA
 
 use crate::{Time, TimeSpan, TimeUnit, Timestamps};
 use motion_core::bspline::basis::MAX_DEGREE;
-use motion_core::bspline::{BSplineCurve, KnotVector, check_weights};
+use motion_core::bspline::{BSplineCurve, Closure, KnotVector, check_weights};
 use motion_core::design::{Design, Mode, Residual, Residuals};
 use motion_core::space::check_radius;
 use motion_core::{KnotProblem, MotionFileProblem, ParseProblem, WeightProblem};
@@ -55,7 +55,12 @@ pub fn read_motion<R: Read>(mut reader: R) -> Result<SavedMotion, MotionError> {
 ///
 /// Required keys: `version`, `mode`, `method`, `degree`, `radius`, `knots` (the whole
 /// clamped vector), `control_points` (image points `P_i`, 8 numbers each) and
-/// `weights`; optional: `params`, `time_span` (with `time_unit`), `data_times` (the data's
+/// `weights`; optional: `closed` (`true` for a closed loop, docs/math.md §16: then
+/// `knots` is the periodic vector, its breakpoints `knots[p..p+N]` extended with period
+/// 1, and the last `p` control points and weights repeat the first), `closure`
+/// (with `closed`: `"anti-periodic"` when the repeated control points are the first
+/// ones negated, `P_(N+i) = -P_i`, as on a loop that turns once round; absent or
+/// `"periodic"` when they repeat as they are), `params`, `time_span` (with `time_unit`), `data_times` (the data's
 /// timestamps in `time_unit`, from `time_span`'s first to its last, one per data
 /// parameter) and `residuals`. `frames` and any other
 /// key (such as `smoothing`) are skipped: the motion is evaluated from its curve.
@@ -159,6 +164,8 @@ struct Fields {
     mode: Option<String>,
     method: Option<String>,
     degree: Option<u64>,
+    closed: Option<bool>,
+    closure: Option<String>,
     radius: Option<f64>,
     knots: Option<Vec<f64>>,
     control_points: Option<Vec<Point8>>,
@@ -258,11 +265,39 @@ impl Fields {
             ));
         }
         let count = points.len();
-        let knots = KnotVector::try_new(knots, degree, count).map_err(|problem| {
+        let closed = self.closed.unwrap_or(false);
+        let closure = match self.closure.as_deref() {
+            None | Some("periodic") => Closure::Periodic,
+            Some("anti-periodic") => Closure::AntiPeriodic,
+            Some(other) => {
+                return Err(invalid(
+                    "closure",
+                    format!("closure `{other}`: give \"periodic\" or \"anti-periodic\""),
+                ));
+            }
+        };
+        if self.closure.is_some() && !closed {
+            return Err(invalid(
+                "closure",
+                "a closure belongs to a closed loop: add \"closed\": true or drop \"closure\""
+                    .to_string(),
+            ));
+        }
+        let knots = if closed {
+            KnotVector::try_periodic(&knots, degree, count)
+                .and_then(|knots| knots.with_closure(closure))
+        } else {
+            KnotVector::try_new(knots, degree, count)
+        };
+        let knots = knots.map_err(|problem| {
             let path = match problem {
                 KnotProblem::NotFinite { index, .. }
                 | KnotProblem::Decreasing { index, .. }
+                | KnotProblem::NotPeriodic { index, .. }
                 | KnotProblem::NotClamped { index, .. } => format!("knots[{index}]"),
+                KnotProblem::PeriodicBreakpoint { index, .. } => {
+                    format!("knots[{}]", index + degree)
+                }
                 _ => "knots".to_string(),
             };
             MotionError::MotionFile {
@@ -339,6 +374,36 @@ impl Fields {
             }
             (r, _) => r.map(|per_pose| Residuals { per_pose }),
         };
+        if closed {
+            // the repeated control points (times the loop sign) and weights must repeat
+            // exactly; negation is exact
+            let loop_count = knots.loop_count();
+            let sign = closure.sign();
+            if let Some(i) = (0..degree).find(|&i| points[loop_count + i] != points[i] * sign) {
+                let (what, how) = match closure {
+                    Closure::Periodic => ("repeat its first", "equal"),
+                    Closure::AntiPeriodic => ("repeat its first negated", "be minus"),
+                };
+                return Err(invalid(
+                    &format!("control_points[{}]", loop_count + i),
+                    format!(
+                        "a closed motion's last {degree} control points {what}: \
+                         control point {} must {how} control point {i}",
+                        loop_count + i
+                    ),
+                ));
+            }
+            if let Some(i) = (0..degree).find(|&i| weights[loop_count + i] != weights[i]) {
+                return Err(invalid(
+                    &format!("weights[{}]", loop_count + i),
+                    format!(
+                        "a closed motion's last {degree} weights repeat its first: \
+                         weight {} must equal weight {i}",
+                        loop_count + i
+                    ),
+                ));
+            }
+        }
         let curve = BSplineCurve::new(knots, points, Some(weights))?;
         Ok(SavedMotion {
             design: Design {
@@ -449,6 +514,8 @@ impl<'de> Visitor<'de> for Top<'_> {
                 "mode" => f.mode.replace(map.next_value().map_err(fail)?).is_some(),
                 "method" => f.method.replace(map.next_value().map_err(fail)?).is_some(),
                 "degree" => f.degree.replace(map.next_value().map_err(fail)?).is_some(),
+                "closed" => f.closed.replace(map.next_value().map_err(fail)?).is_some(),
+                "closure" => f.closure.replace(map.next_value().map_err(fail)?).is_some(),
                 "radius" => f.radius.replace(map.next_value().map_err(fail)?).is_some(),
                 "knots" | "weights" | "params" => {
                     let seed = Numbers { key, failure };
@@ -754,6 +821,113 @@ mod tests {
             );
             assert_eq!(fa, fb);
         }
+    }
+
+    #[test]
+    fn closed_motions_read_back_closed_and_broken_loops_are_named() {
+        let poses = poses();
+        let designs = [
+            fit(
+                &poses,
+                None,
+                &FitOptions {
+                    closed: true,
+                    ..FitOptions::default()
+                },
+            )
+            .unwrap(),
+            control_motion(
+                &poses,
+                &ControlOptions {
+                    degree: 2,
+                    closed: true,
+                    ..Default::default()
+                },
+            )
+            .unwrap(),
+        ];
+        for design in &designs {
+            let json = saved(design, None, None);
+            let text = String::from_utf8(json.clone()).unwrap();
+            assert!(text.contains("\"closed\":true"), "{}", design.mode);
+            let back = parse_motion(&json).unwrap();
+            assert!(back.design.motion.is_closed());
+            assert_eq!(back.design.motion.curve(), design.motion.curve());
+            assert_eq!(
+                design.motion.sample(101).unwrap(),
+                back.design.motion.sample(101).unwrap()
+            );
+        }
+        let text = String::from_utf8(saved(&designs[0], None, None)).unwrap();
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        // a knot off the period
+        v["knots"][12] = serde_json::json!(7.5);
+        let (path, message) = error(&v.to_string());
+        assert_eq!(path, "knots[12]");
+        assert!(message.contains("period 1"), "{message}");
+        // a repeated control point that does not repeat
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        v["control_points"][9][0] = serde_json::json!(123.0);
+        let (path, message) = error(&v.to_string());
+        assert_eq!(path, "control_points[9]");
+        assert!(message.contains("must equal control point 0"), "{message}");
+        // without the key, periodic knots are not clamped
+        let (path, _) = error(&without(&text, "closed"));
+        assert_eq!(path, "knots[0]");
+    }
+
+    #[test]
+    fn an_anti_periodic_loop_reads_back_bit_identical_and_its_sign_is_checked() {
+        // one full turn about z round a circle: the quaternion comes back negated
+        let orbit: Vec<Pose> = (0..9)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 9.0;
+                let (s, c) = (0.5 * a).sin_cos();
+                Pose::try_from_xyzw([0.1, 0.0, s, c], [4.0 * a.cos(), 4.0 * a.sin(), 1.0]).unwrap()
+            })
+            .collect();
+        for method in Method::ALL {
+            let options = FitOptions {
+                closed: true,
+                method,
+                ..FitOptions::default()
+            };
+            let design = fit(&orbit, None, &options).unwrap();
+            assert_eq!(design.motion.closure(), Some(Closure::AntiPeriodic));
+            let text = String::from_utf8(saved(&design, None, None)).unwrap();
+            assert!(text.contains("\"closure\":\"anti-periodic\""), "{text}");
+            let back = parse_motion(text.as_bytes()).unwrap();
+            assert_eq!(back.design.motion.closure(), Some(Closure::AntiPeriodic));
+            assert_eq!(back.design.motion.curve(), design.motion.curve());
+            assert_eq!(
+                design.motion.sample(101).unwrap(),
+                back.design.motion.sample(101).unwrap()
+            );
+            // without the sign, the repeated control points do not repeat
+            let (path, message) = error(&without(&text, "closure"));
+            assert_eq!(path, "control_points[9]");
+            assert!(message.contains("must equal control point 0"), "{message}");
+            let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+            v["control_points"][10][3] = serde_json::json!(0.5);
+            let (path, message) = error(&v.to_string());
+            assert_eq!(path, "control_points[10]");
+            assert!(
+                message.contains("must be minus control point 1"),
+                "{message}"
+            );
+            v["closure"] = serde_json::json!("twisted");
+            let (path, message) = error(&v.to_string());
+            assert_eq!(path, "closure");
+            assert!(message.contains("anti-periodic"), "{message}");
+        }
+        // a closure without a loop
+        let open = fit(&orbit, None, &FitOptions::default()).unwrap();
+        let text = String::from_utf8(saved(&open, None, None)).unwrap();
+        assert!(!text.contains("closure"));
+        let with = text.replacen('{', "{\"closure\":\"periodic\",", 1);
+        let (path, message) = error(&with);
+        assert_eq!(path, "closure");
+        assert!(message.contains("\"closed\": true"), "{message}");
     }
 
     #[test]

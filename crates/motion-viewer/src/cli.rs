@@ -20,12 +20,18 @@ use crate::layers::{Layer, Layers, MotionKind};
 #[derive(Debug, Clone, Default, Parser)]
 #[command(name = "motion-viewer", version, about, long_about = None)]
 pub struct Args {
-    /// A pose file (seed, TUM, EuRoC, KITTI or JSON); the bundled four poses when left out.
+    /// A pose file (seed, TUM, EuRoC, KITTI, JSON, an MCAP bag or a ROS 2 bag
+    /// directory); the bundled four poses when left out.
     pub file: Option<PathBuf>,
 
     /// The format of FILE, as motion-cli takes it.
     #[command(flatten)]
     pub input_format: InputFormatArgs,
+
+    /// The topic of FILE's bag to read poses from (its only topic of poses when left
+    /// out); the panel lists a bag's topics of poses to choose from.
+    #[arg(long, value_name = "TOPIC", requires = "file")]
+    pub topic: Option<String>,
 
     /// Render one frame to this PNG file and exit.
     #[arg(long, value_name = "OUT.png")]
@@ -39,6 +45,11 @@ pub struct Args {
     /// truth), with its error against the fits at its timestamps.
     #[arg(long, value_name = "FILE")]
     pub overlay: Option<PathBuf>,
+
+    /// The topic of the overlay's bag to read poses from (its only topic of poses when
+    /// left out), as `--topic` is for FILE.
+    #[arg(long, value_name = "TOPIC", requires = "overlay")]
+    pub overlay_topic: Option<String>,
 
     /// What to show: any of data, polygon, bspline, dq, polar.
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
@@ -81,6 +92,29 @@ impl Args {
         self.file.clone().zip(self.input_format.input_format)
     }
 
+    /// How FILE is read: `--input-format` and `--topic`.
+    pub fn read_options(&self) -> motion_io::ReadOptions {
+        motion_io::ReadOptions::new()
+            .format(self.input_format.input_format)
+            .topic(self.topic.clone())
+    }
+
+    /// FILE and the bag topic `--topic` gives it, for
+    /// [`Loader::topic`](crate::input::load::Loader::topic).
+    pub fn file_topic(&self) -> Option<(PathBuf, String)> {
+        self.file.clone().zip(self.topic.clone())
+    }
+
+    /// How the overlay's file is read: its format detected, `--overlay-topic`.
+    pub fn overlay_read_options(&self) -> motion_io::ReadOptions {
+        motion_io::ReadOptions::new().topic(self.overlay_topic.clone())
+    }
+
+    /// The overlay's file and the bag topic `--overlay-topic` gives it.
+    pub fn overlay_file_topic(&self) -> Option<(PathBuf, String)> {
+        self.overlay.clone().zip(self.overlay_topic.clone())
+    }
+
     /// Applies the options given to `settings`, leaving the rest as they are.
     pub fn apply(&self, settings: &mut Settings) {
         if let Some(show) = &self.show {
@@ -114,6 +148,7 @@ fn take_given(design: &mut DesignArgs, given: &DesignArgs) {
                 no_align,
                 radius,
                 knots,
+                closed,
             },
         fit:
             FitDesignArgs {
@@ -130,6 +165,7 @@ fn take_given(design: &mut DesignArgs, given: &DesignArgs) {
     curve.no_align |= no_align;
     curve.radius = radius.or(curve.radius);
     curve.knots = knots.or(curve.knots.take());
+    curve.closed |= closed;
     fit.ctrl = ctrl.or(fit.ctrl);
     fit.params = params.or(fit.params);
     fit.free_ends |= free_ends;
@@ -206,6 +242,55 @@ mod tests {
         assert_eq!(args.file_format(), None);
         let args = Args::try_parse_from(["motion-viewer", "00.txt"]).unwrap();
         assert_eq!(args.file_format(), None);
+    }
+
+    #[test]
+    fn the_topic_is_for_the_file_in_the_window_and_the_screenshot() {
+        let args = Args::try_parse_from([
+            "motion-viewer",
+            "--topic",
+            "/vrpn/pose",
+            "--input-format",
+            "mcap",
+            "run.mcap",
+        ])
+        .unwrap();
+        assert_eq!(
+            args.file_topic(),
+            Some((PathBuf::from("run.mcap"), "/vrpn/pose".to_owned()))
+        );
+        let options = args.read_options();
+        assert_eq!(options.topic.as_deref(), Some("/vrpn/pose"));
+        assert_eq!(options.format, Some(InputFormat::Mcap));
+        let args = Args::try_parse_from(["motion-viewer", "run.mcap"]).unwrap();
+        assert_eq!((args.file_topic(), args.read_options().topic), (None, None));
+    }
+
+    #[test]
+    fn the_overlay_topic_is_for_the_overlays_file() {
+        let args = Args::try_parse_from([
+            "motion-viewer",
+            "--overlay",
+            "estimate.mcap",
+            "--overlay-topic",
+            "/odom",
+            "--topic",
+            "/vrpn/pose",
+            "truth.mcap",
+        ])
+        .unwrap();
+        assert_eq!(
+            args.overlay_file_topic(),
+            Some((PathBuf::from("estimate.mcap"), "/odom".to_owned()))
+        );
+        assert_eq!(args.overlay_read_options().topic.as_deref(), Some("/odom"));
+        // the file's topic stays the file's
+        assert_eq!(args.read_options().topic.as_deref(), Some("/vrpn/pose"));
+        let args = Args::try_parse_from(["motion-viewer", "--overlay", "e.mcap"]).unwrap();
+        assert_eq!(args.overlay_file_topic(), None);
+        assert_eq!(args.overlay_read_options().topic, None);
+        let e = Args::try_parse_from(["motion-viewer", "--overlay-topic", "/odom"]).unwrap_err();
+        assert!(e.to_string().contains("--overlay"), "{e}");
     }
 
     #[test]

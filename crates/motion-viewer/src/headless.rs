@@ -12,7 +12,7 @@ use crate::app::scene::{Results, build_scene};
 use crate::app::state::{Document, Settings, Source};
 use crate::cli::Args;
 use crate::error::{GpuProblem, ViewerError};
-use crate::input::load::{load_path, load_path_as};
+use crate::input::load::load_path_with;
 use crate::layers::MotionKind;
 use crate::render::gpu::{
     DEPTH_FORMAT, SCENE_FORMAT, Underlay, clearing_pass, read_texture, supported_samples, texture,
@@ -331,7 +331,7 @@ pub fn run(args: &Args, out: &Path) -> anyhow::Result<()> {
     let doc = match &args.file {
         Some(path) => Document::new(
             Source::File(path.clone()),
-            load_path_as(path, args.input_format.input_format)?,
+            load_path_with(path, &args.read_options())?,
             0,
         ),
         None => Document::bundled(),
@@ -341,8 +341,21 @@ pub fn run(args: &Args, out: &Path) -> anyhow::Result<()> {
     let results = compute_shown(&doc, &settings)?;
     let mut scene = build_scene(&doc.poses, &settings, &results, None, 1);
     if let Some(path) = &args.overlay {
-        let overlay = load_path(path).context("--overlay")?;
-        crate::app::overlay::draw(&mut scene, &overlay, settings.max_bodies);
+        let overlay = load_path_with(path, &args.overlay_read_options()).context("--overlay")?;
+        // aligned and coloured by its error against the first shown fit, as the
+        // window draws it by default; as read where it cannot be compared
+        let scoring = crate::app::overlay::Scoring {
+            up: settings.up,
+            ..Default::default()
+        };
+        let compared = [MotionKind::DualQuat, MotionKind::Polar]
+            .into_iter()
+            .filter_map(|k| results[k.index()].as_deref())
+            .find_map(|r| {
+                let (motion, gaps) = (&r.design.motion, r.gaps.as_deref());
+                crate::app::overlay::compare(motion, r.time.as_ref(), gaps, &overlay, &scoring).ok()
+            });
+        crate::app::overlay::draw(&mut scene, &overlay, compared.as_ref(), settings.max_bodies);
     }
     let size = args.size.unwrap_or(DEFAULT_SIZE);
     let camera = framed_camera(&scene, settings.up, size);

@@ -1368,3 +1368,100 @@ fn the_view_moves_with_one_sample_and_is_antialiased_again_once_the_camera_stops
     assert!(!h.state().camera_moving());
     assert!(h.state().is_idle());
 }
+
+#[test]
+fn the_topic_chooser_lists_a_bags_topics_and_reads_the_one_picked() {
+    let dir = temp_dir();
+    let bag = two_topic_bag(dir.path());
+    let mut h = harness();
+    h.state_mut().apply(Action::Open(bag.clone()));
+    settle(&mut h);
+    let e = h.state().load_error().map(ToString::to_string);
+    assert!(
+        e.as_deref()
+            .is_some_and(|e| e.contains("several topics of poses")),
+        "{e:?}"
+    );
+    click(&mut h, Role::ComboBox, "topic");
+    click_label(&mut h, "/b (geometry_msgs/msg/PoseStamped, 3 messages)");
+    assert!(
+        h.state().load_error().is_none(),
+        "{:?}",
+        h.state().load_error()
+    );
+    assert_eq!(h.state().doc().source, Source::File(bag));
+    let t = h.state().doc().poses[2].translation();
+    assert_eq!([t[0], t[1], t[2]], [0.0, 2.0, 0.0], "the poses of /b");
+}
+
+#[test]
+fn the_pace_and_export_combos_reach_the_app() {
+    let mut h = harness();
+    click(&mut h, Role::ComboBox, "pace");
+    click_label(&mut h, "constant speed (arc length)");
+    assert_eq!(h.state().playback().spacing, motion_core::arc::Spacing::Arc);
+    // the export's frames and camera
+    click(&mut h, Role::ComboBox, "as");
+    click_label(&mut h, "usda");
+    click(&mut h, Role::ComboBox, "animate");
+    click_label(&mut h, "a camera, OpenCV (+z ahead, -y up)");
+    click(&mut h, Role::ComboBox, "frames");
+    click_label(&mut h, "equal arc length");
+    let options = h.state().export_options();
+    assert_eq!(
+        (options.spacing, options.camera),
+        (
+            motion_core::arc::Spacing::Arc,
+            Some(motion_io::CameraConvention::OpenCv)
+        )
+    );
+}
+
+#[test]
+fn the_closed_toggle_makes_the_fits_loops_without_a_seam_and_undoes() {
+    let mut h = harness();
+    click(&mut h, Role::CheckBox, "Closed");
+    settle(&mut h);
+    assert!(h.state().settings().design.curve.closed);
+    assert_eq!(undo_steps(&h), (1, 0), "one step");
+    for kind in [MotionKind::DualQuat, MotionKind::Polar] {
+        let r = h.state().motion(kind).unwrap();
+        assert!(r.design.motion.is_closed(), "{kind:?}");
+        // the drawn path ends on the frame it starts with
+        let (first, last) = (r.frames[0], *r.frames.last().unwrap());
+        assert!(first.abs_diff_eq(last, 1e-5), "{kind:?}: {first} vs {last}");
+    }
+    click(&mut h, Role::Button, "Undo");
+    settle(&mut h);
+    assert!(!h.state().settings().design.curve.closed);
+    let dq = h.state().motion(MotionKind::DualQuat).unwrap();
+    assert!(!dq.design.motion.is_closed());
+}
+
+#[test]
+fn the_overlays_topic_chooser_lists_its_bags_topics_and_reads_the_one_picked() {
+    let dir = temp_dir();
+    let bag = two_topic_bag(dir.path());
+    let mut h = harness();
+    h.state_mut().apply(Action::OpenOverlay(bag.clone()));
+    settle(&mut h);
+    let e = h.state().overlay().error.as_ref().map(ToString::to_string);
+    assert!(
+        e.as_deref()
+            .is_some_and(|e| e.contains("several topics of poses")),
+        "{e:?}"
+    );
+    // the input is the bundled poses, so the one topic combo is the overlay's
+    click(&mut h, Role::ComboBox, "topic");
+    click_label(&mut h, "/a (geometry_msgs/msg/PoseStamped, 3 messages)");
+    let overlay = h.state().overlay();
+    assert!(overlay.error.is_none(), "{:?}", overlay.error);
+    let shown = overlay.shown.as_ref().expect("the overlay read");
+    assert_eq!(shown.path, bag);
+    let t = shown.trajectory.poses[2].translation();
+    assert_eq!([t[0], t[1], t[2]], [2.0, 0.0, 0.0], "the poses of /a");
+    assert_eq!(
+        overlay.bag_topics().and_then(|b| b.chosen.as_deref()),
+        Some("/a")
+    );
+}

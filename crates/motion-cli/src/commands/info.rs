@@ -5,7 +5,7 @@ use std::io::Write;
 
 use anyhow::{Context, anyhow};
 use motion_core::InputFormat;
-use motion_io::{Topic, db3_topics, mcap_topics, path_bag, ros1_topics};
+use motion_io::{TfLink, Topic, db3_topics, mcap_topics, path_bag, path_tf_links, ros1_topics};
 
 use motion_core::design::{chord_lengths, max_degree};
 use motion_core::gaps::{Gaps, MaxGap, seconds_text};
@@ -46,6 +46,42 @@ fn bag_topics(args: &InfoArgs) -> anyhow::Result<Option<(InputFormat, Vec<Topic>
     }
 }
 
+/// The links of a bag's `/tf` and `/tf_static` (none when it has neither topic).
+fn bag_links(args: &InfoArgs, topics: &[Topic]) -> anyhow::Result<Vec<TfLink>> {
+    if !topics
+        .iter()
+        .any(|t| t.name == motion_io::bag::TF_TOPIC || t.name == motion_io::bag::TF_STATIC_TOPIC)
+    {
+        return Ok(Vec::new());
+    }
+    let name = args.input.file.display().to_string();
+    let links = path_tf_links(&args.input.file).map_err(|e| anyhow!(locate(&e, &name, None)))?;
+    Ok(links.unwrap_or_default())
+}
+
+/// The block of a bag's `/tf` links, nothing without them.
+fn write_links(s: &mut String, links: &[TfLink]) -> std::fmt::Result {
+    if links.is_empty() {
+        return Ok(());
+    }
+    writeln!(s, "tf links      {} (/tf and /tf_static)", links.len())?;
+    let names: Vec<String> = links
+        .iter()
+        .map(|l| format!("{} -> {}", l.parent, l.child))
+        .collect();
+    let width = names.iter().map(|n| n.len()).max().unwrap_or(0);
+    for (l, name) in links.iter().zip(&names) {
+        writeln!(
+            s,
+            "  {name:<width$}  {:<7}  {:>8} transform{}",
+            if l.is_static { "static" } else { "dynamic" },
+            l.transforms,
+            if l.transforms == 1 { "" } else { "s" }
+        )?;
+    }
+    Ok(())
+}
+
 /// The table of a bag's topics.
 fn write_topics(
     s: &mut String,
@@ -82,20 +118,28 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
     if let Some((format, topics)) = bag_topics(args)? {
         let name = args.input.file.display().to_string();
         write_topics(&mut s, &name, format, &topics)?;
+        let links = bag_links(args, &topics)?;
+        write_links(&mut s, &links)?;
         let candidates = topics.iter().filter(|t| t.poses.is_some()).count();
-        if args.input.topic.is_none() && candidates != 1 {
+        let chosen = args.input.topic.is_some() || args.input.tf.is_some();
+        if !chosen && candidates != 1 {
             writeln!(
                 s,
-                "{}",
+                "{}{}",
                 if candidates == 0 {
                     "no topic carries poses"
                 } else {
                     "choose a topic of poses with --topic to describe its trajectory"
+                },
+                match (links.is_empty(), candidates) {
+                    (true, _) => "",
+                    (false, 0) => ": describe a chain of the tf links with --tf PARENT:CHILD",
+                    (false, _) => ", or a chain of the tf links with --tf PARENT:CHILD",
                 }
             )?;
             return print(&s);
         }
-        if topic.is_none() {
+        if topic.is_none() && args.input.tf.is_none() {
             topic = topics
                 .iter()
                 .find(|t| t.poses.is_some())
@@ -115,6 +159,9 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
     writeln!(s, "format        {}", t.format)?;
     if let Some(topic) = &topic {
         writeln!(s, "topic         {topic}")?;
+    }
+    if let Some(chain) = &args.input.tf {
+        writeln!(s, "tf chain      {} -> {}", chain.parent, chain.child)?;
     }
     writeln!(s, "poses         {count}{lines}")?;
     match &t.timestamps {

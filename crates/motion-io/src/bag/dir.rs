@@ -12,7 +12,7 @@ use yaml_rust2::YamlLoader;
 use super::db3::Db3;
 use super::mcap::McapFile;
 use super::ros1::Ros1;
-use super::{Channel, Container, Topic, TopicPoses, check, choose};
+use super::{Channel, Container, TfLink, TfLinks, Topic, TopicPoses, check, choose};
 use crate::{ReadOptions, Trajectory, read_poses_with};
 
 /// The storage of a ROS 2 bag directory and the bag files its `metadata.yaml` lists,
@@ -96,8 +96,18 @@ fn open(path: &Path, format: InputFormat) -> Result<Box<dyn Container>, MotionEr
 /// The bag files of a bag, open, with their channels.
 pub(crate) type Files = Vec<(Box<dyn Container>, Vec<Channel>)>;
 
+/// A container's channels: for reading some (`to_read`: quicker where it has an index,
+/// the pass that reads them checks every chunk), or every one counted by a pass.
+fn channels_of(bag: &dyn Container, to_read: bool) -> Result<Vec<Channel>, MotionError> {
+    if to_read {
+        bag.channels_to_read()
+    } else {
+        bag.channels()
+    }
+}
+
 /// The files of a bag directory, open, errors naming the file.
-fn open_dir(dir: &Path) -> Result<(InputFormat, Files), MotionError> {
+fn open_dir(dir: &Path, to_read: bool) -> Result<(InputFormat, Files), MotionError> {
     let (format, paths) = bag_files(dir)?;
     let files = paths
         .iter()
@@ -105,7 +115,7 @@ fn open_dir(dir: &Path) -> Result<(InputFormat, Files), MotionError> {
             // SQLite and rosbag open files themselves: a missing one is named here
             std::fs::metadata(path).map_err(|e| io_in_file(path, e))?;
             let bag = open(path, format).map_err(in_file(path))?;
-            let channels = bag.channels().map_err(in_file(path))?;
+            let channels = channels_of(bag.as_ref(), to_read).map_err(in_file(path))?;
             Ok((bag, channels))
         })
         .collect::<Result<_, MotionError>>()?;
@@ -136,13 +146,15 @@ fn sniff_file(path: &Path) -> Result<Option<InputFormat>, MotionError> {
 
 /// The bag at `path`, open: a ROS 2 bag directory's files in its order, or one bag
 /// file (by its magic, or `forced`), each with its channels; `None` for a file that is
-/// not a bag. What any reader of a bag's topics starts from (poses, transforms).
+/// not a bag. What any reader of a bag's topics starts from (poses, transforms);
+/// `to_read` as for [`Container::channels_to_read`].
 pub(crate) fn containers(
     path: &Path,
     forced: Option<InputFormat>,
+    to_read: bool,
 ) -> Result<Option<(InputFormat, Files)>, MotionError> {
     if path.is_dir() {
-        return open_dir(path).map(Some);
+        return open_dir(path, to_read).map(Some);
     }
     let format = match forced {
         Some(f @ (InputFormat::Mcap | InputFormat::Rosbag2 | InputFormat::Rosbag1)) => f,
@@ -153,26 +165,41 @@ pub(crate) fn containers(
         },
     };
     let bag = open(path, format)?;
-    let channels = bag.channels()?;
+    let channels = channels_of(bag.as_ref(), to_read)?;
     Ok(Some((format, vec![(bag, channels)])))
 }
 
 /// Reads poses from `path`: a ROS 2 bag directory (its `metadata.yaml` lists `.mcap`
 /// or `.db3` files, read in order as one bag), an MCAP, `.db3` or ROS 1 bag (by its
 /// magic, or `options.format`), else a file of any format, detected from its content
-/// or `options.format`, `options.topic` choosing a bag's topic.
+/// or `options.format`, `options.topic` choosing a bag's topic, or `options.tf` a
+/// chain of its `/tf` and `/tf_static` (any of the three containers).
 ///
 /// # Errors
 /// As [`read_poses_with`]; [`BagProblem::Metadata`] for a directory without a usable
 /// `metadata.yaml`, [`BagProblem::InFile`] naming the bag file of a directory that
-/// cannot be read; as [`read_mcap`](super::read_mcap), [`read_db3`](super::read_db3)
-/// and [`read_ros1`](super::read_ros1).
+/// cannot be read; as [`read_mcap`](super::read_mcap), [`read_db3`](super::read_db3),
+/// [`read_ros1`](super::read_ros1) and [`read_mcap_with`](super::read_mcap_with).
 pub fn read_path(path: &Path, options: &ReadOptions) -> Result<Trajectory, MotionError> {
-    let Some((format, files)) = containers(path, options.format)? else {
+    let Some((format, files)) = containers(path, options.format, true)? else {
         let file = File::open(path)?;
         return read_poses_with(BufReader::new(file), options);
     };
     let all = merged(&files);
+    if let Some(chain) = options.chain()? {
+        super::tf_channels(&all, chain)?;
+        let mut links = TfLinks::new();
+        let mut counts = std::collections::BTreeMap::new();
+        for (bag, channels) in &files {
+            // each file's own schemas checked too
+            if channels.iter().any(|c| super::is_tf_topic(&c.topic.name)) {
+                let encodings = super::tf_channels(channels, chain)?;
+                super::read_tf(bag.as_ref(), &encodings, &mut links, &mut counts)?;
+            }
+        }
+        let chained = links.chain(chain).map_err(BagProblem::from)?;
+        return Ok(chained.into_trajectory(format));
+    }
     let (chosen, kind) = choose(&all, options.topic.as_deref())?;
     let mut poses = TopicPoses::new(&chosen.topic.name, kind, format);
     for (bag, channels) in &files {
@@ -190,12 +217,32 @@ pub fn read_path(path: &Path, options: &ReadOptions) -> Result<Trajectory, Motio
 /// # Errors
 /// As [`read_path`], for a bag that cannot be read.
 pub fn path_bag(path: &Path) -> Result<Option<(InputFormat, Vec<Topic>)>, MotionError> {
-    Ok(containers(path, None)?.map(|(format, files)| {
+    Ok(containers(path, None, false)?.map(|(format, files)| {
         (
             format,
             merged(&files).into_iter().map(|c| c.topic).collect(),
         )
     }))
+}
+
+/// The links of `/tf` and `/tf_static` of a bag at `path`: an MCAP, `.db3` or ROS 1
+/// file, or a ROS 2 bag directory (over its files); `None` for a file of another
+/// format.
+///
+/// # Errors
+/// As [`read_path`], for a bag that cannot be read or a transform that does not
+/// decode.
+pub fn path_tf_links(path: &Path) -> Result<Option<Vec<TfLink>>, MotionError> {
+    let Some((_, files)) = containers(path, None, false)? else {
+        return Ok(None);
+    };
+    let mut links = TfLinks::new();
+    let mut counts = std::collections::BTreeMap::new();
+    for (bag, channels) in &files {
+        let encodings = super::tf_encodings(channels);
+        super::read_tf(bag.as_ref(), &encodings, &mut links, &mut counts)?;
+    }
+    Ok(Some(links.links()))
 }
 
 /// The topics of a bag at `path`, as [`path_bag`] without the format.

@@ -4,7 +4,6 @@
 use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::io::{Cursor, Write};
-use std::sync::Arc;
 
 use mcap::McapError;
 use mcap::read::ChannelAccumulator;
@@ -12,8 +11,10 @@ use mcap::records::Record;
 use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use motion_core::{BagProblem, InputFormat, MotionError, Pose};
 
-use super::{Channel, Container, MessageType, RawMessage, Schema, Timestamps, Topic, msg, schema};
-use crate::Trajectory;
+use super::{
+    Channel, Container, MessageType, RawMessage, Schema, TfLink, Timestamps, Topic, msg, schema,
+};
+use crate::{ReadOptions, Trajectory};
 
 /// The first bytes of every MCAP file.
 pub const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
@@ -46,107 +47,108 @@ fn container(e: McapError, length: usize) -> MotionError {
 /// makes the reader allocate.
 const MAX_RECORD: usize = 256 << 20;
 
-/// One message with its channel.
-struct Message {
-    channel: Arc<mcap::Channel<'static>>,
-    log_time: u64,
-    data: Vec<u8>,
-}
-
-/// The messages of an MCAP file in file order, chunks decompressed and their CRCs
-/// checked, record lengths bounded (mcap's own message stream sets no bound, and
-/// allocates what a damaged length says).
-struct Messages<'a> {
-    buf: &'a [u8],
-    reader: LinearReader,
-    channels: ChannelAccumulator<'static>,
-    past_data_end: bool,
-    done: bool,
-}
-
-impl Iterator for Messages<'_> {
-    type Item = Result<Message, McapError>;
-
-    fn next(&mut self) -> Option<Self::Item> {
-        if self.done {
-            return None;
-        }
-        let outcome = self.step();
-        if !matches!(outcome, Some(Ok(_))) {
-            self.done = true;
-        }
-        outcome
-    }
-}
-
-impl Messages<'_> {
-    fn step(&mut self) -> Option<Result<Message, McapError>> {
-        while let Some(event) = self.reader.next_event() {
-            let (opcode, data) = match event {
-                Ok(LinearReadEvent::ReadRequest(need)) => {
-                    let len = need.min(self.buf.len());
-                    self.reader.insert(len).copy_from_slice(&self.buf[..len]);
-                    self.reader.notify_read(len);
-                    self.buf = &self.buf[len..];
-                    continue;
-                }
-                Ok(LinearReadEvent::Record { opcode, data }) => (opcode, data),
-                Err(e) => return Some(Err(e)),
-            };
-            if self.past_data_end {
-                continue;
-            }
-            let record = match mcap::parse_record(opcode, data) {
-                Ok(r) => r,
-                Err(e) => return Some(Err(e)),
-            };
-            let added = match record {
-                Record::Schema { header, data } => self
-                    .channels
-                    .add_schema(header, Cow::Owned(data.into_owned())),
-                Record::Channel(c) => self.channels.add_channel(c),
-                Record::Message { header, data } => {
-                    return Some(match self.channels.get(header.channel_id) {
-                        Some(channel) => Ok(Message {
-                            channel,
-                            log_time: header.log_time,
-                            data: data.into_owned(),
-                        }),
-                        None => Err(McapError::UnknownChannel(
-                            header.sequence,
-                            header.channel_id,
-                        )),
-                    });
-                }
-                Record::DataEnd(_) => {
-                    // the summary after it repeats schemas and channels
-                    self.past_data_end = true;
-                    Ok(())
-                }
-                _ => Ok(()),
-            };
-            if let Err(e) = added {
-                return Some(Err(e));
-            }
-        }
-        None
-    }
-}
-
-fn stream(bytes: &[u8]) -> Result<Messages<'_>, MotionError> {
+/// Calls `f` with each message of an MCAP file in file order: its channel, log time
+/// and bytes, borrowed from the reader (nothing is copied: a tenth of the time of a
+/// large bag). Chunks are decompressed and their CRCs checked, record lengths bounded
+/// (mcap's own message stream sets no bound, and allocates what a damaged length
+/// says). Stops at the first error, the file's or `f`'s.
+fn for_each_message(
+    bytes: &[u8],
+    mut f: impl FnMut(&mcap::Channel<'static>, u64, &[u8]) -> Result<(), MotionError>,
+) -> Result<(), MotionError> {
     if !is_mcap(bytes) {
         return Err(MotionError::Bag(BagProblem::BadMagic));
     }
     let options = LinearReaderOptions::default()
         .with_record_length_limit(MAX_RECORD.max(bytes.len()))
         .with_validate_chunk_crcs(true);
-    Ok(Messages {
-        buf: bytes,
-        reader: LinearReader::new_with_options(options),
-        channels: ChannelAccumulator::default(),
-        past_data_end: false,
-        done: false,
-    })
+    let mut reader = LinearReader::new_with_options(options);
+    let mut channels = ChannelAccumulator::<'static>::default();
+    let mut rest = bytes;
+    let mut past_data_end = false;
+    let fail = |e| container(e, bytes.len());
+    while let Some(event) = reader.next_event() {
+        let (opcode, data) = match event.map_err(fail)? {
+            LinearReadEvent::ReadRequest(need) => {
+                let len = need.min(rest.len());
+                reader.insert(len).copy_from_slice(&rest[..len]);
+                reader.notify_read(len);
+                rest = &rest[len..];
+                continue;
+            }
+            LinearReadEvent::Record { opcode, data } => (opcode, data),
+        };
+        if past_data_end {
+            continue;
+        }
+        match mcap::parse_record(opcode, data).map_err(fail)? {
+            Record::Schema { header, data } => channels
+                .add_schema(header, Cow::Owned(data.into_owned()))
+                .map_err(fail)?,
+            Record::Channel(c) => channels.add_channel(c).map_err(fail)?,
+            Record::Message { header, data } => {
+                let channel = channels.get(header.channel_id).ok_or_else(|| {
+                    fail(McapError::UnknownChannel(
+                        header.sequence,
+                        header.channel_id,
+                    ))
+                })?;
+                f(&channel, header.log_time, &data)?;
+            }
+            // the summary after it repeats schemas and channels
+            Record::DataEnd(_) => past_data_end = true,
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// A topic of no messages yet, from its channel; a channel without a schema is
+/// checked as one of no encoding.
+fn channel_of(c: &mcap::Channel) -> Channel {
+    let (message_type, schema) = match &c.schema {
+        Some(s) => (
+            s.name.clone(),
+            Schema {
+                encoding: s.encoding.clone(),
+                text: s.data.to_vec(),
+            },
+        ),
+        None => (String::new(), Schema::default()),
+    };
+    Channel {
+        topic: Topic {
+            name: c.topic.clone(),
+            poses: MessageType::from_name(&message_type),
+            message_type,
+            messages: 0,
+        },
+        message_encoding: c.message_encoding.clone(),
+        schema: Some(schema),
+    }
+}
+
+/// The topics as the summary section's statistics count them, without a pass over
+/// the messages: `None` for a file without a summary holding statistics, counts that
+/// do not add up, or a summary that cannot be read (a pass over the messages then
+/// finds what is wrong).
+fn summary_channels(bytes: &[u8]) -> Option<Vec<Channel>> {
+    let summary = mcap::Summary::read(bytes).ok()??;
+    let stats = summary.stats.as_ref()?;
+    if stats.channel_message_counts.values().sum::<u64>() != stats.message_count {
+        return None;
+    }
+    let mut by_name: BTreeMap<String, Channel> = BTreeMap::new();
+    for (id, c) in &summary.channels {
+        let count = stats.channel_message_counts.get(id).copied().unwrap_or(0);
+        if count > 0 {
+            let entry = by_name
+                .entry(c.topic.clone())
+                .or_insert_with(|| channel_of(c));
+            entry.topic.messages += count;
+        }
+    }
+    Some(by_name.into_values().collect())
 }
 
 /// An MCAP file in memory, as a bag.
@@ -173,39 +175,33 @@ impl Container for McapFile<'_> {
         InputFormat::Mcap
     }
 
-    /// The topics, by name, merged over channels of one name.
+    /// The topics, by name, merged over channels of one name: every message visited
+    /// (and its chunk's CRC checked).
     fn channels(&self) -> Result<Vec<Channel>, MotionError> {
-        let bytes = &self.bytes[..];
         let mut by_name: BTreeMap<String, Channel> = BTreeMap::new();
-        for message in stream(bytes)? {
-            let message = message.map_err(|e| container(e, bytes.len()))?;
-            let c = &message.channel;
-            let entry = by_name.entry(c.topic.clone()).or_insert_with(|| {
-                // a channel without a schema is checked as one of no encoding
-                let (message_type, schema) = match &c.schema {
-                    Some(s) => (
-                        s.name.clone(),
-                        Schema {
-                            encoding: s.encoding.clone(),
-                            text: s.data.to_vec(),
-                        },
-                    ),
-                    None => (String::new(), Schema::default()),
-                };
-                Channel {
-                    topic: Topic {
-                        name: c.topic.clone(),
-                        poses: MessageType::from_name(&message_type),
-                        message_type,
-                        messages: 0,
-                    },
-                    message_encoding: c.message_encoding.clone(),
-                    schema: Some(schema),
+        for_each_message(&self.bytes, |c, _, _| {
+            match by_name.get_mut(&c.topic) {
+                Some(entry) => entry.topic.messages += 1,
+                None => {
+                    let mut entry = channel_of(c);
+                    entry.topic.messages = 1;
+                    by_name.insert(c.topic.clone(), entry);
                 }
-            });
-            entry.topic.messages += 1;
-        }
+            }
+            Ok(())
+        })?;
         Ok(by_name.into_values().collect())
+    }
+
+    /// From the summary when the file has one, else by a pass over the messages.
+    fn channels_to_read(&self) -> Result<Vec<Channel>, MotionError> {
+        if !is_mcap(&self.bytes) {
+            return Err(MotionError::Bag(BagProblem::BadMagic));
+        }
+        match summary_channels(&self.bytes) {
+            Some(c) => Ok(c),
+            None => self.channels(),
+        }
     }
 
     fn messages(
@@ -213,19 +209,16 @@ impl Container for McapFile<'_> {
         topics: &[&str],
         each: &mut dyn FnMut(RawMessage<'_>) -> Result<(), MotionError>,
     ) -> Result<(), MotionError> {
-        let bytes = &self.bytes[..];
-        for message in stream(bytes)? {
-            let message = message.map_err(|e| container(e, bytes.len()))?;
-            if !topics.contains(&message.channel.topic.as_str()) {
-                continue;
+        for_each_message(&self.bytes, |channel, log_time, data| {
+            if !topics.contains(&channel.topic.as_str()) {
+                return Ok(());
             }
             each(RawMessage {
-                topic: &message.channel.topic,
-                log_time: message.log_time,
-                data: &message.data,
-            })?;
-        }
-        Ok(())
+                topic: &channel.topic,
+                log_time,
+                data,
+            })
+        })
     }
 }
 
@@ -249,6 +242,28 @@ pub fn mcap_topics(bytes: &[u8]) -> Result<Vec<Topic>, MotionError> {
 /// a message that does not decode (naming its topic, index and log time).
 pub fn read_mcap(bytes: &[u8], topic: Option<&str>) -> Result<Trajectory, MotionError> {
     super::read_bag(&McapFile::new(bytes), topic)
+}
+
+/// Reads an MCAP file as `options` say: the poses of `options.topic` (as
+/// [`read_mcap`]), or of the chain `options.tf` through `/tf` and `/tf_static`
+/// (docs/math.md §15; stamps dropped are the trajectory's notes).
+///
+/// # Errors
+/// As [`read_mcap`]; [`BagProblem::Tf`] for a topic and a chain both given, a bag
+/// without `/tf` or `/tf_static`, an unknown frame, frames no chain joins, or stamps
+/// all dropped; [`BagProblem::Message`] for a transform that does not decode.
+pub fn read_mcap_with(bytes: &[u8], options: &ReadOptions) -> Result<Trajectory, MotionError> {
+    super::read_bag_with(&McapFile::new(bytes), options)
+}
+
+/// The links of an MCAP file's `/tf` and `/tf_static` (none without them, or when
+/// they are not `tf2_msgs/msg/TFMessage`), by parent then child.
+///
+/// # Errors
+/// [`MotionError::Bag`] for a file that cannot be read or a transform that does not
+/// decode.
+pub fn mcap_tf_links(bytes: &[u8]) -> Result<Vec<TfLink>, MotionError> {
+    super::tf_links(&McapFile::new(bytes))
 }
 
 /// How MCAP files are written.

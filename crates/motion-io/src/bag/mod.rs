@@ -14,7 +14,9 @@
 //!
 //! Each container (the crate's `Container`: MCAP, `.db3`, ROS 1; a bag directory is
 //! several) yields its channels (topic, type, schema text) and its raw messages; the
-//! topic rule, the schema check and the decoding are shared.
+//! topic rule, the schema check and the decoding are shared. `--tf PARENT:CHILD`
+//! chains the transforms of `/tf` and `/tf_static` instead ([`TfChain`], [`TfLinks`]),
+//! from any container.
 
 mod db3;
 mod dir;
@@ -26,19 +28,26 @@ mod schema;
 mod testbags;
 #[cfg(test)]
 mod tests;
+mod tf;
+#[cfg(test)]
+mod tf_tests;
 
 pub use db3::{DB3_MAGIC, db3_topics, is_db3, read_db3};
-pub use dir::{path_bag, path_topics, read_path};
+pub use dir::{path_bag, path_tf_links, path_topics, read_path};
 pub use mcap::{
-    DEFAULT_FRAME_ID, DEFAULT_TOPIC, MCAP_MAGIC, McapOptions, is_mcap, mcap_topics, read_mcap,
-    write_mcap,
+    DEFAULT_FRAME_ID, DEFAULT_TOPIC, MCAP_MAGIC, McapOptions, is_mcap, mcap_tf_links, mcap_topics,
+    read_mcap, read_mcap_with, write_mcap,
 };
-pub use msg::{Encoding, MessageType};
+pub use msg::{Encoding, MessageType, TF_MESSAGE};
 pub use ros1::{ROS1_MAGIC, is_ros1, read_ros1, ros1_topics};
+pub use tf::{Chained, TF_STATIC_TOPIC, TF_TOPIC, TfChain, TfLink, TfLinks};
 
-use motion_core::{BagProblem, InputFormat, MotionError, Pose};
+use std::collections::BTreeMap;
 
-use crate::{Renormalised, Timestamps, Trajectory};
+use motion_core::{BagProblem, InputFormat, MotionError, Pose, TfProblem};
+use serde::de::DeserializeOwned;
+
+use crate::{ReadOptions, Renormalised, Timestamps, Trajectory};
 
 /// The bag format `bytes` start as, by their magic: MCAP, `.db3` (SQLite) or ROS 1.
 pub fn sniff(bytes: &[u8]) -> Option<InputFormat> {
@@ -103,6 +112,12 @@ pub(crate) trait Container {
     fn format(&self) -> InputFormat;
     /// Every topic that has messages, merged by name, in name order.
     fn channels(&self) -> Result<Vec<Channel>, MotionError>;
+    /// The channels for reading some of them: as [`Container::channels`], or quicker
+    /// where the container has an index to count from (an MCAP summary; the pass that
+    /// reads the messages then checks every chunk).
+    fn channels_to_read(&self) -> Result<Vec<Channel>, MotionError> {
+        self.channels()
+    }
     /// Calls `each` with every message on one of `topics`, in the container's order
     /// (file order; a `.db3` bag's by recording time).
     fn messages(
@@ -119,7 +134,7 @@ fn topics(bag: &dyn Container) -> Result<Vec<Topic>, MotionError> {
 
 /// Reads the poses of `topic` (or the only topic of poses) of one container.
 fn read_bag(bag: &dyn Container, topic: Option<&str>) -> Result<Trajectory, MotionError> {
-    let channels = bag.channels()?;
+    let channels = bag.channels_to_read()?;
     let (channel, kind) = choose(&channels, topic)?;
     let encoding = check(channel, kind)?;
     let mut poses = TopicPoses::new(&channel.topic.name, kind, bag.format());
@@ -179,6 +194,20 @@ fn choose<'a>(
 /// Checks the channel's encodings and schema against the type read, and says how its
 /// messages are serialised: `cdr` with a `ros2msg` schema, or `ros1` with `ros1msg`.
 fn check(channel: &Channel, kind: MessageType) -> Result<Encoding, MotionError> {
+    check_schema(channel, kind.name(), |encoding| match encoding {
+        Encoding::Cdr => schema::schema_text(kind),
+        Encoding::Ros1 => schema::ros1_schema_text(kind),
+    })
+}
+
+/// Checks the channel's encodings, and its schema against `expected(encoding)`, our
+/// text of `type_name` in that encoding's schema language; says how its messages are
+/// serialised.
+fn check_schema(
+    channel: &Channel,
+    type_name: &str,
+    expected: impl Fn(Encoding) -> String,
+) -> Result<Encoding, MotionError> {
     let topic = &channel.topic.name;
     let encoding_problem = |what, found: &str, expected| {
         Err(MotionError::Bag(BagProblem::Encoding {
@@ -188,9 +217,9 @@ fn check(channel: &Channel, kind: MessageType) -> Result<Encoding, MotionError> 
             expected,
         }))
     };
-    let (encoding, schema_encoding, expected) = match channel.message_encoding.as_str() {
-        "cdr" => (Encoding::Cdr, "ros2msg", schema::schema_text(kind)),
-        "ros1" => (Encoding::Ros1, "ros1msg", schema::ros1_schema_text(kind)),
+    let (encoding, schema_encoding) = match channel.message_encoding.as_str() {
+        "cdr" => (Encoding::Cdr, "ros2msg"),
+        "ros1" => (Encoding::Ros1, "ros1msg"),
         found => return encoding_problem("message", found, "cdr"),
     };
     let Some(schema) = &channel.schema else {
@@ -202,17 +231,175 @@ fn check(channel: &Channel, kind: MessageType) -> Result<Encoding, MotionError> 
     }
     let text = String::from_utf8_lossy(&schema.text);
     // our own schemas define every type they use (tested)
-    schema::leaves(&expected, kind.name())
+    schema::leaves(&expected(encoding), type_name)
         .and_then(|expected| schema::check(&text, &channel.topic.message_type, &expected))
         .map_err(|d| {
             MotionError::Bag(BagProblem::SchemaDiffers {
                 topic: topic.clone(),
-                message_type: kind.name().into(),
+                message_type: type_name.into(),
                 field: d.field,
                 difference: d.difference,
             })
         })?;
     Ok(encoding)
+}
+
+fn is_tf_topic(name: &str) -> bool {
+    name == TF_TOPIC || name == TF_STATIC_TOPIC
+}
+
+/// The `/tf` and `/tf_static` channels of a container (or of a bag directory, merged),
+/// each checked to be `tf2_msgs/msg/TFMessage` (ROS 1: `tf2_msgs/TFMessage` or
+/// `tf/tfMessage`), with its encoding.
+fn tf_channels(
+    channels: &[Channel],
+    chain: &TfChain,
+) -> Result<BTreeMap<String, Encoding>, MotionError> {
+    let found: Vec<&Channel> = channels
+        .iter()
+        .filter(|c| is_tf_topic(&c.topic.name))
+        .collect();
+    if found.is_empty() {
+        return Err(MotionError::Bag(BagProblem::from(TfProblem::NoTfTopics {
+            chain: chain.to_string(),
+            topics: list(&channels.iter().map(|c| &c.topic).collect::<Vec<_>>()),
+        })));
+    }
+    let mut encodings = BTreeMap::new();
+    for c in found {
+        if !msg::is_tf_message(&c.topic.message_type) {
+            return Err(MotionError::Bag(BagProblem::from(
+                TfProblem::NotTfMessage {
+                    topic: c.topic.name.clone(),
+                    found: c.topic.message_type.clone(),
+                },
+            )));
+        }
+        let encoding = check_schema(c, TF_MESSAGE, |encoding| match encoding {
+            Encoding::Cdr => schema::tf_message(),
+            Encoding::Ros1 => schema::ros1_tf_message(),
+        })?;
+        encodings.insert(c.topic.name.clone(), encoding);
+    }
+    Ok(encodings)
+}
+
+/// The `/tf` and `/tf_static` channels of a container whose type is a transform
+/// message, with their encodings, unchecked: what `info` lists (a bag with a `/tf` of
+/// another type has no links).
+fn tf_encodings(channels: &[Channel]) -> BTreeMap<String, Encoding> {
+    channels
+        .iter()
+        .filter(|c| is_tf_topic(&c.topic.name) && msg::is_tf_message(&c.topic.message_type))
+        .filter_map(|c| {
+            let encoding = match c.message_encoding.as_str() {
+                "cdr" => Encoding::Cdr,
+                "ros1" => Encoding::Ros1,
+                _ => return None,
+            };
+            Some((c.topic.name.clone(), encoding))
+        })
+        .collect()
+}
+
+/// Adds one `TFMessage`'s transforms to `links`; `problem` places an error at its
+/// message.
+fn add_transforms<H: msg::Stamped + DeserializeOwned>(
+    encoding: Encoding,
+    data: &[u8],
+    is_static: bool,
+    links: &mut TfLinks,
+    problem: impl Fn(String) -> MotionError,
+) -> Result<(), MotionError> {
+    let decoded: msg::TfMessage<H> = msg::deserialize(encoding, data).map_err(&problem)?;
+    for (j, t) in decoded.transforms.iter().enumerate() {
+        let (sec, nanosec) = t.header.stamp();
+        if nanosec >= 1_000_000_000 {
+            return Err(problem(format!(
+                "transform {j}: its header.stamp has nanosec {nanosec}, which must be below 1000000000"
+            )));
+        }
+        let ns = sec * 1_000_000_000 + i64::from(nanosec);
+        let (p, q) = (t.transform.translation, t.transform.rotation);
+        links
+            .add(
+                t.header.frame_id(),
+                &t.child_frame_id,
+                ns,
+                [p.x, p.y, p.z],
+                [q.x, q.y, q.z, q.w],
+                is_static,
+            )
+            .map_err(|p| problem(format!("transform {j}: {p}")))?;
+    }
+    Ok(())
+}
+
+/// Adds the transforms of `/tf` and `/tf_static` in one container to `links`, each
+/// topic decoded as `encodings` says (topics not in it are not read); `counts` holds
+/// the messages read so far per topic (over the files of a bag directory), so that
+/// errors give a message's index on its topic.
+fn read_tf(
+    bag: &dyn Container,
+    encodings: &BTreeMap<String, Encoding>,
+    links: &mut TfLinks,
+    counts: &mut BTreeMap<String, usize>,
+) -> Result<(), MotionError> {
+    let topics: Vec<&str> = encodings.keys().map(String::as_str).collect();
+    if topics.is_empty() {
+        return Ok(());
+    }
+    bag.messages(&topics, &mut |message| {
+        let topic = message.topic;
+        let Some(&encoding) = encodings.get(topic) else {
+            return Ok(());
+        };
+        let is_static = topic == TF_STATIC_TOPIC;
+        let index = counts.entry(topic.to_string()).or_insert(0);
+        let at = *index;
+        let problem = |problem: String| {
+            MotionError::Bag(BagProblem::Message {
+                topic: topic.into(),
+                index: at,
+                log_time: message.log_time,
+                message_type: TF_MESSAGE.into(),
+                problem,
+            })
+        };
+        match encoding {
+            Encoding::Cdr => {
+                add_transforms::<msg::Header>(encoding, message.data, is_static, links, problem)
+            }
+            Encoding::Ros1 => {
+                add_transforms::<msg::Header1>(encoding, message.data, is_static, links, problem)
+            }
+        }?;
+        *index += 1;
+        Ok(())
+    })
+}
+
+/// The links of one container's `/tf` and `/tf_static` (none without them, or when
+/// they are not transform messages), by parent then child.
+fn tf_links(bag: &dyn Container) -> Result<Vec<TfLink>, MotionError> {
+    let encodings = tf_encodings(&bag.channels()?);
+    let mut links = TfLinks::new();
+    read_tf(bag, &encodings, &mut links, &mut BTreeMap::new())?;
+    Ok(links.links())
+}
+
+/// Reads one container as `options` say: the poses of `options.topic` (or the only
+/// topic of poses), or of the chain `options.tf` through `/tf` and `/tf_static`
+/// (docs/math.md §15; stamps dropped are the trajectory's notes).
+fn read_bag_with(bag: &dyn Container, options: &ReadOptions) -> Result<Trajectory, MotionError> {
+    let Some(chain) = options.chain()? else {
+        return read_bag(bag, options.topic.as_deref());
+    };
+    let encodings = tf_channels(&bag.channels_to_read()?, chain)?;
+    let mut links = TfLinks::new();
+    read_tf(bag, &encodings, &mut links, &mut BTreeMap::new())?;
+    let chained = links.chain(chain).map_err(BagProblem::from)?;
+    Ok(chained.into_trajectory(bag.format()))
 }
 
 /// The poses of one topic as its messages hold them, gathered over one or more files.
@@ -298,6 +485,7 @@ impl<'a> TopicPoses<'a> {
             format: self.format,
             lines: Vec::new(),
             renormalised,
+            notes: Vec::new(),
         })
     }
 }
@@ -307,12 +495,12 @@ impl<'a> TopicPoses<'a> {
 pub(crate) fn read_bytes(
     bytes: &[u8],
     format: InputFormat,
-    topic: Option<&str>,
+    options: &ReadOptions,
 ) -> Result<Trajectory, MotionError> {
     let opener: fn(&std::path::Path) -> Result<Box<dyn Container>, MotionError> = match format {
         InputFormat::Rosbag2 => |p| Ok(Box::new(db3::Db3::open(p)?)),
         InputFormat::Rosbag1 => |p| Ok(Box::new(ros1::Ros1::open(p)?)),
-        _ => return read_mcap(bytes, topic),
+        _ => return read_mcap_with(bytes, options),
     };
     // the magic first: no temporary copy of a file that is not the bag forced
     if sniff(bytes) != Some(format) {
@@ -325,5 +513,5 @@ pub(crate) fn read_bytes(
     let mut copy = tempfile::NamedTempFile::new()?;
     std::io::Write::write_all(&mut copy, bytes)?;
     let bag = opener(copy.path())?;
-    read_bag(bag.as_ref(), topic)
+    read_bag_with(bag.as_ref(), options)
 }

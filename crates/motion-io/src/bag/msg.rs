@@ -99,22 +99,30 @@ pub struct Header1 {
     pub frame_id: String,
 }
 
-/// A header's stamp as seconds and nanoseconds (checked later: the nanoseconds may
-/// be out of range in a damaged message).
+/// A header, ROS 2's or ROS 1's: its stamp as seconds and nanoseconds (checked later:
+/// the nanoseconds may be out of range in a damaged message), and its frame.
 pub trait Stamped {
     /// `(seconds, nanoseconds)`.
     fn stamp(&self) -> (i64, u32);
+    /// `frame_id`.
+    fn frame_id(&self) -> &str;
 }
 
 impl Stamped for Header {
     fn stamp(&self) -> (i64, u32) {
         (self.stamp.sec.into(), self.stamp.nanosec)
     }
+    fn frame_id(&self) -> &str {
+        &self.frame_id
+    }
 }
 
 impl Stamped for Header1 {
     fn stamp(&self) -> (i64, u32) {
         (self.stamp.secs.into(), self.stamp.nsecs)
+    }
+    fn frame_id(&self) -> &str {
+        &self.frame_id
     }
 }
 
@@ -213,6 +221,22 @@ pub struct TransformStamped<H = Header> {
     pub header: H,
     pub child_frame_id: String,
     pub transform: Transform,
+}
+
+/// The ROS 2 name of `tf2_msgs/msg/TFMessage`, the type of `/tf` and `/tf_static`.
+pub const TF_MESSAGE: &str = "tf2_msgs/msg/TFMessage";
+
+/// Whether a schema name is `tf2_msgs/msg/TFMessage`: `pkg/msg/Name`, ROS 1's
+/// `pkg/Name`, or ROS 1's older `tf/tfMessage` (the same fields).
+pub fn is_tf_message(name: &str) -> bool {
+    let normal = name.replace("/msg/", "/");
+    normal == "tf2_msgs/TFMessage" || normal == "tf/tfMessage"
+}
+
+/// `tf2_msgs/msg/TFMessage`, generic over the header as the pose types are.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TfMessage<H = Header> {
+    pub transforms: Vec<TransformStamped<H>>,
 }
 
 /// `geometry_msgs/msg/Twist`.

@@ -868,7 +868,11 @@ fn cut_and_flipped_bags_are_errors_not_panics() {
             _ => 0,
         };
         for cut in (0..bytes.len()).step_by(211) {
-            let read = super::read_bytes(&bytes[..cut], format, Some("/pose"));
+            let read = super::read_bytes(
+                &bytes[..cut],
+                format,
+                &crate::ReadOptions::new().topic(Some("/pose".into())),
+            );
             if cut < index_pos {
                 assert!(read.is_err(), "{name} cut at {cut}");
             }
@@ -876,7 +880,7 @@ fn cut_and_flipped_bags_are_errors_not_panics() {
         for at in (0..bytes.len()).step_by(97) {
             let mut flipped = bytes.clone();
             flipped[at] ^= 0xa5;
-            let _ = super::read_bytes(&flipped, format, None);
+            let _ = super::read_bytes(&flipped, format, &crate::ReadOptions::new());
         }
     }
 }

@@ -1,7 +1,7 @@
 """Type stubs of rational_motion (the native module is rational_motion._rational_motion)."""
 
 from os import PathLike
-from typing import Literal, Optional, Sequence, Tuple, TypedDict, Union
+from typing import List, Literal, Optional, Sequence, Tuple, TypedDict, Union
 
 from typing_extensions import NotRequired
 
@@ -36,7 +36,10 @@ class Trajectory:
         """Translations, (N, 3)."""
     @property
     def format(self) -> str:
-        """The format read: seed, tum, euroc, kitti or json."""
+        """The format read: seed, tum, euroc, kitti, json or mcap."""
+    @property
+    def notes(self) -> List[str]:
+        """What the reader noted: the stamps a tf chain dropped."""
     def matrices(self) -> _Array:
         """The poses as 4x4 matrices, (N, 4, 4)."""
 
@@ -47,8 +50,10 @@ def read_poses(
     ] = None,
     *,
     topic: Optional[str] = None,
+    tf: Optional[Union[str, Tuple[str, str]]] = None,
 ) -> Trajectory:
-    """Reads a pose file or a ROS 2 bag (format detected unless given; topic: a bag's)."""
+    """Reads a pose file or a ROS 2 bag (format detected unless given; topic: a bag's;
+    tf: "parent:child", a chain of its /tf and /tf_static)."""
 
 def write_poses(
     path: _Path,
@@ -73,6 +78,7 @@ def fit(
     radius: Optional[float] = None,
     smooth: Optional[Union[float, Literal["auto"]]] = None,
     tolerance: Optional[Union[float, Tuple[float, float]]] = None,
+    closed: bool = False,
 ) -> Motion:
     """Interpolates (ctrl = number of poses, the default) or approximates the poses."""
 
@@ -85,6 +91,7 @@ def bspline(
     weights: Optional[Union[str, Sequence[float], _ArrayLike]] = None,
     align: bool = True,
     radius: Optional[float] = None,
+    closed: bool = False,
 ) -> Motion:
     """The motion with the poses as its control points."""
 
@@ -162,8 +169,11 @@ def evaluate(
 class Motion:
     """A rational B-spline rigid-body motion; u runs over [0, 1]."""
 
-    def sample(self, resolution: int = 100) -> _Array:
-        """(resolution + 1, 4, 4) matrices at u = 0, 1/resolution, .., 1."""
+    def sample(
+        self, resolution: int = 100, *, spacing: Literal["uniform", "arc"] = "uniform"
+    ) -> _Array:
+        """(resolution + 1, 4, 4) matrices at u = 0, 1/resolution, .., 1; with
+        spacing="arc" at equal arc length along the path (constant speed)."""
     def at(self, u: Union[float, _ArrayLike]) -> _Array:
         """(4, 4) at a number u, (k, 4, 4) at an array of them."""
     def at_times(self, times: _ArrayLike, *, max_gap: Optional[float] = None) -> _Array:
@@ -178,8 +188,10 @@ class Motion:
         times: Optional[_ArrayLike] = None,
         frame: Literal["world", "body"] = "world",
         max_gap: Optional[float] = None,
+        spacing: Literal["uniform", "arc"] = "uniform",
     ) -> _Array:
-        """(k, 6): vx vy vz wx wy wz, per second with time parameters; max_gap as at_times."""
+        """(k, 6): vx vy vz wx wy wz, per second with time parameters; max_gap as at_times. spacing as
+        sample's, for the frames of a resolution."""
     def accelerations(
         self,
         resolution: int = 100,
@@ -188,8 +200,10 @@ class Motion:
         times: Optional[_ArrayLike] = None,
         frame: Literal["world", "body"] = "world",
         max_gap: Optional[float] = None,
+        spacing: Literal["uniform", "arc"] = "uniform",
     ) -> _Array:
-        """(k, 6): t'' and the angular acceleration; max_gap as at_times."""
+        """(k, 6): t'' and the angular acceleration; max_gap as at_times. spacing as
+        sample's, for the frames of a resolution."""
     def imu(
         self,
         times: _ArrayLike,
@@ -206,6 +220,8 @@ class Motion:
         """The same motion with the knots `insert` inserted."""
     @property
     def degree(self) -> int: ...
+    @property
+    def closed(self) -> bool: ...
     @property
     def method(self) -> Literal["dq", "polar"]: ...
     @property
@@ -233,7 +249,13 @@ class Motion:
     def notes(self) -> list[str]: ...
     @property
     def time_span(self) -> Optional[Tuple[float, float]]: ...
-    def to_json(self, resolution: int = 100, *, velocities: bool = False) -> str:
+    def to_json(
+        self,
+        resolution: int = 100,
+        *,
+        velocities: bool = False,
+        spacing: Literal["uniform", "arc"] = "uniform",
+    ) -> str:
         """The CLI's motion JSON."""
     @staticmethod
     def from_json(text: str) -> Motion:
@@ -242,8 +264,15 @@ class Motion:
         self,
         path: _Path,
         *,
-        format: Optional[Literal["csv", "json", "tum", "euroc", "glb", "gltf"]] = None,
+        format: Optional[
+            Literal["csv", "json", "tum", "euroc", "mcap", "glb", "gltf", "usda"]
+        ] = None,
         resolution: int = 100,
         velocities: bool = False,
+        spacing: Literal["uniform", "arc"] = "uniform",
+        camera: Optional[Literal["opencv", "opengl"]] = None,
+        fov: Optional[float] = None,
+        duration: float = 5.0,
     ) -> None:
-        """Writes the sampled motion as the CLI's -o does, atomically."""
+        """Writes the sampled motion as the CLI's -o does, atomically; glTF and USD
+        animate a camera (field of view fov degrees, default 50) with camera=."""

@@ -9,9 +9,11 @@ use std::sync::Arc;
 
 use motion_args::DesignArgs;
 use motion_core::Pose;
+use motion_core::arc::Spacing;
 use motion_core::design::KnotPlacement;
 use motion_io::{OutputFormat, UpAxis};
 
+use super::overlay::{OverlayAlign, OverlayMetric, TimeOffsetChoice};
 use crate::input::dialog::Purpose;
 use crate::layers::{Layer, MotionKind};
 
@@ -68,6 +70,17 @@ pub enum Action {
     OpenOverlay(PathBuf),
     /// Remove the overlay.
     CloseOverlay,
+    /// How the overlay is aligned to the fits before it is scored.
+    SetOverlayAlign(OverlayAlign),
+    /// The metric whose statistics are shown and whose errors colour the overlay.
+    SetOverlayMetric(OverlayMetric),
+    /// The time offset between the overlay's clock and the fits'.
+    SetOverlayOffset(TimeOffsetChoice),
+    /// Read the overlay's bag whose topics are listed ([`OverlayState::bag_topics`])
+    /// from this topic (`None`: its only topic of poses), now and on every reload.
+    ///
+    /// [`OverlayState::bag_topics`]: super::overlay::OverlayState::bag_topics
+    SetOverlayTopic(Option<String>),
     /// Open the native file dialog for this purpose.
     OpenDialog(Purpose),
     /// Show or hide a layer.
@@ -93,6 +106,8 @@ pub enum Action {
     SetPlaybackMotion(MotionKind),
     /// Seconds per pass of playback.
     SetPlaySeconds(f32),
+    /// Play in equal steps of `u` (or time) or at constant speed along the path.
+    SetPlaybackSpacing(Spacing),
     /// Seconds of motion per second of real-time playback.
     SetPlaySpeed(f64),
     /// Plot the accelerations (`true`) or the speeds along the played motion.
@@ -150,6 +165,13 @@ pub enum Action {
     Redo,
     /// Which motion the export writes, and how.
     SetExport(ExportChoice),
+    /// How the export samples and what it animates (spacing, camera).
+    SetExportOptions(crate::app::export::ExportOptions),
+    /// Read the bag whose topics are listed ([`ViewerApp::bag_topics`]) from this
+    /// topic (`None`: its only topic of poses), now and on every reload.
+    ///
+    /// [`ViewerApp::bag_topics`]: super::ViewerApp::bag_topics
+    SetTopic(Option<String>),
     /// Write the export as chosen ([`SetExport`](Action::SetExport)) to this file; the
     /// note (or why not) becomes the status.
     Export(PathBuf),

@@ -33,6 +33,10 @@ impl ViewerApp {
             Action::SetOverlayPathText(text) => self.overlay.path_text = text,
             Action::OpenOverlay(path) => self.open_overlay(path),
             Action::CloseOverlay => self.close_overlay(),
+            Action::SetOverlayAlign(align) => self.overlay.settings.align = align,
+            Action::SetOverlayMetric(metric) => self.overlay.settings.metric = metric,
+            Action::SetOverlayOffset(offset) => self.overlay.settings.offset = offset,
+            Action::SetOverlayTopic(topic) => self.choose_overlay_topic(topic),
             Action::OpenDialog(purpose) => self.open_dialog(purpose),
             Action::SetLayer(layer, on) => *self.settings.layers.get_mut(layer) = on,
             Action::SetDesign(design) => self.settings.design = design,
@@ -53,6 +57,7 @@ impl ViewerApp {
             Action::SetPlaybackU(u) => self.playback.u = u.clamp(0.0, 1.0),
             Action::SetPlaybackMotion(kind) => self.settings.playback = kind,
             Action::SetPlaySeconds(s) => self.settings.play_seconds = s,
+            Action::SetPlaybackSpacing(spacing) => self.playback.spacing = spacing,
             Action::SetPlaySpeed(speed) => {
                 let range = super::playback::SPEED_RANGE;
                 self.playback.speed = speed.clamp(*range.start(), *range.end());
@@ -101,6 +106,8 @@ impl ViewerApp {
             Action::Undo => self.undo(),
             Action::Redo => self.redo(),
             Action::SetExport(choice) => self.export = choice,
+            Action::SetExportOptions(options) => self.export_options = options,
+            Action::SetTopic(topic) => self.choose_topic(topic),
             Action::Export(path) => {
                 let written = if self.export.is_scene() {
                     self.export_scene(&path)

@@ -37,7 +37,9 @@ pub fn position(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
             {
                 actions.push(Action::SetPlaySeconds(seconds));
             }
-            if app.doc().timestamps().is_some() {
+            if app.doc().timestamps().is_some()
+                && app.playback().spacing == motion_core::arc::Spacing::Uniform
+            {
                 ui.label(
                     RichText::new("real time needs a fit with time parameters")
                         .small()
@@ -130,7 +132,12 @@ pub fn plot(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
         .map_or(app.playback().u, |t| t.seconds_at(app.playback().u));
     let response = Plot::new("derivatives")
         .height(130.0)
-        .legend(Legend::default())
+        // as the residual plot's: small, in the order drawn
+        .legend(
+            Legend::default()
+                .text_style(egui::TextStyle::Small)
+                .follow_insertion_order(true),
+        )
         .x_axis_label(if d.in_seconds { "seconds" } else { "u" })
         .y_axis_label(unit)
         .allow_scroll(false)
