@@ -1013,4 +1013,88 @@ float64 w
         assert_eq!(run.code, Some(2));
         assert!(!s.join("x.tum").exists(), "nothing is written");
     }
+
+    /// The `/tf` and `/tf_static` of the `seed-tf` bags (motion-io's tf tests write
+    /// them): `world -> odom` static, `odom -> base` at 5 stamps given out of order.
+    fn seed_chain(k: usize) -> (i64, Isometry3<f64>) {
+        let fixed = Isometry3::from_parts(
+            Translation3::new(1.0, 2.0, 3.0),
+            UnitQuaternion::from_scaled_axis(Vector3::x() * (0.5 * std::f64::consts::PI)),
+        );
+        let moving = Isometry3::from_parts(
+            Translation3::new(k as f64, 0.25, -1.0),
+            UnitQuaternion::from_scaled_axis(Vector3::z() * (0.2 * k as f64)),
+        );
+        let ns = 1_700_000_000_000_000_001 + 50_000_000 * k as i64 + 3 * k as i64;
+        (ns, fixed * moving)
+    }
+
+    #[test]
+    fn convert_chains_the_tf_of_ros1_and_db3_bags() {
+        let s = Scratch::new();
+        for (target, name) in [("ros1", "seed-tf.bag"), ("db3", "seed-tf.db3")] {
+            s.file(name, super::fixture(target, name));
+            let run = motion_cli(
+                s.path(),
+                &["convert", "--tf", "world:base", "-o", "x.tum", name],
+                b"",
+            );
+            assert_eq!(run.code, Some(0), "{name}: {}", run.stderr);
+            let rows = tum_rows(&s.read("x.tum"));
+            assert_eq!(rows.len(), 5, "{name}");
+            for (k, (time, v)) in rows.iter().enumerate() {
+                let (ns, want) = seed_chain(k);
+                // exact decimal seconds, as TUM writes them (no trailing zeros)
+                let exact = format!("{}.{:09}", ns / 1_000_000_000, ns % 1_000_000_000);
+                let exact = exact.trim_end_matches('0');
+                assert_eq!(time, exact, "{name}: pose {k}");
+                let (t, q) = (want.translation.vector, want.rotation.coords);
+                let sign = q
+                    .dot(&nalgebra::Vector4::new(v[3], v[4], v[5], v[6]))
+                    .signum();
+                let expected = [
+                    t.x,
+                    t.y,
+                    t.z,
+                    sign * q.x,
+                    sign * q.y,
+                    sign * q.z,
+                    sign * q.w,
+                ];
+                for (a, b) in v.iter().zip(expected) {
+                    assert!(
+                        (a - b).abs() < 1e-12,
+                        "{name}: pose {k}: {v:?} vs {expected:?}"
+                    );
+                }
+            }
+            let run = motion_cli(s.path(), &["info", name], b"");
+            assert_eq!(run.code, Some(0), "{name}: {}", run.stderr);
+            assert!(
+                run.stdout.contains(
+                    "tf links      2 (/tf and /tf_static)\n  odom -> base   dynamic         5 transforms\n  \
+                     world -> odom  static          1 transform\n"
+                ),
+                "{name}: {}",
+                run.stdout
+            );
+        }
+        // a topic and a chain both: refused, nothing written
+        let run = motion_cli(
+            s.path(),
+            &[
+                "convert",
+                "--tf",
+                "world:base",
+                "--topic",
+                "/tf",
+                "-o",
+                "y.tum",
+                "seed-tf.bag",
+            ],
+            b"",
+        );
+        assert_eq!(run.code, Some(2), "{}", run.stderr);
+        assert!(!s.join("y.tum").exists());
+    }
 }

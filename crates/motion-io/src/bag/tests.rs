@@ -802,8 +802,16 @@ fn bag_seeds(dir: &std::path::Path) -> Vec<(&'static str, &'static str, Vec<u8>)
     // a byte of the first chunk's bz2 stream: its block CRC fails
     let mut bz2_damaged = ros1_bz2.clone();
     bz2_damaged[4109 + 60] ^= 0x55;
+    // `/tf` and `/tf_static` (`--tf world:base`), of ROS 1's and of rosbag2's types
+    let (tf1, _, _) = super::tf_tests::written_tf(true, super::TF_MESSAGE);
+    let ros1_tf = testbags::ros1(&tf1, Compression::None);
+    let (tf2, _, _) = super::tf_tests::written_tf(false, super::TF_MESSAGE);
+    let path = dir.join("tf.db3");
+    testbags::db3(&path, &tf2, true);
+    let db3_tf = std::fs::read(&path).unwrap();
     vec![
         ("db3", "seed-good.db3", db3.clone()),
+        ("db3", "seed-tf.db3", db3_tf),
         ("db3", "seed-cut.db3", db3[..db3.len() * 2 / 3].to_vec()),
         ("db3", "seed-short.db3", db3_short),
         ("ros1", "seed-good.bag", ros1.clone()),
@@ -812,6 +820,7 @@ fn bag_seeds(dir: &std::path::Path) -> Vec<(&'static str, &'static str, Vec<u8>)
         ("ros1", "seed-lz4.bag", ros1_lz4),
         ("ros1", "seed-cut.bag", ros1[..ros1.len() - 40].to_vec()),
         ("ros1", "seed-magic.bag", magic),
+        ("ros1", "seed-tf.bag", ros1_tf),
     ]
 }
 

@@ -5,11 +5,12 @@ use std::collections::BTreeMap;
 use std::io::Cursor;
 
 use motion_core::nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use motion_core::{BagProblem, MotionError, Pose, TfProblem};
+use motion_core::{BagProblem, InputFormat, MotionError, Pose, TfProblem};
 
 use super::msg::{self, Header, Stamp, TF_MESSAGE, TfMessage, TransformStamped};
-use super::schema::{schema_text, tf_message};
-use super::{MessageType, TfChain, TfLink, mcap_tf_links, read_mcap_with};
+use super::schema::{ros1_tf_message, schema_text, tf_message};
+use super::testbags::{self, Compression, Written};
+use super::{MessageType, TfChain, TfLink, mcap_tf_links, path_tf_links, read_mcap_with};
 use crate::ReadOptions;
 
 /// 1.7e18 ns: beyond 2^53, so that f64 seconds would not hold the stamps.
@@ -117,7 +118,7 @@ fn close(a: &Pose, b: &Pose, eps: f64) -> bool {
 
 /// `world -> odom` static, `odom -> base` dynamic at 5 stamps given out of order.
 /// Transforms at their stamps.
-type Samples = Vec<(i64, Isometry3<f64>)>;
+pub(super) type Samples = Vec<(i64, Isometry3<f64>)>;
 
 fn static_and_dynamic() -> (Vec<u8>, Isometry3<f64>, Samples) {
     let fixed = iso([1.0, 2.0, 3.0], Vector3::x(), 0.5 * std::f64::consts::PI);
@@ -388,4 +389,162 @@ fn a_text_file_has_no_chain() {
         e.to_string(),
         "--tf map:base chains the transforms of a bag, but this is not an MCAP file"
     );
+}
+
+/// A message of ROS 1's `tf2_msgs/TFMessage`: the same transforms, ROS 1's header.
+fn ros1_message(m: &TfMessage) -> Vec<u8> {
+    let transforms = m
+        .transforms
+        .iter()
+        .enumerate()
+        .map(|(k, t)| TransformStamped {
+            header: msg::Header1 {
+                seq: k as u32,
+                stamp: msg::Time1 {
+                    secs: t.header.stamp.sec as u32,
+                    nsecs: t.header.stamp.nanosec,
+                },
+                frame_id: t.header.frame_id.clone(),
+            },
+            child_frame_id: t.child_frame_id.clone(),
+            transform: t.transform,
+        })
+        .collect();
+    msg::encode_ros1(&TfMessage::<msg::Header1> { transforms })
+}
+
+/// The transforms of [`static_and_dynamic`] as `/tf` and `/tf_static` topics of a
+/// `.db3` or ROS 1 bag (`ros1`), `/tf` named `dynamic_type` (the `seed-tf` bags of the
+/// fuzz corpus, the e2e tests' fixtures).
+pub(super) fn written_tf(
+    ros1: bool,
+    dynamic_type: &str,
+) -> (Vec<Written>, Isometry3<f64>, Samples) {
+    let fixed = iso([1.0, 2.0, 3.0], Vector3::x(), 0.5 * std::f64::consts::PI);
+    let moving: Samples = (0..5)
+        .map(|k| {
+            let ns = T0 + 50_000_000 * k as i64 + 3 * k as i64;
+            (
+                ns,
+                iso([k as f64, 0.25, -1.0], Vector3::z(), 0.2 * k as f64),
+            )
+        })
+        .collect();
+    let bytes = |m: TfMessage| {
+        if ros1 {
+            ros1_message(&m)
+        } else {
+            msg::encode(&m).unwrap()
+        }
+    };
+    let definition = if ros1 {
+        ros1_tf_message()
+    } else {
+        tf_message()
+    };
+    let type_name = |name: &str| {
+        if ros1 {
+            name.replace("/msg/", "/")
+        } else {
+            name.to_string()
+        }
+    };
+    let topics = vec![
+        Written {
+            name: "/tf",
+            message_type: type_name(dynamic_type),
+            definition: definition.clone(),
+            messages: [2, 0, 1, 4, 3]
+                .iter()
+                .map(|&k: &usize| bytes(one(transform("odom", "base", moving[k].0, moving[k].1))))
+                .collect(),
+        },
+        Written {
+            name: "/tf_static",
+            message_type: type_name(TF_MESSAGE),
+            definition,
+            messages: vec![bytes(one(transform("/world", "odom", 5, fixed)))],
+        },
+    ];
+    (topics, fixed, moving)
+}
+
+fn read_file_chain(path: &std::path::Path, chain: &str) -> Result<crate::Trajectory, MotionError> {
+    crate::read_path(path, &ReadOptions::new().tf(Some(chain.parse().unwrap())))
+}
+
+fn check_composed(t: &crate::Trajectory, fixed: Isometry3<f64>, moving: &Samples) {
+    let want: Vec<i64> = moving.iter().map(|m| m.0).collect();
+    assert_eq!(
+        t.timestamps.as_ref().unwrap().nanoseconds(),
+        Some(&want[..])
+    );
+    assert_eq!(t.poses.len(), moving.len());
+    for (p, (_, m)) in t.poses.iter().zip(moving) {
+        assert!(close(p, &pose(fixed * m), 1e-12), "{p:?}");
+    }
+}
+
+#[test]
+fn a_chain_of_a_db3_bag_composes_as_of_mcap() {
+    let dir = tempfile::tempdir().unwrap();
+    for definitions in [true, false] {
+        let path = dir.path().join(format!("tf_{definitions}.db3"));
+        let (topics, fixed, moving) = written_tf(false, TF_MESSAGE);
+        testbags::db3(&path, &topics, definitions);
+        let t = read_file_chain(&path, "world:base").unwrap();
+        assert_eq!(t.format, InputFormat::Rosbag2);
+        check_composed(&t, fixed, &moving);
+        let links = path_tf_links(&path).unwrap().unwrap();
+        let names: Vec<(&str, &str, usize)> = links
+            .iter()
+            .map(|l| (l.parent.as_str(), l.child.as_str(), l.transforms))
+            .collect();
+        assert_eq!(names, [("odom", "base", 5), ("world", "odom", 1)]);
+    }
+}
+
+#[test]
+fn a_chain_of_a_ros1_bag_composes_as_of_mcap() {
+    let dir = tempfile::tempdir().unwrap();
+    // ROS 1's tf2 type, and tf's older tfMessage of the same fields
+    for (k, dynamic_type) in ["tf2_msgs/msg/TFMessage", "tf/tfMessage"]
+        .into_iter()
+        .enumerate()
+    {
+        for compression in [Compression::None, Compression::Lz4] {
+            let (topics, fixed, moving) = written_tf(true, dynamic_type);
+            let path = dir.path().join(format!("tf_{k}_{compression:?}.bag"));
+            std::fs::write(&path, testbags::ros1(&topics, compression)).unwrap();
+            let t = read_file_chain(&path, "world:base").unwrap();
+            assert_eq!(t.format, InputFormat::Rosbag1);
+            check_composed(&t, fixed, &moving);
+            // from standard input's bytes too
+            let bytes = std::fs::read(&path).unwrap();
+            let options = ReadOptions::new().tf(Some("world:base".parse().unwrap()));
+            check_composed(
+                &crate::read_poses_with(&bytes[..], &options).unwrap(),
+                fixed,
+                &moving,
+            );
+            let links = path_tf_links(&path).unwrap().unwrap();
+            assert_eq!(links.len(), 2, "{links:?}");
+        }
+    }
+}
+
+#[test]
+fn a_ros1_tf_schema_that_differs_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut topics, _, _) = written_tf(true, TF_MESSAGE);
+    topics[1].definition = topics[1].definition.replace("uint32 seq\n", "");
+    let path = dir.path().join("bad.bag");
+    std::fs::write(&path, testbags::ros1(&topics, Compression::None)).unwrap();
+    match read_file_chain(&path, "world:base").unwrap_err() {
+        MotionError::Bag(BagProblem::SchemaDiffers { topic, field, .. }) => {
+            assert_eq!(topic, "/tf_static");
+            assert!(field.contains("seq"), "{field}");
+        }
+        e => panic!("{e}"),
+    }
 }
