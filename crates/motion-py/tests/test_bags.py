@@ -50,6 +50,19 @@ def test_bag_errors_say_where():
         rm.read_poses(CORPUS / "db3" / "seed-good.db3", format="rosbag1")
 
 
+
+@pytest.mark.parametrize("path, fmt", [("ros1/seed-tf.bag", "rosbag1"), ("db3/seed-tf.db3", "rosbag2")])
+def test_tf_of_ros1_and_db3_bags(path, fmt):
+    # world -> odom static (1, 2, 3), odom -> base at (k, 0.25, -1), turning about z
+    t = rm.read_poses(CORPUS / path, tf=("world", "base"))
+    assert t.format == fmt
+    assert len(t) == 5
+    assert t.notes == []
+    np.testing.assert_allclose(t.times, [1_700_000_000 + 0.05 * k for k in range(5)], rtol=0, atol=1e-6)
+    # the static link turns a quarter about x: odom's (k, 0.25, -1) is world's (k, 1, 0.25) + (1, 2, 3)
+    want = np.array([[1.0 + k, 3.0, 3.25] for k in range(5)])
+    np.testing.assert_allclose(t.translations, want, rtol=0, atol=1e-12)
+
 MAGIC = b"\x89MCAP0\r\n"
 
 TF_SCHEMA = """geometry_msgs/TransformStamped[] transforms
