@@ -52,8 +52,9 @@ def read_poses(
     topic: Optional[str] = None,
     tf: Optional[Union[str, Tuple[str, str]]] = None,
 ) -> Trajectory:
-    """Reads a pose file or a ROS 2 bag (format detected unless given; topic: a bag's;
-    tf: "parent:child", a chain of its /tf and /tf_static)."""
+    """Reads a pose file or a ROS bag: MCAP, .db3, ROS 1 or a bag directory (format
+    detected unless given; topic: a bag's; tf: "parent:child", a chain of its /tf and
+    /tf_static)."""
 
 def write_poses(
     path: _Path,
