@@ -22,8 +22,9 @@ const PIECE: usize = 256 << 10;
 const TRANSLATION_W_TOLERANCE: f64 = 1e-12;
 
 /// Parses poses from bytes in memory; `format` forces a format, else it is detected
-/// from the content, never a file name: MCAP by its magic bytes (its only topic of
-/// poses; [`read_mcap`](crate::read_mcap) chooses one), JSON by a leading `{`, EuRoC by its
+/// from the content, never a file name: MCAP, `.db3` (SQLite) and ROS 1 bags by their
+/// magic bytes (their only topic of poses; [`read_mcap`](crate::read_mcap) chooses
+/// one), JSON by a leading `{`, EuRoC by its
 /// `#timestamp,...` header or by comma-separated lines that start with an integer
 /// nanosecond stamp, the other text formats by the first line's width.
 ///
@@ -48,8 +49,8 @@ const TRANSLATION_W_TOLERANCE: f64 = 1e-12;
 /// # Errors
 /// As [`read_poses`].
 pub fn parse_poses(bytes: &[u8], format: Option<InputFormat>) -> Result<Trajectory, MotionError> {
-    if wants_mcap(format, bytes) {
-        return crate::bag::read_mcap(bytes, None);
+    if let Some(bag) = wants_bag(format, bytes) {
+        return crate::bag::read_bytes(bytes, bag, &ReadOptions::new());
     }
     if wants_json(format, bytes) {
         check_no_nul(bytes, 0)?;
@@ -69,7 +70,9 @@ pub fn parse_poses(bytes: &[u8], format: Option<InputFormat>) -> Result<Trajecto
 /// [`MotionError::Parse`] at the line and column of the first bad value or line,
 /// [`MotionError::Empty`] when there are no poses, [`MotionError::Binary`] for input
 /// that is not text, [`MotionError::Io`] when reading fails, [`MotionError::Bag`] for
-/// an MCAP file that cannot be read as poses (as [`read_mcap`](crate::read_mcap)).
+/// a bag (MCAP, `.db3`, ROS 1) that cannot be read as poses (as
+/// [`read_mcap`](crate::read_mcap); `.db3` and ROS 1 bags are read from a temporary
+/// copy, as their readers read files).
 pub fn read_poses<R: Read>(
     reader: R,
     format: Option<InputFormat>,
@@ -133,8 +136,8 @@ impl ReadOptions {
     }
 }
 
-/// [`read_poses`] with a bag's topic: `options.topic` is the topic of an MCAP file to
-/// read ([`read_mcap`](crate::read_mcap)).
+/// [`read_poses`] with a bag's topic: `options.topic` is the topic of a bag (MCAP,
+/// `.db3`, ROS 1) to read ([`read_mcap`](crate::read_mcap)).
 ///
 /// # Errors
 /// As [`read_poses`]; [`BagProblem::TopicOfText`](motion_core::BagProblem::TopicOfText)
@@ -150,10 +153,10 @@ pub fn read_poses_with<R: Read>(
     // touched once
     let mut next: Vec<u8> = Vec::new();
     let mut eof = read_block(&mut reader, &mut buf)?;
-    if wants_mcap(format, &buf) {
-        // binary, read whole: its summary is at the end
+    if let Some(bag) = wants_bag(format, &buf) {
+        // binary, read whole: its summary (or index) is at the end
         reader.read_to_end(&mut buf)?;
-        return crate::bag::read_mcap_with(&buf, options);
+        return crate::bag::read_bytes(&buf, bag, options);
     }
     if let Some(chain) = &options.tf {
         return Err(MotionError::Bag(motion_core::BagProblem::from(
@@ -242,9 +245,9 @@ fn read_block<R: Read>(reader: &mut R, buf: &mut Vec<u8>) -> Result<bool, Motion
 pub fn read_times<R: Read>(mut reader: R, unit: TimeUnit) -> Result<Timestamps, MotionError> {
     let mut bytes = Vec::new();
     reader.read_to_end(&mut bytes)?;
-    if crate::bag::is_mcap(&bytes) {
+    if let Some(bag) = crate::bag::sniff(&bytes) {
         // a bag's stamps, of its only topic of poses
-        let poses = crate::bag::read_mcap(&bytes, None)?;
+        let poses = crate::bag::read_bytes(&bytes, bag, &ReadOptions::new())?;
         let times = poses.timestamps.ok_or(MotionError::UntimedPoses {
             format: poses.format,
         })?;
@@ -320,11 +323,12 @@ pub fn read_times<R: Read>(mut reader: R, unit: TimeUnit) -> Result<Timestamps, 
     Ok(times)
 }
 
-/// MCAP when forced, or when the input starts with MCAP's magic bytes.
-fn wants_mcap(format: Option<InputFormat>, buf: &[u8]) -> bool {
+/// A bag format when forced, or when the input starts with a bag's magic bytes.
+fn wants_bag(format: Option<InputFormat>, buf: &[u8]) -> Option<InputFormat> {
     match format {
-        Some(f) => f == InputFormat::Mcap,
-        None => crate::bag::is_mcap(buf),
+        Some(f @ (InputFormat::Mcap | InputFormat::Rosbag2 | InputFormat::Rosbag1)) => Some(f),
+        Some(_) => None,
+        None => crate::bag::sniff(buf),
     }
 }
 
@@ -993,8 +997,8 @@ fn add_row(
             slots.poses[k] = pose;
             slots.lines[k] = lno;
         }
-        InputFormat::Json | InputFormat::Mcap => {
-            unreachable!("JSON and MCAP are not parsed by lines")
+        InputFormat::Json | InputFormat::Mcap | InputFormat::Rosbag2 | InputFormat::Rosbag1 => {
+            unreachable!("JSON and bags are not parsed by lines")
         }
     }
     out.rows += 1;

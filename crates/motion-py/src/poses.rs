@@ -99,7 +99,7 @@ impl Trajectory {
     }
 
     /// The format the poses were read in (`"seed"`, `"tum"`, `"euroc"`, `"kitti"`,
-    /// `"json"`, `"mcap"`; `"json"` for poses built in Python).
+    /// `"json"`, `"mcap"`, `"rosbag2"`, `"rosbag1"`; `"json"` for poses built in Python).
     #[getter]
     fn format(&self) -> &'static str {
         self.inner.format.name()
@@ -118,12 +118,12 @@ impl Trajectory {
     }
 }
 
-/// Reads a pose file: seed, TUM, EuRoC, KITTI, JSON or MCAP, detected unless `format`
-/// names one (the CLI's `--input-format`), or a ROS 2 bag directory; `topic` chooses a
-/// bag's topic (the CLI's `--topic`; default: its only topic of poses), or `tf` a chain
-/// of its `/tf` and `/tf_static` (the CLI's `--tf`): `"parent:child"` or a pair
-/// `("parent", "child")`, the poses of `child` in `parent`'s frame. Stamps a chain drops
-/// are in `notes`.
+/// Reads a pose file: seed, TUM, EuRoC, KITTI, JSON, an MCAP, rosbag2 `.db3` or ROS 1
+/// bag, detected unless `format` names one (the CLI's `--input-format`), or a ROS 2 bag
+/// directory; `topic` chooses a bag's topic (the CLI's `--topic`; default: its only
+/// topic of poses), or `tf` a chain of its `/tf` and `/tf_static` (the CLI's `--tf`,
+/// any of the three bag formats): `"parent:child"` or a pair `("parent", "child")`,
+/// the poses of `child` in `parent`'s frame. Stamps a chain drops are in `notes`.
 ///
 /// >>> import rational_motion as rm
 /// >>> t = rm.read_poses("assets/poses.txt")  # doctest: +SKIP

@@ -1,7 +1,9 @@
 """ROS bags from Python: read_poses(path, topic=...) and tf="parent:child" (docs/math.md §15).
 
-TF bags are written here by a minimal MCAP writer (records without chunks or summary) and
-CDR encoder, so that the test needs nothing beyond numpy.
+The rosbag2 .db3 and ROS 1 bags of the fuzz corpus (written by motion-io's tests, which
+check that the committed files read as fresh ones): detected by their magic bytes, their
+stamps, their errors. TF bags are written here by a minimal MCAP writer (records without
+chunks or summary) and CDR encoder, so that the test needs nothing beyond numpy.
 """
 
 import struct
@@ -10,6 +12,56 @@ import numpy as np
 import pytest
 
 import rational_motion as rm
+
+from conftest import ROOT
+
+CORPUS = ROOT / "fuzz" / "corpus"
+# the seeds' stamps: 1700000000.123456789 s + k (1 s + 7 ns)
+TIMES = [1_700_000_000.123456789 + k * 1.000000007 for k in range(3)]
+
+
+@pytest.mark.parametrize(
+    "path, fmt, topic, count",
+    [
+        ("db3/seed-good.db3", "rosbag2", None, 3),
+        ("ros1/seed-good.bag", "rosbag1", "/pose", 3),
+        ("ros1/seed-bz2.bag", "rosbag1", None, 2),
+        ("ros1/seed-lz4.bag", "rosbag1", None, 2),
+    ],
+)
+def test_bags_read_as_pose_files(path, fmt, topic, count):
+    t = rm.read_poses(CORPUS / path, topic=topic)
+    assert t.format == fmt
+    assert len(t) == count
+    np.testing.assert_allclose(t.times, TIMES[:count], rtol=0, atol=1e-6)
+    # the translations put in: (k, k / 2, -1.25)
+    np.testing.assert_array_equal(t.translations[:, 0], np.arange(count))
+    np.testing.assert_array_equal(t.translations[:, 2], -1.25)
+
+
+def test_bag_errors_say_where():
+    with pytest.raises(rm.MotionError, match=r"no topic `/gt`: choose one of /path \(nav_msgs/Path\)"):
+        rm.read_poses(CORPUS / "ros1" / "seed-good.bag", topic="/gt")
+    with pytest.raises(rm.MotionError, match="several topics of poses"):
+        rm.read_poses(CORPUS / "ros1" / "seed-good.bag")
+    with pytest.raises(rm.MotionError, match="message 1 .* its 50 bytes end before the message does"):
+        rm.read_poses(CORPUS / "db3" / "seed-short.db3")
+    with pytest.raises(rm.MotionError, match="not a ROS 1 bag"):
+        rm.read_poses(CORPUS / "db3" / "seed-good.db3", format="rosbag1")
+
+
+
+@pytest.mark.parametrize("path, fmt", [("ros1/seed-tf.bag", "rosbag1"), ("db3/seed-tf.db3", "rosbag2")])
+def test_tf_of_ros1_and_db3_bags(path, fmt):
+    # world -> odom static (1, 2, 3), odom -> base at (k, 0.25, -1), turning about z
+    t = rm.read_poses(CORPUS / path, tf=("world", "base"))
+    assert t.format == fmt
+    assert len(t) == 5
+    assert t.notes == []
+    np.testing.assert_allclose(t.times, [1_700_000_000 + 0.05 * k for k in range(5)], rtol=0, atol=1e-6)
+    # the static link turns a quarter about x: odom's (k, 0.25, -1) is world's (k, 1, 0.25) + (1, 2, 3)
+    want = np.array([[1.0 + k, 3.0, 3.25] for k in range(5)])
+    np.testing.assert_allclose(t.translations, want, rtol=0, atol=1e-12)
 
 MAGIC = b"\x89MCAP0\r\n"
 

@@ -1,18 +1,23 @@
-//! Reading by path: a ROS 2 bag directory (`metadata.yaml` and the `.mcap` files it
-//! lists, read in its order as one bag), or a single file of any format.
+//! Reading by path: a ROS 2 bag directory (`metadata.yaml` and the `.mcap` or `.db3`
+//! files it lists, read in its order as one bag), a bag file (MCAP, `.db3`, ROS 1), or
+//! a single file of any other format.
 
 use std::fs::File;
-use std::io::BufReader;
+use std::io::{BufReader, Read};
 use std::path::{Path, PathBuf};
 
-use motion_core::{BagProblem, MotionError};
+use motion_core::{BagProblem, InputFormat, MotionError};
 use yaml_rust2::YamlLoader;
 
-use super::{Channel, TfLink, TfLinks, Topic, TopicPoses, channels, check, choose};
+use super::db3::Db3;
+use super::mcap::McapFile;
+use super::ros1::Ros1;
+use super::{Channel, Container, TfLink, TfLinks, Topic, TopicPoses, check, choose};
 use crate::{ReadOptions, Trajectory, read_poses_with};
 
-/// The bag files a ROS 2 bag directory's `metadata.yaml` lists, as paths.
-fn bag_files(dir: &Path) -> Result<Vec<PathBuf>, MotionError> {
+/// The storage of a ROS 2 bag directory and the bag files its `metadata.yaml` lists,
+/// as paths.
+fn bag_files(dir: &Path) -> Result<(InputFormat, Vec<PathBuf>), MotionError> {
     let path = dir.join("metadata.yaml");
     let name = path.display().to_string();
     let problem = |problem: String| {
@@ -33,12 +38,15 @@ fn bag_files(dir: &Path) -> Result<Vec<PathBuf>, MotionError> {
             "no rosbag2_bagfile_information: not a rosbag2 metadata file".into(),
         ));
     };
-    let storage = info["storage_identifier"].as_str().unwrap_or("");
-    if storage != "mcap" {
-        return Err(problem(format!(
-            "storage_identifier is `{storage}`: only mcap bags are read (convert .db3 bags with `ros2 bag convert`)"
-        )));
-    }
+    let storage = match info["storage_identifier"].as_str().unwrap_or("") {
+        "mcap" => InputFormat::Mcap,
+        "sqlite3" => InputFormat::Rosbag2,
+        other => {
+            return Err(problem(format!(
+                "storage_identifier is `{other}`: mcap and sqlite3 bags are read"
+            )));
+        }
+    };
     let files = info["relative_file_paths"]
         .as_vec()
         .ok_or_else(|| problem("no relative_file_paths list".into()))?;
@@ -52,47 +60,76 @@ fn bag_files(dir: &Path) -> Result<Vec<PathBuf>, MotionError> {
     if files.is_empty() {
         return Err(problem("relative_file_paths is empty".into()));
     }
-    Ok(files)
+    Ok((storage, files))
 }
 
-/// A bag file's bytes and channels, errors naming the file; `to_read`: the channels
-/// from the summary where it has one (the pass that reads them checks every chunk),
-/// else from a pass over every message.
-fn open(path: &Path, to_read: bool) -> Result<(Vec<u8>, Vec<Channel>), MotionError> {
-    let in_file = |e: MotionError| match e {
+fn in_file(path: &Path) -> impl Fn(MotionError) -> MotionError + '_ {
+    move |e| match e {
         MotionError::Bag(problem) => MotionError::Bag(BagProblem::InFile {
             file: path.display().to_string(),
             problem: Box::new(problem),
         }),
         e => e,
-    };
-    let bytes = std::fs::read(path).map_err(|e| {
-        MotionError::Io(std::io::Error::new(
-            e.kind(),
-            format!("{}: {e}", path.display()),
-        ))
-    })?;
-    let channels = match to_read {
-        true => super::topics_to_read(&bytes),
-        false => channels(&bytes),
     }
-    .map_err(in_file)?;
-    Ok((bytes, channels))
+}
+
+fn io_in_file(path: &Path, e: std::io::Error) -> MotionError {
+    MotionError::Io(std::io::Error::new(
+        e.kind(),
+        format!("{}: {e}", path.display()),
+    ))
+}
+
+fn read_file(path: &Path) -> Result<Vec<u8>, MotionError> {
+    std::fs::read(path).map_err(|e| io_in_file(path, e))
+}
+
+/// A bag file of `format` at `path`, open.
+fn open(path: &Path, format: InputFormat) -> Result<Box<dyn Container>, MotionError> {
+    Ok(match format {
+        InputFormat::Rosbag2 => Box::new(Db3::open(path)?),
+        InputFormat::Rosbag1 => Box::new(Ros1::open(path)?),
+        _ => Box::new(McapFile::owned(read_file(path)?)),
+    })
+}
+
+/// The bag files of a bag, open, with their channels.
+pub(crate) type Files = Vec<(Box<dyn Container>, Vec<Channel>)>;
+
+/// A container's channels: for reading some (`to_read`: quicker where it has an index,
+/// the pass that reads them checks every chunk), or every one counted by a pass.
+fn channels_of(bag: &dyn Container, to_read: bool) -> Result<Vec<Channel>, MotionError> {
+    if to_read {
+        bag.channels_to_read()
+    } else {
+        bag.channels()
+    }
+}
+
+/// The files of a bag directory, open, errors naming the file.
+fn open_dir(dir: &Path, to_read: bool) -> Result<(InputFormat, Files), MotionError> {
+    let (format, paths) = bag_files(dir)?;
+    let files = paths
+        .iter()
+        .map(|path| {
+            // SQLite and rosbag open files themselves: a missing one is named here
+            std::fs::metadata(path).map_err(|e| io_in_file(path, e))?;
+            let bag = open(path, format).map_err(in_file(path))?;
+            let channels = channels_of(bag.as_ref(), to_read).map_err(in_file(path))?;
+            Ok((bag, channels))
+        })
+        .collect::<Result<_, MotionError>>()?;
+    Ok((format, files))
 }
 
 /// The topics of all files, merged by name (counts summed, the first file's type).
-fn merged(files: &[(Vec<u8>, Vec<Channel>)]) -> Vec<Channel> {
+fn merged(files: &Files) -> Vec<Channel> {
     let mut out: Vec<Channel> = Vec::new();
     for (_, channels) in files {
         for c in channels {
             match out.iter_mut().find(|o| o.topic.name == c.topic.name) {
                 Some(o) => o.topic.messages += c.topic.messages,
-                None => out.push(Channel {
-                    topic: c.topic.clone(),
-                    schema_encoding: c.schema_encoding.clone(),
-                    schema: c.schema.clone(),
-                    message_encoding: c.message_encoding.clone(),
-                }),
+                None => out.push(c.clone()),
             }
         }
     }
@@ -100,99 +137,120 @@ fn merged(files: &[(Vec<u8>, Vec<Channel>)]) -> Vec<Channel> {
     out
 }
 
+/// The bag format of the file at `path` by its first bytes, `None` for other files.
+fn sniff_file(path: &Path) -> Result<Option<InputFormat>, MotionError> {
+    let mut head = Vec::with_capacity(16);
+    File::open(path)?.take(16).read_to_end(&mut head)?;
+    Ok(super::sniff(&head))
+}
+
+/// The bag at `path`, open: a ROS 2 bag directory's files in its order, or one bag
+/// file (by its magic, or `forced`), each with its channels; `None` for a file that is
+/// not a bag. What any reader of a bag's topics starts from (poses, transforms);
+/// `to_read` as for [`Container::channels_to_read`].
+pub(crate) fn containers(
+    path: &Path,
+    forced: Option<InputFormat>,
+    to_read: bool,
+) -> Result<Option<(InputFormat, Files)>, MotionError> {
+    if path.is_dir() {
+        return open_dir(path, to_read).map(Some);
+    }
+    let format = match forced {
+        Some(f @ (InputFormat::Mcap | InputFormat::Rosbag2 | InputFormat::Rosbag1)) => f,
+        Some(_) => return Ok(None),
+        None => match sniff_file(path)? {
+            Some(f) => f,
+            None => return Ok(None),
+        },
+    };
+    let bag = open(path, format)?;
+    let channels = channels_of(bag.as_ref(), to_read)?;
+    Ok(Some((format, vec![(bag, channels)])))
+}
+
 /// Reads poses from `path`: a ROS 2 bag directory (its `metadata.yaml` lists `.mcap`
-/// files, read in order as one bag), else a file of any format, detected from its
-/// content or `options.format`, `options.topic` choosing a bag's topic.
+/// or `.db3` files, read in order as one bag), an MCAP, `.db3` or ROS 1 bag (by its
+/// magic, or `options.format`), else a file of any format, detected from its content
+/// or `options.format`, `options.topic` choosing a bag's topic, or `options.tf` a
+/// chain of its `/tf` and `/tf_static` (any of the three containers).
 ///
 /// # Errors
 /// As [`read_poses_with`]; [`BagProblem::Metadata`] for a directory without a usable
-/// `metadata.yaml` (or one of `.db3` files), [`BagProblem::InFile`] naming the bag file
-/// of a directory that cannot be read.
+/// `metadata.yaml`, [`BagProblem::InFile`] naming the bag file of a directory that
+/// cannot be read; as [`read_mcap`](super::read_mcap), [`read_db3`](super::read_db3),
+/// [`read_ros1`](super::read_ros1) and [`read_mcap_with`](super::read_mcap_with).
 pub fn read_path(path: &Path, options: &ReadOptions) -> Result<Trajectory, MotionError> {
-    if !path.is_dir() {
+    let Some((format, files)) = containers(path, options.format, true)? else {
         let file = File::open(path)?;
         return read_poses_with(BufReader::new(file), options);
-    }
-    let files: Vec<(Vec<u8>, Vec<Channel>)> = bag_files(path)?
-        .iter()
-        .map(|f| open(f, true))
-        .collect::<Result<_, _>>()?;
+    };
     let all = merged(&files);
     if let Some(chain) = options.chain()? {
         super::tf_channels(&all, chain)?;
         let mut links = TfLinks::new();
         let mut counts = std::collections::BTreeMap::new();
-        for (bytes, channels) in &files {
+        for (bag, channels) in &files {
             // each file's own schemas checked too
-            if channels.iter().any(|c| is_tf(&c.topic)) {
-                super::tf_channels(channels, chain)?;
-                super::read_tf(bytes, &mut links, &mut counts)?;
+            if channels.iter().any(|c| super::is_tf_topic(&c.topic.name)) {
+                let encodings = super::tf_channels(channels, chain)?;
+                super::read_tf(bag.as_ref(), &encodings, &mut links, &mut counts)?;
             }
         }
         let chained = links.chain(chain).map_err(BagProblem::from)?;
-        return Ok(chained.into_trajectory(motion_core::InputFormat::Mcap));
+        return Ok(chained.into_trajectory(format));
     }
     let (chosen, kind) = choose(&all, options.topic.as_deref())?;
-    let mut poses = TopicPoses::new(&chosen.topic.name, kind);
-    for (bytes, channels) in &files {
+    let mut poses = TopicPoses::new(&chosen.topic.name, kind, format);
+    for (bag, channels) in &files {
         if let Some(c) = channels.iter().find(|c| c.topic.name == chosen.topic.name) {
-            check(c, kind)?;
-            poses.read(bytes)?;
+            let encoding = check(c, kind)?;
+            poses.read(bag.as_ref(), encoding)?;
         }
     }
     poses.into_trajectory()
 }
 
-fn is_tf(topic: &Topic) -> bool {
-    topic.name == super::TF_TOPIC || topic.name == super::TF_STATIC_TOPIC
+/// The format and topics of a bag at `path`: an MCAP, `.db3` or ROS 1 file, or a ROS 2
+/// bag directory (merged over its files); `None` for a file of another format.
+///
+/// # Errors
+/// As [`read_path`], for a bag that cannot be read.
+pub fn path_bag(path: &Path) -> Result<Option<(InputFormat, Vec<Topic>)>, MotionError> {
+    Ok(containers(path, None, false)?.map(|(format, files)| {
+        (
+            format,
+            merged(&files).into_iter().map(|c| c.topic).collect(),
+        )
+    }))
 }
 
-/// The links of `/tf` and `/tf_static` of a bag at `path`: an MCAP file, or a ROS 2
-/// bag directory (over its files); `None` for a file of another format.
+/// The links of `/tf` and `/tf_static` of a bag at `path`: an MCAP, `.db3` or ROS 1
+/// file, or a ROS 2 bag directory (over its files); `None` for a file of another
+/// format.
 ///
 /// # Errors
 /// As [`read_path`], for a bag that cannot be read or a transform that does not
 /// decode.
 pub fn path_tf_links(path: &Path) -> Result<Option<Vec<TfLink>>, MotionError> {
-    if !path.is_dir() {
-        let bytes = std::fs::read(path)?;
-        if !super::is_mcap(&bytes) {
-            return Ok(None);
-        }
-        return Ok(Some(super::mcap_tf_links(&bytes)?));
-    }
+    let Some((_, files)) = containers(path, None, false)? else {
+        return Ok(None);
+    };
     let mut links = TfLinks::new();
     let mut counts = std::collections::BTreeMap::new();
-    for f in bag_files(path)? {
-        let (bytes, channels) = open(&f, false)?;
-        let tf = channels
-            .iter()
-            .any(|c| is_tf(&c.topic) && super::msg::is_tf_message(&c.topic.message_type));
-        if tf {
-            super::read_tf(&bytes, &mut links, &mut counts)?;
-        }
+    for (bag, channels) in &files {
+        let encodings = super::tf_encodings(channels);
+        super::read_tf(bag.as_ref(), &encodings, &mut links, &mut counts)?;
     }
     Ok(Some(links.links()))
 }
 
-/// The topics of a bag at `path`: an MCAP file, or a ROS 2 bag directory (merged
-/// over its files); `None` for a file of another format.
+/// The topics of a bag at `path`, as [`path_bag`] without the format.
 ///
 /// # Errors
 /// As [`read_path`], for a bag that cannot be read.
 pub fn path_topics(path: &Path) -> Result<Option<Vec<Topic>>, MotionError> {
-    if !path.is_dir() {
-        let bytes = std::fs::read(path)?;
-        if !super::is_mcap(&bytes) {
-            return Ok(None);
-        }
-        return Ok(Some(super::mcap_topics(&bytes)?));
-    }
-    let files: Vec<(Vec<u8>, Vec<Channel>)> = bag_files(path)?
-        .iter()
-        .map(|f| open(f, false))
-        .collect::<Result<_, _>>()?;
-    Ok(Some(merged(&files).into_iter().map(|c| c.topic).collect()))
+    Ok(path_bag(path)?.map(|(_, topics)| topics))
 }
 
 #[cfg(test)]
@@ -271,7 +329,19 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(
-            e.contains("storage_identifier is `sqlite3`: only mcap bags are read"),
+            e.contains("run_0.mcap: byte 0: not a rosbag2 .db3 (SQLite) bag"),
+            "{e}"
+        );
+        write_bag(
+            dir.path(),
+            &["run_0.mcap"],
+            &METADATA.replace("storage_identifier: mcap", "storage_identifier: rosbag_v2"),
+        );
+        let e = read_path(dir.path(), &ReadOptions::new())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("storage_identifier is `rosbag_v2`: mcap and sqlite3 bags are read"),
             "{e}"
         );
         // run_1.mcap cut short

@@ -1,52 +1,65 @@
-//! ROS bags (docs/math.md §15): MCAP files, ROS 2's bag format, read as poses and
-//! written from them.
+//! ROS bags (docs/math.md §15), read as poses: MCAP files, rosbag2's `.db3` (SQLite)
+//! files, ROS 2 bag directories of either, and ROS 1 bags; MCAP files are also written
+//! from poses.
 //!
 //! Poses come from one topic of `geometry_msgs/msg/PoseStamped`,
 //! `PoseWithCovarianceStamped` (the mean), `TransformStamped`, `nav_msgs/msg/Odometry`
-//! (the pose) or `nav_msgs/msg/Path` (every pose of the last message). The time of a
-//! pose is its `header.stamp`, exact integer nanoseconds, never the recording time.
-//! Each topic's `ros2msg` schema is checked against the message definition decoded,
-//! and a field that differs is named. `--tf PARENT:CHILD` chains the transforms of
-//! `/tf` and `/tf_static` instead ([`TfChain`], [`TfLinks`]).
+//! (the pose) or `nav_msgs/msg/Path` (every pose of the last message), or ROS 1's
+//! types of the same names (`geometry_msgs/PoseStamped`, ...). The time of a pose is
+//! its `header.stamp`, exact integer nanoseconds, never the recording time.
+//! Each topic's schema (`ros2msg`, or a ROS 1 connection's `message_definition`) is
+//! checked against the message definition decoded, and a field that differs is named;
+//! a `.db3` bag without message definitions (rosbag2 before Iron) is read by its type
+//! names alone.
+//!
+//! Each container (the crate's `Container`: MCAP, `.db3`, ROS 1; a bag directory is
+//! several) yields its channels (topic, type, schema text) and its raw messages; the
+//! topic rule, the schema check and the decoding are shared. `--tf PARENT:CHILD`
+//! chains the transforms of `/tf` and `/tf_static` instead ([`TfChain`], [`TfLinks`]),
+//! from any container.
 
+mod db3;
 mod dir;
+mod mcap;
 mod msg;
+mod ros1;
 mod schema;
+#[cfg(test)]
+mod testbags;
 #[cfg(test)]
 mod tests;
 mod tf;
 #[cfg(test)]
 mod tf_tests;
 
-use std::collections::BTreeMap;
-use std::io::{Cursor, Write};
-
-use std::borrow::Cow;
-
-use mcap::McapError;
-use mcap::read::ChannelAccumulator;
-use mcap::records::Record;
-use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
-use motion_core::{BagProblem, InputFormat, MotionError, Pose};
-
-pub use dir::{path_tf_links, path_topics, read_path};
-pub use msg::{MessageType, TF_MESSAGE};
+pub use db3::{DB3_MAGIC, db3_topics, is_db3, read_db3};
+pub use dir::{path_bag, path_tf_links, path_topics, read_path};
+pub use mcap::{
+    DEFAULT_FRAME_ID, DEFAULT_TOPIC, MCAP_MAGIC, McapOptions, is_mcap, mcap_tf_links, mcap_topics,
+    read_mcap, read_mcap_with, write_mcap,
+};
+pub use msg::{Encoding, MessageType, TF_MESSAGE};
+pub use ros1::{ROS1_MAGIC, is_ros1, read_ros1, ros1_topics};
 pub use tf::{Chained, TF_STATIC_TOPIC, TF_TOPIC, TfChain, TfLink, TfLinks};
+
+use std::collections::BTreeMap;
+
+use motion_core::{BagProblem, InputFormat, MotionError, Pose, TfProblem};
+use serde::de::DeserializeOwned;
 
 use crate::{ReadOptions, Renormalised, Timestamps, Trajectory};
 
-/// The first bytes of every MCAP file.
-pub const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
-
-/// The topic MCAP files are written on unless told otherwise.
-pub const DEFAULT_TOPIC: &str = "/motion";
-
-/// The `header.frame_id` MCAP files are written with unless told otherwise.
-pub const DEFAULT_FRAME_ID: &str = "world";
-
-/// Whether `bytes` start as an MCAP file does.
-pub fn is_mcap(bytes: &[u8]) -> bool {
-    bytes.starts_with(MCAP_MAGIC)
+/// The bag format `bytes` start as, by their magic: MCAP, `.db3` (SQLite) or ROS 1.
+pub fn sniff(bytes: &[u8]) -> Option<InputFormat> {
+    if is_mcap(bytes) {
+        Some(InputFormat::Mcap)
+    } else if is_db3(bytes) {
+        Some(InputFormat::Rosbag2)
+    } else if is_ros1(bytes) {
+        Some(InputFormat::Rosbag1)
+    } else {
+        None
+    }
 }
 
 /// One topic of a bag.
@@ -62,166 +75,71 @@ pub struct Topic {
     pub poses: Option<MessageType>,
 }
 
+/// A message definition as a bag holds it.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub(crate) struct Schema {
+    /// `ros2msg`, `ros1msg`, ... (MCAP's names), empty when the file gives none.
+    pub encoding: String,
+    /// The definition text.
+    pub text: Vec<u8>,
+}
+
 /// Everything about one topic the reader needs.
-struct Channel {
-    topic: Topic,
-    schema_encoding: String,
-    schema: Vec<u8>,
-    message_encoding: String,
+#[derive(Debug, Clone)]
+pub(crate) struct Channel {
+    pub topic: Topic,
+    /// `cdr` (ROS 2) or `ros1`, MCAP's names.
+    pub message_encoding: String,
+    /// `None` where the container has no definitions (a `.db3` bag before Iron): the
+    /// type name alone decides.
+    pub schema: Option<Schema>,
 }
 
-fn container(e: McapError, length: usize) -> MotionError {
-    MotionError::Bag(match e {
-        McapError::BadMagic => BagProblem::BadMagic,
-        McapError::UnexpectedEof | McapError::UnexpectedEoc => BagProblem::Truncated {
-            length: length as u64,
-        },
-        e => BagProblem::Container {
-            message: e.to_string(),
-        },
-    })
+/// One message as a container holds it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct RawMessage<'a> {
+    pub topic: &'a str,
+    /// The recording time in nanoseconds (MCAP's log time, a `.db3` row's timestamp, a
+    /// ROS 1 record's time), to find the message with other tools.
+    pub log_time: u64,
+    /// The serialised message.
+    pub data: &'a [u8],
 }
 
-/// The longest record (or decompressed chunk record) read: far above what rosbag2 and
-/// the mcap crate write (chunks of about 1 MiB), and a bound on what a damaged length
-/// makes the reader allocate.
-const MAX_RECORD: usize = 256 << 20;
-
-/// Calls `f` with each message of an MCAP file in file order: its channel, log time
-/// and bytes, borrowed from the reader (nothing is copied). Chunks are decompressed
-/// and their CRCs checked, record lengths bounded (mcap's own message stream sets no
-/// bound, and allocates what a damaged length says). Stops at the first error, the
-/// file's or `f`'s.
-fn for_each_message(
-    bytes: &[u8],
-    mut f: impl FnMut(&mcap::Channel<'static>, u64, &[u8]) -> Result<(), MotionError>,
-) -> Result<(), MotionError> {
-    if !is_mcap(bytes) {
-        return Err(MotionError::Bag(BagProblem::BadMagic));
+/// A bag: its channels and its messages, whatever the file format.
+pub(crate) trait Container {
+    /// The format read, for [`Trajectory::format`].
+    fn format(&self) -> InputFormat;
+    /// Every topic that has messages, merged by name, in name order.
+    fn channels(&self) -> Result<Vec<Channel>, MotionError>;
+    /// The channels for reading some of them: as [`Container::channels`], or quicker
+    /// where the container has an index to count from (an MCAP summary; the pass that
+    /// reads the messages then checks every chunk).
+    fn channels_to_read(&self) -> Result<Vec<Channel>, MotionError> {
+        self.channels()
     }
-    let options = LinearReaderOptions::default()
-        .with_record_length_limit(MAX_RECORD.max(bytes.len()))
-        .with_validate_chunk_crcs(true);
-    let mut reader = LinearReader::new_with_options(options);
-    let mut channels = ChannelAccumulator::<'static>::default();
-    let mut rest = bytes;
-    let mut past_data_end = false;
-    let fail = |e| container(e, bytes.len());
-    while let Some(event) = reader.next_event() {
-        let (opcode, data) = match event.map_err(fail)? {
-            LinearReadEvent::ReadRequest(need) => {
-                let len = need.min(rest.len());
-                reader.insert(len).copy_from_slice(&rest[..len]);
-                reader.notify_read(len);
-                rest = &rest[len..];
-                continue;
-            }
-            LinearReadEvent::Record { opcode, data } => (opcode, data),
-        };
-        if past_data_end {
-            continue;
-        }
-        match mcap::parse_record(opcode, data).map_err(fail)? {
-            Record::Schema { header, data } => channels
-                .add_schema(header, Cow::Owned(data.into_owned()))
-                .map_err(fail)?,
-            Record::Channel(c) => channels.add_channel(c).map_err(fail)?,
-            Record::Message { header, data } => {
-                let channel = channels.get(header.channel_id).ok_or_else(|| {
-                    fail(McapError::UnknownChannel(
-                        header.sequence,
-                        header.channel_id,
-                    ))
-                })?;
-                f(&channel, header.log_time, &data)?;
-            }
-            // the summary after it repeats schemas and channels
-            Record::DataEnd(_) => past_data_end = true,
-            _ => {}
-        }
-    }
-    Ok(())
+    /// Calls `each` with every message on one of `topics`, in the container's order
+    /// (file order; a `.db3` bag's by recording time).
+    fn messages(
+        &self,
+        topics: &[&str],
+        each: &mut dyn FnMut(RawMessage<'_>) -> Result<(), MotionError>,
+    ) -> Result<(), MotionError>;
 }
 
-/// A topic of no messages yet, from its channel.
-fn channel_of(c: &mcap::Channel) -> Channel {
-    let (message_type, schema_encoding, schema) = match &c.schema {
-        Some(s) => (s.name.clone(), s.encoding.clone(), s.data.to_vec()),
-        None => Default::default(),
-    };
-    Channel {
-        topic: Topic {
-            name: c.topic.clone(),
-            poses: MessageType::from_name(&message_type),
-            message_type,
-            messages: 0,
-        },
-        schema_encoding,
-        schema,
-        message_encoding: c.message_encoding.clone(),
-    }
+/// The topics of a container.
+fn topics(bag: &dyn Container) -> Result<Vec<Topic>, MotionError> {
+    Ok(bag.channels()?.into_iter().map(|c| c.topic).collect())
 }
 
-/// The topics of an MCAP file, by name, merged over channels of one name: every
-/// message visited (and its chunk's CRC checked).
-fn channels(bytes: &[u8]) -> Result<Vec<Channel>, MotionError> {
-    let mut by_name: BTreeMap<String, Channel> = BTreeMap::new();
-    for_each_message(bytes, |c, _, _| {
-        match by_name.get_mut(&c.topic) {
-            Some(entry) => entry.topic.messages += 1,
-            None => {
-                let mut entry = channel_of(c);
-                entry.topic.messages = 1;
-                by_name.insert(c.topic.clone(), entry);
-            }
-        }
-        Ok(())
-    })?;
-    Ok(by_name.into_values().collect())
-}
-
-/// The topics as the summary section's statistics count them, without a pass over
-/// the messages: `None` for a file without a summary holding statistics, counts that
-/// do not add up, or a summary that cannot be read (a pass over the messages then
-/// finds what is wrong).
-fn summary_channels(bytes: &[u8]) -> Option<Vec<Channel>> {
-    let summary = mcap::Summary::read(bytes).ok()??;
-    let stats = summary.stats.as_ref()?;
-    if stats.channel_message_counts.values().sum::<u64>() != stats.message_count {
-        return None;
-    }
-    let mut by_name: BTreeMap<String, Channel> = BTreeMap::new();
-    for (id, c) in &summary.channels {
-        let count = stats.channel_message_counts.get(id).copied().unwrap_or(0);
-        if count > 0 {
-            let entry = by_name
-                .entry(c.topic.clone())
-                .or_insert_with(|| channel_of(c));
-            entry.topic.messages += count;
-        }
-    }
-    Some(by_name.into_values().collect())
-}
-
-/// The topics of an MCAP file for reading one: from its summary when it has one, else
-/// by a pass over the messages (the pass that reads the topic checks every chunk).
-fn topics_to_read(bytes: &[u8]) -> Result<Vec<Channel>, MotionError> {
-    if !is_mcap(bytes) {
-        return Err(MotionError::Bag(BagProblem::BadMagic));
-    }
-    match summary_channels(bytes) {
-        Some(c) => Ok(c),
-        None => channels(bytes),
-    }
-}
-
-/// Every topic of an MCAP file that has messages, in name order, with its type and
-/// message count.
-///
-/// # Errors
-/// [`MotionError::Bag`] for a file that is not MCAP or cannot be read.
-pub fn mcap_topics(bytes: &[u8]) -> Result<Vec<Topic>, MotionError> {
-    Ok(channels(bytes)?.into_iter().map(|c| c.topic).collect())
+/// Reads the poses of `topic` (or the only topic of poses) of one container.
+fn read_bag(bag: &dyn Container, topic: Option<&str>) -> Result<Trajectory, MotionError> {
+    let channels = bag.channels_to_read()?;
+    let (channel, kind) = choose(&channels, topic)?;
+    let encoding = check(channel, kind)?;
+    let mut poses = TopicPoses::new(&channel.topic.name, kind, bag.format());
+    poses.read(bag, encoding)?;
+    poses.into_trajectory()
 }
 
 fn list(topics: &[&Topic]) -> String {
@@ -273,16 +191,25 @@ fn choose<'a>(
     }
 }
 
-/// Checks the channel's encodings and schema against the type read.
-fn check(channel: &Channel, kind: MessageType) -> Result<(), MotionError> {
-    check_schema(channel, kind.name(), &schema::schema_text(kind))
+/// Checks the channel's encodings and schema against the type read, and says how its
+/// messages are serialised: `cdr` with a `ros2msg` schema, or `ros1` with `ros1msg`.
+fn check(channel: &Channel, kind: MessageType) -> Result<Encoding, MotionError> {
+    check_schema(channel, kind.name(), |encoding| match encoding {
+        Encoding::Cdr => schema::schema_text(kind),
+        Encoding::Ros1 => schema::ros1_schema_text(kind),
+    })
 }
 
-/// Checks the channel's encodings, and its schema against `expected`, the `ros2msg`
-/// text of `type_name`.
-fn check_schema(channel: &Channel, type_name: &str, expected: &str) -> Result<(), MotionError> {
+/// Checks the channel's encodings, and its schema against `expected(encoding)`, our
+/// text of `type_name` in that encoding's schema language; says how its messages are
+/// serialised.
+fn check_schema(
+    channel: &Channel,
+    type_name: &str,
+    expected: impl Fn(Encoding) -> String,
+) -> Result<Encoding, MotionError> {
     let topic = &channel.topic.name;
-    let encoding = |what, found: &str, expected| {
+    let encoding_problem = |what, found: &str, expected| {
         Err(MotionError::Bag(BagProblem::Encoding {
             topic: topic.clone(),
             what,
@@ -290,15 +217,21 @@ fn check_schema(channel: &Channel, type_name: &str, expected: &str) -> Result<()
             expected,
         }))
     };
-    if channel.message_encoding != "cdr" {
-        return encoding("message", &channel.message_encoding, "cdr");
+    let (encoding, schema_encoding) = match channel.message_encoding.as_str() {
+        "cdr" => (Encoding::Cdr, "ros2msg"),
+        "ros1" => (Encoding::Ros1, "ros1msg"),
+        found => return encoding_problem("message", found, "cdr"),
+    };
+    let Some(schema) = &channel.schema else {
+        // the type name chose the type (rosbag2's .db3 before Iron has no definitions)
+        return Ok(encoding);
+    };
+    if schema.encoding != schema_encoding {
+        return encoding_problem("schema", &schema.encoding, schema_encoding);
     }
-    if channel.schema_encoding != "ros2msg" {
-        return encoding("schema", &channel.schema_encoding, "ros2msg");
-    }
-    let text = String::from_utf8_lossy(&channel.schema);
+    let text = String::from_utf8_lossy(&schema.text);
     // our own schemas define every type they use (tested)
-    schema::leaves(expected, type_name)
+    schema::leaves(&expected(encoding), type_name)
         .and_then(|expected| schema::check(&text, &channel.topic.message_type, &expected))
         .map_err(|d| {
             MotionError::Bag(BagProblem::SchemaDiffers {
@@ -307,152 +240,173 @@ fn check_schema(channel: &Channel, type_name: &str, expected: &str) -> Result<()
                 field: d.field,
                 difference: d.difference,
             })
-        })
+        })?;
+    Ok(encoding)
 }
 
-/// The `/tf` and `/tf_static` channels, checked to be `tf2_msgs/msg/TFMessage`.
-fn tf_channels<'a>(
-    channels: &'a [Channel],
+fn is_tf_topic(name: &str) -> bool {
+    name == TF_TOPIC || name == TF_STATIC_TOPIC
+}
+
+/// The `/tf` and `/tf_static` channels of a container (or of a bag directory, merged),
+/// each checked to be `tf2_msgs/msg/TFMessage` (ROS 1: `tf2_msgs/TFMessage` or
+/// `tf/tfMessage`), with its encoding.
+fn tf_channels(
+    channels: &[Channel],
     chain: &TfChain,
-) -> Result<Vec<&'a Channel>, MotionError> {
+) -> Result<BTreeMap<String, Encoding>, MotionError> {
     let found: Vec<&Channel> = channels
         .iter()
-        .filter(|c| c.topic.name == TF_TOPIC || c.topic.name == TF_STATIC_TOPIC)
+        .filter(|c| is_tf_topic(&c.topic.name))
         .collect();
     if found.is_empty() {
-        return Err(MotionError::Bag(BagProblem::from(
-            motion_core::TfProblem::NoTfTopics {
-                chain: chain.to_string(),
-                topics: list(&channels.iter().map(|c| &c.topic).collect::<Vec<_>>()),
-            },
-        )));
+        return Err(MotionError::Bag(BagProblem::from(TfProblem::NoTfTopics {
+            chain: chain.to_string(),
+            topics: list(&channels.iter().map(|c| &c.topic).collect::<Vec<_>>()),
+        })));
     }
-    for c in &found {
+    let mut encodings = BTreeMap::new();
+    for c in found {
         if !msg::is_tf_message(&c.topic.message_type) {
             return Err(MotionError::Bag(BagProblem::from(
-                motion_core::TfProblem::NotTfMessage {
+                TfProblem::NotTfMessage {
                     topic: c.topic.name.clone(),
                     found: c.topic.message_type.clone(),
                 },
             )));
         }
-        check_schema(c, TF_MESSAGE, &schema::tf_message())?;
+        let encoding = check_schema(c, TF_MESSAGE, |encoding| match encoding {
+            Encoding::Cdr => schema::tf_message(),
+            Encoding::Ros1 => schema::ros1_tf_message(),
+        })?;
+        encodings.insert(c.topic.name.clone(), encoding);
     }
-    Ok(found)
+    Ok(encodings)
 }
 
-/// Adds the transforms of `/tf` and `/tf_static` in `bytes`, an MCAP file, to
-/// `links`; `counts` holds the messages read so far per topic (over the files of a
-/// bag directory), so that errors give a message's index on its topic.
+/// The `/tf` and `/tf_static` channels of a container whose type is a transform
+/// message, with their encodings, unchecked: what `info` lists (a bag with a `/tf` of
+/// another type has no links).
+fn tf_encodings(channels: &[Channel]) -> BTreeMap<String, Encoding> {
+    channels
+        .iter()
+        .filter(|c| is_tf_topic(&c.topic.name) && msg::is_tf_message(&c.topic.message_type))
+        .filter_map(|c| {
+            let encoding = match c.message_encoding.as_str() {
+                "cdr" => Encoding::Cdr,
+                "ros1" => Encoding::Ros1,
+                _ => return None,
+            };
+            Some((c.topic.name.clone(), encoding))
+        })
+        .collect()
+}
+
+/// Adds one `TFMessage`'s transforms to `links`; `problem` places an error at its
+/// message.
+fn add_transforms<H: msg::Stamped + DeserializeOwned>(
+    encoding: Encoding,
+    data: &[u8],
+    is_static: bool,
+    links: &mut TfLinks,
+    problem: impl Fn(String) -> MotionError,
+) -> Result<(), MotionError> {
+    let decoded: msg::TfMessage<H> = msg::deserialize(encoding, data).map_err(&problem)?;
+    for (j, t) in decoded.transforms.iter().enumerate() {
+        let (sec, nanosec) = t.header.stamp();
+        if nanosec >= 1_000_000_000 {
+            return Err(problem(format!(
+                "transform {j}: its header.stamp has nanosec {nanosec}, which must be below 1000000000"
+            )));
+        }
+        let ns = sec * 1_000_000_000 + i64::from(nanosec);
+        let (p, q) = (t.transform.translation, t.transform.rotation);
+        links
+            .add(
+                t.header.frame_id(),
+                &t.child_frame_id,
+                ns,
+                [p.x, p.y, p.z],
+                [q.x, q.y, q.z, q.w],
+                is_static,
+            )
+            .map_err(|p| problem(format!("transform {j}: {p}")))?;
+    }
+    Ok(())
+}
+
+/// Adds the transforms of `/tf` and `/tf_static` in one container to `links`, each
+/// topic decoded as `encodings` says (topics not in it are not read); `counts` holds
+/// the messages read so far per topic (over the files of a bag directory), so that
+/// errors give a message's index on its topic.
 fn read_tf(
-    bytes: &[u8],
+    bag: &dyn Container,
+    encodings: &BTreeMap<String, Encoding>,
     links: &mut TfLinks,
     counts: &mut BTreeMap<String, usize>,
 ) -> Result<(), MotionError> {
-    for_each_message(bytes, |channel, log_time, data| {
-        let topic = channel.topic.as_str();
-        let is_static = match topic {
-            TF_TOPIC => false,
-            TF_STATIC_TOPIC => true,
-            _ => return Ok(()),
+    let topics: Vec<&str> = encodings.keys().map(String::as_str).collect();
+    if topics.is_empty() {
+        return Ok(());
+    }
+    bag.messages(&topics, &mut |message| {
+        let topic = message.topic;
+        let Some(&encoding) = encodings.get(topic) else {
+            return Ok(());
         };
+        let is_static = topic == TF_STATIC_TOPIC;
         let index = counts.entry(topic.to_string()).or_insert(0);
+        let at = *index;
         let problem = |problem: String| {
             MotionError::Bag(BagProblem::Message {
                 topic: topic.into(),
-                index: *index,
-                log_time,
+                index: at,
+                log_time: message.log_time,
                 message_type: TF_MESSAGE.into(),
                 problem,
             })
         };
-        let decoded = msg::decode_tf(data).map_err(problem)?;
-        for (j, t) in decoded.transforms.iter().enumerate() {
-            let stamp = t.header.stamp;
-            let ns = stamp.nanoseconds().ok_or_else(|| {
-                problem(format!(
-                    "transform {j}: its header.stamp has nanosec {}, which must be below 1000000000",
-                    stamp.nanosec
-                ))
-            })?;
-            let (p, q) = (t.transform.translation, t.transform.rotation);
-            links
-                .add(
-                    &t.header.frame_id,
-                    &t.child_frame_id,
-                    ns,
-                    [p.x, p.y, p.z],
-                    [q.x, q.y, q.z, q.w],
-                    is_static,
-                )
-                .map_err(|p| problem(format!("transform {j}: {p}")))?;
-        }
+        match encoding {
+            Encoding::Cdr => {
+                add_transforms::<msg::Header>(encoding, message.data, is_static, links, problem)
+            }
+            Encoding::Ros1 => {
+                add_transforms::<msg::Header1>(encoding, message.data, is_static, links, problem)
+            }
+        }?;
         *index += 1;
         Ok(())
     })
 }
 
-/// The links of an MCAP file's `/tf` and `/tf_static` (none without them, or when
-/// they are not `tf2_msgs/msg/TFMessage`), by parent then child.
-///
-/// # Errors
-/// [`MotionError::Bag`] for a file that cannot be read or a transform that does not
-/// decode.
-pub fn mcap_tf_links(bytes: &[u8]) -> Result<Vec<TfLink>, MotionError> {
-    let channels = channels(bytes)?;
-    let tf = channels.iter().any(|c| {
-        (c.topic.name == TF_TOPIC || c.topic.name == TF_STATIC_TOPIC)
-            && msg::is_tf_message(&c.topic.message_type)
-    });
+/// The links of one container's `/tf` and `/tf_static` (none without them, or when
+/// they are not transform messages), by parent then child.
+fn tf_links(bag: &dyn Container) -> Result<Vec<TfLink>, MotionError> {
+    let encodings = tf_encodings(&bag.channels()?);
     let mut links = TfLinks::new();
-    if tf {
-        read_tf(bytes, &mut links, &mut BTreeMap::new())?;
-    }
+    read_tf(bag, &encodings, &mut links, &mut BTreeMap::new())?;
     Ok(links.links())
 }
 
-/// Reads an MCAP file as `options` say: the poses of `options.topic` (as
-/// [`read_mcap`]), or of the chain `options.tf` through `/tf` and `/tf_static`
+/// Reads one container as `options` say: the poses of `options.topic` (or the only
+/// topic of poses), or of the chain `options.tf` through `/tf` and `/tf_static`
 /// (docs/math.md §15; stamps dropped are the trajectory's notes).
-///
-/// # Errors
-/// As [`read_mcap`]; [`BagProblem::Tf`] for a topic and a chain both given, a bag
-/// without `/tf` or `/tf_static`, an unknown frame, frames no chain joins, or stamps
-/// all dropped; [`BagProblem::Message`] for a transform that does not decode.
-pub fn read_mcap_with(bytes: &[u8], options: &ReadOptions) -> Result<Trajectory, MotionError> {
+fn read_bag_with(bag: &dyn Container, options: &ReadOptions) -> Result<Trajectory, MotionError> {
     let Some(chain) = options.chain()? else {
-        return read_mcap(bytes, options.topic.as_deref());
+        return read_bag(bag, options.topic.as_deref());
     };
-    let channels = topics_to_read(bytes)?;
-    tf_channels(&channels, chain)?;
+    let encodings = tf_channels(&bag.channels_to_read()?, chain)?;
     let mut links = TfLinks::new();
-    read_tf(bytes, &mut links, &mut BTreeMap::new())?;
+    read_tf(bag, &encodings, &mut links, &mut BTreeMap::new())?;
     let chained = links.chain(chain).map_err(BagProblem::from)?;
-    Ok(chained.into_trajectory(InputFormat::Mcap))
-}
-
-/// Reads the poses of one topic of an MCAP file: `topic`, or without it the only
-/// topic whose type carries poses. Times are the messages' `header.stamp`, exact
-/// integer nanoseconds; quaternions are normalised (and reported as for text files).
-///
-/// # Errors
-/// [`MotionError::Bag`]: a file that is not MCAP, truncated, or whose chunk CRC fails;
-/// a topic that does not exist or carries no poses (listing those that do); no or
-/// several topics of poses without `topic`; a schema that differs (naming the field);
-/// a message that does not decode (naming its topic, index and log time).
-pub fn read_mcap(bytes: &[u8], topic: Option<&str>) -> Result<Trajectory, MotionError> {
-    let channels = topics_to_read(bytes)?;
-    let (channel, kind) = choose(&channels, topic)?;
-    check(channel, kind)?;
-    let mut poses = TopicPoses::new(&channel.topic.name, kind);
-    poses.read(bytes)?;
-    poses.into_trajectory()
+    Ok(chained.into_trajectory(bag.format()))
 }
 
 /// The poses of one topic as its messages hold them, gathered over one or more files.
 struct TopicPoses<'a> {
     topic: &'a str,
     kind: MessageType,
+    format: InputFormat,
     /// Each pose with the index and log time of its message.
     stamped: Vec<((usize, u64), msg::StampedPose)>,
     /// Messages so far.
@@ -460,10 +414,11 @@ struct TopicPoses<'a> {
 }
 
 impl<'a> TopicPoses<'a> {
-    fn new(topic: &'a str, kind: MessageType) -> Self {
+    fn new(topic: &'a str, kind: MessageType, format: InputFormat) -> Self {
         Self {
             topic,
             kind,
+            format,
             stamped: Vec::new(),
             index: 0,
         }
@@ -479,14 +434,14 @@ impl<'a> TopicPoses<'a> {
         })
     }
 
-    /// Decodes the topic's messages in `bytes`, an MCAP file.
-    fn read(&mut self, bytes: &[u8]) -> Result<(), MotionError> {
-        for_each_message(bytes, |channel, log_time, data| {
-            if channel.topic != self.topic {
-                return Ok(());
-            }
-            let at = (self.index, log_time);
-            let poses = msg::decode(self.kind, data).map_err(|p| self.problem(at, p))?;
+    /// Decodes the topic's messages in one container, serialised as `encoding`.
+    fn read(&mut self, bag: &dyn Container, encoding: Encoding) -> Result<(), MotionError> {
+        let topic = self.topic;
+        bag.messages(&[topic], &mut |message| {
+            debug_assert_eq!(message.topic, topic, "the container filters by topic");
+            let at = (self.index, message.log_time);
+            let poses =
+                msg::decode(self.kind, encoding, message.data).map_err(|p| self.problem(at, p))?;
             if self.kind == MessageType::Path {
                 // a path is the whole trajectory so far: the last one counts
                 self.stamped.clear();
@@ -506,14 +461,15 @@ impl<'a> TopicPoses<'a> {
         let mut poses = Vec::with_capacity(self.stamped.len());
         let mut times = Vec::with_capacity(self.stamped.len());
         let mut renormalised = None;
-        for (k, &(at, (stamp, t, q))) in self.stamped.iter().enumerate() {
-            let ns = stamp.nanoseconds().ok_or_else(|| {
+        for (k, &(at, ((sec, nanosec), t, q))) in self.stamped.iter().enumerate() {
+            if nanosec >= 1_000_000_000 {
                 let why = format!(
-                    "its header.stamp has nanosec {}, which must be below 1000000000",
-                    stamp.nanosec
+                    "its header.stamp has nanosec {nanosec}, which must be below 1000000000"
                 );
-                self.problem(at, why)
-            })?;
+                return Err(self.problem(at, why));
+            }
+            // ROS 2 seconds are int32, ROS 1's uint32: either fits i64 nanoseconds
+            let ns = sec * 1_000_000_000 + i64::from(nanosec);
             let pose = Pose::try_from_xyzw(q, t).map_err(|p| self.problem(at, p.to_string()))?;
             Renormalised::note(
                 &mut renormalised,
@@ -526,7 +482,7 @@ impl<'a> TopicPoses<'a> {
         Ok(Trajectory {
             poses,
             timestamps: Some(Timestamps::from_nanoseconds(times)),
-            format: InputFormat::Mcap,
+            format: self.format,
             lines: Vec::new(),
             renormalised,
             notes: Vec::new(),
@@ -534,117 +490,28 @@ impl<'a> TopicPoses<'a> {
     }
 }
 
-/// How MCAP files are written.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct McapOptions {
-    /// The topic, [`DEFAULT_TOPIC`] by default.
-    pub topic: String,
-    /// Every message's `header.frame_id`, [`DEFAULT_FRAME_ID`] by default.
-    pub frame_id: String,
-}
-
-impl Default for McapOptions {
-    fn default() -> Self {
-        Self {
-            topic: DEFAULT_TOPIC.into(),
-            frame_id: DEFAULT_FRAME_ID.into(),
-        }
-    }
-}
-
-fn write_error(e: McapError) -> MotionError {
-    match e {
-        McapError::Io(e) => MotionError::Io(e),
-        e => MotionError::Io(std::io::Error::other(e.to_string())),
-    }
-}
-
-/// Writes poses as an MCAP file: one `geometry_msgs/msg/PoseStamped` per pose on
-/// `options.topic`, `ros2msg` schema, `cdr` encoding; the stamps (and log times) are
-/// the timestamps, exact to the nanosecond (seconds are converted exactly from their
-/// text), or the pose index in seconds when there are none.
-///
-/// # Errors
-/// [`MotionError::TimestampCount`] unless there is one timestamp per pose,
-/// [`MotionError::InvalidTime`] for times in seconds that are not nanoseconds,
-/// [`BagProblem::StampOutOfRange`] for a time before 1970 or beyond `int32` seconds
-/// (what both a `builtin_interfaces/msg/Time` and an MCAP log time hold),
-/// [`MotionError::Io`] when writing fails.
-pub fn write_mcap<W: Write + ?Sized>(
-    poses: &[Pose],
-    timestamps: Option<&Timestamps>,
-    options: &McapOptions,
-    out: &mut W,
-) -> Result<(), MotionError> {
-    let nanoseconds: Vec<i64> = match timestamps {
-        Some(t) if t.len() != poses.len() => {
-            return Err(MotionError::TimestampCount {
-                found: t.len(),
-                poses: poses.len(),
-            });
-        }
-        Some(t) => t
-            .to_unit(motion_core::time::TimeUnit::Nanoseconds)?
-            .nanoseconds()
-            .unwrap_or_default()
-            .to_vec(),
-        None => (0..poses.len() as i64).map(|k| k * 1_000_000_000).collect(),
+/// Reads a bag of `format` from bytes in memory: MCAP directly; a `.db3` or ROS 1 bag
+/// through a temporary copy, as SQLite and `rosbag` read files.
+pub(crate) fn read_bytes(
+    bytes: &[u8],
+    format: InputFormat,
+    options: &ReadOptions,
+) -> Result<Trajectory, MotionError> {
+    let opener: fn(&std::path::Path) -> Result<Box<dyn Container>, MotionError> = match format {
+        InputFormat::Rosbag2 => |p| Ok(Box::new(db3::Db3::open(p)?)),
+        InputFormat::Rosbag1 => |p| Ok(Box::new(ros1::Ros1::open(p)?)),
+        _ => return read_mcap_with(bytes, options),
     };
-    let mut writer = mcap::WriteOptions::new()
-        .profile("ros2")
-        .library(concat!("rational-motion ", env!("CARGO_PKG_VERSION")))
-        .create(Cursor::new(Vec::new()))
-        .map_err(write_error)?;
-    let schema = writer
-        .add_schema(
-            MessageType::PoseStamped.name(),
-            "ros2msg",
-            schema::pose_stamped().as_bytes(),
-        )
-        .map_err(write_error)?;
-    let channel = writer
-        .add_channel(schema, &options.topic, "cdr", &BTreeMap::new())
-        .map_err(write_error)?;
-    for (k, (pose, &ns)) in poses.iter().zip(&nanoseconds).enumerate() {
-        let stamp =
-            msg::Stamp::from_nanoseconds(ns)
-                .filter(|_| ns >= 0)
-                .ok_or(MotionError::Bag(BagProblem::StampOutOfRange {
-                    index: k,
-                    nanoseconds: ns,
-                }))?;
-        let (t, q) = (pose.translation(), pose.rotation_xyzw());
-        let message = msg::PoseStamped {
-            header: msg::Header {
-                stamp,
-                frame_id: options.frame_id.clone(),
-            },
-            pose: msg::Pose {
-                position: msg::Vector3 {
-                    x: t.x,
-                    y: t.y,
-                    z: t.z,
-                },
-                orientation: msg::Quaternion {
-                    x: q[0],
-                    y: q[1],
-                    z: q[2],
-                    w: q[3],
-                },
-            },
-        };
-        let data = msg::encode(&message).map_err(|e| MotionError::Io(std::io::Error::other(e)))?;
-        let header = mcap::records::MessageHeader {
-            channel_id: channel,
-            sequence: k as u32,
-            log_time: ns as u64,
-            publish_time: ns as u64,
-        };
-        writer
-            .write_to_known_channel(&header, &data)
-            .map_err(write_error)?;
+    // the magic first: no temporary copy of a file that is not the bag forced
+    if sniff(bytes) != Some(format) {
+        return Err(MotionError::Bag(if format == InputFormat::Rosbag2 {
+            db3::WRONG_MAGIC
+        } else {
+            ros1::WRONG_MAGIC
+        }));
     }
-    writer.finish().map_err(write_error)?;
-    out.write_all(&writer.into_inner().into_inner())?;
-    Ok(())
+    let mut copy = tempfile::NamedTempFile::new()?;
+    std::io::Write::write_all(&mut copy, bytes)?;
+    let bag = opener(copy.path())?;
+    read_bag_with(bag.as_ref(), options)
 }
