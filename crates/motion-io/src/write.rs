@@ -529,38 +529,17 @@ fn write_json<W: Write + ?Sized>(rows: &Rows, out: &mut W) -> Result<(), MotionE
     }
     if let Some(span) = export.time_span {
         // in the input's unit, nanoseconds as exact integers
-        head.extend_from_slice(b",\"time_span\":[");
-        for (i, t) in [span.first, span.last].into_iter().enumerate() {
-            if i > 0 {
-                head.push(b',');
-            }
-            match t {
-                Time::Seconds(s) => num.put(&mut head, s),
-                Time::Nanoseconds(ns) => {
-                    head.extend_from_slice(itoa::Buffer::new().format(ns).as_bytes())
-                }
-            }
-        }
-        head.extend_from_slice(format!("],\"time_unit\":\"{}\"", span.unit()).as_bytes());
+        head.extend_from_slice(b",\"time_span\":");
+        num.times(&mut head, [span.first, span.last]);
+        head.extend_from_slice(format!(",\"time_unit\":\"{}\"", span.unit()).as_bytes());
         // only times that read back: one per data parameter, from the span's first to last
         let fits = |d: &Timestamps| {
             design.params.as_ref().is_none_or(|p| p.len() == d.len()) && d.span() == Some(span)
         };
         let data = export.data_times.and_then(|d| d.to_unit(span.unit()).ok());
         if let Some(data) = data.filter(fits) {
-            head.extend_from_slice(b",\"data_times\":[");
-            for (i, t) in data.iter().enumerate() {
-                if i > 0 {
-                    head.push(b',');
-                }
-                match t {
-                    Time::Seconds(s) => num.put(&mut head, s),
-                    Time::Nanoseconds(ns) => {
-                        head.extend_from_slice(itoa::Buffer::new().format(ns).as_bytes())
-                    }
-                }
-            }
-            head.push(b']');
+            head.extend_from_slice(b",\"data_times\":");
+            num.times(&mut head, data.iter());
         }
     }
     head.extend_from_slice(b",\"control_points\":[");
@@ -780,6 +759,24 @@ impl Num {
                 buf.push(b',');
             }
             self.put(buf, *v);
+        }
+        buf.push(b']');
+    }
+
+    /// A JSON array of times: seconds as [`Num::put`] writes them, nanoseconds as exact
+    /// integers.
+    fn times(&mut self, buf: &mut Vec<u8>, times: impl IntoIterator<Item = Time>) {
+        buf.push(b'[');
+        for (i, t) in times.into_iter().enumerate() {
+            if i > 0 {
+                buf.push(b',');
+            }
+            match t {
+                Time::Seconds(s) => self.put(buf, s),
+                Time::Nanoseconds(ns) => {
+                    buf.extend_from_slice(itoa::Buffer::new().format(ns).as_bytes())
+                }
+            }
         }
         buf.push(b']');
     }
