@@ -229,6 +229,21 @@ fn check_degree(count: usize, degree: usize, why: &'static str) -> Result<(), Mo
     Ok(())
 }
 
+/// Checks that `ctrl` control points of degree `p` fit `count` poses: more than `p`,
+/// at most one per pose.
+fn check_control_count(ctrl: usize, p: usize, count: usize) -> Result<(), MotionError> {
+    if ctrl <= p || ctrl > count {
+        return Err(MotionError::ControlCountOutOfRange {
+            ctrl,
+            degree: p,
+            poses: count,
+            min: p + 1,
+            max: count,
+        });
+    }
+    Ok(())
+}
+
 /// The radius in effect: the user's (checked) or the automatic one.
 fn radius(poses: &[Pose], given: Option<f64>) -> Result<f64, MotionError> {
     given.map_or_else(|| Ok(auto_radius(poses)), check_radius)
@@ -302,15 +317,7 @@ pub fn fit(
     check_degree(count, options.degree, "to fit a motion")?;
     let p = options.degree;
     let ctrl = options.control_points.unwrap_or(count);
-    if ctrl <= p || ctrl > count {
-        return Err(MotionError::ControlCountOutOfRange {
-            ctrl,
-            degree: p,
-            poses: count,
-            min: p + 1,
-            max: count,
-        });
-    }
+    check_control_count(ctrl, p, count)?;
     check_smoothing(p, options.smoothing)?;
     let radius = radius(poses, options.radius)?;
     let params = parameters(poses, options.params, radius, timestamps)?;
@@ -516,15 +523,7 @@ fn fit_closed(
     let p = options.degree;
     let ctrl = options.control_points.unwrap_or(count);
     check_loop(count, count, p)?;
-    if ctrl <= p || ctrl > count {
-        return Err(MotionError::ControlCountOutOfRange {
-            ctrl,
-            degree: p,
-            poses: count,
-            min: p + 1,
-            max: count,
-        });
-    }
+    check_control_count(ctrl, p, count)?;
     check_smoothing(p, options.smoothing)?;
     if options
         .smoothing
