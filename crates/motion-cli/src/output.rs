@@ -36,28 +36,18 @@ pub fn write_to(
         }
         _ => {}
     }
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let mode = existing
-        .as_ref()
-        .map_or(0o666, |m| m.permissions().mode() & 0o7777);
-    let temp = tempfile::Builder::new()
-        .prefix(&format!(
-            ".{}.",
-            path.file_name()
-                .map_or("output".into(), |n| n.to_string_lossy())
-        ))
-        .suffix(".tmp")
-        .permissions(fs::Permissions::from_mode(mode))
-        .tempfile_in(dir)
-        .with_context(|| {
-            format!(
-                "-o {name}: cannot create a temporary file in {}",
-                dir.display()
-            )
-        })?;
+    let dir = parent_dir(path);
+    let prefix = format!(
+        ".{}.",
+        path.file_name()
+            .map_or("output".into(), |n| n.to_string_lossy())
+    );
+    let temp = temp_in(dir, existing.as_ref(), &prefix).with_context(|| {
+        format!(
+            "-o {name}: cannot create a temporary file in {}",
+            dir.display()
+        )
+    })?;
     let mut out = BufWriter::with_capacity(1 << 20, temp);
     write(&mut out).with_context(|| format!("-o {name}"))?;
     let temp = out
@@ -71,6 +61,33 @@ pub fn write_to(
         .map_err(|e| e.error)
         .with_context(|| format!("-o {name}: cannot replace the file"))?;
     Ok(())
+}
+
+/// The directory `path` is in: `.` for a bare file name.
+pub fn parent_dir(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
+}
+
+/// A temporary file in `dir`, named `prefix`... `.tmp`, with the permissions of the file
+/// it will replace (`existing`; the default for a new file otherwise), to be renamed
+/// over that file once it is whole.
+///
+/// # Errors
+/// When the file cannot be created in `dir`.
+pub fn temp_in(
+    dir: &Path,
+    existing: Option<&fs::Metadata>,
+    prefix: &str,
+) -> io::Result<tempfile::NamedTempFile> {
+    let mode = existing.map_or(0o666, |m| m.permissions().mode() & 0o7777);
+    tempfile::Builder::new()
+        .prefix(prefix)
+        .suffix(".tmp")
+        .permissions(fs::Permissions::from_mode(mode))
+        .tempfile_in(dir)
 }
 
 /// The checks [`write_to`] makes before it writes to `path`: that it can be looked at,

@@ -9,7 +9,6 @@
 
 use std::fs;
 use std::io::Write;
-use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
@@ -20,6 +19,8 @@ use motion_core::eval::{Scores, Stats};
 use motion_core::nalgebra::Vector3;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+
+use crate::output;
 
 /// The figure's size in pixels (SVG: user units).
 pub const SIZE: (u32, u32) = (1200, 800);
@@ -636,30 +637,19 @@ pub fn stage(path: &Path, bytes: &[u8]) -> anyhow::Result<Staged> {
     if existing.as_ref().is_some_and(|m| !m.is_file()) {
         bail!("--plot {name}: not a regular file; give a file name ending in .png or .svg");
     }
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let mode = existing
-        .as_ref()
-        .map_or(0o666, |m| m.permissions().mode() & 0o7777);
-    let mut temp = tempfile::Builder::new()
-        .prefix(".plot.")
-        .suffix(".tmp")
-        .permissions(fs::Permissions::from_mode(mode))
-        .tempfile_in(dir)
-        .map_err(|e| {
-            // the reason, without tempfile's random name
-            let why = match fs::metadata(dir) {
-                Err(missing) => missing.to_string(),
-                Ok(m) if !m.is_dir() => "not a directory".to_string(),
-                Ok(_) => e.kind().to_string(),
-            };
-            anyhow!(
-                "--plot {name}: cannot create a file in {}: {why}",
-                dir.display()
-            )
-        })?;
+    let dir = output::parent_dir(path);
+    let mut temp = output::temp_in(dir, existing.as_ref(), ".plot.").map_err(|e| {
+        // the reason, without tempfile's random name
+        let why = match fs::metadata(dir) {
+            Err(missing) => missing.to_string(),
+            Ok(m) if !m.is_dir() => "not a directory".to_string(),
+            Ok(_) => e.kind().to_string(),
+        };
+        anyhow!(
+            "--plot {name}: cannot create a file in {}: {why}",
+            dir.display()
+        )
+    })?;
     temp.write_all(bytes)
         .and_then(|()| temp.as_file().sync_all())
         .with_context(|| format!("--plot {name}"))?;
