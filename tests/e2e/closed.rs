@@ -9,9 +9,14 @@ use crate::{Scratch, json, numbers};
 /// Eight poses round an ellipse, the body turning twice about z on the way (so its
 /// quaternion comes back), in TUM format.
 fn ellipse() -> String {
-    (0..8)
+    ellipse_of(8)
+}
+
+/// `count` poses round the ellipse of [`ellipse`].
+fn ellipse_of(count: usize) -> String {
+    (0..count)
         .map(|k| {
-            let a = std::f64::consts::TAU * k as f64 / 8.0;
+            let a = std::f64::consts::TAU * k as f64 / count as f64;
             format!(
                 "{k} {} {} {} 0 0 {} {}\n",
                 3.0 * a.cos(),
@@ -40,6 +45,8 @@ fn a_closed_fit_ends_where_it_starts_and_an_open_one_does_not() {
         &[][..],
         &["--ctrl", "6"],
         &["--method", "polar", "--degree", "4"],
+        &["--smooth", "auto"],
+        &["--smooth", "1e-4", "--ctrl", "6", "--method", "polar"],
     ] {
         let mut args = vec!["fit", "--closed", "--resolution", "40"];
         args.extend_from_slice(extra);
@@ -71,6 +78,56 @@ fn a_closed_fit_ends_where_it_starts_and_an_open_one_does_not() {
     assert_ok!(run);
     let rows = csv_rows(&run.stdout, MATRIX_HEADER);
     assert!(largest_difference(&rows[0], &rows[40]) > 0.1);
+}
+
+#[test]
+fn a_smoothed_loop_reports_its_lambda_and_saves_as_closed() {
+    let s = Scratch::new();
+    // the ellipse with a wobble: smoothing pulls it in
+    let noisy: String = ellipse_of(40)
+        .lines()
+        .enumerate()
+        .map(|(k, line)| {
+            let mut v: Vec<f64> = line.split(' ').map(|x| x.parse().unwrap()).collect();
+            v[3] += if k % 2 == 0 { 0.05 } else { -0.05 };
+            let v: Vec<String> = v.iter().map(f64::to_string).collect();
+            v.join(" ") + "\n"
+        })
+        .collect();
+    let input = s.file("wobble.tum", noisy);
+    let run = cli!(s; "fit", "--closed", "--smooth", "auto", "--format", "json", "-o", "loop.json", input.as_str());
+    assert_ok!(run);
+    let stderr = &run.stderr;
+    assert!(stderr.contains("--smooth auto chose lambda"), "{stderr}");
+    let saved = json(&s.read("loop.json"));
+    assert_eq!(saved["closed"], serde_json::Value::Bool(true));
+    let lambda = saved["smoothing"]["lambda"].as_f64().unwrap();
+    let gcv = saved["smoothing"]["gcv"].as_f64().unwrap();
+    assert!(lambda > 0.0 && gcv > 0.0, "{lambda} {gcv}");
+    // the chosen weight given by hand is the same loop; ten times more scores worse
+    let at = |l: f64| {
+        let l = format!("{l:e}");
+        let run =
+            cli!(s; "fit", "--closed", "--smooth", l.as_str(), "--format", "json", input.as_str());
+        assert_ok!(run);
+        json(&run.stdout)
+    };
+    let same = at(lambda);
+    assert_eq!(same["control_points"], saved["control_points"]);
+    assert!(at(lambda * 10.0)["smoothing"]["gcv"].as_f64().unwrap() > gcv);
+    let back = cli!(s; "sample", "--resolution", "40", "loop.json");
+    assert_ok!(back);
+    let rows = csv_rows(&back.stdout, MATRIX_HEADER);
+    assert!(largest_difference(&rows[0], &rows[40]) < 1e-9);
+    // the wobble (0.05 in z at every pose) is pulled in towards the clean ellipse
+    let off: Vec<f64> = (0..40)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / 40.0;
+            (rows[k][12] - 0.3 * (2.0 * a).sin()).abs()
+        })
+        .collect();
+    assert!(off.iter().all(|e| *e < 0.02), "{off:?}");
+    assert!(off.iter().sum::<f64>() / 40.0 < 0.01, "{off:?}");
 }
 
 #[test]
@@ -213,8 +270,8 @@ fn bad_loops_are_refused_and_nothing_is_written() {
             "half.tum: the loop's closing step from pose 3 back to pose 0 turns by 180 degrees",
         ),
         (
-            &["fit", "--smooth", "auto", input.as_str()],
-            "loop.tum: --closed does not combine with smoothing",
+            &["fit", "--degree", "1", "--smooth", "auto", input.as_str()],
+            "--smooth: smoothing penalises the second derivative, which degree 1 does not have",
         ),
         (
             &["fit", "--params", "chord", repeated.as_str()],

@@ -290,12 +290,6 @@ pub enum MotionError {
         /// What is wrong there.
         problem: MotionFileProblem,
     },
-    /// A closed motion asked for with smoothing, which works on clamped knots only.
-    #[error(
-        "--closed does not combine with smoothing: the smoothing penalty is built on clamped \
-         knots; drop --smooth, or fit the loop with fewer control points instead"
-    )]
-    ClosedSmoothing,
     /// A closed motion asked for with free ends, which a loop does not have.
     #[error("--closed and --free-ends do not combine: a loop has no ends; drop --free-ends")]
     ClosedFreeEnds,

@@ -53,6 +53,26 @@ def test_closed_approximation_and_bspline():
     assert np.abs(b.at(1.0) - b.at(0.0)).max() < 1e-9
 
 
+def test_smoothing_a_loop_pulls_a_wobble_in_and_keeps_the_seam():
+    q, t = ellipse(40)
+    clean = t.copy()
+    t = t + np.stack([0 * t[:, 0], 0 * t[:, 0], 0.05 * (-1.0) ** np.arange(40)], 1)
+    m = rm.fit((q, t), closed=True, smooth="auto", params="uniform")
+    assert m.closed and m.mode == "approximation"
+    s = m.smoothing
+    assert s["lambda"] > 0 and s["gcv"] > 0
+    assert np.abs(m.at(1.0) - m.at(0.0)).max() < 1e-9
+    v = m.velocities(u=[0.0, 1.0])
+    assert np.abs(v[1] - v[0]).max() < 1e-9
+    # at the poses' own parameters the loop is nearer the clean ellipse than the data
+    frames = m.sample(40)[:40]
+    off = np.abs(frames[:, 2, 3] - clean[:, 2])
+    assert off.max() < 0.03 and off.mean() < 0.012
+    # the weight given by hand is the same loop
+    again = rm.fit((q, t), closed=True, smooth=s["lambda"], params="uniform")
+    assert np.array_equal(again.control_points, m.control_points)
+
+
 def test_closed_motions_survive_json():
     m = rm.fit(ellipse(), closed=True)
     back = rm.Motion.from_json(m.to_json(resolution=10))
@@ -64,8 +84,8 @@ def test_bad_loops_say_what_to_change():
     q, t = ellipse()
     with pytest.raises(rm.MotionError, match="at least 3 are needed for a closed motion"):
         rm.fit((q[:2], t[:2]), closed=True)
-    with pytest.raises(rm.MotionError, match="does not combine with smoothing"):
-        rm.fit((q, t), closed=True, smooth="auto")
+    with pytest.raises(rm.MotionError, match="which degree 1 does not have"):
+        rm.fit((q, t), closed=True, degree=1, smooth="auto")
     with pytest.raises(rm.MotionError, match="a loop has no ends"):
         rm.fit((q, t), closed=True, free_ends=True, ctrl=5)
     with pytest.raises(rm.MotionError, match="one less than the loop's distinct control points"):

@@ -1439,6 +1439,51 @@ fn the_closed_toggle_makes_the_fits_loops_without_a_seam_and_undoes() {
 }
 
 #[test]
+fn a_closed_loop_smooths_with_gcv_and_keeps_its_seam() {
+    use motion_core::bspline::Smoothing;
+    let dir = temp_dir();
+    let path = dir.path().join("helix.tum");
+    std::fs::write(&path, helix_tum(40)).unwrap();
+    let mut h = harness_with(Args::try_parse_from_cli(&[path.to_str().unwrap()]));
+    click(&mut h, Role::CheckBox, "Closed");
+    settle(&mut h);
+    click(&mut h, Role::ComboBox, "smoothing");
+    click_label(&mut h, "auto (GCV)");
+    settle(&mut h);
+    assert_eq!(
+        h.state().settings().design.fit.smooth,
+        Some(Smoothing::Auto)
+    );
+    for kind in [MotionKind::DualQuat, MotionKind::Polar] {
+        let r = h.state().motion(kind).unwrap();
+        assert!(r.design.motion.is_closed(), "{kind:?}");
+        let score = r.design.smoothing.expect("a smoothed loop");
+        assert!(
+            score.lambda > 0.0 && score.gcv.is_some(),
+            "{kind:?}: {score:?}"
+        );
+        assert_eq!(
+            score.data_terms, 40,
+            "{kind:?}: every pose counts in a loop"
+        );
+        let (first, last) = (r.frames[0], *r.frames.last().unwrap());
+        assert!(first.abs_diff_eq(last, 1e-5), "{kind:?}: {first} vs {last}");
+    }
+    let score = h
+        .state()
+        .motion(MotionKind::DualQuat)
+        .unwrap()
+        .design
+        .smoothing
+        .unwrap();
+    h.get_by_label(&format!(
+        "dq: lambda = {:.3e}, GCV = {:.3e}",
+        score.lambda,
+        score.gcv.unwrap()
+    ));
+}
+
+#[test]
 fn the_overlays_topic_chooser_lists_its_bags_topics_and_reads_the_one_picked() {
     let dir = temp_dir();
     let bag = two_topic_bag(dir.path());

@@ -32,7 +32,6 @@ impl SymmetricBand {
     }
 
     /// Adds to entry `(i, j)` for `j <= i <= j + p`.
-    #[cfg(test)]
     pub(crate) fn add(&mut self, i: usize, j: usize, value: f64) {
         self.band[i * (self.p + 1) + i - j] += value;
     }

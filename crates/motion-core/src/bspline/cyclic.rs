@@ -10,6 +10,7 @@
 
 use nalgebra::DMatrix;
 
+use super::banded::{BandCholesky, SymmetricBand};
 use crate::{MotionError, Point8};
 
 /// Pivots smaller than this, relative to the largest entry, count as singular.
@@ -159,6 +160,202 @@ impl CyclicBand {
             *v = row(&x, i);
         }
         Ok(())
+    }
+}
+
+impl CyclicBand {
+    /// `self + lambda * other`, both of one size and band.
+    pub(crate) fn plus_scaled(&self, lambda: f64, other: &Self) -> Self {
+        debug_assert!(self.n == other.n && self.lo == other.lo && self.hi == other.hi);
+        Self {
+            band: self
+                .band
+                .iter()
+                .zip(&other.band)
+                .map(|(a, b)| a + lambda * b)
+                .collect(),
+            ..*self
+        }
+    }
+
+    /// The Cholesky factorisation of a symmetric positive definite cyclic band
+    /// (`lo = hi`, or a full matrix): see [`CyclicCholesky`].
+    ///
+    /// # Errors
+    /// [`MotionError::Singular`] naming the unknown whose pivot vanished (relative to its
+    /// diagonal, as the banded Cholesky of open fits judges it).
+    pub(crate) fn cholesky(&self) -> Result<CyclicCholesky, MotionError> {
+        let n = self.n;
+        let p = self.lo.max(self.hi);
+        if self.lo != self.hi || n <= p + 2 * (2 * p + 1) {
+            // too small for a border: one dense factor, its inverse whole
+            let mut full = SymmetricBand::zeros(n, n - 1);
+            for i in 0..n {
+                for j in 0..=i {
+                    full.add(i, j, self.get(i, j));
+                }
+            }
+            let block = full.cholesky(0)?;
+            let block_inverse = block.inverse_band();
+            return Ok(CyclicCholesky {
+                n,
+                m: n,
+                block,
+                block_inverse,
+                y: Vec::new(),
+                w: Vec::new(),
+                s_inverse: SymmetricBand::zeros(0, 0),
+            });
+        }
+        // the last p unknowns are the border; the block 0..m holds no corner
+        let m = n - p;
+        let mut a11 = SymmetricBand::zeros(m, p);
+        for i in 0..m {
+            for j in i.saturating_sub(p)..=i {
+                a11.add(i, j, self.get(i, j));
+            }
+        }
+        let block = a11.cholesky(0)?;
+        let block_inverse = block.inverse_band();
+        // Y = A11^-1 A12, row-major m x p, its columns solved eight at a time
+        let mut y = vec![0.0; m * p];
+        let mut columns = vec![Point8::zeros(); m];
+        for first in (0..p).step_by(8) {
+            let width = (p - first).min(8);
+            for (i, x) in columns.iter_mut().enumerate() {
+                *x = Point8::from_fn(|c, _| {
+                    if c < width {
+                        self.get(i, m + first + c)
+                    } else {
+                        0.0
+                    }
+                });
+            }
+            block.solve_in_place(&mut columns);
+            for (i, x) in columns.iter().enumerate() {
+                y[i * p + first..i * p + first + width].copy_from_slice(&x.as_slice()[..width]);
+            }
+        }
+        // S = A22 - A12^T Y; A12's rows are non-zero only where the band reaches the
+        // border: the first p (through the corner) and the last p of the block
+        let mut s = SymmetricBand::zeros(p, p - 1);
+        for a in 0..p {
+            for b in 0..=a {
+                let mut v = self.get(m + a, m + b);
+                for i in (0..p).chain(m - p..m) {
+                    v -= self.get(i, m + a) * y[i * p + b];
+                }
+                s.add(a, b, v);
+            }
+        }
+        let s_inverse = s.cholesky(m)?.inverse_band();
+        // W = Y S^-1
+        let mut w = vec![0.0; m * p];
+        for i in 0..m {
+            for b in 0..p {
+                w[i * p + b] = (0..p)
+                    .map(|a| y[i * p + a] * s_inverse.get(a.max(b), a.min(b)))
+                    .sum();
+            }
+        }
+        Ok(CyclicCholesky {
+            n,
+            m,
+            block,
+            block_inverse,
+            y,
+            w,
+            s_inverse,
+        })
+    }
+}
+
+/// A symmetric positive definite cyclic band `A` of bandwidth `p`, factored by its
+/// border (the last `r = p` unknowns): the banded block `A11` by banded Cholesky,
+/// `Y = A11^-1 A12`, and the border's Schur complement `S = A22 - A12^T Y` densely.
+/// Then (docs/math.md §16, smoothing a loop)
+///
+/// ```text
+///          [ A11^-1 + Y S^-1 Y^T   -Y S^-1 ]
+/// A^-1  =  [                               ]
+///          [ -S^-1 Y^T               S^-1  ]
+/// ```
+///
+/// so a solve costs `O(n p)` and the entries of `A^-1` on the cyclic band come from the
+/// band of `A11^-1` (as for open fits) plus `O(p)` products each: `O(n p^2)` in all,
+/// without forming `A^-1`. A system too small for a border is one dense factor.
+pub(crate) struct CyclicCholesky {
+    n: usize,
+    /// Unknowns `0..m` form the banded block, `m..n` the border (`m = n`: dense).
+    m: usize,
+    block: BandCholesky,
+    /// The band of `A11^-1` (all of it when dense).
+    block_inverse: SymmetricBand,
+    /// `Y`, row-major `m x r`.
+    y: Vec<f64>,
+    /// `W = Y S^-1`, row-major `m x r`.
+    w: Vec<f64>,
+    /// `S^-1`, whole (`r x r`, bandwidth `r - 1`).
+    s_inverse: SymmetricBand,
+}
+
+impl CyclicCholesky {
+    fn border(&self) -> usize {
+        self.n - self.m
+    }
+
+    /// Solves `A x = b` in place: `x2 = S^-1 (b2 - Y^T b1)`, `x1 = A11^-1 b1 - Y x2`.
+    pub(crate) fn solve_in_place(&self, rhs: &mut [Point8]) {
+        let (m, r) = (self.m, self.border());
+        let (b1, b2) = rhs.split_at_mut(m);
+        let mut t: Vec<Point8> = b2.to_vec();
+        for (i, b) in b1.iter().enumerate() {
+            for (a, ta) in t.iter_mut().enumerate() {
+                *ta -= b * self.y[i * r + a];
+            }
+        }
+        self.block.solve_in_place(b1);
+        for (a, x) in b2.iter_mut().enumerate() {
+            *x = (0..r).fold(Point8::zeros(), |sum, b| {
+                sum + t[b] * self.s_inverse.get(a.max(b), a.min(b))
+            });
+        }
+        for (i, x) in b1.iter_mut().enumerate() {
+            for (a, xa) in b2.iter().enumerate() {
+                *x -= xa * self.y[i * r + a];
+            }
+        }
+    }
+
+    /// Entry `(i, j)` of `A^-1`, for `(i, j)` on the cyclic band.
+    fn inverse_entry(&self, i: usize, j: usize) -> f64 {
+        let (m, r) = (self.m, self.border());
+        match (i < m, j < m) {
+            (true, true) => {
+                let band = self.block_inverse.get(i.max(j), i.min(j));
+                let low_rank: f64 = (0..r).map(|a| self.w[i * r + a] * self.y[j * r + a]).sum();
+                band + low_rank
+            }
+            (true, false) => -self.w[i * r + j - m],
+            (false, true) => -self.w[j * r + i - m],
+            (false, false) => {
+                let (a, b) = (i - m, j - m);
+                self.s_inverse.get(a.max(b), a.min(b))
+            }
+        }
+    }
+
+    /// `trace(A^-1 B)` for a symmetric `B` on `A`'s cyclic band (or within it):
+    /// `sum_ij (A^-1)_ij B_ij` over `B`'s band.
+    pub(crate) fn trace_of_inverse_times(&self, b: &CyclicBand) -> f64 {
+        debug_assert_eq!(b.n, self.n);
+        (0..b.n)
+            .map(|i| {
+                b.row_columns(i)
+                    .map(|j| b.get(i, j) * self.inverse_entry(i, j))
+                    .sum::<f64>()
+            })
+            .sum()
     }
 }
 
@@ -318,6 +515,92 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A symmetric cyclic band of bandwidth `p` with a dominant diagonal, corners
+    /// included: positive definite.
+    fn random_symmetric(n: usize, p: usize, seed: u64) -> CyclicBand {
+        let full = 2 * p >= n;
+        let (lo, hi) = if full { (0, n - 1) } else { (p, p) };
+        let mut a = CyclicBand::zeros(n, lo, hi);
+        let mut state = seed;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for i in 0..n {
+            a.add(i, i, 2.0 * p as f64 + 1.0 + next());
+            for d in 1..=p {
+                let (j, v) = ((i + d) % n, next());
+                a.add(i, j, v);
+                a.add(j, i, v);
+            }
+        }
+        a
+    }
+
+    #[test]
+    fn cyclic_cholesky_solves_and_inverts_on_the_band_as_dense_algebra_does() {
+        for (n, p) in [
+            (5, 2),
+            (7, 3),
+            (16, 2),
+            (17, 3),
+            (40, 2),
+            (41, 3),
+            (120, 5),
+            (300, 4),
+        ] {
+            let a = random_symmetric(n, p, (n * 31 + p) as u64);
+            let dense = a.to_dense();
+            let inverse = dense.clone().try_inverse().unwrap();
+            let factor = a.cholesky().unwrap();
+            let b: Vec<Point8> = (0..n)
+                .map(|i| Point8::from_fn(|r, _| ((i * 8 + r) as f64 * 0.3).cos()))
+                .collect();
+            let mut x = b.clone();
+            factor.solve_in_place(&mut x);
+            for c in 0..8 {
+                let column = nalgebra::DVector::from_fn(n, |i, _| b[i][c]);
+                let want = &inverse * column;
+                for i in 0..n {
+                    let e = (x[i][c] - want[i]).abs();
+                    assert!(e < 1e-12, "n {n} p {p}: x[{i}][{c}] off by {e}");
+                }
+            }
+            for i in 0..n {
+                for j in a.row_columns(i) {
+                    let e = (factor.inverse_entry(i, j) - inverse[(i, j)]).abs();
+                    assert!(e < 1e-13, "n {n} p {p}: inverse ({i}, {j}) off by {e}");
+                }
+            }
+            // tr(A^-1 B) for another matrix on the band
+            let other = random_symmetric(n, p, 7 + n as u64);
+            let want = (&inverse * other.to_dense()).trace();
+            let got = factor.trace_of_inverse_times(&other);
+            assert!(
+                (got - want).abs() < 1e-11 * want.abs(),
+                "n {n} p {p}: {got} vs {want}"
+            );
+        }
+    }
+
+    #[test]
+    fn cyclic_cholesky_refuses_an_indefinite_matrix() {
+        let mut a = random_symmetric(60, 3, 5);
+        a.add(20, 20, -100.0);
+        assert!(matches!(
+            a.cholesky(),
+            Err(MotionError::Singular { control_point: 20 })
+        ));
+        let mut corner = random_symmetric(60, 3, 6);
+        corner.add(58, 58, -100.0);
+        assert!(matches!(
+            corner.cholesky(),
+            Err(MotionError::Singular { .. })
+        ));
     }
 
     #[test]

@@ -18,6 +18,6 @@ pub(crate) use knots::SpanFinder;
 pub use knots::{Closure, KnotVector};
 pub use periodic::{interpolate_closed, least_squares_closed};
 pub(crate) use pieces::{BasisPieces, Pieces};
-pub use smooth::{AUTO_LOG10_RANGE, Smoothed, Smoothing, SmoothingScore, smooth};
+pub use smooth::{AUTO_LOG10_RANGE, Smoothed, Smoothing, SmoothingScore, smooth, smooth_closed};
 pub(crate) use solve::check_params;
 pub use solve::{Ends, interpolate, least_squares};

@@ -11,7 +11,7 @@ use crate::{MotionError, Point8};
 
 /// Checks parameters of a closed fit: in `[0, 1)`, non-decreasing, strictly increasing
 /// when `strict`.
-fn check_loop_params(params: &[f64], strict: bool) -> Result<(), MotionError> {
+pub(crate) fn check_loop_params(params: &[f64], strict: bool) -> Result<(), MotionError> {
     let bad = params.iter().enumerate().find(|&(k, &u)| {
         !(0.0..1.0).contains(&u)
             || (k > 0
@@ -28,14 +28,14 @@ fn check_loop_params(params: &[f64], strict: bool) -> Result<(), MotionError> {
 }
 
 /// The loop sign `s` of periodic `knots`.
-fn loop_sign(knots: &KnotVector) -> f64 {
+pub(crate) fn loop_sign(knots: &KnotVector) -> f64 {
     knots.closure().unwrap_or_default().sign()
 }
 
 /// Calls `f(column, value)` for the `p + 1` basis functions non-zero at `u`, their
 /// columns folded onto the loop's `N` control points: a basis function of a repeated
 /// control point `P_(N+i) = s P_i` counts `s` times for `P_i`.
-fn folded_row(knots: &KnotVector, u: f64, mut f: impl FnMut(usize, f64)) {
+pub(crate) fn folded_row(knots: &KnotVector, u: f64, mut f: impl FnMut(usize, f64)) {
     let p = knots.degree();
     let n = knots.loop_count();
     let s = loop_sign(knots);
@@ -49,7 +49,7 @@ fn folded_row(knots: &KnotVector, u: f64, mut f: impl FnMut(usize, f64)) {
 }
 
 /// The loop's `N` control points, followed by the `p` repeated ones `s P_i`.
-fn wrapped(mut points: Vec<Point8>, p: usize, s: f64) -> Vec<Point8> {
+pub(crate) fn wrapped(mut points: Vec<Point8>, p: usize, s: f64) -> Vec<Point8> {
     points.extend_from_within(..p);
     let n = points.len() - p;
     for x in &mut points[n..] {
@@ -185,11 +185,32 @@ where
         });
     }
     check_loop_params(params, false)?;
-    let p = knots.degree();
+    let (gram, mut rhs) = folded_normal_equations(params, data, knots);
+    gram.solve_in_place(&mut rhs)?;
+    Ok(wrapped(rhs, knots.degree(), loop_sign(knots)))
+}
+
+/// The band of a loop's `N x N` symmetric matrices: `p` each side, or the whole matrix
+/// when the loop is too short for the band not to meet itself.
+pub(crate) fn loop_band(knots: &KnotVector) -> CyclicBand {
+    let (n, p) = (knots.loop_count(), knots.degree());
     let (lo, hi) = if 2 * p < n { (p, p) } else { (0, n - 1) };
-    let mut gram = CyclicBand::zeros(n, lo, hi);
-    let mut rhs = vec![Point8::zeros(); n];
-    let mut row = Vec::with_capacity(p + 1);
+    CyclicBand::zeros(n, lo, hi)
+}
+
+/// `N^T N` and `N^T X` on the folded basis of periodic `knots` (its loop's `N`
+/// distinct control points, the corners signed).
+pub(crate) fn folded_normal_equations<F>(
+    params: &[f64],
+    data: F,
+    knots: &KnotVector,
+) -> (CyclicBand, Vec<Point8>)
+where
+    F: Fn(usize) -> Point8,
+{
+    let mut gram = loop_band(knots);
+    let mut rhs = vec![Point8::zeros(); knots.loop_count()];
+    let mut row = Vec::with_capacity(knots.degree() + 1);
     for (k, &u) in params.iter().enumerate() {
         row.clear();
         folded_row(knots, u, |c, v| row.push((c, v)));
@@ -201,8 +222,7 @@ where
             }
         }
     }
-    gram.solve_in_place(&mut rhs)?;
-    Ok(wrapped(rhs, p, loop_sign(knots)))
+    (gram, rhs)
 }
 
 #[cfg(test)]

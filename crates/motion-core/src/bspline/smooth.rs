@@ -278,20 +278,7 @@ where
     }
 
     fn outcome(&self, points: Vec<Point8>, lambda: f64, rss: f64, trace: f64) -> Smoothed {
-        let terms = self.terms.len() as f64;
-        let gap = terms - trace;
-        // tr H reaches m' only for an interpolating fit; allow for its rounding
-        let gcv = (gap > 1e-9 * terms).then(|| terms * rss / (gap * gap));
-        Smoothed {
-            points,
-            score: SmoothingScore {
-                lambda,
-                gcv,
-                rss,
-                trace,
-                data_terms: self.terms.len(),
-            },
-        }
+        scored(points, lambda, rss, trace, self.terms.len())
     }
 
     /// `RSS`: the squared 8-d residuals over the data terms, divided by 8; chunks in
@@ -333,53 +320,81 @@ where
         sum
     }
 
-    /// The `lambda` that minimises GCV over `log10 lambda` in [`AUTO_LOG10_RANGE`]:
-    /// a grid of whole decades finds the best basin, Brent's method (golden sections
-    /// and parabolas) refines it to 1e-3 decades. Values of `lambda` whose system is
-    /// singular or whose score is undefined count as worst.
+    /// The fit at the `lambda` of least GCV ([`search`]).
     fn auto(&self) -> Result<Smoothed, MotionError> {
-        let (lo, hi) = AUTO_LOG10_RANGE;
-        let mut best: Option<(f64, Smoothed)> = None;
-        let mut failure = None;
-        let mut score = |x: f64| -> f64 {
-            match self.evaluate(10f64.powf(x)) {
-                Ok(fit) => {
-                    let s = fit.score.gcv.unwrap_or(f64::INFINITY);
-                    if best.as_ref().is_none_or(|(b, _)| s < *b) {
-                        best = Some((s, fit));
-                    }
-                    s
+        search(|lambda| self.evaluate(lambda), self.free.start)
+    }
+}
+
+/// A fit's score: `GCV = m' RSS / (m' - tr H)^2` over `terms` data terms, undefined
+/// where `tr H` reaches `m'` (an interpolating fit).
+fn scored(points: Vec<Point8>, lambda: f64, rss: f64, trace: f64, terms: usize) -> Smoothed {
+    let m = terms as f64;
+    let gap = m - trace;
+    // tr H reaches m' only for an interpolating fit; allow for its rounding
+    let gcv = (gap > 1e-9 * m).then(|| m * rss / (gap * gap));
+    Smoothed {
+        points,
+        score: SmoothingScore {
+            lambda,
+            gcv,
+            rss,
+            trace,
+            data_terms: terms,
+        },
+    }
+}
+
+/// The `lambda` that minimises GCV over `log10 lambda` in [`AUTO_LOG10_RANGE`], each
+/// fit made by `evaluate`: a grid of whole decades finds the best basin, Brent's method
+/// (golden sections and parabolas) refines it to 1e-3 decades. Values of `lambda` whose
+/// system is singular or whose score is undefined count as worst; when all do, the
+/// first failure is the error (`first_free` names the control point otherwise).
+fn search(
+    evaluate: impl Fn(f64) -> Result<Smoothed, MotionError>,
+    first_free: usize,
+) -> Result<Smoothed, MotionError> {
+    let (lo, hi) = AUTO_LOG10_RANGE;
+    let mut best: Option<(f64, Smoothed)> = None;
+    let mut failure = None;
+    let mut score = |x: f64| -> f64 {
+        match evaluate(10f64.powf(x)) {
+            Ok(fit) => {
+                let s = fit.score.gcv.unwrap_or(f64::INFINITY);
+                if best.as_ref().is_none_or(|(b, _)| s < *b) {
+                    best = Some((s, fit));
                 }
-                Err(e) => {
-                    failure.get_or_insert(e);
-                    f64::INFINITY
-                }
+                s
             }
-        };
-        let steps = (hi - lo).round() as usize;
-        let grid: Vec<(f64, f64)> = (0..=steps)
-            .map(|i| {
-                let x = lo + i as f64;
-                (x, score(x))
-            })
-            .collect();
-        let (at, &(x, fx)) = grid
-            .iter()
-            .enumerate()
-            .min_by(|a, b| a.1.1.total_cmp(&b.1.1))
-            .expect("the grid is not empty");
-        if fx.is_finite() {
-            let a = grid[at.saturating_sub(1)].0;
-            let b = grid[(at + 1).min(steps)].0;
-            brent(&mut score, a, b, x, fx, 1e-3);
+            Err(e) => {
+                failure.get_or_insert(e);
+                f64::INFINITY
+            }
         }
-        match best {
-            Some((_, fit)) if fit.score.gcv.is_some() => Ok(fit),
-            _ => Err(failure.unwrap_or(MotionError::SmoothingSingular {
-                lambda: 10f64.powf(hi),
-                control_point: self.free.start,
-            })),
-        }
+    };
+    let steps = (hi - lo).round() as usize;
+    let grid: Vec<(f64, f64)> = (0..=steps)
+        .map(|i| {
+            let x = lo + i as f64;
+            (x, score(x))
+        })
+        .collect();
+    let (at, &(x, fx)) = grid
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.1.total_cmp(&b.1.1))
+        .expect("the grid is not empty");
+    if fx.is_finite() {
+        let a = grid[at.saturating_sub(1)].0;
+        let b = grid[(at + 1).min(steps)].0;
+        brent(&mut score, a, b, x, fx, 1e-3);
+    }
+    match best {
+        Some((_, fit)) if fit.score.gcv.is_some() => Ok(fit),
+        _ => Err(failure.unwrap_or(MotionError::SmoothingSingular {
+            lambda: 10f64.powf(hi),
+            control_point: first_free,
+        })),
     }
 }
 
@@ -456,6 +471,9 @@ fn brent(
     }
     (x, fx)
 }
+
+mod closed;
+pub use closed::smooth_closed;
 
 #[cfg(test)]
 mod tests;

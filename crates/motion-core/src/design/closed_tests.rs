@@ -224,14 +224,6 @@ fn bad_loops_are_refused_with_what_to_change() {
         ),
         "{e}"
     );
-    let smooth = FitOptions {
-        smoothing: Some(Smoothing::Auto),
-        ..closed(3, Method::DualQuat)
-    };
-    assert!(matches!(
-        fit(&poses, None, &smooth),
-        Err(MotionError::ClosedSmoothing)
-    ));
     let timed = FitOptions {
         params: Parametrization::Time,
         ..closed(3, Method::DualQuat)
@@ -494,4 +486,116 @@ proptest::proptest! {
         proptest::prop_assert!(r.max_translation() < 1e-9, "{}", r.max_translation());
         proptest::prop_assert!(r.max_rotation_deg() < 1e-7, "{}", r.max_rotation_deg());
     }
+}
+
+/// `count` poses of an orbit with a deterministic wobble of about `size` in
+/// translation (and a tenth of it in radians), and the clean orbit.
+fn wobbly_orbit(count: usize, size: f64) -> (Vec<Pose>, Vec<Pose>) {
+    let r = |k: usize, salt: f64| ((k as f64 * 1.618 + salt) * 12.9898).sin() * 43758.5453 % 1.0;
+    let noisy = orbit(count, |k| {
+        let dq = [
+            0.1 * size * r(k, 1.),
+            0.1 * size * r(k, 2.),
+            0.1 * size * r(k, 3.),
+        ];
+        (dq, [size * r(k, 4.), size * r(k, 5.), size * r(k, 6.)])
+    });
+    (noisy, orbit(count, |_| ([0.0; 3], [0.0; 3])))
+}
+
+#[test]
+fn smoothing_a_noisy_loop_comes_closer_to_the_clean_one_and_keeps_the_seam() {
+    let (noisy, clean) = wobbly_orbit(80, 0.05);
+    for method in Method::ALL {
+        for ctrl in [None, Some(30)] {
+            let what = format!("{method:?}, ctrl {ctrl:?}");
+            let plain = fit(
+                &noisy,
+                None,
+                &FitOptions {
+                    control_points: ctrl,
+                    ..closed(3, method)
+                },
+            )
+            .unwrap();
+            let smooth = FitOptions {
+                control_points: ctrl,
+                smoothing: Some(Smoothing::Auto),
+                ..closed(3, method)
+            };
+            let design = fit(&noisy, None, &smooth).unwrap();
+            assert_eq!(design.mode, Mode::Approximation, "{what}");
+            let score = design.smoothing.unwrap();
+            assert!(score.lambda > 0.0 && score.gcv.is_some(), "{what}");
+            assert_eq!(score.data_terms, 80, "{what}: every pose is a data term");
+            check_turning_loop(&design, &what);
+            // against the clean orbit at the same parameters
+            let params = design.params.clone().unwrap();
+            let truth = |d: &Design| {
+                Residuals::compute(&d.motion, &clean, &params)
+                    .unwrap()
+                    .rms_translation()
+            };
+            let (smoothed, unsmoothed) = (truth(&design), truth(&plain));
+            assert!(
+                smoothed < 0.8 * unsmoothed,
+                "{what}: smoothed {smoothed} vs plain {unsmoothed} from the clean loop"
+            );
+        }
+    }
+    // lambda = 0 is the plain loop, bit for bit
+    let zero = FitOptions {
+        smoothing: Some(Smoothing::Fixed(0.0)),
+        ..closed(3, Method::DualQuat)
+    };
+    let plain = fit(&noisy, None, &closed(3, Method::DualQuat)).unwrap();
+    let design = fit(&noisy, None, &zero).unwrap();
+    assert_eq!(
+        design.motion.curve().control_points(),
+        plain.motion.curve().control_points()
+    );
+    assert_eq!(design.mode, Mode::Interpolation);
+}
+
+#[test]
+fn smoothing_a_loop_checks_its_options() {
+    let poses = circle(12);
+    let linear = FitOptions {
+        smoothing: Some(Smoothing::Auto),
+        ..closed(1, Method::DualQuat)
+    };
+    assert!(matches!(
+        fit(&poses, None, &linear),
+        Err(MotionError::SmoothingDegree { degree: 1 })
+    ));
+    let negative = FitOptions {
+        smoothing: Some(Smoothing::Fixed(-1.0)),
+        ..closed(3, Method::DualQuat)
+    };
+    assert!(matches!(
+        fit(&poses, None, &negative),
+        Err(MotionError::InvalidSmoothing { .. })
+    ));
+    // repeated poses with as many control points: the breakpoints would repeat
+    let mut repeated = poses.clone();
+    repeated[4] = repeated[3];
+    let smooth = FitOptions {
+        params: Parametrization::Chord,
+        smoothing: Some(Smoothing::Fixed(1e-3)),
+        ..closed(3, Method::DualQuat)
+    };
+    assert!(matches!(
+        fit(&repeated, None, &smooth),
+        Err(MotionError::CoincidentPoses {
+            first: 3,
+            second: 4,
+            ..
+        })
+    ));
+    // fewer control points take them
+    let fewer = FitOptions {
+        control_points: Some(6),
+        ..smooth
+    };
+    assert!(fit(&repeated, None, &fewer).is_ok());
 }

@@ -122,7 +122,8 @@ pub struct FitOptions {
     /// A closed (periodic) motion (docs/math.md §16): through or near the poses and
     /// back to the first, every derivative up to `p - 1` continuous at the seam. Needs
     /// 3 poses or more and more control points than the degree; `ends` does not apply
-    /// (a loop has none), smoothing and given knots are refused. Time parameters close
+    /// (a loop has none), given knots are refused; smoothing penalises the whole loop,
+    /// the seam included (docs/math.md §16). Time parameters close
     /// the loop one median step after the last timestamp ([`fit_time_span`]).
     pub closed: bool,
 }
@@ -525,19 +526,18 @@ fn fit_closed(
     check_loop(count, count, p)?;
     check_control_count(ctrl, p, count)?;
     check_smoothing(p, options.smoothing)?;
-    if options
-        .smoothing
-        .is_some_and(|s| s != Smoothing::Fixed(0.0))
-    {
-        return Err(MotionError::ClosedSmoothing);
-    }
     if matches!(options.knots, KnotPlacement::Given(_)) {
         return Err(MotionError::ClosedGivenKnots);
     }
     let radius = radius(poses, options.radius)?;
     let params = loop_parameters(poses, options.params, radius, timestamps)?;
-    let interpolating = ctrl == count;
-    if interpolating && let Some(k) = (1..count).find(|&k| params[k] <= params[k - 1]) {
+    let smoothed = options.smoothing.filter(|s| *s != Smoothing::Fixed(0.0));
+    let interpolating = ctrl == count && smoothed.is_none();
+    // as many control points as poses put the breakpoints at (or between) the
+    // parameters, smoothed or not: they must increase
+    if ctrl == count
+        && let Some(k) = (1..count).find(|&k| params[k] <= params[k - 1])
+    {
         if let Some(tau) = timestamps.filter(|_| options.params == Parametrization::Time) {
             return Err(MotionError::RepeatedTimestamp {
                 first: k - 1,
@@ -562,10 +562,13 @@ fn fit_closed(
     let (flips, closure) = loop_flips(poses, options.align)?;
     let knots = loop_breakpoints(&params, p, ctrl, &options.knots)?.with_closure(closure)?;
     let data = image(space.as_ref(), poses, &flips);
-    let points = if interpolating {
-        bspline::interpolate_closed(&params, data, &knots)?
-    } else {
-        bspline::least_squares_closed(&params, data, &knots)?
+    let (points, smoothing) = match options.smoothing {
+        Some(smoothing) => {
+            let fit = bspline::smooth_closed(&params, data, &knots, smoothing)?;
+            (fit.points, Some(fit.score))
+        }
+        None if interpolating => (bspline::interpolate_closed(&params, data, &knots)?, None),
+        None => (bspline::least_squares_closed(&params, data, &knots)?, None),
     };
     let curve = BSplineCurve::new(knots, points, None)?;
     Ok(Design {
@@ -577,7 +580,7 @@ fn fit_closed(
         },
         params: Some(params),
         flipped: flipped(&flips),
-        smoothing: None,
+        smoothing,
     })
 }
 
