@@ -94,7 +94,7 @@ fn fits(c: &mut Criterion) {
 
 /// Smoothing (`fit --smooth`) from poses with as many control points as poses: a fixed
 /// `lambda` from 10^4 to 10^6 poses (linear), and `auto` (GCV search, about 30 fixed
-/// fits' worth of solves) at 10^4 and 10^5.
+/// fits' worth of solves) at 10^4 and 10^5, both also on the poses closed into a loop.
 fn smoothing(c: &mut Criterion) {
     let mut group = configure(c, "smooth");
     for n in [10_000, 100_000, 1_000_000] {
@@ -115,6 +115,20 @@ fn smoothing(c: &mut Criterion) {
             group.bench_function(BenchmarkId::new("auto", label(n)), |b| {
                 b.iter(|| fit(&poses, None, &auto).expect("smoothing"))
             });
+            // the same poses as a loop (docs/math.md §16): the cyclic border solve
+            for (name, smoothing) in [
+                ("closed_fixed", Smoothing::Fixed(1e-6)),
+                ("closed_auto", Smoothing::Auto),
+            ] {
+                let options = FitOptions {
+                    smoothing: Some(smoothing),
+                    closed: true,
+                    ..Default::default()
+                };
+                group.bench_function(BenchmarkId::new(name, label(n)), |b| {
+                    b.iter(|| fit(&poses, None, &options).expect("closed smoothing"))
+                });
+            }
         }
     }
     group.finish();
