@@ -624,12 +624,20 @@ pub enum MotionFileProblem {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum InsertProblem {
-    /// Knots are not inserted into a closed (periodic) motion, which would lose its
-    /// period.
+    /// A closed (periodic) motion's knots are simple, each breakpoint once
+    /// (docs/math.md §16): the value is a breakpoint already (or its copy a period on
+    /// rounds to one), or it is given more than once.
     #[error(
-        "the motion is closed, and inserting knots would break its period: refine an open motion"
+        "a closed motion's knots are simple (each breakpoint once), and it {}",
+        simple_knot(*existing, *beside)
     )]
-    Closed,
+    ClosedMultiplicity {
+        /// Whether the loop holds the value already (else it was given twice).
+        existing: bool,
+        /// Values to choose instead: the midpoints between the value and the nearest
+        /// breakpoints below and above it (1, the seam, when none is above).
+        beside: [f64; 2],
+    },
     /// Only interior knots can be inserted (the ends are already clamped).
     #[error("knots are inserted strictly inside (0, 1); choose values between 0 and 1")]
     Outside,
@@ -646,6 +654,19 @@ pub enum InsertProblem {
         /// The degree, the most an interior knot may appear.
         max: usize,
     },
+}
+
+/// The end of [`InsertProblem::ClosedMultiplicity`]'s message.
+fn simple_knot(existing: bool, [a, b]: [f64; 2]) -> String {
+    if existing {
+        format!(
+            "is a breakpoint already: choose values strictly between breakpoints, such as {a} or {b} beside it"
+        )
+    } else {
+        format!(
+            "is given more than once: give it once, and for another knot near it a value such as {a} or {b}"
+        )
+    }
 }
 
 /// ", of which the knot vector holds N already", when it holds any.

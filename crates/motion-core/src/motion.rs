@@ -186,7 +186,8 @@ impl Motion {
 
     /// The same motion on a finer knot vector: the knots `values` inserted into the
     /// curve (A5.1 on the homogeneous control points, docs/math.md §12), one more
-    /// control point and weight per value. Every frame stays the same to rounding.
+    /// control point and weight per value. Every frame stays the same to rounding. A
+    /// closed motion stays closed, with the same closure ([`BSplineCurve::insert_knots`]).
     ///
     /// ```
     /// use motion_core::{Motion, Pose, Method};
@@ -202,14 +203,9 @@ impl Motion {
     /// # Errors
     ///
     /// [`MotionError::InsertKnot`] for a value outside `(0, 1)` or one that would appear
-    /// more often than the degree.
+    /// more often than the degree; on a closed motion, whose knots are simple, for a
+    /// value that is a breakpoint already or given twice.
     pub fn insert_knots(&self, values: &[f64]) -> Result<Self, MotionError> {
-        if let (true, Some(&value)) = (self.is_closed(), values.first()) {
-            return Err(MotionError::InsertKnot {
-                value,
-                problem: crate::error::InsertProblem::Closed,
-            });
-        }
         let curve = self.curve.insert_knots(values)?;
         let space = self.method.space(self.radius)?;
         Ok(Self::new(curve, space.as_ref(), self.radius))

@@ -7,7 +7,7 @@
 
 use nalgebra::SVector;
 
-use super::{BSplineCurve, KnotVector};
+use super::{BSplineCurve, Closure, KnotVector};
 use crate::error::InsertProblem;
 use crate::{MotionError, Point8};
 
@@ -41,17 +41,41 @@ impl BSplineCurve {
     /// assert!((refined.point(0.3) - curve.point(0.3)).amax() < 1e-14);
     /// ```
     ///
+    /// On a closed loop (periodic knots, docs/math.md §16) each value becomes a new
+    /// breakpoint: the result is the periodic curve on the breakpoints with `values`
+    /// added, `N + values.len()` distinct control points and the last `p` again the
+    /// loop sign times the first. The loop is unrolled over three periods and each
+    /// value inserted in all three (docs/math.md §12), which is exact.
+    ///
+    /// ```
+    /// use motion_core::{Point8, bspline::{BSplineCurve, KnotVector}};
+    /// let knots = KnotVector::periodic_uniform(2, 4).unwrap();
+    /// let mut points: Vec<Point8> = (0..4).map(|i| Point8::repeat((i * i) as f64)).collect();
+    /// points.extend([points[0], points[1]]);
+    /// let curve = BSplineCurve::new(knots, points, None).unwrap();
+    /// let refined = curve.insert_knots(&[0.1, 0.6]).unwrap();
+    /// let want = KnotVector::periodic(2, &[0.0, 0.1, 0.25, 0.5, 0.6, 0.75]).unwrap();
+    /// assert_eq!(refined.knots(), &want);
+    /// assert!((refined.point(0.9) - curve.point(0.9)).amax() < 1e-14);
+    /// assert!(curve.insert_knots(&[0.5]).is_err()); // a breakpoint already
+    /// ```
+    ///
     /// # Errors
     ///
     /// [`MotionError::InsertKnot`] naming the first value that is not strictly inside
     /// `(0, 1)` ([`InsertProblem::Outside`]) or that would appear more often than the
-    /// degree allows ([`InsertProblem::Multiplicity`]); nothing is inserted then.
+    /// degree allows ([`InsertProblem::Multiplicity`]); on a closed loop, whose knots
+    /// are simple, one that is a breakpoint already or given twice
+    /// ([`InsertProblem::ClosedMultiplicity`]). Nothing is inserted then.
     pub fn insert_knots(&self, values: &[f64]) -> Result<BSplineCurve, MotionError> {
         if let Some(&value) = values.iter().find(|u| !(**u > 0.0 && **u < 1.0)) {
             return Err(MotionError::InsertKnot {
                 value,
                 problem: InsertProblem::Outside,
             });
+        }
+        if let Some(closure) = self.knots().closure() {
+            return self.insert_periodic(values, closure);
         }
         let p = self.degree();
         let mut sorted = values.to_vec();
@@ -96,6 +120,118 @@ impl BSplineCurve {
         let count = points.len();
         BSplineCurve::new(KnotVector::try_new(knots, p, count)?, points, Some(weights))
     }
+
+    /// Knot insertion into a closed loop (docs/math.md §12): the periodic curve on the
+    /// loop's breakpoints `b` and the (checked, sorted) `values` `T`, the same curve.
+    ///
+    /// The loop is unrolled over three periods, the knots `u_(p+j) = b_(j mod N) +
+    /// floor(j / N)` for `j = -N-p..=2N+p` and the control points `S^floor(i/N) H_(i mod
+    /// N)` for `i = -N..2N+p` (homogeneous, `S = diag(s, .., s, 1)` with the loop sign
+    /// `s`): one clamp-free B-spline that is the loop on `(-1, 2)`. Inserting `t - 1, t,
+    /// t + 1` for each `t` (A5.4) leaves the same curve there on knots that equal the
+    /// periodic ones of `b ∪ T` from before `-1 + b'_(N'-p)` to after `1 + b'_(p-1)`, so
+    /// the middle period's `N' + p` control points, each fixed by the curve on its own
+    /// support, are the periodic representation; its last `p` are `S` times the first
+    /// to rounding (they are set so exactly).
+    fn insert_periodic(
+        &self,
+        values: &[f64],
+        closure: Closure,
+    ) -> Result<BSplineCurve, MotionError> {
+        let p = self.degree();
+        let n = self.knots().loop_count();
+        let breakpoints = &self.knots().as_slice()[p..p + n];
+        let mut sorted = values.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        if sorted.is_empty() {
+            return Ok(self.clone());
+        }
+        let mut merged: Vec<f64> = breakpoints.iter().chain(&sorted).copied().collect();
+        merged.sort_by(f64::total_cmp);
+        // simple knots: no value twice or on a breakpoint, nor one a period on or back
+        // (where `v +- 1` may round onto a neighbour's copy)
+        let clash = merged.windows(2).position(|w| {
+            !(w[0] < w[1]) || !(w[0] + 1.0 < w[1] + 1.0) || !(w[0] - 1.0 < w[1] - 1.0)
+        });
+        if let Some(k) = clash {
+            let (a, b) = (merged[k], merged[k + 1]);
+            let is_old = |v: f64| breakpoints.binary_search_by(|x| x.total_cmp(&v)).is_ok();
+            // name the value asked for; an old pair only clashes a period on by rounding
+            let value = if is_old(b) && !is_old(a) { a } else { b };
+            let existing = a != b || is_old(value);
+            let below = breakpoints
+                .iter()
+                .rev()
+                .find(|&&x| x < value)
+                .copied()
+                .unwrap_or(0.0);
+            let above = breakpoints
+                .iter()
+                .find(|&&x| x > value)
+                .copied()
+                .unwrap_or(1.0);
+            return Err(MotionError::InsertKnot {
+                value,
+                problem: InsertProblem::ClosedMultiplicity {
+                    existing,
+                    beside: [(below + value) / 2.0, (value + above) / 2.0],
+                },
+            });
+        }
+        let middle = unrolled_insertion(self, closure.sign(), &sorted);
+        let loop_points = merged.len();
+        let s = closure.sign();
+        let mut points: Vec<Point8> = middle[..loop_points]
+            .iter()
+            .map(|c| c.kept.unwrap_or_else(|| c.h.fixed_rows::<8>(0) / c.h[8]))
+            .collect();
+        let mut weights: Vec<f64> = middle[..loop_points].iter().map(|c| c.h[8]).collect();
+        for i in 0..p {
+            points.push(points[i] * s);
+            weights.push(weights[i]);
+        }
+        let knots = KnotVector::periodic(p, &merged)?.with_closure(closure)?;
+        BSplineCurve::new(knots, points, Some(weights))
+    }
+}
+
+/// The middle period's `N' + p` homogeneous control points after inserting `t - 1, t,
+/// t + 1` for each of the sorted `values` into `curve`'s loop unrolled over three
+/// periods with loop sign `s` ([`BSplineCurve::insert_periodic`]). Copies a period on
+/// or back that leave `(-1, 2)` are not inserted: only `1 - 2^-53` gets there (its
+/// copy rounds to 2), and its copy lies beyond the knots the middle period uses.
+fn unrolled_insertion(curve: &BSplineCurve, s: f64, values: &[f64]) -> Vec<Control> {
+    let p = curve.degree() as isize;
+    let n = curve.knots().loop_count() as isize;
+    let breakpoints = &curve.knots().as_slice()[p as usize..(p + n) as usize];
+    let period = |j: isize| breakpoints[j.rem_euclid(n) as usize] + j.div_euclid(n) as f64;
+    let knots: Vec<f64> = (-n - p..=2 * n + p).map(period).collect();
+    let points: Vec<Control> = (-n..2 * n + p)
+        .map(|i| {
+            let at = i.rem_euclid(n) as usize;
+            // S^floor(i/N): the sign on the point, none on the weight
+            let sign = if i.div_euclid(n).rem_euclid(2) == 1 {
+                s
+            } else {
+                1.0
+            };
+            let (x, w) = (curve.control_points()[at] * sign, curve.weights()[at]);
+            Control {
+                h: (x * w).push(w),
+                kept: Some(x),
+            }
+        })
+        .collect();
+    let mut shifted: Vec<f64> = values
+        .iter()
+        .flat_map(|&t| [t - 1.0, t, t + 1.0])
+        .filter(|&u| u > -1.0 && u < 2.0)
+        .collect();
+    shifted.sort_by(f64::total_cmp);
+    let (_, refined) = refine(&knots, p as usize, &points, &shifted);
+    // knot 0 moves from position N + p by the values inserted below it (each t - 1)
+    let start = (n as usize) + values.len();
+    refined[start..start + n as usize + values.len() + p as usize].to_vec()
 }
 
 /// A5.1: inserts `u` (strictly inside the knot range, already `s` times in `knots`,
@@ -456,6 +592,289 @@ mod tests {
         }
     }
 
+    /// A closed loop of degree `p` with `n` distinct control points on uneven
+    /// breakpoints, the last `p` the loop sign times the first; unequal weights when
+    /// `rational`.
+    fn loop_curve(p: usize, n: usize, closure: Closure, rational: bool) -> BSplineCurve {
+        let breakpoints: Vec<f64> = (0..n)
+            .map(|j| (j as f64 + 0.35 * (j as f64 * 1.7).sin()) / n as f64)
+            .collect();
+        let knots = KnotVector::periodic(p, &breakpoints)
+            .unwrap()
+            .with_closure(closure)
+            .unwrap();
+        let mut points: Vec<Point8> = (0..n)
+            .map(|i| Point8::from_fn(|r, _| ((i * 8 + r) as f64 * 0.61).sin() + 0.2 * r as f64))
+            .collect();
+        let mut weights: Vec<f64> = (0..n)
+            .map(|i| match rational {
+                true => 1.0 + 0.7 * (i as f64 * 1.3).cos().abs(),
+                false => 1.0,
+            })
+            .collect();
+        for i in 0..p {
+            points.push(points[i] * closure.sign());
+            weights.push(weights[i]);
+        }
+        BSplineCurve::new(knots, points, Some(weights)).unwrap()
+    }
+
+    /// `C(u)` of a closed loop by the Cox-de Boor recursion over all its knots, which
+    /// reach `p` past either end of `[0, 1]`, so `u = 1` needs no special span.
+    fn dense_loop_point(c: &BSplineCurve, u: f64) -> Point8 {
+        let (knots, p) = (c.knots().as_slice(), c.degree());
+        let mut n: Vec<f64> = (0..knots.len() - 1)
+            .map(|i| f64::from(u8::from(knots[i] <= u && u < knots[i + 1])))
+            .collect();
+        for d in 1..=p {
+            n = (0..n.len() - 1)
+                .map(|i| {
+                    (u - knots[i]) / (knots[i + d] - knots[i]) * n[i]
+                        + (knots[i + d + 1] - u) / (knots[i + d + 1] - knots[i + 1]) * n[i + 1]
+                })
+                .collect();
+        }
+        let (mut num, mut den) = (Point8::zeros(), 0.0);
+        for (i, (x, w)) in c.control_points().iter().zip(c.weights()).enumerate() {
+            num += x * (w * n[i]);
+            den += w * n[i];
+        }
+        num / den
+    }
+
+    /// Checks `refined` is `c` with `values` inserted into its loop: the same curve by
+    /// an independent evaluation, the periodic knots of the merged breakpoints, the
+    /// repeated control points exactly the loop sign times the first, and no seam.
+    fn check_closed_refinement(
+        c: &BSplineCurve,
+        values: &[f64],
+        refined: &BSplineCurve,
+        what: &str,
+    ) {
+        let (p, n) = (c.degree(), c.knots().loop_count());
+        let closure = c.knots().closure().unwrap();
+        let s = closure.sign();
+        let mut merged = c.knots().as_slice()[p..p + n].to_vec();
+        merged.extend(values);
+        merged.sort_by(f64::total_cmp);
+        let want = KnotVector::periodic(p, &merged)
+            .unwrap()
+            .with_closure(closure)
+            .unwrap();
+        assert_eq!(refined.knots(), &want, "{what}");
+        let n2 = n + values.len();
+        assert_eq!(refined.control_points().len(), n2 + p, "{what}");
+        for i in 0..p {
+            assert_eq!(
+                refined.control_points()[n2 + i],
+                refined.control_points()[i] * s,
+                "{what}"
+            );
+            assert_eq!(refined.weights()[n2 + i], refined.weights()[i], "{what}");
+        }
+        for u in grid() {
+            let d = (refined.point(u) - dense_loop_point(c, u)).amax();
+            assert!(d < 1e-12, "{what}, u = {u}: {d}");
+        }
+        let seam = (refined.point(1.0) - refined.point(0.0) * s).amax();
+        assert!(seam < 1e-12, "{what}: seam {seam}");
+        if p >= 2 {
+            let slope = (refined.derivative(1.0) - refined.derivative(0.0) * s).amax();
+            let scale = refined.derivative(0.0).amax().max(1.0);
+            assert!(slope < 1e-11 * scale, "{what}: seam slope {slope}");
+        }
+        // before being set exactly, the unrolled insertion's repeated points were
+        // already the loop sign times the first, to rounding
+        let mut sorted = values.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        let middle = unrolled_insertion(c, s, &sorted);
+        let sign = Homogeneous::from_fn(|r, _| if r < 8 { s } else { 1.0 });
+        for i in 0..p {
+            let d = (middle[n2 + i].h - middle[i].h.component_mul(&sign)).amax();
+            assert!(d < 1e-12, "{what}: repeated point {i} off by {d}");
+        }
+    }
+
+    #[test]
+    fn closed_loops_refine_to_the_periodic_curve_on_the_merged_breakpoints() {
+        let sets: [&[f64]; 5] = [
+            &[0.4321],
+            &[0.0007],
+            &[0.9993],
+            &[0.0007, 0.123456, 0.4321, 0.77, 0.9993],
+            &[0.9993, 0.31, 0.0007, 0.6],
+        ];
+        for p in 1..=5 {
+            for n in [p + 1, p + 2, 7, 13, 30].into_iter().filter(|&n| n > p) {
+                for closure in [Closure::Periodic, Closure::AntiPeriodic] {
+                    for rational in [false, true] {
+                        let c = loop_curve(p, n, closure, rational);
+                        for values in sets {
+                            let what = format!(
+                                "p {p}, N {n}, {closure:?}, rational {rational}, {values:?}"
+                            );
+                            let refined = c.insert_knots(values).unwrap();
+                            check_closed_refinement(&c, values, &refined, &what);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn closed_refinement_keeps_untouched_points_and_agrees_one_value_at_a_time() {
+        let c = loop_curve(3, 12, Closure::AntiPeriodic, true);
+        let values = [0.05, 0.52, 0.97];
+        let swept = c.insert_knots(&values).unwrap();
+        let mut stepwise = c.clone();
+        for v in values {
+            stepwise = stepwise.insert_knots(&[v]).unwrap();
+        }
+        assert_eq!(swept.knots(), stepwise.knots());
+        for (a, b) in swept.control_points().iter().zip(stepwise.control_points()) {
+            assert!((a - b).amax() < 1e-13);
+        }
+        // one value in the middle touches p points: the others keep their bits
+        let one = c.insert_knots(&[0.52]).unwrap();
+        let old = c.control_points();
+        let new = one.control_points();
+        let k = c.knots().as_slice().partition_point(|&x| x <= 0.52) - 1;
+        assert_eq!(&new[..=k - 3], &old[..=k - 3]);
+        assert_eq!(&new[k + 1..], &old[k..]);
+        assert!(new[k - 2] != old[k - 2]);
+    }
+
+    #[test]
+    fn one_closed_insertion_is_the_least_squares_refit_on_the_refined_knots() {
+        // an independent reference: the old loop's homogeneous curve sampled densely
+        // and fitted on the refined periodic knots (folded basis, SVD)
+        use nalgebra::{DMatrix, DVector};
+        for (p, n, closure) in [
+            (1, 4, Closure::Periodic),
+            (2, 5, Closure::AntiPeriodic),
+            (3, 9, Closure::AntiPeriodic),
+            (5, 6, Closure::Periodic),
+        ] {
+            let c = loop_curve(p, n, closure, true);
+            for t in [0.011, 0.5005, 0.989] {
+                let refined = c.insert_knots(&[t]).unwrap();
+                let knots = refined.knots().as_slice();
+                let (n2, s) = (n + 1, closure.sign());
+                let params: Vec<f64> = (0..500).map(|k| (k as f64 + 0.5) / 500.0).collect();
+                let basis = |u: f64| dense_loop_basis(knots, p, u);
+                let fold = |sign: f64| {
+                    DMatrix::from_fn(params.len(), n2, |r, i| {
+                        let b = basis(params[r]);
+                        b[i] + if i < p { sign * b[n2 + i] } else { 0.0 }
+                    })
+                };
+                let (points_basis, weight_basis) =
+                    (fold(s).svd(true, true), fold(1.0).svd(true, true));
+                let old = |u: f64| {
+                    let b = dense_loop_basis(c.knots().as_slice(), p, u);
+                    c.control_points()
+                        .iter()
+                        .zip(c.weights())
+                        .zip(b)
+                        .fold(Homogeneous::zeros(), |acc, ((x, &w), b)| {
+                            acc + (x * w).push(w) * b
+                        })
+                };
+                let samples: Vec<Homogeneous> = params.iter().map(|&u| old(u)).collect();
+                for r in 0..9 {
+                    let rhs = DVector::from_fn(params.len(), |k, _| samples[k][r]);
+                    let fit = match r {
+                        8 => weight_basis.solve(&rhs, 1e-14),
+                        _ => points_basis.solve(&rhs, 1e-14),
+                    }
+                    .unwrap();
+                    for i in 0..n2 {
+                        let w = refined.weights()[i];
+                        let got = if r == 8 {
+                            w
+                        } else {
+                            refined.control_points()[i][r] * w
+                        };
+                        let d = (got - fit[i]).abs();
+                        assert!(d < 1e-10, "p {p}, t {t}, H_{i}[{r}]: {d}");
+                    }
+                }
+            }
+        }
+    }
+
+    /// Every `N_(i,p)(u)` on a closed loop's knots (the plain half-open recursion).
+    fn dense_loop_basis(knots: &[f64], p: usize, u: f64) -> Vec<f64> {
+        let mut n: Vec<f64> = (0..knots.len() - 1)
+            .map(|i| f64::from(u8::from(knots[i] <= u && u < knots[i + 1])))
+            .collect();
+        for d in 1..=p {
+            n = (0..n.len() - 1)
+                .map(|i| {
+                    (u - knots[i]) / (knots[i + d] - knots[i]) * n[i]
+                        + (knots[i + d + 1] - u) / (knots[i + d + 1] - knots[i + 1]) * n[i + 1]
+                })
+                .collect();
+        }
+        n
+    }
+
+    #[test]
+    fn closed_loops_refuse_repeated_knots_and_the_seam() {
+        let c = loop_curve(3, 8, Closure::Periodic, true);
+        let b = c.knots().as_slice()[3 + 2];
+        let simple = |e: MotionError| match e {
+            MotionError::InsertKnot {
+                value,
+                problem: InsertProblem::ClosedMultiplicity { existing, beside },
+            } => (value, existing, beside),
+            other => panic!("{other}"),
+        };
+        let (value, existing, beside) = simple(c.insert_knots(&[0.5, b]).unwrap_err());
+        assert_eq!((value, existing), (b, true));
+        let neighbours = &c.knots().as_slice()[3 + 1..=3 + 3];
+        assert_eq!(
+            beside,
+            [(neighbours[0] + b) / 2.0, (b + neighbours[2]) / 2.0]
+        );
+        let e = c.insert_knots(&[b]).unwrap_err();
+        assert!(
+            e.to_string().contains("knots are simple")
+                && e.to_string().contains("is a breakpoint already"),
+            "{e}"
+        );
+        let (value, existing, _) = simple(c.insert_knots(&[0.3, 0.61, 0.3]).unwrap_err());
+        assert_eq!((value, existing), (0.3, false));
+        assert!(
+            c.insert_knots(&[0.61, 0.61])
+                .unwrap_err()
+                .to_string()
+                .contains("given more than once")
+        );
+        // 1e-17 is not 0, but one period on it rounds onto the seam's knot 1
+        let (value, existing, _) = simple(c.insert_knots(&[1e-17]).unwrap_err());
+        assert_eq!((value, existing), (1e-17, true));
+        for value in [0.0, 1.0, -0.25, 1.5, f64::NAN] {
+            let e = c.insert_knots(&[0.5, value]).unwrap_err();
+            assert!(
+                matches!(
+                    e,
+                    MotionError::InsertKnot {
+                        problem: InsertProblem::Outside,
+                        ..
+                    }
+                ),
+                "{e}"
+            );
+        }
+        assert_eq!(c.insert_knots(&[]).unwrap(), c);
+        // the last double below 1: its copy a period on rounds to 2, the unrolled end
+        let last = 1.0 - f64::EPSILON / 2.0;
+        let refined = c.insert_knots(&[last]).unwrap();
+        check_closed_refinement(&c, &[last], &refined, "1 - 2^-53");
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
         #[test]
@@ -479,6 +898,28 @@ mod tests {
             for u in grid().step_by(7) {
                 prop_assert!((refined.point(u) - dense_point(&c, u)).amax() < 1e-12);
             }
+        }
+
+        #[test]
+        fn any_closed_insertion_keeps_the_loop(
+            p in 1usize..=5,
+            extra in 1usize..25,
+            anti in proptest::bool::ANY,
+            rational in proptest::bool::ANY,
+            values in proptest::collection::vec(0.0001f64..0.9999, 1..8),
+        ) {
+            let closure = if anti { Closure::AntiPeriodic } else { Closure::Periodic };
+            let c = loop_curve(p, p + extra, closure, rational);
+            // distinct values off the breakpoints (simple knots)
+            let mut kept: Vec<f64> = Vec::new();
+            for v in values {
+                let near = |x: &f64| (x - v).abs() < 1e-6;
+                if !c.knots().as_slice().iter().any(near) && !kept.iter().any(near) {
+                    kept.push(v);
+                }
+            }
+            let refined = c.insert_knots(&kept).unwrap();
+            check_closed_refinement(&c, &kept, &refined, &format!("{kept:?}"));
         }
     }
 }

@@ -274,10 +274,6 @@ fn bad_loops_are_refused_with_what_to_change() {
     )
     .unwrap_err();
     assert!(matches!(e, MotionError::ClosedHemisphere { .. }));
-    assert!(matches!(
-        design_refine(&poses),
-        Err(MotionError::InsertKnot { .. })
-    ));
 }
 
 #[test]
@@ -446,10 +442,46 @@ fn a_displaced_control_point_keeps_an_anti_periodic_loop_closed() {
     assert!(seam_jump(&moved) < 1e-9);
 }
 
-fn design_refine(poses: &[Pose]) -> Result<Motion, MotionError> {
-    fit(poses, None, &closed(3, Method::DualQuat))?
-        .motion
-        .insert_knots(&[0.5])
+#[test]
+fn a_refined_loop_samples_the_same_matrices_and_stays_closed() {
+    // circle: periodic; orbit: turns once round, anti-periodic
+    for (poses, closure) in [
+        (circle(12), Closure::Periodic),
+        (orbit(12, |_| ([0.0; 3], [0.0; 3])), Closure::AntiPeriodic),
+    ] {
+        for method in Method::ALL {
+            for degree in 1..=5 {
+                let what = format!("{closure:?}, {method:?}, p {degree}");
+                let motion = fit(&poses, None, &closed(degree, method)).unwrap().motion;
+                assert_eq!(motion.closure(), Some(closure), "{what}");
+                let refined = motion.insert_knots(&[0.0301, 0.5123, 0.9777]).unwrap();
+                assert_eq!(refined.closure(), Some(closure), "{what}");
+                assert_eq!(refined.curve().knots().loop_count(), 15, "{what}");
+                let (a, b) = (motion.sample(1000).unwrap(), refined.sample(1000).unwrap());
+                for (x, y) in a.iter().zip(&b) {
+                    assert!((x - y).amax() < 1e-12, "{what}: {}", (x - y).amax());
+                }
+                let jump = seam_jump(&refined);
+                assert!(jump < 1e-9, "{what}: seam {jump}");
+            }
+        }
+    }
+    // a closed motion's knots are simple: a breakpoint cannot go in again
+    let motion = fit(&circle(12), None, &closed(3, Method::DualQuat))
+        .unwrap()
+        .motion;
+    let breakpoint = motion.curve().knots().as_slice()[3 + 4];
+    let e = motion.insert_knots(&[breakpoint]).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            MotionError::InsertKnot {
+                problem: crate::error::InsertProblem::ClosedMultiplicity { existing: true, .. },
+                ..
+            }
+        ),
+        "{e}"
+    );
 }
 
 proptest::proptest! {
