@@ -99,13 +99,69 @@ fn a_closed_motion_saves_as_closed_and_samples_back_the_same() {
         }
         assert!(largest_difference(&b[0], &b[25]) < 1e-9, "{job}");
     }
-    // refine cannot keep the period: refused, nothing written
-    let run = cli!(s; "refine", "--insert", "0.5", "-o", "finer.json", "loop.json");
-    assert_error!(
-        run,
-        "--insert: cannot insert knot 0.5: the motion is closed"
+    refine_keeps_the_loop(&s, "loop.json", "periodic");
+    // a closed motion's knots are simple: a repeated value, a breakpoint and the seam
+    // are refused, nothing written
+    let saved = json(&s.read("loop.json"));
+    let breakpoint = numbers(&saved["knots"])[3 + 2].to_string();
+    for (insert, message) in [
+        (
+            "0.3,0.3",
+            "--insert: cannot insert knot 0.3: a closed motion's knots are simple (each breakpoint once), and it is given more than once",
+        ),
+        (breakpoint.as_str(), "--insert: cannot insert knot"),
+        (
+            "0",
+            "--insert: cannot insert knot 0: knots are inserted strictly inside (0, 1)",
+        ),
+    ] {
+        let run = cli!(s; "refine", "--insert", insert, "-o", "bad.json", "loop.json");
+        assert_error!(run, message);
+        assert!(!s.listing().iter().any(|f| f == "bad.json"), "{insert}");
+        if insert == breakpoint {
+            assert!(
+                run.stderr.contains(
+                    "is a breakpoint already: choose values strictly between breakpoints"
+                ),
+                "{}",
+                run.stderr
+            );
+        }
+    }
+}
+
+/// `refine` on the saved loop `file` (closure `closure`): the refined JSON is closed
+/// with the same closure and `N + 2 + p` control points, and `sample` gives the same
+/// frames to 1e-12, the loop closed.
+fn refine_keeps_the_loop(s: &Scratch, file: &str, closure: &str) {
+    let saved = json(&s.read(file));
+    let before = saved["control_points"].as_array().unwrap().len();
+    let run = cli!(s; "refine", "--insert", "0.0123,0.6789", "-o", "finer.json", file);
+    assert_ok!(run);
+    let finer = json(&s.read("finer.json"));
+    assert_eq!(finer["closed"], serde_json::Value::Bool(true), "{file}");
+    assert_eq!(finer["closure"], saved["closure"], "{file}");
+    if closure == "anti-periodic" {
+        assert_eq!(finer["closure"], closure, "{file}");
+    }
+    assert_eq!(
+        finer["control_points"].as_array().unwrap().len(),
+        before + 2,
+        "{file}"
     );
-    assert!(!s.listing().iter().any(|f| f == "finer.json"));
+    let header = format!("{MATRIX_HEADER},vx,vy,vz,wx,wy,wz");
+    let a = cli!(s; "sample", "--resolution", "60", "--velocities", file);
+    let b = cli!(s; "sample", "--resolution", "60", "--velocities", "finer.json");
+    assert_ok!(a);
+    assert_ok!(b);
+    let (a, b) = (csv_rows(&a.stdout, &header), csv_rows(&b.stdout, &header));
+    assert_eq!(a.len(), 61);
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(&b) {
+        let d = largest_difference(x, y);
+        assert!(d < 1e-12, "{file}: {d}");
+    }
+    assert!(largest_difference(&b[0], &b[60]) < 1e-9, "{file}: seam");
 }
 
 /// `count` camera poses orbiting the origin at radius 4, height 1.5, each looking at
@@ -176,6 +232,7 @@ fn an_orbit_turning_once_round_closes_and_reads_back_bit_identical() {
         let seam = largest_difference(&a[39], &a[0]);
         let inside = largest_difference(&a[1], &a[0]);
         assert!(seam < 2.0 * inside, "{job} {extra:?}: {seam} vs {inside}");
+        refine_keeps_the_loop(&s, "orbit.json", "anti-periodic");
     }
 }
 

@@ -75,8 +75,24 @@ def test_bad_loops_say_what_to_change():
     half = (np.stack([0 * a, 0 * a, np.sin(a), np.cos(a)], 1), np.stack([np.arange(4.0), np.arange(4.0) ** 2, 0 * a], 1))
     with pytest.raises(rm.MotionError, match="closing step from pose 3 back to pose 0 turns by 180 degrees"):
         rm.fit(half, closed=True, degree=2)
-    with pytest.raises(rm.MotionError, match="the motion is closed"):
-        rm.fit((q, t), closed=True).refine(0.5)
+    m = rm.fit((q, t), closed=True)
+    with pytest.raises(rm.MotionError, match="a closed motion's knots are simple .* given more than once"):
+        m.refine([0.3, 0.3])
+    with pytest.raises(rm.MotionError, match="is a breakpoint already"):
+        m.refine(m.knots[m.degree + 2])
+    with pytest.raises(rm.MotionError, match=r"strictly inside \(0, 1\)"):
+        m.refine(0.0)
+
+
+def test_a_refined_loop_stays_closed_and_samples_the_same():
+    q, t = ellipse()
+    for loop in (rm.fit((q, t), closed=True), rm.fit(orbit(), closed=True, degree=4)):
+        finer = loop.refine([0.0123, 0.4321, 0.9876])
+        assert finer.closed
+        assert len(finer.knots) == len(loop.knots) + 3
+        a, b = loop.sample(200), finer.sample(200)
+        assert np.abs(a - b).max() < 1e-12
+        assert np.abs(b[0] - b[-1]).max() < 1e-9
 
 
 def orbit(count=8):

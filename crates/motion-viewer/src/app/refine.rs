@@ -87,6 +87,12 @@ impl ViewerApp {
         let knots = result.design.motion.curve().knots();
         let p = knots.degree();
         let multiplicity = knots.as_slice().iter().filter(|&&k| k == u).count();
+        if knots.is_closed() {
+            // a loop's knots are simple (docs/math.md §12)
+            return (multiplicity > 0).then(|| {
+                format!("u = {u} is a breakpoint of the loop already, and a loop's knots are simple: move playback off it")
+            });
+        }
         (multiplicity >= p).then(|| {
             format!("u = {u} is already a knot {multiplicity} times, the most degree {p} allows")
         })
@@ -118,7 +124,8 @@ impl ViewerApp {
         let selected = curve.nearest_control(u);
         let mut inserted = self.net.take().map(|n| n.inserted).unwrap_or_default();
         inserted.push(u);
-        let count = curve.curve.control_points().len();
+        // a loop's repeated control points are not poses of their own
+        let count = curve.curve.knots().loop_count();
         self.net = Some(ControlNet {
             base,
             curve: Arc::new(curve),
@@ -185,5 +192,76 @@ impl ViewerApp {
         let c = pose.translation();
         // about the pose's origin c: x -> R (x - c) + c
         self.displace_control(index, r, c - r * c);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+    use std::time::Duration;
+
+    use motion_core::nalgebra::Matrix4;
+
+    use crate::app::{Action, ViewerApp};
+    use crate::layers::{Layer, MotionKind};
+
+    fn sampled(app: &ViewerApp) -> Vec<Matrix4<f64>> {
+        let motion = &app.motion(MotionKind::BSpline).unwrap().design.motion;
+        motion.sample(400).unwrap()
+    }
+
+    #[test]
+    fn a_knot_inserted_into_a_closed_loop_keeps_the_motion_and_the_loop() {
+        let mut app =
+            ViewerApp::with_wake(Default::default(), &Default::default(), Arc::new(|| {}));
+        app.apply(Action::SetLayer(Layer::BSpline, true));
+        let mut design = app.settings.design.clone();
+        design.curve.closed = true;
+        app.apply(Action::SetDesign(design));
+        assert!(app.wait_idle(Duration::from_secs(30)));
+        let before = app
+            .motion(MotionKind::BSpline)
+            .unwrap()
+            .design
+            .motion
+            .clone();
+        let closure = before.closure();
+        assert!(closure.is_some());
+        let loop_points = before.curve().knots().loop_count();
+        let frames = sampled(&app);
+        // a breakpoint of the loop cannot go in again
+        let breakpoint = before.curve().knots().as_slice()[before.degree() + 1];
+        app.apply(Action::SetPlaybackU(breakpoint));
+        let why = app.knot_insertion_blocked().unwrap();
+        assert!(why.contains("breakpoint of the loop"), "{why}");
+        app.apply(Action::SetPlaybackU(0.4321));
+        assert_eq!(app.knot_insertion_blocked(), None);
+        app.apply(Action::InsertKnot);
+        assert!(app.wait_idle(Duration::from_secs(30)));
+        let net = app.control_net().unwrap();
+        assert_eq!(net.inserted, [0.4321]);
+        let after = &app.motion(MotionKind::BSpline).unwrap().design.motion;
+        assert_eq!(after.closure(), closure);
+        assert_eq!(after.curve().knots().loop_count(), loop_points + 1);
+        assert_eq!(app.refined_control_poses().len(), loop_points + 1);
+        for (a, b) in frames.iter().zip(sampled(&app)) {
+            assert!((a - b).amax() < 1e-12, "{}", (a - b).amax());
+        }
+        let status = app.status().unwrap();
+        assert!(
+            status.contains(&format!("{} control poses", loop_points + 1)),
+            "{status}"
+        );
+        // moving the first control pose moves its repeated copy: still a loop
+        app.apply(Action::MoveControl {
+            index: 0,
+            delta: [0.0, 0.5, 0.25],
+        });
+        assert!(app.wait_idle(Duration::from_secs(30)));
+        let moved = &app.motion(MotionKind::BSpline).unwrap().design.motion;
+        assert!(moved.is_closed());
+        let (start, end) = (moved.pose_at(0.0).unwrap(), moved.pose_at(1.0).unwrap());
+        assert!(start.approx_eq(&end, 1e-12));
+        assert!((sampled(&app)[0] - frames[0]).amax() > 1e-3, "it moved");
     }
 }

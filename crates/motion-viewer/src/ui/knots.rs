@@ -39,7 +39,7 @@ pub fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
             RichText::new(format!(
                 "knots inserted at u = {}: {} control poses (click one in the view to move it)",
                 knots.join(", "),
-                net.curve.curve.control_points().len()
+                net.curve.curve.knots().loop_count()
             ))
             .small(),
         );
