@@ -129,8 +129,8 @@ impl BSplineCurve {
     /// N)` for `i = -N..2N+p` (homogeneous, `S = diag(s, .., s, 1)` with the loop sign
     /// `s`): one clamp-free B-spline that is the loop on `(-1, 2)`. Inserting `t - 1, t,
     /// t + 1` for each `t` (A5.4) leaves the same curve there on knots that equal the
-    /// periodic ones of `b ∪ T` from before `-1 + b'_(N'-p)` to after `1 + b'_(p-1)`, so
-    /// the middle period's `N' + p` control points, each fixed by the curve on its own
+    /// periodic ones of `b' = b ∪ T` from `b'_(N'-p) - 1` to `b'_p + 1`, so the middle
+    /// period's `N' + p` control points, each fixed by the curve on its own
     /// support, are the periodic representation; its last `p` are `S` times the first
     /// to rounding (they are set so exactly).
     fn insert_periodic(
