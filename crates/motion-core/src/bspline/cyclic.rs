@@ -209,10 +209,12 @@ impl CyclicBand {
         }
         // the last p unknowns are the border; the block 0..m holds no corner
         let m = n - p;
+        let w = self.width();
         let mut a11 = SymmetricBand::zeros(m, p);
         for i in 0..m {
-            for j in i.saturating_sub(p)..=i {
-                a11.add(i, j, self.get(i, j));
+            // (i, i - d) sits at offset p - d of row i
+            for d in 0..=p.min(i) {
+                a11.band[i * (p + 1) + d] = self.band[i * w + p - d];
             }
         }
         let block = a11.cholesky(0)?;
@@ -220,29 +222,28 @@ impl CyclicBand {
         // Y = A11^-1 A12, row-major m x p, its columns solved eight at a time
         let mut y = vec![0.0; m * p];
         let mut columns = vec![Point8::zeros(); m];
+        // A12's rows are non-zero only where the band reaches the border: the first p
+        // (through the corner) and the last p of the block
+        let reaching = || (0..p).chain(m - p..m);
         for first in (0..p).step_by(8) {
             let width = (p - first).min(8);
-            for (i, x) in columns.iter_mut().enumerate() {
-                *x = Point8::from_fn(|c, _| {
-                    if c < width {
-                        self.get(i, m + first + c)
-                    } else {
-                        0.0
-                    }
-                });
+            columns.fill(Point8::zeros());
+            for i in reaching() {
+                for c in 0..width {
+                    columns[i][c] = self.get(i, m + first + c);
+                }
             }
             block.solve_in_place(&mut columns);
             for (i, x) in columns.iter().enumerate() {
                 y[i * p + first..i * p + first + width].copy_from_slice(&x.as_slice()[..width]);
             }
         }
-        // S = A22 - A12^T Y; A12's rows are non-zero only where the band reaches the
-        // border: the first p (through the corner) and the last p of the block
+        // S = A22 - A12^T Y
         let mut s = SymmetricBand::zeros(p, p - 1);
         for a in 0..p {
             for b in 0..=a {
                 let mut v = self.get(m + a, m + b);
-                for i in (0..p).chain(m - p..m) {
+                for i in reaching() {
                     v -= self.get(i, m + a) * y[i * p + b];
                 }
                 s.add(a, b, v);
@@ -349,13 +350,37 @@ impl CyclicCholesky {
     /// `sum_ij (A^-1)_ij B_ij` over `B`'s band.
     pub(crate) fn trace_of_inverse_times(&self, b: &CyclicBand) -> f64 {
         debug_assert_eq!(b.n, self.n);
-        (0..b.n)
-            .map(|i| {
-                b.row_columns(i)
-                    .map(|j| b.get(i, j) * self.inverse_entry(i, j))
-                    .sum::<f64>()
-            })
-            .sum()
+        let row = |i: usize| {
+            b.row_columns(i)
+                .map(|j| b.get(i, j) * self.inverse_entry(i, j))
+                .sum::<f64>()
+        };
+        let (n, m, r) = (self.n, self.m, self.border());
+        if m == n || b.lo != r || b.hi != r {
+            return (0..n).map(row).sum();
+        }
+        // the block's rows straight from the stores: the modular indexing of `get`
+        // would cost more than the products
+        let (p, w) = (r, b.width());
+        let inverse = &self.block_inverse.band;
+        let mut sum = 0.0;
+        for i in 0..m {
+            let wi = &self.w[i * r..(i + 1) * r];
+            for (k, &bij) in b.band[i * w..(i + 1) * w].iter().enumerate() {
+                let j = i as isize + k as isize - p as isize;
+                let entry = if (0..m as isize).contains(&j) {
+                    let j = j as usize;
+                    let (hi, lo) = if i >= j { (i, j) } else { (j, i) };
+                    let yj = &self.y[j * r..(j + 1) * r];
+                    inverse[hi * (p + 1) + hi - lo]
+                        + wi.iter().zip(yj).map(|(a, b)| a * b).sum::<f64>()
+                } else {
+                    -wi[j.rem_euclid(n as isize) as usize - m]
+                };
+                sum += bij * entry;
+            }
+        }
+        sum + (m..n).map(row).sum::<f64>()
     }
 }
 

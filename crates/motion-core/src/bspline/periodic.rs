@@ -5,8 +5,10 @@
 //! wrapped (corner) entries signed.
 
 use super::KnotVector;
+use super::banded::SymmetricBand;
 use super::basis::{BasisValues, basis_functions};
 use super::cyclic::CyclicBand;
+use super::solve::normal_equations;
 use crate::{MotionError, Point8};
 
 /// Checks parameters of a closed fit: in `[0, 1)`, non-decreasing, strictly increasing
@@ -171,7 +173,7 @@ pub fn least_squares_closed<F>(
     knots: &KnotVector,
 ) -> Result<Vec<Point8>, MotionError>
 where
-    F: Fn(usize) -> Point8,
+    F: Fn(usize) -> Point8 + Sync,
 {
     if !knots.is_closed() {
         return Err(crate::KnotProblem::NotPeriodicVector.into());
@@ -199,30 +201,55 @@ pub(crate) fn loop_band(knots: &KnotVector) -> CyclicBand {
 }
 
 /// `N^T N` and `N^T X` on the folded basis of periodic `knots` (its loop's `N`
-/// distinct control points, the corners signed).
+/// distinct control points, the corners signed): the open fits' normal equations on
+/// the unrolled `N + p` control points (parallel, tabulated), folded.
 pub(crate) fn folded_normal_equations<F>(
     params: &[f64],
     data: F,
     knots: &KnotVector,
 ) -> (CyclicBand, Vec<Point8>)
 where
-    F: Fn(usize) -> Point8,
+    F: Fn(usize) -> Point8 + Sync,
 {
-    let mut gram = loop_band(knots);
-    let mut rhs = vec![Point8::zeros(); knots.loop_count()];
-    let mut row = Vec::with_capacity(knots.degree() + 1);
-    for (k, &u) in params.iter().enumerate() {
-        row.clear();
-        folded_row(knots, u, |c, v| row.push((c, v)));
-        let x = data(k);
-        for &(a, va) in &row {
-            rhs[a] += x * va;
-            for &(b, vb) in &row {
-                gram.add(a, b, va * vb);
+    let (gram, rhs) = normal_equations(params, &data, knots);
+    (fold_band(knots, &gram), fold_points(knots, &rhs))
+}
+
+/// The loop's `N x N` matrix of a symmetric band `unrolled` over the `N + p` unrolled
+/// control points: row and column `N + i` added onto `i`, times the loop sign.
+pub(crate) fn fold_band(knots: &KnotVector, unrolled: &SymmetricBand) -> CyclicBand {
+    let (n, p) = (knots.loop_count(), knots.degree());
+    let fold = fold_index(knots);
+    let mut out = loop_band(knots);
+    for i in 0..n + p {
+        for j in i.saturating_sub(p)..=i {
+            let ((a, sa), (b, sb)) = (fold(i), fold(j));
+            let v = sa * sb * unrolled.get(i, j);
+            out.add(a, b, v);
+            if i != j {
+                out.add(b, a, v);
             }
         }
     }
-    (gram, rhs)
+    out
+}
+
+/// The loop's `N` entries of a vector over the `N + p` unrolled control points.
+fn fold_points(knots: &KnotVector, unrolled: &[Point8]) -> Vec<Point8> {
+    let fold = fold_index(knots);
+    let mut out = vec![Point8::zeros(); knots.loop_count()];
+    for (i, x) in unrolled.iter().enumerate() {
+        let (a, s) = fold(i);
+        out[a] += x * s;
+    }
+    out
+}
+
+/// Unrolled control point `i` as (its loop point, the sign it carries).
+fn fold_index(knots: &KnotVector) -> impl Fn(usize) -> (usize, f64) {
+    let n = knots.loop_count();
+    let s = loop_sign(knots);
+    move |i| (i % n, if i >= n { s } else { 1.0 })
 }
 
 #[cfg(test)]

@@ -178,9 +178,7 @@ where
 /// The parts of the normal equations that do not depend on `lambda`, restricted to the
 /// free control points; the pinned ones' columns moved to the right-hand side.
 struct Problem<'a, F> {
-    params: &'a [f64],
-    data: &'a F,
-    knots: &'a KnotVector,
+    fitted: Fitted<'a, F>,
     free: Range<usize>,
     terms: Range<usize>,
     /// `N^T N` on the free control points.
@@ -193,8 +191,6 @@ struct Problem<'a, F> {
     rhs_rough: Vec<Point8>,
     /// `P_0` and `P_n` when pinned.
     pinned: Option<(Point8, Point8)>,
-    finder: SpanFinder<'a>,
-    table: Option<BasisPieces>,
 }
 
 impl<'a, F> Problem<'a, F>
@@ -226,9 +222,7 @@ where
             }
         };
         Self {
-            params,
-            data,
-            knots,
+            fitted: Fitted::new(params, data, knots),
             gram: gram.sub(free.clone()),
             rough: rough.sub(free.clone()),
             rhs_data: rhs_data[free.clone()].to_vec(),
@@ -236,8 +230,6 @@ where
             free,
             terms,
             pinned,
-            finder: SpanFinder::new(knots),
-            table: (m >= 4 * count).then(|| BasisPieces::new(knots)),
         }
     }
 
@@ -281,16 +273,53 @@ where
         scored(points, lambda, rss, trace, self.terms.len())
     }
 
-    /// `RSS`: the squared 8-d residuals over the data terms, divided by 8; chunks in
-    /// parallel, summed in order so the result does not depend on the thread count.
+    /// `RSS` over the data terms.
     fn rss(&self, points: &[Point8]) -> f64 {
+        self.fitted.rss(self.terms.clone(), points)
+    }
+
+    /// The fit at the `lambda` of least GCV ([`search`]).
+    fn auto(&self) -> Result<Smoothed, MotionError> {
+        search(|lambda| self.evaluate(lambda), self.free.start)
+    }
+}
+
+/// A fit's data and a fast way to its curve at the data's parameters.
+struct Fitted<'a, F> {
+    params: &'a [f64],
+    data: &'a F,
+    knots: &'a KnotVector,
+    finder: SpanFinder<'a>,
+    table: Option<BasisPieces>,
+}
+
+impl<'a, F> Fitted<'a, F>
+where
+    F: Fn(usize) -> Point8 + Sync,
+{
+    fn new(params: &'a [f64], data: &'a F, knots: &'a KnotVector) -> Self {
+        Self {
+            params,
+            data,
+            knots,
+            finder: SpanFinder::new(knots),
+            // with many points per span, tabulated basis pieces beat the recurrence
+            table: (params.len() >= 4 * knots.control_count()).then(|| BasisPieces::new(knots)),
+        }
+    }
+
+    /// `RSS`: the squared 8-d residuals of the data `terms` against the curve of all
+    /// `points` (on a loop the `N + p` unrolled ones), divided by 8; chunks in
+    /// parallel, summed in order so the result does not depend on the thread count.
+    fn rss(&self, terms: Range<usize>, points: &[Point8]) -> f64 {
         let p = self.knots.degree();
-        let terms = &self.params[self.terms.clone()];
+        let start = terms.start;
+        let terms = &self.params[terms];
         let chunk = (1 << 14).max(terms.len().div_ceil(4 * rayon::current_num_threads()));
         let parts: Vec<f64> = terms
             .par_chunks(chunk.max(1))
             .enumerate()
-            .map(|(c, us)| with_degree!(p, d => self.rss_share(d, us, self.terms.start + c * chunk, points)))
+            .map(|(c, us)| with_degree!(p, d => self.rss_share(d, us, start + c * chunk, points)))
             .collect();
         parts.iter().sum::<f64>() / 8.0
     }
@@ -318,11 +347,6 @@ where
             sum += r.norm_squared();
         }
         sum
-    }
-
-    /// The fit at the `lambda` of least GCV ([`search`]).
-    fn auto(&self) -> Result<Smoothed, MotionError> {
-        search(|lambda| self.evaluate(lambda), self.free.start)
     }
 }
 

@@ -4,16 +4,14 @@
 //! `K = N^T N + lambda G` is factored by its border ([`CyclicCholesky`]), which also
 //! gives the band of `K^-1` for `tr H`: `O(m p^2 + N p^2)` per `lambda`, as for open fits.
 
-use rayon::prelude::*;
-
 use super::super::KnotVector;
 use super::super::cyclic::{CyclicBand, CyclicCholesky};
 use super::super::penalty::roughness;
 use super::super::periodic::{
-    check_loop_params, folded_normal_equations, folded_row, interpolate_closed,
-    least_squares_closed, loop_band, loop_sign, wrapped,
+    check_loop_params, fold_band, folded_normal_equations, interpolate_closed,
+    least_squares_closed, loop_sign, wrapped,
 };
-use super::{Smoothed, Smoothing, scored, search};
+use super::{Fitted, Smoothed, Smoothing, scored, search};
 use crate::{MotionError, Point8};
 
 /// Control points (`N + p`, the last `p` repeating the first times the loop sign) of
@@ -87,7 +85,7 @@ where
             } else {
                 least_squares_closed(params, &data, knots)?
             };
-            let rss = problem.rss(&points[..n]);
+            let rss = problem.rss(&points);
             // at lambda = 0, H projects onto the loop's N control points
             Ok(scored(points, 0.0, rss, n as f64, params.len()))
         }
@@ -98,9 +96,7 @@ where
 
 /// The parts of a loop's normal equations that do not depend on `lambda`.
 struct LoopProblem<'a, F> {
-    params: &'a [f64],
-    data: &'a F,
-    knots: &'a KnotVector,
+    fitted: Fitted<'a, F>,
     /// `N^T N` on the folded basis.
     gram: CyclicBand,
     /// `G` on the folded basis.
@@ -116,9 +112,7 @@ where
     fn new(params: &'a [f64], data: &'a F, knots: &'a KnotVector) -> Self {
         let (gram, rhs) = folded_normal_equations(params, data, knots);
         Self {
-            params,
-            data,
-            knots,
+            fitted: Fitted::new(params, data, knots),
             gram,
             rough: folded_roughness(knots),
             rhs,
@@ -142,54 +136,22 @@ where
         factor.solve_in_place(&mut points);
         // tr H = tr(K^-1 N^T N): only K^-1's entries on N^T N's cyclic band count
         let trace = factor.trace_of_inverse_times(&self.gram);
+        let knots = self.fitted.knots;
+        let points = wrapped(points, knots.degree(), loop_sign(knots));
         let rss = self.rss(&points);
-        let points = wrapped(points, self.knots.degree(), loop_sign(self.knots));
-        Ok(scored(points, lambda, rss, trace, self.params.len()))
+        Ok(scored(points, lambda, rss, trace, self.fitted.params.len()))
     }
 
-    /// `RSS` of the loop's `N` distinct control points: the squared 8-d residuals over
-    /// all data, divided by 8; chunks in parallel, summed in order.
+    /// `RSS` over all data, of the `N + p` (wrapped) control points.
     fn rss(&self, points: &[Point8]) -> f64 {
-        let chunk = (1 << 14).max(self.params.len().div_ceil(4 * rayon::current_num_threads()));
-        let parts: Vec<f64> = self
-            .params
-            .par_chunks(chunk)
-            .enumerate()
-            .map(|(c, us)| {
-                us.iter()
-                    .enumerate()
-                    .map(|(i, &u)| {
-                        let mut r = (self.data)(c * chunk + i);
-                        folded_row(self.knots, u, |j, v| r -= points[j] * v);
-                        r.norm_squared()
-                    })
-                    .sum::<f64>()
-            })
-            .collect();
-        parts.iter().sum::<f64>() / 8.0
+        self.fitted.rss(0..self.fitted.params.len(), points)
     }
 }
 
 /// `G_ij = integral_0^1 N_i'' N_j'' du` on the folded basis: §11's penalty over the
-/// domain `[0, 1]` of the `N + p` basis functions, each repeated control point's row and
-/// column added onto its original's, times the loop sign.
+/// domain `[0, 1]` of the `N + p` basis functions, folded.
 fn folded_roughness(knots: &KnotVector) -> CyclicBand {
-    let (n, p) = (knots.loop_count(), knots.degree());
-    let s = loop_sign(knots);
-    let unrolled = roughness(knots);
-    let fold = |i: usize| (i % n, if i >= n { s } else { 1.0 });
-    let mut g = loop_band(knots);
-    for i in 0..n + p {
-        for j in i.saturating_sub(p)..=i {
-            let ((a, sa), (b, sb)) = (fold(i), fold(j));
-            let v = sa * sb * unrolled.get(i, j);
-            g.add(a, b, v);
-            if i != j {
-                g.add(b, a, v);
-            }
-        }
-    }
-    g
+    fold_band(knots, &roughness(knots))
 }
 
 #[cfg(test)]
