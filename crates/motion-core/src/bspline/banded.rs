@@ -76,12 +76,7 @@ impl SymmetricBand {
         Self {
             n: self.n,
             p: self.p,
-            band: self
-                .band
-                .iter()
-                .zip(&other.band)
-                .map(|(a, b)| a + lambda * b)
-                .collect(),
+            band: plus_scaled(&self.band, lambda, &other.band),
         }
     }
 
@@ -133,6 +128,11 @@ impl SymmetricBand {
         }
         Ok(BandCholesky(self))
     }
+}
+
+/// `a + lambda * b`, entry by entry: two band matrices' stores of one shape.
+pub(crate) fn plus_scaled(a: &[f64], lambda: f64, b: &[f64]) -> Vec<f64> {
+    a.iter().zip(b).map(|(a, b)| a + lambda * b).collect()
 }
 
 /// The lower Cholesky factor `L` of a symmetric positive definite band matrix, stored

@@ -168,12 +168,7 @@ impl CyclicBand {
     pub(crate) fn plus_scaled(&self, lambda: f64, other: &Self) -> Self {
         debug_assert!(self.n == other.n && self.lo == other.lo && self.hi == other.hi);
         Self {
-            band: self
-                .band
-                .iter()
-                .zip(&other.band)
-                .map(|(a, b)| a + lambda * b)
-                .collect(),
+            band: super::banded::plus_scaled(&self.band, lambda, &other.band),
             ..*self
         }
     }
@@ -489,17 +484,22 @@ impl Band {
 mod tests {
     use super::*;
 
-    /// A cyclic band with a dominant diagonal and random off-diagonal entries,
-    /// corners included.
-    fn random(n: usize, lo: usize, hi: usize, seed: u64) -> CyclicBand {
-        let mut a = CyclicBand::zeros(n, lo, hi);
+    /// Numbers in `[-0.5, 0.5)` from a linear congruential generator seeded `seed`.
+    fn numbers(seed: u64) -> impl FnMut() -> f64 {
         let mut state = seed;
-        let mut next = || {
+        move || {
             state = state
                 .wrapping_mul(6364136223846793005)
                 .wrapping_add(1442695040888963407);
             (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        }
+    }
+
+    /// A cyclic band with a dominant diagonal and random off-diagonal entries,
+    /// corners included.
+    fn random(n: usize, lo: usize, hi: usize, seed: u64) -> CyclicBand {
+        let mut a = CyclicBand::zeros(n, lo, hi);
+        let mut next = numbers(seed);
         for i in 0..n {
             for d in 0..=lo + hi {
                 let j = (i + n + d - lo) % n;
@@ -548,13 +548,7 @@ mod tests {
         let full = 2 * p >= n;
         let (lo, hi) = if full { (0, n - 1) } else { (p, p) };
         let mut a = CyclicBand::zeros(n, lo, hi);
-        let mut state = seed;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = numbers(seed);
         for i in 0..n {
             a.add(i, i, 2.0 * p as f64 + 1.0 + next());
             for d in 1..=p {

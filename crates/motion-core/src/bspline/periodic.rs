@@ -253,7 +253,7 @@ fn fold_index(knots: &KnotVector) -> impl Fn(usize) -> (usize, f64) {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::bspline::BSplineCurve;
     use nalgebra::DMatrix;
@@ -263,7 +263,7 @@ mod tests {
     }
 
     /// Increasing random-looking parameters in `[0, 1)`, the first 0.
-    fn loop_params(count: usize, seed: f64) -> Vec<f64> {
+    pub(crate) fn loop_params(count: usize, seed: f64) -> Vec<f64> {
         let steps: Vec<f64> = (0..count)
             .map(|k| 1.0 + 0.8 * ((k as f64 + seed) * 2.1).sin())
             .collect();

@@ -622,18 +622,7 @@ mod tests {
     /// `C(u)` of a closed loop by the Cox-de Boor recursion over all its knots, which
     /// reach `p` past either end of `[0, 1]`, so `u = 1` needs no special span.
     fn dense_loop_point(c: &BSplineCurve, u: f64) -> Point8 {
-        let (knots, p) = (c.knots().as_slice(), c.degree());
-        let mut n: Vec<f64> = (0..knots.len() - 1)
-            .map(|i| f64::from(u8::from(knots[i] <= u && u < knots[i + 1])))
-            .collect();
-        for d in 1..=p {
-            n = (0..n.len() - 1)
-                .map(|i| {
-                    (u - knots[i]) / (knots[i + d] - knots[i]) * n[i]
-                        + (knots[i + d + 1] - u) / (knots[i + d + 1] - knots[i + 1]) * n[i + 1]
-                })
-                .collect();
-        }
+        let n = dense_loop_basis(c.knots().as_slice(), c.degree(), u);
         let (mut num, mut den) = (Point8::zeros(), 0.0);
         for (i, (x, w)) in c.control_points().iter().zip(c.weights()).enumerate() {
             num += x * (w * n[i]);

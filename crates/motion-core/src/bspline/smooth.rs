@@ -134,15 +134,7 @@ pub fn smooth<F>(
 where
     F: Fn(usize) -> Point8 + Sync,
 {
-    let p = knots.degree();
-    if p < 2 {
-        return Err(MotionError::SmoothingDegree { degree: p });
-    }
-    if let Smoothing::Fixed(lambda) = smoothing
-        && !(lambda.is_finite() && lambda >= 0.0)
-    {
-        return Err(MotionError::InvalidSmoothing { lambda });
-    }
+    check_smoothing(knots.degree(), smoothing)?;
     let m = params.len();
     let count = knots.control_count();
     if m < 2 || count > m {
@@ -172,6 +164,23 @@ where
         }
         Smoothing::Fixed(lambda) => problem.evaluate(lambda),
         Smoothing::Auto => problem.auto(),
+    }
+}
+
+/// Checks that `smoothing` can smooth a curve of degree `degree`.
+///
+/// # Errors
+/// [`MotionError::SmoothingDegree`] below degree 2, [`MotionError::InvalidSmoothing`] for
+/// a negative or non-finite `lambda`.
+pub(crate) fn check_smoothing(degree: usize, smoothing: Smoothing) -> Result<(), MotionError> {
+    if degree < 2 {
+        return Err(MotionError::SmoothingDegree { degree });
+    }
+    match smoothing {
+        Smoothing::Fixed(lambda) if !(lambda.is_finite() && lambda >= 0.0) => {
+            Err(MotionError::InvalidSmoothing { lambda })
+        }
+        _ => Ok(()),
     }
 }
 

@@ -373,13 +373,7 @@ pub fn fit(
 
 /// Smoothing needs a second derivative and a weight `>= 0`.
 fn check_smoothing(degree: usize, smoothing: Option<Smoothing>) -> Result<(), MotionError> {
-    match smoothing {
-        Some(_) if degree < 2 => Err(MotionError::SmoothingDegree { degree }),
-        Some(Smoothing::Fixed(lambda)) if !(lambda.is_finite() && lambda >= 0.0) => {
-            Err(MotionError::InvalidSmoothing { lambda })
-        }
-        _ => Ok(()),
-    }
+    smoothing.map_or(Ok(()), |s| bspline::check_smoothing(degree, s))
 }
 
 /// The B-spline motion with the (aligned) poses as control points (docs/math.md §4).

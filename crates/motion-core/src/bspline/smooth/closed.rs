@@ -11,7 +11,7 @@ use super::super::periodic::{
     check_loop_params, fold_band, folded_normal_equations, interpolate_closed,
     least_squares_closed, loop_sign, wrapped,
 };
-use super::{Fitted, Smoothed, Smoothing, scored, search};
+use super::{Fitted, Smoothed, Smoothing, check_smoothing, scored, search};
 use crate::{MotionError, Point8};
 
 /// Control points (`N + p`, the last `p` repeating the first times the loop sign) of
@@ -56,15 +56,7 @@ pub fn smooth_closed<F>(
 where
     F: Fn(usize) -> Point8 + Sync,
 {
-    let p = knots.degree();
-    if p < 2 {
-        return Err(MotionError::SmoothingDegree { degree: p });
-    }
-    if let Smoothing::Fixed(lambda) = smoothing
-        && !(lambda.is_finite() && lambda >= 0.0)
-    {
-        return Err(MotionError::InvalidSmoothing { lambda });
-    }
+    check_smoothing(knots.degree(), smoothing)?;
     if !knots.is_closed() {
         return Err(crate::KnotProblem::NotPeriodicVector.into());
     }
@@ -160,24 +152,8 @@ mod tests {
 
     use super::*;
     use crate::bspline::basis::basis_derivatives;
+    use crate::bspline::periodic::tests::loop_params;
     use crate::bspline::{BSplineCurve, Closure};
-
-    /// Increasing random-looking loop parameters in `[0, 1)`, the first 0.
-    fn loop_params(count: usize, seed: f64) -> Vec<f64> {
-        let steps: Vec<f64> = (0..count)
-            .map(|k| 1.0 + 0.8 * ((k as f64 + seed) * 2.1).sin())
-            .collect();
-        let total: f64 = steps.iter().sum();
-        let mut sum = 0.0;
-        steps
-            .iter()
-            .map(|d| {
-                let u = sum / total;
-                sum += d;
-                u
-            })
-            .collect()
-    }
 
     /// A smooth loop in R^8 with a sign `s` per turn (`C(u + 1) = s C(u)`), plus a
     /// wiggle.
