@@ -29,6 +29,28 @@ pub(crate) fn check_loop_params(params: &[f64], strict: bool) -> Result<(), Moti
     }
 }
 
+/// Checks data for a least-squares fit (plain or smoothed) on periodic `knots`: at
+/// least one parameter per distinct control point (`why` says for what), non-decreasing
+/// in `[0, 1)`.
+pub(crate) fn check_loop_data(
+    params: &[f64],
+    knots: &KnotVector,
+    why: &'static str,
+) -> Result<(), MotionError> {
+    if !knots.is_closed() {
+        return Err(crate::KnotProblem::NotPeriodicVector.into());
+    }
+    let n = knots.loop_count();
+    if params.len() < n {
+        return Err(MotionError::TooFewPoses {
+            found: params.len(),
+            needed: n,
+            why,
+        });
+    }
+    check_loop_params(params, false)
+}
+
 /// The loop sign `s` of periodic `knots`.
 pub(crate) fn loop_sign(knots: &KnotVector) -> f64 {
     knots.closure().unwrap_or_default().sign()
@@ -175,18 +197,11 @@ pub fn least_squares_closed<F>(
 where
     F: Fn(usize) -> Point8 + Sync,
 {
-    if !knots.is_closed() {
-        return Err(crate::KnotProblem::NotPeriodicVector.into());
-    }
-    let n = knots.loop_count();
-    if params.len() < n {
-        return Err(MotionError::TooFewPoses {
-            found: params.len(),
-            needed: n,
-            why: "to approximate a closed loop: at least one per distinct control point",
-        });
-    }
-    check_loop_params(params, false)?;
+    check_loop_data(
+        params,
+        knots,
+        "to approximate a closed loop: at least one per distinct control point",
+    )?;
     let (gram, mut rhs) = folded_normal_equations(params, data, knots);
     gram.solve_in_place(&mut rhs)?;
     Ok(wrapped(rhs, knots.degree(), loop_sign(knots)))

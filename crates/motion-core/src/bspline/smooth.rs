@@ -248,13 +248,7 @@ where
             .gram
             .plus_scaled(lambda, &self.rough)
             .cholesky(self.free.start)
-            .map_err(|e| match e {
-                MotionError::Singular { control_point } => MotionError::SmoothingSingular {
-                    lambda,
-                    control_point,
-                },
-                e => e,
-            })?;
+            .map_err(|e| too_heavy(e, lambda))?;
         let mut free: Vec<Point8> = self
             .rhs_data
             .iter()
@@ -356,6 +350,17 @@ where
             sum += r.norm_squared();
         }
         sum
+    }
+}
+
+/// A singular penalised system is `lambda`'s fault: too heavy for double precision.
+fn too_heavy(e: MotionError, lambda: f64) -> MotionError {
+    match e {
+        MotionError::Singular { control_point } => MotionError::SmoothingSingular {
+            lambda,
+            control_point,
+        },
+        e => e,
     }
 }
 

@@ -8,10 +8,10 @@ use super::super::KnotVector;
 use super::super::cyclic::{CyclicBand, CyclicCholesky};
 use super::super::penalty::roughness;
 use super::super::periodic::{
-    check_loop_params, fold_band, folded_normal_equations, interpolate_closed,
-    least_squares_closed, loop_sign, wrapped,
+    check_loop_data, fold_band, folded_normal_equations, interpolate_closed, least_squares_closed,
+    loop_sign, wrapped,
 };
-use super::{Fitted, Smoothed, Smoothing, check_smoothing, scored, search};
+use super::{Fitted, Smoothed, Smoothing, check_smoothing, scored, search, too_heavy};
 use crate::{MotionError, Point8};
 
 /// Control points (`N + p`, the last `p` repeating the first times the loop sign) of
@@ -57,18 +57,12 @@ where
     F: Fn(usize) -> Point8 + Sync,
 {
     check_smoothing(knots.degree(), smoothing)?;
-    if !knots.is_closed() {
-        return Err(crate::KnotProblem::NotPeriodicVector.into());
-    }
+    check_loop_data(
+        params,
+        knots,
+        "to smooth a closed loop: at least one per distinct control point",
+    )?;
     let n = knots.loop_count();
-    if params.len() < n {
-        return Err(MotionError::TooFewPoses {
-            found: params.len(),
-            needed: n,
-            why: "to smooth a closed loop: at least one per distinct control point",
-        });
-    }
-    check_loop_params(params, false)?;
     let problem = LoopProblem::new(params, &data, knots);
     match smoothing {
         Smoothing::Fixed(0.0) => {
@@ -117,13 +111,7 @@ where
             .gram
             .plus_scaled(lambda, &self.rough)
             .cholesky()
-            .map_err(|e| match e {
-                MotionError::Singular { control_point } => MotionError::SmoothingSingular {
-                    lambda,
-                    control_point,
-                },
-                e => e,
-            })?;
+            .map_err(|e| too_heavy(e, lambda))?;
         let mut points = self.rhs.clone();
         factor.solve_in_place(&mut points);
         // tr H = tr(K^-1 N^T N): only K^-1's entries on N^T N's cyclic band count
