@@ -252,9 +252,9 @@ pub enum MotionError {
     ToleranceWithSmoothing,
     /// The smoothing system cannot be solved in double precision.
     #[error(
-        "the smoothing system with lambda {lambda} is singular at control point {control_point} \
-         in double precision: use a smaller LAMBDA (a very large one only approaches a straight line) \
-         or fewer control points"
+        "the smoothing system with lambda {lambda:e} is singular at control point {control_point} \
+         in double precision: use a smaller LAMBDA (a very large one only approaches a straight \
+         line, or a loop's mean) or fewer control points"
     )]
     SmoothingSingular {
         /// The smoothing weight.

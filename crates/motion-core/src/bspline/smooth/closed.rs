@@ -366,6 +366,24 @@ mod tests {
                 ..
             })
         ));
+        // a periodic loop's penalty leaves the constants free: beyond double precision
+        let knots_40 = KnotVector::periodic_uniform(3, 40).unwrap();
+        let many = loop_params(100, 0.0);
+        let err = smooth_closed(
+            &many,
+            |k| noisy(many[k], k, 1.0),
+            &knots_40,
+            Smoothing::Fixed(1e300),
+        );
+        assert!(
+            matches!(err, Err(MotionError::SmoothingSingular { .. })),
+            "{err:?}"
+        );
+        assert!(
+            err.unwrap_err()
+                .to_string()
+                .contains("lambda 1e300 is singular")
+        );
         let mut bad = params.clone();
         bad[19] = 1.0;
         assert!(matches!(
