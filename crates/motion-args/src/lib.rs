@@ -196,8 +196,9 @@ pub struct CurveArgs {
     #[arg(long, value_name = "KNOTS", allow_hyphen_values = true)]
     pub knots: Option<KnotPlacement>,
     /// A closed loop: periodic knots, the motion returns to the first pose with every
-    /// derivative below the degree continuous (3 poses or more; no --smooth, --free-ends
-    /// or given knots; time parameters close the loop one median step after the last time).
+    /// derivative below the degree continuous (3 poses or more; no --free-ends or given
+    /// knots; --smooth penalises the whole loop; time parameters close the loop one median
+    /// step after the last time).
     #[arg(long)]
     pub closed: bool,
 }

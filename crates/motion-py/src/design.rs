@@ -32,7 +32,7 @@ use crate::poses::poses_arg;
 /// bending energy, or `"auto"` for the one generalized cross-validation chooses),
 /// `closed` (a closed loop back to the first pose, periodic knots, every derivative
 /// below the degree continuous at the seam; with times, the loop closes one median step
-/// after the last; no `free_ends`, `smooth` or given knots).
+/// after the last; `smooth` penalises the whole loop; no `free_ends` or given knots).
 ///
 /// >>> import numpy as np, rational_motion as rm
 /// >>> q = np.array([[0, 0, 0, 1], [0, 0, 0.38, 0.92], [0, 0, 0.71, 0.71]])
