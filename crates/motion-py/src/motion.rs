@@ -509,7 +509,8 @@ impl Motion {
     }
 
     /// The same motion with the knots `insert` (values in `(0, 1)`) inserted: one more
-    /// control point per value, every frame the same to rounding.
+    /// control point per value, every frame the same to rounding. A closed loop stays
+    /// closed, each value a new breakpoint (its knots are simple: not one it has).
     #[pyo3(signature = (insert))]
     fn refine(&self, py: Python<'_>, insert: &Bound<'_, PyAny>) -> PyResult<Motion> {
         let (values, _) = vector(insert, "insert")?;

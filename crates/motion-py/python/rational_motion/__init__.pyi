@@ -218,7 +218,7 @@ class Motion:
         """(k, 6): gyroscope then accelerometer, body frame (EuRoC imu0 columns);
         max_gap as at_times."""
     def refine(self, insert: Union[float, _ArrayLike]) -> Motion:
-        """The same motion with the knots `insert` inserted."""
+        """The same motion with the knots `insert` inserted (a closed loop stays closed)."""
     @property
     def degree(self) -> int: ...
     @property
