@@ -1,11 +1,11 @@
 //! Smoothing a closed loop (docs/math.md §16): §11's penalised least squares on the
 //! folded basis of periodic knots. `N^T N` and the penalty `G` fold as the loop's
 //! normal equations do (corners signed by the loop sign), and the cyclic banded
-//! `K = N^T N + lambda G` is factored by its border ([`CyclicCholesky`]), which also
+//! `K = N^T N + lambda G` is factored by its border (`CyclicCholesky`), which also
 //! gives the band of `K^-1` for `tr H`: `O(m p^2 + N p^2)` per `lambda`, as for open fits.
 
 use super::super::KnotVector;
-use super::super::cyclic::{CyclicBand, CyclicCholesky};
+use super::super::cyclic::CyclicBand;
 use super::super::penalty::roughness;
 use super::super::periodic::{
     check_loop_data, fold_band, folded_normal_equations, interpolate_closed, least_squares_closed,
@@ -62,21 +62,23 @@ where
         knots,
         "to smooth a closed loop: at least one per distinct control point",
     )?;
-    let n = knots.loop_count();
-    let problem = LoopProblem::new(params, &data, knots);
+    let (n, m) = (knots.loop_count(), params.len());
     match smoothing {
         Smoothing::Fixed(0.0) => {
-            let points = if params.len() == n {
+            let points = if m == n {
                 interpolate_closed(params, &data, knots)?
             } else {
                 least_squares_closed(params, &data, knots)?
             };
-            let rss = problem.rss(&points);
+            let rss = Fitted::new(params, &data, knots).rss(0..m, &points);
             // at lambda = 0, H projects onto the loop's N control points
-            Ok(scored(points, 0.0, rss, n as f64, params.len()))
+            Ok(scored(points, 0.0, rss, n as f64, m))
         }
-        Smoothing::Fixed(lambda) => problem.evaluate(lambda),
-        Smoothing::Auto => search(|lambda| problem.evaluate(lambda), 0),
+        Smoothing::Fixed(lambda) => LoopProblem::new(params, &data, knots).evaluate(lambda),
+        Smoothing::Auto => {
+            let problem = LoopProblem::new(params, &data, knots);
+            search(|lambda| problem.evaluate(lambda), 0)
+        }
     }
 }
 
@@ -107,7 +109,7 @@ where
 
     /// The fit at `lambda > 0` with its score.
     fn evaluate(&self, lambda: f64) -> Result<Smoothed, MotionError> {
-        let factor: CyclicCholesky = self
+        let factor = self
             .gram
             .plus_scaled(lambda, &self.rough)
             .cholesky()
