@@ -169,6 +169,46 @@ fn a_dense_trajectory_draws_its_small_bodies_as_lines_where_they_are() {
 }
 
 #[test]
+fn an_overlays_poses_are_markers_of_another_shape_than_the_data_bodies() {
+    use motion_viewer::app::overlay::draw;
+    let poses: Vec<Pose> = (0..3)
+        .map(|k| Pose::try_from_xyzw([0.0, 0.0, 0.0, 1.0], [k as f64 * 2.0, 0.0, 0.0]).unwrap())
+        .collect();
+    let overlay = motion_io::Trajectory::from_poses(poses, None);
+    let mut scene = SceneData {
+        body_size: 1.0,
+        ..Default::default()
+    };
+    draw(&mut scene, &overlay, None, 100);
+    assert_eq!((scene.markers.len(), scene.bodies.len()), (3, 0));
+    let camera = framed_camera(&scene, Settings::default().up, SIZE);
+    let mut gpu = gpu();
+    let markers = gpu.render(&scene, &camera, SIZE, None).unwrap();
+    let drawn = gpu.detail_counts();
+    assert_eq!((drawn.marker_meshes, drawn.body_meshes), (3, 0), "{drawn:?}");
+    // the same instances drawn as bodies, the data's shape
+    let mut as_bodies = scene.clone();
+    as_bodies.bodies = std::mem::take(&mut as_bodies.markers);
+    as_bodies.version += 1;
+    let bodies = gpu.render(&as_bodies, &camera, SIZE, None).unwrap();
+    let (m, b) = (
+        count(&markers, is_cyan, all(&markers)),
+        count(&bodies, is_cyan, all(&bodies)),
+    );
+    assert!(m > 300 && b > 300, "markers {m}, bodies {b} cyan pixels");
+    // the silhouettes differ: many pixels are cyan in one picture and not the other
+    let apart = markers
+        .pixels()
+        .zip(bodies.pixels())
+        .filter(|(x, y)| {
+            let c = |p: &image::Rgba<u8>| is_cyan([p[0], p[1], p[2]].map(f32::from));
+            c(x) != c(y)
+        })
+        .count();
+    assert!(apart * 4 > m.min(b), "{apart} of {m} and {b} pixels apart");
+}
+
+#[test]
 fn magenta_appears_only_with_dq_and_blue_only_with_polar() {
     let doc = Document::bundled();
     let cases: [(&[Layer], bool, bool); 4] = [

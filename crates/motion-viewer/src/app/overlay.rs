@@ -847,8 +847,9 @@ impl ViewerApp {
     }
 }
 
-/// Adds the overlay's path and bodies (every k-th beyond `max_bodies`, the ends kept)
-/// to `scene`, its bounds and framing points. With a `comparison` the overlay is drawn
+/// Adds the overlay's path and markers (every k-th beyond `max_bodies`, the ends kept;
+/// a shape of their own, so that no colour of the error's passes for a data pose) to
+/// `scene`, its bounds and framing points. With a `comparison` the overlay is drawn
 /// aligned and coloured by its error ([`Comparison::pose_colours`]; the path blends
 /// them from pose to pose), else as read, in [`OVERLAY_COLOUR`].
 pub fn draw(
@@ -878,7 +879,7 @@ pub fn draw(
     for (k, (pose, &colour)) in poses.iter().zip(&colours).enumerate() {
         if k % stride == 0 || k + 1 == poses.len() {
             scene
-                .bodies
+                .markers
                 .push(mesh_instance(pose_matrix(pose), size, colour));
         }
     }
@@ -1013,7 +1014,7 @@ mod tests {
     }
 
     #[test]
-    fn drawing_adds_a_path_and_bodies_in_the_overlay_colour() {
+    fn drawing_adds_a_path_and_markers_in_the_overlay_colour() {
         let overlay = Trajectory::from_poses((0..10).map(|k| at(k as f64, 0.)).collect(), None);
         let mut scene = SceneData {
             body_size: 1.0,
@@ -1022,9 +1023,10 @@ mod tests {
         draw(&mut scene, &overlay, None, 4);
         assert_eq!(scene.segments.len(), 9);
         // every 3rd of 10: 0, 3, 6 and the last, 9
-        assert_eq!(scene.bodies.len(), 4);
-        assert_eq!(scene.bodies[3][12], 9.0);
-        assert!(scene.bodies.iter().all(|b| b[16..19] == OVERLAY_COLOUR));
+        assert_eq!(scene.markers.len(), 4);
+        assert!(scene.bodies.is_empty(), "bodies are the data's");
+        assert_eq!(scene.markers[3][12], 9.0);
+        assert!(scene.markers.iter().all(|b| b[16..19] == OVERLAY_COLOUR));
         let b = scene.bounds.unwrap();
         assert!(b.min.x < 0.0 && b.max.x > 9.0);
     }
@@ -1221,10 +1223,10 @@ mod tests {
             ..Default::default()
         };
         draw(&mut scene, &moved, Some(&c), 1000);
-        assert_eq!(scene.bodies.len(), 101);
-        assert_eq!(scene.bodies[40][16..19], error_colour(1.0));
+        assert_eq!(scene.markers.len(), 101);
+        assert_eq!(scene.markers[40][16..19], error_colour(1.0));
         assert_eq!(
-            scene.bodies[40][12] as f64,
+            scene.markers[40][12] as f64,
             c.aligned[40].translation().x as f32 as f64
         );
         assert_eq!(scene.segments.len(), 100);

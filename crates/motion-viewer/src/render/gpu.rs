@@ -8,7 +8,7 @@ use std::time::Duration;
 use wgpu::util::DeviceExt as _;
 
 use super::camera::{OrbitCamera, UpAxisView as _};
-use super::lod::{Screen, Split};
+use super::lod::{Screen, Shape, Split};
 use super::mesh::{Mesh, Vertex};
 use super::scene::{BACKGROUND, MeshInstance, SceneData, SegmentInstance};
 use crate::error::GpuProblem;
@@ -311,6 +311,8 @@ pub struct DrawCounts {
     pub triads: u32,
     /// Bodies.
     pub bodies: u32,
+    /// Markers (an overlay's poses).
+    pub markers: u32,
 }
 
 /// What the last frame drew of the triads and bodies, by level of detail.
@@ -320,6 +322,8 @@ pub struct DetailCounts {
     pub triad_meshes: u32,
     /// Bodies drawn as meshes.
     pub body_meshes: u32,
+    /// Markers drawn as meshes.
+    pub marker_meshes: u32,
     /// Segments drawn instead of the other triads (three each) and bodies (one each).
     pub lines: u32,
     /// The scene's segments drawn, their paths' short runs joined.
@@ -461,9 +465,11 @@ pub struct SceneRenderer {
     samples: u32,
     triad_mesh: GpuMesh,
     body_mesh: GpuMesh,
+    marker_mesh: GpuMesh,
     segments: InstanceBuffer,
     triads: InstanceBuffer,
     bodies: InstanceBuffer,
+    markers: InstanceBuffer,
     /// The segments standing in for meshes small on screen (see [`super::lod`]).
     lines: InstanceBuffer,
     counts: DrawCounts,
@@ -473,6 +479,7 @@ pub struct SceneRenderer {
     thin_count: u32,
     triad_data: Vec<MeshInstance>,
     body_data: Vec<MeshInstance>,
+    marker_data: Vec<MeshInstance>,
     split: Split,
     /// What the last drawn frame drew: meshes and the segments standing in for them.
     drawn_counts: DetailCounts,
@@ -723,9 +730,11 @@ impl SceneRenderer {
             samples: sample_count,
             triad_mesh: GpuMesh::new(device, &Mesh::triad(), "triad"),
             body_mesh: GpuMesh::new(device, &Mesh::body(), "body"),
+            marker_mesh: GpuMesh::new(device, &Mesh::marker(), "marker"),
             segments: InstanceBuffer::new_storage(device, "segments", 4096, &segments_layout),
             triads: InstanceBuffer::new(device, "triads", 4096),
             bodies: InstanceBuffer::new(device, "bodies", 4096),
+            markers: InstanceBuffer::new(device, "markers", 1024),
             lines: InstanceBuffer::new_storage(device, "detail lines", 4096, &segments_layout),
             counts: DrawCounts::default(),
             segment_data: Vec::new(),
@@ -733,6 +742,7 @@ impl SceneRenderer {
             thin_count: 0,
             triad_data: Vec::new(),
             body_data: Vec::new(),
+            marker_data: Vec::new(),
             split: Split::default(),
             drawn_counts: DetailCounts::default(),
             highlight: None,
@@ -806,18 +816,22 @@ impl SceneRenderer {
         self.body_data.clear();
         self.body_data
             .extend_from_slice(&scene.bodies[..scene.bodies.len().min(most)]);
+        self.marker_data.clear();
+        self.marker_data
+            .extend_from_slice(&scene.markers[..scene.markers.len().min(most)]);
         let most = (device.limits().max_storage_buffer_binding_size / SEGMENT_STRIDE) as usize;
         self.segment_data.clear();
         self.segment_data
             .extend_from_slice(&scene.segments[..scene.segments.len().min(most)]);
         self.samples = samples_for(
-            self.triad_data.len() + self.body_data.len(),
+            self.triad_data.len() + self.body_data.len() + self.marker_data.len(),
             self.sample_count,
         );
         self.counts = DrawCounts {
             segments: self.segment_data.len() as u32,
             triads: self.triad_data.len() as u32,
             bodies: self.body_data.len() as u32,
+            markers: self.marker_data.len() as u32,
         };
     }
 
@@ -833,7 +847,14 @@ impl SceneRenderer {
 
     /// Splits the triads and bodies by their size on `screen` and writes the parts.
     fn write_split(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, screen: &Screen) {
-        self.split.build(screen, &self.triad_data, &self.body_data);
+        self.split.build(
+            screen,
+            [
+                (Shape::Triad, &self.triad_data),
+                (Shape::Body, &self.body_data),
+                (Shape::Marker, &self.marker_data),
+            ],
+        );
         self.split.join(screen, &self.segment_data);
         if let Some((triad, body)) = self.highlight {
             self.split.triads.push(triad);
@@ -857,6 +878,12 @@ impl SceneRenderer {
                 device,
                 queue,
                 bytemuck::cast_slice(&self.split.bodies),
+                MESH_STRIDE,
+            ),
+            marker_meshes: self.markers.write(
+                device,
+                queue,
+                bytemuck::cast_slice(&self.split.markers),
                 MESH_STRIDE,
             ),
             lines: self.lines.write(
@@ -1021,7 +1048,7 @@ impl SceneRenderer {
     }
 
     /// Encodes the scene's draws into `pass`: one per kind of thing, the scene's
-    /// segments, those standing in for small meshes, the triad meshes, the body meshes.
+    /// segments, those standing in for small meshes, the triad, body and marker meshes.
     fn draw_scene(&self, pass: &mut wgpu::RenderPass<'_>, pipelines: &ScenePipelines) {
         pass.set_bind_group(0, &self.frame_bind_group, &[]);
         let counts = self.drawn_counts;
@@ -1052,6 +1079,7 @@ impl SceneRenderer {
         for (mesh, instances, count) in [
             (&self.triad_mesh, &self.triads, counts.triad_meshes),
             (&self.body_mesh, &self.bodies, counts.body_meshes),
+            (&self.marker_mesh, &self.markers, counts.marker_meshes),
         ] {
             if count == 0 {
                 continue;

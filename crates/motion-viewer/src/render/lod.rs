@@ -66,13 +66,16 @@ pub enum Shape {
     Body,
     /// The axis triad ([`Mesh::triad`](super::mesh::Mesh::triad)).
     Triad,
+    /// An overlay's marker ([`Mesh::marker`](super::mesh::Mesh::marker)), the body's
+    /// length.
+    Marker,
 }
 
 impl Shape {
     /// Radius of a sphere about the origin holding the unit mesh.
     fn radius(self) -> f32 {
         match self {
-            Shape::Body => 0.6,
+            Shape::Body | Shape::Marker => 0.6,
             Shape::Triad => 1.01,
         }
     }
@@ -80,7 +83,7 @@ impl Shape {
     /// Length on screen below which it is drawn as segments.
     fn lines_below(self) -> f32 {
         match self {
-            Shape::Body => LINES_BELOW,
+            Shape::Body | Shape::Marker => LINES_BELOW,
             Shape::Triad => TRIAD_LINES_BELOW,
         }
     }
@@ -88,7 +91,7 @@ impl Shape {
     /// Longest extent of the unit mesh: what [`detail_for`] is asked about.
     fn length(self) -> f32 {
         match self {
-            Shape::Body => BODY_LENGTH,
+            Shape::Body | Shape::Marker => BODY_LENGTH,
             Shape::Triad => 1.0,
         }
     }
@@ -228,6 +231,8 @@ pub struct Split {
     pub triads: Vec<MeshInstance>,
     /// Bodies drawn as meshes.
     pub bodies: Vec<MeshInstance>,
+    /// Markers drawn as meshes.
+    pub markers: Vec<MeshInstance>,
     /// The segments standing in for the rest, [`THIN`] pixels wide or more (drawn
     /// as quads); the thinner ones are in [`thin`](Self::thin).
     pub lines: Vec<SegmentInstance>,
@@ -240,15 +245,16 @@ pub struct Split {
 }
 
 impl Split {
-    /// Splits `triads` and `bodies` (replacing what this held, keeping its memory).
-    /// A small instance within [`MERGE_WITHIN`] pixels of the last one drawn as lines,
-    /// of the same tint, is left out.
-    pub fn build(&mut self, screen: &Screen, triads: &[MeshInstance], bodies: &[MeshInstance]) {
+    /// Splits the instances of each shape, `meshes` (replacing what this held, keeping
+    /// its memory). A small instance within [`MERGE_WITHIN`] pixels of the last one
+    /// drawn as lines, of the same tint, is left out.
+    pub fn build(&mut self, screen: &Screen, meshes: [(Shape, &[MeshInstance]); 3]) {
         self.triads.clear();
         self.bodies.clear();
+        self.markers.clear();
         self.lines.clear();
         self.thin.clear();
-        for (shape, instances) in [(Shape::Triad, triads), (Shape::Body, bodies)] {
+        for (shape, instances) in meshes {
             let mut last: Option<(Vec2, &[f32])> = None;
             for instance in instances {
                 let model = Mat4::from_cols_slice(&instance[..16]);
@@ -256,6 +262,7 @@ impl Split {
                     (Detail::Mesh, _) => match shape {
                         Shape::Triad => self.triads.push(*instance),
                         Shape::Body => self.bodies.push(*instance),
+                        Shape::Marker => self.markers.push(*instance),
                     },
                     (Detail::Lines, at) => {
                         let tint = &instance[16..20];
@@ -328,7 +335,7 @@ impl Split {
         let tint = Vec3::from_slice(&instance[16..19]) * LINE_SHADE;
         let px = |length: f32| screen.pixels(origin, length).unwrap_or(1.0).max(1.0);
         match shape {
-            Shape::Body => {
+            Shape::Body | Shape::Marker => {
                 let axis = model.x_axis.xyz();
                 let width = px(axis.length() * BODY_WIDTH);
                 self.push_line(segment(
@@ -433,10 +440,20 @@ mod tests {
         );
 
         let mut split = Split::default();
-        split.build(&screen, &[big, small], &[big, small, behind, aside]);
-        assert_eq!((split.triads.len(), split.bodies.len()), (1, 1));
-        // three axes of the small triad, one segment for the small body
-        assert_eq!(split.line_count(), 4);
+        split.build(
+            &screen,
+            [
+                (Shape::Triad, &[big, small]),
+                (Shape::Body, &[big, small, behind, aside]),
+                (Shape::Marker, &[big, small]),
+            ],
+        );
+        assert_eq!(
+            (split.triads.len(), split.bodies.len(), split.markers.len()),
+            (1, 1, 1)
+        );
+        // three axes of the small triad, one segment each for the small body and marker
+        assert_eq!(split.line_count(), 5);
         assert!(split.thin.iter().all(|s| s[3] < THIN));
         assert!(split.lines.iter().all(|s| s[3] >= THIN));
         // the body's segment runs tail to nose along its x axis, at least a pixel wide;
@@ -446,6 +463,15 @@ mod tests {
         assert!((body[0] - BODY_TAIL * 0.01).abs() < 1e-6);
         assert!((body[4] - (BODY_TAIL + BODY_LENGTH) * 0.01).abs() < 1e-6);
         assert!(body[3] >= 1.0);
+    }
+
+    /// `bodies` alone, for [`Split::build`].
+    fn bodies(bodies: &[MeshInstance]) -> [(Shape, &[MeshInstance]); 3] {
+        [
+            (Shape::Triad, &[]),
+            (Shape::Body, bodies),
+            (Shape::Marker, &[]),
+        ]
     }
 
     #[test]
@@ -459,11 +485,11 @@ mod tests {
             })
             .collect();
         let mut split = Split::default();
-        split.build(&screen, &[], &dense);
+        split.build(&screen, bodies(&dense));
         assert_eq!(split.line_count(), 1);
         let mut selected = dense.clone();
         selected[50][16..19].copy_from_slice(&[1.0, 0.5, 0.12]);
-        split.build(&screen, &[], &selected);
+        split.build(&screen, bodies(&selected));
         // the selected one, and the next plain one after it
         assert_eq!(split.line_count(), 3);
         // spread out, every one is drawn
@@ -476,7 +502,14 @@ mod tests {
                 )
             })
             .collect();
-        split.build(&screen, &spread, &spread);
+        split.build(
+            &screen,
+            [
+                (Shape::Triad, &spread),
+                (Shape::Body, &spread),
+                (Shape::Marker, &[]),
+            ],
+        );
         assert_eq!(split.line_count(), 100 * 3 + 100);
     }
 

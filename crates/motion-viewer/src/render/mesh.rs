@@ -1,4 +1,5 @@
-//! The two meshes every pose is drawn with: an RGB axis triad and a small body.
+//! The meshes poses are drawn with: an RGB axis triad and a small body, and the
+//! marker that tells an overlay's poses from the data's.
 //!
 //! Vertices are plain `[f32; 9]` arrays (position, normal, colour) so they cast to
 //! bytes with `bytemuck::cast_slice` without derive macros (the crate forbids unsafe).
@@ -23,6 +24,9 @@ pub const BODY_TAIL: f32 = -0.42;
 pub const BODY_LENGTH: f32 = 0.97;
 /// Width of the body across `y`.
 pub const BODY_WIDTH: f32 = 0.52;
+/// Width (and height) of the marker across its diagonals: wider than the body, whose
+/// silhouette a diamond's half fills.
+pub const MARKER_WIDTH: f32 = 0.84;
 /// Width of a triad arrow's shaft.
 pub const ARROW_WIDTH: f32 = 0.07;
 
@@ -133,6 +137,33 @@ impl Mesh {
         mesh.push_pyramid(0, 0.32, nose, 0.15, white);
         mesh
     }
+
+    /// The marker of an overlay's poses: a diamond (an octahedron) along x from the
+    /// body's tail to its nose, as tall as it is wide ([`MARKER_WIDTH`]), so that its
+    /// silhouette differs from the flat body's whatever their colours; white, to be
+    /// tinted per instance.
+    pub fn marker() -> Self {
+        let mut mesh = Self::default();
+        let white = [1.0; 3];
+        let (tail, nose) = (
+            Vec3::new(BODY_TAIL, 0.0, 0.0),
+            Vec3::new(BODY_TAIL + BODY_LENGTH, 0.0, 0.0),
+        );
+        let (x, h) = (0.05, MARKER_WIDTH * 0.5);
+        // counter-clockwise about +x: y, z, -y, -z
+        let ring = [
+            Vec3::new(x, h, 0.0),
+            Vec3::new(x, 0.0, h),
+            Vec3::new(x, -h, 0.0),
+            Vec3::new(x, 0.0, -h),
+        ];
+        for i in 0..4 {
+            let (a, b) = (ring[i], ring[(i + 1) % 4]);
+            mesh.triangle([a, b, nose], white);
+            mesh.triangle([b, a, tail], white);
+        }
+        mesh
+    }
 }
 
 #[cfg(test)]
@@ -160,7 +191,11 @@ mod tests {
         assert!((signed_volume(&pyramid) - 4.0).abs() < 1e-5);
         assert!(signed_volume(&Mesh::body()) > 0.0);
         assert!(signed_volume(&Mesh::triad()) > 0.0);
-        for mesh in [Mesh::body(), Mesh::triad()] {
+        // the diamond: two square pyramids on one base of diagonal MARKER_WIDTH
+        let base = MARKER_WIDTH * MARKER_WIDTH / 2.0;
+        let want = base * BODY_LENGTH / 3.0;
+        assert!((signed_volume(&Mesh::marker()) - want).abs() < 1e-5);
+        for mesh in [Mesh::body(), Mesh::triad(), Mesh::marker()] {
             assert!(
                 mesh.indices
                     .iter()

@@ -128,6 +128,9 @@ pub struct SceneData {
     pub triads: Vec<MeshInstance>,
     /// Bodies of the data poses and of every motion sample.
     pub bodies: Vec<MeshInstance>,
+    /// Markers of an overlay's poses (a shape of their own, so that no colour of the
+    /// overlay's can pass for a data pose).
+    pub markers: Vec<MeshInstance>,
     /// The box around everything shown.
     pub bounds: Option<Bounds>,
     /// Points of everything shown, thinned to a few thousand, for framing.

@@ -41,6 +41,13 @@ pub fn is_magenta(p: [f32; 3]) -> bool {
     (295.0..=320.0).contains(&h) && s > 0.6 && p[0] > 60.0
 }
 
+/// The overlay's cyan (lit or not): hue near 180 degrees.
+#[allow(dead_code)] // not every test binary draws an overlay
+pub fn is_cyan(p: [f32; 3]) -> bool {
+    let (h, s) = hue_saturation(p);
+    (170.0..=190.0).contains(&h) && s > 0.6 && p[1] > 60.0
+}
+
 /// The polar blue (lit or not): hue near 221 degrees, strongly saturated, which the
 /// triads' and world axes' paler blue is not.
 pub fn is_polar_blue(p: [f32; 3]) -> bool {

@@ -53,9 +53,13 @@ pub(super) fn show(app: &ViewerApp, ui: &mut Ui, actions: &mut Actions) {
             let scene = app.current_scene();
             ui.label(
                 RichText::new(format!(
-                    "{} triads, {} bodies, {} segments",
+                    "{} triads, {} bodies, {}{} segments",
                     scene.triads.len(),
                     scene.bodies.len(),
+                    match scene.markers.len() {
+                        0 => String::new(),
+                        n => format!("{n} overlay markers, "),
+                    },
                     scene.segments.len()
                 ))
                 .small()
