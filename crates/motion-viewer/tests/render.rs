@@ -185,7 +185,11 @@ fn an_overlays_poses_are_markers_of_another_shape_than_the_data_bodies() {
     let mut gpu = gpu();
     let markers = gpu.render(&scene, &camera, SIZE, None).unwrap();
     let drawn = gpu.detail_counts();
-    assert_eq!((drawn.marker_meshes, drawn.body_meshes), (3, 0), "{drawn:?}");
+    assert_eq!(
+        (drawn.marker_meshes, drawn.body_meshes),
+        (3, 0),
+        "{drawn:?}"
+    );
     // the same instances drawn as bodies, the data's shape
     let mut as_bodies = scene.clone();
     as_bodies.bodies = std::mem::take(&mut as_bodies.markers);
