@@ -326,21 +326,8 @@ pub fn fit(
     // parameters are fine there
     let smoothed = options.smoothing.filter(|s| *s != Smoothing::Fixed(0.0));
     let interpolating = ctrl == count && smoothed.is_none();
-    if interpolating && let Some(k) = (1..count).find(|&k| params[k] <= params[k - 1]) {
-        if let Some(tau) = timestamps.filter(|_| options.params == Parametrization::Time)
-            && tau.get(k) == tau.get(k - 1)
-        {
-            return Err(MotionError::RepeatedTimestamp {
-                first: k - 1,
-                second: k,
-                time: tau.text(k).to_string(),
-            });
-        }
-        return Err(MotionError::CoincidentPoses {
-            first: k - 1,
-            second: k,
-            params: options.params,
-        });
+    if interpolating {
+        check_increasing(&params, timestamps, options.params)?;
     }
     let knots = place_knots(&params, p, ctrl, &options.knots)?;
     let space = options.method.space(radius)?;
@@ -358,20 +345,64 @@ pub fn fit(
         ),
     };
     let curve = BSplineCurve::new(knots, points, None)?;
-    Ok(Design {
-        motion: Motion::new(curve, space.as_ref(), radius),
+    Ok(fitted(
+        Motion::new(curve, space.as_ref(), radius),
+        interpolating,
+        params,
+        &flips,
+        smoothing,
+    ))
+}
+
+/// Smoothing needs a second derivative and a weight `>= 0`.
+/// Checks that the data parameters of a fit that puts its knots at (or between) them
+/// increase: the first repeat is [`MotionError::RepeatedTimestamp`] where time
+/// parameters repeat a timestamp, else [`MotionError::CoincidentPoses`].
+fn check_increasing(
+    params: &[f64],
+    timestamps: Option<&Timestamps>,
+    parametrization: Parametrization,
+) -> Result<(), MotionError> {
+    let Some(k) = (1..params.len()).find(|&k| params[k] <= params[k - 1]) else {
+        return Ok(());
+    };
+    if let Some(tau) = timestamps.filter(|_| parametrization == Parametrization::Time)
+        && tau.get(k) == tau.get(k - 1)
+    {
+        return Err(MotionError::RepeatedTimestamp {
+            first: k - 1,
+            second: k,
+            time: tau.text(k).to_string(),
+        });
+    }
+    Err(MotionError::CoincidentPoses {
+        first: k - 1,
+        second: k,
+        params: parametrization,
+    })
+}
+
+/// The design of a fit (interpolation or approximation) at data parameters `params`.
+fn fitted(
+    motion: Motion,
+    interpolating: bool,
+    params: Vec<f64>,
+    flips: &[bool],
+    smoothing: Option<SmoothingScore>,
+) -> Design {
+    Design {
+        motion,
         mode: if interpolating {
             Mode::Interpolation
         } else {
             Mode::Approximation
         },
         params: Some(params),
-        flipped: flipped(&flips),
+        flipped: flipped(flips),
         smoothing,
-    })
+    }
 }
 
-/// Smoothing needs a second derivative and a weight `>= 0`.
 fn check_smoothing(degree: usize, smoothing: Option<Smoothing>) -> Result<(), MotionError> {
     smoothing.map_or(Ok(()), |s| bspline::check_smoothing(degree, s))
 }
@@ -529,21 +560,8 @@ fn fit_closed(
     let interpolating = ctrl == count && smoothed.is_none();
     // as many control points as poses put the breakpoints at (or between) the
     // parameters, smoothed or not: they must increase
-    if ctrl == count
-        && let Some(k) = (1..count).find(|&k| params[k] <= params[k - 1])
-    {
-        if let Some(tau) = timestamps.filter(|_| options.params == Parametrization::Time) {
-            return Err(MotionError::RepeatedTimestamp {
-                first: k - 1,
-                second: k,
-                time: tau.text(k).to_string(),
-            });
-        }
-        return Err(MotionError::CoincidentPoses {
-            first: k - 1,
-            second: k,
-            params: options.params,
-        });
+    if ctrl == count {
+        check_increasing(&params, timestamps, options.params)?;
     }
     let chord_like = matches!(
         options.params,
@@ -565,17 +583,13 @@ fn fit_closed(
         None => (bspline::least_squares_closed(&params, data, &knots)?, None),
     };
     let curve = BSplineCurve::new(knots, points, None)?;
-    Ok(Design {
-        motion: Motion::new(curve, space.as_ref(), radius),
-        mode: if interpolating {
-            Mode::Interpolation
-        } else {
-            Mode::Approximation
-        },
-        params: Some(params),
-        flipped: flipped(&flips),
+    Ok(fitted(
+        Motion::new(curve, space.as_ref(), radius),
+        interpolating,
+        params,
+        &flips,
         smoothing,
-    })
+    ))
 }
 
 /// [`control_motion`] with [`ControlOptions::closed`]: the poses are the loop's
