@@ -100,15 +100,7 @@ impl KnotVector {
         control_points: usize,
     ) -> Result<Self, KnotProblem> {
         check_shape(degree, control_points)?;
-        let expected = control_points.saturating_add(degree + 1);
-        if knots.len() != expected {
-            return Err(KnotProblem::Count {
-                found: knots.len(),
-                expected,
-                control_points,
-                degree,
-            });
-        }
+        let expected = check_count(knots.len(), degree, control_points)?;
         if let Some((index, &value)) = knots.iter().enumerate().find(|(_, v)| !v.is_finite()) {
             return Err(KnotProblem::NotFinite { index, value });
         }
@@ -237,15 +229,7 @@ impl KnotVector {
         degree: usize,
         control_points: usize,
     ) -> Result<Self, KnotProblem> {
-        let expected = control_points.saturating_add(degree + 1);
-        if knots.len() != expected {
-            return Err(KnotProblem::Count {
-                found: knots.len(),
-                expected,
-                control_points,
-                degree,
-            });
-        }
+        check_count(knots.len(), degree, control_points)?;
         let loop_points = control_points.saturating_sub(degree);
         check_shape(degree, loop_points)?;
         let built = Self::periodic(degree, &knots[degree..degree + loop_points])?;
@@ -435,6 +419,20 @@ impl<'a> SpanFinder<'a> {
         }
         find_span(self.n, self.p, u, self.knots)
     }
+}
+
+/// Checks that there are `control_points + degree + 1` knots; returns that count.
+fn check_count(found: usize, degree: usize, control_points: usize) -> Result<usize, KnotProblem> {
+    let expected = control_points.saturating_add(degree + 1);
+    if found != expected {
+        return Err(KnotProblem::Count {
+            found,
+            expected,
+            control_points,
+            degree,
+        });
+    }
+    Ok(expected)
 }
 
 fn check_shape(degree: usize, control_points: usize) -> Result<(), KnotProblem> {
