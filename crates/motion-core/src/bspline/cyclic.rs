@@ -354,25 +354,14 @@ impl CyclicCholesky {
         if m == n || b.lo != r || b.hi != r {
             return (0..n).map(row).sum();
         }
-        // the block's rows straight from the stores: the modular indexing of `get`
-        // would cost more than the products
-        let (p, w) = (r, b.width());
-        let inverse = &self.block_inverse.band;
+        // the block's rows straight from `B`'s store: the offset search of `get` would
+        // cost more than the products
+        let w = b.width();
         let mut sum = 0.0;
         for i in 0..m {
-            let wi = &self.w[i * r..(i + 1) * r];
             for (k, &bij) in b.band[i * w..(i + 1) * w].iter().enumerate() {
-                let j = i as isize + k as isize - p as isize;
-                let entry = if (0..m as isize).contains(&j) {
-                    let j = j as usize;
-                    let (hi, lo) = if i >= j { (i, j) } else { (j, i) };
-                    let yj = &self.y[j * r..(j + 1) * r];
-                    inverse[hi * (p + 1) + hi - lo]
-                        + wi.iter().zip(yj).map(|(a, b)| a * b).sum::<f64>()
-                } else {
-                    -wi[j.rem_euclid(n as isize) as usize - m]
-                };
-                sum += bij * entry;
+                let j = (i as isize + k as isize - r as isize).rem_euclid(n as isize) as usize;
+                sum += bij * self.inverse_entry(i, j);
             }
         }
         sum + (m..n).map(row).sum::<f64>()
