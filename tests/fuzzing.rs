@@ -11,8 +11,9 @@ use motion_core::design::{
 };
 use motion_core::{Method, Pose};
 use motion_io::{
-    Export, InputFormat, McapOptions, OutputFormat, ReadOptions, Timestamps, mcap_topics,
-    parse_motion, parse_poses, path_bag, read_mcap, read_path, write_mcap, write_motion,
+    Export, InputFormat, McapOptions, OutputFormat, ReadOptions, Timestamps, Trajectory,
+    mcap_topics, parse_motion, parse_poses, path_bag, read_mcap, read_path, write_mcap,
+    write_motion,
 };
 
 /// Bytes into every parser, detected and forced.
@@ -38,21 +39,10 @@ pub fn mcap(data: &[u8]) {
         let Ok(read) = read_mcap(data, Some(&topic.name)) else {
             continue;
         };
-        let mut out = Vec::new();
         // stamps before 1970 have no MCAP log time: an error, not a finding
-        if write_mcap(
-            &read.poses,
-            read.timestamps.as_ref(),
-            &McapOptions::default(),
-            &mut out,
-        )
-        .is_err()
-        {
+        let Some(back) = written_back(&read) else {
             continue;
-        }
-        let back = read_mcap(&out, None).expect("written MCAP reads back");
-        assert_eq!(back.timestamps, read.timestamps, "stamps changed");
-        assert_eq!(back.poses.len(), read.poses.len());
+        };
         for (a, b) in back.poses.iter().zip(&read.poses) {
             assert!(a.approx_eq(b, 1e-12), "a pose changed");
         }
@@ -90,22 +80,29 @@ fn bag_file(data: &[u8], format: InputFormat, name: &str) {
         let Ok(read) = read_path(&path, &forced.clone().topic(Some(topic.name))) else {
             continue;
         };
-        let mut out = Vec::new();
         // stamps beyond int32 seconds (ROS 1's are unsigned) have no ROS 2 stamp
-        if write_mcap(
-            &read.poses,
-            read.timestamps.as_ref(),
-            &McapOptions::default(),
-            &mut out,
-        )
-        .is_err()
-        {
-            continue;
-        }
-        let back = read_mcap(&out, None).expect("written MCAP reads back");
-        assert_eq!(back.timestamps, read.timestamps, "stamps changed");
-        assert_eq!(back.poses.len(), read.poses.len());
+        let _ = written_back(&read);
     }
+}
+
+/// `read` written as MCAP and read back, its stamps and pose count checked; `None`
+/// where it cannot be written (stamps MCAP or ROS 2 cannot hold: not a finding).
+///
+/// # Panics
+/// When the written MCAP does not read back, or reads to other stamps or poses.
+fn written_back(read: &Trajectory) -> Option<Trajectory> {
+    let mut out = Vec::new();
+    write_mcap(
+        &read.poses,
+        read.timestamps.as_ref(),
+        &McapOptions::default(),
+        &mut out,
+    )
+    .ok()?;
+    let back = read_mcap(&out, None).expect("written MCAP reads back");
+    assert_eq!(back.timestamps, read.timestamps, "stamps changed");
+    assert_eq!(back.poses.len(), read.poses.len());
+    Some(back)
 }
 
 /// Bytes into the saved-motion reader. A motion it accepts must sample without
